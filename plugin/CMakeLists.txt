@@ -1,0 +1,47 @@
+# One target per folder (../shared/STYLE.md): element math never includes
+# Simbody or urdfdom.
+function(flexcrank_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(flexcrank_${name} ${ARG_SOURCES})
+  add_library(flexcrank::${name} ALIAS flexcrank_${name})
+  set_target_properties(flexcrank_${name} PROPERTIES EXPORT_NAME ${name}
+    POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(flexcrank_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(flexcrank_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  target_compile_features(flexcrank_${name} PUBLIC cxx_std_17)
+  flexcrank_warnings(flexcrank_${name})
+  install(TARGETS flexcrank_${name} EXPORT flexcrankTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+flexcrank_library(fe
+  SOURCES src/fe/beam_section.cpp src/fe/timoshenko_element.cpp src/fe/rod_mesh.cpp
+  PUBLIC Eigen3::Eigen)
+flexcrank_library(mechanism
+  SOURCES src/mechanism/slider_crank_kinematics.cpp src/mechanism/periodic_model.cpp
+  PUBLIC flexcrank::fe)
+flexcrank_library(hb
+  SOURCES src/hb/fourier.cpp src/hb/periodic_solution.cpp src/hb/harmonic_balance.cpp
+          src/hb/radau.cpp src/hb/floquet.cpp src/hb/steady_state.cpp
+  PUBLIC flexcrank::mechanism)
+# Element math: Eigen's internal assertions off (a pure speed switch; it
+# changes no layout, unlike NDEBUG for Simbody).
+foreach(t fe mechanism hb)
+  target_compile_definitions(flexcrank_${t} PRIVATE EIGEN_NO_DEBUG)
+endforeach()
+
+flexcrank_library(model
+  SOURCES src/model/mechanism_spec.cpp src/model/model_loader.cpp
+  PUBLIC flexcrank::mechanism
+  PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
+
+# The umbrella target another project links: flexcrank::flexcrank.
+add_library(flexcrank INTERFACE)
+add_library(flexcrank::flexcrank ALIAS flexcrank)
+target_link_libraries(flexcrank INTERFACE flexcrank_fe flexcrank_mechanism flexcrank_hb
+  flexcrank_model)
+install(TARGETS flexcrank EXPORT flexcrankTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The reduced periodic system of the flexible slider-crank,
+/// M(t) x'' + C(t) x' + K(t) x = F(t), in the independent dofs x
+/// (MODEL.md; derivation in docs/model.md).
+///
+/// Every coefficient is a sum of constant matrices times scalar functions of
+/// the crank angle, each scalar a monomial in the kinematic quantities
+/// (tan(phi) and its derivatives, phi', phi'', the acceleration of A and the
+/// slider's force on the rod) times a power of Omega:
+///   M(t) = sum_m  c_m(theta) Omega^{p_m} B_m.
+/// All those kinematic quantities vanish at lambda = 0, so the `linear`
+/// variant (value plus lambda d/dlambda at lambda = 0 of every entry) keeps
+/// the constant terms, replaces the degree-1 monomials by their first-order
+/// parts and drops the rest. Harmonic balance Fourier-transforms only the
+/// scalars, once per sweep.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flexcrank/fe/rod_mesh.h"
+#include "flexcrank/mechanism/linear_periodic_system.h"
+#include "flexcrank/mechanism/slider_crank_kinematics.h"
+
+namespace flexcrank::mechanism {
+
+/// How the rigid motion enters the deformation equations (MODEL.md).
+enum class Kinematics { exact, linear };
+const char* to_string(Kinematics k);
+
+/// Options of the reduced model; defaults as in MODEL.md's table.
+struct PeriodicModelOptions {
+  fe::MassModel mass = fe::MassModel::consistent;
+  fe::BoundaryCondition bc = fe::BoundaryCondition::slider;
+  bool geometric_stiffness = false;
+  double rayleigh_alpha = 0;  ///< [1/s], >= 0
+  double rayleigh_beta = 0;   ///< [s], >= 0
+  double slider_mass = 0;     ///< M4 [kg], >= 0
+};
+
+/// The kinematic quantities that the coefficient monomials are made of
+/// (derivatives with respect to theta, i.e. Omega = 1).
+enum KinematicScalar : int {
+  kTau = 0,  ///< tan(phi)
+  kTau1,     ///< d tan(phi) / d theta
+  kTau2,     ///< d^2 tan(phi) / d theta^2
+  kPhi1,     ///< d phi / d theta
+  kPhi2,     ///< d^2 phi / d theta^2
+  kAi,       ///< a_A . e_i / Omega^2 [m]
+  kAj,       ///< a_A . e_j / Omega^2 [m]
+  kRBi,      ///< slider's force on the rod along e_i / Omega^2 [N s^2]
+  kKinematicScalarCount
+};
+using KinematicScalars = std::array<double, kKinematicScalarCount>;
+
+/// prefactor * prod(kinematic scalars in factors) * Omega^omega_power.
+struct Coefficient {
+  double prefactor = 1;
+  std::vector<int> factors;  ///< KinematicScalar indices (repeats allowed)
+  int omega_power = 0;
+  /// Value of prefactor * prod(factors) (without the Omega power) for the
+  /// given scalars; `linear` keeps degree <= 1 only (see file comment).
+  double value(const KinematicScalars& s, Kinematics k) const;
+};
+struct MatrixTerm {
+  Coefficient c;
+  Eigen::MatrixXd B;
+};
+struct VectorTerm {
+  Coefficient c;
+  Eigen::VectorXd b;
+};
+
+class PeriodicModel {
+ public:
+  /// @throws std::invalid_argument for negative damping or slider mass, or if
+  /// the kinematics' rod length differs from the mesh's.
+  PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
+                const PeriodicModelOptions& options);
+
+  int size() const { return dofs_.size(); }
+  const fe::DofMap& dofs() const { return dofs_; }
+  const fe::RodMesh& mesh() const { return mesh_; }
+  const SliderCrankKinematics& kinematics() const { return kin_; }
+  const PeriodicModelOptions& options() const { return options_; }
+  /// Full-space matrices the model was built from.
+  const fe::RodMatrices& rod() const { return rod_; }
+  /// Rayleigh damping alpha M + beta K over all nodal dofs (M with the slider).
+  const Eigen::MatrixXd& rayleigh_damping() const { return Cd_; }
+
+  const std::vector<MatrixTerm>& mass_terms() const { return mass_; }
+  const std::vector<MatrixTerm>& damping_terms() const { return damping_; }
+  const std::vector<MatrixTerm>& stiffness_terms() const { return stiffness_; }
+  const std::vector<VectorTerm>& force_terms() const { return force_; }
+
+  /// Kinematic scalars at crank angle theta: exact values, or their
+  /// first-order parts for `linear`.
+  KinematicScalars scalars(double theta, Kinematics k) const;
+
+  /// The coefficients at time t for crank speed Omega [rad/s].
+  void evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M, Eigen::MatrixXd& C,
+                Eigen::MatrixXd& K, Eigen::VectorXd& F) const;
+
+  /// Natural frequencies at rest (Omega = 0, theta = 0) [rad/s], ascending,
+  /// with the mode shapes (columns, mass-normalised) if wanted.
+  Eigen::VectorXd natural_frequencies(Eigen::MatrixXd* shapes = nullptr) const;
+
+  /// Index of the node nearest L/2 (0-based; the lower one on a tie).
+  int mid_node() const { return mesh_.elements() / 2; }
+
+ private:
+  fe::RodMesh mesh_;
+  SliderCrankKinematics kin_;
+  PeriodicModelOptions options_;
+  fe::DofMap dofs_;
+  fe::RodMatrices rod_;
+  Eigen::MatrixXd Cd_;
+  std::vector<MatrixTerm> mass_, damping_, stiffness_;
+  std::vector<VectorTerm> force_;
+};
+
+/// A PeriodicModel at one crank speed and kinematics variant, as a
+/// LinearPeriodicSystem for time integrators and Floquet analysis.
+class PeriodicModelAtSpeed : public LinearPeriodicSystem {
+ public:
+  /// @param Omega crank speed [rad/s], > 0.
+  PeriodicModelAtSpeed(const PeriodicModel& model, double Omega, Kinematics k);
+  int size() const override { return model_.size(); }
+  double period() const override;
+  void evaluate(double t, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K,
+                Eigen::VectorXd& F) const override;
+  /// The homogeneous part only (F is set to zero): for Floquet analysis.
+  PeriodicModelAtSpeed homogeneous() const;
+
+ private:
+  const PeriodicModel& model_;
+  double Omega_;
+  Kinematics k_;
+  bool homogeneous_ = false;
+};
+
+}  // namespace flexcrank::mechanism

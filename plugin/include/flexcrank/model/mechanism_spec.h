@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// The mechanism as a plain struct: what a model file says, after defaults.
+/// Nothing here depends on urdfdom or TinyXML.
+
+#include <stdexcept>
+#include <string>
+
+#include "flexcrank/fe/rod_mesh.h"
+#include "flexcrank/mechanism/periodic_model.h"
+
+namespace flexcrank::model {
+
+/// Bad input (model file, option, impossible parameter). The message is one
+/// line naming the file/element/option and the offending value.
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Every parameter of the seed's mechanism, SI units (MODEL.md).
+struct MechanismSpec {
+  std::string source;  ///< where it came from (file path), for messages
+  // Rod (<flexible> in the rod link).
+  double L = 0;       ///< rod length [m]
+  int elements = 4;   ///< finite elements
+  double E = 0;       ///< Young's modulus [Pa]
+  double nu = 0.3;    ///< Poisson's ratio
+  double kappa = 0.85;
+  double rho = 0;     ///< density [kg/m^3]
+  double A = 0;       ///< area [m^2]
+  double I = 0;       ///< second moment of area [m^4]
+  double alpha = 0;   ///< Rayleigh mass factor [1/s]
+  double beta = 0;    ///< Rayleigh stiffness factor [s]
+  bool geometric_stiffness = false;
+  fe::MassModel mass = fe::MassModel::consistent;
+  // Crank, drive, slider, closure.
+  double r = 0;            ///< crank length [m]
+  double Omega = 0;        ///< crank speed [rad/s]
+  double slider_mass = 0;  ///< M4 [kg]
+  fe::BoundaryCondition bc = fe::BoundaryCondition::slider;
+
+  double lambda() const { return r / L; }
+};
+
+/// A parameter with a valid range in MODEL.md.
+enum class Param {
+  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass
+};
+
+/// "" if value is in the valid range of p, else "expected <range>, got <value>".
+std::string range_error(Param p, double value);
+
+/// Checks every parameter of the spec; @throws InputError naming `where`
+/// (e.g. the file) and the parameter.
+void validate(const MechanismSpec& spec, const std::string& where);
+
+/// Number formatting used in every message: shortest round-trip form.
+std::string format_number(double value);
+
+/// The engine objects for a spec.
+fe::BeamSection make_section(const MechanismSpec& spec);
+mechanism::PeriodicModel make_periodic_model(const MechanismSpec& spec);
+
+}  // namespace flexcrank::model

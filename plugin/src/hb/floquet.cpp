@@ -1,0 +1,25 @@
+#include "flexcrank/hb/floquet.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+#include "flexcrank/hb/radau.h"
+
+namespace flexcrank::hb {
+
+FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps) {
+  const Eigen::MatrixXd Phi = monodromy(sys, steps);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("floquet: eigenvalues failed");
+  FloquetResult r;
+  r.steps = steps;
+  r.multipliers = es.eigenvalues();
+  r.max_multiplier = r.multipliers.cwiseAbs().maxCoeff();
+  r.exponent = std::log(r.max_multiplier) / sys.period();
+  r.stable = r.max_multiplier < 1.0;
+  return r;
+}
+
+}  // namespace flexcrank::hb

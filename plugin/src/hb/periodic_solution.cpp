@@ -1,0 +1,58 @@
+#include "flexcrank/hb/periodic_solution.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace flexcrank::hb {
+
+Eigen::MatrixXd PeriodicSolution::harmonic_amplitudes() const {
+  Eigen::MatrixXd h(harmonics, size());
+  for (int k = 1; k <= harmonics; ++k) {
+    h.row(k - 1) = (coefficients.row(2 * k - 1).array().square() +
+                    coefficients.row(2 * k).array().square())
+                       .sqrt()
+                       .matrix();
+  }
+  return h;
+}
+
+Eigen::VectorXd PeriodicSolution::amplitude() const {
+  return harmonic_amplitudes().colwise().sum().transpose();
+}
+
+Eigen::VectorXd PeriodicSolution::at(double theta) const {
+  Eigen::VectorXd x = coefficients.row(0).transpose();
+  for (int k = 1; k <= harmonics; ++k) {
+    x += std::sin(k * theta) * coefficients.row(2 * k - 1).transpose() +
+         std::cos(k * theta) * coefficients.row(2 * k).transpose();
+  }
+  return x;
+}
+
+int PeriodicSolution::find(const std::string& name) const {
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H,
+                              std::vector<std::string> names) {
+  const int n = static_cast<int>(samples.rows());
+  if (n <= 2 * H) throw std::invalid_argument("fit_periodic: need more than 2 H samples");
+  PeriodicSolution s;
+  s.harmonics = H;
+  s.names = std::move(names);
+  s.coefficients.setZero(2 * H + 1, samples.cols());
+  for (int i = 0; i < n; ++i) {
+    const double th = 2.0 * M_PI * i / n;
+    s.coefficients.row(0) += samples.row(i) / n;
+    for (int k = 1; k <= H; ++k) {
+      s.coefficients.row(2 * k - 1) += (2.0 / n) * std::sin(k * th) * samples.row(i);
+      s.coefficients.row(2 * k) += (2.0 / n) * std::cos(k * th) * samples.row(i);
+    }
+  }
+  return s;
+}
+
+}  // namespace flexcrank::hb

@@ -1,0 +1,48 @@
+#include "flexcrank/hb/steady_state.h"
+
+#include <cmath>
+
+#include "flexcrank/hb/fourier.h"
+
+namespace flexcrank::hb {
+
+PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x) {
+  const int H = x.harmonics;
+  const int n_nodes = model.mesh().nodes();
+  std::vector<std::string> names = {"v_" + std::to_string(n_nodes), "D_B"};
+  const int tip = model.dofs().tip_u;
+  const double rho = coefficient_decay_rate(model.kinematics().lambda());
+  const int margin = static_cast<int>(std::ceil(std::log(1e-17) / std::log(rho))) + 1;
+  const int n = next_power_of_two(std::max(64, 2 * H + 1 + margin));
+  Eigen::MatrixXd samples = Eigen::MatrixXd::Zero(n, 2);
+  if (tip >= 0) {
+    for (int i = 0; i < n; ++i) {
+      const double th = 2.0 * M_PI * i / n;
+      const double u = x.at(th)(tip);
+      const mechanism::RigidMotion m = model.kinematics().exact(th);
+      samples(i, 0) = m.tau * u;
+      samples(i, 1) = u / std::cos(m.phi);
+    }
+  }
+  return fit_periodic(samples, H, std::move(names));
+}
+
+int resolved_harmonics(const mechanism::PeriodicModel& model, const SteadyStateOptions& o) {
+  return o.harmonics > 0 ? o.harmonics : default_harmonics(model.kinematics().lambda());
+}
+
+SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const SteadyStateOptions& o) {
+  SteadyState s;
+  s.Omega = Omega;
+  s.hb = hb.solve(Omega);
+  if (s.hb.status != HbStatus::ok) return s;
+  s.derived = derived_outputs(hb.model(), s.hb.solution);
+  if (o.stability) {
+    const mechanism::PeriodicModelAtSpeed sys(hb.model(), Omega, o.kinematics);
+    s.floquet = floquet(sys.homogeneous(), o.floquet_steps);
+    s.has_floquet = true;
+  }
+  return s;
+}
+
+}  // namespace flexcrank::hb

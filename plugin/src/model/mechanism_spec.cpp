@@ -1,0 +1,98 @@
+#include "flexcrank/model/mechanism_spec.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace flexcrank::model {
+
+std::string format_number(double value) {
+  char buf[64];
+  for (int prec = 1; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
+std::string range_error(Param p, double v) {
+  const char* range = nullptr;
+  bool ok = std::isfinite(v);
+  switch (p) {
+    case Param::L: case Param::r: case Param::E: case Param::rho: case Param::A: case Param::I:
+      range = "a finite number in [1e-12, 1e15]";
+      ok = ok && v >= 1e-12 && v <= 1e15;
+      break;
+    case Param::nu:
+      range = "in [0, 0.5)";
+      ok = ok && v >= 0 && v < 0.5;
+      break;
+    case Param::kappa:
+      range = "in (0, 1]";
+      ok = ok && v > 0 && v <= 1;
+      break;
+    case Param::lambda:
+      range = "lambda = r / L in (0, 0.95]";
+      ok = ok && v > 0 && v <= 0.95;
+      break;
+    case Param::elements:
+      range = "an integer in 1..1000";
+      ok = ok && v >= 1 && v <= 1000 && v == std::floor(v);
+      break;
+    case Param::harmonics:
+      range = "an integer in 1..64";
+      ok = ok && v >= 1 && v <= 64 && v == std::floor(v);
+      break;
+    case Param::Omega:
+      range = "in (0, 1e6] rad/s";
+      ok = ok && v > 0 && v <= 1e6;
+      break;
+    case Param::alpha: case Param::beta: case Param::slider_mass:
+      range = "finite and >= 0";
+      ok = ok && v >= 0;
+      break;
+  }
+  if (ok) return "";
+  return std::string("expected ") + range + ", got " + format_number(v);
+}
+
+void validate(const MechanismSpec& s, const std::string& where) {
+  struct Item {
+    Param p;
+    const char* name;
+    double v;
+  };
+  const Item items[] = {
+      {Param::L, "rod length", s.L},         {Param::r, "crank length", s.r},
+      {Param::E, "youngs_modulus", s.E},     {Param::rho, "density", s.rho},
+      {Param::A, "area", s.A},               {Param::I, "second_moment", s.I},
+      {Param::nu, "poisson_ratio", s.nu},    {Param::kappa, "shear_coefficient", s.kappa},
+      {Param::elements, "elements", double(s.elements)},
+      {Param::Omega, "drive speed", s.Omega},
+      {Param::alpha, "rayleigh_alpha", s.alpha}, {Param::beta, "rayleigh_beta", s.beta},
+      {Param::slider_mass, "slider mass", s.slider_mass},
+      {Param::lambda, "crank/rod ratio", s.r / s.L},
+  };
+  for (const Item& it : items) {
+    const std::string e = range_error(it.p, it.v);
+    if (!e.empty()) throw InputError(where + ": " + it.name + ": " + e);
+  }
+}
+
+fe::BeamSection make_section(const MechanismSpec& s) {
+  return fe::BeamSection(s.E, s.nu, s.kappa, s.rho, s.A, s.I);
+}
+
+mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
+  mechanism::PeriodicModelOptions o;
+  o.mass = s.mass;
+  o.bc = s.bc;
+  o.geometric_stiffness = s.geometric_stiffness;
+  o.rayleigh_alpha = s.alpha;
+  o.rayleigh_beta = s.beta;
+  o.slider_mass = s.slider_mass;
+  return mechanism::PeriodicModel(fe::RodMesh(make_section(s), s.L, s.elements),
+                                  mechanism::SliderCrankKinematics(s.r, s.L), o);
+}
+
+}  // namespace flexcrank::model
