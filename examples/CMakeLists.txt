@@ -1,1 +1,14 @@
+# The command-line tool and the example programs.
+add_library(flexcrank_cli STATIC flexcrank/cli_common.cpp flexcrank/svg_chart.cpp
+  flexcrank/commands.cpp)
+target_include_directories(flexcrank_cli PUBLIC flexcrank)
+target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(flexcrank_cli PUBLIC CLI11::CLI11)
+endif()
+flexcrank_warnings(flexcrank_cli)
 
+add_executable(flexcrank flexcrank/main.cpp)
+target_link_libraries(flexcrank PRIVATE flexcrank_cli)
+flexcrank_warnings(flexcrank)
+install(TARGETS flexcrank RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -39,9 +39,11 @@ flexcrank_library(model
   PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
 
 # The umbrella target another project links: flexcrank::flexcrank.
-add_library(flexcrank INTERFACE)
-add_library(flexcrank::flexcrank ALIAS flexcrank)
-target_link_libraries(flexcrank INTERFACE flexcrank_fe flexcrank_mechanism flexcrank_hb
+# (The CMake target is flexcrank_all because the executable is `flexcrank`.)
+add_library(flexcrank_all INTERFACE)
+add_library(flexcrank::flexcrank ALIAS flexcrank_all)
+set_target_properties(flexcrank_all PROPERTIES EXPORT_NAME flexcrank)
+target_link_libraries(flexcrank_all INTERFACE flexcrank_fe flexcrank_mechanism flexcrank_hb
   flexcrank_model)
-install(TARGETS flexcrank EXPORT flexcrankTargets)
+install(TARGETS flexcrank_all EXPORT flexcrankTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

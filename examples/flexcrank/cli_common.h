@@ -1,0 +1,70 @@
+#pragma once
+// Shared by the flexcrank subcommands: option values, model overrides,
+// errors with exit codes, atomic output files.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "flexcrank/hb/steady_state.h"
+#include "flexcrank/model/mechanism_spec.h"
+
+namespace flexcrank::cli {
+
+using Json = nlohmann::ordered_json;
+
+/// Exit statuses (README "Exit status").
+enum Exit : int { kOk = 0, kBadInput = 2, kNumericalFailure = 3 };
+
+/// A numerical failure: reported in one line, exit status 3.
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Raw option text as given on the command line (empty: not given).
+struct CommonOptions {
+  std::string model;
+  std::string elements, lambda, omega, damping, bc, mass;
+  bool json = false;
+};
+struct HbOptions {
+  std::string harmonics, kinematics, geometric_stiffness, stability, floquet_steps;
+};
+
+// Strict parsing of option values; every failure throws model::InputError
+// "option --name: expected ..., got '...'".
+double parse_double(const std::string& option, const std::string& text);
+int parse_int(const std::string& option, const std::string& text);
+std::vector<std::string> split_list(const std::string& text);
+void check_range(const std::string& option, model::Param p, double value);
+fe::BoundaryCondition parse_bc(const std::string& option, const std::string& text);
+fe::MassModel parse_mass(const std::string& option, const std::string& text);
+bool parse_on_off(const std::string& option, const std::string& text);
+
+/// Loads the model and applies the common overrides.
+model::MechanismSpec load_with_overrides(const CommonOptions& o);
+/// Steady-state options from the hb flags (model values as defaults).
+hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& spec);
+
+/// Every resolved model parameter, SI.
+Json model_json(const model::MechanismSpec& s);
+Json solution_json(const hb::PeriodicSolution& s);  // {"rows", "values"}
+Json amplitude_json(const hb::PeriodicSolution& s);
+
+/// Throws NumericalFailure unless the steady state is usable.
+void require_ok(const hb::SteadyState& s);
+/// One-line warning on stderr for an unstable steady state.
+void warn_if_unstable(const hb::SteadyState& s);
+
+/// Writes text to path atomically (temporary file in the same directory,
+/// then rename): a failure leaves no partial file and keeps an old one.
+void write_file_atomic(const std::string& path, const std::string& text);
+/// Creates dir (and parents) if missing. @throws model::InputError if it is
+/// a file or cannot be created or written.
+void ensure_output_dir(const std::string& option, const std::string& dir);
+
+}  // namespace flexcrank::cli

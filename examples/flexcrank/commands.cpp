@@ -1,0 +1,386 @@
+#include "commands.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli_common.h"
+#include "svg_chart.h"
+
+namespace flexcrank::cli {
+namespace {
+
+const char* kSchemaModes = "flexcrank.modes/1";
+const char* kSchemaHb = "flexcrank.hb/1";
+const char* kSchemaSweep = "flexcrank.sweep/1";
+
+void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
+  c->add_option("MODEL", o.model, "model file (URDF with flexcrank extensions)")->required();
+  c->add_option("--elements", o.elements, "finite elements N (1..1000)");
+  c->add_option("--omega", o.omega, "crank speed [rad/s] (0, 1e6]");
+  if (!list_options) {
+    c->add_option("--lambda", o.lambda, "crank/rod ratio r/L (0, 0.95]; changes the crank length");
+    c->add_option("--bc", o.bc, "end condition at B: slider|pinned");
+  }
+  c->add_option("--damping", o.damping, "Rayleigh ALPHA,BETA [1/s, s]");
+  c->add_option("--mass", o.mass, "consistent|lumped");
+  c->add_flag("--json", o.json, "machine-readable JSON on stdout");
+}
+
+void add_hb(CLI::App* c, HbOptions& o) {
+  c->add_option("--harmonics", o.harmonics, "harmonics H (1..64); default from lambda, see README");
+  c->add_option("--kinematics", o.kinematics, "exact|linear (default exact)");
+  c->add_option("--geometric-stiffness", o.geometric_stiffness, "on|off (default: model file)");
+  c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
+  c->add_option("--floquet-steps", o.floquet_steps, "Radau IIA steps per period for Floquet (default 64)");
+}
+
+std::string mode_kind(const mechanism::PeriodicModel& m, const Eigen::VectorXd& phi) {
+  // Share of the mode's kinetic energy in axial dofs.
+  const Eigen::MatrixXd& M = m.rod().M;
+  double axial = 0, total = 0;
+  const fe::DofMap& d = m.dofs();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(M.rows());
+  for (int i = 0; i < d.size(); ++i) q(d.full_index[static_cast<size_t>(i)]) = phi(i);
+  const Eigen::VectorXd Mq = M * q;
+  for (int i = 0; i < q.size(); ++i) {
+    total += q(i) * Mq(i);
+    if (i % 3 == 0) axial += q(i) * Mq(i);
+  }
+  return axial > 0.5 * total ? "axial" : "bending";
+}
+
+void run_modes(const CommonOptions& o) {
+  const model::MechanismSpec spec = load_with_overrides(o);
+  const mechanism::PeriodicModel m = model::make_periodic_model(spec);
+  Eigen::MatrixXd shapes;
+  const Eigen::VectorXd w = m.natural_frequencies(&shapes);
+  if (!w.allFinite()) throw NumericalFailure("natural frequencies are NaN or Inf");
+  if (o.json) {
+    Json j;
+    j["schema"] = kSchemaModes;
+    j["model"] = model_json(spec);
+    Json f = Json::array(), k = Json::array();
+    for (int i = 0; i < w.size(); ++i) {
+      f.push_back(w(i));
+      k.push_back(mode_kind(m, shapes.col(i)));
+    }
+    j["frequencies_rad_s"] = f;
+    j["mode_kind"] = k;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << "Natural frequencies at rest, " << fe::to_string(spec.bc) << " end, " << spec.elements
+            << " elements, " << fe::to_string(spec.mass) << " mass\n";
+  std::cout << "  mode   omega [rad/s]         f [Hz]  kind\n";
+  for (int i = 0; i < w.size(); ++i) {
+    std::cout << std::setw(6) << i + 1 << std::setw(16) << std::setprecision(8) << w(i) << std::setw(15)
+              << w(i) / (2 * M_PI) << "  " << mode_kind(m, shapes.col(i)) << "\n";
+  }
+}
+
+Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions& so,
+                 const hb::HarmonicBalance& solver, const hb::SteadyState& s) {
+  Json j;
+  j["schema"] = kSchemaHb;
+  Json mj = model_json(spec);
+  mj["kinematics"] = mechanism::to_string(so.kinematics);
+  mj["harmonics"] = solver.harmonics();
+  j["model"] = mj;
+  j["dofs"] = s.hb.solution.names;
+  j["coefficients"] = solution_json(s.hb.solution);
+  j["amplitude"] = amplitude_json(s.hb.solution);
+  j["derived"] = Json{{"dofs", s.derived.names},
+                      {"coefficients", solution_json(s.derived)},
+                      {"amplitude", amplitude_json(s.derived)}};
+  j["mid_node"] = solver.model().mid_node() + 1;
+  if (s.has_floquet) {
+    j["floquet_max_multiplier"] = s.floquet.max_multiplier;
+    j["floquet_exponent"] = s.floquet.exponent;
+    j["stable"] = s.floquet.stable;
+    j["floquet_steps"] = s.floquet.steps;
+  } else {
+    j["floquet_max_multiplier"] = nullptr;
+    j["floquet_exponent"] = nullptr;
+    j["stable"] = nullptr;
+  }
+  j["solver"] = Json{{"method", s.hb.method},
+                     {"iterations", s.hb.iterations},
+                     {"reciprocal_condition", s.hb.rcond},
+                     {"coefficient_samples", solver.samples()}};
+  return j;
+}
+
+void run_hb(const CommonOptions& o, const HbOptions& h) {
+  model::MechanismSpec spec = load_with_overrides(o);
+  const hb::SteadyStateOptions so = steady_options(h, spec);
+  const mechanism::PeriodicModel m = model::make_periodic_model(spec);
+  const hb::HarmonicBalance solver(m, so.kinematics, hb::resolved_harmonics(m, so));
+  const hb::SteadyState s = hb::solve_steady_state(solver, spec.Omega, so);
+  require_ok(s);
+  warn_if_unstable(s);
+  if (o.json) {
+    std::cout << steady_json(spec, so, solver, s).dump(2) << "\n";
+    return;
+  }
+  const hb::PeriodicSolution& x = s.hb.solution;
+  std::cout << "Steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
+            << fe::to_string(spec.bc) << " end, " << mechanism::to_string(so.kinematics)
+            << " kinematics, H = " << x.harmonics << " (" << s.hb.method << ")\n";
+  const Eigen::VectorXd A = x.amplitude();
+  const Eigen::MatrixXd Hk = x.harmonic_amplitudes();
+  const int show = std::min(3, x.harmonics);
+  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p";
+  for (int k = 1; k <= show; ++k) std::cout << std::setw(14) << "|X_" + std::to_string(k) + "|";
+  std::cout << "\n" << std::setprecision(6);
+  auto row = [&](const std::string& name, double c0, double amp, const Eigen::MatrixXd& hk, int col) {
+    std::cout << std::setw(8) << name << std::setw(15) << c0 << std::setw(15) << amp;
+    for (int k = 1; k <= show; ++k) std::cout << std::setw(14) << hk(k - 1, col);
+    std::cout << "\n";
+  };
+  for (int i = 0; i < x.size(); ++i) row(x.names[static_cast<size_t>(i)], x.coefficients(0, i), A(i), Hk, i);
+  const Eigen::VectorXd Ad = s.derived.amplitude();
+  const Eigen::MatrixXd Hd = s.derived.harmonic_amplitudes();
+  for (int i = 0; i < s.derived.size(); ++i) {
+    row(s.derived.names[static_cast<size_t>(i)], s.derived.coefficients(0, i), Ad(i), Hd, i);
+  }
+  std::cout << "(units: m for u, v, D_B; rad for psi; mid node " << m.mid_node() + 1 << ")\n";
+  if (s.has_floquet) {
+    std::cout << "Floquet: largest multiplier " << s.floquet.max_multiplier << ", exponent "
+              << s.floquet.exponent << " 1/s, " << (s.floquet.stable ? "stable" : "UNSTABLE") << "\n";
+  }
+}
+
+// ---------------------------------------------------------------- sweep ---
+
+struct SweepOptions {
+  std::string omega_min, omega_max, points, lambdas, bcs, out;
+};
+
+struct SweepCase {
+  fe::BoundaryCondition bc;
+  double lambda;
+  std::vector<hb::SteadyState> points;
+  std::vector<std::string> dofs, derived;
+};
+
+std::string lambda_tag(double l) { return model::format_number(l); }
+
+class Progress {
+ public:
+  explicit Progress(long total) : total_(total), tty_(::isatty(2) && total >= 50) {}
+  void step() {
+    ++done_;
+    if (!tty_) return;
+    const int pct = static_cast<int>(100 * done_ / total_);
+    if (pct == last_ && done_ != total_) return;
+    last_ = pct;
+    const int bar = pct * 30 / 100;
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%% (%ld/%ld points)", bar, "##############################",
+                 30 - bar, "", pct, done_, total_);
+    if (done_ == total_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  long total_, done_ = 0;
+  int last_ = -1;
+  bool tty_;
+};
+
+void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w) {
+  model::MechanismSpec base = load_with_overrides(o);
+  const hb::SteadyStateOptions so = steady_options(h, base);
+  const double w0 = parse_double("--omega-min", w.omega_min);
+  check_range("--omega-min", model::Param::Omega, w0);
+  const double w1 = parse_double("--omega-max", w.omega_max);
+  check_range("--omega-max", model::Param::Omega, w1);
+  if (!(w1 > w0)) {
+    throw model::InputError("option --omega-max: expected a value > --omega-min = " +
+                            model::format_number(w0) + ", got " + model::format_number(w1));
+  }
+  const int K = parse_int("--points", w.points);
+  if (K < 2 || K > 100000) {
+    throw model::InputError("option --points: expected an integer in 2..100000, got " + w.points);
+  }
+  std::vector<double> lambdas;
+  if (w.lambdas.empty()) {
+    lambdas.push_back(base.lambda());
+  } else {
+    for (const std::string& t : split_list(w.lambdas)) {
+      const double l = parse_double("--lambda", t);
+      check_range("--lambda", model::Param::lambda, l);
+      lambdas.push_back(l);
+    }
+  }
+  std::vector<fe::BoundaryCondition> bcs;
+  if (w.bcs.empty()) {
+    bcs.push_back(base.bc);
+  } else {
+    for (const std::string& t : split_list(w.bcs)) bcs.push_back(parse_bc("--bc", t));
+  }
+  ensure_output_dir("--out", w.out);
+
+  std::vector<double> omegas(static_cast<size_t>(K));
+  for (int i = 0; i < K; ++i) omegas[static_cast<size_t>(i)] = w0 * std::pow(w1 / w0, double(i) / (K - 1));
+
+  // Compute everything before writing anything: a failure leaves no output.
+  std::vector<SweepCase> cases;
+  Progress progress(static_cast<long>(K) * static_cast<long>(lambdas.size() * bcs.size()));
+  for (fe::BoundaryCondition bc : bcs) {
+    for (double l : lambdas) {
+      model::MechanismSpec spec = base;
+      spec.bc = bc;
+      spec.r = l * spec.L;
+      const mechanism::PeriodicModel m = model::make_periodic_model(spec);
+      const hb::HarmonicBalance solver(m, so.kinematics, hb::resolved_harmonics(m, so));
+      SweepCase c{bc, l, {}, m.dofs().names, {}};
+      for (double om : omegas) {
+        c.points.push_back(hb::solve_steady_state(solver, om, so));
+        require_ok(c.points.back());
+        progress.step();
+      }
+      c.derived = c.points.front().derived.names;
+      cases.push_back(std::move(c));
+    }
+  }
+
+  // CSV per case.
+  std::vector<std::string> written;
+  long unstable = 0;
+  for (const SweepCase& c : cases) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "omega_rad_s";
+    for (const std::string& d : c.dofs) csv << ",A_" << d;
+    for (const std::string& d : c.derived) csv << ",A_" << d;
+    csv << ",floquet_max_multiplier,stable\n";
+    for (const hb::SteadyState& s : c.points) {
+      csv << s.Omega;
+      const Eigen::VectorXd a = s.hb.solution.amplitude(), ad = s.derived.amplitude();
+      for (int i = 0; i < a.size(); ++i) csv << "," << a(i);
+      for (int i = 0; i < ad.size(); ++i) csv << "," << ad(i);
+      if (s.has_floquet) {
+        csv << "," << s.floquet.max_multiplier << "," << (s.floquet.stable ? "true" : "false");
+        unstable += s.floquet.stable ? 0 : 1;
+      } else {
+        csv << ",,";
+      }
+      csv << "\n";
+    }
+    const std::string path = w.out + "/sweep_" + fe::to_string(c.bc) + "_lambda_" + lambda_tag(c.lambda) + ".csv";
+    write_file_atomic(path, csv.str());
+    written.push_back(path);
+  }
+
+  // Charts in the form of the seed's Figures 4-6: amplitude against speed for
+  // psi_A, u, v, psi at the mid node, u_B, psi_B.
+  const int n_nodes = base.elements + 1, mid = base.elements / 2 + 1;
+  struct Quantity { std::string dof, title; };
+  const std::vector<Quantity> quantities = {
+      {"psi_1", "psi_A [rad]"},
+      {"u_" + std::to_string(mid), "u, mid node " + std::to_string(mid) + " [m]"},
+      {"v_" + std::to_string(mid), "v, mid node [m]"},
+      {"psi_" + std::to_string(mid), "psi, mid node [rad]"},
+      {"u_" + std::to_string(n_nodes), "u_B [m]"},
+      {"psi_" + std::to_string(n_nodes), "psi_B [rad]"}};
+  auto chart = [&](const std::vector<const SweepCase*>& group, const std::string& title,
+                   const std::string& path, bool label_by_bc) {
+    std::vector<Panel> panels;
+    for (const Quantity& q : quantities) {
+      Panel p;
+      p.title = q.title;
+      p.xlabel = "crank speed Omega [rad/s]";
+      p.ylabel = "amplitude A_p";
+      for (const SweepCase* c : group) {
+        int col = -1;
+        for (size_t i = 0; i < c->dofs.size(); ++i) if (c->dofs[i] == q.dof) col = static_cast<int>(i);
+        if (col < 0) continue;  // e.g. u_B under the pinned condition (zero)
+        Series s;
+        s.label = label_by_bc ? fe::to_string(c->bc) : "lambda " + lambda_tag(c->lambda);
+        for (const hb::SteadyState& pt : c->points) {
+          s.x.push_back(pt.Omega);
+          s.y.push_back(pt.hb.solution.amplitude()(col));
+          if (pt.has_floquet && !pt.floquet.stable) p.shaded.push_back({pt.Omega / std::pow(w1 / w0, 0.5 / (K - 1)), pt.Omega * std::pow(w1 / w0, 0.5 / (K - 1))});
+        }
+        p.series.push_back(std::move(s));
+      }
+      panels.push_back(std::move(p));
+    }
+    std::ostringstream foot;
+    foot << base.source << ": " << base.elements << " elements, " << fe::to_string(base.mass)
+         << " mass, damping alpha=" << base.alpha << " 1/s beta=" << base.beta << " s, "
+         << mechanism::to_string(so.kinematics) << " kinematics, geometric stiffness "
+         << (base.geometric_stiffness ? "on" : "off") << "; grey: unstable (Floquet)";
+    write_file_atomic(path, svg_chart(title, panels, 3, foot.str()));
+    written.push_back(path);
+  };
+  for (fe::BoundaryCondition bc : bcs) {
+    std::vector<const SweepCase*> g;
+    for (const SweepCase& c : cases) if (c.bc == bc) g.push_back(&c);
+    chart(g, std::string("Amplitudes, ") + fe::to_string(bc) + " end (cf. Fung & Chen 1997 Fig. 4)",
+          w.out + "/sweep_" + fe::to_string(bc) + ".svg", false);
+  }
+  if (bcs.size() > 1) {
+    for (double l : lambdas) {
+      std::vector<const SweepCase*> g;
+      for (const SweepCase& c : cases) if (c.lambda == l) g.push_back(&c);
+      chart(g, "Slider against pinned end, lambda = " + lambda_tag(l) + " (cf. Fung & Chen 1997 Figs. 5-6)",
+            w.out + "/sweep_lambda_" + lambda_tag(l) + ".svg", true);
+    }
+  }
+  if (unstable > 0) {
+    std::cerr << "flexcrank: warning: " << unstable
+              << " swept points have an unstable steady state (stable = false in the CSV, shaded in the charts)\n";
+  }
+  if (o.json) {
+    Json j;
+    j["schema"] = kSchemaSweep;
+    j["model"] = model_json(base);
+    j["files"] = written;
+    j["unstable_points"] = unstable;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    for (const std::string& f : written) std::cout << "wrote " << f << "\n";
+  }
+}
+
+}  // namespace
+
+void register_modes(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  CLI::App* c = app.add_subcommand("modes", "natural frequencies of the rod at rest");
+  add_common(c, *o, false);
+  c->callback([o] { run_modes(*o); });
+}
+
+void register_hb(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto h = std::make_shared<HbOptions>();
+  CLI::App* c = app.add_subcommand("hb", "periodic steady state by harmonic balance, with Floquet stability");
+  add_common(c, *o, false);
+  add_hb(c, *h);
+  c->callback([o, h] { run_hb(*o, *h); });
+}
+
+void register_sweep(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto h = std::make_shared<HbOptions>();
+  auto w = std::make_shared<SweepOptions>();
+  CLI::App* c = app.add_subcommand("sweep", "frequency sweep: CSV per case and charts (seed's Figs. 4-6)");
+  add_common(c, *o, true);
+  add_hb(c, *h);
+  c->add_option("--omega-min", w->omega_min, "lowest crank speed [rad/s]")->required();
+  c->add_option("--omega-max", w->omega_max, "highest crank speed [rad/s]")->required();
+  c->add_option("--points", w->points, "log-spaced points per case (2..100000)")->required();
+  c->add_option("--lambda", w->lambdas, "comma-separated crank/rod ratios (default: the model's)");
+  c->add_option("--bc", w->bcs, "comma-separated end conditions slider,pinned (default: the model's)");
+  c->add_option("--out", w->out, "output directory (created if missing)")->required();
+  c->callback([o, h, w] { run_sweep(*o, *h, *w); });
+}
+
+}  // namespace flexcrank::cli

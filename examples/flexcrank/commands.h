@@ -1,0 +1,13 @@
+#pragma once
+// The flexcrank subcommands.
+
+#include <CLI/CLI.hpp>
+
+namespace flexcrank::cli {
+
+/// Registers every subcommand on app; the chosen one runs from main().
+void register_modes(CLI::App& app);
+void register_hb(CLI::App& app);
+void register_sweep(CLI::App& app);
+
+}  // namespace flexcrank::cli

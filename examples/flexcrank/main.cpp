@@ -1,0 +1,45 @@
+// flexcrank: the command-line tool (README "Quick start").
+// Exit status: 0 ok (an unstable steady state included, with a warning),
+// 2 bad input, 3 numerical failure.
+
+#include <iostream>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  using namespace flexcrank::cli;
+  CLI::App app{"flexcrank: flexible connecting rod of a slider-crank (Timoshenko FE, harmonic balance, Floquet)"};
+  app.require_subcommand(1);
+  register_modes(app);
+  register_hb(app);
+  register_sweep(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what) if (c == '\n') c = ' ';
+    std::cerr << "flexcrank: " << what << " (see flexcrank --help)\n";
+    return kBadInput;
+  } catch (const flexcrank::model::InputError& e) {
+    std::cerr << "flexcrank: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const NumericalFailure& e) {
+    std::cerr << "flexcrank: numerical failure: " << e.what() << "\n";
+    return kNumericalFailure;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "flexcrank: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "flexcrank: numerical failure: " << e.what() << "\n";
+    return kNumericalFailure;
+  }
+  return kOk;
+}

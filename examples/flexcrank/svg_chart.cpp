@@ -1,0 +1,160 @@
+#include "svg_chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace flexcrank::cli {
+namespace {
+
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+struct Axis {
+  bool log;
+  double lo, hi;  // in data units (log10 applied when log)
+  double map(double v, double a, double b) const {
+    const double t = ((log ? std::log10(v) : v) - lo) / (hi - lo);
+    return a + t * (b - a);
+  }
+  bool valid(double v) const { return std::isfinite(v) && (!log || v > 0); }
+};
+
+Axis make_axis(bool log, std::vector<double> values) {
+  Axis ax{log, 0, 1};
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : values) {
+    if (!ax.valid(v)) continue;
+    const double w = log ? std::log10(v) : v;
+    lo = std::min(lo, w);
+    hi = std::max(hi, w);
+  }
+  if (!(lo <= hi)) return ax;
+  if (log) {
+    lo = std::floor(lo);
+    hi = std::ceil(hi);
+    if (hi - lo < 1) hi = lo + 1;
+  } else {
+    const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-12, std::abs(hi) * 0.1 + 1e-12);
+    lo -= pad;
+    hi += pad;
+  }
+  ax.lo = lo;
+  ax.hi = hi;
+  return ax;
+}
+
+std::vector<double> ticks(const Axis& a) {
+  std::vector<double> t;
+  if (a.log) {
+    const int step = std::max(1, static_cast<int>(std::ceil((a.hi - a.lo) / 8)));
+    for (int e = static_cast<int>(a.lo); e <= static_cast<int>(a.hi); e += step) t.push_back(std::pow(10.0, e));
+  } else {
+    const double span = a.hi - a.lo, raw = span / 5;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
+    for (double v = std::ceil(a.lo / step) * step; v <= a.hi + 1e-12 * span; v += step) t.push_back(v);
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string svg_chart(const std::string& title, const std::vector<Panel>& panels, int columns,
+                      const std::string& footnote) {
+  const int pw = 420, ph = 300, ml = 70, mr = 15, mt = 30, mb = 45;
+  const int cols = std::max(1, std::min(columns, static_cast<int>(panels.size())));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  const int W = cols * pw, Hh = rows * ph + 60;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << Hh
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title)
+    << "</text>\n";
+  for (size_t p = 0; p < panels.size(); ++p) {
+    const Panel& P = panels[p];
+    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
+    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
+    const double x0 = ox + ml, x1 = ox + pw - mr, y0 = oy + ph - mb, y1 = oy + mt;
+    std::vector<double> xs, ys;
+    for (const Series& se : P.series) {
+      xs.insert(xs.end(), se.x.begin(), se.x.end());
+      ys.insert(ys.end(), se.y.begin(), se.y.end());
+    }
+    const Axis ax = make_axis(P.logx, xs), ay = make_axis(P.logy, ys);
+    // Shaded ranges first (behind the curves).
+    for (const auto& r : P.shaded) {
+      if (!ax.valid(r.first) || !ax.valid(r.second)) continue;
+      const double a = std::clamp(ax.map(r.first, x0, x1), x0, x1);
+      const double b = std::clamp(ax.map(r.second, x0, x1), x0, x1);
+      s << "<rect x=\"" << std::min(a, b) << "\" y=\"" << y1 << "\" width=\"" << std::max(1.0, std::abs(b - a))
+        << "\" height=\"" << y0 - y1 << "\" fill=\"#bbbbbb\" fill-opacity=\"0.5\"/>\n";
+    }
+    s << "<rect x=\"" << x0 << "\" y=\"" << y1 << "\" width=\"" << x1 - x0 << "\" height=\"" << y0 - y1
+      << "\" fill=\"none\" stroke=\"black\"/>\n";
+    for (double t : ticks(ax)) {
+      const double X = ax.map(t, x0, x1);
+      s << "<line x1=\"" << X << "\" y1=\"" << y0 << "\" x2=\"" << X << "\" y2=\"" << y1
+        << "\" stroke=\"#e0e0e0\"/><text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">"
+        << num(t) << "</text>\n";
+    }
+    for (double t : ticks(ay)) {
+      const double Y = ay.map(t, y0, y1);
+      s << "<line x1=\"" << x0 << "\" y1=\"" << Y << "\" x2=\"" << x1 << "\" y2=\"" << Y
+        << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">"
+        << num(t) << "</text>\n";
+    }
+    s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
+      << esc(P.title) << "</text>\n"
+      << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">" << esc(P.xlabel)
+      << "</text>\n"
+      << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
+    for (size_t k = 0; k < P.series.size(); ++k) {
+      const Series& se = P.series[k];
+      const char* color = kColors[k % 6];
+      std::string path;
+      bool pen = false;
+      for (size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
+        if (!ax.valid(se.x[i]) || !ay.valid(se.y[i])) {
+          pen = false;
+          continue;
+        }
+        path += (pen ? " L" : " M") + num(ax.map(se.x[i], x0, x1)) + " " + num(ay.map(se.y[i], y0, y1));
+        pen = true;
+      }
+      s << "<path d=\"" << path << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
+      const double ly = y1 + 14 + 14 * static_cast<double>(k);
+      s << "<line x1=\"" << x1 - 110 << "\" y1=\"" << ly - 4 << "\" x2=\"" << x1 - 90 << "\" y2=\"" << ly - 4
+        << "\" stroke=\"" << color << "\" stroke-width=\"2\"/><text x=\"" << x1 - 86 << "\" y=\"" << ly << "\">"
+        << esc(se.label) << "</text>\n";
+    }
+    if (!P.shaded.empty()) {
+      const double ly = y1 + 14 + 14 * static_cast<double>(P.series.size());
+      s << "<rect x=\"" << x1 - 110 << "\" y=\"" << ly - 9 << "\" width=\"20\" height=\"8\" fill=\"#bbbbbb\"/>"
+        << "<text x=\"" << x1 - 86 << "\" y=\"" << ly << "\">" << esc(P.shaded_label) << "</text>\n";
+    }
+  }
+  s << "<text x=\"10\" y=\"" << Hh - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  return s.str();
+}
+
+}  // namespace flexcrank::cli
