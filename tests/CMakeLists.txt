@@ -1,1 +1,24 @@
+include(GoogleTest)
 
+# One executable per folder, mirroring plugin/ (../shared/STYLE.md).
+function(flexcrank_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    FLEXCRANK_CLI="$<TARGET_FILE:flexcrank>")
+  flexcrank_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+flexcrank_test(fe_test SOURCES fe/timoshenko_element_test.cpp fe/modes_test.cpp
+  LIBS flexcrank::mechanism)
+flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
+  mechanism/periodic_model_test.cpp LIBS flexcrank::mechanism)
+#flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp
+#  LIBS flexcrank::hb flexcrank::model)
+#flexcrank_test(model_test SOURCES model/model_loader_test.cpp LIBS flexcrank::model)
+#flexcrank_test(cli_test SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+#add_dependencies(cli_test flexcrank)

@@ -37,7 +37,7 @@ void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--kinematics", o.kinematics, "exact|linear (default exact)");
   c->add_option("--geometric-stiffness", o.geometric_stiffness, "on|off (default: model file)");
   c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
-  c->add_option("--floquet-steps", o.floquet_steps, "Radau IIA steps per period for Floquet (default 64)");
+  c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 (default 64)");
 }
 
 std::string mode_kind(const mechanism::PeriodicModel& m, const Eigen::VectorXd& phi) {
@@ -104,6 +104,7 @@ Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions&
     j["floquet_exponent"] = s.floquet.exponent;
     j["stable"] = s.floquet.stable;
     j["floquet_steps"] = s.floquet.steps;
+    j["floquet_error_estimate"] = s.floquet.error_estimate;
   } else {
     j["floquet_max_multiplier"] = nullptr;
     j["floquet_exponent"] = nullptr;

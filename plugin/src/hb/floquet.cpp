@@ -9,7 +9,7 @@
 
 namespace flexcrank::hb {
 
-FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps) {
+FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, int steps) {
   const Eigen::MatrixXd Phi = monodromy(sys, steps);
   Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
   if (es.info() != Eigen::Success) throw std::runtime_error("floquet: eigenvalues failed");
@@ -20,6 +20,19 @@ FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps) {
   r.exponent = std::log(r.max_multiplier) / sys.period();
   r.stable = r.max_multiplier < 1.0;
   return r;
+}
+
+FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps, double tolerance) {
+  FloquetResult coarse = floquet_fixed_steps(sys, steps);
+  while (true) {
+    FloquetResult fine = floquet_fixed_steps(sys, 2 * coarse.steps);
+    fine.error_estimate = std::abs(fine.max_multiplier - coarse.max_multiplier);
+    fine.converged = fine.error_estimate <= tolerance;
+    if (fine.converged || !std::isfinite(fine.error_estimate) || 2 * fine.steps > kMaxFloquetSteps) {
+      return fine;
+    }
+    coarse = fine;
+  }
 }
 
 }  // namespace flexcrank::hb

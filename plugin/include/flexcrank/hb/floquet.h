@@ -13,16 +13,30 @@ struct FloquetResult {
   double max_multiplier = 0;     ///< largest |mu|
   double exponent = 0;           ///< log(max |mu|) / T [1/s]
   bool stable = false;           ///< max |mu| < 1: the steady state attracts
-  int steps = 0;                 ///< Radau IIA steps over the period
+  int steps = 0;                 ///< Radau IIA steps over the period (final)
+  /// |max|mu|(steps) - max|mu|(steps / 2)|: the error estimate of max|mu|.
+  double error_estimate = 0;
+  bool converged = false;        ///< error_estimate <= tolerance
 };
 
-/// Default Radau IIA steps per period for Floquet analysis.
+/// Initial Radau IIA steps per period for Floquet analysis.
 inline constexpr int kDefaultFloquetSteps = 64;
+/// Absolute tolerance on the largest |multiplier|.
+inline constexpr double kDefaultFloquetTolerance = 1e-6;
+/// Step doubling stops here (the result is then reported unconverged).
+inline constexpr int kMaxFloquetSteps = 8192;
 
 /// Floquet multipliers of the homogeneous part of `sys` (its forcing is
-/// ignored), by the monodromy matrix of L-stable Radau IIA steps.
+/// ignored), by the monodromy matrix of L-stable Radau IIA steps. Radau
+/// IIA damps resolved oscillations slightly (|R(iy)| < 1), which biases
+/// |mu| low, towards "stable": the step count therefore starts at `steps`
+/// and doubles until max|mu| changes by at most `tolerance`.
 /// @throws std::runtime_error if the eigenvalue computation fails.
 FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys,
-                      int steps = kDefaultFloquetSteps);
+                      int steps = kDefaultFloquetSteps,
+                      double tolerance = kDefaultFloquetTolerance);
+
+/// One monodromy with exactly `steps` steps (no refinement).
+FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, int steps);
 
 }  // namespace flexcrank::hb
