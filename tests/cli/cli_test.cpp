@@ -1,0 +1,215 @@
+// The flexcrank executable: output formats, exit statuses, one-line errors,
+// no partial output.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "flexcrank/hb/harmonic_balance.h"
+#include "flexcrank/model/model_loader.h"
+#include "support/resonance.h"
+
+namespace {
+
+const std::string kModel = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf";
+const std::string kLight = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf";
+
+struct Outcome {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string temp_dir() {
+  char tmpl[] = "/tmp/flexcrank_cli_XXXXXX";
+  return mkdtemp(tmpl);
+}
+
+Outcome run(const std::string& args) {
+  static const std::string dir = temp_dir();
+  const std::string out = dir + "/stdout", err = dir + "/stderr";
+  const std::string cmd = std::string(FLEXCRANK_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+bool exists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+TEST(Cli, HbJsonHasEveryDocumentedKey) {
+  const Outcome r = run("hb " + kModel + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"schema", "model", "dofs", "coefficients", "amplitude", "derived",
+                          "floquet_max_multiplier", "floquet_exponent", "stable"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["dofs"].size(), 12u);
+  EXPECT_EQ(j["dofs"][0], "psi_1");
+  EXPECT_EQ(j["dofs"][1], "u_2");
+  EXPECT_EQ(j["dofs"][11], "psi_5");
+  EXPECT_EQ(j["model"]["harmonics"], 12);
+  const auto& rows = j["coefficients"]["rows"];
+  EXPECT_EQ(rows.size(), 25u);
+  EXPECT_EQ(rows[1], "a1");
+  EXPECT_EQ(rows[2], "b1");
+  // A_p = sum_k sqrt(a_k^2 + b_k^2), c0 excluded.
+  const auto& v = j["coefficients"]["values"];
+  double A = 0;
+  for (int k = 1; k <= 12; ++k) A += std::hypot(v[2 * k - 1][2].get<double>(), v[2 * k][2].get<double>());
+  EXPECT_DOUBLE_EQ(j["amplitude"]["v_2"].get<double>(), A);
+  EXPECT_TRUE(j["stable"].get<bool>());
+  EXPECT_EQ(j["derived"]["dofs"][1], "D_B");
+  // The slider condition lets B move along the axis: D_B is not zero.
+  EXPECT_GT(j["derived"]["amplitude"]["D_B"].get<double>(), 1e-9);
+}
+
+TEST(Cli, PinnedEndDoesNotMoveAlongTheAxis) {
+  const Outcome r = run("hb " + kModel + " --bc pinned --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["derived"]["amplitude"]["D_B"].get<double>(), 0.0);
+  EXPECT_EQ(j["dofs"].size(), 11u);
+}
+
+TEST(Cli, ModesAscending) {
+  const Outcome r = run("modes " + kModel + " --json --elements 8");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto& f = j["frequencies_rad_s"];
+  ASSERT_EQ(f.size(), 24u);
+  for (size_t i = 1; i < f.size(); ++i) EXPECT_GE(f[i].get<double>(), f[i - 1].get<double>());
+}
+
+TEST(Cli, UnstableSteadyStateIsPrintedWithAWarning) {
+  const Outcome r = run("hb " + kLight + " --geometric-stiffness on --omega 1000 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["stable"].get<bool>());
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_EQ(r.err.rfind("flexcrank: warning: the periodic steady state at Omega = 1000 rad/s is unstable", 0), 0u) << r.err;
+}
+
+// The undamped pinned model's resonance near 724 rad/s (linear, H = 4), as
+// option text at full precision.
+std::string resonance() {
+  flexcrank::model::MechanismSpec s = flexcrank::model::load_model(kModel);
+  s.alpha = s.beta = 0;
+  s.bc = flexcrank::fe::BoundaryCondition::pinned;
+  const flexcrank::mechanism::PeriodicModel m = flexcrank::model::make_periodic_model(s);
+  const flexcrank::hb::HarmonicBalance hb(m, flexcrank::mechanism::Kinematics::linear, 4);
+  char w[64];
+  std::snprintf(w, sizeof w, "%.17g", flexcrank::testing::find_resonance(hb, m.natural_frequencies()(0)));
+  return w;
+}
+
+TEST(Cli, SingularSystemExitsWithStatus3AndNoNumbers) {
+  const Outcome r = run("hb " + kModel + " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --json --omega " + resonance());
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_EQ(r.err.rfind("flexcrank: numerical failure: harmonic-balance system is singular at Omega = 724.", 0), 0u) << r.err;
+}
+
+struct BadArgs {
+  std::string args, message;
+};
+
+TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
+  const std::string M = kModel;
+  const BadArgs cases[] = {
+      {"hb " + M + " --lambda 1.2", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 1.2"},
+      {"hb " + M + " --lambda 0", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 0"},
+      {"hb " + M + " --elements 0", "flexcrank: option --elements: expected an integer in 1..1000, got 0"},
+      {"hb " + M + " --elements four", "flexcrank: option --elements: expected an integer, got 'four'"},
+      {"hb " + M + " --omega -5", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got -5"},
+      {"hb " + M + " --omega nan", "flexcrank: option --omega: expected a finite number, got 'nan'"},
+      {"hb " + M + " --omega 1e308", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got 1e+308"},
+      {"hb " + M + " --damping 1", "flexcrank: option --damping: expected ALPHA,BETA, got '1'"},
+      {"hb " + M + " --damping -1,0", "flexcrank: option --damping (alpha): expected finite and >= 0, got -1"},
+      {"hb " + M + " --bc clamped", "flexcrank: option --bc: expected slider or pinned, got 'clamped'"},
+      {"hb " + M + " --mass diagonal", "flexcrank: option --mass: expected consistent or lumped, got 'diagonal'"},
+      {"hb " + M + " --kinematics fast", "flexcrank: option --kinematics: expected exact or linear, got 'fast'"},
+      {"hb " + M + " --harmonics 65", "flexcrank: option --harmonics: expected an integer in 1..64, got 65"},
+      {"hb " + M + " --geometric-stiffness maybe", "flexcrank: option --geometric-stiffness: expected on or off, got 'maybe'"},
+      {"hb /nonexistent.urdf", "flexcrank: /nonexistent.urdf: cannot open model file: No such file or directory"},
+      {"hb " + std::string(FLEXCRANK_MODELS_DIR), "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},
+      {"sweep " + M + " --omega-min 100 --omega-max 50 --points 3 --out /tmp/x",
+       "flexcrank: option --omega-max: expected a value > --omega-min = 100, got 50"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 1 --out /tmp/x",
+       "flexcrank: option --points: expected an integer in 2..100000, got 1"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --lambda 0.2,2 --out /tmp/x",
+       "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 2"},
+  };
+  for (const BadArgs& c : cases) {
+    const Outcome r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(r.out, "") << c.args;
+    EXPECT_EQ(r.err, c.message + "\n") << c.args;
+  }
+  // Unknown options and missing arguments: CLI11's wording, still one line.
+  for (const std::string& args : {"hb " + M + " --foo", std::string("hb"), "frobnicate " + M}) {
+    const Outcome r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+  }
+}
+
+TEST(Cli, SweepWritesCsvAndChartsAtomically) {
+  const std::string dir = temp_dir() + "/sweep";
+  const Outcome r = run("sweep " + kLight + " --omega-min 50 --omega-max 5000 --points 40 --lambda 0.05,0.2 --bc slider,pinned --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"sweep_slider_lambda_0.05.csv", "sweep_pinned_lambda_0.2.csv", "sweep_slider.svg",
+                        "sweep_pinned.svg", "sweep_lambda_0.05.svg", "sweep_lambda_0.2.svg"}) {
+    EXPECT_TRUE(exists(dir + "/" + f)) << f;
+  }
+  const std::string csv = slurp(dir + "/sweep_slider_lambda_0.2.csv");
+  EXPECT_EQ(lines(csv), 41);
+  EXPECT_EQ(csv.rfind("omega_rad_s,A_psi_1,A_u_2", 0), 0u);
+  // No temporary files left behind.
+  EXPECT_FALSE(exists(dir + "/sweep_slider.svg.tmp." + std::to_string(::getpid())));
+}
+
+TEST(Cli, FailedSweepWritesNothing) {
+  const std::string dir = temp_dir();
+  // --out is an existing file.
+  const std::string file = dir + "/afile";
+  std::ofstream(file) << "keep";
+  const Outcome r = run("sweep " + kModel + " --omega-min 50 --omega-max 500 --points 3 --out " + file);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "flexcrank: option --out: '" + file + "' exists and is not a directory\n");
+  EXPECT_EQ(slurp(file), "keep");
+  // A numerical failure (an undamped resonance as the first point) leaves
+  // no output directory content at all.
+  const std::string out = dir + "/out";
+  const Outcome s = run("sweep " + kModel + " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --omega-min " +
+                        resonance() + " --omega-max 800 --points 3 --out " + out);
+  EXPECT_EQ(s.status, 3) << s.err;
+  EXPECT_EQ(lines(s.err), 1) << s.err;
+  EXPECT_FALSE(exists(out + "/sweep_pinned_lambda_0.2.csv"));
+  EXPECT_FALSE(exists(out + "/sweep_pinned.svg"));
+}
+
+}  // namespace

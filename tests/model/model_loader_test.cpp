@@ -1,0 +1,162 @@
+// The model file loader: the bundled model's values, and a table of bad
+// inputs, each refused with its exact one-line message.
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/model_loader.h"
+
+namespace flexcrank::model {
+namespace {
+
+TEST(ModelLoader, BundledModelHasTheDocumentedValues) {
+  const MechanismSpec s = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  EXPECT_EQ(s.r, 0.0508);
+  EXPECT_EQ(s.L, 0.254);
+  EXPECT_EQ(s.Omega, 100.0);
+  EXPECT_EQ(s.E, 2.0684e11);
+  EXPECT_EQ(s.rho, 7747.96);
+  EXPECT_EQ(s.A, 1.6129e-4);
+  EXPECT_EQ(s.I, 1.35492e-10);
+  EXPECT_EQ(s.kappa, 0.85);
+  EXPECT_EQ(s.nu, 0.3);
+  EXPECT_EQ(s.slider_mass, 0.0);
+  EXPECT_EQ(s.alpha, 0.002);
+  EXPECT_EQ(s.beta, 0.002);
+  EXPECT_EQ(s.elements, 4);
+  EXPECT_FALSE(s.geometric_stiffness);
+  EXPECT_EQ(s.mass, fe::MassModel::consistent);
+  EXPECT_EQ(s.bc, fe::BoundaryCondition::slider);
+  const MechanismSpec l = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf");
+  EXPECT_EQ(l.alpha, 0.0);
+  EXPECT_EQ(l.beta, 1e-7);
+}
+
+// A compact model; the line numbers in the expected messages refer to it.
+const char* kTemplate = R"(<?xml version="1.0"?>
+<robot name="t">
+  <link name="world"/>
+  <link name="crank"/>
+  <joint name="drive_joint" type="continuous">
+    <parent link="world"/><child link="crank"/><axis xyz="0 0 1"/>
+    <drive speed="100"/>
+  </joint>
+  <link name="rod">
+    <flexible length="0.254" elements="4" youngs_modulus="2.0684e11" density="7747.96" area="1.6129e-4" second_moment="1.35492e-10"/>
+  </link>
+  <joint name="pin" type="continuous">
+    <parent link="crank"/><child link="rod"/><origin xyz="0.0508 0 0"/><axis xyz="0 0 1"/>
+  </joint>
+  <link name="slider"><inertial><mass value="0.5"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="guide" type="prismatic">
+    <parent link="world"/><child link="slider"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="1" effort="0" velocity="0"/>
+  </joint>
+  <loop_joint name="b" type="slider_end" link="rod" slider="slider"/>
+</robot>
+)";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kTemplate;
+  const size_t p = s.find(from);
+  if (p == std::string::npos) ADD_FAILURE() << "template lacks " << from;
+  else s.replace(p, from.size(), to);
+  return s;
+}
+
+std::string nested(int depth) {
+  std::string s;
+  for (int i = 0; i < depth; ++i) s += "<x>";
+  for (int i = 0; i < depth; ++i) s += "</x>";
+  return s;
+}
+
+TEST(ModelLoader, TemplateLoadsWithDefaults) {
+  const MechanismSpec s = parse_model(kTemplate, "t.urdf");
+  EXPECT_EQ(s.nu, 0.3);
+  EXPECT_EQ(s.kappa, 0.85);
+  EXPECT_EQ(s.alpha, 0.0);
+  EXPECT_EQ(s.slider_mass, 0.5);
+  EXPECT_EQ(s.bc, fe::BoundaryCondition::slider);
+}
+
+struct Bad {
+  const char* name;
+  std::string text;
+  std::string message;
+};
+
+TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
+  const std::string F = "t.urdf: line 10: <flexible>: ";
+  const std::vector<Bad> cases = {
+      {"not xml", "this is not xml", "t.urdf: not XML: Error document empty. at line 0"},
+      {"unclosed", "<robot><link name='a'></robot>", "t.urdf: not XML: Error reading end tag. at line 1"},
+      {"wrong root", "<model/>", "t.urdf: expected a <robot> root element, got <model>"},
+      {"doctype", std::string("<!DOCTYPE robot [<!ENTITY x \"y\">]>\n") + kTemplate,
+       "t.urdf: DOCTYPE declarations are refused (no DTDs or entities in model files)"},
+      {"not utf8", with("name=\"t\"", "name=\"\xff\""), "t.urdf: not valid UTF-8 at byte offset 35"},
+      {"missing E", with(" youngs_modulus=\"2.0684e11\"", ""), (F + "missing required attribute youngs_modulus")},
+      {"non-numeric", with("density=\"7747.96\"", "density=\"heavy\""), (F + "density: expected a number, got 'heavy'")},
+      {"trailing text", with("density=\"7747.96\"", "density=\"7747.96kg\""), (F + "density: expected a number, got '7747.96kg'")},
+      {"nan", with("area=\"1.6129e-4\"", "area=\"nan\""), (F + "area: expected a finite number, got 'nan'")},
+      {"inf", with("area=\"1.6129e-4\"", "area=\"inf\""), (F + "area: expected a finite number, got 'inf'")},
+      {"negative E", with("youngs_modulus=\"2.0684e11\"", "youngs_modulus=\"-1\""), (F + "youngs_modulus: expected a finite number in [1e-12, 1e15], got -1")},
+      {"huge", with("density=\"7747.96\"", "density=\"1e308\""), (F + "density: expected a finite number in [1e-12, 1e15], got 1e+308")},
+      {"tiny", with("second_moment=\"1.35492e-10\"", "second_moment=\"1e-308\""), (F + "second_moment: expected a finite number in [1e-12, 1e15], got 1e-308")},
+      {"nu", with("elements=\"4\"", "elements=\"4\" poisson_ratio=\"0.5\""), (F + "poisson_ratio: expected in [0, 0.5), got 0.5")},
+      {"kappa", with("elements=\"4\"", "elements=\"4\" shear_coefficient=\"0\""), (F + "shear_coefficient: expected in (0, 1], got 0")},
+      {"elements 0", with("elements=\"4\"", "elements=\"0\""), (F + "elements: expected an integer in 1..1000, got 0")},
+      {"elements big", with("elements=\"4\"", "elements=\"1001\""), (F + "elements: expected an integer in 1..1000, got 1001")},
+      {"elements frac", with("elements=\"4\"", "elements=\"2.5\""), (F + "elements: expected an integer in 1..1000, got 2.5")},
+      {"negative damping", with("elements=\"4\"", "elements=\"4\" rayleigh_beta=\"-0.1\""), (F + "rayleigh_beta: expected finite and >= 0, got -0.1")},
+      {"unknown mass", with("elements=\"4\"", "elements=\"4\" mass_model=\"diagonal\""), (F + "mass_model: expected consistent or lumped, got 'diagonal'")},
+      {"bad bool", with("elements=\"4\"", "elements=\"4\" geometric_stiffness=\"yes\""), (F + "geometric_stiffness: expected true or false, got 'yes'")},
+      {"unknown attribute", with("elements=\"4\"", "elements=\"4\" colour=\"red\""),
+       (F + "unknown attribute 'colour' (expected one of area, density, elements, geometric_stiffness, length, mass_model, poisson_ratio, rayleigh_alpha, rayleigh_beta, second_moment, shear_coefficient, youngs_modulus)")},
+      {"duplicate flexible", with("</link>\n  <joint name=\"pin\"", "<flexible length=\"1\"/></link>\n  <joint name=\"pin\""),
+       "t.urdf: line 11: <flexible>: duplicated element <flexible> (first at line 10)"},
+      {"crank too long", with("xyz=\"0.0508 0 0\"", "xyz=\"0.3 0 0\""), "t.urdf: crank/rod ratio: expected lambda = r / L in (0, 0.95], got 1.1811023622047243"},
+      {"crank off axis", with("xyz=\"0.0508 0 0\"", "xyz=\"0.0508 0.01 0\""), "t.urdf: joint 'pin' origin xyz: expected (r 0 0) along the crank, got (0.0508 0.01 0)"},
+      {"speed zero", with("speed=\"100\"", "speed=\"0\""), "t.urdf: line 7: <drive>: speed: expected in (0, 1e6] rad/s, got 0"},
+      {"speed huge", with("speed=\"100\"", "speed=\"2e6\""), "t.urdf: line 7: <drive>: speed: expected in (0, 1e6] rad/s, got 2000000"},
+      {"no drive", with("<drive speed=\"100\"/>", ""), "t.urdf: missing required element <drive>"},
+      {"unknown bc", with("type=\"slider_end\"", "type=\"slider_end\" boundary=\"clamped\""), "t.urdf: line 20: <loop_joint>: boundary: expected slider or pinned, got 'clamped'"},
+      {"no loop", with("<loop_joint name=\"b\" type=\"slider_end\" link=\"rod\" slider=\"slider\"/>", ""), "t.urdf: missing required element <loop_joint>"},
+      {"wrong slider", with("slider=\"slider\"", "slider=\"piston\""), "t.urdf: line 20: <loop_joint>: slider: no link named 'piston'"},
+      {"negative slider mass", with("<mass value=\"0.5\"/>", "<mass value=\"-2\"/>"), "t.urdf: link 'slider' <inertial><mass value>: expected finite and >= 0, got -2"},
+      {"crank axis", with("<child link=\"crank\"/><axis xyz=\"0 0 1\"/>", "<child link=\"crank\"/><axis xyz=\"0 1 0\"/>"),
+       "t.urdf: joint 'drive_joint' axis: expected (0 0 1) for the crank (counter-clockwise about +Z), got (0 1 0)"},
+      {"huge attribute", with("density=\"7747.96\"", "density=\"" + std::string(100000, '9') + "x\""),
+       (F + "density: expected a number, got '9999999999999999999999999999999999999999...(100001 bytes)'")},
+      {"deep nesting", with("<link name=\"world\"/>", nested(2000)), "t.urdf: elements nested 2001 deep (limit 64)"},
+  };
+  for (const Bad& b : cases) {
+    try {
+      parse_model(b.text, "t.urdf");
+      ADD_FAILURE() << b.name << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), b.message) << b.name;
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << b.name;
+    }
+  }
+}
+
+TEST(ModelLoader, RefusesMissingFilesAndDirectories) {
+  try {
+    load_model("/nonexistent/model.urdf");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/model.urdf: cannot open model file: No such file or directory");
+  }
+  try {
+    load_model(FLEXCRANK_MODELS_DIR);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file");
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::model

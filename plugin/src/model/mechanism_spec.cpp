@@ -3,14 +3,26 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <algorithm>
 
 namespace flexcrank::model {
 
 std::string format_number(double value) {
+  // Shortest %g form that reads back exactly; plain notation (no exponent)
+  // for magnitudes in [1e-4, 1e16), where it is as short and easier to read.
   char buf[64];
-  for (int prec = 1; prec <= 17; ++prec) {
+  int prec = 1;
+  for (; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, value);
     if (std::strtod(buf, nullptr) == value) break;
+  }
+  const double a = std::abs(value);
+  if (std::strchr(buf, 'e') && a >= 1e-4 && a < 1e16) {
+    const int exponent = static_cast<int>(std::floor(std::log10(a)));
+    char plain[64];
+    std::snprintf(plain, sizeof plain, "%.*f", std::max(0, prec - 1 - exponent), value);
+    if (std::strtod(plain, nullptr) == value) return plain;
   }
   return buf;
 }
