@@ -16,6 +16,8 @@ option(FLEXCRANK_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FLEXCRANK_WERROR "Treat warnings in our code as errors" ON)
 
 include(GNUInstallDirs)
+# Every executable (the flexcrank tool, tests, benchmarks) lands in build/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(cmake/FlexcrankTargets.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -2,7 +2,9 @@
 add_library(flexcrank_cli STATIC flexcrank/cli_common.cpp flexcrank/svg_chart.cpp
   flexcrank/commands.cpp)
 target_include_directories(flexcrank_cli PUBLIC flexcrank)
-target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank nlohmann_json::nlohmann_json
+  Threads::Threads)
 if(TARGET CLI11::CLI11)
   target_link_libraries(flexcrank_cli PUBLIC CLI11::CLI11)
 endif()

@@ -6,7 +6,11 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <atomic>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <sstream>
 
 #include "cli_common.h"
@@ -37,7 +41,7 @@ void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--kinematics", o.kinematics, "exact|linear (default exact)");
   c->add_option("--geometric-stiffness", o.geometric_stiffness, "on|off (default: model file)");
   c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
-  c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 (default 64)");
+  c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 relative (default: resolve the lowest natural frequency)");
 }
 
 std::string mode_kind(const mechanism::PeriodicModel& m, const Eigen::VectorXd& phi) {
@@ -176,6 +180,7 @@ class Progress {
  public:
   explicit Progress(long total) : total_(total), tty_(::isatty(2) && total >= 50) {}
   void step() {
+    std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
     if (!tty_) return;
     const int pct = static_cast<int>(100 * done_ / total_);
@@ -191,7 +196,33 @@ class Progress {
   long total_, done_ = 0;
   int last_ = -1;
   bool tty_;
+  std::mutex mutex_;
 };
+
+// Runs fn(i) for i = 0..n-1 on every core; the first exception (in index
+// order) is rethrown after all threads have joined.
+template <class Fn>
+void parallel_for(int n, Fn fn) {
+  const int threads = std::max(1, std::min<int>(n, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int i; (i = next++) < n;) {
+      try {
+        fn(i);
+      } catch (...) {
+        errors[static_cast<size_t>(i)] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
 
 void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w) {
   model::MechanismSpec base = load_with_overrides(o);
@@ -239,12 +270,13 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
       spec.r = l * spec.L;
       const mechanism::PeriodicModel m = model::make_periodic_model(spec);
       const hb::HarmonicBalance solver(m, so.kinematics, hb::resolved_harmonics(m, so));
-      SweepCase c{bc, l, {}, m.dofs().names, {}};
-      for (double om : omegas) {
-        c.points.push_back(hb::solve_steady_state(solver, om, so));
-        require_ok(c.points.back());
+      SweepCase c{bc, l, std::vector<hb::SteadyState>(omegas.size()), m.dofs().names, {}};
+      parallel_for(K, [&](int i) {
+        hb::SteadyState& p = c.points[static_cast<size_t>(i)];
+        p = hb::solve_steady_state(solver, omegas[static_cast<size_t>(i)], so);
+        require_ok(p);
         progress.step();
-      }
+      });
       c.derived = c.points.front().derived.names;
       cases.push_back(std::move(c));
     }

@@ -1,5 +1,6 @@
 #include "flexcrank/hb/floquet.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,12 +23,19 @@ FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, in
   return r;
 }
 
+int initial_floquet_steps(double omega, double T) {
+  const double want = std::abs(omega) * T / 0.3;
+  int steps = 32;
+  while (steps < 4096 && steps < want) steps *= 2;
+  return steps;
+}
+
 FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps, double tolerance) {
   FloquetResult coarse = floquet_fixed_steps(sys, steps);
   while (true) {
     FloquetResult fine = floquet_fixed_steps(sys, 2 * coarse.steps);
     fine.error_estimate = std::abs(fine.max_multiplier - coarse.max_multiplier);
-    fine.converged = fine.error_estimate <= tolerance;
+    fine.converged = fine.error_estimate <= tolerance * std::max(1.0, fine.max_multiplier);
     if (fine.converged || !std::isfinite(fine.error_estimate) || 2 * fine.steps > kMaxFloquetSteps) {
       return fine;
     }

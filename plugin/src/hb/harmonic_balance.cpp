@@ -228,7 +228,7 @@ HbResult HarmonicBalance::solve(double Omega) const {
       };
       std::vector<VectorXcd> r, d;
       double previous = INFINITY;
-      constexpr double kTolerance = 1e-14;
+      constexpr double kTolerance = 1e-14, kRoundingLevel = 1e-12;
       constexpr int kMaxSweeps = 200;
       for (int it = 1;; ++it) {
         apply(X, r);
@@ -238,8 +238,13 @@ HbResult HarmonicBalance::solve(double Omega) const {
         result.iterations = it;
         result.update = upd;
         if (!(upd >= kTolerance)) break;  // converged (or NaN: caught below)
-        // Not contracting (near a resonance or for lambda near 1).
-        if (it >= kMaxSweeps || (it >= 3 && upd > 0.9 * previous)) {
+        // Stalled: at rounding level that is convergence (the update is the
+        // rounding noise of the residual, ~ eps times the condition number);
+        // well above it the iteration does not contract (near a resonance,
+        // or lambda near 1), and the dense LU decides.
+        const bool stalled = it >= 3 && upd > 0.9 * previous;
+        if (stalled && upd < kRoundingLevel) break;
+        if (it >= kMaxSweeps || stalled) {
           need_dense = true;
           break;
         }

@@ -27,6 +27,25 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   return fit_periodic(samples, H, std::move(names));
 }
 
+int default_floquet_steps(const mechanism::PeriodicModel& model, double Omega) {
+  const double T = 2.0 * M_PI / Omega;
+  const double a = model.options().rayleigh_alpha, b = model.options().rayleigh_beta;
+  const Eigen::VectorXd w = model.natural_frequencies();
+  double slowest = INFINITY, rate = 0;  // least decay rate, and what to resolve
+  for (int k = 0; k < w.size(); ++k) {
+    const double sigma = 0.5 * (a + b * w(k) * w(k));
+    // Underdamped: decay sigma, oscillation w. Overdamped: slow real root.
+    const bool over = sigma > w(k);
+    const double decay = over ? w(k) * w(k) / (sigma + std::sqrt(sigma * sigma - w(k) * w(k))) : sigma;
+    if (decay < slowest) {
+      slowest = decay;
+      rate = over ? decay : w(k);
+    }
+  }
+  if (slowest * T > -std::log(kDefaultFloquetTolerance)) return 32;
+  return initial_floquet_steps(rate, T);
+}
+
 int resolved_harmonics(const mechanism::PeriodicModel& model, const SteadyStateOptions& o) {
   return o.harmonics > 0 ? o.harmonics : default_harmonics(model.kinematics().lambda());
 }
@@ -39,7 +58,8 @@ SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const St
   s.derived = derived_outputs(hb.model(), s.hb.solution);
   if (o.stability) {
     const mechanism::PeriodicModelAtSpeed sys(hb.model(), Omega, o.kinematics);
-    s.floquet = floquet(sys.homogeneous(), o.floquet_steps);
+    const int steps = o.floquet_steps > 0 ? o.floquet_steps : default_floquet_steps(hb.model(), Omega);
+    s.floquet = floquet(sys.homogeneous(), steps);
     s.has_floquet = true;
   }
   return s;

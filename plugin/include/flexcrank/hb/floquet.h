@@ -21,7 +21,7 @@ struct FloquetResult {
 
 /// Initial Radau IIA steps per period for Floquet analysis.
 inline constexpr int kDefaultFloquetSteps = 64;
-/// Absolute tolerance on the largest |multiplier|.
+/// Tolerance on the largest |multiplier|, relative to max(1, |mu|).
 inline constexpr double kDefaultFloquetTolerance = 1e-6;
 /// Step doubling stops here (the result is then reported unconverged).
 inline constexpr int kMaxFloquetSteps = 8192;
@@ -30,11 +30,16 @@ inline constexpr int kMaxFloquetSteps = 8192;
 /// ignored), by the monodromy matrix of L-stable Radau IIA steps. Radau
 /// IIA damps resolved oscillations slightly (|R(iy)| < 1), which biases
 /// |mu| low, towards "stable": the step count therefore starts at `steps`
-/// and doubles until max|mu| changes by at most `tolerance`.
+/// and doubles until max|mu| changes by at most tolerance * max(1, max|mu|).
 /// @throws std::runtime_error if the eigenvalue computation fails.
 FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys,
                       int steps = kDefaultFloquetSteps,
                       double tolerance = kDefaultFloquetTolerance);
+
+/// A starting step count that resolves an oscillation of angular frequency
+/// omega [rad/s] over the period T with h omega ~ 0.3 (where Radau IIA's
+/// per-period error in |mu| is ~1e-5), as a power of two in [32, 4096].
+int initial_floquet_steps(double omega, double T);
 
 /// One monodromy with exactly `steps` steps (no refinement).
 FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, int steps);

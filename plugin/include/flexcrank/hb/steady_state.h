@@ -22,7 +22,9 @@ struct SteadyStateOptions {
   mechanism::Kinematics kinematics = mechanism::Kinematics::exact;
   int harmonics = 0;        ///< 0: default_harmonics(lambda)
   bool stability = true;    ///< run the Floquet check
-  int floquet_steps = kDefaultFloquetSteps;
+  /// Initial Radau IIA steps per period; 0: default_floquet_steps() (then
+  /// doubled until converged).
+  int floquet_steps = 0;
 };
 
 struct SteadyState {
@@ -35,6 +37,13 @@ struct SteadyState {
 
 /// Steady state at Omega for a HarmonicBalance built once (sweeps).
 SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const SteadyStateOptions& o);
+
+/// Initial Floquet steps at crank speed Omega: enough to resolve the
+/// least-damped mode at rest (Rayleigh damping, modal decay rate
+/// (alpha + beta w^2) / 2, the slow root of an overdamped mode), which carries
+/// the largest multiplier; 32 if even that mode decays by more than
+/// kDefaultFloquetTolerance within one period.
+int default_floquet_steps(const mechanism::PeriodicModel& model, double Omega);
 
 /// Number of harmonics that options resolve to for this model.
 int resolved_harmonics(const mechanism::PeriodicModel& model, const SteadyStateOptions& o);
