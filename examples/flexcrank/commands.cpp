@@ -348,7 +348,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
     foot << base.source << ": " << base.elements << " elements, " << fe::to_string(base.mass)
          << " mass, damping alpha=" << base.alpha << " 1/s beta=" << base.beta << " s, "
          << mechanism::to_string(so.kinematics) << " kinematics, geometric stiffness "
-         << (base.geometric_stiffness ? "on" : "off") << "; grey: unstable (Floquet)";
+         << (base.geometric_stiffness ? "on" : "off") << "; grey: unstable (Floquet) for at least one curve";
     write_file_atomic(path, svg_chart(title, panels, 3, foot.str()));
     written.push_back(path);
   };

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Regenerates the README's charts (seed's Figures 4-6, lightly damped model).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tool=./build/bin/flexcrank
+model=models/fung_chen_1997_light.urdf
+tmp=$(mktemp -d)
+$tool sweep $model --omega-min 10 --omega-max 10000 --points 200 --lambda 0.2,0.35,0.5 --bc slider --out "$tmp/fig4" >/dev/null
+$tool sweep $model --omega-min 10 --omega-max 10000 --points 200 --lambda 0.05,0.2 --bc slider,pinned --out "$tmp/fig56" >/dev/null
+cp "$tmp/fig4/sweep_slider.svg" docs/figures/fig4_lambda.svg
+cp "$tmp/fig56/sweep_lambda_0.05.svg" docs/figures/fig5_slider_vs_pinned_lambda_0.05.svg
+cp "$tmp/fig56/sweep_lambda_0.2.svg" docs/figures/fig6_slider_vs_pinned_lambda_0.2.svg
+rm -rf "$tmp"
