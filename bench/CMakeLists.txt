@@ -1,1 +1,5 @@
-
+# Google Benchmark programs (speed goals are measured here, never in tests).
+add_executable(bench_hb hb_bench.cpp)
+target_link_libraries(bench_hb PRIVATE flexcrank::flexcrank benchmark::benchmark)
+target_compile_definitions(bench_hb PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_hb)

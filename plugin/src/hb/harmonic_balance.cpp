@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,11 +48,21 @@ struct HarmonicBalance::Blocks {
   static MatrixXcd at(const std::vector<MatrixXcd>& c, int j) {
     return j >= 0 ? c[static_cast<size_t>(j)] : MatrixXcd(c[static_cast<size_t>(-j)].conjugate());
   }
-  // Galerkin block A_{k,m}.
-  MatrixXcd A(int k, int m) const {
+  // Galerkin block A_{k,m}, written into out (no temporaries).
+  void A(int k, int m, MatrixXcd& out) const {
     const int j = k - m;
     const double w = m * Omega;
-    return -w * w * at(M, j) + cd(0, w) * at(C, j) + at(K, j);
+    const size_t u = static_cast<size_t>(std::abs(j));
+    if (j >= 0) {
+      out.noalias() = K[u] - (w * w) * M[u] + cd(0, w) * C[u];
+    } else {
+      out.noalias() = K[u].conjugate() - (w * w) * M[u].conjugate() + cd(0, w) * C[u].conjugate();
+    }
+  }
+  MatrixXcd A(int k, int m) const {
+    MatrixXcd out(M[0].rows(), M[0].cols());
+    A(k, m, out);
+    return out;
   }
 };
 
@@ -121,9 +132,27 @@ HarmonicBalance::Blocks HarmonicBalance::combine(double Omega) const {
   return b;
 }
 
+using HarmonicBalance_Blocks = HarmonicBalance::Blocks;
+
 namespace {
 
-double min_rcond(double a, double b) { return std::isfinite(b) ? std::min(a, b) : 0.0; }
+// Singularity indicator of an LU factorisation. The smallest over largest
+// pivot magnitude is free but overestimates the reciprocal condition number
+// (it read 1e-12 at an exact resonance); Eigen's rcond() estimate costs
+// several extra solves. So the estimate is computed only for factorisations
+// whose pivot ratio is below kRcondGate (at an exact resonance the ratio
+// read 1e-12 with a true 1e-16: the gate keeps 4 orders above the 1e-13
+// singularity threshold).
+constexpr double kRcondGate = 1e-9;
+template <class LU>
+double singularity_indicator(const LU& lu) {
+  const auto d = lu.matrixLU().diagonal().cwiseAbs();
+  const double hi = d.maxCoeff(), lo = d.minCoeff();
+  const double ratio = std::isfinite(lo) && hi > 0 ? lo / hi : 0.0;
+  if (ratio >= kRcondGate) return ratio;
+  const double r = lu.rcond();
+  return std::isfinite(r) ? r : 0.0;
+}
 
 // Block elimination of the block-tridiagonal part of the system (see header).
 struct TridiagonalFactor {
@@ -132,40 +161,56 @@ struct TridiagonalFactor {
   std::vector<MatrixXcd> Z;                       // S_k^{-1} L_k, k = 1..H
   std::vector<MatrixXcd> U;                       // U_k = A_{k,k+1}, k = 0..H-1
   Eigen::PartialPivLU<MatrixXd> R0;
-  double rcond = 1;
+  double rcond = 1;  // smallest singularity indicator over the factorisations
+  std::vector<VectorXcd> y;                       // scratch of solve()
+  VectorXcd g;
 
-  template <class BlockFn>
-  void factor(int harmonics, BlockFn A) {
+  void factor(const HarmonicBalance_Blocks& b, int harmonics) {
     H = harmonics;
+    const Eigen::Index N = b.M[0].rows();
     S.resize(static_cast<size_t>(H) + 1);
-    Z.resize(static_cast<size_t>(H) + 1);
-    U.resize(static_cast<size_t>(H));
-    for (int k = 0; k < H; ++k) U[static_cast<size_t>(k)] = A(k, k + 1);
-    MatrixXcd Sk = A(H, H);
+    Z.assign(static_cast<size_t>(H) + 1, MatrixXcd(N, N));
+    U.assign(static_cast<size_t>(H), MatrixXcd(N, N));
+    for (int k = 0; k < H; ++k) b.A(k, k + 1, U[static_cast<size_t>(k)]);
+    MatrixXcd Sk(N, N), Lk(N, N);
+    b.A(H, H, Sk);
     for (int k = H; k >= 1; --k) {
-      S[static_cast<size_t>(k)].compute(Sk);
-      rcond = min_rcond(rcond, S[static_cast<size_t>(k)].rcond());
-      Z[static_cast<size_t>(k)] = S[static_cast<size_t>(k)].solve(A(k, k - 1));
-      if (k > 1) Sk = A(k - 1, k - 1) - U[static_cast<size_t>(k - 1)] * Z[static_cast<size_t>(k)];
+      const size_t u = static_cast<size_t>(k);
+      S[u].compute(Sk);
+      rcond = std::min(rcond, singularity_indicator(S[u]));
+      b.A(k, k - 1, Lk);
+      Z[u].noalias() = S[u].solve(Lk);
+      if (k > 1) {
+        b.A(k - 1, k - 1, Sk);
+        Sk.noalias() -= U[u - 1] * Z[u];
+      }
     }
     // Row 0 is real: D_0 X_0 + 2 Re(U_0 X_1) = F_0 with X_1 = y_1 - Z_1 X_0.
-    const MatrixXd R = A(0, 0).real() - 2.0 * (U[0] * Z[1]).real();
+    b.A(0, 0, Sk);
+    Lk.noalias() = U[0] * Z[1];
+    const MatrixXd R = Sk.real() - 2.0 * Lk.real();
     R0.compute(R);
-    rcond = min_rcond(rcond, R0.rcond());
+    rcond = std::min(rcond, singularity_indicator(R0));
   }
 
-  void solve(const std::vector<VectorXcd>& F, std::vector<VectorXcd>& X) const {
-    std::vector<VectorXcd> y(static_cast<size_t>(H) + 1);
-    VectorXcd g = F[static_cast<size_t>(H)];
+  void solve(const std::vector<VectorXcd>& F, std::vector<VectorXcd>& X) {
+    y.resize(static_cast<size_t>(H) + 1);
+    g = F[static_cast<size_t>(H)];
     for (int k = H; k >= 1; --k) {
-      y[static_cast<size_t>(k)] = S[static_cast<size_t>(k)].solve(g);
-      if (k > 1) g = F[static_cast<size_t>(k - 1)] - U[static_cast<size_t>(k - 1)] * y[static_cast<size_t>(k)];
+      const size_t u = static_cast<size_t>(k);
+      y[u] = S[u].solve(g);
+      if (k > 1) {
+        g = F[u - 1];
+        g.noalias() -= U[u - 1] * y[u];
+      }
     }
     const VectorXd h0 = F[0].real() - 2.0 * (U[0] * y[1]).real();
     X.resize(static_cast<size_t>(H) + 1);
     X[0] = R0.solve(h0).cast<cd>();
     for (int k = 1; k <= H; ++k) {
-      X[static_cast<size_t>(k)] = y[static_cast<size_t>(k)] - Z[static_cast<size_t>(k)] * X[static_cast<size_t>(k - 1)];
+      const size_t u = static_cast<size_t>(k);
+      X[u] = y[u];
+      X[u].noalias() -= Z[u] * X[u - 1];
     }
   }
 };
@@ -193,7 +238,7 @@ HbResult HarmonicBalance::solve(double Omega) const {
   // Block-tridiagonal part: the whole system for `linear`, the
   // preconditioner for `exact`.
   TridiagonalFactor P;
-  P.factor(H, [&](int k, int m) { return b.A(k, m); });
+  P.factor(b, H);
   result.rcond = P.rcond;
   bool need_dense = P.rcond < kSingularRcond;
   if (!need_dense) {
@@ -202,33 +247,37 @@ HbResult HarmonicBalance::solve(double Omega) const {
       result.method = "block-tridiagonal";
     } else {
       result.method = "preconditioned-iteration";
+      // r = F - A x over all coupled harmonics |k - m| <= J.
       auto apply = [&](const std::vector<VectorXcd>& x, std::vector<VectorXcd>& r) {
-        // r = F - A x over all coupled harmonics |k - m| <= J.
         r = b.F;
+        VectorXcd xm(N), xM(N), xC(N);
         for (int m = -H; m <= H; ++m) {
-          const VectorXcd xm = m >= 0 ? x[static_cast<size_t>(m)] : VectorXcd(x[static_cast<size_t>(-m)].conjugate());
+          if (m >= 0) xm = x[static_cast<size_t>(m)];
+          else xm = x[static_cast<size_t>(-m)].conjugate();
           const double w = m * Omega;
-          const VectorXcd xM = (-w * w) * xm, xC = cd(0, w) * xm;
+          xM = (-w * w) * xm;
+          xC = cd(0, w) * xm;
           for (int k = std::max(0, m - J_); k <= std::min(H, m + J_); ++k) {
             const int j = k - m;
             VectorXcd& rk = r[static_cast<size_t>(k)];
+            const size_t u = static_cast<size_t>(std::abs(j));
             if (j >= 0) {
-              const size_t u = static_cast<size_t>(j);
+              rk.noalias() -= b.K[u] * xm;
               rk.noalias() -= b.M[u] * xM;
               rk.noalias() -= b.C[u] * xC;
-              rk.noalias() -= b.K[u] * xm;
             } else {
-              const size_t u = static_cast<size_t>(-j);
+              rk.noalias() -= b.K[u].conjugate() * xm;
               rk.noalias() -= b.M[u].conjugate() * xM;
               rk.noalias() -= b.C[u].conjugate() * xC;
-              rk.noalias() -= b.K[u].conjugate() * xm;
             }
           }
         }
       };
       std::vector<VectorXcd> r, d;
       double previous = INFINITY;
-      constexpr double kTolerance = 1e-14, kRoundingLevel = 1e-12;
+      constexpr double kTolerance = 1e-14;
+      const double rounding_level =
+          std::max(1e-12, 10 * std::numeric_limits<double>::epsilon() / P.rcond);
       constexpr int kMaxSweeps = 200;
       for (int it = 1;; ++it) {
         apply(X, r);
@@ -239,11 +288,11 @@ HbResult HarmonicBalance::solve(double Omega) const {
         result.update = upd;
         if (!(upd >= kTolerance)) break;  // converged (or NaN: caught below)
         // Stalled: at rounding level that is convergence (the update is the
-        // rounding noise of the residual, ~ eps times the condition number);
-        // well above it the iteration does not contract (near a resonance,
-        // or lambda near 1), and the dense LU decides.
+        // rounding noise of the residual, ~ eps / rcond, no worse than what a
+        // dense LU would deliver); well above it the iteration does not
+        // contract (near a resonance, or lambda near 1): the dense LU decides.
         const bool stalled = it >= 3 && upd > 0.9 * previous;
-        if (stalled && upd < kRoundingLevel) break;
+        if (stalled && upd < rounding_level) break;
         if (it >= kMaxSweeps || stalled) {
           need_dense = true;
           break;

@@ -58,7 +58,10 @@ struct HbResult {
   std::string method;     ///< "block-tridiagonal", "preconditioned-iteration" or "dense-lu"
   int iterations = 0;     ///< preconditioned sweeps (exact kinematics)
   double update = 0;      ///< last relative update of the iteration
-  double rcond = 1;       ///< reciprocal condition estimate of the factorisation used
+  /// Singularity indicator of the factorisation used: over the blocks of the
+  /// elimination, the smallest pivot ratio, or Eigen's reciprocal condition
+  /// estimate where that ratio is below 1e-9; for the dense LU its estimate.
+  double rcond = 1;
 };
 
 class HarmonicBalance {
@@ -80,8 +83,10 @@ class HarmonicBalance {
   /// Relative threshold below which a factorisation counts as singular.
   static constexpr double kSingularRcond = 1e-13;
 
+ /// Per-Omega coefficient harmonics (implementation detail).
+  struct Blocks;
+
  private:
-  struct Blocks;  // per-Omega coefficient harmonics
   Blocks combine(double Omega) const;
 
   const mechanism::PeriodicModel& model_;

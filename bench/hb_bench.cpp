@@ -1,0 +1,71 @@
+// Harmonic balance and Floquet cost (issue 2's speed goals, docs/benchmarks.md).
+//   bench_hb --benchmark_filter=. [--benchmark_min_time=0.5]
+#include <cmath>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "flexcrank/hb/floquet.h"
+#include "flexcrank/hb/harmonic_balance.h"
+#include "flexcrank/hb/steady_state.h"
+#include "flexcrank/model/model_loader.h"
+
+namespace {
+
+using flexcrank::mechanism::Kinematics;
+
+flexcrank::mechanism::PeriodicModel seed_model(int elements) {
+  flexcrank::model::MechanismSpec s =
+      flexcrank::model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.elements = elements;
+  return flexcrank::model::make_periodic_model(s);
+}
+
+// One frequency point: args (kinematics 0 exact / 1 linear, H, n).
+void BM_HbPoint(benchmark::State& st) {
+  const Kinematics k = st.range(0) ? Kinematics::linear : Kinematics::exact;
+  const auto m = seed_model(static_cast<int>(st.range(2)));
+  const flexcrank::hb::HarmonicBalance hb(m, k, static_cast<int>(st.range(1)));
+  double W = 100;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(hb.solve(W));
+    W = W < 1000 ? W * 1.001 : 100;  // march through a sweep
+  }
+  st.counters["points/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HbPoint)
+    ->ArgNames({"linear", "H", "n"})
+    ->Args({1, 8, 4})->Args({0, 8, 4})
+    ->Args({1, 4, 4})->Args({1, 16, 4})->Args({1, 32, 4})
+    ->Args({0, 4, 4})->Args({0, 16, 4})->Args({0, 32, 4})
+    ->Args({1, 8, 8})->Args({1, 8, 16})->Args({1, 8, 32})
+    ->Args({0, 8, 8})->Args({0, 8, 16})->Args({0, 8, 32})
+    ->Unit(benchmark::kMicrosecond);
+
+// A 2000-point sweep, 10..10000 rad/s log-spaced, including the one-time
+// Fourier transform of the coefficients (n = 4, H = 8, no Floquet).
+void BM_HbSweep2000(benchmark::State& st) {
+  const Kinematics k = st.range(0) ? Kinematics::linear : Kinematics::exact;
+  const auto m = seed_model(4);
+  for (auto _ : st) {
+    const flexcrank::hb::HarmonicBalance hb(m, k, 8);
+    for (int i = 0; i < 2000; ++i) benchmark::DoNotOptimize(hb.solve(10 * std::pow(1000.0, i / 1999.0)));
+  }
+  st.counters["points/s"] = benchmark::Counter(2000.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HbSweep2000)->ArgNames({"linear"})->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// Floquet at one point of the default model (n = 4), default step control.
+void BM_Floquet(benchmark::State& st) {
+  const auto m = seed_model(4);
+  const double W = static_cast<double>(st.range(0));
+  const flexcrank::mechanism::PeriodicModelAtSpeed sys(m, W, Kinematics::exact);
+  const int steps = flexcrank::hb::default_floquet_steps(m, W);
+  for (auto _ : st) benchmark::DoNotOptimize(flexcrank::hb::floquet(sys.homogeneous(), steps));
+  st.counters["points/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Floquet)->ArgNames({"Omega"})->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
