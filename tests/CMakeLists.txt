@@ -22,3 +22,9 @@ flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp
 flexcrank_test(model_test SOURCES model/model_loader_test.cpp LIBS flexcrank::model)
 flexcrank_test(cli_test SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
 add_dependencies(cli_test flexcrank)
+
+# The exported CMake package, used from a downstream project.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/install)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)

@@ -1,0 +1,8 @@
+# A downstream project: find_package(flexcrank) and link flexcrank::flexcrank
+# (run by the install_consumer test through run_consumer.sh).
+cmake_minimum_required(VERSION 3.16)
+project(consumer CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(flexcrank REQUIRED)
+add_executable(my_app main.cpp)
+target_link_libraries(my_app PRIVATE flexcrank::flexcrank)

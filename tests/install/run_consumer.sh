@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs flexcrank from the build tree into a temporary prefix, builds the
+# consumer project against it and runs it on the bundled model.
+set -euo pipefail
+build=$1 src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+cmake -S "$src" -B "$tmp/b" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$tmp/b" >/dev/null
+out=$("$tmp/b/my_app" "$tmp/prefix/share/flexcrank/models/fung_chen_1997.urdf")
+echo "$out"
+# v_3 amplitude at 100 rad/s, stable (README results table: 7.295e-4 m).
+case "$out" in 0.00072952*" 1") exit 0 ;; *) echo "unexpected output: $out" >&2; exit 1 ;; esac
