@@ -137,6 +137,23 @@ hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& 
   return s;
 }
 
+void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb::SteadyStateOptions& so) {
+  double limit_gb = 4;
+  if (!o.max_memory_gb.empty()) {
+    limit_gb = parse_double("--max-memory-gb", o.max_memory_gb);
+    if (!(limit_gb > 0 && limit_gb <= 1e6)) bad("--max-memory-gb", "a number in (0, 1e6]", o.max_memory_gb);
+  }
+  // Independent dofs: 3 (n+1) - 3 (slider) or - 4 (pinned).
+  const int N = 3 * (spec.elements + 1) - (spec.bc == fe::BoundaryCondition::slider ? 3 : 4);
+  const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(spec.lambda());
+  const double gb = hb::estimate_memory_bytes(N, H, so.kinematics) / 1e9;
+  if (gb > limit_gb) {
+    throw InputError("options --elements " + std::to_string(spec.elements) + " --harmonics " + std::to_string(H) +
+                     ": harmonic balance needs an estimated " + model::format_number(std::round(gb * 10) / 10) +
+                     " GB (limit " + model::format_number(limit_gb) + " GB; raise it with --max-memory-gb)");
+  }
+}
+
 Json model_json(const model::MechanismSpec& s) {
   const fe::BeamSection section = model::make_section(s);
   Json j;

@@ -33,6 +33,7 @@ struct CommonOptions {
 };
 struct HbOptions {
   std::string harmonics, kinematics, geometric_stiffness, stability, floquet_steps;
+  std::string max_memory_gb;
 };
 
 // Strict parsing of option values; every failure throws model::InputError
@@ -49,6 +50,10 @@ bool parse_on_off(const std::string& option, const std::string& text);
 model::MechanismSpec load_with_overrides(const CommonOptions& o);
 /// Steady-state options from the hb flags (model values as defaults).
 hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& spec);
+
+/// Refuses (InputError) a harmonic-balance size whose memory estimate
+/// exceeds --max-memory-gb (default 4), before anything is allocated.
+void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb::SteadyStateOptions& so);
 
 /// Every resolved model parameter, SI.
 Json model_json(const model::MechanismSpec& s);

@@ -41,6 +41,7 @@ void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--kinematics", o.kinematics, "exact|linear (default exact)");
   c->add_option("--geometric-stiffness", o.geometric_stiffness, "on|off (default: model file)");
   c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
+  c->add_option("--max-memory-gb", o.max_memory_gb, "refuse up front above this memory estimate (default 4)");
   c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 relative (default: resolve the lowest natural frequency)");
 }
 
@@ -124,6 +125,7 @@ Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions&
 void run_hb(const CommonOptions& o, const HbOptions& h) {
   model::MechanismSpec spec = load_with_overrides(o);
   const hb::SteadyStateOptions so = steady_options(h, spec);
+  check_memory(h, spec, so);
   const mechanism::PeriodicModel m = model::make_periodic_model(spec);
   const hb::HarmonicBalance solver(m, so.kinematics, hb::resolved_harmonics(m, so));
   const hb::SteadyState s = hb::solve_steady_state(solver, spec.Omega, so);
@@ -254,6 +256,14 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
     bcs.push_back(base.bc);
   } else {
     for (const std::string& t : split_list(w.bcs)) bcs.push_back(parse_bc("--bc", t));
+  }
+  for (double l : lambdas) {
+    model::MechanismSpec probe = base;
+    probe.r = l * probe.L;
+    for (fe::BoundaryCondition bc : bcs) {
+      probe.bc = bc;
+      check_memory(h, probe, so);
+    }
   }
   ensure_output_dir("--out", w.out);
 

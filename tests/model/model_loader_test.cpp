@@ -130,6 +130,11 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
        "t.urdf: joint 'drive_joint' axis: expected (0 0 1) for the crank (counter-clockwise about +Z), got (0 1 0)"},
       {"huge attribute", with("density=\"7747.96\"", "density=\"" + std::string(100000, '9') + "x\""),
        (F + "density: expected a number, got '9999999999999999999999999999999999999999...(100001 bytes)'")},
+      {"joint without parent", with("<parent link=\"world\"/><child link=\"crank\"/>", "<child link=\"crank\"/>"),
+       "t.urdf: line 5: <joint>: missing <parent link=...>"},
+      {"joint without name", with("<joint name=\"pin\" type", "<joint type"), "t.urdf: line 12: <joint>: missing required attribute name"},
+      {"unknown child link", with("<child link=\"rod\"/>", "<child link=\"rdo\"/>"),
+       "t.urdf: not a valid URDF: Failed to build tree: child link [rdo] of joint [pin] not found"},
       {"deep nesting", with("<link name=\"world\"/>", nested(2000)), "t.urdf: elements nested 2001 deep (limit 64)"},
   };
   for (const Bad& b : cases) {

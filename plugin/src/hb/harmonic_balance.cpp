@@ -30,6 +30,16 @@ int default_harmonics(double lambda, double tolerance) {
   return std::min(64, std::max(2, H));
 }
 
+double estimate_memory_bytes(int N, int H, Kinematics k) {
+  const double n2 = double(N) * N, c = 16.0;  // bytes per complex
+  const double J1 = k == Kinematics::linear ? 2.0 : 2.0 * H + 1;
+  const double coefficients = 9 * J1 * n2 * c;  // 3 groups x 3 powers
+  const double per_omega = 3 * J1 * n2 * c;
+  const double elimination = 3 * (H + 1.0) * n2 * c;
+  const double dense = std::pow((2.0 * H + 1) * N, 2) * c;
+  return coefficients + per_omega + elimination + dense;
+}
+
 const char* to_string(HbStatus s) {
   switch (s) {
     case HbStatus::ok: return "ok";

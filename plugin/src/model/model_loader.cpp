@@ -193,6 +193,21 @@ class Loader {
       fail(std::string("expected a <robot> root element, got <") + (robot ? truncate(robot->Value()) : "") + ">");
     }
 
+    // Structure of the standard tags, checked here first: messages with line
+    // numbers, and urdfdom 3.0 leaks its partial tree on some of these error
+    // paths (found by the fuzzer; tests/fuzz/lsan.supp).
+    for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string tag = e->Value();
+      if ((tag == "link" || tag == "joint") && !e->Attribute("name")) fail(e, "missing required attribute name");
+      if (tag != "joint") continue;
+      if (!e->Attribute("type")) fail(e, "missing required attribute type");
+      for (const char* end : {"parent", "child"}) {
+        const TiXmlElement* c = e->FirstChildElement(end);
+        if (!c || !c->Attribute("link")) fail(e, std::string("missing <") + end + " link=...>");
+        if (c->NextSiblingElement(end)) fail(c->NextSiblingElement(end), std::string("duplicated element <") + end + ">");
+      }
+    }
+
     // Standard URDF through urdfdom (its messages captured, not printed).
     urdf::ModelInterfaceSharedPtr urdf;
     std::string urdf_error;

@@ -45,6 +45,12 @@ inline constexpr double kDefaultHarmonicTolerance = 1e-12;
 /// away from resonances of the higher harmonics).
 int default_harmonics(double lambda, double tolerance = kDefaultHarmonicTolerance);
 
+/// Upper bound of the memory [bytes] a HarmonicBalance with N dofs and H
+/// harmonics may allocate: the coefficient harmonics (per group and power of
+/// Omega), the per-Omega blocks, the block elimination, and the dense
+/// fallback ((2H+1) N)^2 complex. For refusing impossible requests up front.
+double estimate_memory_bytes(int N, int H, mechanism::Kinematics k);
+
 enum class HbStatus {
   ok,
   singular,       ///< the Galerkin matrix is singular to working precision
