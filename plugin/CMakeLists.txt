@@ -38,12 +38,18 @@ flexcrank_library(model
   PUBLIC flexcrank::mechanism
   PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
 
+# Simbody adapters (built without NDEBUG: see cmake/FlexcrankTargets.cmake).
+flexcrank_library(simbody
+  SOURCES src/simbody/node_body_slider_crank.cpp
+  PUBLIC flexcrank::mechanism SimTKsimbody SimTKmath SimTKcommon)
+target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
+
 # The umbrella target another project links: flexcrank::flexcrank.
 # (The CMake target is flexcrank_all because the executable is `flexcrank`.)
 add_library(flexcrank_all INTERFACE)
 add_library(flexcrank::flexcrank ALIAS flexcrank_all)
 set_target_properties(flexcrank_all PROPERTIES EXPORT_NAME flexcrank)
 target_link_libraries(flexcrank_all INTERFACE flexcrank_fe flexcrank_mechanism flexcrank_hb
-  flexcrank_model)
+  flexcrank_model flexcrank_simbody)
 install(TARGETS flexcrank_all EXPORT flexcrankTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -28,3 +28,6 @@ add_test(NAME install_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+flexcrank_test(simbody_test SOURCES simbody/node_body_test.cpp
+  LIBS flexcrank::simbody flexcrank::hb flexcrank::model)

@@ -1,0 +1,156 @@
+#include "flexcrank/simbody/node_body_slider_crank.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace flexcrank::simbody {
+namespace {
+
+using namespace SimTK;
+
+// Prescribes the rod frame's angle relative to the crank, -phi(t) - theta(t),
+// so that its absolute angle is -phi(t) (MODEL.md's e_i = (cos phi, -sin phi)).
+class RodFrameMotion : public Motion::Custom::Implementation {
+ public:
+  RodFrameMotion(const mechanism::SliderCrankKinematics& k, double Omega) : k_(k), Omega_(Omega) {}
+  Motion::Custom::Implementation* clone() const override { return new RodFrameMotion(*this); }
+  Motion::Level getLevel(const State&) const override { return Motion::Position; }
+  void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
+    check(nq);
+    const double th = Omega_ * s.getTime();
+    q[0] = -k_.exact(th).phi - th;
+  }
+  void calcPrescribedPositionDot(const State& s, int nq, Real* qdot) const override {
+    check(nq);
+    qdot[0] = -Omega_ * (k_.exact(Omega_ * s.getTime()).phi1 + 1.0);
+  }
+  void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdotdot) const override {
+    check(nq);
+    qdotdot[0] = -Omega_ * Omega_ * k_.exact(Omega_ * s.getTime()).phi2;
+  }
+
+ private:
+  static void check(int nq) {
+    if (nq != 1) throw std::logic_error("RodFrameMotion: expected one q");
+  }
+  mechanism::SliderCrankKinematics k_;
+  double Omega_;
+};
+
+// Elastic and Rayleigh forces -(K q + Cd q') over the full nodal dofs, applied
+// as mobility forces on the node mobilizers. q, q' are the mobilizers' q, u
+// (for Pin and Planar, u = qdot).
+class RodForce : public Force::Custom::Implementation {
+ public:
+  struct Slot {
+    MobilizedBodyIndex mobod;
+    int which;  // q index in the mobilizer
+    int full;   // full-space dof index
+  };
+  RodForce(const SimbodyMatterSubsystem& matter, Eigen::MatrixXd K, Eigen::MatrixXd C,
+           std::vector<Slot> slots)
+      : matter_(matter), K_(std::move(K)), C_(std::move(C)), slots_(std::move(slots)) {}
+
+  void gather(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& u) const {
+    q.setZero(K_.rows());
+    u.setZero(K_.rows());
+    for (const Slot& sl : slots_) {
+      const MobilizedBody& mb = matter_.getMobilizedBody(sl.mobod);
+      q(sl.full) = mb.getOneQ(s, sl.which);
+      u(sl.full) = mb.getOneU(s, sl.which);
+    }
+  }
+  void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobility) const override {
+    // TODO(issue 3): precomputed scratch in a Simbody cache entry; this
+    // allocates two vectors per call.
+    Eigen::VectorXd q, u;
+    gather(s, q, u);
+    const Eigen::VectorXd f = -(K_ * q + C_ * u);
+    for (const Slot& sl : slots_) {
+      matter_.getMobilizedBody(sl.mobod).applyOneMobilityForce(s, sl.which, f(sl.full), mobility);
+    }
+  }
+  Real calcPotentialEnergy(const State& s) const override {
+    Eigen::VectorXd q, u;
+    gather(s, q, u);
+    return 0.5 * q.dot(K_ * q);
+  }
+
+ private:
+  const SimbodyMatterSubsystem& matter_;
+  Eigen::MatrixXd K_, C_;
+  std::vector<Slot> slots_;
+};
+
+}  // namespace
+
+NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega)
+    : model_(model), Omega_(Omega), matter_(system_), forces_(system_) {
+  const mechanism::PeriodicModelOptions& o = model.options();
+  if (o.mass != fe::MassModel::lumped || o.bc != fe::BoundaryCondition::pinned || o.slider_mass != 0 ||
+      o.geometric_stiffness) {
+    throw std::invalid_argument(
+        "node-body Simbody model: supports lumped mass, pinned end, no slider mass and no geometric "
+        "stiffness so far");
+  }
+  if (!(std::isfinite(Omega) && Omega > 0)) {
+    std::ostringstream os;
+    os << "node-body Simbody model: Omega must be > 0, got " << Omega;
+    throw std::invalid_argument(os.str());
+  }
+  const fe::RodMesh& mesh = model.mesh();
+  const int n = mesh.elements();
+  const double l = mesh.length() / n, rhoA = mesh.section().rhoA(), rhoI = mesh.section().rhoI();
+  const double r = model.kinematics().r();
+
+  // Crank: prescribed constant speed. Massless bodies are allowed on
+  // prescribed mobilizers.
+  Body::Rigid massless(MassProperties(0, Vec3(0), Inertia(0)));
+  MobilizedBody::Pin crank(matter_.Ground(), Transform(), massless, Transform());
+  Motion::Steady(crank, Omega);
+  MobilizedBody::Pin frame(crank, Transform(Vec3(r, 0, 0)), massless, Transform());
+  Motion::Custom(frame, new RodFrameMotion(model.kinematics(), Omega));
+
+  // Node bodies with the lumped masses (MODEL.md "lumped").
+  std::vector<RodForce::Slot> slots;
+  for (int i = 0; i <= n; ++i) {
+    const bool end = i == 0 || i == n;
+    const double m = (end ? 0.5 : 1.0) * rhoA * l, J = (end ? 0.5 : 1.0) * rhoI * l;
+    // Only Izz acts in the plane; Ixx = Iyy = Izz keeps the inertia valid.
+    Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
+    const Transform X_PF(Vec3(mesh.node_position(i), 0, 0));
+    if (end) {
+      MobilizedBody::Pin node(frame, X_PF, body, Transform());
+      slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
+    } else {
+      MobilizedBody::Planar node(frame, X_PF, body, Transform());
+      slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
+      slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
+      slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
+    }
+  }
+  // Map the independent dofs (model order) to the mobilizer q's.
+  for (int full : model.dofs().full_index) {
+    for (const RodForce::Slot& sl : slots) {
+      if (sl.full == full) dof_q_.emplace_back(sl.mobod, sl.which);
+    }
+  }
+  Force::Custom(forces_, new RodForce(matter_, model.rod().K, model.rayleigh_damping(), slots));
+
+  system_.realizeTopology();
+  initial_ = system_.getDefaultState();
+  system_.realize(initial_, Stage::Velocity);
+}
+
+NodeBodySliderCrank::~NodeBodySliderCrank() = default;
+
+Eigen::VectorXd NodeBodySliderCrank::independent_dofs(const SimTK::State& s) const {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(dof_q_.size()));
+  for (size_t i = 0; i < dof_q_.size(); ++i) {
+    x(static_cast<Eigen::Index>(i)) = matter_.getMobilizedBody(dof_q_[i].first).getOneQ(s, dof_q_[i].second);
+  }
+  return x;
+}
+
+}  // namespace flexcrank::simbody
