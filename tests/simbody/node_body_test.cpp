@@ -2,6 +2,7 @@
 // term of the lumped node masses) against harmonic balance of the
 // hand-derived lumped model, exact kinematics, pinned end.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -41,12 +42,19 @@ Simulation simulate(const NodeBodySliderCrank& sys, const mechanism::PeriodicMod
   return {hb::fit_periodic(x, H, m.dofs().names), integ.getNumStepsTaken()};
 }
 
-TEST(NodeBodySimbody, SteadyStateMatchesHarmonicBalanceLumpedPinned) {
+model::MechanismSpec lumped(fe::BoundaryCondition bc, double lambda) {
+  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.mass = fe::MassModel::lumped;
+  s.bc = bc;
+  s.r = lambda * s.L;
+  return s;
+}
+
+class SteadyState : public ::testing::TestWithParam<fe::BoundaryCondition> {};
+
+TEST_P(SteadyState, MatchesHarmonicBalanceOfTheLumpedModel) {
   for (double lambda : {0.2, 0.5}) {
-    model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-    s.mass = fe::MassModel::lumped;
-    s.bc = fe::BoundaryCondition::pinned;
-    s.r = lambda * s.L;
+    const model::MechanismSpec s = lumped(GetParam(), lambda);
     const mechanism::PeriodicModel m = model::make_periodic_model(s);
     const int H = 24;
     const hb::HbResult ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(s.Omega);
@@ -59,18 +67,55 @@ TEST(NodeBodySimbody, SteadyStateMatchesHarmonicBalanceLumpedPinned) {
     const double scale = b.cwiseAbs().maxCoeff();
     const double err = (a - b).cwiseAbs().maxCoeff() / scale;
     RecordProperty("relative_error_lambda_" + std::to_string(lambda), std::to_string(err));
-    std::printf("lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n",
-                lambda, err, run.steps);
+    std::printf("%s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n",
+                fe::to_string(GetParam()), lambda, err, run.steps);
     EXPECT_LT(err, 1e-6) << "lambda " << lambda << ", steps " << run.steps;
     // The mean (c0) too.
     EXPECT_LT((run.steady.coefficients.row(0) - ref.solution.coefficients.row(0)).cwiseAbs().maxCoeff(), 1e-6 * scale);
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(BothEnds, SteadyState,
+                         ::testing::Values(fe::BoundaryCondition::pinned, fe::BoundaryCondition::slider));
+
+TEST(SliderEndConstraint, DerivativesAreExactTimeDerivatives) {
+  // Along u(t) = u0 + ud t + udd t^2 / 2 (likewise v, phi), central
+  // differences of perr and pverr at t = 0 give pverr and paerr; error
+  // O(h^2) ~ 1e-10 with h = 1e-5, rounding ~ 1e-16 / h ~ 1e-11.
+  std::srand(3);
+  auto U = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  for (int trial = 0; trial < 20; ++trial) {
+    const double u0 = U(), v0 = U(), ud = U(), vd = U(), udd = U(), vdd = U();
+    const double p0 = 0.5 * U(), pt = U(), ptt = U();
+    auto at = [&](double t) {
+      return slider_end_errors(u0 + ud * t + udd * t * t / 2, v0 + vd * t + vdd * t * t / 2, ud + udd * t,
+                               vd + vdd * t, udd, vdd, p0 + pt * t + ptt * t * t / 2, pt + ptt * t, ptt);
+    };
+    const double h = 1e-5;
+    const SliderEndErrors e = at(0), a = at(h), b = at(-h);
+    EXPECT_NEAR(e.pverr, (a.perr - b.perr) / (2 * h), 1e-9);
+    EXPECT_NEAR(e.paerr, (a.pverr - b.pverr) / (2 * h), 1e-9);
+  }
+}
+
+TEST(SliderEndConstraint, SameTrajectoryAsSimbodysPointInPlane) {
+  // The custom time-dependent constraint against Constraint::PointInPlane on
+  // the same station (B's origin on Ground's y = 0): same motion over one
+  // period from rest, to the integrators' tolerance (1e-10 -> 1e-7 of the
+  // response's size).
+  const model::MechanismSpec s = lumped(fe::BoundaryCondition::slider, 0.5);
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const NodeBodySliderCrank custom(m, s.Omega, SliderEndConstraint::custom);
+  const NodeBodySliderCrank builtin(m, s.Omega, SliderEndConstraint::point_in_plane);
+  const Simulation a = simulate(custom, m, 1, 12, 1e-10), b = simulate(builtin, m, 1, 12, 1e-10);
+  const double scale = b.steady.coefficients.cwiseAbs().maxCoeff();
+  EXPECT_LT((a.steady.coefficients - b.steady.coefficients).cwiseAbs().maxCoeff(), 1e-7 * scale);
+}
+
 TEST(NodeBodySimbody, RefusesWhatItDoesNotSupportYet) {
   const model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  const mechanism::PeriodicModel consistent_slider = model::make_periodic_model(s);
-  EXPECT_THROW(NodeBodySliderCrank(consistent_slider, 100), std::invalid_argument);
+  const mechanism::PeriodicModel consistent = model::make_periodic_model(s);
+  EXPECT_THROW(NodeBodySliderCrank(consistent, 100), std::invalid_argument);
 }
 
 }  // namespace

@@ -83,17 +83,76 @@ class RodForce : public Force::Custom::Implementation {
   std::vector<Slot> slots_;
 };
 
+// v_B cos(phi(t)) - u_B sin(phi(t)) = 0 on the last node's Planar
+// mobilizer (q1 = u_B, q2 = v_B), with its exact first and second total time
+// derivatives; force G^T lambda with G = (-sin phi, cos phi).
+class SliderEnd : public Constraint::Custom::Implementation {
+ public:
+  SliderEnd(SimbodyMatterSubsystem& matter, const MobilizedBody& tip,
+            const mechanism::SliderCrankKinematics& k, double Omega)
+      : Implementation(matter, 1, 0, 0), k_(k), Omega_(Omega) {
+    tip_ = addConstrainedMobilizer(tip);
+  }
+  Implementation* clone() const override { return new SliderEnd(*this); }
+
+  void calcPositionErrors(const State& s, const Array_<Transform, ConstrainedBodyIndex>&,
+                          const Array_<Real, ConstrainedQIndex>& q, Array_<Real>& perr) const override {
+    const mechanism::RigidMotion m = motion(s);
+    perr[0] = slider_end_errors(getOneQ(s, q, tip_, kU), getOneQ(s, q, tip_, kV), 0, 0, 0, 0, m.phi, 0, 0).perr;
+  }
+  void calcPositionDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
+                             const Array_<Real, ConstrainedQIndex>& qdot, Array_<Real>& pverr) const override {
+    const mechanism::RigidMotion m = motion(s);
+    pverr[0] = slider_end_errors(getOneQFromState(s, tip_, kU), getOneQFromState(s, tip_, kV),
+                                 getOneQDot(s, qdot, tip_, kU), getOneQDot(s, qdot, tip_, kV), 0, 0, m.phi,
+                                 Omega_ * m.phi1, 0).pverr;
+  }
+  void calcPositionDotDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
+                                const Array_<Real, ConstrainedQIndex>& qdd, Array_<Real>& paerr) const override {
+    const mechanism::RigidMotion m = motion(s);
+    paerr[0] = slider_end_errors(getOneQFromState(s, tip_, kU), getOneQFromState(s, tip_, kV),
+                                 getOneQDotFromState(s, tip_, kU), getOneQDotFromState(s, tip_, kV),
+                                 getOneQDotDot(s, qdd, tip_, kU), getOneQDotDot(s, qdd, tip_, kV), m.phi,
+                                 Omega_ * m.phi1, Omega_ * Omega_ * m.phi2).paerr;
+  }
+  void addInPositionConstraintForces(const State& s, const Array_<Real>& lambda,
+                                     Array_<SpatialVec, ConstrainedBodyIndex>&,
+                                     Array_<Real, ConstrainedQIndex>& qForces) const override {
+    const double phi = motion(s).phi;
+    addInOneQForce(s, tip_, kU, -std::sin(phi) * lambda[0], qForces);
+    addInOneQForce(s, tip_, kV, std::cos(phi) * lambda[0], qForces);
+  }
+
+ private:
+  inline static const MobilizerQIndex kU{1}, kV{2};  // Planar q: (angle, x, y)
+  mechanism::RigidMotion motion(const State& s) const { return k_.exact(Omega_ * s.getTime()); }
+  mechanism::SliderCrankKinematics k_;
+  double Omega_;
+  ConstrainedMobilizerIndex tip_;
+};
+
 }  // namespace
 
-NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega)
+SliderEndErrors slider_end_errors(double u, double v, double ud, double vd, double udd, double vdd,
+                                  double phi, double phi_t, double phi_tt) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  SliderEndErrors e;
+  e.perr = v * c - u * s;
+  e.pverr = vd * c - ud * s - phi_t * (v * s + u * c);
+  e.paerr = vdd * c - udd * s - 2 * phi_t * (vd * s + ud * c) - phi_tt * (v * s + u * c) -
+            phi_t * phi_t * (v * c - u * s);
+  return e;
+}
+
+NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega,
+                                         SliderEndConstraint constraint)
     : model_(model), Omega_(Omega), matter_(system_), forces_(system_) {
   const mechanism::PeriodicModelOptions& o = model.options();
-  if (o.mass != fe::MassModel::lumped || o.bc != fe::BoundaryCondition::pinned || o.slider_mass != 0 ||
-      o.geometric_stiffness) {
+  if (o.mass != fe::MassModel::lumped || o.slider_mass != 0 || o.geometric_stiffness) {
     throw std::invalid_argument(
-        "node-body Simbody model: supports lumped mass, pinned end, no slider mass and no geometric "
-        "stiffness so far");
+        "node-body Simbody model: supports lumped mass, no slider mass and no geometric stiffness so far");
   }
+  const bool slider = o.bc == fe::BoundaryCondition::slider;
   if (!(std::isfinite(Omega) && Omega > 0)) {
     std::ostringstream os;
     os << "node-body Simbody model: Omega must be > 0, got " << Omega;
@@ -120,7 +179,18 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
     // Only Izz acts in the plane; Ixx = Iyy = Izz keeps the inertia valid.
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
     const Transform X_PF(Vec3(mesh.node_position(i), 0, 0));
-    if (end) {
+    if (i == n && slider) {
+      MobilizedBody::Planar node(frame, X_PF, body, Transform());
+      slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
+      slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
+      slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
+      if (constraint == SliderEndConstraint::custom) {
+        Constraint::Custom(new SliderEnd(matter_, node, model.kinematics(), Omega));
+      } else {
+        // B's origin stays in Ground's plane y = 0 (normal +Y, height 0).
+        Constraint::PointInPlane(matter_.Ground(), UnitVec3(0, 1, 0), 0, node, Vec3(0));
+      }
+    } else if (end) {
       MobilizedBody::Pin node(frame, X_PF, body, Transform());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
     } else {

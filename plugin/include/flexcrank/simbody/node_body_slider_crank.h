@@ -8,10 +8,16 @@
 /// the elastic and Rayleigh forces are applied, as mobility forces.
 ///
 ///   Ground -Pin(Motion::Steady Omega)-> crank -Pin(A, prescribed -phi - theta)-> rod frame
-///   rod frame -Pin-> node 1 (psi_1) ; -Planar-> nodes 2..n ; -Pin-> node n+1 (pinned end)
+///   rod frame -Pin-> node 1 (psi_1) ; -Planar-> nodes 2..n
+///   node n+1: -Pin-> (pinned end) or -Planar-> plus the slider-end constraint
 ///
-/// Not yet here: the slider end (custom time-dependent constraint), the
-/// consistent-mass representation, slider mass, geometric stiffness.
+/// The slider end is a custom time-dependent Constraint (MODEL.md):
+///   perr = v_B cos(phi(t)) - u_B sin(phi(t)) = 0
+/// with exact pverr, paerr (explicit time derivatives included), or, for the
+/// cross-check, Simbody's built-in PointInPlane (B's origin on Ground's y = 0).
+///
+/// Not yet here: the consistent-mass representation, slider mass, geometric
+/// stiffness.
 
 #include <memory>
 #include <vector>
@@ -23,13 +29,25 @@
 
 namespace flexcrank::simbody {
 
+/// perr, pverr, paerr of the slider condition for given end motion and rod
+/// angle phi with its time derivatives (the Constraint uses exactly this).
+struct SliderEndErrors {
+  double perr, pverr, paerr;
+};
+SliderEndErrors slider_end_errors(double u, double v, double ud, double vd, double udd, double vdd,
+                                  double phi, double phi_t, double phi_tt);
+
+/// Which slider-end constraint to build.
+enum class SliderEndConstraint { custom, point_in_plane };
+
 class NodeBodySliderCrank {
  public:
-  /// @param model a PeriodicModel with lumped mass, pinned end, no slider mass
-  /// and no geometric stiffness (what this representation supports so far).
+  /// @param model a PeriodicModel with lumped mass, no slider mass and no
+  /// geometric stiffness (what this representation supports so far); either end.
   /// @param Omega crank speed [rad/s], > 0.
   /// @throws std::invalid_argument otherwise.
-  NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega);
+  NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega,
+                      SliderEndConstraint constraint = SliderEndConstraint::custom);
   ~NodeBodySliderCrank();
   NodeBodySliderCrank(const NodeBodySliderCrank&) = delete;
   NodeBodySliderCrank& operator=(const NodeBodySliderCrank&) = delete;
