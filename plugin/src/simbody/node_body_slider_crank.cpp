@@ -1,5 +1,7 @@
 #include "flexcrank/simbody/node_body_slider_crank.h"
 
+#include "internal.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -8,35 +10,7 @@ namespace flexcrank::simbody {
 namespace {
 
 using namespace SimTK;
-
-// Prescribes the rod frame's angle relative to the crank, -phi(t) - theta(t),
-// so that its absolute angle is -phi(t) (MODEL.md's e_i = (cos phi, -sin phi)).
-class RodFrameMotion : public Motion::Custom::Implementation {
- public:
-  RodFrameMotion(const mechanism::SliderCrankKinematics& k, double Omega) : k_(k), Omega_(Omega) {}
-  Motion::Custom::Implementation* clone() const override { return new RodFrameMotion(*this); }
-  Motion::Level getLevel(const State&) const override { return Motion::Position; }
-  void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
-    check(nq);
-    const double th = Omega_ * s.getTime();
-    q[0] = -k_.exact(th).phi - th;
-  }
-  void calcPrescribedPositionDot(const State& s, int nq, Real* qdot) const override {
-    check(nq);
-    qdot[0] = -Omega_ * (k_.exact(Omega_ * s.getTime()).phi1 + 1.0);
-  }
-  void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdotdot) const override {
-    check(nq);
-    qdotdot[0] = -Omega_ * Omega_ * k_.exact(Omega_ * s.getTime()).phi2;
-  }
-
- private:
-  static void check(int nq) {
-    if (nq != 1) throw std::logic_error("RodFrameMotion: expected one q");
-  }
-  mechanism::SliderCrankKinematics k_;
-  double Omega_;
-};
+using internal::RodFrameMotion;
 
 // Elastic and Rayleigh forces -(K q + Cd q') over the full nodal dofs, applied
 // as mobility forces on the node mobilizers. q, q' are the mobilizers' q, u
@@ -161,15 +135,8 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
   const fe::RodMesh& mesh = model.mesh();
   const int n = mesh.elements();
   const double l = mesh.length() / n, rhoA = mesh.section().rhoA(), rhoI = mesh.section().rhoI();
-  const double r = model.kinematics().r();
 
-  // Crank: prescribed constant speed. Massless bodies are allowed on
-  // prescribed mobilizers.
-  Body::Rigid massless(MassProperties(0, Vec3(0), Inertia(0)));
-  MobilizedBody::Pin crank(matter_.Ground(), Transform(), massless, Transform());
-  Motion::Steady(crank, Omega);
-  MobilizedBody::Pin frame(crank, Transform(Vec3(r, 0, 0)), massless, Transform());
-  Motion::Custom(frame, new RodFrameMotion(model.kinematics(), Omega));
+  MobilizedBody frame = internal::add_crank_and_rod_frame(matter_, model.kinematics(), Omega);
 
   // Node bodies with the lumped masses (MODEL.md "lumped").
   std::vector<RodForce::Slot> slots;

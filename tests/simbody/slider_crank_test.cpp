@@ -1,6 +1,8 @@
-// The node-body Simbody model (Simbody computes every moving-frame inertia
-// term of the lumped node masses) against harmonic balance of the
-// hand-derived lumped model, exact kinematics, pinned end.
+// The Simbody slider-crank against harmonic balance of the same model:
+// the node-body representation (Simbody computes every moving-frame inertia
+// term of the lumped node masses), the consistent representation
+// (mass-orthonormal carriers), the custom slider-end constraint against
+// Simbody's PointInPlane, and its derivatives against finite differences.
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include "flexcrank/hb/harmonic_balance.h"
 #include "flexcrank/hb/periodic_solution.h"
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/consistent_slider_crank.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
 
 namespace flexcrank::simbody {
@@ -24,8 +27,8 @@ struct Simulation {
 // fits H harmonics to the last one (64 samples). With the default damping
 // the largest Floquet multiplier is ~1e-14, so transients are gone after one
 // period.
-Simulation simulate(const NodeBodySliderCrank& sys, const mechanism::PeriodicModel& m, int periods, int H,
-             double accuracy) {
+template <class System>
+Simulation simulate(const System& sys, const mechanism::PeriodicModel& m, int periods, int H, double accuracy) {
   SimTK::CPodesIntegrator integ(sys.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(accuracy);
   integ.setInternalStepLimit(1000000);  // no CPodes "mxstep" returns between samples
@@ -42,12 +45,32 @@ Simulation simulate(const NodeBodySliderCrank& sys, const mechanism::PeriodicMod
   return {hb::fit_periodic(x, H, m.dofs().names), integ.getNumStepsTaken()};
 }
 
-model::MechanismSpec lumped(fe::BoundaryCondition bc, double lambda) {
+model::MechanismSpec seed(fe::MassModel mass, fe::BoundaryCondition bc, double lambda) {
   model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.mass = fe::MassModel::lumped;
+  s.mass = mass;
   s.bc = bc;
   s.r = lambda * s.L;
   return s;
+}
+
+model::MechanismSpec lumped(fe::BoundaryCondition bc, double lambda) {
+  return seed(fe::MassModel::lumped, bc, lambda);
+}
+
+// Per-harmonic amplitudes of a Simbody steady state against harmonic
+// balance of the same model (exact kinematics), relative to the largest.
+template <class System>
+double harmonic_error(const mechanism::PeriodicModel& m, double Omega, const char* what) {
+  const int H = 24;
+  const hb::HbResult ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(Omega);
+  EXPECT_EQ(ref.status, hb::HbStatus::ok);
+  const System sys(m, Omega);
+  const Simulation run = simulate(sys, m, 3, H, 1e-10);
+  const Eigen::MatrixXd a = run.steady.harmonic_amplitudes(), b = ref.solution.harmonic_amplitudes();
+  const double err = (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+  std::printf("%s, %s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n",
+              what, fe::to_string(m.options().bc), m.kinematics().lambda(), err, run.steps);
+  return err;
 }
 
 class SteadyState : public ::testing::TestWithParam<fe::BoundaryCondition> {};
@@ -77,6 +100,28 @@ TEST_P(SteadyState, MatchesHarmonicBalanceOfTheLumpedModel) {
 
 INSTANTIATE_TEST_SUITE_P(BothEnds, SteadyState,
                          ::testing::Values(fe::BoundaryCondition::pinned, fe::BoundaryCondition::slider));
+
+TEST_P(SteadyState, ConsistentMatchesHarmonicBalanceOfTheConsistentModel) {
+  // Issue 3: per-harmonic amplitudes within 1e-6 of the largest; integrator
+  // accuracy 1e-10.
+  for (double lambda : {0.2, 0.5}) {
+    const mechanism::PeriodicModel m =
+        model::make_periodic_model(seed(fe::MassModel::consistent, GetParam(), lambda));
+    EXPECT_LT(harmonic_error<ConsistentSliderCrank>(m, 100, "consistent"), 1e-6);
+  }
+}
+
+TEST_P(SteadyState, ConsistentRepresentationWithLumpedMassIsTheNodeBodyModel) {
+  // The mass-orthonormal representation fed the lumped mass matrix against
+  // the node-body model (Simbody's own inertia terms): same motion from rest
+  // over one period, to integrator tolerance (1e-10 -> 1e-7 of the response).
+  const mechanism::PeriodicModel m = model::make_periodic_model(lumped(GetParam(), 0.5));
+  const ConsistentSliderCrank carriers(m, 100);
+  const NodeBodySliderCrank nodes(m, 100);
+  const Simulation a = simulate(carriers, m, 1, 12, 1e-10), b = simulate(nodes, m, 1, 12, 1e-10);
+  const double scale = b.steady.coefficients.cwiseAbs().maxCoeff();
+  EXPECT_LT((a.steady.coefficients - b.steady.coefficients).cwiseAbs().maxCoeff(), 1e-7 * scale);
+}
 
 TEST(SliderEndConstraint, DerivativesAreExactTimeDerivatives) {
   // Along u(t) = u0 + ud t + udd t^2 / 2 (likewise v, phi), central
