@@ -3,7 +3,7 @@ add_library(flexcrank_cli STATIC flexcrank/cli_common.cpp flexcrank/svg_chart.cp
   flexcrank/commands.cpp)
 target_include_directories(flexcrank_cli PUBLIC flexcrank)
 find_package(Threads REQUIRED)
-target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank nlohmann_json::nlohmann_json
+target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank flexcrank::simbody nlohmann_json::nlohmann_json
   Threads::Threads)
 if(TARGET CLI11::CLI11)
   target_link_libraries(flexcrank_cli PUBLIC CLI11::CLI11)

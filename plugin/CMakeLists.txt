@@ -41,7 +41,8 @@ flexcrank_library(model
 # Simbody adapters (built without NDEBUG: see cmake/FlexcrankTargets.cmake).
 flexcrank_library(simbody
   SOURCES src/simbody/node_body_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
-  PUBLIC flexcrank::mechanism SimTKsimbody SimTKmath SimTKcommon)
+          src/simbody/time_domain.cpp
+  PUBLIC flexcrank::hb SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 
 # The umbrella target another project links: flexcrank::flexcrank.

@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "flexcrank/simbody/time_domain.h"
 #include "svg_chart.h"
 
 namespace flexcrank::cli {
@@ -22,6 +24,7 @@ namespace {
 const char* kSchemaModes = "flexcrank.modes/1";
 const char* kSchemaHb = "flexcrank.hb/1";
 const char* kSchemaSweep = "flexcrank.sweep/1";
+const char* kSchemaSimulate = "flexcrank.simulate/1";
 
 void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
   c->add_option("MODEL", o.model, "model file (URDF with flexcrank extensions)")->required();
@@ -392,7 +395,154 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   }
 }
 
+// ------------------------------------------------------------- simulate ---
+
+struct SimulateOptions {
+  std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance;
+};
+
+void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
+  const model::MechanismSpec spec = load_with_overrides(o);
+  simbody::TimeDomainOptions to;
+  if (!w.integrator.empty()) {
+    bool known = false;
+    std::string list;
+    for (const char* n : simbody::kIntegrators) {
+      known = known || w.integrator == n;
+      list += (list.empty() ? "" : "|") + std::string(n);
+    }
+    if (!known) throw model::InputError("option --integrator: expected " + list + ", got '" + w.integrator + "'");
+    to.integrator = w.integrator;
+  }
+  if (!w.steady.empty() && w.steady != "periods") {
+    if (w.steady == "shooting") {
+      throw model::InputError("option --steady: 'shooting' is not implemented yet (use periods)");
+    }
+    throw model::InputError("option --steady: expected periods or shooting, got '" + w.steady + "'");
+  }
+  if (!w.periods.empty()) {
+    to.periods = parse_int("--periods", w.periods);
+    if (to.periods < 2 || to.periods > 1000000) {
+      throw model::InputError("option --periods: expected an integer in 2..1000000, got " + w.periods);
+    }
+  }
+  auto positive = [](const std::string& name, const std::string& text, double hi) {
+    const double v = parse_double(name, text);
+    if (!(v > 0 && v <= hi)) {
+      throw model::InputError("option " + name + ": expected a number in (0, " + model::format_number(hi) +
+                              "], got " + model::format_number(v));
+    }
+    return v;
+  };
+  if (!w.accuracy.empty()) to.accuracy = positive("--accuracy", w.accuracy, 0.1);
+  if (!w.fixed_step.empty()) to.fixed_step = positive("--fixed-step", w.fixed_step, 1.0);
+  if (!w.max_cpu.empty()) to.max_cpu_s = positive("--max-cpu", w.max_cpu, 1e6);
+  if (!w.tolerance.empty()) to.tolerance = positive("--tolerance", w.tolerance, 0.1);
+  if (!w.harmonics.empty()) {
+    to.harmonics = parse_int("--harmonics", w.harmonics);
+    check_range("--harmonics", model::Param::harmonics, to.harmonics);
+    to.samples = std::max(64, 4 * to.harmonics);
+  }
+  if (spec.slider_mass != 0 || spec.geometric_stiffness) {
+    throw model::InputError(spec.source + ": simulate does not support a slider mass or geometric stiffness yet");
+  }
+  if (!w.out.empty()) {
+    struct stat st {};
+    if (::stat(w.out.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      throw model::InputError("option --out: '" + w.out + "' is a directory, expected a CSV file path");
+    }
+  }
+  const mechanism::PeriodicModel m = model::make_periodic_model(spec);
+  const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, spec.Omega, to);
+  if (r.status != simbody::TimeDomainResult::Status::ok) throw NumericalFailure("simulate: " + r.message);
+  const hb::PeriodicSolution derived = hb::derived_outputs(m, r.steady);
+  if (!r.steady.coefficients.allFinite() || !derived.coefficients.allFinite()) {
+    throw NumericalFailure("simulate: NaN or Inf in the steady state");
+  }
+  if (!w.out.empty()) {
+    // Last period: t, independent dofs, v_B and D_B (exact geometry).
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "t_s";
+    for (const std::string& d : m.dofs().names) csv << "," << d;
+    csv << "," << derived.names[0] << ",D_B\n";
+    const double T = 2 * M_PI / spec.Omega;
+    const int tip = m.dofs().tip_u;
+    for (int i = 0; i < r.last_period.rows(); ++i) {
+      const double t = (r.periods - 1) * T + T * i / r.last_period.rows();
+      const mechanism::RigidMotion k = m.kinematics().exact(spec.Omega * t);
+      const double u = tip >= 0 ? r.last_period(i, tip) : 0.0;
+      csv << t;
+      for (int j = 0; j < r.last_period.cols(); ++j) csv << "," << r.last_period(i, j);
+      csv << "," << k.tau * u << "," << u / std::cos(k.phi) << "\n";
+    }
+    write_file_atomic(w.out, csv.str());
+  }
+  if (o.json) {
+    Json j;
+    j["schema"] = kSchemaSimulate;
+    Json mj = model_json(spec);
+    mj["kinematics"] = "exact";
+    mj["harmonics"] = to.harmonics;
+    j["model"] = mj;
+    j["dofs"] = r.steady.names;
+    j["coefficients"] = solution_json(r.steady);
+    j["amplitude"] = amplitude_json(r.steady);
+    j["derived"] = Json{{"dofs", derived.names},
+                        {"coefficients", solution_json(derived)},
+                        {"amplitude", amplitude_json(derived)}};
+    j["stats"] = Json{{"steps_taken", r.stats.steps_taken},
+                      {"steps_attempted", r.stats.steps_attempted},
+                      {"realizations", r.stats.realizations},
+                      {"error_test_failures", r.stats.error_test_failures},
+                      {"projections", r.stats.projections}};
+    j["cpu_s"] = r.cpu_s;
+    j["periods"] = r.periods;
+    j["steady_method"] = "periods";
+    j["steady_error_estimate"] = r.error_estimate;
+    j["last_period_difference"] = r.difference;
+    j["floquet_max_multiplier"] = r.floquet_multiplier;
+    j["representation"] = r.representation;
+    j["integrator"] = to.integrator;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << "Simbody steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
+            << fe::to_string(spec.bc) << " end, " << r.representation << ", integrator " << to.integrator
+            << "\n  " << r.periods << " periods, estimated steady-state error " << r.error_estimate
+            << " (last two periods differ by " << r.difference << ", largest Floquet multiplier "
+            << r.floquet_multiplier << "), " << r.stats.steps_taken << " steps, " << r.cpu_s << " s CPU\n";
+  const Eigen::VectorXd A = r.steady.amplitude();
+  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p" << "\n" << std::setprecision(6);
+  for (int i = 0; i < r.steady.size(); ++i) {
+    std::cout << std::setw(8) << r.steady.names[static_cast<size_t>(i)] << std::setw(15) << r.steady.coefficients(0, i)
+              << std::setw(15) << A(i) << "\n";
+  }
+  const Eigen::VectorXd Ad = derived.amplitude();
+  for (int i = 0; i < derived.size(); ++i) {
+    std::cout << std::setw(8) << derived.names[static_cast<size_t>(i)] << std::setw(15) << derived.coefficients(0, i)
+              << std::setw(15) << Ad(i) << "\n";
+  }
+}
+
 }  // namespace
+
+void register_simulate(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto w = std::make_shared<SimulateOptions>();
+  CLI::App* c = app.add_subcommand("simulate", "steady state by Simbody time integration (consistent or node-body rod)");
+  add_common(c, *o, false);
+  c->add_option("--periods", w->periods, "integrate exactly this many periods (default: until converged)");
+  c->add_option("--steady", w->steady, "periods (shooting: not yet)");
+  c->add_option("--integrator", w->integrator, "rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler (default cpodes)");
+  c->add_option("--accuracy", w->accuracy, "integrator accuracy (default 1e-9)");
+  c->add_option("--fixed-step", w->fixed_step, "fixed step size [s] (no error control)");
+  c->add_option("--max-cpu", w->max_cpu, "CPU-time cap [s] (default 60)");
+  c->add_option("--tolerance", w->tolerance, "steady-state error estimate to reach (default 1e-8)");
+  c->add_option("--harmonics", w->harmonics, "harmonics of the reported steady state (default 12)");
+  c->add_option("--out", w->out, "CSV of the last period: t, dofs, v_B, D_B");
+  c->callback([o, w] { run_simulate(*o, *w); });
+}
 
 void register_modes(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();

@@ -9,5 +9,6 @@ namespace flexcrank::cli {
 void register_modes(CLI::App& app);
 void register_hb(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_simulate(CLI::App& app);
 
 }  // namespace flexcrank::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   register_modes(app);
   register_hb(app);
   register_sweep(app);
+  register_simulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -157,6 +157,11 @@ TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
       {"hb " + M + " --elements 1000 --harmonics 64",
        "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 2647.3 GB (limit 4 GB; raise it with --max-memory-gb)"},
       {"hb " + M + " --max-memory-gb 0", "flexcrank: option --max-memory-gb: expected a number in (0, 1e6], got '0'"},
+      {"simulate " + M + " --integrator leapfrog",
+       "flexcrank: option --integrator: expected rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler, got 'leapfrog'"},
+      {"simulate " + M + " --steady shooting", "flexcrank: option --steady: 'shooting' is not implemented yet (use periods)"},
+      {"simulate " + M + " --accuracy 0", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 0"},
+      {"simulate " + M + " --periods 1", "flexcrank: option --periods: expected an integer in 2..1000000, got 1"},
       {"hb /nonexistent.urdf", "flexcrank: /nonexistent.urdf: cannot open model file: No such file or directory"},
       {"hb " + std::string(FLEXCRANK_MODELS_DIR), "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},
       {"sweep " + M + " --omega-min 100 --omega-max 50 --points 3 --out /tmp/x",
@@ -178,6 +183,50 @@ TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
   }
+}
+
+TEST(Cli, SimulateAgreesWithHbAndReportsItsCost) {
+  for (const char* mass : {"consistent", "lumped"}) {
+    const Outcome sim = run("simulate " + kModel + " --json --mass " + mass);
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const Outcome hb = run("hb " + kModel + " --json --mass " + mass);
+    ASSERT_EQ(hb.status, 0) << hb.err;
+    const nlohmann::json a = nlohmann::json::parse(sim.out), b = nlohmann::json::parse(hb.out);
+    for (const char* key : {"schema", "model", "dofs", "coefficients", "amplitude", "derived", "stats", "cpu_s",
+                            "periods", "steady_method", "steady_error_estimate"}) {
+      EXPECT_TRUE(a.contains(key)) << key;
+    }
+    EXPECT_EQ(a["dofs"], b["dofs"]);
+    EXPECT_EQ(a["steady_method"], "periods");
+    EXPECT_GT(a["stats"]["steps_taken"].get<long>(), 0);
+    // Integrator accuracy 1e-9: amplitudes agree to 1e-6 of the largest.
+    double largest = 0;
+    for (auto& [k, v] : b["amplitude"].items()) largest = std::max(largest, v.get<double>());
+    for (auto& [k, v] : b["amplitude"].items()) {
+      EXPECT_NEAR(a["amplitude"][k].get<double>(), v.get<double>(), 1e-6 * largest) << mass << " " << k;
+    }
+  }
+}
+
+TEST(Cli, SimulateStopsExplicitIntegratorsOnTheStiffModelWithAMessage) {
+  // rk-merson on the default (stiff) damping needs steps near 1e-8 s: the
+  // CPU cap stops it with the time reached, exit 3, no numbers.
+  const std::string csv = temp_dir() + "/traj.csv";
+  const Outcome r = run("simulate " + kModel + " --integrator rk-merson --max-cpu 1 --json --out " + csv);
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_EQ(r.err.rfind("flexcrank: numerical failure: simulate: CPU limit of 1 s reached at t = ", 0), 0u) << r.err;
+  EXPECT_FALSE(exists(csv));
+}
+
+TEST(Cli, SimulateWritesTheLastPeriod) {
+  const std::string csv = temp_dir() + "/traj.csv";
+  const Outcome r = run("simulate " + kModel + " --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.rfind("t_s,psi_1,u_2,v_2,psi_2", 0), 0u);
+  EXPECT_EQ(lines(text), 65);  // header + 64 samples
 }
 
 TEST(Cli, SweepWritesCsvAndChartsAtomically) {
