@@ -14,3 +14,7 @@ add_executable(flexcrank flexcrank/main.cpp)
 target_link_libraries(flexcrank PRIVATE flexcrank_cli)
 flexcrank_warnings(flexcrank)
 install(TARGETS flexcrank RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(seed_mechanism seed_mechanism.cpp)
+target_link_libraries(seed_mechanism PRIVATE flexcrank::flexcrank)
+flexcrank_warnings(seed_mechanism)

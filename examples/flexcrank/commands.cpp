@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -525,7 +526,81 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   }
 }
 
+// -------------------------------------------------------------- compare ---
+
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+void run_compare(const CommonOptions& o) {
+  const model::MechanismSpec spec = load_with_overrides(o);
+  if (spec.slider_mass != 0 || spec.geometric_stiffness) {
+    throw model::InputError(spec.source + ": compare does not support a slider mass or geometric stiffness yet");
+  }
+  const mechanism::PeriodicModel m = model::make_periodic_model(spec);
+  const int H = hb::default_harmonics(spec.lambda());
+  simbody::TimeDomainOptions to;
+  to.harmonics = H;
+  to.samples = std::max(64, 4 * H);
+  const simbody::TimeDomainResult sim = simbody::time_domain_steady_state(m, spec.Omega, to);
+  if (sim.status != simbody::TimeDomainResult::Status::ok) throw NumericalFailure("compare: " + sim.message);
+  struct Column {
+    std::string name;
+    Eigen::VectorXd A;
+    double cpu;
+  };
+  std::vector<Column> cols = {{"simulate", sim.steady.amplitude(), sim.cpu_s}};
+  for (mechanism::Kinematics k : {mechanism::Kinematics::exact, mechanism::Kinematics::linear}) {
+    const double c0 = cpu_now();
+    const hb::HarmonicBalance solver(m, k, H);
+    const hb::HbResult r = solver.solve(spec.Omega);
+    const double cpu = cpu_now() - c0;
+    hb::SteadyState s;
+    s.Omega = spec.Omega;
+    s.hb = r;
+    require_ok(s);
+    cols.push_back({std::string("hb ") + mechanism::to_string(k), r.solution.amplitude(), cpu});
+  }
+  const Eigen::VectorXd& ref = cols[1].A;  // hb exact
+  if (o.json) {
+    Json j;
+    j["schema"] = "flexcrank.compare/1";
+    j["model"] = model_json(spec);
+    j["dofs"] = m.dofs().names;
+    j["harmonics"] = H;
+    for (const Column& c : cols) {
+      Json amp, rel;
+      for (int i = 0; i < m.size(); ++i) {
+        amp[m.dofs().names[static_cast<size_t>(i)]] = c.A(i);
+        rel[m.dofs().names[static_cast<size_t>(i)]] = (c.A(i) - ref(i)) / ref(i);
+      }
+      j["methods"][c.name] = Json{{"amplitude", amp}, {"relative_to_hb_exact", rel}, {"cpu_s", c.cpu}};
+    }
+    j["methods"]["simulate"]["representation"] = sim.representation;
+    j["methods"]["simulate"]["periods"] = sim.periods;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << "Amplitudes A_p at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
+            << fe::to_string(spec.bc) << " end, " << fe::to_string(spec.mass) << " mass, H = " << H << "\n";
+  std::cout << std::setw(8) << "dof" << std::setw(15) << "simulate" << std::setw(15) << "hb exact" << std::setw(15)
+            << "hb linear" << std::setw(13) << "sim/exact-1" << std::setw(13) << "lin/exact-1" << "\n"
+            << std::setprecision(6);
+  for (int i = 0; i < m.size(); ++i) {
+    std::cout << std::setw(8) << m.dofs().names[static_cast<size_t>(i)] << std::setw(15) << cols[0].A(i)
+              << std::setw(15) << cols[1].A(i) << std::setw(15) << cols[2].A(i) << std::setw(13)
+              << cols[0].A(i) / ref(i) - 1 << std::setw(13) << cols[2].A(i) / ref(i) - 1 << "\n";
+  }
+  std::cout << "CPU s: simulate " << cols[0].cpu << " (" << sim.representation << ", cpodes, " << sim.periods
+            << " periods), hb exact " << cols[1].cpu << ", hb linear " << cols[2].cpu << "\n";
+}
+
 }  // namespace
+
+void register_compare(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  CLI::App* c = app.add_subcommand("compare", "amplitudes from simulate, hb exact and hb linear side by side");
+  add_common(c, *o, false);
+  c->callback([o] { run_compare(*o); });
+}
 
 void register_simulate(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();

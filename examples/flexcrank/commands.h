@@ -10,5 +10,6 @@ void register_modes(CLI::App& app);
 void register_hb(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_simulate(CLI::App& app);
+void register_compare(CLI::App& app);
 
 }  // namespace flexcrank::cli

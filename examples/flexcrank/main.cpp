@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   register_hb(app);
   register_sweep(app);
   register_simulate(app);
+  register_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

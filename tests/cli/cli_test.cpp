@@ -229,6 +229,18 @@ TEST(Cli, SimulateWritesTheLastPeriod) {
   EXPECT_EQ(lines(text), 65);  // header + 64 samples
 }
 
+TEST(Cli, CompareShowsTheThreeMethods) {
+  const Outcome r = run("compare " + kModel + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto& m = j["methods"];
+  // Simbody against hb exact: integrator accuracy (1e-9 -> 1e-6 relative).
+  EXPECT_LT(std::abs(m["simulate"]["relative_to_hb_exact"]["v_3"].get<double>()), 1e-6);
+  EXPECT_EQ(m["hb exact"]["relative_to_hb_exact"]["v_3"].get<double>(), 0.0);
+  // The seed's linear model is off by O(lambda) at lambda = 0.2 (15%).
+  EXPECT_GT(std::abs(m["hb linear"]["relative_to_hb_exact"]["v_3"].get<double>()), 0.05);
+}
+
 TEST(Cli, SweepWritesCsvAndChartsAtomically) {
   const std::string dir = temp_dir() + "/sweep";
   const Outcome r = run("sweep " + kLight + " --omega-min 50 --omega-max 5000 --points 40 --lambda 0.05,0.2 --bc slider,pinned --out " + dir);
