@@ -3,3 +3,8 @@ add_executable(bench_hb hb_bench.cpp)
 target_link_libraries(bench_hb PRIVATE flexcrank::flexcrank benchmark::benchmark)
 target_compile_definitions(bench_hb PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 flexcrank_warnings(bench_hb)
+
+add_executable(bench_simulate simulate_bench.cpp)
+target_link_libraries(bench_simulate PRIVATE flexcrank::flexcrank)
+target_compile_definitions(bench_simulate PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_simulate)
