@@ -123,6 +123,33 @@ TEST_P(SteadyState, ConsistentRepresentationWithLumpedMassIsTheNodeBodyModel) {
   EXPECT_LT((a.steady.coefficients - b.steady.coefficients).cwiseAbs().maxCoeff(), 1e-7 * scale);
 }
 
+TEST(NodeBodySimbody, RigidLimitFollowsTheRigidSliderCrank) {
+  // A very stiff rod (E = 1e15 Pa, 5000 times steel): B's position in
+  // Ground, as Simbody computes it from its bodies, is the rigid slider
+  // position r cos(theta) + sqrt(L^2 - r^2 sin^2(theta)) to within the
+  // rod's deformation at this stiffness (~1e-9 L), and stays on the axis to
+  // the constraint tolerance (the integrator's accuracy 1e-10, times L).
+  model::MechanismSpec s = lumped(fe::BoundaryCondition::slider, 0.3);
+  s.E = 1e15;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const NodeBodySliderCrank sys(m, s.Omega);
+  SimTK::CPodesIntegrator integ(sys.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  integ.setAccuracy(1e-10);
+  integ.setInternalStepLimit(1000000);
+  SimTK::TimeStepper ts(sys.system(), integ);
+  ts.initialize(sys.initial_state());
+  const double r = s.r, L = s.L, T = sys.period();
+  const int last = m.mesh().nodes() - 1;
+  for (int i = 1; i <= 40; ++i) {
+    ts.stepTo(T * i / 20);
+    const double th = s.Omega * integ.getTime();
+    const Eigen::Vector2d B = sys.node_position(integ.getState(), last);
+    const double rigid = r * std::cos(th) + std::sqrt(L * L - r * r * std::sin(th) * std::sin(th));
+    EXPECT_NEAR(B.x(), rigid, 1e-9 * L) << "theta " << th;
+    EXPECT_NEAR(B.y(), 0.0, 1e-10 * L) << "theta " << th;
+  }
+}
+
 TEST(SliderEndConstraint, DerivativesAreExactTimeDerivatives) {
   // Along u(t) = u0 + ud t + udd t^2 / 2 (likewise v, phi), central
   // differences of perr and pverr at t = 0 give pverr and paerr; error

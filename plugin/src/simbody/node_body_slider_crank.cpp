@@ -148,6 +148,7 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
     const Transform X_PF(Vec3(mesh.node_position(i), 0, 0));
     if (i == n && slider) {
       MobilizedBody::Planar node(frame, X_PF, body, Transform());
+      nodes_.push_back(node.getMobilizedBodyIndex());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
@@ -159,9 +160,11 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
       }
     } else if (end) {
       MobilizedBody::Pin node(frame, X_PF, body, Transform());
+      nodes_.push_back(node.getMobilizedBodyIndex());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
     } else {
       MobilizedBody::Planar node(frame, X_PF, body, Transform());
+      nodes_.push_back(node.getMobilizedBodyIndex());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
@@ -181,6 +184,11 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
 }
 
 NodeBodySliderCrank::~NodeBodySliderCrank() = default;
+
+Eigen::Vector2d NodeBodySliderCrank::node_position(const SimTK::State& s, int i) const {
+  const SimTK::Vec3 p = matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i))).getBodyOriginLocation(s);
+  return Eigen::Vector2d(p[0], p[1]);
+}
 
 Eigen::VectorXd NodeBodySliderCrank::independent_dofs(const SimTK::State& s) const {
   Eigen::VectorXd x(static_cast<Eigen::Index>(dof_q_.size()));

@@ -59,6 +59,8 @@ class NodeBodySliderCrank {
 
   /// The independent deformation dofs in the order of model.dofs().
   Eigen::VectorXd independent_dofs(const SimTK::State& s) const;
+  /// Position (x, y) in Ground of node i (0-based) [m], as Simbody computes it.
+  Eigen::Vector2d node_position(const SimTK::State& s, int i) const;
 
   double period() const { return 2 * SimTK::Pi / Omega_; }
 
@@ -70,6 +72,7 @@ class NodeBodySliderCrank {
   SimTK::GeneralForceSubsystem forces_;
   /// For each independent dof: its mobilizer and which of its q's.
   std::vector<std::pair<SimTK::MobilizedBodyIndex, int>> dof_q_;
+  std::vector<SimTK::MobilizedBodyIndex> nodes_;
   SimTK::State initial_;
 };
 
