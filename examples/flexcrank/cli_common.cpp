@@ -198,6 +198,15 @@ Json amplitude_json(const hb::PeriodicSolution& s) {
   return j;
 }
 
+void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived) {
+  j["dofs"] = x.names;
+  j["coefficients"] = solution_json(x);
+  j["amplitude"] = amplitude_json(x);
+  j["derived"] = Json{{"dofs", derived.names},
+                      {"coefficients", solution_json(derived)},
+                      {"amplitude", amplitude_json(derived)}};
+}
+
 void require_ok(const hb::SteadyState& s) {
   const std::string w = model::format_number(s.Omega);
   switch (s.hb.status) {

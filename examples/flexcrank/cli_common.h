@@ -59,6 +59,8 @@ void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb
 Json model_json(const model::MechanismSpec& s);
 Json solution_json(const hb::PeriodicSolution& s);  // {"rows", "values"}
 Json amplitude_json(const hb::PeriodicSolution& s);
+/// The keys dofs, coefficients, amplitude and derived of a steady state.
+void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived);
 
 /// Throws NumericalFailure unless the steady state is usable.
 void require_ok(const hb::SteadyState& s);

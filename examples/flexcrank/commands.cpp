@@ -101,12 +101,7 @@ Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions&
   mj["kinematics"] = mechanism::to_string(so.kinematics);
   mj["harmonics"] = solver.harmonics();
   j["model"] = mj;
-  j["dofs"] = s.hb.solution.names;
-  j["coefficients"] = solution_json(s.hb.solution);
-  j["amplitude"] = amplitude_json(s.hb.solution);
-  j["derived"] = Json{{"dofs", s.derived.names},
-                      {"coefficients", solution_json(s.derived)},
-                      {"amplitude", amplitude_json(s.derived)}};
+  add_steady_state_json(j, s.hb.solution, s.derived);
   j["mid_node"] = solver.model().mid_node() + 1;
   if (s.has_floquet) {
     j["floquet_max_multiplier"] = s.floquet.max_multiplier;
@@ -407,12 +402,11 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   simbody::TimeDomainOptions to;
   if (!w.integrator.empty()) {
     bool known = false;
-    std::string list;
-    for (const char* n : simbody::kIntegrators) {
-      known = known || w.integrator == n;
-      list += (list.empty() ? "" : "|") + std::string(n);
+    for (const char* n : simbody::kIntegrators) known = known || w.integrator == n;
+    if (!known) {
+      throw model::InputError("option --integrator: expected " + simbody::integrator_names("|") + ", got '" +
+                              w.integrator + "'");
     }
-    if (!known) throw model::InputError("option --integrator: expected " + list + ", got '" + w.integrator + "'");
     to.integrator = w.integrator;
   }
   if (!w.steady.empty() && w.steady != "periods") {
@@ -486,12 +480,7 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     mj["kinematics"] = "exact";
     mj["harmonics"] = to.harmonics;
     j["model"] = mj;
-    j["dofs"] = r.steady.names;
-    j["coefficients"] = solution_json(r.steady);
-    j["amplitude"] = amplitude_json(r.steady);
-    j["derived"] = Json{{"dofs", derived.names},
-                        {"coefficients", solution_json(derived)},
-                        {"amplitude", amplitude_json(derived)}};
+    add_steady_state_json(j, r.steady, derived);
     j["stats"] = Json{{"steps_taken", r.stats.steps_taken},
                       {"steps_attempted", r.stats.steps_attempted},
                       {"realizations", r.stats.realizations},
@@ -609,7 +598,7 @@ void register_simulate(CLI::App& app) {
   add_common(c, *o, false);
   c->add_option("--periods", w->periods, "integrate exactly this many periods (default: until converged)");
   c->add_option("--steady", w->steady, "periods (shooting: not yet)");
-  c->add_option("--integrator", w->integrator, "rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler (default cpodes)");
+  c->add_option("--integrator", w->integrator, simbody::integrator_names("|") + " (default cpodes)");
   c->add_option("--accuracy", w->accuracy, "integrator accuracy (default 1e-9)");
   c->add_option("--fixed-step", w->fixed_step, "fixed step size [s] (no error control)");
   c->add_option("--max-cpu", w->max_cpu, "CPU-time cap [s] (default 60)");

@@ -23,6 +23,12 @@ double coefficient_decay_rate(double lambda) {
   return lambda / (1.0 + std::sqrt(1.0 - lambda * lambda));
 }
 
+int alias_free_samples(double lambda, int J, int minimum) {
+  const double rho = coefficient_decay_rate(lambda);
+  const int margin = static_cast<int>(std::ceil(std::log(1e-17) / std::log(rho))) + 1;
+  return next_power_of_two(std::max({minimum, 2 * J + 2, J + margin}));
+}
+
 int default_harmonics(double lambda, double tolerance) {
   const double rho = coefficient_decay_rate(lambda);
   if (!(rho > 0 && rho < 1) || !(tolerance > 0 && tolerance < 1)) return 64;
@@ -86,10 +92,7 @@ HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinemati
   // Coefficient harmonics needed: |k - m| <= 2H (exact); 1 (linear: the
   // first-order coefficients are c + d cos(theta) + e sin(theta)).
   J_ = k == Kinematics::linear ? 1 : 2 * H_;
-  // Samples: no aliasing onto j <= J above 1e-17 relative (rho^(n - J)).
-  const double rho = coefficient_decay_rate(model.kinematics().lambda());
-  const int margin = static_cast<int>(std::ceil(std::log(1e-17) / std::log(rho))) + 1;
-  samples_ = next_power_of_two(std::max({16, 2 * J_ + 2, J_ + margin}));
+  samples_ = alias_free_samples(model.kinematics().lambda(), J_, 16);
 
   // Sample every scalar coefficient once and transform it.
   std::vector<mechanism::KinematicScalars> s(static_cast<size_t>(samples_));

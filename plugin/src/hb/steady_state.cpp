@@ -11,9 +11,10 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   const int n_nodes = model.mesh().nodes();
   std::vector<std::string> names = {"v_" + std::to_string(n_nodes), "D_B"};
   const int tip = model.dofs().tip_u;
-  const double rho = coefficient_decay_rate(model.kinematics().lambda());
-  const int margin = static_cast<int>(std::ceil(std::log(1e-17) / std::log(rho))) + 1;
-  const int n = next_power_of_two(std::max(64, 2 * H + 1 + margin));
+  // The products tan(phi) u and u / cos(phi) have the kinematics' series
+  // shifted by up to H: alias-free onto harmonics <= H needs n >= 2H + margin,
+  // i.e. J = 2H.
+  const int n = alias_free_samples(model.kinematics().lambda(), 2 * H, 64);
   Eigen::MatrixXd samples = Eigen::MatrixXd::Zero(n, 2);
   if (tip >= 0) {
     for (int i = 0; i < n; ++i) {

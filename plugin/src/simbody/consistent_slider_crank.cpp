@@ -90,40 +90,21 @@ class CarrierSliderEnd : public Constraint::Custom::Implementation {
 
   void calcPositionErrors(const State& s, const Array_<Transform, ConstrainedBodyIndex>&,
                           const Array_<Real, ConstrainedQIndex>& q, Array_<Real>& perr) const override {
-    double u = 0, v = 0;
-    for (size_t j = 0; j < cm_.size(); ++j) {
-      const double pj = getOneQ(s, q, cm_[j], kQ);
-      u += au_[j] * pj;
-      v += av_[j] * pj;
-    }
+    const auto [u, v] = end_values([&](size_t j) { return getOneQ(s, q, cm_[j], kQ); });
     perr[0] = slider_end_errors(u, v, 0, 0, 0, 0, motion(s).phi, 0, 0).perr;
   }
   void calcPositionDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
                              const Array_<Real, ConstrainedQIndex>& qd, Array_<Real>& pverr) const override {
-    double u = 0, v = 0, ud = 0, vd = 0;
-    for (size_t j = 0; j < cm_.size(); ++j) {
-      const double pj = getOneQFromState(s, cm_[j], kQ), pdj = getOneQDot(s, qd, cm_[j], kQ);
-      u += au_[j] * pj;
-      v += av_[j] * pj;
-      ud += au_[j] * pdj;
-      vd += av_[j] * pdj;
-    }
+    const auto [u, v] = end_values([&](size_t j) { return getOneQFromState(s, cm_[j], kQ); });
+    const auto [ud, vd] = end_values([&](size_t j) { return getOneQDot(s, qd, cm_[j], kQ); });
     const mechanism::RigidMotion m = motion(s);
     pverr[0] = slider_end_errors(u, v, ud, vd, 0, 0, m.phi, Omega_ * m.phi1, 0).pverr;
   }
   void calcPositionDotDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
                                 const Array_<Real, ConstrainedQIndex>& qdd, Array_<Real>& paerr) const override {
-    double u = 0, v = 0, ud = 0, vd = 0, udd = 0, vdd = 0;
-    for (size_t j = 0; j < cm_.size(); ++j) {
-      const double pj = getOneQFromState(s, cm_[j], kQ), pdj = getOneQDotFromState(s, cm_[j], kQ);
-      const double pddj = getOneQDotDot(s, qdd, cm_[j], kQ);
-      u += au_[j] * pj;
-      v += av_[j] * pj;
-      ud += au_[j] * pdj;
-      vd += av_[j] * pdj;
-      udd += au_[j] * pddj;
-      vdd += av_[j] * pddj;
-    }
+    const auto [u, v] = end_values([&](size_t j) { return getOneQFromState(s, cm_[j], kQ); });
+    const auto [ud, vd] = end_values([&](size_t j) { return getOneQDotFromState(s, cm_[j], kQ); });
+    const auto [udd, vdd] = end_values([&](size_t j) { return getOneQDotDot(s, qdd, cm_[j], kQ); });
     const mechanism::RigidMotion m = motion(s);
     paerr[0] = slider_end_errors(u, v, ud, vd, udd, vdd, m.phi, Omega_ * m.phi1, Omega_ * Omega_ * m.phi2).paerr;
   }
@@ -138,6 +119,17 @@ class CarrierSliderEnd : public Constraint::Custom::Implementation {
 
  private:
   inline static const MobilizerQIndex kQ{0};
+  // (a_u . x, a_v . x) for x_j = carrier(j): u_B, v_B or their derivatives.
+  template <class Carrier>
+  std::pair<double, double> end_values(Carrier carrier) const {
+    double u = 0, v = 0;
+    for (size_t j = 0; j < cm_.size(); ++j) {
+      const double x = carrier(j);
+      u += au_[j] * x;
+      v += av_[j] * x;
+    }
+    return {u, v};
+  }
   mechanism::RigidMotion motion(const State& s) const { return k_.exact(Omega_ * s.getTime()); }
   mechanism::SliderCrankKinematics k_;
   double Omega_;

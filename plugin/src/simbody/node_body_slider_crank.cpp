@@ -146,28 +146,25 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
     // Only Izz acts in the plane; Ixx = Iyy = Izz keeps the inertia valid.
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
     const Transform X_PF(Vec3(mesh.node_position(i), 0, 0));
-    if (i == n && slider) {
+    const bool planar = !end || (i == n && slider);
+    if (planar) {
       MobilizedBody::Planar node(frame, X_PF, body, Transform());
       nodes_.push_back(node.getMobilizedBodyIndex());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
       slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
-      if (constraint == SliderEndConstraint::custom) {
-        Constraint::Custom(new SliderEnd(matter_, node, model.kinematics(), Omega));
-      } else {
-        // B's origin stays in Ground's plane y = 0 (normal +Y, height 0).
-        Constraint::PointInPlane(matter_.Ground(), UnitVec3(0, 1, 0), 0, node, Vec3(0));
+      if (i == n) {
+        if (constraint == SliderEndConstraint::custom) {
+          Constraint::Custom(new SliderEnd(matter_, node, model.kinematics(), Omega));
+        } else {
+          // B's origin stays in Ground's plane y = 0 (normal +Y, height 0).
+          Constraint::PointInPlane(matter_.Ground(), UnitVec3(0, 1, 0), 0, node, Vec3(0));
+        }
       }
-    } else if (end) {
+    } else {
       MobilizedBody::Pin node(frame, X_PF, body, Transform());
       nodes_.push_back(node.getMobilizedBodyIndex());
       slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
-    } else {
-      MobilizedBody::Planar node(frame, X_PF, body, Transform());
-      nodes_.push_back(node.getMobilizedBodyIndex());
-      slots.push_back({node.getMobilizedBodyIndex(), 0, fe::RodMesh::psi(i)});
-      slots.push_back({node.getMobilizedBodyIndex(), 1, fe::RodMesh::u(i)});
-      slots.push_back({node.getMobilizedBodyIndex(), 2, fe::RodMesh::v(i)});
     }
   }
   // Map the independent dofs (model order) to the mobilizer q's.

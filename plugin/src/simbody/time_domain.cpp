@@ -133,6 +133,12 @@ TimeDomainResult run(const Representation& rep, const mechanism::PeriodicModel& 
 
 }  // namespace
 
+std::string integrator_names(const char* sep) {
+  std::string list;
+  for (const char* n : kIntegrators) list += (list.empty() ? "" : sep) + std::string(n);
+  return list;
+}
+
 const char* to_string(TimeDomainResult::Status s) {
   using Status = TimeDomainResult::Status;
   switch (s) {
@@ -152,9 +158,8 @@ TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model,
   bool known = false;
   for (const char* n : kIntegrators) known = known || o.integrator == n;
   if (!known) {
-    std::string list;
-    for (const char* n : kIntegrators) list += (list.empty() ? "" : ", ") + std::string(n);
-    throw std::invalid_argument("expected an integrator among " + list + ", got '" + o.integrator + "'");
+    throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" +
+                                o.integrator + "'");
   }
   if (model.options().mass == fe::MassModel::lumped) {
     const NodeBodySliderCrank rep(model, Omega);

@@ -37,6 +37,11 @@ namespace flexcrank::hb {
 /// kinematics' Fourier series (tan(phi) ~ sum rho^k sin(k theta)).
 double coefficient_decay_rate(double lambda);
 
+/// Samples per period (a power of two, at least `minimum` and > 2 J) such
+/// that aliasing onto harmonics <= J of the exact kinematics' series
+/// (decaying like rho^k) stays below 1e-17 relative: rho^(n - J) <= 1e-17.
+int alias_free_samples(double lambda, int J, int minimum);
+
 /// Truncation tolerance of the default number of harmonics.
 inline constexpr double kDefaultHarmonicTolerance = 1e-12;
 

@@ -20,6 +20,9 @@ namespace flexcrank::simbody {
 inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3", "rk-feldberg", "rk2", "cpodes",
                                                "verlet", "semi-explicit-euler2", "explicit-euler"};
 
+/// The names of kIntegrators joined by sep.
+std::string integrator_names(const char* sep);
+
 struct TimeDomainOptions {
   std::string integrator = "cpodes";
   double accuracy = 1e-9;       ///< integrator accuracy (relative)
