@@ -226,6 +226,9 @@ void parallel_for(int n, Fn fn) {
 }
 
 void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w) {
+  if (!o.omega.empty()) {
+    throw model::InputError("option --omega conflicts with --omega-min/--omega-max: a sweep sets the crank speeds");
+  }
   model::MechanismSpec base = load_with_overrides(o);
   const hb::SteadyStateOptions so = steady_options(h, base);
   const double w0 = parse_double("--omega-min", w.omega_min);
@@ -429,6 +432,12 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     }
     return v;
   };
+  if (!w.fixed_step.empty() && !w.accuracy.empty()) {
+    throw model::InputError("options --fixed-step and --accuracy conflict: a fixed step has no error control");
+  }
+  if (!w.periods.empty() && !w.tolerance.empty()) {
+    throw model::InputError("options --periods and --tolerance conflict: give a period count or a tolerance");
+  }
   if (!w.accuracy.empty()) to.accuracy = positive("--accuracy", w.accuracy, 0.1);
   if (!w.fixed_step.empty()) to.fixed_step = positive("--fixed-step", w.fixed_step, 1.0);
   if (!w.max_cpu.empty()) to.max_cpu_s = positive("--max-cpu", w.max_cpu, 1e6);

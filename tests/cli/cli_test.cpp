@@ -137,9 +137,56 @@ struct BadArgs {
   std::string args, message;
 };
 
-TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
-  const std::string M = kModel;
+// Bad model files for the table below: name -> text.
+std::string write_model(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::string model_with(const std::string& from, const std::string& to) {
+  std::string s = slurp(kModel);
+  const size_t p = s.find(from);
+  if (p == std::string::npos) ADD_FAILURE() << "bundled model lacks " << from;
+  else s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(Cli, BadInputsGetOneLineAndStatus2) {
+  // One table of bad inputs through the executable (issue 5): each gets its
+  // exact one-line message on stderr, exit status 2, nothing on stdout and
+  // no output file. Model-file cases are files written here; the loader's
+  // own table (tests/model) covers more of them.
+  const std::string M = kModel, dir = temp_dir();
+  const std::string nested = [] {
+    std::string x;
+    for (int i = 0; i < 100; ++i) x += "<x>";
+    for (int i = 0; i < 100; ++i) x += "</x>";
+    return x;
+  }();
+  const std::string F = dir + "/";
+  const std::string flex_line = ": line 25: <flexible>: ";
+  struct File { const char* name; std::string text; };
+  const File files[] = {
+      {"not_xml.urdf", "this is not a model"},
+      {"dtd.urdf", "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY big \"aaaa\">]>\n<robot name=\"x\">&big;</robot>\n"},
+      {"nested.urdf", model_with("<link name=\"world\"/>", "<link name=\"world\"/>" + nested)},
+      {"huge.urdf", model_with("density=\"7747.96\"", "density=\"" + std::string(200000, '7') + "\"")},
+      {"latin1.urdf", model_with("Fung & Chen", "Fung \xe9 Chen")},
+      {"e308.urdf", model_with("youngs_modulus=\"2.0684e11\"", "youngs_modulus=\"1e308\"")},
+      {"e-308.urdf", model_with("area=\"1.6129e-4\"", "area=\"1e-308\"")},
+      {"negdamp.urdf", model_with("rayleigh_alpha=\"0.002\"", "rayleigh_alpha=\"-0.002\"")},
+      {"nan.urdf", model_with("density=\"7747.96\"", "density=\"NaN\"")},
+      {"noE.urdf", model_with("youngs_modulus=\"2.0684e11\"", "")},
+      {"bc.urdf", model_with("boundary=\"slider\"", "boundary=\"clamped\"")},
+      {"r_ge_L.urdf", model_with("xyz=\"0.0508 0 0\"", "xyz=\"0.254 0 0\"")},
+      {"dup.urdf", model_with("</robot>", "<loop_joint name=\"b2\" type=\"slider_end\" link=\"rod\" slider=\"slider\"/>\n</robot>")},
+  };
+  for (const File& f : files) write_model(dir, f.name, f.text);
+  const std::string out_file = F + "afile";
+  std::ofstream(out_file) << "keep";
   const BadArgs cases[] = {
+      // Options out of range or malformed.
       {"hb " + M + " --lambda 1.2", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 1.2"},
       {"hb " + M + " --lambda 0", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 0"},
       {"hb " + M + " --elements 0", "flexcrank: option --elements: expected an integer in 1..1000, got 0"},
@@ -149,6 +196,7 @@ TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
       {"hb " + M + " --omega 1e308", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got 1e+308"},
       {"hb " + M + " --damping 1", "flexcrank: option --damping: expected ALPHA,BETA, got '1'"},
       {"hb " + M + " --damping -1,0", "flexcrank: option --damping (alpha): expected finite and >= 0, got -1"},
+      {"hb " + M + " --damping 0,inf", "flexcrank: option --damping: expected a finite number, got 'inf'"},
       {"hb " + M + " --bc clamped", "flexcrank: option --bc: expected slider or pinned, got 'clamped'"},
       {"hb " + M + " --mass diagonal", "flexcrank: option --mass: expected consistent or lumped, got 'diagonal'"},
       {"hb " + M + " --kinematics fast", "flexcrank: option --kinematics: expected exact or linear, got 'fast'"},
@@ -162,21 +210,64 @@ TEST(Cli, BadArgumentsGetOneLineAndStatus2) {
       {"simulate " + M + " --steady shooting", "flexcrank: option --steady: 'shooting' is not implemented yet (use periods)"},
       {"simulate " + M + " --accuracy 0", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 0"},
       {"simulate " + M + " --periods 1", "flexcrank: option --periods: expected an integer in 2..1000000, got 1"},
+      {"simulate " + M + " --out " + dir, "flexcrank: option --out: '" + dir + "' is a directory, expected a CSV file path"},
+      {"sweep " + M + " --omega-min 100 --omega-max 50 --points 3 --out " + F + "s1",
+       "flexcrank: option --omega-max: expected a value > --omega-min = 100, got 50"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 1 --out " + F + "s2",
+       "flexcrank: option --points: expected an integer in 2..100000, got 1"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --lambda 0.2,2 --out " + F + "s3",
+       "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 2"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --bc slider,free --out " + F + "s4",
+       "flexcrank: option --bc: expected slider or pinned, got 'free'"},
+      // Conflicting options.
+      {"simulate " + M + " --fixed-step 1e-6 --accuracy 1e-6",
+       "flexcrank: options --fixed-step and --accuracy conflict: a fixed step has no error control"},
+      {"simulate " + M + " --periods 5 --tolerance 1e-6",
+       "flexcrank: options --periods and --tolerance conflict: give a period count or a tolerance"},
+      {"sweep " + M + " --omega 100 --omega-min 10 --omega-max 50 --points 3 --out " + F + "s5",
+       "flexcrank: option --omega conflicts with --omega-min/--omega-max: a sweep sets the crank speeds"},
+      // Output locations.
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --out " + out_file,
+       "flexcrank: option --out: '" + out_file + "' exists and is not a directory"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --out /proc/flexcrank_out",
+       "flexcrank: option --out: cannot create '/proc/flexcrank_out': No such file or directory"},
+      // Model paths and files.
       {"hb /nonexistent.urdf", "flexcrank: /nonexistent.urdf: cannot open model file: No such file or directory"},
       {"hb " + std::string(FLEXCRANK_MODELS_DIR), "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},
-      {"sweep " + M + " --omega-min 100 --omega-max 50 --points 3 --out /tmp/x",
-       "flexcrank: option --omega-max: expected a value > --omega-min = 100, got 50"},
-      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 1 --out /tmp/x",
-       "flexcrank: option --points: expected an integer in 2..100000, got 1"},
-      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --lambda 0.2,2 --out /tmp/x",
-       "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 2"},
+      {"hb " + F + "not_xml.urdf", "flexcrank: " + F + "not_xml.urdf: not XML: Error document empty. at line 0"},
+      {"hb " + F + "dtd.urdf", "flexcrank: " + F + "dtd.urdf: DOCTYPE declarations are refused (no DTDs or entities in model files)"},
+      {"hb " + F + "nested.urdf", "flexcrank: " + F + "nested.urdf: elements nested 101 deep (limit 64)"},
+      {"hb " + F + "huge.urdf", "flexcrank: " + F + "huge.urdf" + flex_line +
+       "density: expected a finite number, got '7777777777777777777777777777777777777777...(200000 bytes)'"},
+      {"hb " + F + "latin1.urdf", "flexcrank: " + F + "latin1.urdf: not valid UTF-8 at byte offset 52"},
+      {"hb " + F + "e308.urdf", "flexcrank: " + F + "e308.urdf" + flex_line + "youngs_modulus: expected a finite number in [1e-12, 1e15], got 1e+308"},
+      {"hb " + F + "e-308.urdf", "flexcrank: " + F + "e-308.urdf" + flex_line + "area: expected a finite number in [1e-12, 1e15], got 1e-308"},
+      {"hb " + F + "negdamp.urdf", "flexcrank: " + F + "negdamp.urdf" + flex_line + "rayleigh_alpha: expected finite and >= 0, got -0.002"},
+      {"hb " + F + "nan.urdf", "flexcrank: " + F + "nan.urdf" + flex_line + "density: expected a finite number, got 'NaN'"},
+      {"hb " + F + "noE.urdf", "flexcrank: " + F + "noE.urdf" + flex_line + "missing required attribute youngs_modulus"},
+      {"hb " + F + "bc.urdf", "flexcrank: " + F + "bc.urdf: line 54: <loop_joint>: boundary: expected slider or pinned, got 'clamped'"},
+      {"hb " + F + "r_ge_L.urdf", "flexcrank: " + F + "r_ge_L.urdf: crank/rod ratio: expected lambda = r / L in (0, 0.95], got 1"},
+      {"hb " + F + "dup.urdf", "flexcrank: " + F + "dup.urdf: line 55: <loop_joint>: duplicated element <loop_joint> (first at line 54)"},
   };
+  int count = 0;
   for (const BadArgs& c : cases) {
     const Outcome r = run(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(r.out, "") << c.args;
     EXPECT_EQ(r.err, c.message + "\n") << c.args;
+    ++count;
   }
+  EXPECT_GE(count, 40);
+  // No sweep output directory was created by any refused sweep.
+  for (const char* d : {"s1", "s2", "s3", "s4", "s5"}) EXPECT_FALSE(exists(F + d)) << d;
+  EXPECT_EQ(slurp(out_file), "keep");
+  // A crank speed inside MODEL.md's range whose period overflows: the
+  // harmonic balance is fine (static limit), Floquet is a numerical failure.
+  const Outcome tiny = run("hb " + M + " --omega 1e-308");
+  EXPECT_EQ(tiny.status, 3);
+  EXPECT_EQ(tiny.out, "");
+  EXPECT_EQ(tiny.err, "flexcrank: numerical failure: Floquet analysis needs a finite period, got T = inf s (crank speed too small)\n");
+  EXPECT_EQ(run("hb " + M + " --omega 1e-308 --stability off --json").status, 0);
   // Unknown options and missing arguments: CLI11's wording, still one line.
   for (const std::string& args : {"hb " + M + " --foo", std::string("hb"), "frobnicate " + M}) {
     const Outcome r = run(args);
@@ -258,13 +349,6 @@ TEST(Cli, SweepWritesCsvAndChartsAtomically) {
 
 TEST(Cli, FailedSweepWritesNothing) {
   const std::string dir = temp_dir();
-  // --out is an existing file.
-  const std::string file = dir + "/afile";
-  std::ofstream(file) << "keep";
-  const Outcome r = run("sweep " + kModel + " --omega-min 50 --omega-max 500 --points 3 --out " + file);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "flexcrank: option --out: '" + file + "' exists and is not a directory\n");
-  EXPECT_EQ(slurp(file), "keep");
   // A numerical failure (an undamped resonance as the first point) leaves
   // no output directory content at all.
   const std::string out = dir + "/out";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -11,6 +12,12 @@
 namespace flexcrank::hb {
 
 FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, int steps) {
+  const double T = sys.period();
+  if (!(std::isfinite(T) && T > 0)) {
+    std::ostringstream os;
+    os << "Floquet analysis needs a finite period, got T = " << T << " s (crank speed too small)";
+    throw std::runtime_error(os.str());
+  }
   const Eigen::MatrixXd Phi = monodromy(sys, steps);
   Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
   if (es.info() != Eigen::Success) throw std::runtime_error("floquet: eigenvalues failed");
