@@ -10,4 +10,6 @@ $tool sweep $model --omega-min 10 --omega-max 10000 --points 200 --lambda 0.05,0
 cp "$tmp/fig4/sweep_slider.svg" docs/figures/fig4_lambda.svg
 cp "$tmp/fig56/sweep_lambda_0.05.svg" docs/figures/fig5_slider_vs_pinned_lambda_0.05.svg
 cp "$tmp/fig56/sweep_lambda_0.2.svg" docs/figures/fig6_slider_vs_pinned_lambda_0.2.svg
+$tool stability models/fung_chen_1997.urdf --omega-min 100 --omega-max 20000 --points 60 --lambda 0.05,0.1,0.2,0.35,0.5 --out "$tmp/stab" >/dev/null
+cp "$tmp/stab/stability.svg" docs/figures/stability_map.svg
 rm -rf "$tmp"

@@ -3,7 +3,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <ctime>
 #include <cstdio>
 #include <iomanip>
@@ -591,7 +593,243 @@ void run_compare(const CommonOptions& o) {
             << " periods), hb exact " << cols[1].cpu << ", hb linear " << cols[2].cpu << "\n";
 }
 
+// ------------------------------------------------------------ stability ---
+
+// One CSV row of a stability map: the global index (its place in the full
+// grid) and the row text, kept verbatim so that merged shards are
+// byte-identical to an unsharded run.
+struct MapRow {
+  long index;
+  std::string text;
+};
+
+const char* kMapHeader = "index,bc,damping,geometric_stiffness,lambda,omega_rad_s,floquet_max_multiplier,stable\n";
+
+std::vector<std::string> csv_fields(const std::string& line) { return split_list(line); }
+
+// stability.csv and stability.svg from the complete set of rows.
+std::vector<std::string> write_stability_outputs(const std::string& dir, std::vector<MapRow> rows,
+                                                 const std::string& footnote) {
+  std::sort(rows.begin(), rows.end(), [](const MapRow& a, const MapRow& b) { return a.index < b.index; });
+  std::string csv = kMapHeader;
+  // Panels by variant (bc, damping, geometric stiffness), rows by lambda.
+  std::vector<std::string> variants;
+  std::vector<double> lambdas, omegas;
+  struct Cell { std::string variant; double lambda, omega; bool unstable; };
+  std::vector<Cell> cells;
+  for (const MapRow& r : rows) {
+    csv += r.text + "\n";
+    const std::vector<std::string> f = csv_fields(r.text);
+    const std::string v = f[1] + ", " + f[2] + " damping, geometric stiffness " + f[3];
+    if (std::find(variants.begin(), variants.end(), v) == variants.end()) variants.push_back(v);
+    const double l = std::strtod(f[4].c_str(), nullptr), w = std::strtod(f[5].c_str(), nullptr);
+    if (std::find(lambdas.begin(), lambdas.end(), l) == lambdas.end()) lambdas.push_back(l);
+    if (std::find(omegas.begin(), omegas.end(), w) == omegas.end()) omegas.push_back(w);
+    cells.push_back({v, l, w, f[7] == "false"});
+  }
+  std::sort(lambdas.begin(), lambdas.end());
+  std::sort(omegas.begin(), omegas.end());
+  std::vector<MapPanel> panels;
+  for (const std::string& v : variants) {
+    MapPanel p;
+    p.title = v;
+    p.xlabel = "crank speed Omega [rad/s]";
+    p.ylabel = "lambda";
+    p.x = omegas;
+    for (double l : lambdas) p.rows.push_back(model::format_number(l));
+    p.unstable.assign(lambdas.size(), std::vector<bool>(omegas.size(), false));
+    for (const Cell& c : cells) {
+      if (c.variant != v) continue;
+      const size_t r = static_cast<size_t>(std::find(lambdas.begin(), lambdas.end(), c.lambda) - lambdas.begin());
+      const size_t i = static_cast<size_t>(std::find(omegas.begin(), omegas.end(), c.omega) - omegas.begin());
+      p.unstable[r][i] = c.unstable;
+    }
+    panels.push_back(std::move(p));
+  }
+  const std::string csv_path = dir + "/stability.csv", svg_path = dir + "/stability.svg";
+  const std::string svg = svg_map("Floquet stability of the periodic steady state (red: largest multiplier > 1)",
+                                  panels, 2, footnote);
+  write_file_atomic(csv_path, csv);
+  write_file_atomic(svg_path, svg);
+  return {csv_path, svg_path};
+}
+
+struct StabilityOptions {
+  std::string omega_min, omega_max, points, lambdas, out, shard;
+};
+
+void run_stability(const CommonOptions& o, const StabilityOptions& w) {
+  if (!o.omega.empty()) {
+    throw model::InputError("option --omega conflicts with --omega-min/--omega-max: a map sets the crank speeds");
+  }
+  const model::MechanismSpec base = load_with_overrides(o);
+  const double w0 = parse_double("--omega-min", w.omega_min);
+  check_range("--omega-min", model::Param::Omega, w0);
+  const double w1 = parse_double("--omega-max", w.omega_max);
+  check_range("--omega-max", model::Param::Omega, w1);
+  if (!(w1 > w0)) {
+    throw model::InputError("option --omega-max: expected a value > --omega-min = " + model::format_number(w0) +
+                            ", got " + model::format_number(w1));
+  }
+  const int K = parse_int("--points", w.points);
+  if (K < 2 || K > 10000) throw model::InputError("option --points: expected an integer in 2..10000, got " + w.points);
+  std::vector<double> lambdas;
+  for (const std::string& t : w.lambdas.empty() ? std::vector<std::string>{model::format_number(base.lambda())}
+                                                : split_list(w.lambdas)) {
+    const double l = parse_double("--lambda", t);
+    check_range("--lambda", model::Param::lambda, l);
+    lambdas.push_back(l);
+  }
+  long shard = 1, shards = 1;
+  if (!w.shard.empty()) {
+    const size_t slash = w.shard.find('/');
+    const std::string a = slash == std::string::npos ? "" : w.shard.substr(0, slash);
+    const std::string b = slash == std::string::npos ? "" : w.shard.substr(slash + 1);
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    shard = std::strtol(a.c_str(), &e1, 10);
+    shards = std::strtol(b.c_str(), &e2, 10);
+    if (a.empty() || b.empty() || *e1 || *e2 || shards < 1 || shards > 100000 || shard < 1 || shard > shards) {
+      throw model::InputError("option --shard: expected K/N with 1 <= K <= N <= 100000, got '" + w.shard + "'");
+    }
+  }
+  ensure_output_dir("--out", w.out);
+
+  // The grid: variants (end, damping, geometric stiffness) x lambda x Omega,
+  // index = ((variant * lambdas) + lambda) * K + omega.
+  struct Variant {
+    fe::BoundaryCondition bc;
+    bool light, geometric;
+  };
+  std::vector<Variant> variants;
+  for (fe::BoundaryCondition bc : {fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned}) {
+    for (bool light : {false, true}) {
+      for (bool g : {false, true}) variants.push_back({bc, light, g});
+    }
+  }
+  const long L = static_cast<long>(lambdas.size());
+  const long total = static_cast<long>(variants.size()) * L * K;
+  std::vector<long> mine;
+  for (long i = shard - 1; i < total; i += shards) mine.push_back(i);
+  std::vector<MapRow> rows(mine.size());
+  Progress progress(static_cast<long>(mine.size()));
+  // One model per (variant, lambda), built once, shared by its points.
+  std::vector<std::unique_ptr<mechanism::PeriodicModel>> models(static_cast<size_t>(variants.size() * L));
+  for (long i : mine) {
+    const size_t m = static_cast<size_t>(i / K);
+    if (models[m]) continue;
+    const Variant& v = variants[m / static_cast<size_t>(L)];
+    model::MechanismSpec s = base;
+    s.bc = v.bc;
+    s.geometric_stiffness = v.geometric;
+    if (v.light) {
+      s.alpha = 0;
+      s.beta = 1e-7;
+    }
+    s.r = lambdas[m % static_cast<size_t>(L)] * s.L;
+    models[m] = std::make_unique<mechanism::PeriodicModel>(model::make_periodic_model(s));
+  }
+  parallel_for(static_cast<int>(mine.size()), [&](int j) {
+    const long i = mine[static_cast<size_t>(j)];
+    const size_t m = static_cast<size_t>(i / K);
+    const int wi = static_cast<int>(i % K);
+    const Variant& v = variants[m / static_cast<size_t>(L)];
+    const double omega = w0 * std::pow(w1 / w0, double(wi) / (K - 1));
+    const mechanism::PeriodicModelAtSpeed sys(*models[m], omega, mechanism::Kinematics::exact);
+    const hb::FloquetResult f = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(*models[m], omega));
+    if (!std::isfinite(f.max_multiplier)) {
+      throw NumericalFailure("Floquet multipliers are NaN or Inf at Omega = " + model::format_number(omega) + " rad/s");
+    }
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%ld,%s,%s,%s,%.17g,%.17g,%.17g,%s", i, fe::to_string(v.bc),
+                  v.light ? "light" : "model", v.geometric ? "on" : "off", lambdas[m % static_cast<size_t>(L)],
+                  omega, f.max_multiplier, f.stable ? "true" : "false");
+    rows[static_cast<size_t>(j)] = {i, buf};
+    progress.step();
+  });
+  std::ostringstream foot;
+  foot << base.source << ": " << base.elements << " elements, " << fe::to_string(base.mass)
+       << " mass, exact kinematics; model damping alpha=" << base.alpha << " beta=" << base.beta
+       << ", light damping alpha=0 beta=1e-7";
+  std::vector<std::string> written;
+  if (shards == 1) {
+    written = write_stability_outputs(w.out, rows, foot.str());
+  } else {
+    std::string csv = std::string("# flexcrank stability shard ") + std::to_string(shard) + "/" +
+                      std::to_string(shards) + " of " + std::to_string(total) + " points; footnote: " + foot.str() + "\n";
+    for (const MapRow& r : rows) csv += r.text + "\n";
+    const std::string path = w.out + "/stability.shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
+    write_file_atomic(path, csv);
+    written.push_back(path);
+  }
+  long unstable = 0;
+  for (const MapRow& r : rows) unstable += r.text.size() > 6 && r.text.compare(r.text.size() - 6, 6, ",false") == 0;
+  if (unstable > 0) {
+    std::cerr << "flexcrank: warning: " << unstable << " map points have an unstable steady state (stable = false)\n";
+  }
+  for (const std::string& f : written) std::cout << "wrote " << f << "\n";
+}
+
+void run_stability_merge(const std::string& dir, long shards) {
+  std::vector<MapRow> rows;
+  std::string footnote;
+  long total = -1;
+  for (long k = 1; k <= shards; ++k) {
+    const std::string path = dir + "/stability.shard-" + std::to_string(k) + "-of-" + std::to_string(shards) + ".csv";
+    std::ifstream in(path);
+    if (!in) throw model::InputError("stability-merge: missing shard " + path);
+    std::string line;
+    std::getline(in, line);
+    const size_t of = line.find(" of "), pts = line.find(" points; footnote: ");
+    if (line.rfind("# flexcrank stability shard ", 0) != 0 || of == std::string::npos || pts == std::string::npos) {
+      throw model::InputError("stability-merge: " + path + ": not a flexcrank stability shard");
+    }
+    const long t = std::strtol(line.c_str() + of + 4, nullptr, 10);
+    if (total >= 0 && t != total) throw model::InputError("stability-merge: " + path + ": shards of different maps");
+    total = t;
+    footnote = line.substr(pts + 19);
+    while (std::getline(in, line)) {
+      if (!line.empty()) rows.push_back({std::strtol(line.c_str(), nullptr, 10), line});
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const MapRow& a, const MapRow& b) { return a.index < b.index; });
+  for (long i = 0; i < static_cast<long>(rows.size()); ++i) {
+    if (rows[static_cast<size_t>(i)].index != i) {
+      throw model::InputError("stability-merge: point " + std::to_string(i) + " is missing or duplicated");
+    }
+  }
+  if (static_cast<long>(rows.size()) != total) {
+    throw model::InputError("stability-merge: expected " + std::to_string(total) + " points, got " +
+                            std::to_string(rows.size()));
+  }
+  for (const std::string& f : write_stability_outputs(dir, rows, footnote)) std::cout << "wrote " << f << "\n";
+}
+
 }  // namespace
+
+void register_stability(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto w = std::make_shared<StabilityOptions>();
+  CLI::App* c = app.add_subcommand("stability", "Floquet stability map over crank speed and lambda: both ends, model and light damping, geometric stiffness off and on");
+  add_common(c, *o, true);
+  c->add_option("--omega-min", w->omega_min, "lowest crank speed [rad/s]")->required();
+  c->add_option("--omega-max", w->omega_max, "highest crank speed [rad/s]")->required();
+  c->add_option("--points", w->points, "log-spaced crank speeds (2..10000)")->required();
+  c->add_option("--lambda", w->lambdas, "comma-separated crank/rod ratios (default: the model's)");
+  c->add_option("--shard", w->shard, "K/N: compute every N-th point from the K-th; merge with stability-merge");
+  c->add_option("--out", w->out, "output directory")->required();
+  c->callback([o, w] { run_stability(*o, *w); });
+  auto dir = std::make_shared<std::string>();
+  auto n = std::make_shared<std::string>();
+  CLI::App* m = app.add_subcommand("stability-merge", "merge the N shards of a stability map in DIR");
+  m->add_option("DIR", *dir, "directory holding stability.shard-K-of-N.csv")->required();
+  m->add_option("--shards", *n, "N")->required();
+  m->callback([dir, n] {
+    const int N = parse_int("--shards", *n);
+    if (N < 1 || N > 100000) throw model::InputError("option --shards: expected an integer in 1..100000, got " + *n);
+    run_stability_merge(*dir, N);
+  });
+}
 
 void register_compare(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();

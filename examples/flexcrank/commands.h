@@ -11,5 +11,6 @@ void register_hb(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
+void register_stability(CLI::App& app);
 
 }  // namespace flexcrank::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   register_sweep(app);
   register_simulate(app);
   register_compare(app);
+  register_stability(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

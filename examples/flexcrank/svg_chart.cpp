@@ -157,4 +157,52 @@ std::string svg_chart(const std::string& title, const std::vector<Panel>& panels
   return s.str();
 }
 
+std::string svg_map(const std::string& title, const std::vector<MapPanel>& panels, int columns,
+                    const std::string& footnote) {
+  const int pw = 420, ph = 200, ml = 70, mr = 15, mt = 30, mb = 45;
+  const int cols = std::max(1, std::min(columns, static_cast<int>(panels.size())));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  const int W = cols * pw, Hh = rows * ph + 60;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << Hh
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title) << "</text>\n";
+  for (size_t p = 0; p < panels.size(); ++p) {
+    const MapPanel& P = panels[p];
+    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
+    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
+    const double x0 = ox + ml, x1 = ox + pw - mr, y0 = oy + ph - mb, y1 = oy + mt;
+    const Axis ax = make_axis(true, P.x);
+    const size_t nr = std::max<size_t>(1, P.rows.size());
+    const double rh = (y0 - y1) / static_cast<double>(nr);
+    for (size_t r = 0; r < P.rows.size(); ++r) {
+      const double top = y0 - (static_cast<double>(r) + 1) * rh;
+      for (size_t i = 0; i < P.x.size(); ++i) {
+        // Cell edges at the geometric midpoints between neighbours.
+        const double lo = i == 0 ? P.x[0] * P.x[0] / P.x[std::min<size_t>(1, P.x.size() - 1)] : P.x[i - 1];
+        const double hi = i + 1 < P.x.size() ? P.x[i + 1] : P.x[i] * P.x[i] / lo;
+        const double a = ax.map(std::sqrt(lo * P.x[i]), x0, x1), b = ax.map(std::sqrt(P.x[i] * hi), x0, x1);
+        const bool bad = r < P.unstable.size() && i < P.unstable[r].size() && P.unstable[r][i];
+        s << "<rect x=\"" << std::clamp(a, x0, x1) << "\" y=\"" << top << "\" width=\""
+          << std::max(0.5, std::clamp(b, x0, x1) - std::clamp(a, x0, x1)) << "\" height=\"" << rh
+          << "\" fill=\"" << (bad ? "#d62728" : "#e8f4e8") << "\"/>\n";
+      }
+      s << "<text x=\"" << x0 - 4 << "\" y=\"" << top + rh / 2 + 4 << "\" text-anchor=\"end\">" << esc(P.rows[r])
+        << "</text>\n";
+    }
+    s << "<rect x=\"" << x0 << "\" y=\"" << y1 << "\" width=\"" << x1 - x0 << "\" height=\"" << y0 - y1
+      << "\" fill=\"none\" stroke=\"black\"/>\n";
+    for (double t : ticks(ax)) {
+      const double X = ax.map(t, x0, x1);
+      s << "<text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(t) << "</text>\n";
+    }
+    s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
+      << esc(P.title) << "</text>\n<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32
+      << "\" text-anchor=\"middle\">" << esc(P.xlabel) << "</text>\n<text transform=\"translate(" << ox + 14 << ","
+      << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
+  }
+  s << "<text x=\"10\" y=\"" << Hh - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  return s.str();
+}
+
 }  // namespace flexcrank::cli

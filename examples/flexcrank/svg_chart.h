@@ -22,6 +22,17 @@ struct Panel {
   std::string shaded_label = "unstable";
 };
 
+/// A stability map panel: rows (e.g. lambda values) against log-spaced x
+/// (crank speed); cell (row, i) is unstable[row][i].
+struct MapPanel {
+  std::string title, xlabel, ylabel;
+  std::vector<double> x;                   ///< cell centres, ascending, > 0
+  std::vector<std::string> rows;           ///< row labels, bottom to top
+  std::vector<std::vector<bool>> unstable; ///< [row][i]
+};
+std::string svg_map(const std::string& title, const std::vector<MapPanel>& panels, int columns,
+                    const std::string& footnote);
+
 /// The panels on a grid of `columns`, with a title and a footnote line.
 std::string svg_chart(const std::string& title, const std::vector<Panel>& panels, int columns,
                       const std::string& footnote);

@@ -332,6 +332,46 @@ TEST(Cli, CompareShowsTheThreeMethods) {
   EXPECT_GT(std::abs(m["hb linear"]["relative_to_hb_exact"]["v_3"].get<double>()), 0.05);
 }
 
+TEST(Cli, StabilityMapShardsMergeToTheUnshardedResultExactly) {
+  const std::string dir = temp_dir(), whole = dir + "/whole", parts = dir + "/parts";
+  const std::string grid = " --omega-min 500 --omega-max 20000 --points 5 --lambda 0.2,0.5 ";
+  ASSERT_EQ(run("stability " + kModel + grid + "--out " + whole).status, 0);
+  for (int k = 1; k <= 3; ++k) {
+    const Outcome r = run("stability " + kModel + grid + "--shard " + std::to_string(k) + "/3 --out " + parts);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_FALSE(exists(parts + "/stability.csv"));
+  ASSERT_EQ(run("stability-merge " + parts + " --shards 3").status, 0);
+  const std::string a = slurp(whole + "/stability.csv"), b = slurp(parts + "/stability.csv");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(slurp(whole + "/stability.svg"), slurp(parts + "/stability.svg"));
+  EXPECT_EQ(lines(a), 1 + 8 * 2 * 5);  // header + variants x lambdas x speeds
+  // Physics (MODEL.md): without geometric stiffness the exact model loses
+  // stability at high speed (centrifugal softening); with it the thin rod
+  // buckles dynamically above ~10^3 rad/s; at 500 rad/s all is stable.
+  auto stable = [&](const std::string& variant, const std::string& lambda, const std::string& omega) {
+    for (size_t p = a.find(variant); p != std::string::npos; p = a.find(variant, p + 1)) {
+      const std::string line = a.substr(a.rfind('\n', p) + 1, a.find('\n', p) - a.rfind('\n', p) - 1);
+      if (line.find("," + lambda + ",") != std::string::npos && line.find("," + omega) != std::string::npos) {
+        return line.substr(line.rfind(',') + 1) == "true";
+      }
+    }
+    ADD_FAILURE() << "no row " << variant << " " << lambda << " " << omega;
+    return false;
+  };
+  EXPECT_TRUE(stable("slider,model,off", "0.20000000000000001", "500,"));
+  EXPECT_FALSE(stable("slider,model,off", "0.20000000000000001", "20000,"));
+  EXPECT_FALSE(stable("slider,light,on", "0.20000000000000001", "1257.4"));
+  EXPECT_TRUE(stable("pinned,light,on", "0.20000000000000001", "500,"));
+  // Bad shards.
+  const Outcome bad = run("stability " + kModel + grid + "--shard 4/3 --out " + parts);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "flexcrank: option --shard: expected K/N with 1 <= K <= N <= 100000, got '4/3'\n");
+  const Outcome missing = run("stability-merge " + parts + " --shards 4");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(missing.err, "flexcrank: stability-merge: missing shard " + parts + "/stability.shard-1-of-4.csv\n");
+}
+
 TEST(Cli, SweepWritesCsvAndChartsAtomically) {
   const std::string dir = temp_dir() + "/sweep";
   const Outcome r = run("sweep " + kLight + " --omega-min 50 --omega-max 5000 --points 40 --lambda 0.05,0.2 --bc slider,pinned --out " + dir);
