@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "analytic/mathieu.h"
+#include <Eigen/Eigenvalues>
+
 #include "flexcrank/hb/floquet.h"
+#include "flexcrank/hb/radau.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/model_loader.h"
 
@@ -72,6 +75,28 @@ TEST(Floquet, MechanismFundamentalDecaysAtItsModalDamping) {
       floquet(mechanism::PeriodicModelAtSpeed(m, s.Omega, mechanism::Kinematics::exact).homogeneous());
   EXPECT_TRUE(f.converged);
   EXPECT_NEAR(f.exponent / (-s.beta * w1 * w1 / 2), 1.0, 0.01);
+}
+
+TEST(Floquet, MonodromyWhoseRealSchurFailsStillGetsMultipliers) {
+  // Eigen's real QR iteration does not converge on this monodromy matrix
+  // (found by a stability map); the complex Schur fallback answers, and the
+  // answer agrees with the neighbouring speeds' (no jump in max |mu|).
+  model::MechanismSpec s = light();
+  s.bc = fe::BoundaryCondition::pinned;
+  s.r = 0.05 * s.L;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const double W = 100 * std::pow(200.0, 46 / 59.0);  // 6223.3 rad/s
+  const mechanism::PeriodicModelAtSpeed sys(m, W, mechanism::Kinematics::exact);
+  // Precondition: the real solver fails on the first monodromy of the step
+  // doubling (the initial step count).
+  const int steps = default_floquet_steps(m, W);
+  Eigen::EigenSolver<Eigen::MatrixXd> real(monodromy(sys.homogeneous(), steps), false);
+  ASSERT_NE(real.info(), Eigen::Success) << "this matrix no longer exercises the fallback";
+  const FloquetResult f = floquet(sys.homogeneous(), steps);
+  EXPECT_TRUE(std::isfinite(f.max_multiplier));
+  const mechanism::PeriodicModelAtSpeed near(m, W * 1.001, mechanism::Kinematics::exact);
+  const FloquetResult g = floquet(near.homogeneous(), default_floquet_steps(m, W * 1.001));
+  EXPECT_NEAR(f.max_multiplier / g.max_multiplier, 1.0, 0.05);
 }
 
 TEST(Floquet, DynamicBucklingIsFlaggedUnstable) {

@@ -19,11 +19,21 @@ FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, in
     throw std::runtime_error(os.str());
   }
   const Eigen::MatrixXd Phi = monodromy(sys, steps);
-  Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
-  if (es.info() != Eigen::Success) throw std::runtime_error("floquet: eigenvalues failed");
   FloquetResult r;
   r.steps = steps;
-  r.multipliers = es.eigenvalues();
+  // The real Schur QR iteration occasionally fails to converge on a
+  // monodromy matrix (seen: pinned, light damping, lambda 0.05, 6223 rad/s);
+  // the complex Schur form is the fallback.
+  Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
+  if (es.info() == Eigen::Success) {
+    r.multipliers = es.eigenvalues();
+  } else {
+    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> ces(Phi.cast<std::complex<double>>(), false);
+    if (ces.info() != Eigen::Success) {
+      throw std::runtime_error("floquet: the eigenvalues of the monodromy matrix did not converge");
+    }
+    r.multipliers = ces.eigenvalues();
+  }
   r.max_multiplier = r.multipliers.cwiseAbs().maxCoeff();
   r.exponent = std::log(r.max_multiplier) / sys.period();
   r.stable = r.max_multiplier < 1.0;
