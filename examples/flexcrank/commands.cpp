@@ -164,6 +164,54 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   }
 }
 
+// --omega conflicts with the --omega-min/--omega-max of sweep and stability.
+void refuse_single_omega(const CommonOptions& o, const char* what) {
+  if (!o.omega.empty()) {
+    throw model::InputError(std::string("option --omega conflicts with --omega-min/--omega-max: a ") + what +
+                            " sets the crank speeds");
+  }
+}
+
+// Log-spaced crank speeds from --omega-min, --omega-max and --points (2 ..
+// max_points), shared by sweep and stability.
+struct SpeedGrid {
+  double w0, w1;
+  int K;
+  std::vector<double> omegas;
+};
+
+SpeedGrid parse_speed_grid(const std::string& omega_min, const std::string& omega_max, const std::string& points,
+                           int max_points) {
+  SpeedGrid g;
+  g.w0 = parse_double("--omega-min", omega_min);
+  check_range("--omega-min", model::Param::Omega, g.w0);
+  g.w1 = parse_double("--omega-max", omega_max);
+  check_range("--omega-max", model::Param::Omega, g.w1);
+  if (!(g.w1 > g.w0)) {
+    throw model::InputError("option --omega-max: expected a value > --omega-min = " + model::format_number(g.w0) +
+                            ", got " + model::format_number(g.w1));
+  }
+  g.K = parse_int("--points", points);
+  if (g.K < 2 || g.K > max_points) {
+    throw model::InputError("option --points: expected an integer in 2.." + std::to_string(max_points) + ", got " +
+                            points);
+  }
+  for (int i = 0; i < g.K; ++i) g.omegas.push_back(g.w0 * std::pow(g.w1 / g.w0, double(i) / (g.K - 1)));
+  return g;
+}
+
+// The --lambda list (default: the model's own lambda).
+std::vector<double> parse_lambdas(const std::string& text, const model::MechanismSpec& base) {
+  if (text.empty()) return {base.lambda()};
+  std::vector<double> lambdas;
+  for (const std::string& t : split_list(text)) {
+    const double l = parse_double("--lambda", t);
+    check_range("--lambda", model::Param::lambda, l);
+    lambdas.push_back(l);
+  }
+  return lambdas;
+}
+
 // ---------------------------------------------------------------- sweep ---
 
 struct SweepOptions {
@@ -228,33 +276,13 @@ void parallel_for(int n, Fn fn) {
 }
 
 void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w) {
-  if (!o.omega.empty()) {
-    throw model::InputError("option --omega conflicts with --omega-min/--omega-max: a sweep sets the crank speeds");
-  }
+  refuse_single_omega(o, "sweep");
   model::MechanismSpec base = load_with_overrides(o);
   const hb::SteadyStateOptions so = steady_options(h, base);
-  const double w0 = parse_double("--omega-min", w.omega_min);
-  check_range("--omega-min", model::Param::Omega, w0);
-  const double w1 = parse_double("--omega-max", w.omega_max);
-  check_range("--omega-max", model::Param::Omega, w1);
-  if (!(w1 > w0)) {
-    throw model::InputError("option --omega-max: expected a value > --omega-min = " +
-                            model::format_number(w0) + ", got " + model::format_number(w1));
-  }
-  const int K = parse_int("--points", w.points);
-  if (K < 2 || K > 100000) {
-    throw model::InputError("option --points: expected an integer in 2..100000, got " + w.points);
-  }
-  std::vector<double> lambdas;
-  if (w.lambdas.empty()) {
-    lambdas.push_back(base.lambda());
-  } else {
-    for (const std::string& t : split_list(w.lambdas)) {
-      const double l = parse_double("--lambda", t);
-      check_range("--lambda", model::Param::lambda, l);
-      lambdas.push_back(l);
-    }
-  }
+  const SpeedGrid grid = parse_speed_grid(w.omega_min, w.omega_max, w.points, 100000);
+  const int K = grid.K;
+  const double half_cell = std::pow(grid.w1 / grid.w0, 0.5 / (K - 1));  // shading around a point
+  const std::vector<double> lambdas = parse_lambdas(w.lambdas, base);
   std::vector<fe::BoundaryCondition> bcs;
   if (w.bcs.empty()) {
     bcs.push_back(base.bc);
@@ -271,8 +299,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   }
   ensure_output_dir("--out", w.out);
 
-  std::vector<double> omegas(static_cast<size_t>(K));
-  for (int i = 0; i < K; ++i) omegas[static_cast<size_t>(i)] = w0 * std::pow(w1 / w0, double(i) / (K - 1));
+  const std::vector<double>& omegas = grid.omegas;
 
   // Compute everything before writing anything: a failure leaves no output.
   std::vector<SweepCase> cases;
@@ -352,7 +379,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
         for (const hb::SteadyState& pt : c->points) {
           s.x.push_back(pt.Omega);
           s.y.push_back(pt.hb.solution.amplitude()(col));
-          if (pt.has_floquet && !pt.floquet.stable) p.shaded.push_back({pt.Omega / std::pow(w1 / w0, 0.5 / (K - 1)), pt.Omega * std::pow(w1 / w0, 0.5 / (K - 1))});
+          if (pt.has_floquet && !pt.floquet.stable) p.shaded.push_back({pt.Omega / half_cell, pt.Omega * half_cell});
         }
         p.series.push_back(std::move(s));
       }
@@ -406,9 +433,7 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   const model::MechanismSpec spec = load_with_overrides(o);
   simbody::TimeDomainOptions to;
   if (!w.integrator.empty()) {
-    bool known = false;
-    for (const char* n : simbody::kIntegrators) known = known || w.integrator == n;
-    if (!known) {
+    if (!simbody::is_integrator(w.integrator)) {
       throw model::InputError("option --integrator: expected " + simbody::integrator_names("|") + ", got '" +
                               w.integrator + "'");
     }
@@ -605,7 +630,9 @@ struct MapRow {
 
 const char* kMapHeader = "index,bc,damping,geometric_stiffness,lambda,omega_rad_s,floquet_max_multiplier,stable\n";
 
-std::vector<std::string> csv_fields(const std::string& line) { return split_list(line); }
+std::string shard_path(const std::string& dir, long k, long n) {
+  return dir + "/stability.shard-" + std::to_string(k) + "-of-" + std::to_string(n) + ".csv";
+}
 
 // stability.csv and stability.svg from the complete set of rows.
 std::vector<std::string> write_stability_outputs(const std::string& dir, std::vector<MapRow> rows,
@@ -619,7 +646,7 @@ std::vector<std::string> write_stability_outputs(const std::string& dir, std::ve
   std::vector<Cell> cells;
   for (const MapRow& r : rows) {
     csv += r.text + "\n";
-    const std::vector<std::string> f = csv_fields(r.text);
+    const std::vector<std::string> f = split_list(r.text);
     const std::string v = f[1] + ", " + f[2] + " damping, geometric stiffness " + f[3];
     if (std::find(variants.begin(), variants.end(), v) == variants.end()) variants.push_back(v);
     const double l = std::strtod(f[4].c_str(), nullptr), w = std::strtod(f[5].c_str(), nullptr);
@@ -659,27 +686,11 @@ struct StabilityOptions {
 };
 
 void run_stability(const CommonOptions& o, const StabilityOptions& w) {
-  if (!o.omega.empty()) {
-    throw model::InputError("option --omega conflicts with --omega-min/--omega-max: a map sets the crank speeds");
-  }
+  refuse_single_omega(o, "map");
   const model::MechanismSpec base = load_with_overrides(o);
-  const double w0 = parse_double("--omega-min", w.omega_min);
-  check_range("--omega-min", model::Param::Omega, w0);
-  const double w1 = parse_double("--omega-max", w.omega_max);
-  check_range("--omega-max", model::Param::Omega, w1);
-  if (!(w1 > w0)) {
-    throw model::InputError("option --omega-max: expected a value > --omega-min = " + model::format_number(w0) +
-                            ", got " + model::format_number(w1));
-  }
-  const int K = parse_int("--points", w.points);
-  if (K < 2 || K > 10000) throw model::InputError("option --points: expected an integer in 2..10000, got " + w.points);
-  std::vector<double> lambdas;
-  for (const std::string& t : w.lambdas.empty() ? std::vector<std::string>{model::format_number(base.lambda())}
-                                                : split_list(w.lambdas)) {
-    const double l = parse_double("--lambda", t);
-    check_range("--lambda", model::Param::lambda, l);
-    lambdas.push_back(l);
-  }
+  const SpeedGrid grid = parse_speed_grid(w.omega_min, w.omega_max, w.points, 10000);
+  const int K = grid.K;
+  const std::vector<double> lambdas = parse_lambdas(w.lambdas, base);
   long shard = 1, shards = 1;
   if (!w.shard.empty()) {
     const size_t slash = w.shard.find('/');
@@ -734,7 +745,7 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     const size_t m = static_cast<size_t>(i / K);
     const int wi = static_cast<int>(i % K);
     const Variant& v = variants[m / static_cast<size_t>(L)];
-    const double omega = w0 * std::pow(w1 / w0, double(wi) / (K - 1));
+    const double omega = grid.omegas[static_cast<size_t>(wi)];
     const mechanism::PeriodicModelAtSpeed sys(*models[m], omega, mechanism::Kinematics::exact);
     const hb::FloquetResult f = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(*models[m], omega));
     if (!std::isfinite(f.max_multiplier)) {
@@ -758,7 +769,7 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     std::string csv = std::string("# flexcrank stability shard ") + std::to_string(shard) + "/" +
                       std::to_string(shards) + " of " + std::to_string(total) + " points; footnote: " + foot.str() + "\n";
     for (const MapRow& r : rows) csv += r.text + "\n";
-    const std::string path = w.out + "/stability.shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".csv";
+    const std::string path = shard_path(w.out, shard, shards);
     write_file_atomic(path, csv);
     written.push_back(path);
   }
@@ -775,7 +786,7 @@ void run_stability_merge(const std::string& dir, long shards) {
   std::string footnote;
   long total = -1;
   for (long k = 1; k <= shards; ++k) {
-    const std::string path = dir + "/stability.shard-" + std::to_string(k) + "-of-" + std::to_string(shards) + ".csv";
+    const std::string path = shard_path(dir, k, shards);
     std::ifstream in(path);
     if (!in) throw model::InputError("stability-merge: missing shard " + path);
     std::string line;

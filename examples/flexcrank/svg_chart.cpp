@@ -75,25 +75,49 @@ std::vector<double> ticks(const Axis& a) {
   return t;
 }
 
+// A page of panels on a grid: its size, each panel's frame, and the SVG
+// opening (background, title) and closing (footnote) shared by both charts.
+struct Page {
+  static constexpr int pw = 420, ml = 70, mr = 15, mt = 30, mb = 45;
+  int ph, cols, W, H;
+  Page(size_t panels, int columns, int panel_height) : ph(panel_height) {
+    cols = std::max(1, std::min(columns, static_cast<int>(panels)));
+    const int rows = (static_cast<int>(panels) + cols - 1) / cols;
+    W = cols * pw;
+    H = rows * ph + 60;
+  }
+  struct Frame {
+    int ox, oy;
+    double x0, x1, y0, y1;  // plot area: x0 < x1, y1 (top) < y0 (bottom)
+  };
+  Frame frame(size_t p) const {
+    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
+    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
+    return {ox, oy, double(ox + ml), double(ox + pw - mr), double(oy + ph - mb), double(oy + mt)};
+  }
+  void open(std::ostringstream& s, const std::string& title) const {
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+      << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title)
+      << "</text>\n";
+  }
+  void close(std::ostringstream& s, const std::string& footnote) const {
+    s << "<text x=\"10\" y=\"" << H - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  }
+};
+
 }  // namespace
 
 std::string svg_chart(const std::string& title, const std::vector<Panel>& panels, int columns,
                       const std::string& footnote) {
-  const int pw = 420, ph = 300, ml = 70, mr = 15, mt = 30, mb = 45;
-  const int cols = std::max(1, std::min(columns, static_cast<int>(panels.size())));
-  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-  const int W = cols * pw, Hh = rows * ph + 60;
+  const Page page(panels.size(), columns, 300);
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << Hh
-    << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title)
-    << "</text>\n";
+  page.open(s, title);
   for (size_t p = 0; p < panels.size(); ++p) {
     const Panel& P = panels[p];
-    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
-    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
-    const double x0 = ox + ml, x1 = ox + pw - mr, y0 = oy + ph - mb, y1 = oy + mt;
+    const auto [ox, oy, x0, x1, y0, y1] = page.frame(p);
+    (void)oy;
     std::vector<double> xs, ys;
     for (const Series& se : P.series) {
       xs.insert(xs.end(), se.x.begin(), se.x.end());
@@ -153,25 +177,19 @@ std::string svg_chart(const std::string& title, const std::vector<Panel>& panels
         << "<text x=\"" << x1 - 86 << "\" y=\"" << ly << "\">" << esc(P.shaded_label) << "</text>\n";
     }
   }
-  s << "<text x=\"10\" y=\"" << Hh - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  page.close(s, footnote);
   return s.str();
 }
 
 std::string svg_map(const std::string& title, const std::vector<MapPanel>& panels, int columns,
                     const std::string& footnote) {
-  const int pw = 420, ph = 200, ml = 70, mr = 15, mt = 30, mb = 45;
-  const int cols = std::max(1, std::min(columns, static_cast<int>(panels.size())));
-  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-  const int W = cols * pw, Hh = rows * ph + 60;
+  const Page page(panels.size(), columns, 200);
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << Hh
-    << "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title) << "</text>\n";
+  page.open(s, title);
   for (size_t p = 0; p < panels.size(); ++p) {
     const MapPanel& P = panels[p];
-    const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
-    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
-    const double x0 = ox + ml, x1 = ox + pw - mr, y0 = oy + ph - mb, y1 = oy + mt;
+    const auto [ox, oy, x0, x1, y0, y1] = page.frame(p);
+    (void)oy;
     const Axis ax = make_axis(true, P.x);
     const size_t nr = std::max<size_t>(1, P.rows.size());
     const double rh = (y0 - y1) / static_cast<double>(nr);
@@ -201,7 +219,7 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
       << "\" text-anchor=\"middle\">" << esc(P.xlabel) << "</text>\n<text transform=\"translate(" << ox + 14 << ","
       << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
   }
-  s << "<text x=\"10\" y=\"" << Hh - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  page.close(s, footnote);
   return s.str();
 }
 

@@ -122,9 +122,6 @@ HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinemati
     const std::vector<cd> h = harmonics_of(term.c);
     for (int j = 0; j <= std::min(H_, J_); ++j) force_[static_cast<size_t>(j)] += h[static_cast<size_t>(j)] * term.b.cast<cd>();
   }
-  if (k == Kinematics::exact) {
-    // The forcing has all harmonics; those above J are not needed (J >= H).
-  }
 }
 
 HarmonicBalance::Blocks HarmonicBalance::combine(double Omega) const {

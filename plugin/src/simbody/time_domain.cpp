@@ -133,6 +133,13 @@ TimeDomainResult run(const Representation& rep, const mechanism::PeriodicModel& 
 
 }  // namespace
 
+bool is_integrator(const std::string& name) {
+  for (const char* n : kIntegrators) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
 std::string integrator_names(const char* sep) {
   std::string list;
   for (const char* n : kIntegrators) list += (list.empty() ? "" : sep) + std::string(n);
@@ -155,9 +162,7 @@ const char* to_string(TimeDomainResult::Status s) {
 TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model, double Omega,
                                           const TimeDomainOptions& o) {
   if (o.samples <= 2 * o.harmonics) throw std::invalid_argument("time domain: need samples > 2 harmonics");
-  bool known = false;
-  for (const char* n : kIntegrators) known = known || o.integrator == n;
-  if (!known) {
+  if (!is_integrator(o.integrator)) {
     throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" +
                                 o.integrator + "'");
   }

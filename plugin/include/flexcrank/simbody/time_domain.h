@@ -20,6 +20,8 @@ namespace flexcrank::simbody {
 inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3", "rk-feldberg", "rk2", "cpodes",
                                                "verlet", "semi-explicit-euler2", "explicit-euler"};
 
+/// Whether name is one of kIntegrators.
+bool is_integrator(const std::string& name);
 /// The names of kIntegrators joined by sep.
 std::string integrator_names(const char* sep);
 
