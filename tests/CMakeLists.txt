@@ -29,5 +29,5 @@ add_test(NAME install_consumer
           ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
-flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp
+flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)

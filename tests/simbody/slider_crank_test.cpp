@@ -164,9 +164,43 @@ TEST(SliderEndConstraint, DerivativesAreExactTimeDerivatives) {
                                vd + vdd * t, udd, vdd, p0 + pt * t + ptt * t * t / 2, pt + ptt * t, ptt);
     };
     const double h = 1e-5;
-    const SliderEndErrors e = at(0), a = at(h), b = at(-h);
+    const ConstraintErrors e = at(0), a = at(h), b = at(-h);
     EXPECT_NEAR(e.pverr, (a.perr - b.perr) / (2 * h), 1e-9);
     EXPECT_NEAR(e.paerr, (a.pverr - b.pverr) / (2 * h), 1e-9);
+  }
+}
+
+TEST(SliderEndConstraint, CouplingDerivativesAreExactTimeDerivatives) {
+  // The slider body's coupling D = u_B cos(phi) + v_B sin(phi) along
+  // quadratic u, v, D(t) with the true rigid motion phi(Omega t): central
+  // differences (h = 1e-7 s at Omega = 100, error ~(Omega h)^2 ~ 1e-10
+  // relative to the second derivatives ~Omega^2 |u|).
+  const mechanism::SliderCrankKinematics k(0.1, 0.25);
+  const double Omega = 100;
+  std::srand(5);
+  auto U = [] { return 2.0 * std::rand() / RAND_MAX - 1.0; };
+  for (int trial = 0; trial < 20; ++trial) {
+    const double t0 = U() * 0.1;
+    double c[3][3];
+    for (auto& row : c) {
+      row[0] = 1e-3 * U();
+      row[1] = 0.1 * U();
+      row[2] = 10 * U();
+    }
+    auto at = [&](double t) {
+      double y[3][3];
+      for (int j = 0; j < 3; ++j) {
+        const double dt = t - t0;
+        y[j][0] = c[j][0] + c[j][1] * dt + c[j][2] * dt * dt / 2;
+        y[j][1] = c[j][1] + c[j][2] * dt;
+        y[j][2] = c[j][2];
+      }
+      return slider_coupling_errors(y[0], y[1], y[2], k.exact(Omega * t), Omega);
+    };
+    const double h = 1e-7;
+    const ConstraintErrors e = at(t0), a = at(t0 + h), b = at(t0 - h);
+    EXPECT_NEAR(e.pverr, (a.perr - b.perr) / (2 * h), 1e-6 * Omega * 1e-3);
+    EXPECT_NEAR(e.paerr, (a.pverr - b.pverr) / (2 * h), 1e-6 * Omega * Omega * 1e-3);
   }
 }
 

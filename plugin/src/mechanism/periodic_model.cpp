@@ -173,6 +173,16 @@ KinematicScalars PeriodicModel::scalars(double theta, Kinematics k) const {
   return s;
 }
 
+std::array<double, 3> PeriodicModel::axial_force(double t, double Omega, Kinematics k) const {
+  // N(s) = R_Bi + a_i rhoA (s - L) + phi_t^2 rhoA (L^2 - s^2) / 2, every term
+  // Omega^2; `linear` drops the phi_t^2 term (degree 2, as its stiffness
+  // term). No allocation: the Simbody forces call this in calcForce.
+  const KinematicScalars s = scalars(Omega * t, k);
+  const double L = mesh_.length(), rhoA = mesh_.section().rhoA(), W2 = Omega * Omega;
+  const double p11 = k == Kinematics::linear ? 0.0 : s[kPhi1] * s[kPhi1];
+  return {W2 * (s[kRBi] - s[kAi] * rhoA * L + 0.5 * rhoA * p11 * L * L), W2 * s[kAi] * rhoA, -0.5 * W2 * rhoA * p11};
+}
+
 void PeriodicModel::evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M,
                              Eigen::MatrixXd& C, Eigen::MatrixXd& K, Eigen::VectorXd& F) const {
   const KinematicScalars s = scalars(Omega * t, k);

@@ -1,12 +1,10 @@
 #include "flexcrank/simbody/consistent_slider_crank.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 
-#include "flexcrank/simbody/node_body_slider_crank.h"  // slider_end_errors
 #include "internal.h"
 
 namespace flexcrank::simbody {
@@ -14,9 +12,9 @@ namespace {
 
 using namespace SimTK;
 
-// What the force and the constraint need over the free dofs.
+// What the force needs over the free dofs (rod without the slider mass).
 struct FreeSystem {
-  Eigen::MatrixXd K, Cd, S, Mt;
+  Eigen::MatrixXd K, Cd, S, Mt, G[3];
   Eigen::VectorXd f_u, f_v, f_us, f_vpsi;
   Eigen::MatrixXd L;       // Cholesky factor R of M (lower)
   Eigen::MatrixXd Rt_inv;  // R^{-T}
@@ -25,211 +23,238 @@ struct FreeSystem {
 // R^{-1} Q on the carriers; Q from the moving-frame equations (docs/model.md).
 class CarrierForce : public Force::Custom::Implementation {
  public:
-  CarrierForce(const SimbodyMatterSubsystem& matter, std::vector<MobilizedBodyIndex> carriers,
-               FreeSystem sys, const mechanism::SliderCrankKinematics& k, double Omega)
-      : matter_(matter), carriers_(std::move(carriers)), s_(std::move(sys)), k_(k), Omega_(Omega) {}
+  struct Scratch {
+    Eigen::VectorXd p, pd, q, qd, Q;
+  };
+  CarrierForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
+               std::vector<MobilizedBodyIndex> carriers, FreeSystem sys, const mechanism::PeriodicModel& model,
+               double Omega)
+      : matter_(matter),
+        forces_(forces),
+        carriers_(std::move(carriers)),
+        s_(std::move(sys)),
+        model_(model),
+        Omega_(Omega),
+        scratch_(make_scratch(static_cast<int>(carriers_.size()))) {}
 
-  void gather(const State& s, Eigen::VectorXd& p, Eigen::VectorXd& pd) const {
-    const int n = static_cast<int>(carriers_.size());
-    p.resize(n);
-    pd.resize(n);
-    for (int j = 0; j < n; ++j) {
-      const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
-      p(j) = mb.getOneQ(s, 0);
-      pd(j) = mb.getOneU(s, 0);
-    }
-  }
+  void realizeTopology(State& s) const override { scratch_.allocate(forces_, s); }
+
   void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobility) const override {
-    // TODO(issue 3): scratch in a Simbody cache entry (this allocates).
-    Eigen::VectorXd p, pd;
-    gather(s, p, pd);
-    const Eigen::VectorXd q = s_.Rt_inv * p, qd = s_.Rt_inv * pd;
-    const mechanism::RigidMotion m = k_.exact(Omega_ * s.getTime());
+    Scratch& w = scratch_.get(forces_, s);
+    gather(s, w);
+    const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * s.getTime());
     const double W2 = Omega_ * Omega_, pt = Omega_ * m.phi1, ptt = W2 * m.phi2;
-    const Eigen::VectorXd Q = -W2 * m.a_i * s_.f_u - W2 * m.a_j * s_.f_v + pt * pt * s_.f_us +
-                              ptt * s_.f_vpsi - (s_.K * q - pt * pt * (s_.Mt * q) + ptt * (s_.S * q)) -
-                              (2 * pt * (s_.S * qd) + s_.Cd * qd);
-    const Eigen::VectorXd f = s_.L.triangularView<Eigen::Lower>().solve(Q);  // R^{-1} Q
+    Eigen::VectorXd& Q = w.Q;
+    Q.noalias() = (-W2 * m.a_i) * s_.f_u;
+    Q.noalias() += (-W2 * m.a_j) * s_.f_v;
+    Q.noalias() += (pt * pt) * s_.f_us;
+    Q.noalias() += ptt * s_.f_vpsi;
+    Q.noalias() -= s_.K * w.q;
+    Q.noalias() += (pt * pt) * (s_.Mt * w.q);
+    Q.noalias() -= ptt * (s_.S * w.q);
+    Q.noalias() -= (2 * pt) * (s_.S * w.qd);
+    Q.noalias() -= s_.Cd * w.qd;
+    if (model_.options().geometric_stiffness) {
+      const std::array<double, 3> N = model_.axial_force(s.getTime(), Omega_, mechanism::Kinematics::exact);
+      for (int k = 0; k < 3; ++k) Q.noalias() -= N[static_cast<size_t>(k)] * (s_.G[k] * w.q);
+    }
+    s_.L.triangularView<Eigen::Lower>().solveInPlace(Q);  // R^{-1} Q
     for (size_t j = 0; j < carriers_.size(); ++j) {
-      matter_.getMobilizedBody(carriers_[j]).applyOneMobilityForce(s, 0, f(static_cast<Eigen::Index>(j)), mobility);
+      matter_.getMobilizedBody(carriers_[j]).applyOneMobilityForce(s, 0, Q(static_cast<Eigen::Index>(j)), mobility);
     }
   }
   Real calcPotentialEnergy(const State& s) const override {
-    Eigen::VectorXd p, pd;
-    gather(s, p, pd);
-    const Eigen::VectorXd q = s_.Rt_inv * p;
-    return 0.5 * q.dot(s_.K * q);
+    Scratch& w = scratch_.get(forces_, s);
+    gather(s, w);
+    return 0.5 * w.q.dot(s_.K * w.q);
   }
 
  private:
+  static Scratch make_scratch(int n) {
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+    return {z, z, z, z, z};
+  }
+  void gather(const State& s, Scratch& w) const {
+    for (size_t j = 0; j < carriers_.size(); ++j) {
+      const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[j]);
+      w.p(static_cast<Eigen::Index>(j)) = mb.getOneQ(s, 0);
+      w.pd(static_cast<Eigen::Index>(j)) = mb.getOneU(s, 0);
+    }
+    w.q.noalias() = s_.Rt_inv * w.p;
+    w.qd.noalias() = s_.Rt_inv * w.pd;
+  }
+
   const SimbodyMatterSubsystem& matter_;
+  const GeneralForceSubsystem& forces_;
   std::vector<MobilizedBodyIndex> carriers_;
   FreeSystem s_;
-  mechanism::SliderCrankKinematics k_;
+  const mechanism::PeriodicModel& model_;
   double Omega_;
-};
-
-// The slider condition on the carriers: u_B = a_u . p, v_B = a_v . p with
-// a_u, a_v the rows of R^{-T} for u_B, v_B (nonzero only from those dofs on,
-// R^{-T} being upper triangular); forces G^T lambda, G = -sin a_u + cos a_v.
-class CarrierSliderEnd : public Constraint::Custom::Implementation {
- public:
-  CarrierSliderEnd(SimbodyMatterSubsystem& matter, const std::vector<MobilizedBody>& carriers,
-                   const Eigen::VectorXd& a_u, const Eigen::VectorXd& a_v,
-                   const mechanism::SliderCrankKinematics& k, double Omega)
-      : Implementation(matter, 1, 0, 0), k_(k), Omega_(Omega) {
-    for (size_t j = 0; j < carriers.size(); ++j) {
-      const Eigen::Index i = static_cast<Eigen::Index>(j);
-      if (a_u(i) == 0.0 && a_v(i) == 0.0) continue;
-      cm_.push_back(addConstrainedMobilizer(carriers[j]));
-      au_.push_back(a_u(i));
-      av_.push_back(a_v(i));
-    }
-  }
-  Implementation* clone() const override { return new CarrierSliderEnd(*this); }
-
-  void calcPositionErrors(const State& s, const Array_<Transform, ConstrainedBodyIndex>&,
-                          const Array_<Real, ConstrainedQIndex>& q, Array_<Real>& perr) const override {
-    const auto [u, v] = end_values([&](size_t j) { return getOneQ(s, q, cm_[j], kQ); });
-    perr[0] = slider_end_errors(u, v, 0, 0, 0, 0, motion(s).phi, 0, 0).perr;
-  }
-  void calcPositionDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
-                             const Array_<Real, ConstrainedQIndex>& qd, Array_<Real>& pverr) const override {
-    const auto [u, v] = end_values([&](size_t j) { return getOneQFromState(s, cm_[j], kQ); });
-    const auto [ud, vd] = end_values([&](size_t j) { return getOneQDot(s, qd, cm_[j], kQ); });
-    const mechanism::RigidMotion m = motion(s);
-    pverr[0] = slider_end_errors(u, v, ud, vd, 0, 0, m.phi, Omega_ * m.phi1, 0).pverr;
-  }
-  void calcPositionDotDotErrors(const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>&,
-                                const Array_<Real, ConstrainedQIndex>& qdd, Array_<Real>& paerr) const override {
-    const auto [u, v] = end_values([&](size_t j) { return getOneQFromState(s, cm_[j], kQ); });
-    const auto [ud, vd] = end_values([&](size_t j) { return getOneQDotFromState(s, cm_[j], kQ); });
-    const auto [udd, vdd] = end_values([&](size_t j) { return getOneQDotDot(s, qdd, cm_[j], kQ); });
-    const mechanism::RigidMotion m = motion(s);
-    paerr[0] = slider_end_errors(u, v, ud, vd, udd, vdd, m.phi, Omega_ * m.phi1, Omega_ * Omega_ * m.phi2).paerr;
-  }
-  void addInPositionConstraintForces(const State& s, const Array_<Real>& lambda,
-                                     Array_<SpatialVec, ConstrainedBodyIndex>&,
-                                     Array_<Real, ConstrainedQIndex>& qForces) const override {
-    const double phi = motion(s).phi, c = std::cos(phi), sn = std::sin(phi);
-    for (size_t j = 0; j < cm_.size(); ++j) {
-      addInOneQForce(s, cm_[j], kQ, (-sn * au_[j] + c * av_[j]) * lambda[0], qForces);
-    }
-  }
-
- private:
-  inline static const MobilizerQIndex kQ{0};
-  // (a_u . x, a_v . x) for x_j = carrier(j): u_B, v_B or their derivatives.
-  template <class Carrier>
-  std::pair<double, double> end_values(Carrier carrier) const {
-    double u = 0, v = 0;
-    for (size_t j = 0; j < cm_.size(); ++j) {
-      const double x = carrier(j);
-      u += au_[j] * x;
-      v += av_[j] * x;
-    }
-    return {u, v};
-  }
-  mechanism::RigidMotion motion(const State& s) const { return k_.exact(Omega_ * s.getTime()); }
-  mechanism::SliderCrankKinematics k_;
-  double Omega_;
-  std::vector<ConstrainedMobilizerIndex> cm_;
-  std::vector<double> au_, av_;
+  internal::ScratchSpace<Scratch> scratch_;
 };
 
 }  // namespace
 
 ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega)
-    : model_(model), Omega_(Omega), matter_(system_), forces_(system_) {
-  const mechanism::PeriodicModelOptions& o = model.options();
-  if (o.slider_mass != 0 || o.geometric_stiffness) {
-    throw std::invalid_argument(
-        "consistent Simbody model: supports no slider mass and no geometric stiffness so far");
-  }
-  if (!(std::isfinite(Omega) && Omega > 0)) {
-    std::ostringstream os;
-    os << "consistent Simbody model: Omega must be > 0, got " << Omega;
-    throw std::invalid_argument(os.str());
-  }
-  const bool slider = o.bc == fe::BoundaryCondition::slider;
+    : SliderCrankSystem(model, Omega, "consistent"),
+      rod_(model.mesh().assemble(model.options().mass, 0.0)) {
   const fe::RodMesh& mesh = model.mesh();
   const int last = mesh.nodes() - 1;
   // Free dofs: everything but u_1, v_1 (and u_B, v_B when pinned), in order.
-  std::vector<int> free;
   for (int d = 0; d < mesh.dofs(); ++d) {
     const bool fixed = d == fe::RodMesh::u(0) || d == fe::RodMesh::v(0) ||
-                       (!slider && (d == fe::RodMesh::u(last) || d == fe::RodMesh::v(last)));
-    if (!fixed) free.push_back(d);
+                       (!slider_end_ && (d == fe::RodMesh::u(last) || d == fe::RodMesh::v(last)));
+    if (!fixed) free_.push_back(d);
   }
-  const int nf = static_cast<int>(free.size());
+  const int nf = static_cast<int>(free_.size());
   auto sub = [&](const Eigen::MatrixXd& X) {
     Eigen::MatrixXd Y(nf, nf);
     for (int i = 0; i < nf; ++i) {
-      for (int j = 0; j < nf; ++j) Y(i, j) = X(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]);
+      for (int j = 0; j < nf; ++j) Y(i, j) = X(free_[static_cast<size_t>(i)], free_[static_cast<size_t>(j)]);
     }
     return Y;
   };
   auto subv = [&](const Eigen::VectorXd& x) {
     Eigen::VectorXd y(nf);
-    for (int i = 0; i < nf; ++i) y(i) = x(free[static_cast<size_t>(i)]);
+    for (int i = 0; i < nf; ++i) y(i) = x(free_[static_cast<size_t>(i)]);
     return y;
   };
-  const fe::RodMatrices& rod = model.rod();
   FreeSystem fs;
-  fs.K = sub(rod.K);
-  fs.Cd = sub(model.rayleigh_damping());
-  fs.S = sub(rod.S);
-  fs.Mt = sub(rod.Mt);
-  fs.f_u = subv(rod.f_u);
-  fs.f_v = subv(rod.f_v);
-  fs.f_us = subv(rod.f_us);
-  fs.f_vpsi = subv(rod.f_vs + rod.f_psi);
-  Eigen::LLT<Eigen::MatrixXd> llt(sub(rod.M));
+  fs.K = sub(rod_.K);
+  fs.Cd = sub(model.rayleigh_damping());  // alpha M with the slider mass (MODEL.md "Damping")
+  fs.S = sub(rod_.S);
+  fs.Mt = sub(rod_.Mt);
+  for (int k = 0; k < 3; ++k) fs.G[k] = sub(rod_.G[k]);
+  fs.f_u = subv(rod_.f_u);
+  fs.f_v = subv(rod_.f_v);
+  fs.f_us = subv(rod_.f_us);
+  fs.f_vpsi = subv(rod_.f_vs + rod_.f_psi);
+  Eigen::LLT<Eigen::MatrixXd> llt(sub(rod_.M));
   if (llt.info() != Eigen::Success) throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
   fs.L = llt.matrixL();
   fs.Rt_inv = fs.L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(nf, nf));
+  L_ = fs.L;
   Rt_inv_ = fs.Rt_inv;
-
-  for (int full : model.dofs().full_index) {
-    for (int i = 0; i < nf; ++i) {
-      if (free[static_cast<size_t>(i)] == full) independent_.push_back(i);
-    }
+  Eigen::VectorXd rot = Eigen::VectorXd::Zero(mesh.dofs());
+  for (int i = 0; i <= last; ++i) {
+    rot(fe::RodMesh::v(i)) = mesh.node_position(i);
+    rot(fe::RodMesh::psi(i)) = 1;
   }
+  rotary_ = rod_.f_psi.dot(rot);
 
-  internal::add_crank_and_rod_frame(matter_, model.kinematics(), Omega);
+  add_crank_and_rod_frame();
+  add_slider_body();
   // Unit-mass carriers on Ground: Simbody's mass matrix for p is I.
   Body::Rigid unit(MassProperties(1, Vec3(0), Inertia(1)));
-  std::vector<MobilizedBody> carriers;
+  std::vector<internal::EndCoordinate> end;
+  int iu = -1, iv = -1;
+  for (int i = 0; i < nf; ++i) {
+    if (free_[static_cast<size_t>(i)] == fe::RodMesh::u(last)) iu = i;
+    if (free_[static_cast<size_t>(i)] == fe::RodMesh::v(last)) iv = i;
+  }
   for (int i = 0; i < nf; ++i) {
     MobilizedBody::Slider c(matter_.Ground(), Transform(), unit, Transform());
-    carriers.push_back(c);
     carriers_.push_back(c.getMobilizedBodyIndex());
+    // u_B = a_u . p, v_B = a_v . p: the rows of R^{-T} for u_B, v_B.
+    if (slider_end_) end.push_back({c, 0, Rt_inv_(iu, i), Rt_inv_(iv, i)});
   }
-  if (slider) {
-    int iu = -1, iv = -1;
-    for (int i = 0; i < nf; ++i) {
-      if (free[static_cast<size_t>(i)] == fe::RodMesh::u(last)) iu = i;
-      if (free[static_cast<size_t>(i)] == fe::RodMesh::v(last)) iv = i;
-    }
-    Constraint::Custom(new CarrierSliderEnd(matter_, carriers, Rt_inv_.row(iu).transpose(),
-                                            Rt_inv_.row(iv).transpose(), model.kinematics(), Omega));
+  if (slider_end_ || has_slider_body()) {
+    const MobilizedBody* sb = has_slider_body() ? &slider_body() : nullptr;
+    Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
+    if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  Force::Custom(forces_, new CarrierForce(matter_, carriers_, std::move(fs), model.kinematics(), Omega));
-
-  system_.realizeTopology();
-  initial_ = system_.getDefaultState();
-  system_.realize(initial_, Stage::Velocity);
+  Force::Custom(forces_, new CarrierForce(matter_, forces_, carriers_, std::move(fs), model, Omega));
+  finish();
 }
 
-Eigen::VectorXd ConsistentSliderCrank::independent_dofs(const SimTK::State& s) const {
-  Eigen::VectorXd p(static_cast<Eigen::Index>(carriers_.size()));
-  for (size_t j = 0; j < carriers_.size(); ++j) {
-    p(static_cast<Eigen::Index>(j)) = matter_.getMobilizedBody(carriers_[j]).getOneQ(s, 0);
+void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+                                        Eigen::VectorXd* qdd) const {
+  const Eigen::Index nf = static_cast<Eigen::Index>(carriers_.size());
+  Eigen::VectorXd p(nf), pd(nf), pdd(nf);
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
+    p(j) = mb.getOneQ(s, 0);
+    pd(j) = mb.getOneU(s, 0);
+    if (qdd) pdd(j) = mb.getOneUDot(s, 0);
   }
-  const Eigen::VectorXd q = Rt_inv_ * p;
-  Eigen::VectorXd x(static_cast<Eigen::Index>(independent_.size()));
-  for (size_t i = 0; i < independent_.size(); ++i) x(static_cast<Eigen::Index>(i)) = q(independent_[i]);
-  return x;
+  const int nd = model_.mesh().dofs();
+  q.setZero(nd);
+  qd.setZero(nd);
+  const Eigen::VectorXd x = Rt_inv_ * p, xd = Rt_inv_ * pd;
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    q(free_[static_cast<size_t>(j)]) = x(j);
+    qd(free_[static_cast<size_t>(j)]) = xd(j);
+  }
+  if (qdd) {
+    qdd->setZero(nd);
+    const Eigen::VectorXd xdd = Rt_inv_ * pdd;
+    for (Eigen::Index j = 0; j < nf; ++j) (*qdd)(free_[static_cast<size_t>(j)]) = xdd(j);
+  }
+}
+
+void ConsistentSliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  const Eigen::Index nf = static_cast<Eigen::Index>(carriers_.size());
+  Eigen::VectorXd x(nf), xd(nf);
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    x(j) = q(free_[static_cast<size_t>(j)]);
+    xd(j) = qd(free_[static_cast<size_t>(j)]);
+  }
+  const Eigen::VectorXd p = L_.transpose() * x, pd = L_.transpose() * xd;  // p = R^T q
+  for (Eigen::Index j = 0; j < nf; ++j) {
+    const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
+    mb.setOneQ(s, 0, p(j));
+    mb.setOneU(s, 0, pd(j));
+  }
+}
+
+Eigen::VectorXd ConsistentSliderCrank::with_rigid_positions(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd qbar = q;
+  for (int i = 0; i < model_.mesh().nodes(); ++i) qbar(fe::RodMesh::u(i)) += model_.mesh().node_position(i);
+  return qbar;
+}
+
+void ConsistentSliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d& F, double& H_A) const {
+  // Material point A + rho(s), rho = (s + u) e_i + v e_j, frame angular
+  // velocity -phi_t: r'' = a_A + rho'' + 2 w x rho' + w' x rho + w x (w x rho)
+  // (frame components), integrated with the rod's own matrices (docs/model.md).
+  Eigen::VectorXd q, qd, qdd;
+  nodal_state(s, q, qd, &qdd);
+  const Eigen::VectorXd qbar = with_rigid_positions(q);
+  const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * s.getTime());
+  const double W2 = Omega_ * Omega_, pt = Omega_ * m.phi1, ptt = W2 * m.phi2;
+  const double mass = rod_.f_u.sum();
+  const double Pi = rod_.f_u.dot(qbar), Pj = rod_.f_v.dot(q);
+  const double Pdi = rod_.f_u.dot(qd), Pdj = rod_.f_v.dot(qd);
+  const double Pddi = rod_.f_u.dot(qdd), Pddj = rod_.f_v.dot(qdd);
+  const double ai = W2 * m.a_i, aj = W2 * m.a_j;
+  const double Fi = mass * ai + Pddi + 2 * pt * Pdj + ptt * Pj - pt * pt * Pi;
+  const double Fj = mass * aj + Pddj - 2 * pt * Pdi - ptt * Pi - pt * pt * Pj;
+  const double c = std::cos(m.phi), sn = std::sin(m.phi);  // e_i = (c, -sn), e_j = (sn, c)
+  F = Eigen::Vector2d(Fi * c + Fj * sn, -Fi * sn + Fj * c);
+  H_A = (Pi * aj - Pj * ai) + qbar.dot(rod_.S * qdd) - 2 * pt * qbar.dot(rod_.Mt * qd) -
+        ptt * qbar.dot(rod_.Mt * qbar) + rod_.f_psi.dot(qdd) - ptt * rotary_;
+}
+
+double ConsistentSliderCrank::kinetic_energy(const State& s) const {
+  Eigen::VectorXd q, qd;
+  nodal_state(s, q, qd);
+  const Eigen::VectorXd qbar = with_rigid_positions(q);
+  const double th = Omega_ * s.getTime();
+  const mechanism::RigidMotion m = model_.kinematics().exact(th);
+  const double pt = Omega_ * m.phi1, r = model_.kinematics().r();
+  const double c = std::cos(m.phi), sn = std::sin(m.phi);
+  const double vx = -r * Omega_ * std::sin(th), vy = r * Omega_ * std::cos(th);  // A's velocity
+  const double vi = vx * c - vy * sn, vj = vx * sn + vy * c;
+  const double mass = rod_.f_u.sum();
+  const double Pi = rod_.f_u.dot(qbar), Pj = rod_.f_v.dot(q), Pdi = rod_.f_u.dot(qd), Pdj = rod_.f_v.dot(qd);
+  double T = 0.5 * mass * (vi * vi + vj * vj) + vi * (Pdi + pt * Pj) + vj * (Pdj - pt * Pi) +
+             0.5 * qd.dot(rod_.M * qd) - pt * qbar.dot(rod_.S * qd) + 0.5 * pt * pt * qbar.dot(rod_.Mt * qbar) -
+             pt * rod_.f_psi.dot(qd) + 0.5 * rotary_ * pt * pt;
+  if (has_slider_body()) {
+    const double xs_dot = slider_body().getBodyOriginVelocity(s)[0];
+    T += 0.5 * model_.options().slider_mass * xs_dot * xs_dot;
+  }
+  return T;
 }
 
 }  // namespace flexcrank::simbody

@@ -6,12 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Simbody.h>
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
-#include "flexcrank/simbody/consistent_slider_crank.h"
-#include "flexcrank/simbody/node_body_slider_crank.h"
+#include "flexcrank/simbody/slider_crank_system.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -29,6 +30,8 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, cons
   throw std::logic_error("unknown integrator " + name);  // names are checked by the caller
 }
 
+constexpr double kConstraintToleranceFactor = 1e-4;
+
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 std::string fmt(double v) {
@@ -38,81 +41,142 @@ std::string fmt(double v) {
   return os.str();
 }
 
-template <class Representation>
-TimeDomainResult run(const Representation& rep, const mechanism::PeriodicModel& model, double Omega,
-                     const TimeDomainOptions& o) {
+// One time-domain run: integrators (one per start, for shooting), the caps
+// on CPU time and steps over all of them, sampling, failure reports.
+class Run {
+ public:
   using Status = TimeDomainResult::Status;
-  TimeDomainResult r;
-  const double cpu0 = cpu_seconds();
-  std::unique_ptr<SimTK::Integrator> integ = make_integrator(o.integrator, rep.system());
-  if (o.fixed_step > 0) {
-    integ->setFixedStepSize(o.fixed_step);
-  } else {
-    integ->setAccuracy(o.accuracy);
+  Run(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r)
+      : rep_(rep), o_(o), r_(r), cpu0_(cpu_seconds()), scale_limit_(1e3 * rep.model().mesh().length()) {}
+
+  void start(const SimTK::State& s) {
+    add_stats();
+    integ_ = make_integrator(o_.integrator, rep_.system());
+    if (o_.fixed_step > 0) {
+      integ_->setFixedStepSize(o_.fixed_step);
+    } else {
+      integ_->setAccuracy(o_.accuracy);
+    }
+    // Simbody's constraint tolerance is absolute (metres here) while the
+    // deformation is ~1e-6 of the rod: without this the constraint drift
+    // allowed by the default (= accuracy) is a fair part of the deformation
+    // and CPodes fails its error test once the slider body is coupled.
+    integ_->setConstraintTolerance(kConstraintToleranceFactor * o_.accuracy);
+    integ_->setInternalStepLimit(2000);  // return often enough to check the caps
+    integ_->initialize(s);
   }
-  integ->setInternalStepLimit(2000);  // return often enough to check the caps
-  integ->initialize(rep.initial_state());
 
+  /// Integrates to t; false (and r's status and message set) on failure.
+  bool advance(double t) {
+    while (integ_->getTime() < t * (1 - 1e-14) - 1e-300) {
+      SimTK::Integrator::SuccessfulStepStatus st;
+      try {
+        st = integ_->stepTo(t);
+      } catch (const std::exception& e) {
+        std::string w = e.what();
+        for (char& c : w) {
+          if (c == '\n') c = ' ';
+        }
+        return fail(Status::integrator_failed, "integrator " + o_.integrator + " failed (" + w.substr(0, 200) + ")");
+      }
+      if (st == SimTK::Integrator::EndOfSimulation) {
+        return fail(Status::integrator_failed, "integrator " + o_.integrator + " ended the simulation");
+      }
+      if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
+        return fail(Status::cpu_limit, "CPU limit of " + fmt(o_.max_cpu_s) + " s reached");
+      }
+      if (total_steps() > o_.max_steps) {
+        return fail(Status::step_limit, "step limit of " + std::to_string(o_.max_steps) + " reached");
+      }
+      const SimTK::Vector& y = integ_->getState().getY();
+      for (int j = 0; j < y.size(); ++j) {
+        if (!std::isfinite(y[j]) || std::abs(y[j]) > scale_limit_ * rep_.Omega() * 1e3) {
+          return fail(Status::diverged, "the integration diverged (state " + fmt(y[j]) + ")");
+        }
+      }
+    }
+    return true;
+  }
+
+  /// Samples the period starting at t0 (not before the current time) into r.
+  bool sample_period(double t0) {
+    const int S = o_.samples, N = rep_.model().size();
+    const double T = rep_.period();
+    r_.last_period.resize(S, N);
+    r_.sample_times.resize(S);
+    r_.slider_displacement.resize(S);
+    r_.crank_torque.resize(S);
+    for (int i = 0; i < S; ++i) {
+      const double t = t0 + i * T / S;
+      if (!advance(t)) return false;
+      SimTK::State s = integ_->getState();
+      rep_.system().realize(s, SimTK::Stage::Acceleration);
+      const Eigen::VectorXd x = rep_.independent_dofs(s);
+      if (!x.allFinite() || x.cwiseAbs().maxCoeff() > scale_limit_) {
+        return fail(Status::diverged,
+                    "the integration diverged (deformation " + fmt(x.cwiseAbs().maxCoeff()) + " m or rad)");
+      }
+      r_.last_period.row(i) = x.transpose();
+      r_.sample_times(i) = t;
+      r_.slider_displacement(i) = rep_.slider_displacement(s);
+      r_.crank_torque(i) = rep_.crank_torque(s);
+    }
+    r_.steady = hb::fit_periodic(r_.last_period, o_.harmonics, rep_.model().dofs().names);
+    return true;
+  }
+
+  const SimTK::State& state() const { return integ_->getState(); }
+
+  bool fail(Status s, const std::string& why) {
+    finish();
+    r_.status = s;
+    r_.message = why + " at t = " + fmt(r_.time_reached) + " s (" + std::to_string(r_.periods) + " periods, " +
+                 std::to_string(r_.stats.steps_taken) + " steps, " + fmt(r_.cpu_s) + " s CPU)";
+    return false;
+  }
+
+  void finish() {
+    add_stats();
+    r_.stats = totals_;
+    r_.time_reached = time_reached_;
+    r_.cpu_s = cpu_seconds() - cpu0_;
+  }
+
+ private:
+  long total_steps() const { return totals_.steps_taken + (integ_ ? integ_->getNumStepsTaken() : 0); }
+  void add_stats() {
+    if (!integ_) return;
+    totals_.steps_taken += integ_->getNumStepsTaken();
+    totals_.steps_attempted += integ_->getNumStepsAttempted();
+    totals_.realizations += integ_->getNumRealizations();
+    totals_.error_test_failures += integ_->getNumErrorTestFailures();
+    totals_.projections += integ_->getNumProjections();
+    time_reached_ = integ_->getTime();
+    integ_.reset();
+  }
+
+  const SliderCrankSystem& rep_;
+  const TimeDomainOptions& o_;
+  TimeDomainResult& r_;
+  double cpu0_, scale_limit_;
+  std::unique_ptr<SimTK::Integrator> integ_;
+  TimeDomainStats totals_;
+  double time_reached_ = 0;
+};
+
+void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r) {
+  const mechanism::PeriodicModel& model = rep.model();
   // Largest Floquet multiplier of the same model (the transient's decay).
-  const mechanism::PeriodicModelAtSpeed sys(model, Omega, mechanism::Kinematics::exact);
-  r.floquet_multiplier = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(model, Omega)).max_multiplier;
-
-  const double T = rep.period();
-  const double scale_limit = 1e3 * model.mesh().length();  // "diverged": |x| beyond 1000 L
-  const int N = model.size();
-  Eigen::MatrixXd samples(o.samples, N);
+  const mechanism::PeriodicModelAtSpeed sys(model, rep.Omega(), mechanism::Kinematics::exact);
+  r.floquet_multiplier =
+      hb::floquet(sys.homogeneous(), hb::default_floquet_steps(model, rep.Omega())).max_multiplier;
+  Run run(rep, o, r);
+  run.start(rep.initial_state());
   hb::PeriodicSolution previous;
-  auto stats = [&] {
-    r.stats = {integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumRealizations(),
-               integ->getNumErrorTestFailures(), integ->getNumProjections()};
-    r.time_reached = integ->getTime();
-    r.cpu_s = cpu_seconds() - cpu0;
-  };
-  auto fail = [&](Status s, const std::string& why) {
-    stats();
-    r.status = s;
-    r.message = why + " at t = " + fmt(r.time_reached) + " s (" + std::to_string(r.periods) + " periods, " +
-                std::to_string(r.stats.steps_taken) + " steps, " + fmt(r.cpu_s) + " s CPU)";
-    return r;
-  };
   const int last = o.periods > 0 ? o.periods : o.max_periods;
   for (int k = 0; k < last; ++k) {
-    for (int i = 0; i < o.samples; ++i) {
-      const double t = (k * o.samples + i) * T / o.samples;
-      while (integ->getTime() < t * (1 - 1e-14) - 1e-300) {
-        SimTK::Integrator::SuccessfulStepStatus st;
-        try {
-          st = integ->stepTo(t);
-        } catch (const std::exception& e) {
-          std::string w = e.what();
-          for (char& c : w) if (c == '\n') c = ' ';
-          return fail(Status::integrator_failed, "integrator " + o.integrator + " failed (" + w.substr(0, 200) + ")");
-        }
-        if (st == SimTK::Integrator::EndOfSimulation) {
-          return fail(Status::integrator_failed, "integrator " + o.integrator + " ended the simulation");
-        }
-        if (cpu_seconds() - cpu0 > o.max_cpu_s) {
-          return fail(Status::cpu_limit, "CPU limit of " + fmt(o.max_cpu_s) + " s reached");
-        }
-        if (integ->getNumStepsTaken() > o.max_steps) {
-          return fail(Status::step_limit, "step limit of " + std::to_string(o.max_steps) + " reached");
-        }
-        const SimTK::Vector& y = integ->getState().getY();
-        for (int j = 0; j < y.size(); ++j) {
-          if (!std::isfinite(y[j]) || std::abs(y[j]) > scale_limit * Omega * 1e3) {
-            return fail(Status::diverged, "the integration diverged (state " + fmt(y[j]) + ")");
-          }
-        }
-      }
-      const Eigen::VectorXd x = rep.independent_dofs(integ->getState());
-      if (!x.allFinite() || x.cwiseAbs().maxCoeff() > scale_limit) {
-        return fail(Status::diverged, "the integration diverged (deformation " + fmt(x.cwiseAbs().maxCoeff()) + " m or rad)");
-      }
-      samples.row(i) = x.transpose();
-    }
+    if (!run.sample_period(k * rep.period())) return;
     r.periods = k + 1;
-    r.steady = hb::fit_periodic(samples, o.harmonics, model.dofs().names);
-    r.last_period = samples;
     if (k > 0) {
       const double big = std::max(r.steady.coefficients.cwiseAbs().maxCoeff(), 1e-300);
       r.difference = (r.steady.coefficients - previous.coefficients).cwiseAbs().maxCoeff() / big;
@@ -122,13 +186,72 @@ TimeDomainResult run(const Representation& rep, const mechanism::PeriodicModel& 
     }
     previous = r.steady;
   }
-  stats();
+  run.finish();
   if (o.periods == 0 && !(r.error_estimate <= o.tolerance)) {
-    r.status = Status::not_converged;
+    r.status = TimeDomainResult::Status::not_converged;
     r.message = "steady state not reached in " + std::to_string(r.periods) + " periods (estimated error " +
                 fmt(r.error_estimate) + ", largest Floquet multiplier " + fmt(r.floquet_multiplier) + ")";
   }
-  return r;
+}
+
+void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r) {
+  const int N = rep.model().size();
+  const double T = rep.period();
+  Run run(rep, o, r);
+  // z = (x, x') at theta = 0 -> the same one period later; samples the
+  // period on request.
+  auto propagate = [&](const Eigen::VectorXd& z, bool sample, Eigen::VectorXd& zT) {
+    SimTK::State s = rep.initial_state();
+    rep.set_state(s, 0, z.head(N), z.tail(N));
+    run.start(s);
+    if (sample && !run.sample_period(0)) return false;
+    if (!run.advance(T)) return false;
+    zT.resize(2 * N);
+    zT << rep.independent_dofs(run.state()), rep.independent_rates(run.state());
+    ++r.periods;
+    return true;
+  };
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2 * N);
+  Eigen::VectorXd b, zT;
+  if (!propagate(zero, false, b)) return;
+  // Monodromy by differences, with perturbations the size of the response.
+  const double hx = std::max(b.head(N).cwiseAbs().maxCoeff(), 1e-12);
+  const double hv = std::max(b.tail(N).cwiseAbs().maxCoeff(), 1e-12 * rep.Omega());
+  Eigen::MatrixXd Psi(2 * N, 2 * N);
+  for (int j = 0; j < 2 * N; ++j) {
+    const double h = j < N ? hx : hv;
+    Eigen::VectorXd z = zero;
+    z(j) = h;
+    if (!propagate(z, false, zT)) return;
+    Psi.col(j) = (zT - b) / h;
+  }
+  r.floquet_multiplier = Psi.eigenvalues().cwiseAbs().maxCoeff();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(2 * N, 2 * N) - Psi);
+  if (!(lu.rcond() > 1e-13)) {
+    run.fail(TimeDomainResult::Status::singular,
+             "shooting: I - monodromy is singular (a Floquet multiplier at 1; rcond " + fmt(lu.rcond()) + ")");
+    return;
+  }
+  Eigen::VectorXd z = lu.solve(b);  // z = Psi z + b
+  for (int it = 0;; ++it) {
+    if (!propagate(z, true, zT)) return;
+    const Eigen::VectorXd dz = lu.solve(zT - z);
+    const double X = std::max(r.last_period.cwiseAbs().maxCoeff(), 1e-300);
+    r.error_estimate = dz.head(N).cwiseAbs().maxCoeff() / X;
+    r.newton_iterations = it + 1;
+    if (!std::isfinite(r.error_estimate)) {
+      run.fail(TimeDomainResult::Status::diverged, "shooting: NaN in the periodicity residual");
+      return;
+    }
+    if (r.error_estimate <= o.tolerance || it + 1 >= o.max_newton) break;
+    z += dz;
+  }
+  run.finish();
+  if (!(r.error_estimate <= o.tolerance)) {
+    r.status = TimeDomainResult::Status::not_converged;
+    r.message = "shooting: steady state not reached in " + std::to_string(r.newton_iterations) +
+                " Newton steps (estimated error " + fmt(r.error_estimate) + ")";
+  }
 }
 
 }  // namespace
@@ -155,9 +278,12 @@ const char* to_string(TimeDomainResult::Status s) {
     case Status::step_limit: return "step-limit";
     case Status::integrator_failed: return "integrator-failed";
     case Status::diverged: return "diverged";
+    case Status::singular: return "singular";
   }
   return "?";
 }
+
+const char* to_string(SteadyMethod m) { return m == SteadyMethod::shooting ? "shooting" : "periods"; }
 
 TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model, double Omega,
                                           const TimeDomainOptions& o) {
@@ -166,15 +292,16 @@ TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model,
     throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" +
                                 o.integrator + "'");
   }
-  if (model.options().mass == fe::MassModel::lumped) {
-    const NodeBodySliderCrank rep(model, Omega);
-    TimeDomainResult r = run(rep, model, Omega, o);
-    r.representation = "node-body (lumped masses as Simbody bodies)";
-    return r;
+  const std::unique_ptr<SliderCrankSystem> rep = make_slider_crank_system(model, Omega);
+  TimeDomainResult r;
+  r.method = o.steady;
+  r.representation = rep->representation();
+  if (o.steady == SteadyMethod::shooting) {
+    by_shooting(*rep, o, r);
+  } else {
+    by_periods(*rep, o, r);
   }
-  const ConsistentSliderCrank rep(model, Omega);
-  TimeDomainResult r = run(rep, model, Omega, o);
-  r.representation = "consistent (mass-orthonormal carriers)";
+  r.stable = r.floquet_multiplier < 1;
   return r;
 }
 

@@ -104,6 +104,12 @@ class PeriodicModel {
   void evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M, Eigen::MatrixXd& C,
                 Eigen::MatrixXd& K, Eigen::VectorXd& F) const;
 
+  /// The rigid rod's axial force N(s) = n[0] + n[1] s + n[2] s^2 [N] (tension
+  /// > 0; MODEL.md "Geometric stiffness") at time t for crank speed Omega, so
+  /// that K_G(t) = sum_k n[k] rod().G[k] over the full nodal dofs. The same
+  /// polynomial the stiffness terms are built from.
+  std::array<double, 3> axial_force(double t, double Omega, Kinematics k) const;
+
   /// Natural frequencies at rest (Omega = 0, theta = 0) [rad/s], ascending,
   /// with the mode shapes (columns, mass-normalised) if wanted.
   Eigen::VectorXd natural_frequencies(Eigen::MatrixXd* shapes = nullptr) const;

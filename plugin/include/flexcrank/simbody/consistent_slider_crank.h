@@ -9,51 +9,48 @@
 /// hanging from Ground, so Simbody's mass matrix for them is exactly the
 /// identity and Simbody adds no inertia of its own to them. A Force::Custom
 /// computes q = R^{-T} p, q' = R^{-T} p' and applies R^{-1} Q with
-///   Q = F(t) - (2 phi_t S + Cd) q' - (K - phi_t^2 M_t + phi_tt S) q
-/// (elastic, Rayleigh, and every inertia term of the prescribed reference
-/// motion: docs/model.md); the slider-end condition is a custom constraint on
-/// the carriers, perr = v_B cos(phi) - u_B sin(phi) with u_B, v_B linear in p.
-/// The crank and the rod frame are present with their prescribed motions
-/// (as in NodeBodySliderCrank); they carry no mass.
+///   Q = F(t) - (2 phi_t S + Cd) q' - (K + K_G(t) - phi_t^2 M_t + phi_tt S) q
+/// (elastic, geometric stiffness, Rayleigh, and every inertia term of the
+/// prescribed reference motion: docs/model.md); the rod-end conditions are a
+/// custom constraint on the carriers, perr = v_B cos(phi) - u_B sin(phi) with
+/// u_B, v_B linear in p. The crank and the rod frame are present with their
+/// prescribed motions (as in NodeBodySliderCrank); they carry no mass. The
+/// slider mass, when given, is a Simbody body (SliderCrankSystem) and is left
+/// out of M, M_t, S and the load vectors here.
 ///
 /// Accepts a consistent or a lumped PeriodicModel (the lumped one must match
-/// the node-body model). Not yet: slider mass, geometric stiffness.
+/// the node-body model).
 
 #include <vector>
 
-#include <Eigen/Core>
-#include <Simbody.h>
-
-#include "flexcrank/mechanism/periodic_model.h"
+#include "flexcrank/fe/rod_mesh.h"
+#include "flexcrank/simbody/slider_crank_system.h"
 
 namespace flexcrank::simbody {
 
-class ConsistentSliderCrank {
+class ConsistentSliderCrank : public SliderCrankSystem {
  public:
-  /// @throws std::invalid_argument for a slider mass, geometric stiffness, or
-  /// Omega <= 0.
+  /// @throws std::invalid_argument for Omega <= 0.
   ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega);
-  ConsistentSliderCrank(const ConsistentSliderCrank&) = delete;
-  ConsistentSliderCrank& operator=(const ConsistentSliderCrank&) = delete;
 
-  SimTK::MultibodySystem& system() { return system_; }
-  const SimTK::MultibodySystem& system() const { return system_; }
-  /// Initial state: rigid motion at theta = 0, rest deformation, realized.
-  const SimTK::State& initial_state() const { return initial_; }
-  /// The independent deformation dofs in the order of model.dofs().
-  Eigen::VectorXd independent_dofs(const SimTK::State& s) const;
-  double period() const { return 2 * SimTK::Pi / Omega_; }
+  const char* representation() const override { return "consistent (mass-orthonormal carriers)"; }
+  void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+                   Eigen::VectorXd* qdd = nullptr) const override;
+  double kinetic_energy(const SimTK::State& s) const override;
 
  private:
-  const mechanism::PeriodicModel& model_;
-  double Omega_;
-  SimTK::MultibodySystem system_;
-  SimTK::SimbodyMatterSubsystem matter_;
-  SimTK::GeneralForceSubsystem forces_;
+  void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
+  void rod_inertia_resultants(const SimTK::State& s, Eigen::Vector2d& F, double& H_A) const override;
+  /// Full q plus the rigid positions (u_i = s_i), and the rigid rotation
+  /// mode (v_i = s_i, psi_i = 1), for the resultants.
+  Eigen::VectorXd with_rigid_positions(const Eigen::VectorXd& q) const;
+
+  fe::RodMatrices rod_;  ///< the rod's own matrices, without the slider mass
   std::vector<SimTK::MobilizedBodyIndex> carriers_;
-  Eigen::MatrixXd Rt_inv_;        ///< R^{-T}: q = R^{-T} p (free dofs)
-  std::vector<int> independent_;  ///< position of each independent dof in the free list
-  SimTK::State initial_;
+  std::vector<int> free_;  ///< full-space index of each free dof (carrier order)
+  Eigen::MatrixXd L_;      ///< Cholesky factor R of the free M (lower)
+  Eigen::MatrixXd Rt_inv_; ///< R^{-T}: q = R^{-T} p
+  double rotary_ = 0;      ///< int rhoI ds (f_psi on the rigid rotation)
 };
 
 }  // namespace flexcrank::simbody

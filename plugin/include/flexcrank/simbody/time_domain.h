@@ -2,12 +2,28 @@
 /// @file
 /// Periodic steady state of the Simbody slider-crank by time integration.
 ///
-/// Start on the rigid motion at rest deformation and integrate period after
-/// period, sampling each one; the Fourier coefficients of successive periods
-/// differ by d. Transients decay like mu^k (mu the largest Floquet
-/// multiplier, from flexcrank's Floquet analysis of the same model), so the
-/// error left in the last period is about d mu / (1 - mu): that estimate, not
-/// d, is reported and compared with the tolerance.
+/// Two methods (TimeDomainOptions::steady):
+/// - periods: start on the rigid motion at rest deformation and integrate
+///   period after period, sampling each one; the Fourier coefficients of
+///   successive periods differ by d. Transients decay like mu^k (mu the
+///   largest Floquet multiplier, from flexcrank's Floquet analysis of the same
+///   model), so the error left in the last period is about d mu / (1 - mu):
+///   that estimate, not d, is reported and compared with the tolerance.
+/// - shooting: Newton on the periodicity condition z = Phi_T(z) for the
+///   independent dofs and rates z at theta = 0. The monodromy matrix comes
+///   from Simbody's own integration (one period from the rest state and one
+///   per perturbed component of z, by differences: the model is linear in
+///   the deformation, so these are exact but for integrator error); each
+///   Newton step solves (I - Psi) dz = Phi_T(z) - z and integrates one more
+///   period from the corrected z. The error estimate is the size of the last
+///   correction, relative to the largest deformation of the period. Its
+///   eigenvalues give the largest Floquet multiplier (reported). Costs
+///   2 N + 2 or so periods whatever the damping: the way to steady states of
+///   lightly damped models, whose transients last thousands of periods.
+///
+/// Every sample of the reported period carries the independent dofs, the
+/// slider displacement D_B and the physical crank torque
+/// (SliderCrankSystem::crank_torque).
 
 #include <string>
 
@@ -25,7 +41,12 @@ bool is_integrator(const std::string& name);
 /// The names of kIntegrators joined by sep.
 std::string integrator_names(const char* sep);
 
+enum class SteadyMethod { periods, shooting };
+const char* to_string(SteadyMethod m);
+
 struct TimeDomainOptions {
+  SteadyMethod steady = SteadyMethod::periods;
+  int max_newton = 4;           ///< shooting: Newton corrections at most
   std::string integrator = "cpodes";
   double accuracy = 1e-9;       ///< integrator accuracy (relative)
   double fixed_step = 0;        ///< > 0: fixed step size [s] (no error control)
@@ -43,15 +64,21 @@ struct TimeDomainStats {
 };
 
 struct TimeDomainResult {
-  enum class Status { ok, not_converged, cpu_limit, step_limit, integrator_failed, diverged } status = Status::ok;
+  enum class Status { ok, not_converged, cpu_limit, step_limit, integrator_failed, diverged, singular } status = Status::ok;
   std::string message;          ///< one line for every status but ok
   double time_reached = 0;      ///< [s]
-  int periods = 0;              ///< periods integrated
-  hb::PeriodicSolution steady;  ///< the last period (independent dofs)
-  Eigen::MatrixXd last_period;  ///< its samples: row i at t = (periods - 1 + i / samples) T
-  double difference = 0;        ///< d: last two periods, relative to the largest coefficient
-  double floquet_multiplier = 0;
-  double error_estimate = 0;    ///< d mu / (1 - mu)
+  SteadyMethod method = SteadyMethod::periods;
+  int periods = 0;              ///< periods integrated (all of them, for shooting)
+  int newton_iterations = 0;    ///< shooting only
+  hb::PeriodicSolution steady;  ///< the reported period (independent dofs)
+  Eigen::VectorXd sample_times; ///< its sample times [s]: start + i T / samples
+  Eigen::MatrixXd last_period;  ///< its samples, one row per sample time
+  Eigen::VectorXd slider_displacement;  ///< D_B at the sample times [m]
+  Eigen::VectorXd crank_torque;         ///< physical crank torque at the sample times [N m]
+  double difference = 0;        ///< periods: d, last two periods relative to the largest coefficient
+  double floquet_multiplier = 0;  ///< periods: from hb::floquet; shooting: from Simbody's monodromy
+  bool stable = true;           ///< floquet_multiplier < 1
+  double error_estimate = 0;    ///< periods: d mu / (1 - mu); shooting: last correction
   TimeDomainStats stats;
   double cpu_s = 0;
   std::string representation;   ///< "consistent (mass-orthonormal carriers)" or "node-body (lumped)"
@@ -59,8 +86,8 @@ struct TimeDomainResult {
 
 /// Steady state at Omega of the Simbody representation chosen by the
 /// model's mass model (consistent -> mass-orthonormal carriers, lumped ->
-/// node bodies). @throws std::invalid_argument for an unknown integrator or
-/// bad options.
+/// node bodies; make_slider_crank_system()). @throws std::invalid_argument
+/// for an unknown integrator or bad options.
 TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model, double Omega,
                                           const TimeDomainOptions& options);
 

@@ -1,0 +1,42 @@
+#pragma once
+// Shared by the Simbody tests: the seed's model with changes, and a CPodes
+// run that visits sample times.
+#include <functional>
+#include <string>
+
+#include <Simbody.h>
+
+#include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/slider_crank_system.h"
+
+namespace flexcrank::simbody::testing {
+
+inline model::MechanismSpec seed(fe::MassModel mass, fe::BoundaryCondition bc, double lambda) {
+  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.mass = mass;
+  s.bc = bc;
+  s.r = lambda * s.L;
+  return s;
+}
+
+/// Integrates sys from its initial state with CPodes (BDF, Newton) at the
+/// given accuracy and calls visit(state realized through Acceleration) at
+/// t = t0 + i (t1 - t0) / samples, i = 0..samples.
+inline void visit_samples(const SliderCrankSystem& sys, double accuracy, double t0, double t1, int samples,
+                          const std::function<void(const SimTK::State&)>& visit) {
+  SimTK::CPodesIntegrator integ(sys.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  integ.setAccuracy(accuracy);
+  integ.setConstraintTolerance(1e-4 * accuracy);  // as time_domain.cpp: constraint errors are absolute [m]
+  integ.setInternalStepLimit(1000000);
+  SimTK::TimeStepper ts(sys.system(), integ);
+  ts.initialize(sys.initial_state());
+  for (int i = 0; i <= samples; ++i) {
+    const double t = t0 + (t1 - t0) * i / samples;
+    if (t > 0) ts.stepTo(t);
+    SimTK::State s = integ.getState();
+    sys.system().realize(s, SimTK::Stage::Acceleration);
+    visit(s);
+  }
+}
+
+}  // namespace flexcrank::simbody::testing
