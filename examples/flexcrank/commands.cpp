@@ -439,11 +439,15 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     }
     to.integrator = w.integrator;
   }
-  if (!w.steady.empty() && w.steady != "periods") {
+  if (!w.steady.empty()) {
     if (w.steady == "shooting") {
-      throw model::InputError("option --steady: 'shooting' is not implemented yet (use periods)");
+      to.steady = simbody::SteadyMethod::shooting;
+    } else if (w.steady != "periods") {
+      throw model::InputError("option --steady: expected periods or shooting, got '" + w.steady + "'");
     }
-    throw model::InputError("option --steady: expected periods or shooting, got '" + w.steady + "'");
+  }
+  if (to.steady == simbody::SteadyMethod::shooting && !w.periods.empty()) {
+    throw model::InputError("options --periods and --steady shooting conflict: shooting chooses its own periods");
   }
   if (!w.periods.empty()) {
     to.periods = parse_int("--periods", w.periods);
@@ -465,6 +469,13 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   if (!w.periods.empty() && !w.tolerance.empty()) {
     throw model::InputError("options --periods and --tolerance conflict: give a period count or a tolerance");
   }
+  // Shooting's error estimate includes the integrator's error, amplified by
+  // the periodicity solve (measured ~1e-8 at accuracy 1e-10 on the default
+  // model): its defaults are a ten times finer accuracy, tolerance 1e-7.
+  if (to.steady == simbody::SteadyMethod::shooting) {
+    to.accuracy = 1e-10;
+    to.tolerance = 1e-7;
+  }
   if (!w.accuracy.empty()) to.accuracy = positive("--accuracy", w.accuracy, 0.1);
   if (!w.fixed_step.empty()) to.fixed_step = positive("--fixed-step", w.fixed_step, 1.0);
   if (!w.max_cpu.empty()) to.max_cpu_s = positive("--max-cpu", w.max_cpu, 1e6);
@@ -473,9 +484,6 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     to.harmonics = parse_int("--harmonics", w.harmonics);
     check_range("--harmonics", model::Param::harmonics, to.harmonics);
     to.samples = std::max(64, 4 * to.harmonics);
-  }
-  if (spec.slider_mass != 0 || spec.geometric_stiffness) {
-    throw model::InputError(spec.source + ": simulate does not support a slider mass or geometric stiffness yet");
   }
   if (!w.out.empty()) {
     struct stat st {};
@@ -490,24 +498,31 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   if (!r.steady.coefficients.allFinite() || !derived.coefficients.allFinite()) {
     throw NumericalFailure("simulate: NaN or Inf in the steady state");
   }
+  if (!(r.crank_torque.allFinite() && r.slider_displacement.allFinite())) {
+    throw NumericalFailure("simulate: NaN or Inf in the crank torque or the slider displacement");
+  }
   if (!w.out.empty()) {
-    // Last period: t, independent dofs, v_B and D_B (exact geometry).
+    // The reported period: t, independent dofs, v_B (exact geometry), D_B
+    // and the physical crank torque, as Simbody computed them.
     std::ostringstream csv;
     csv.precision(17);
     csv << "t_s";
     for (const std::string& d : m.dofs().names) csv << "," << d;
-    csv << "," << derived.names[0] << ",D_B\n";
-    const double T = 2 * M_PI / spec.Omega;
+    csv << "," << derived.names[0] << ",D_B_m,crank_torque_Nm\n";
     const int tip = m.dofs().tip_u;
     for (int i = 0; i < r.last_period.rows(); ++i) {
-      const double t = (r.periods - 1) * T + T * i / r.last_period.rows();
+      const double t = r.sample_times(i);
       const mechanism::RigidMotion k = m.kinematics().exact(spec.Omega * t);
       const double u = tip >= 0 ? r.last_period(i, tip) : 0.0;
       csv << t;
       for (int j = 0; j < r.last_period.cols(); ++j) csv << "," << r.last_period(i, j);
-      csv << "," << k.tau * u << "," << u / std::cos(k.phi) << "\n";
+      csv << "," << k.tau * u << "," << r.slider_displacement(i) << "," << r.crank_torque(i) << "\n";
     }
     write_file_atomic(w.out, csv.str());
+  }
+  if (!r.stable) {
+    std::cerr << "flexcrank: warning: the periodic steady state is unstable (largest Floquet multiplier "
+              << r.floquet_multiplier << " from Simbody's monodromy)\n";
   }
   if (o.json) {
     Json j;
@@ -524,10 +539,23 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
                       {"projections", r.stats.projections}};
     j["cpu_s"] = r.cpu_s;
     j["periods"] = r.periods;
-    j["steady_method"] = "periods";
+    j["steady_method"] = simbody::to_string(r.method);
     j["steady_error_estimate"] = r.error_estimate;
-    j["last_period_difference"] = r.difference;
+    if (r.method == simbody::SteadyMethod::shooting) {
+      j["newton_iterations"] = r.newton_iterations;
+    } else {
+      j["last_period_difference"] = r.difference;
+    }
     j["floquet_max_multiplier"] = r.floquet_multiplier;
+    j["stable"] = r.stable;
+    const Eigen::Index peak = [&] {
+      Eigen::Index i = 0;
+      r.crank_torque.cwiseAbs().maxCoeff(&i);
+      return i;
+    }();
+    j["crank_torque"] = Json{{"mean_Nm", r.crank_torque.mean()},
+                             {"peak_abs_Nm", std::abs(r.crank_torque(peak))},
+                             {"mean_power_W", r.crank_torque.mean() * spec.Omega}};
     j["representation"] = r.representation;
     j["integrator"] = to.integrator;
     std::cout << j.dump(2) << "\n";
@@ -535,9 +563,16 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   }
   std::cout << "Simbody steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << r.representation << ", integrator " << to.integrator
-            << "\n  " << r.periods << " periods, estimated steady-state error " << r.error_estimate
-            << " (last two periods differ by " << r.difference << ", largest Floquet multiplier "
-            << r.floquet_multiplier << "), " << r.stats.steps_taken << " steps, " << r.cpu_s << " s CPU\n";
+            << "\n  " << simbody::to_string(r.method) << ": " << r.periods << " periods";
+  if (r.method == simbody::SteadyMethod::shooting) {
+    std::cout << " (" << r.newton_iterations << " Newton steps)";
+  }
+  std::cout << ", estimated steady-state error " << r.error_estimate;
+  if (r.method == simbody::SteadyMethod::periods) std::cout << " (last two periods differ by " << r.difference << ")";
+  std::cout << ", largest Floquet multiplier " << r.floquet_multiplier << ", stable: " << (r.stable ? "true" : "false")
+            << ", " << r.stats.steps_taken << " steps, " << r.cpu_s << " s CPU\n"
+            << "  crank torque: mean " << r.crank_torque.mean() << " N m (power " << r.crank_torque.mean() * spec.Omega
+            << " W), peak " << r.crank_torque.cwiseAbs().maxCoeff() << " N m\n";
   const Eigen::VectorXd A = r.steady.amplitude();
   std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p" << "\n" << std::setprecision(6);
   for (int i = 0; i < r.steady.size(); ++i) {
@@ -557,9 +592,6 @@ double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void run_compare(const CommonOptions& o) {
   const model::MechanismSpec spec = load_with_overrides(o);
-  if (spec.slider_mass != 0 || spec.geometric_stiffness) {
-    throw model::InputError(spec.source + ": compare does not support a slider mass or geometric stiffness yet");
-  }
   const mechanism::PeriodicModel m = model::make_periodic_model(spec);
   const int H = hb::default_harmonics(spec.lambda());
   simbody::TimeDomainOptions to;
@@ -855,14 +887,14 @@ void register_simulate(CLI::App& app) {
   CLI::App* c = app.add_subcommand("simulate", "steady state by Simbody time integration (consistent or node-body rod)");
   add_common(c, *o, false);
   c->add_option("--periods", w->periods, "integrate exactly this many periods (default: until converged)");
-  c->add_option("--steady", w->steady, "periods (shooting: not yet)");
+  c->add_option("--steady", w->steady, "periods (integrate until converged, default) or shooting (Newton on periodicity)");
   c->add_option("--integrator", w->integrator, simbody::integrator_names("|") + " (default cpodes)");
-  c->add_option("--accuracy", w->accuracy, "integrator accuracy (default 1e-9)");
+  c->add_option("--accuracy", w->accuracy, "integrator accuracy (default 1e-9; 1e-10 with --steady shooting)");
   c->add_option("--fixed-step", w->fixed_step, "fixed step size [s] (no error control)");
   c->add_option("--max-cpu", w->max_cpu, "CPU-time cap [s] (default 60)");
-  c->add_option("--tolerance", w->tolerance, "steady-state error estimate to reach (default 1e-8)");
+  c->add_option("--tolerance", w->tolerance, "steady-state error estimate to reach (default 1e-8; 1e-7 with --steady shooting)");
   c->add_option("--harmonics", w->harmonics, "harmonics of the reported steady state (default 12)");
-  c->add_option("--out", w->out, "CSV of the last period: t, dofs, v_B, D_B");
+  c->add_option("--out", w->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
   c->callback([o, w] { run_simulate(*o, *w); });
 }
 

@@ -207,7 +207,8 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --max-memory-gb 0", "flexcrank: option --max-memory-gb: expected a number in (0, 1e6], got '0'"},
       {"simulate " + M + " --integrator leapfrog",
        "flexcrank: option --integrator: expected rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler, got 'leapfrog'"},
-      {"simulate " + M + " --steady shooting", "flexcrank: option --steady: 'shooting' is not implemented yet (use periods)"},
+      {"simulate " + M + " --steady shooting --periods 5",
+       "flexcrank: options --periods and --steady shooting conflict: shooting chooses its own periods"},
       {"simulate " + M + " --accuracy 0", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 0"},
       {"simulate " + M + " --periods 1", "flexcrank: option --periods: expected an integer in 2..1000000, got 1"},
       {"simulate " + M + " --out " + dir, "flexcrank: option --out: '" + dir + "' is a directory, expected a CSV file path"},
@@ -317,7 +318,40 @@ TEST(Cli, SimulateWritesTheLastPeriod) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string text = slurp(csv);
   EXPECT_EQ(text.rfind("t_s,psi_1,u_2,v_2,psi_2", 0), 0u);
+  EXPECT_NE(text.find(",v_5,D_B_m,crank_torque_Nm\n"), std::string::npos);
   EXPECT_EQ(lines(text), 65);  // header + 64 samples
+}
+
+TEST(Cli, SimulateByShootingWithSliderMassAndGeometricStiffnessAgreesWithHb) {
+  // A model file with a 0.5 kg slider and the geometric stiffness on, at
+  // 300 rad/s: Simbody's shooting steady state against hb (integrator
+  // accuracy 1e-9 -> 1e-6 of the largest amplitude), and the JSON says how
+  // it was obtained.
+  std::string text = slurp(kModel);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("<mass value=\"0\"/>", "<mass value=\"0.5\"/>");
+  replace("geometric_stiffness=\"false\"", "geometric_stiffness=\"true\"");
+  const std::string model = temp_dir() + "/heavy_slider.urdf";
+  { std::ofstream(model) << text; }
+  const Outcome sim = run("simulate " + model + " --omega 300 --steady shooting --json");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  const Outcome hb = run("hb " + model + " --omega 300 --json");
+  ASSERT_EQ(hb.status, 0) << hb.err;
+  const nlohmann::json a = nlohmann::json::parse(sim.out), b = nlohmann::json::parse(hb.out);
+  EXPECT_EQ(a["steady_method"], "shooting");
+  EXPECT_GE(a["newton_iterations"].get<int>(), 1);
+  EXPECT_EQ(a["stable"], true);
+  EXPECT_EQ(a["model"]["slider_mass_kg"], 0.5);
+  EXPECT_GT(a["crank_torque"]["peak_abs_Nm"].get<double>(), 0);
+  double largest = 0;
+  for (auto& [k, v] : b["amplitude"].items()) largest = std::max(largest, v.get<double>());
+  for (auto& [k, v] : b["amplitude"].items()) {
+    EXPECT_NEAR(a["amplitude"][k].get<double>(), v.get<double>(), 1e-6 * largest) << k;
+  }
 }
 
 TEST(Cli, CompareShowsTheThreeMethods) {

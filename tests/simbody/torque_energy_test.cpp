@@ -314,7 +314,7 @@ void shooting_reaches_the_steady_state_of_a_lightly_damped_rod(Case c) {
   const double mu = hb::floquet(at.homogeneous(), hb::default_floquet_steps(m, s.Omega)).max_multiplier;
   TimeDomainOptions o = accurate();
   o.steady = SteadyMethod::shooting;
-  o.tolerance = 1e-8;
+  o.tolerance = 1e-7;  // as the CLI default: the estimate carries the integrator error, ~1e-8 here
   const TimeDomainResult r = time_domain_steady_state(m, s.Omega, o);
   ASSERT_EQ(r.status, TimeDomainResult::Status::ok) << r.message;
   const double err = harmonic_difference(r.steady, ref.solution);

@@ -62,7 +62,13 @@ class Run {
     // allowed by the default (= accuracy) is a fair part of the deformation
     // and CPodes fails its error test once the slider body is coupled.
     integ_->setConstraintTolerance(kConstraintToleranceFactor * o_.accuracy);
-    integ_->setInternalStepLimit(2000);  // return often enough to check the caps
+    // Return often enough to check the caps: advance() steps at most T/64
+    // (CPodes T/8) at a time, and the explicit integrators return quietly
+    // every 2000 steps. CPodes prints a line each time it hits the limit
+    // (thousands of lines on a lightly damped model), so it gets the chunks.
+    const bool cpodes = o_.integrator == "cpodes";
+    integ_->setInternalStepLimit(cpodes ? 1000000 : 2000);
+    chunk_ = rep_.period() / (cpodes ? 8 : 64);  // each stop costs CPodes a restart of its step size
     integ_->initialize(s);
   }
 
@@ -71,7 +77,7 @@ class Run {
     while (integ_->getTime() < t * (1 - 1e-14) - 1e-300) {
       SimTK::Integrator::SuccessfulStepStatus st;
       try {
-        st = integ_->stepTo(t);
+        st = integ_->stepTo(std::min(t, integ_->getTime() + chunk_));
       } catch (const std::exception& e) {
         std::string w = e.what();
         for (char& c : w) {
@@ -158,7 +164,7 @@ class Run {
   const SliderCrankSystem& rep_;
   const TimeDomainOptions& o_;
   TimeDomainResult& r_;
-  double cpu0_, scale_limit_;
+  double cpu0_, scale_limit_, chunk_ = 0;
   std::unique_ptr<SimTK::Integrator> integ_;
   TimeDomainStats totals_;
   double time_reached_ = 0;
@@ -233,10 +239,12 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
     return;
   }
   Eigen::VectorXd z = lu.solve(b);  // z = Psi z + b
+  bool stalled = false;
   for (int it = 0;; ++it) {
     if (!propagate(z, true, zT)) return;
     const Eigen::VectorXd dz = lu.solve(zT - z);
     const double X = std::max(r.last_period.cwiseAbs().maxCoeff(), 1e-300);
+    const double previous = r.error_estimate;
     r.error_estimate = dz.head(N).cwiseAbs().maxCoeff() / X;
     r.newton_iterations = it + 1;
     if (!std::isfinite(r.error_estimate)) {
@@ -244,13 +252,21 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
       return;
     }
     if (r.error_estimate <= o.tolerance || it + 1 >= o.max_newton) break;
+    // The model is linear: a correction that does not shrink is the
+    // integrator's error, which more Newton steps cannot remove.
+    if (it > 0 && r.error_estimate > 0.5 * previous) {
+      stalled = true;
+      break;
+    }
     z += dz;
   }
   run.finish();
   if (!(r.error_estimate <= o.tolerance)) {
     r.status = TimeDomainResult::Status::not_converged;
     r.message = "shooting: steady state not reached in " + std::to_string(r.newton_iterations) +
-                " Newton steps (estimated error " + fmt(r.error_estimate) + ")";
+                " Newton steps (estimated error " + fmt(r.error_estimate) + " > tolerance " + fmt(o.tolerance) +
+                (stalled ? "; the corrections stopped shrinking at the integrator's error: lower the accuracy)"
+                         : ")");
   }
 }
 
