@@ -29,7 +29,7 @@ inline void visit_samples(const SliderCrankSystem& sys, double accuracy, double 
   integ.setConstraintTolerance(1e-4 * accuracy);  // as time_domain.cpp: constraint errors are absolute [m]
   integ.setInternalStepLimit(1000000);
   SimTK::TimeStepper ts(sys.system(), integ);
-  ts.initialize(sys.initial_state());
+  ts.initialize(sys.rest_state());
   for (int i = 0; i <= samples; ++i) {
     const double t = t0 + (t1 - t0) * i / samples;
     if (t > 0) ts.stepTo(t);

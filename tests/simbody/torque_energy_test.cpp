@@ -161,6 +161,41 @@ TEST(CrankTorque, NodeBodyTorqueTimesSpeedIsSimbodysInputPower) {
   }
 }
 
+TEST(CrankTorque, InYourOwnSystemWithGravityAndAPistonSpring) {
+  // The node-body rod added to a caller's system that also has gravity (on
+  // every node and the slider) and a spring from Ground to the slider (a
+  // piston load): the torque formula subtracts the applied body forces, and
+  // tau Omega is still what the prescribed motions and the constraints put
+  // in (Simbody's reports), to rounding.
+  model::MechanismSpec s = seed(MassModel::lumped, BoundaryCondition::slider, 0.3);
+  s.slider_mass = 0.2;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  const NodeBodySliderCrank rod(system, matter, forces, m, s.Omega);
+  SimTK::Force::Gravity(forces, matter, -SimTK::YAxis, 9.81);
+  SimTK::Force::TwoPointLinearSpring(forces, matter.Ground(), SimTK::Vec3(0), rod.slider_body(), SimTK::Vec3(0), 2e4,
+                                     0.2);
+  system.realizeTopology();
+  EXPECT_THROW(rod.initial_state(), std::logic_error);
+  double worst = 0, big = 0, torque_change = 0;
+  const NodeBodySliderCrank alone(m, s.Omega);
+  std::vector<double> plain;
+  visit_samples(alone, 1e-8, 0, alone.period(), 30, [&](const SimTK::State& st) { plain.push_back(alone.crank_torque(st)); });
+  size_t i = 0;
+  visit_samples(rod, 1e-8, 0, rod.period(), 30, [&](const SimTK::State& st) {
+    const double P = matter.calcMotionPower(st) + matter.calcConstraintPower(st);
+    worst = std::max(worst, std::abs(rod.crank_torque(st) * s.Omega - P));
+    big = std::max(big, std::abs(P));
+    torque_change = std::max(torque_change, std::abs(rod.crank_torque(st) - plain[i++]));
+  });
+  std::printf("gravity + spring: |tau Omega - P| <= %.3g of max |P| = %.4g W; they change tau by up to %.3g N m\n",
+              worst / big, big, torque_change);
+  EXPECT_LT(worst, 1e-9 * big);
+  EXPECT_GT(torque_change, 1.0);  // the loads matter, so the check sees them
+}
+
 TEST(CrankTorque, BothRepresentationsAgree) {
   // The carriers fed the lumped mass matrix against the node-body model:
   // torque from the rod's matrices against torque from Simbody's bodies,
@@ -342,7 +377,7 @@ TEST_P(Representations, RodForceDoesNotAllocate) {
   const std::unique_ptr<SliderCrankSystem> sys = make_slider_crank_system(m, s.Omega);
   SimTK::State st = sys->initial_state();
   sys->set_state(st, 0.01, Eigen::VectorXd::Constant(m.size(), 1e-6), Eigen::VectorXd::Constant(m.size(), 1e-4));
-  const SimTK::Force& rod = sys->forces().getForce(SimTK::ForceIndex(0));
+  const SimTK::Force& rod = sys->rod_force();
   SimTK::Vector_<SimTK::SpatialVec> bodies(sys->matter().getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
   SimTK::Vector_<SimTK::Vec3> particles(0);
   SimTK::Vector mobility(st.getNU(), 0.0);

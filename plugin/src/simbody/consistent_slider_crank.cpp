@@ -163,7 +163,7 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
     if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  Force::Custom(forces_, new CarrierForce(matter_, forces_, carriers_, std::move(fs), model, Omega));
+  add_rod_force(new CarrierForce(matter_, forces_, carriers_, std::move(fs), model, Omega));
   finish();
 }
 

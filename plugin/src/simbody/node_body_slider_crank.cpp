@@ -70,6 +70,20 @@ class RodForce : public Force::Custom::Implementation {
 NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega,
                                          SliderEndConstraint constraint)
     : SliderCrankSystem(model, Omega, "node-body") {
+  build(constraint);
+  finish();
+}
+
+NodeBodySliderCrank::NodeBodySliderCrank(MultibodySystem& system, SimbodyMatterSubsystem& matter,
+                                         GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model,
+                                         double Omega, SliderEndConstraint constraint)
+    : SliderCrankSystem(system, matter, forces, model, Omega, "node-body") {
+  build(constraint);
+}
+
+void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
+  const mechanism::PeriodicModel& model = model_;
+  const double Omega = Omega_;
   const mechanism::PeriodicModelOptions& o = model.options();
   if (o.mass != fe::MassModel::lumped) {
     throw std::invalid_argument("node-body Simbody model: needs the lumped mass model");
@@ -116,8 +130,7 @@ NodeBodySliderCrank::NodeBodySliderCrank(const mechanism::PeriodicModel& model, 
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
     if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  Force::Custom(forces_, new RodForce(matter_, forces_, model, Omega, slots_));
-  finish();
+  add_rod_force(new RodForce(matter_, forces_, model, Omega, slots_));
 }
 
 void NodeBodySliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
@@ -147,7 +160,8 @@ double NodeBodySliderCrank::kinetic_energy(const State& s) const {
 }
 
 void NodeBodySliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d& F, double& H_A) const {
-  // From Simbody's own body accelerations: F = sum m a, H_A = sum (r - A) x m a + J alpha.
+  // From Simbody's own body accelerations and applied body forces (f, t):
+  // F = sum (m a - f), H_A = sum (r - A) x (m a - f) + J alpha - t.
   const double th = Omega_ * s.getTime(), r = model_.kinematics().r();
   const double Ax = r * std::cos(th), Ay = r * std::sin(th);
   F.setZero();
@@ -155,10 +169,16 @@ void NodeBodySliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d
   for (MobilizedBodyIndex i : nodes_) {
     const MobilizedBody& b = matter_.getMobilizedBody(i);
     const double m = b.getBodyMass(s), J = m > 0 ? m * b.getBodyUnitInertiaAboutBodyOrigin(s).getMoments()[2] : 0.0;
-    const Vec3 a = b.getBodyOriginAcceleration(s), p = b.getBodyOriginLocation(s);
-    F += m * Eigen::Vector2d(a[0], a[1]);
-    H_A += m * ((p[0] - Ax) * a[1] - (p[1] - Ay) * a[0]) + J * b.getBodyAngularAcceleration(s)[2];
+    const Vec3 p = b.getBodyOriginLocation(s);
+    const SpatialVec& applied = system_.getRigidBodyForces(s, Stage::Dynamics)[i];
+    const Vec3 f = m * b.getBodyOriginAcceleration(s) - applied[1];
+    F += Eigen::Vector2d(f[0], f[1]);
+    H_A += (p[0] - Ax) * f[1] - (p[1] - Ay) * f[0] + J * b.getBodyAngularAcceleration(s)[2] - applied[0][2];
   }
+}
+
+const MobilizedBody& NodeBodySliderCrank::node(int i) const {
+  return matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i)));
 }
 
 Eigen::Vector2d NodeBodySliderCrank::node_position(const SimTK::State& s, int i) const {

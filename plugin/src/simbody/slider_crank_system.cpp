@@ -135,17 +135,39 @@ void RodEndConstraint::addInPositionConstraintForces(const State& s, const Array
 }  // namespace internal
 
 // -------------------------------------------------------- the base class ---
-SliderCrankSystem::SliderCrankSystem(const mechanism::PeriodicModel& model, double Omega, const char* who)
-    : model_(model),
-      Omega_(Omega),
-      slider_end_(model.options().bc == fe::BoundaryCondition::slider),
-      matter_(system_),
-      forces_(system_) {
+namespace {
+void check_speed(double Omega, const char* who) {
   if (!(std::isfinite(Omega) && Omega > 0)) {
     std::ostringstream os;
     os << who << " Simbody model: Omega must be > 0, got " << Omega;
     throw std::invalid_argument(os.str());
   }
+}
+}  // namespace
+
+SliderCrankSystem::SliderCrankSystem(const mechanism::PeriodicModel& model, double Omega, const char* who)
+    : model_(model),
+      Omega_(Omega),
+      slider_end_(model.options().bc == fe::BoundaryCondition::slider),
+      own_system_(std::make_unique<MultibodySystem>()),
+      own_matter_(std::make_unique<SimbodyMatterSubsystem>(*own_system_)),
+      own_forces_(std::make_unique<GeneralForceSubsystem>(*own_system_)),
+      system_(*own_system_),
+      matter_(*own_matter_),
+      forces_(*own_forces_) {
+  check_speed(Omega, who);
+}
+
+SliderCrankSystem::SliderCrankSystem(MultibodySystem& system, SimbodyMatterSubsystem& matter,
+                                     GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model,
+                                     double Omega, const char* who)
+    : model_(model),
+      Omega_(Omega),
+      slider_end_(model.options().bc == fe::BoundaryCondition::slider),
+      system_(system),
+      matter_(matter),
+      forces_(forces) {
+  check_speed(Omega, who);
 }
 
 SliderCrankSystem::~SliderCrankSystem() = default;
@@ -174,11 +196,28 @@ void SliderCrankSystem::add_slider_body() {
   slider_body_ = MobilizedBody::Slider(rigid, Transform(), body, Transform()).getMobilizedBodyIndex();
 }
 
+void SliderCrankSystem::add_rod_force(Force::Custom::Implementation* impl) {
+  rod_force_ = Force::Custom(forces_, impl).getForceIndex();
+}
+
 void SliderCrankSystem::finish() {
+  if (!own_system_) return;
   system_.realizeTopology();
-  initial_ = system_.getDefaultState();
+  initial_ = rest_state(0);
+}
+
+const State& SliderCrankSystem::initial_state() const {
+  if (!own_system_) {
+    throw std::logic_error("SliderCrankSystem::initial_state: the system is the caller's; use rest_state()");
+  }
+  return initial_;
+}
+
+State SliderCrankSystem::rest_state(double t) const {
+  State s = system_.getDefaultState();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_.size());
-  set_state(initial_, 0, zero, zero);
+  set_state(s, t, zero, zero);
+  return s;
 }
 
 Eigen::VectorXd SliderCrankSystem::independent_dofs(const State& s) const {
@@ -244,10 +283,14 @@ double SliderCrankSystem::crank_torque(const State& s) const {
   rod_inertia_resultants(s, F, H);
   const Eigen::Vector2d A(k.r() * std::cos(theta), k.r() * std::sin(theta));
   if (has_slider_body()) {
-    const Vec3 a = slider_body().getBodyOriginAcceleration(s), p = slider_body().getBodyOriginLocation(s);
-    const double M4 = model_.options().slider_mass;
-    F += M4 * Eigen::Vector2d(a[0], a[1]);
-    H += M4 * ((p[0] - A.x()) * a[1] - (p[1] - A.y()) * a[0]);
+    // Its inertia force less the body forces applied to it (a piston load),
+    // along the axis only: across it the slider's own mobilizer (the guide)
+    // carries them, not the rod.
+    const Vec3 p = slider_body().getBodyOriginLocation(s);
+    const double fx = model_.options().slider_mass * slider_body().getBodyOriginAcceleration(s)[0] -
+                      system_.getRigidBodyForces(s, Stage::Dynamics)[slider_body_][1][0];
+    F.x() += fx;
+    H += -(p[1] - A.y()) * fx;
   }
   const Eigen::Vector2d A_theta(-A.y(), A.x());
   double tau = A_theta.dot(F) - m.phi1 * H;

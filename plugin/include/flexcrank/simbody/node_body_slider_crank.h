@@ -32,6 +32,14 @@ class NodeBodySliderCrank : public SliderCrankSystem {
   /// @throws std::invalid_argument otherwise.
   NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega,
                       SliderEndConstraint constraint = SliderEndConstraint::custom);
+  /// The same bodies, constraints and rod force added to a caller's system
+  /// (examples/flexible_rod_in_your_system.cpp): add your own bodies and
+  /// forces, realize the topology, start from rest_state(). Its node and
+  /// slider bodies are physical, so Simbody's gravity, springs and contacts
+  /// on them act as on any body.
+  NodeBodySliderCrank(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+                      SimTK::GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model, double Omega,
+                      SliderEndConstraint constraint = SliderEndConstraint::custom);
 
   const char* representation() const override { return "node-body (lumped masses as Simbody bodies)"; }
   void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
@@ -39,6 +47,8 @@ class NodeBodySliderCrank : public SliderCrankSystem {
   double kinetic_energy(const SimTK::State& s) const override;
   /// Position (x, y) in Ground of node i (0-based) [m], as Simbody computes it.
   Eigen::Vector2d node_position(const SimTK::State& s, int i) const;
+  /// Node i's body (0-based, A to B).
+  const SimTK::MobilizedBody& node(int i) const;
 
   /// A nodal dof carried by a mobilizer coordinate.
   struct Slot {
@@ -48,6 +58,7 @@ class NodeBodySliderCrank : public SliderCrankSystem {
   };
 
  private:
+  void build(SliderEndConstraint constraint);
   void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
   void rod_inertia_resultants(const SimTK::State& s, Eigen::Vector2d& F, double& H_A) const override;
 

@@ -66,8 +66,12 @@ class SliderCrankSystem {
   SimTK::MultibodySystem& system() { return system_; }
   const SimTK::MultibodySystem& system() const { return system_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
-  /// Holds the rod's force element (ForceIndex 0).
+  /// Holds the rod's force element (the first one this object added).
   const SimTK::GeneralForceSubsystem& forces() const { return forces_; }
+  const SimTK::Force& rod_force() const { return forces_.getForce(rod_force_); }
+  /// The slider body (M4 > 0 only; its origin is B).
+  bool has_slider_body() const { return slider_body_.isValid(); }
+  const SimTK::MobilizedBody& slider_body() const { return matter_.getMobilizedBody(slider_body_); }
   const mechanism::PeriodicModel& model() const { return model_; }
   double Omega() const { return Omega_; }
   double period() const { return 2 * SimTK::Pi / Omega_; }
@@ -76,8 +80,12 @@ class SliderCrankSystem {
   virtual const char* representation() const = 0;
 
   /// Initial state: rigid motion at theta = 0, rest deformation, realized
-  /// through Velocity.
-  const SimTK::State& initial_state() const { return initial_; }
+  /// through Velocity. Only for a system this object owns (else
+  /// std::logic_error: use rest_state() once the topology is realized).
+  const SimTK::State& initial_state() const;
+  /// The system's default state set to the rigid motion at time t with rest
+  /// deformation, realized through Velocity (topology must be realized).
+  SimTK::State rest_state(double t = 0) const;
 
   /// Nodal deformation over all 3 (n + 1) dofs (u, v, psi per node; MODEL.md
   /// order), its rates, and, when qdd is given (state realized through
@@ -97,7 +105,10 @@ class SliderCrankSystem {
   /// D_B = u_B / cos(phi) [m] (zero when pinned).
   double slider_displacement(const SimTK::State& s) const;
   /// Physical crank torque [N m] (see the file comment); s realized through
-  /// Acceleration.
+  /// Acceleration. Forces other than the rod's own enter when they are body
+  /// forces on the node or slider bodies (gravity, springs: Simbody's rigid-
+  /// body forces, subtracted from the inertia forces); extra mobility forces
+  /// do not.
   double crank_torque(const SimTK::State& s) const;
   /// Strain energy 1/2 q^T K q [J].
   double strain_energy(const SimTK::State& s) const;
@@ -108,15 +119,20 @@ class SliderCrankSystem {
   double dissipation_rate(const SimTK::State& s) const;
 
  protected:
+  /// Owns its MultibodySystem.
   SliderCrankSystem(const mechanism::PeriodicModel& model, double Omega, const char* who);
+  /// Adds itself to a caller's system and subsystems.
+  SliderCrankSystem(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+                    SimTK::GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model, double Omega,
+                    const char* who);
   /// Adds the massless crank and rod frame with their prescribed motions;
   /// returns the rod frame.
   SimTK::MobilizedBody add_crank_and_rod_frame();
   /// Adds the slider body when M4 > 0 (call once, before the constraints).
   void add_slider_body();
-  bool has_slider_body() const { return slider_body_.isValid(); }
-  const SimTK::MobilizedBody& slider_body() const { return matter_.getMobilizedBody(slider_body_); }
-  /// Realizes the topology and sets the initial state; call last.
+  /// Adds the rod's force element (call once).
+  void add_rod_force(SimTK::Force::Custom::Implementation* impl);
+  /// Owned system: realizes the topology and sets the initial state; call last.
   void finish();
   /// Sets the rod's q and u from full nodal deformation and rates.
   virtual void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const = 0;
@@ -127,9 +143,13 @@ class SliderCrankSystem {
   const mechanism::PeriodicModel& model_;
   double Omega_;
   bool slider_end_;  ///< boundary condition slider (else pinned)
-  SimTK::MultibodySystem system_;
-  SimTK::SimbodyMatterSubsystem matter_;
-  SimTK::GeneralForceSubsystem forces_;
+  std::unique_ptr<SimTK::MultibodySystem> own_system_;  ///< null when added to a caller's system
+  std::unique_ptr<SimTK::SimbodyMatterSubsystem> own_matter_;
+  std::unique_ptr<SimTK::GeneralForceSubsystem> own_forces_;
+  SimTK::MultibodySystem& system_;
+  SimTK::SimbodyMatterSubsystem& matter_;
+  SimTK::GeneralForceSubsystem& forces_;
+  SimTK::ForceIndex rod_force_;
   SimTK::MobilizedBodyIndex slider_body_;      ///< invalid when M4 = 0
   SimTK::ConstraintIndex slider_constraint_;   ///< the custom slider-end constraint, if any
   SimTK::State initial_;
