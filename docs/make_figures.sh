@@ -13,3 +13,5 @@ cp "$tmp/fig56/sweep_lambda_0.2.svg" docs/figures/fig6_slider_vs_pinned_lambda_0
 $tool stability models/fung_chen_1997.urdf --omega-min 100 --omega-max 20000 --points 60 --lambda 0.05,0.1,0.2,0.35,0.5 --out "$tmp/stab" >/dev/null
 cp "$tmp/stab/stability.svg" docs/figures/stability_map.svg
 rm -rf "$tmp"
+# The deformed rod over one period (Simbody, animated SVG; static viewers show theta = 0).
+$tool simulate models/fung_chen_1997.urdf --lambda 0.3 --omega 300 --animate docs/figures/rod_animation.svg >/dev/null

@@ -18,3 +18,7 @@ install(TARGETS flexcrank RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(seed_mechanism seed_mechanism.cpp)
 target_link_libraries(seed_mechanism PRIVATE flexcrank::flexcrank)
 flexcrank_warnings(seed_mechanism)
+
+add_executable(flexible_rod_in_your_system flexible_rod_in_your_system.cpp)
+target_link_libraries(flexible_rod_in_your_system PRIVATE flexcrank::flexcrank flexcrank::simbody)
+flexcrank_warnings(flexible_rod_in_your_system)

@@ -31,3 +31,8 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
+
+# The examples run as tests: they must keep working, not only compile.
+add_test(NAME example_flexible_rod_in_your_system
+  COMMAND flexible_rod_in_your_system ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)
+add_test(NAME example_seed_mechanism COMMAND seed_mechanism ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)

@@ -426,8 +426,52 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
 // ------------------------------------------------------------- simulate ---
 
 struct SimulateOptions {
-  std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance;
+  std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance, animate,
+      exaggerate;
 };
+
+// The reported period as an animated SVG: rod positions A + (s + K u) e_i +
+// K v e_j with the deformation exaggerated K times (default: the largest
+// nodal displacement drawn at 5% of L).
+std::string rod_animation(const mechanism::PeriodicModel& m, const simbody::TimeDomainResult& r, double Omega,
+                          double K) {
+  const fe::DofMap& d = m.dofs();
+  const fe::RodMesh& mesh = m.mesh();
+  std::vector<Eigen::VectorXd> q(static_cast<size_t>(r.last_period.rows()));
+  double largest = 0;
+  for (Eigen::Index i = 0; i < r.last_period.rows(); ++i) {
+    const mechanism::RigidMotion k = m.kinematics().exact(Omega * r.sample_times(i));
+    Eigen::VectorXd& qi = q[static_cast<size_t>(i)];
+    qi = Eigen::VectorXd::Zero(mesh.dofs());
+    for (int j = 0; j < d.size(); ++j) qi(d.full_index[static_cast<size_t>(j)]) = r.last_period(i, j);
+    if (d.tip_u >= 0) qi(d.tip_v_full) = k.tau * r.last_period(i, d.tip_u);
+    for (int n = 0; n < mesh.nodes(); ++n) {
+      largest = std::max({largest, std::abs(qi(fe::RodMesh::u(n))), std::abs(qi(fe::RodMesh::v(n)))});
+    }
+  }
+  if (K <= 0) K = largest > 0 ? 0.05 * mesh.length() / largest : 1.0;
+  std::vector<cli::MechanismFrame> frames;
+  for (Eigen::Index i = 0; i < r.last_period.rows(); ++i) {
+    const double th = Omega * r.sample_times(i);
+    const mechanism::RigidMotion k = m.kinematics().exact(th);
+    cli::MechanismFrame f;
+    f.Ax = m.kinematics().r() * std::cos(th);
+    f.Ay = m.kinematics().r() * std::sin(th);
+    const double c = std::cos(k.phi), sn = std::sin(k.phi);  // e_i = (c, -sn), e_j = (sn, c)
+    const Eigen::VectorXd& qi = q[static_cast<size_t>(i)];
+    for (int n = 1; n < mesh.nodes(); ++n) {
+      const double a = mesh.node_position(n) + K * qi(fe::RodMesh::u(n)), b = K * qi(fe::RodMesh::v(n));
+      f.nodes.emplace_back(f.Ax + a * c + b * sn, f.Ay - a * sn + b * c);
+    }
+    frames.push_back(std::move(f));
+  }
+  std::ostringstream title, foot;
+  title << "Flexible connecting rod over one period at " << Omega << " rad/s, lambda " << m.kinematics().lambda()
+        << ", " << fe::to_string(m.options().bc) << " end (deformation x" << std::setprecision(3) << K << ")";
+  foot << "flexcrank simulate (Simbody, " << r.representation << "); slowed down "
+       << std::setprecision(3) << 4.0 / (2 * M_PI / Omega) << " times";
+  return cli::svg_mechanism_animation(title.str(), frames, 4.0, foot.str());
+}
 
 void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   const model::MechanismSpec spec = load_with_overrides(o);
@@ -485,11 +529,16 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     check_range("--harmonics", model::Param::harmonics, to.harmonics);
     to.samples = std::max(64, 4 * to.harmonics);
   }
-  if (!w.out.empty()) {
+  for (const auto& [name, path] : {std::pair<const char*, const std::string&>{"--out", w.out}, {"--animate", w.animate}}) {
     struct stat st {};
-    if (::stat(w.out.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-      throw model::InputError("option --out: '" + w.out + "' is a directory, expected a CSV file path");
+    if (!path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      throw model::InputError(std::string("option ") + name + ": '" + path + "' is a directory, expected a file path");
     }
+  }
+  double exaggerate = 0;
+  if (!w.exaggerate.empty()) {
+    if (w.animate.empty()) throw model::InputError("option --exaggerate: needs --animate FILE.svg");
+    exaggerate = positive("--exaggerate", w.exaggerate, 1e9);
   }
   const mechanism::PeriodicModel m = model::make_periodic_model(spec);
   const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, spec.Omega, to);
@@ -520,6 +569,7 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     }
     write_file_atomic(w.out, csv.str());
   }
+  if (!w.animate.empty()) write_file_atomic(w.animate, rod_animation(m, r, spec.Omega, exaggerate));
   if (!r.stable) {
     std::cerr << "flexcrank: warning: the periodic steady state is unstable (largest Floquet multiplier "
               << r.floquet_multiplier << " from Simbody's monodromy)\n";
@@ -895,6 +945,8 @@ void register_simulate(CLI::App& app) {
   c->add_option("--tolerance", w->tolerance, "steady-state error estimate to reach (default 1e-8; 1e-7 with --steady shooting)");
   c->add_option("--harmonics", w->harmonics, "harmonics of the reported steady state (default 12)");
   c->add_option("--out", w->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
+  c->add_option("--animate", w->animate, "animated SVG of the deformed rod over the reported period");
+  c->add_option("--exaggerate", w->exaggerate, "deformation scale of --animate (default: largest at 5% of L)");
   c->callback([o, w] { run_simulate(*o, *w); });
 }
 

@@ -223,4 +223,78 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
   return s.str();
 }
 
+std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
+                                    double seconds, const std::string& footnote) {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (const MechanismFrame& f : frames) {
+    auto grow = [&](double x, double y) {
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    };
+    grow(f.Ax, f.Ay);
+    for (const auto& [x, y] : f.nodes) grow(x, y);
+  }
+  const double span = std::max(x1 - x0, y1 - y0), pad = 0.08 * span;
+  x0 -= pad;
+  x1 += pad;
+  y0 -= pad;
+  y1 += pad;
+  const double W = 900, scale = W / (x1 - x0), H = (y1 - y0) * scale + 70;
+  auto px = [&](double x) { return (x - x0) * scale; };
+  auto py = [&](double y) { return 40 + (y1 - y) * scale; };  // y up
+  std::ostringstream o;
+  o.precision(6);
+  auto values = [&](auto point) {
+    std::string v;
+    for (size_t k = 0; k <= frames.size(); ++k) v += (k ? ";" : "") + point(frames[k % frames.size()]);
+    return v;
+  };
+  const std::string dur = std::to_string(seconds) + "s";
+  auto anim = [&](const std::string& attr, const std::string& v) {
+    return "<animate attributeName=\"" + attr + "\" dur=\"" + dur + "\" repeatCount=\"indefinite\" values=\"" + v +
+           "\"/>";
+  };
+  auto pt = [&](double x, double y) {
+    std::ostringstream p;
+    p.precision(6);
+    p << px(x) << "," << py(y);
+    return p.str();
+  };
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
+    << " " << H << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"10\" y=\"22\" font-size=\"15\">" << title << "</text>\n"
+    << "<line x1=\"0\" x2=\"" << W << "\" y1=\"" << py(0) << "\" y2=\"" << py(0)
+    << "\" stroke=\"#bbb\" stroke-dasharray=\"6,4\"/>\n"
+    << "<circle cx=\"" << px(0) << "\" cy=\"" << py(0) << "\" r=\"5\" fill=\"black\"/>\n";
+  const MechanismFrame& f0 = frames.front();
+  // Static attributes are the first frame (what renderers without SMIL show).
+  o << "<line stroke=\"#444\" stroke-width=\"6\" x1=\"" << px(0) << "\" y1=\"" << py(0) << "\" x2=\"" << px(f0.Ax)
+    << "\" y2=\"" << py(f0.Ay) << "\">"
+    << anim("x2", values([&](const MechanismFrame& f) { return std::to_string(px(f.Ax)); }))
+    << anim("y2", values([&](const MechanismFrame& f) { return std::to_string(py(f.Ay)); })) << "</line>\n";
+  auto polyline = [&](const MechanismFrame& f) {
+    std::string p = pt(f.Ax, f.Ay);
+    for (const auto& [x, y] : f.nodes) p += " " + pt(x, y);
+    return p;
+  };
+  o << "<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"4\" points=\"" << polyline(f0) << "\">"
+    << anim("points", values(polyline)) << "</polyline>\n";
+  const double bw = 0.05 * (x1 - x0) * scale, bh = 0.6 * bw;
+  o << "<rect fill=\"#d62728\" fill-opacity=\"0.6\" width=\"" << bw << "\" height=\"" << bh << "\" y=\""
+    << py(0) - bh / 2 << "\" x=\"" << px(f0.nodes.back().first) - bw / 2 << "\">"
+    << anim("x", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes.back().first) - bw / 2); }))
+    << "</rect>\n";
+  for (size_t i = 0; i < f0.nodes.size(); ++i) {
+    o << "<circle r=\"3.5\" fill=\"#1f77b4\" cx=\"" << px(f0.nodes[i].first) << "\" cy=\"" << py(f0.nodes[i].second)
+      << "\">"
+      << anim("cx", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes[i].first)); }))
+      << anim("cy", values([&](const MechanismFrame& f) { return std::to_string(py(f.nodes[i].second)); }))
+      << "</circle>\n";
+  }
+  o << "<text x=\"10\" y=\"" << H - 10 << "\" font-size=\"12\" fill=\"#555\">" << footnote << "</text>\n</svg>\n";
+  return o.str();
+}
+
 }  // namespace flexcrank::cli

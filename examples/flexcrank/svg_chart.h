@@ -37,4 +37,15 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
 std::string svg_chart(const std::string& title, const std::vector<Panel>& panels, int columns,
                       const std::string& footnote);
 
+/// One frame of the mechanism: crank pin A, the rod's node positions from A
+/// to B (already exaggerated), all in metres.
+struct MechanismFrame {
+  double Ax = 0, Ay = 0;
+  std::vector<std::pair<double, double>> nodes;
+};
+/// An animated SVG (SMIL, plays in browsers) of the frames over `seconds`,
+/// looping: crank, deformed rod with its nodes, slider block at B.
+std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
+                                    double seconds, const std::string& footnote);
+
 }  // namespace flexcrank::cli

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -211,7 +212,10 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
        "flexcrank: options --periods and --steady shooting conflict: shooting chooses its own periods"},
       {"simulate " + M + " --accuracy 0", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 0"},
       {"simulate " + M + " --periods 1", "flexcrank: option --periods: expected an integer in 2..1000000, got 1"},
-      {"simulate " + M + " --out " + dir, "flexcrank: option --out: '" + dir + "' is a directory, expected a CSV file path"},
+      {"simulate " + M + " --out " + dir, "flexcrank: option --out: '" + dir + "' is a directory, expected a file path"},
+      {"simulate " + M + " --animate " + dir,
+       "flexcrank: option --animate: '" + dir + "' is a directory, expected a file path"},
+      {"simulate " + M + " --exaggerate 100", "flexcrank: option --exaggerate: needs --animate FILE.svg"},
       {"sweep " + M + " --omega-min 100 --omega-max 50 --points 3 --out " + F + "s1",
        "flexcrank: option --omega-max: expected a value > --omega-min = 100, got 50"},
       {"sweep " + M + " --omega-min 10 --omega-max 50 --points 1 --out " + F + "s2",
@@ -320,6 +324,22 @@ TEST(Cli, SimulateWritesTheLastPeriod) {
   EXPECT_EQ(text.rfind("t_s,psi_1,u_2,v_2,psi_2", 0), 0u);
   EXPECT_NE(text.find(",v_5,D_B_m,crank_torque_Nm\n"), std::string::npos);
   EXPECT_EQ(lines(text), 65);  // header + 64 samples
+}
+
+TEST(Cli, SimulateAnimatesTheRod) {
+  // One polyline whose points run through the 64 samples and back to the
+  // first (65 values), five nodes, the slider block.
+  const std::string svg = temp_dir() + "/rod.svg";
+  const Outcome r = run("simulate " + kModel + " --animate " + svg);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(svg);
+  EXPECT_EQ(text.rfind("<svg", 0), 0u);
+  const size_t poly = text.find("<polyline");
+  ASSERT_NE(poly, std::string::npos);
+  const size_t values = text.find("values=\"", poly), end = text.find('"', values + 8);
+  const std::string v = text.substr(values + 8, end - values - 8);
+  EXPECT_EQ(std::count(v.begin(), v.end(), ';'), 64);
+  EXPECT_NE(text.find("<rect fill=\"#d62728\""), std::string::npos);
 }
 
 TEST(Cli, SimulateByShootingWithSliderMassAndGeometricStiffnessAgreesWithHb) {
