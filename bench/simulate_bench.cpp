@@ -42,6 +42,20 @@ int main(int argc, char** argv) {
                     r.status == simbody::TimeDomainResult::Status::ok ? "" : (" (t = " + std::to_string(r.time_reached) + " s)").c_str());
       }
     }
+    {
+      simbody::TimeDomainOptions o;  // shooting with the CLI's defaults for it
+      o.steady = simbody::SteadyMethod::shooting;
+      o.accuracy = 1e-10;
+      o.tolerance = 1e-7;
+      o.max_cpu_s = 10 * cap;
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, s.Omega, o);
+      double err = NAN;
+      if (r.status == simbody::TimeDomainResult::Status::ok) {
+        err = (r.steady.harmonic_amplitudes() - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+      }
+      std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s (%d periods)\n", fe::to_string(mass), "cpodes shooting",
+                  o.accuracy, r.cpu_s, r.stats.realizations, err, simbody::to_string(r.status), r.periods);
+    }
     std::printf("%-12s hb exact (H = 12): %.4f s CPU (one point, including the Fourier transform)\n",
                 fe::to_string(mass), hb_cpu);
   }

@@ -289,10 +289,10 @@ TEST_P(Representations, TorqueBalancesTheDissipationOverASteadyPeriod) {
     gross += w * std::abs(P);
     dissipated += w * sys->dissipation_rate(st);
   });
-  std::printf("%s, %s: work %.6g, dissipated %.6g, gross %.4g (per sample)\n", fe::to_string(GetParam().mass),
-              fe::to_string(GetParam().bc), work, dissipated, gross);
+  std::printf("%s, %s: work / dissipated - 1 = %.3g (gross / dissipated %.4g)\n", fe::to_string(GetParam().mass),
+              fe::to_string(GetParam().bc), work / dissipated - 1, gross / dissipated);
   EXPECT_GT(dissipated, 0);
-  EXPECT_NEAR(work, dissipated, 1e-3 * dissipated);
+  EXPECT_NEAR(work, dissipated, 1e-5 * dissipated);  // measured 1e-10 .. 1e-7
 }
 
 TEST_P(Representations, WithoutDampingEnergyChangesByTheInputWork) {
@@ -309,7 +309,8 @@ TEST_P(Representations, WithoutDampingEnergyChangesByTheInputWork) {
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   const std::unique_ptr<SliderCrankSystem> sys = make_slider_crank_system(m, s.Omega);
   const int S = 8000;
-  double E0 = 0, E1 = 0, work = 0, gross = 0;
+  const bool node_body = GetParam().mass == MassModel::lumped;
+  double E0 = 0, E1 = 0, work = 0, gross = 0, simbody_work = 0;
   int i = 0;
   visit_samples(*sys, 1e-11, 0, sys->period() / 10, S, [&](const SimTK::State& st) {
     const double E = sys->kinetic_energy(st) + sys->strain_energy(st);
@@ -319,13 +320,22 @@ TEST_P(Representations, WithoutDampingEnergyChangesByTheInputWork) {
     const double P = sys->crank_torque(st) * s.Omega;
     work += wgt * P;
     gross += wgt * std::abs(P);
+    if (node_body) simbody_work += wgt * (sys->matter().calcMotionPower(st) + sys->matter().calcConstraintPower(st));
     ++i;
   });
   const double h = sys->period() / 10 / S;
   work *= h / 3;
   gross *= h / 3;
-  std::printf("%s, %s: energy change %.8g J, input work %.8g J, gross %.4g J\n", fe::to_string(GetParam().mass),
-              fe::to_string(GetParam().bc), E1 - E0, work, gross);
+  simbody_work *= h / 3;
+  if (node_body) {
+    // Issue 3's check in Simbody's own terms: the powers of the prescribed
+    // motions and of the time-dependent constraint, as Simbody reports them.
+    std::printf("  node-body: Simbody's motion + constraint work %.8g J\n", simbody_work);
+    EXPECT_NEAR(E1 - E0, simbody_work, 1e-6 * gross);
+  }
+  std::printf("%s, %s: energy change %.8g J, input work %.8g J, difference %.3g of the gross %.4g J\n",
+              fe::to_string(GetParam().mass), fe::to_string(GetParam().bc), E1 - E0, work,
+              std::abs(E1 - E0 - work) / gross, gross);
   EXPECT_NEAR(E1 - E0, work, 1e-6 * gross);
 }
 
