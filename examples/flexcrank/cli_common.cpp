@@ -143,14 +143,33 @@ void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb
     limit_gb = parse_double("--max-memory-gb", o.max_memory_gb);
     if (!(limit_gb > 0 && limit_gb <= 1e6)) bad("--max-memory-gb", "a number in (0, 1e6]", o.max_memory_gb);
   }
-  // Independent dofs: 3 (n+1) - 3 (slider) or - 4 (pinned).
-  const int N = 3 * (spec.elements + 1) - (spec.bc == fe::BoundaryCondition::slider ? 3 : 4);
+  const int N = independent_dofs(spec);
   const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(spec.lambda());
   const double gb = hb::estimate_memory_bytes(N, H, so.kinematics) / 1e9;
   if (gb > limit_gb) {
     throw InputError("options --elements " + std::to_string(spec.elements) + " --harmonics " + std::to_string(H) +
                      ": harmonic balance needs an estimated " + model::format_number(std::round(gb * 10) / 10) +
                      " GB (limit " + model::format_number(limit_gb) + " GB; raise it with --max-memory-gb)");
+  }
+}
+
+int independent_dofs(const model::MechanismSpec& spec) {
+  // 3 (n+1) nodal dofs less u_1, v_1 and v_B (slider) or u_B, v_B (pinned).
+  return 3 * (spec.elements + 1) - (spec.bc == fe::BoundaryCondition::slider ? 3 : 4);
+}
+
+void check_cpu_estimate(const std::string& max_cpu_text, const std::string& what, double estimate_s) {
+  double limit = 86400;
+  if (!max_cpu_text.empty()) {
+    limit = parse_double("--max-cpu", max_cpu_text);
+    if (!(limit > 0 && limit <= 1e9)) bad("--max-cpu", "a number in (0, 1e9]", max_cpu_text);
+  }
+  if (estimate_s > limit) {
+    std::ostringstream os;
+    os.precision(2);
+    os << what << ": an estimated " << estimate_s << " s of CPU (limit " << model::format_number(limit)
+       << " s; raise it with --max-cpu)";
+    throw InputError(os.str());
   }
 }
 
@@ -267,9 +286,13 @@ void ensure_output_dir(const std::string& option, const std::string& dir) {
       }
     }
   }
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    throw InputError("option " + option + ": directory '" + dir + "' is not writable");
-  }
+  // Probe by creating a file: permission bits do not stop root, but a
+  // read-only or virtual file system (/sys, /proc) still does.
+  std::string probe = dir + "/.flexcrank-probe-XXXXXX";
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw InputError("option " + option + ": directory '" + dir + "' is not writable");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 }  // namespace flexcrank::cli

@@ -33,7 +33,7 @@ struct CommonOptions {
 };
 struct HbOptions {
   std::string harmonics, kinematics, geometric_stiffness, stability, floquet_steps;
-  std::string max_memory_gb;
+  std::string max_memory_gb, max_cpu;
 };
 
 // Strict parsing of option values; every failure throws model::InputError
@@ -54,6 +54,11 @@ hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& 
 /// Refuses (InputError) a harmonic-balance size whose memory estimate
 /// exceeds --max-memory-gb (default 4), before anything is allocated.
 void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb::SteadyStateOptions& so);
+/// Refuses up front (InputError naming `what`) when the CPU estimate [s]
+/// exceeds --max-cpu (max_cpu_text; default one day).
+void check_cpu_estimate(const std::string& max_cpu_text, const std::string& what, double estimate_s);
+/// Independent dofs of the spec's mesh and end condition.
+int independent_dofs(const model::MechanismSpec& spec);
 
 /// Every resolved model parameter, SI.
 Json model_json(const model::MechanismSpec& s);

@@ -48,6 +48,7 @@ void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--geometric-stiffness", o.geometric_stiffness, "on|off (default: model file)");
   c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
   c->add_option("--max-memory-gb", o.max_memory_gb, "refuse up front above this memory estimate (default 4)");
+  c->add_option("--max-cpu", o.max_cpu, "refuse up front above this CPU estimate [s] (default 86400)");
   c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 relative (default: resolve the lowest natural frequency)");
 }
 
@@ -127,6 +128,11 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   model::MechanismSpec spec = load_with_overrides(o);
   const hb::SteadyStateOptions so = steady_options(h, spec);
   check_memory(h, spec, so);
+  {
+    const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(spec.lambda());
+    check_cpu_estimate(h.max_cpu, "options --elements " + std::to_string(spec.elements),
+                       hb::estimate_cpu_seconds(independent_dofs(spec), H, so.kinematics, so.stability));
+  }
   const mechanism::PeriodicModel m = model::make_periodic_model(spec);
   const hb::HarmonicBalance solver(m, so.kinematics, hb::resolved_harmonics(m, so));
   const hb::SteadyState s = hb::solve_steady_state(solver, spec.Omega, so);
@@ -289,14 +295,20 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   } else {
     for (const std::string& t : split_list(w.bcs)) bcs.push_back(parse_bc("--bc", t));
   }
+  double cpu = 0;
   for (double l : lambdas) {
     model::MechanismSpec probe = base;
     probe.r = l * probe.L;
     for (fe::BoundaryCondition bc : bcs) {
       probe.bc = bc;
       check_memory(h, probe, so);
+      const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(l);
+      cpu += K * hb::estimate_cpu_seconds(independent_dofs(probe), H, so.kinematics, so.stability);
     }
   }
+  check_cpu_estimate(h.max_cpu, "options --elements " + std::to_string(base.elements) + " --points " +
+                                    std::to_string(K) + " (" + std::to_string(lambdas.size() * bcs.size()) +
+                                    " curves)", cpu);
   ensure_output_dir("--out", w.out);
 
   const std::vector<double>& omegas = grid.omegas;
@@ -427,7 +439,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
 
 struct SimulateOptions {
   std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance, animate,
-      exaggerate;
+      exaggerate, max_memory_gb;
 };
 
 // The reported period as an animated SVG: rod positions A + (s + K u) e_i +
@@ -533,6 +545,42 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     struct stat st {};
     if (!path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
       throw model::InputError(std::string("option ") + name + ": '" + path + "' is a directory, expected a file path");
+    }
+  }
+  {
+    // Memory: ~24 dense matrices over the 3 (n + 1) nodal dofs (the rod's
+    // full-space and free-dof copies, the carriers' factors), 8 bytes each.
+    double limit_gb = 4;
+    if (!w.max_memory_gb.empty()) {
+      limit_gb = parse_double("--max-memory-gb", w.max_memory_gb);
+      if (!(limit_gb > 0 && limit_gb <= 1e6)) {
+        throw model::InputError("option --max-memory-gb: expected a number in (0, 1e6], got '" + w.max_memory_gb +
+                                "'");
+      }
+    }
+    const double nd = 3.0 * (spec.elements + 1), gb = 24 * nd * nd * 8 / 1e9;
+    if (gb > limit_gb) {
+      std::ostringstream os;
+      os.precision(2);
+      os << "option --elements " << spec.elements << ": the Simbody rod needs an estimated " << gb << " GB (limit "
+         << model::format_number(limit_gb) << " GB; raise it with --max-memory-gb)";
+      throw model::InputError(os.str());
+    }
+  }
+  if (to.fixed_step > 0) {
+    // A fixed step fixes the step count: refuse up front what the CPU cap
+    // would stop anyway (a lower bound: one realization per step at the
+    // 3e-5 s measured for n = 4, growing like N^2 for the dense rod force).
+    const double T = 2 * M_PI / spec.Omega, periods = to.periods > 0 ? to.periods : 2;
+    const double steps = periods * T / to.fixed_step, N = independent_dofs(spec);
+    const double cpu = steps * 3e-5 * std::max(1.0, N * N / 144.0);
+    if (cpu > to.max_cpu_s) {
+      std::ostringstream os;
+      os.precision(2);
+      os << "options --fixed-step " << model::format_number(to.fixed_step) << ": " << steps << " steps for "
+         << periods << " periods need at least an estimated " << cpu << " s of CPU (limit --max-cpu "
+         << model::format_number(to.max_cpu_s) << " s)";
+      throw model::InputError(os.str());
     }
   }
   double exaggerate = 0;
@@ -764,7 +812,7 @@ std::vector<std::string> write_stability_outputs(const std::string& dir, std::ve
 }
 
 struct StabilityOptions {
-  std::string omega_min, omega_max, points, lambdas, out, shard;
+  std::string omega_min, omega_max, points, lambdas, out, shard, max_cpu;
 };
 
 void run_stability(const CommonOptions& o, const StabilityOptions& w) {
@@ -785,6 +833,17 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     if (a.empty() || b.empty() || *e1 || *e2 || shards < 1 || shards > 100000 || shard < 1 || shard > shards) {
       throw model::InputError("option --shard: expected K/N with 1 <= K <= N <= 100000, got '" + w.shard + "'");
     }
+  }
+  {
+    // 8 variants (end, damping, geometric stiffness) x lambdas x speeds,
+    // a Floquet analysis each (slider end: the larger system), this shard's share.
+    model::MechanismSpec probe = base;
+    probe.bc = fe::BoundaryCondition::slider;
+    const double points = std::ceil(8.0 * lambdas.size() * K / shards);
+    check_cpu_estimate(w.max_cpu, "options --elements " + std::to_string(base.elements) + " --points " +
+                                      std::to_string(K) + " --lambda (" + std::to_string(lambdas.size()) + " values)",
+                       points * hb::estimate_cpu_seconds(independent_dofs(probe), 0, mechanism::Kinematics::linear,
+                                                         true));
   }
   ensure_output_dir("--out", w.out);
 
@@ -910,6 +969,7 @@ void register_stability(CLI::App& app) {
   c->add_option("--points", w->points, "log-spaced crank speeds (2..10000)")->required();
   c->add_option("--lambda", w->lambdas, "comma-separated crank/rod ratios (default: the model's)");
   c->add_option("--shard", w->shard, "K/N: compute every N-th point from the K-th; merge with stability-merge");
+  c->add_option("--max-cpu", w->max_cpu, "refuse up front above this CPU estimate [s] (default 86400)");
   c->add_option("--out", w->out, "output directory")->required();
   c->callback([o, w] { run_stability(*o, *w); });
   auto dir = std::make_shared<std::string>();
@@ -946,6 +1006,7 @@ void register_simulate(CLI::App& app) {
   c->add_option("--harmonics", w->harmonics, "harmonics of the reported steady state (default 12)");
   c->add_option("--out", w->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
   c->add_option("--animate", w->animate, "animated SVG of the deformed rod over the reported period");
+  c->add_option("--max-memory-gb", w->max_memory_gb, "refuse up front above this memory estimate (default 4)");
   c->add_option("--exaggerate", w->exaggerate, "deformation scale of --animate (default: largest at 5% of L)");
   c->callback([o, w] { run_simulate(*o, *w); });
 }

@@ -236,6 +236,28 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
        "flexcrank: option --out: '" + out_file + "' exists and is not a directory"},
       {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --out /proc/flexcrank_out",
        "flexcrank: option --out: cannot create '/proc/flexcrank_out': No such file or directory"},
+      // Time refused up front, before any output directory exists.
+      {"sweep " + M + " --elements 100 --omega-min 10 --omega-max 50 --points 1000 --out " + F + "s6",
+       "flexcrank: options --elements 100 --points 1000 (1 curves): an estimated 9.6e+04 s of CPU (limit 86400 s; "
+       "raise it with --max-cpu)"},
+      {"stability " + M + " --elements 60 --omega-min 10 --omega-max 50 --points 1000 --lambda 0.2 --max-cpu 3600 "
+       "--out " + F + "s7",
+       "flexcrank: options --elements 60 --points 1000 --lambda (1 values): an estimated 1.2e+05 s of CPU (limit "
+       "3600 s; raise it with --max-cpu)"},
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --max-cpu 0 --out " + F + "s8",
+       "flexcrank: option --max-cpu: expected a number in (0, 1e9], got '0'"},
+      {"simulate " + M + " --integrator explicit-euler --fixed-step 1e-9",
+       "flexcrank: options --fixed-step 1e-09: 1.3e+08 steps for 2 periods need at least an estimated 3.8e+03 s of "
+       "CPU (limit --max-cpu 60 s)"},
+      {"simulate " + M + " --elements 1000 --max-memory-gb 1",
+       "flexcrank: option --elements 1000: the Simbody rod needs an estimated 1.7 GB (limit 1 GB; raise it with "
+       "--max-memory-gb)"},
+      // Unwritable even for root (CI runs as root: permission bits would not
+      // stop it, sysfs refuses new files).
+      {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --out /sys",
+       "flexcrank: option --out: directory '/sys' is not writable"},
+      {"stability " + M + " --omega-min 10 --omega-max 50 --points 3 --lambda 0.2 --out /sys",
+       "flexcrank: option --out: directory '/sys' is not writable"},
       // Model paths and files.
       {"hb /nonexistent.urdf", "flexcrank: /nonexistent.urdf: cannot open model file: No such file or directory"},
       {"hb " + std::string(FLEXCRANK_MODELS_DIR), "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},

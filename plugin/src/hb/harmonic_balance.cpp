@@ -46,6 +46,12 @@ double estimate_memory_bytes(int N, int H, Kinematics k) {
   return coefficients + per_omega + elimination + dense;
 }
 
+double estimate_cpu_seconds(int N, int H, Kinematics k, bool floquet) {
+  const double n3 = std::max(1.0, std::pow(N / 12.0, 3));
+  const double hb = (k == Kinematics::linear ? 64e-6 : 513e-6) * n3 * std::max(1, H) / 8.0;
+  return 2 * (hb + (floquet ? 2.3e-3 * n3 : 0.0));
+}
+
 const char* to_string(HbStatus s) {
   switch (s) {
     case HbStatus::ok: return "ok";

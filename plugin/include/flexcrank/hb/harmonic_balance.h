@@ -56,6 +56,13 @@ int default_harmonics(double lambda, double tolerance = kDefaultHarmonicToleranc
 /// fallback ((2H+1) N)^2 complex. For refusing impossible requests up front.
 double estimate_memory_bytes(int N, int H, mechanism::Kinematics k);
 
+/// Rough CPU time [s] of one sweep point with N dofs and H harmonics on the
+/// reference machine (docs/benchmarks.md): harmonic balance O(H N^3) and, if
+/// asked, a Floquet analysis O(N^3), scaled from the measured 64 us
+/// (linear), 513 us (exact) and 2.3 ms (Floquet) at N = 12, H = 8 and
+/// doubled for safety. For refusing impossible requests up front.
+double estimate_cpu_seconds(int N, int H, mechanism::Kinematics k, bool floquet);
+
 enum class HbStatus {
   ok,
   singular,       ///< the Galerkin matrix is singular to working precision
