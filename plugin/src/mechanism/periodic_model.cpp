@@ -1,10 +1,12 @@
 #include "flexcrank/mechanism/periodic_model.h"
 
 #include <cmath>
+#include <complex>
 #include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 namespace flexcrank::mechanism {
 
@@ -203,6 +205,27 @@ void PeriodicModel::evaluate(double t, double Omega, Kinematics k, Eigen::Matrix
     const double c = term.c.value(s, k);
     if (c != 0.0) F.noalias() += (c * pw[term.c.omega_power]) * term.b;
   }
+}
+
+Eigen::VectorXcd PeriodicModel::frozen_eigenvalues(double t, double Omega, Kinematics k) const {
+  Eigen::MatrixXd M, C, K;
+  Eigen::VectorXd F;
+  evaluate(t, Omega, k, M, C, K, F);
+  const int n = size();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  A.topRightCorner(n, n).setIdentity();
+  A.bottomLeftCorner(n, n) = -lu.solve(K);
+  A.bottomRightCorner(n, n) = -lu.solve(C);
+  return A.eigenvalues();
+}
+
+double PeriodicModel::explicit_euler_step_limit(double t, double Omega, Kinematics k) const {
+  double h = INFINITY;
+  for (const std::complex<double>& l : frozen_eigenvalues(t, Omega, k)) {
+    if (l.real() < 0) h = std::min(h, -2 * l.real() / std::norm(l));
+  }
+  return h;
 }
 
 Eigen::VectorXd PeriodicModel::natural_frequencies(Eigen::MatrixXd* shapes) const {

@@ -114,6 +114,16 @@ class PeriodicModel {
   /// with the mode shapes (columns, mass-normalised) if wanted.
   Eigen::VectorXd natural_frequencies(Eigen::MatrixXd* shapes = nullptr) const;
 
+  /// Eigenvalues [1/s] of the first-order system y' = A y, y = (x, x'),
+  /// with the coefficients frozen at time t (the linearised system an
+  /// explicit integrator sees over one step).
+  Eigen::VectorXcd frozen_eigenvalues(double t, double Omega, Kinematics k) const;
+
+  /// Largest fixed step [s] for which explicit Euler is stable on the
+  /// frozen system at time t: min over eigenvalues with Re < 0 of
+  /// -2 Re(l) / |l|^2 (|1 + h l| <= 1).
+  double explicit_euler_step_limit(double t, double Omega, Kinematics k) const;
+
   /// Index of the node nearest L/2 (0-based; the lower one on a tie).
   int mid_node() const { return mesh_.elements() / 2; }
 

@@ -1,0 +1,133 @@
+// Stability where methods fail (issue 4): explicit integrators on the stiff
+// default damping (fixed steps blow up at the limit predicted from the
+// largest eigenvalue; error control collapses the step to it), and time
+// integration in a parametrically unstable range (grows by the Floquet
+// multiplier that harmonic balance's Floquet analysis reports).
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/hb/floquet.h"
+#include "flexcrank/hb/steady_state.h"
+#include "flexcrank/simbody/consistent_slider_crank.h"
+#include "flexcrank/simbody/node_body_slider_crank.h"
+#include "flexcrank/simbody/time_domain.h"
+#include "simbody/support.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+using testing::seed;
+
+// Fixed-step explicit Euler over `steps` steps from rest: bounded?
+bool euler_stays_bounded(const SliderCrankSystem& sys, double h, int steps) {
+  SimTK::ExplicitEulerIntegrator integ(sys.system(), h);
+  integ.setFixedStepSize(h);
+  SimTK::TimeStepper ts(sys.system(), integ);
+  ts.initialize(sys.rest_state());
+  ts.stepTo(steps * h);
+  const Eigen::VectorXd x = sys.independent_dofs(integ.getState());
+  // The response from rest is ~1e-2 at most (rad); growth by 1e4 is a blow-up.
+  return x.allFinite() && x.cwiseAbs().maxCoeff() < 1e2;
+}
+
+TEST(StiffDamping, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
+  // Default damping beta = 0.002 s: the stiffest mode's eigenvalue is about
+  // -beta omega_max^2. Explicit Euler is stable for h <= -2 Re(l) / |l|^2;
+  // the observed limit (bisection over 3000-step runs, 0.5% resolution) must
+  // be within 10% of that prediction (issue 4). Pinned end: no constraint
+  // projection in the way; consistent mass (the carriers).
+  const model::MechanismSpec s = seed(fe::MassModel::consistent, fe::BoundaryCondition::pinned, 0.2);
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const double predicted = m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact);
+  const ConsistentSliderCrank sys(m, s.Omega);
+  double lo = 0.5 * predicted, hi = 2 * predicted;
+  ASSERT_TRUE(euler_stays_bounded(sys, lo, 3000));
+  ASSERT_FALSE(euler_stays_bounded(sys, hi, 3000));
+  while (hi - lo > 0.005 * predicted) {
+    const double mid = 0.5 * (lo + hi);
+    (euler_stays_bounded(sys, mid, 3000) ? lo : hi) = mid;
+  }
+  const double observed = 0.5 * (lo + hi);
+  std::printf("explicit Euler step limit: predicted %.4g s, observed %.4g s (ratio %.4f); period %.4g s\n", predicted,
+              observed, observed / predicted, sys.period());
+  EXPECT_NEAR(observed / predicted, 1.0, 0.1);
+}
+
+TEST(StiffDamping, BlowUpIsReportedNotPrinted) {
+  // The time-domain driver with a fixed step 20% beyond the limit: status
+  // diverged with the time reached, no steady state.
+  const model::MechanismSpec s = seed(fe::MassModel::consistent, fe::BoundaryCondition::pinned, 0.2);
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  TimeDomainOptions o;
+  o.integrator = "explicit-euler";
+  o.fixed_step = 1.2 * m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact);
+  const TimeDomainResult r = time_domain_steady_state(m, s.Omega, o);
+  EXPECT_EQ(r.status, TimeDomainResult::Status::diverged) << r.message;
+  EXPECT_EQ(r.message.rfind("the integration diverged", 0), 0u) << r.message;
+  EXPECT_GT(r.time_reached, 0.0);
+  EXPECT_LT(r.time_reached, 0.1 * 2 * M_PI / s.Omega);  // long before the first period ends
+}
+
+TEST(StiffDamping, ErrorControlledExplicitIntegratorsCollapseTheirStep) {
+  // With error control an explicit integrator is held near its stability
+  // limit whatever accuracy is asked: rk-merson's mean step over 0.3 ms stays
+  // within a few explicit-Euler limits (its own real-axis limit is ~1.4x
+  // Euler's), while CPodes (BDF, L-stable) takes steps a hundred times longer.
+  const model::MechanismSpec s = seed(fe::MassModel::consistent, fe::BoundaryCondition::pinned, 0.2);
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const double limit = m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact);
+  const ConsistentSliderCrank sys(m, s.Omega);
+  auto mean_step = [&](SimTK::Integrator& integ, double accuracy) {
+    integ.setAccuracy(accuracy);
+    integ.setInternalStepLimit(1000000);
+    SimTK::TimeStepper ts(sys.system(), integ);
+    ts.initialize(sys.rest_state());
+    ts.stepTo(3e-4);
+    return 3e-4 / integ.getNumStepsTaken();
+  };
+  for (double accuracy : {1e-2, 1e-6}) {
+    SimTK::RungeKuttaMersonIntegrator rk(sys.system());
+    SimTK::CPodesIntegrator bdf(sys.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+    const double h_rk = mean_step(rk, accuracy), h_bdf = mean_step(bdf, accuracy);
+    std::printf("accuracy %.0e: rk-merson mean step %.3g s = %.2f Euler limits; CPodes %.3g s = %.0f limits\n",
+                accuracy, h_rk, h_rk / limit, h_bdf, h_bdf / limit);
+    EXPECT_LT(h_rk, 4 * limit);
+    EXPECT_GT(h_bdf, 100 * limit);
+  }
+}
+
+TEST(ParametricInstability, TimeIntegrationGrowsByTheFloquetMultiplier) {
+  // Light damping (alpha = 0, beta = 1e-7 s) with the geometric stiffness on,
+  // 1000 rad/s, lambda 0.2: the thin rod buckles dynamically; harmonic
+  // balance's Floquet analysis says stable: false with multiplier mu. Simbody
+  // from rest grows without bound, by mu per period once the unstable
+  // Floquet mode dominates: the ratio of successive periods' largest
+  // deformation within 5% of mu.
+  model::MechanismSpec s = seed(fe::MassModel::lumped, fe::BoundaryCondition::slider, 0.2);
+  s.alpha = 0;
+  s.beta = 1e-7;
+  s.geometric_stiffness = true;
+  s.Omega = 1000;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const hb::HarmonicBalance solver(m, mechanism::Kinematics::exact, 16);
+  const hb::SteadyState hbs = hb::solve_steady_state(solver, s.Omega, {});
+  ASSERT_EQ(hbs.hb.status, hb::HbStatus::ok);
+  EXPECT_FALSE(hbs.floquet.stable);
+  const double mu = hbs.floquet.max_multiplier;
+  const NodeBodySliderCrank sys(m, s.Omega);
+  std::vector<double> peak(8, 0.0);
+  testing::visit_samples(sys, 1e-8, 0, 8 * sys.period(), 8 * 32, [&](const SimTK::State& st) {
+    const int k = std::min(7, static_cast<int>(st.getTime() / sys.period() * (1 - 1e-12)));
+    peak[static_cast<size_t>(k)] = std::max(peak[static_cast<size_t>(k)], sys.independent_dofs(st).cwiseAbs().maxCoeff());
+  });
+  for (size_t k = 0; k < peak.size(); ++k) std::printf("period %zu: max |x| %.4g\n", k + 1, peak[k]);
+  const double growth = peak[7] / peak[6];
+  std::printf("growth per period %.4f, Floquet multiplier (hb) %.4f\n", growth, mu);
+  EXPECT_GT(peak[7], 10 * peak[1]);
+  EXPECT_NEAR(growth / mu, 1.0, 0.05);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
