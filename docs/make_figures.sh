@@ -15,3 +15,8 @@ cp "$tmp/stab/stability.svg" docs/figures/stability_map.svg
 rm -rf "$tmp"
 # The deformed rod over one period (Simbody, animated SVG; static viewers show theta = 0).
 $tool simulate models/fung_chen_1997.urdf --lambda 0.3 --omega 300 --animate docs/figures/rod_animation.svg >/dev/null
+# Work-precision chart (CPU against steady-state error, every method).
+wp=$(mktemp -d)
+$tool workprecision models/fung_chen_1997.urdf --out "$wp" >/dev/null
+cp "$wp/workprecision.svg" docs/figures/workprecision.svg
+rm -rf "$wp"

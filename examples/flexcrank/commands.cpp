@@ -22,12 +22,6 @@
 #include "svg_chart.h"
 
 namespace flexcrank::cli {
-namespace {
-
-const char* kSchemaModes = "flexcrank.modes/1";
-const char* kSchemaHb = "flexcrank.hb/1";
-const char* kSchemaSweep = "flexcrank.sweep/1";
-const char* kSchemaSimulate = "flexcrank.simulate/1";
 
 void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
   c->add_option("MODEL", o.model, "model file (URDF with flexcrank extensions)")->required();
@@ -41,6 +35,14 @@ void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
   c->add_option("--mass", o.mass, "consistent|lumped");
   c->add_flag("--json", o.json, "machine-readable JSON on stdout");
 }
+
+namespace {
+
+const char* kSchemaModes = "flexcrank.modes/1";
+const char* kSchemaHb = "flexcrank.hb/1";
+const char* kSchemaSweep = "flexcrank.sweep/1";
+const char* kSchemaSimulate = "flexcrank.simulate/1";
+
 
 void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--harmonics", o.harmonics, "harmonics H (1..64); default from lambda, see README");

@@ -3,7 +3,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_common.h"
+
 namespace flexcrank::cli {
+
+/// The model file and the options every subcommand takes (list_options:
+/// --lambda and --bc are lists, added by the subcommand).
+void add_common(CLI::App* c, CommonOptions& o, bool list_options);
 
 /// Registers every subcommand on app; the chosen one runs from main().
 void register_modes(CLI::App& app);
@@ -12,5 +18,6 @@ void register_sweep(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_stability(CLI::App& app);
+void register_workprecision(CLI::App& app);  // workprecision.cpp
 
 }  // namespace flexcrank::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   register_simulate(app);
   register_compare(app);
   register_stability(app);
+  register_workprecision(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -396,6 +396,33 @@ TEST(Cli, SimulateByShootingWithSliderMassAndGeometricStiffnessAgreesWithHb) {
   }
 }
 
+TEST(Cli, WorkPrecisionChartsEveryMethod) {
+  // Every method has its rows; harmonic balance converges spectrally in H
+  // (below 1e-12 by H = 16); CPodes at accuracy 1e-10 is within 1e-7 of the
+  // reference; the explicit integrators are stopped by the cap (0.2 s), not
+  // waited for; the linear model's error floor is its linearisation error.
+  const std::string dir = temp_dir() + "/wp";
+  const Outcome r = run("workprecision " + kModel + " --max-cpu 0.2 --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(dir + "/workprecision.csv");
+  auto field = [&](const std::string& key, int column) {
+    const size_t at = csv.find(key);
+    EXPECT_NE(at, std::string::npos) << key;
+    std::string line = csv.substr(at, csv.find('\n', at) - at);
+    for (int c = 0; c < column; ++c) line = line.substr(line.find(',') + 1);
+    return line.substr(0, line.find(','));
+  };
+  EXPECT_LT(std::stod(field("hb exact,H=16,", 3)), 1e-12);
+  EXPECT_GT(std::stod(field("hb exact,H=1,", 3)), 1e-2);
+  EXPECT_LT(std::stod(field("cpodes consistent,accuracy=1e-10,", 3)), 1e-7);
+  EXPECT_LT(std::stod(field("cpodes node-body,accuracy=1e-10,", 3)), 1e-7);
+  EXPECT_GT(std::stod(field("hb linear,H=16,", 3)), 0.05);
+  EXPECT_EQ(field("explicit (capped),rk-merson,", 4).rfind("cpu-limit", 0), 0u);
+  EXPECT_LT(std::stod(field("elements (psi_1),n=32,", 3)), std::stod(field("elements (psi_1),n=4,", 3)));
+  EXPECT_EQ(slurp(dir + "/workprecision.svg").rfind("<svg", 0), 0u);
+  EXPECT_NE(r.out.find("for 1e-08: hb exact"), std::string::npos) << r.out;
+}
+
 TEST(Cli, CompareShowsTheThreeMethods) {
   const Outcome r = run("compare " + kModel + " --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -1,0 +1,255 @@
+// flexcrank workprecision: CPU time against the error of the steady state,
+// one curve per method (issue 4, "chart one against the other").
+//
+// Error measure: the largest per-harmonic amplitude difference (every
+// independent dof, every harmonic k >= 1) from a reference,
+// relative to the largest harmonic amplitude of the reference. References:
+// - methods that solve the model as given (Simbody integrators, shooting,
+//   hb exact and linear over H): hb exact of the same model with H = 32
+//   (spectral convergence: rho^33 < 1e-20 for lambda <= 0.5), the lumped
+//   model's own for the node-body representation;
+// - the element count: psi_1 (the rotation at A, a dof of every mesh) from
+//   hb exact on n = 16, 32, 64, Richardson-extrapolated with the order the
+//   three meshes show.
+#include <cmath>
+#include <ctime>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "flexcrank/hb/harmonic_balance.h"
+#include "flexcrank/simbody/time_domain.h"
+#include "svg_chart.h"
+
+namespace flexcrank::cli {
+namespace {
+
+double cpu_clock() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+struct Row {
+  std::string method, parameter;
+  double cpu_s = 0, error = NAN;
+  std::string status = "ok";
+};
+
+// Per-harmonic amplitudes, zero-padded to `rows` harmonics.
+Eigen::MatrixXd padded(const hb::PeriodicSolution& s, Eigen::Index rows) {
+  const Eigen::MatrixXd a = s.harmonic_amplitudes();
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(std::max(rows, a.rows()), a.cols());
+  p.topRows(a.rows()) = a;
+  return p;
+}
+
+double harmonic_error(const hb::PeriodicSolution& s, const hb::PeriodicSolution& ref) {
+  const Eigen::Index rows = std::max(s.harmonic_amplitudes().rows(), ref.harmonic_amplitudes().rows());
+  const Eigen::MatrixXd a = padded(s, rows), b = padded(ref, rows);
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
+                              double& cpu) {
+  const double c0 = cpu_clock();
+  const hb::HarmonicBalance solver(m, k, H);
+  const hb::HbResult r = solver.solve(Omega);
+  cpu = cpu_clock() - c0;
+  if (r.status != hb::HbStatus::ok) throw NumericalFailure("workprecision: harmonic balance failed at H = " + std::to_string(H));
+  return r.solution;
+}
+
+std::string sci(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
+struct WorkPrecisionOptions {
+  std::string out, max_cpu;
+};
+
+void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
+  model::MechanismSpec spec = load_with_overrides(o);
+  double cap = 1;
+  if (!w.max_cpu.empty()) {
+    cap = parse_double("--max-cpu", w.max_cpu);
+    if (!(cap > 0 && cap <= 1e5)) {
+      throw model::InputError("option --max-cpu: expected a number in (0, 1e5], got '" + w.max_cpu + "'");
+    }
+  }
+  ensure_output_dir("--out", w.out);
+  const double Omega = spec.Omega;
+  using mechanism::Kinematics;
+  std::vector<Row> rows;
+
+  // References.
+  model::MechanismSpec cs = spec, ls = spec;
+  cs.mass = fe::MassModel::consistent;
+  ls.mass = fe::MassModel::lumped;
+  const mechanism::PeriodicModel mc = model::make_periodic_model(cs), ml = model::make_periodic_model(ls);
+  double cpu = 0;
+  const hb::PeriodicSolution ref_c = hb_solve(mc, Kinematics::exact, 32, Omega, cpu);
+  const hb::PeriodicSolution ref_l = hb_solve(ml, Kinematics::exact, 32, Omega, cpu);
+
+  // Harmonic balance over H.
+  for (Kinematics k : {Kinematics::exact, Kinematics::linear}) {
+    for (int H = 1; H <= 16; ++H) {
+      const hb::PeriodicSolution s = hb_solve(mc, k, H, Omega, cpu);
+      rows.push_back({std::string("hb ") + mechanism::to_string(k), "H=" + std::to_string(H), cpu,
+                      harmonic_error(s, ref_c)});
+    }
+  }
+
+  // Simbody: CPodes over accuracies, both representations; shooting.
+  const int H = 24;
+  for (const mechanism::PeriodicModel* m : {&mc, &ml}) {
+    const bool lumped = m == &ml;
+    for (int e = 2; e <= 10; ++e) {
+      simbody::TimeDomainOptions to;
+      to.accuracy = std::pow(10.0, -e);
+      to.harmonics = H;
+      to.samples = 4 * H;
+      to.max_cpu_s = std::max(cap, 30.0);  // CPodes is the method that works: let it finish
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(*m, Omega, to);
+      Row row{lumped ? "cpodes node-body" : "cpodes consistent", "accuracy=1e-" + std::to_string(e), r.cpu_s};
+      row.status = simbody::to_string(r.status);
+      if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, lumped ? ref_l : ref_c);
+      rows.push_back(row);
+    }
+  }
+  for (int e : {6, 8, 10}) {
+    simbody::TimeDomainOptions to;
+    to.steady = simbody::SteadyMethod::shooting;
+    to.accuracy = std::pow(10.0, -e);
+    to.tolerance = 1e-3;  // one Newton step: the model is linear, the rest is integrator error
+    to.harmonics = H;
+    to.samples = 4 * H;
+    to.max_cpu_s = std::max(cap, 60.0);
+    const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mc, Omega, to);
+    Row row{"shooting consistent", "accuracy=1e-" + std::to_string(e), r.cpu_s};
+    row.status = simbody::to_string(r.status);
+    if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref_c);
+    rows.push_back(row);
+  }
+  // Explicit integrators: each once, under the cap (they cannot finish).
+  const double h_limit = mc.explicit_euler_step_limit(0, Omega, Kinematics::exact);
+  std::string capped;
+  for (const char* name : simbody::kIntegrators) {
+    if (std::string(name) == "cpodes") continue;
+    simbody::TimeDomainOptions to;
+    to.integrator = name;
+    to.accuracy = 1e-4;
+    to.max_cpu_s = cap;
+    const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mc, Omega, to);
+    Row row{"explicit (capped)", name, r.cpu_s};
+    row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
+    if (r.status == simbody::TimeDomainResult::Status::ok) {
+      row.error = harmonic_error(r.steady, ref_c);
+      row.method = std::string("explicit ") + name;
+    }
+    rows.push_back(row);
+    if (!capped.empty()) capped += ", ";
+    capped += name;
+  }
+
+  // Element count: psi_1 against the Richardson extrapolation of n = 16, 32, 64.
+  std::vector<std::pair<int, hb::PeriodicSolution>> meshes;
+  std::vector<double> mesh_cpu;
+  for (int n : {1, 2, 4, 8, 16, 32, 64}) {
+    model::MechanismSpec s = cs;
+    s.elements = n;
+    const mechanism::PeriodicModel m = model::make_periodic_model(s);
+    const hb::PeriodicSolution x = hb_solve(m, Kinematics::exact, hb::default_harmonics(spec.lambda()), Omega, cpu);
+    const int j = x.find("psi_1");
+    meshes.emplace_back(n, hb::PeriodicSolution{x.harmonics, x.coefficients.col(j), {"psi_1"}});
+    mesh_cpu.push_back(cpu);
+  }
+  const Eigen::Index R = meshes.back().second.harmonic_amplitudes().rows();
+  const Eigen::MatrixXd a16 = padded(meshes[4].second, R), a32 = padded(meshes[5].second, R),
+                        a64 = padded(meshes[6].second, R);
+  const double ratio = (a16 - a32).cwiseAbs().maxCoeff() / (a32 - a64).cwiseAbs().maxCoeff();
+  const double order = std::log2(ratio);
+  const Eigen::MatrixXd ref_n = a64 + (a64 - a32) / (std::pow(2.0, order) - 1);
+  for (size_t i = 0; i + 1 < meshes.size(); ++i) {
+    const Eigen::MatrixXd a = padded(meshes[i].second, R);
+    rows.push_back({"elements (psi_1)", "n=" + std::to_string(meshes[i].first), mesh_cpu[i],
+                    (a - ref_n).cwiseAbs().maxCoeff() / ref_n.cwiseAbs().maxCoeff()});
+  }
+
+  // CSV, chart, conclusions.
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "method,parameter,cpu_s,error,status\n";
+  for (const Row& r : rows) csv << r.method << "," << r.parameter << "," << r.cpu_s << "," << r.error << "," << r.status << "\n";
+  // Two panels: frequency domain and mesh; Simbody time domain.
+  Panel fd, td;
+  fd.title = "harmonic balance (H) and elements (n)";
+  td.title = "Simbody time domain (integrator accuracy)";
+  for (Panel* p : {&fd, &td}) {
+    p->xlabel = "CPU seconds";
+    p->ylabel = "error";
+  }
+  for (const Row& r : rows) {
+    if (!(r.error > 0) && r.method != "explicit (capped)") continue;
+    Panel& p = (r.method.rfind("hb", 0) == 0 || r.method == "elements (psi_1)") ? fd : td;
+    Series* s = nullptr;
+    for (Series& t : p.series) {
+      if (t.label == r.method) s = &t;
+    }
+    if (!s) {
+      p.series.push_back({r.method, {}, {}});
+      s = &p.series.back();
+    }
+    s->x.push_back(std::max(r.cpu_s, 1e-6));
+    s->y.push_back(r.error > 0 ? std::max(r.error, 1e-16) : 1.0);  // capped runs drawn at error 1
+  }
+  std::ostringstream title, foot;
+  title << "Work-precision: steady state at " << sci(Omega) << " rad/s, lambda " << sci(spec.lambda()) << ", "
+        << fe::to_string(spec.bc) << " end, n = " << spec.elements;
+  foot << "reference hb exact H = 32; n: psi_1 vs Richardson(16,32,64), order " << std::setprecision(3) << order
+       << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s)";
+  write_file_atomic(w.out + "/workprecision.csv", csv.str());
+  write_file_atomic(w.out + "/workprecision.svg", svg_chart(title.str(), {fd, td}, 2, foot.str()));
+
+  std::cout << std::left << std::setw(22) << "method" << std::setw(18) << "parameter" << std::right << std::setw(12)
+            << "cpu_s" << std::setw(12) << "error" << "  status\n";
+  for (const Row& r : rows) {
+    std::cout << std::left << std::setw(22) << r.method << std::setw(18) << r.parameter << std::right << std::setw(12)
+              << sci(r.cpu_s) << std::setw(12) << sci(r.error) << "  " << r.status << "\n";
+  }
+  // The cheapest run that meets each target: overall, and in the time domain.
+  for (double target : {1e-4, 1e-8}) {
+    for (bool time_domain : {false, true}) {
+      const Row* best = nullptr;
+      for (const Row& r : rows) {
+        const bool in_time = r.method.rfind("hb", 0) != 0 && r.method != "elements (psi_1)";
+        if (r.error <= target && r.method != "elements (psi_1)" && (!time_domain || in_time) &&
+            (!best || r.cpu_s < best->cpu_s)) {
+          best = &r;
+        }
+      }
+      std::cout << "for " << sci(target) << (time_domain ? " in the time domain: " : ": ");
+      if (best) {
+        std::cout << best->method << " " << best->parameter << " (" << sci(best->cpu_s) << " s, error "
+                  << sci(best->error) << ")\n";
+      } else {
+        std::cout << "no method reached it\n";
+      }
+    }
+  }
+  std::cout << "wrote " << w.out << "/workprecision.csv and " << w.out << "/workprecision.svg\n";
+}
+
+}  // namespace
+
+void register_workprecision(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto w = std::make_shared<WorkPrecisionOptions>();
+  CLI::App* c = app.add_subcommand("workprecision", "CPU time against steady-state error, one curve per method");
+  add_common(c, *o, false);
+  c->add_option("--out", w->out, "directory for workprecision.csv and workprecision.svg")->required();
+  c->add_option("--max-cpu", w->max_cpu, "CPU cap [s] per explicit-integrator run (default 1)");
+  c->callback([o, w] { run_workprecision(*o, *w); });
+}
+
+}  // namespace flexcrank::cli
