@@ -19,4 +19,6 @@ $tool simulate models/fung_chen_1997.urdf --lambda 0.3 --omega 300 --animate doc
 wp=$(mktemp -d)
 $tool workprecision models/fung_chen_1997.urdf --out "$wp" >/dev/null
 cp "$wp/workprecision.svg" docs/figures/workprecision.svg
+$tool linearization models/fung_chen_1997.urdf --out "$wp" >/dev/null
+cp "$wp/linearization.svg" docs/figures/linearization.svg
 rm -rf "$wp"

@@ -19,5 +19,6 @@ void register_simulate(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_stability(CLI::App& app);
 void register_workprecision(CLI::App& app);  // workprecision.cpp
+void register_linearization(CLI::App& app);  // workprecision.cpp
 
 }  // namespace flexcrank::cli

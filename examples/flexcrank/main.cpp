@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   register_compare(app);
   register_stability(app);
   register_workprecision(app);
+  register_linearization(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,8 @@
-// flexcrank workprecision: CPU time against the error of the steady state,
-// one curve per method (issue 4, "chart one against the other").
+// The accuracy charts (issue 4):
+// - flexcrank workprecision: CPU time against the error of the steady state,
+//   one curve per method ("chart one against the other");
+// - flexcrank linearization: the seed's `linear` model's error against
+//   `exact` over lambda.
 //
 // Error measure: the largest per-harmonic amplitude difference (every
 // independent dof, every harmonic k >= 1) from a reference,
@@ -240,7 +243,76 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   std::cout << "wrote " << w.out << "/workprecision.csv and " << w.out << "/workprecision.svg\n";
 }
 
+struct LinearizationOptions {
+  std::string out, lambda_max, points;
+};
+
+void run_linearization(const CommonOptions& o, const LinearizationOptions& w) {
+  const model::MechanismSpec base = load_with_overrides(o);
+  double lmax = 0.5;
+  if (!w.lambda_max.empty()) {
+    lmax = parse_double("--lambda-max", w.lambda_max);
+    check_range("--lambda-max", model::Param::lambda, lmax);
+  }
+  int K = 24;
+  if (!w.points.empty()) {
+    K = parse_int("--points", w.points);
+    if (K < 2 || K > 1000) throw model::InputError("option --points: expected an integer in 2..1000, got " + w.points);
+  }
+  ensure_output_dir("--out", w.out);
+  // Log-spaced lambda from lmax / 100 to lmax; per-harmonic error of linear
+  // against exact (as workprecision), and the amplitude ratio of psi_1.
+  std::ostringstream csv;
+  csv.precision(8);
+  csv << "lambda,error,psi_1_linear_over_exact,error_over_lambda\n";
+  Series err{"linear vs exact (per-harmonic, all dofs)", {}, {}}, slope{"lambda (slope 1)", {}, {}};
+  double first_ratio = 0;
+  for (int i = 0; i < K; ++i) {
+    model::MechanismSpec s = base;
+    const double l = lmax * std::pow(100.0, double(i) / (K - 1) - 1.0);
+    s.r = l * s.L;
+    const mechanism::PeriodicModel m = model::make_periodic_model(s);
+    const int H = hb::default_harmonics(l);
+    double cpu = 0;
+    const hb::PeriodicSolution ex = hb_solve(m, mechanism::Kinematics::exact, H, s.Omega, cpu);
+    const hb::PeriodicSolution li = hb_solve(m, mechanism::Kinematics::linear, H, s.Omega, cpu);
+    const double e = harmonic_error(li, ex);
+    const int j = ex.find("psi_1");
+    csv << l << "," << e << "," << li.amplitude()(j) / ex.amplitude()(j) << "," << e / l << "\n";
+    err.x.push_back(l);
+    err.y.push_back(e);
+    if (i == 0) first_ratio = e / l;
+    slope.x.push_back(l);
+    slope.y.push_back(first_ratio * l);
+  }
+  Panel p;
+  p.title = "error of the linear model";
+  p.xlabel = "lambda = r / L";
+  p.ylabel = "largest per-harmonic difference / largest harmonic";
+  p.series = {err, slope};
+  std::ostringstream title;
+  title << "Linearisation error at " << sci(base.Omega) << " rad/s, " << fe::to_string(base.bc) << " end, "
+        << fe::to_string(base.mass) << " mass";
+  write_file_atomic(w.out + "/linearization.csv", csv.str());
+  write_file_atomic(w.out + "/linearization.svg",
+                    svg_chart(title.str(), {p}, 1, "exact: hb exact; linear: the seed's first-order model (MODEL.md)"));
+  std::cout << "lambda " << sci(err.x.back()) << ": error " << sci(err.y.back()) << "; lambda " << sci(err.x.front())
+            << ": error " << sci(err.y.front()) << " (error / lambda " << sci(first_ratio) << ")\n"
+            << "wrote " << w.out << "/linearization.csv and " << w.out << "/linearization.svg\n";
+}
+
 }  // namespace
+
+void register_linearization(CLI::App& app) {
+  auto o = std::make_shared<CommonOptions>();
+  auto w = std::make_shared<LinearizationOptions>();
+  CLI::App* c = app.add_subcommand("linearization", "the linear model's error against exact over lambda");
+  add_common(c, *o, true);
+  c->add_option("--out", w->out, "directory for linearization.csv and linearization.svg")->required();
+  c->add_option("--lambda-max", w->lambda_max, "largest lambda (default 0.5); the chart spans two decades below");
+  c->add_option("--points", w->points, "log-spaced lambda values (default 24)");
+  c->callback([o, w] { run_linearization(*o, *w); });
+}
 
 void register_workprecision(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();

@@ -423,6 +423,29 @@ TEST(Cli, WorkPrecisionChartsEveryMethod) {
   EXPECT_NE(r.out.find("for 1e-08: hb exact"), std::string::npos) << r.out;
 }
 
+TEST(Cli, LinearizationErrorShrinksLikeLambda) {
+  // MODEL.md: the linear model's difference from exact shrinks like lambda.
+  // error / lambda over the first (smallest) decade constant to 1%; large at
+  // lambda 0.5 (measured 0.60, 0.933 lambda as lambda -> 0).
+  const std::string dir = temp_dir() + "/lin";
+  const Outcome r = run("linearization " + kModel + " --points 7 --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream csv(slurp(dir + "/linearization.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<double>> v;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    v.push_back(row);
+  }
+  ASSERT_EQ(v.size(), 7u);
+  EXPECT_NEAR(v[0][3] / v[2][3], 1.0, 0.01);  // lambda 0.005 and 0.05
+  EXPECT_GT(v[6][1], 0.3);
+  EXPECT_NEAR(v[6][0], 0.5, 1e-12);
+}
+
 TEST(Cli, CompareShowsTheThreeMethods) {
   const Outcome r = run("compare " + kModel + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
