@@ -22,3 +22,5 @@ cp "$wp/workprecision.svg" docs/figures/workprecision.svg
 $tool linearization models/fung_chen_1997.urdf --out "$wp" >/dev/null
 cp "$wp/linearization.svg" docs/figures/linearization.svg
 rm -rf "$wp"
+# The flexible pendulum (corotational beam example).
+./build/bin/flexible_pendulum docs/figures/flexible_pendulum.svg >/dev/null

@@ -22,3 +22,7 @@ flexcrank_warnings(seed_mechanism)
 add_executable(flexible_rod_in_your_system flexible_rod_in_your_system.cpp)
 target_link_libraries(flexible_rod_in_your_system PRIVATE flexcrank::flexcrank flexcrank::simbody)
 flexcrank_warnings(flexible_rod_in_your_system)
+
+add_executable(flexible_pendulum flexible_pendulum.cpp)
+target_link_libraries(flexible_pendulum PRIVATE flexcrank_cli)
+flexcrank_warnings(flexible_pendulum)

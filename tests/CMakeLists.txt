@@ -37,3 +37,4 @@ flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque
 add_test(NAME example_flexible_rod_in_your_system
   COMMAND flexible_rod_in_your_system ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)
 add_test(NAME example_seed_mechanism COMMAND seed_mechanism ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)
+add_test(NAME example_flexible_pendulum COMMAND flexible_pendulum)

@@ -224,7 +224,7 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
 }
 
 std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
-                                    double seconds, const std::string& footnote) {
+                                    double seconds, const std::string& footnote, bool slider) {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   for (const MechanismFrame& f : frames) {
     auto grow = [&](double x, double y) {
@@ -282,10 +282,18 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
   o << "<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"4\" points=\"" << polyline(f0) << "\">"
     << anim("points", values(polyline)) << "</polyline>\n";
   const double bw = 0.05 * (x1 - x0) * scale, bh = 0.6 * bw;
-  o << "<rect fill=\"#d62728\" fill-opacity=\"0.6\" width=\"" << bw << "\" height=\"" << bh << "\" y=\""
-    << py(0) - bh / 2 << "\" x=\"" << px(f0.nodes.back().first) - bw / 2 << "\">"
-    << anim("x", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes.back().first) - bw / 2); }))
-    << "</rect>\n";
+  if (slider) {
+    o << "<rect fill=\"#d62728\" fill-opacity=\"0.6\" width=\"" << bw << "\" height=\"" << bh << "\" y=\""
+      << py(0) - bh / 2 << "\" x=\"" << px(f0.nodes.back().first) - bw / 2 << "\">"
+      << anim("x", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes.back().first) - bw / 2); }))
+      << "</rect>\n";
+  } else {
+    o << "<circle fill=\"#d62728\" fill-opacity=\"0.6\" r=\"" << bh << "\" cx=\"" << px(f0.nodes.back().first)
+      << "\" cy=\"" << py(f0.nodes.back().second) << "\">"
+      << anim("cx", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes.back().first)); }))
+      << anim("cy", values([&](const MechanismFrame& f) { return std::to_string(py(f.nodes.back().second)); }))
+      << "</circle>\n";
+  }
   for (size_t i = 0; i < f0.nodes.size(); ++i) {
     o << "<circle r=\"3.5\" fill=\"#1f77b4\" cx=\"" << px(f0.nodes[i].first) << "\" cy=\"" << py(f0.nodes[i].second)
       << "\">"

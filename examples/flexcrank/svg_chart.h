@@ -44,8 +44,9 @@ struct MechanismFrame {
   std::vector<std::pair<double, double>> nodes;
 };
 /// An animated SVG (SMIL, plays in browsers) of the frames over `seconds`,
-/// looping: crank, deformed rod with its nodes, slider block at B.
+/// looping: crank (O to A), deformed rod with its nodes, and a block at the
+/// last node (the slider; with slider = false, a tip mass drawn as a disc).
 std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
-                                    double seconds, const std::string& footnote);
+                                    double seconds, const std::string& footnote, bool slider = true);
 
 }  // namespace flexcrank::cli

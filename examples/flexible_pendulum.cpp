@@ -1,0 +1,58 @@
+// A flexible pendulum from the same corotational beam (issue 6): a steel
+// strip pinned to Ground, a 0.5 kg bob welded to its tip, gravity, released
+// 70 degrees from hanging. Prints the bob's path and the largest bending
+// moment; writes an animated SVG of the swing.
+//   ./build/bin/flexible_pendulum [pendulum.svg]
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <Simbody.h>
+
+#include "flexcrank/simbody/corotational_beam.h"
+#include "svg_chart.h"
+
+int main(int argc, char** argv) {
+  using namespace SimTK;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  Force::Gravity(forces, matter, -YAxis, 9.81);
+  const flexcrank::fe::BeamSection strip(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);  // MODEL.md's rod
+  const int n = 8;
+  const flexcrank::simbody::CorotationalBeam beam(matter, forces, strip, 0.5, n, matter.Ground(), Vec3(0),
+                                                  flexcrank::simbody::BeamAttachment::pin, -Pi / 2, 1e-4);
+  MobilizedBody::Weld(matter.updMobilizedBody(beam.node(n).getMobilizedBodyIndex()), Transform(),
+                      Body::Rigid(MassProperties(0.5, Vec3(0), Inertia(1e-5))), Transform());
+  system.realizeTopology();
+  State s = system.getDefaultState();
+  beam.node(0).setOneQ(s, 0, 70 * Pi / 180);  // released from rest, 70 degrees up
+  beam.set_rigid(s);
+
+  CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
+  integ.setAccuracy(1e-7);
+  integ.setInternalStepLimit(100000);
+  TimeStepper ts(system, integ);
+  ts.initialize(s);
+  std::vector<flexcrank::cli::MechanismFrame> frames;
+  std::printf("%6s %10s %10s %16s\n", "t [s]", "bob x", "bob y", "max |M| [N m]");
+  for (int i = 0; i <= 150; ++i) {
+    ts.stepTo(0.01 * i);
+    const State& st = integ.getState();
+    flexcrank::cli::MechanismFrame f;  // pivot at the origin, then nodes 1..n
+    for (int k = 1; k <= n; ++k) {
+      const Vec3 p = beam.node(k).getBodyOriginLocation(st);
+      f.nodes.emplace_back(p[0], p[1]);
+    }
+    frames.push_back(f);
+    double M = 0;
+    for (const auto& r : beam.resultants(st)) M = std::max({M, std::abs(r.M_a), std::abs(r.M_b)});
+    if (i % 15 == 0) std::printf("%6.2f %10.5f %10.5f %16.6f\n", st.getTime(), f.nodes.back().first, f.nodes.back().second, M);
+  }
+  if (argc > 1) {
+    std::ofstream(argv[1]) << flexcrank::cli::svg_mechanism_animation(
+        "Flexible pendulum: corotational Timoshenko beam (8 node bodies) with a 0.5 kg bob", frames, 1.5,
+        "flexcrank::simbody::CorotationalBeam in a plain Simbody system; real time, 1.5 s", false);
+  }
+  return 0;
+}
