@@ -45,6 +45,11 @@ flexcrank_library(simbody
           src/simbody/time_domain.cpp
   PUBLIC flexcrank::hb SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
+# Debian's Simbody is built without NDEBUG and SimTKcommon's layout depends
+# on it: every consumer that includes these headers must not define it. The
+# compile options come after CMAKE_CXX_FLAGS_RELEASE's -DNDEBUG, so this
+# undoes it for downstream Release builds too (tests/install checks it).
+target_compile_options(flexcrank_simbody INTERFACE -UNDEBUG)
 
 # The umbrella target another project links: flexcrank::flexcrank.
 # (The CMake target is flexcrank_all because the executable is `flexcrank`.)

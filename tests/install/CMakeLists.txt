@@ -6,3 +6,8 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(flexcrank REQUIRED)
 add_executable(my_app main.cpp)
 target_link_libraries(my_app PRIVATE flexcrank::flexcrank)
+
+# A Simbody program against the installed plugin, in Release (-DNDEBUG):
+# flexcrank::simbody's interface undoes NDEBUG for Debian's Simbody ABI.
+add_executable(my_simbody_app simbody_main.cpp)
+target_link_libraries(my_simbody_app PRIVATE flexcrank::flexcrank)

@@ -11,4 +11,10 @@ cmake --build "$tmp/b" >/dev/null
 out=$("$tmp/b/my_app" "$tmp/prefix/share/flexcrank/models/fung_chen_1997.urdf")
 echo "$out"
 # v_3 amplitude at 100 rad/s, stable (README results table: 7.295e-4 m).
-case "$out" in 0.00072952*" 1") exit 0 ;; *) echo "unexpected output: $out" >&2; exit 1 ;; esac
+case "$out" in 0.00072952*" 1") ;; *) echo "unexpected output: $out" >&2; exit 1 ;; esac
+# The crank torque at theta = 45 degrees (flexible_rod_in_your_system prints
+# 2.900 there with gravity and a piston spring; without them it is the rod's
+# inertia torque): a crash here would be the NDEBUG ABI mismatch.
+torque=$("$tmp/b/my_simbody_app" "$tmp/prefix/share/flexcrank/models/fung_chen_1997.urdf")
+echo "crank torque $torque N m"
+awk -v t="$torque" 'BEGIN { exit !(t > 1 && t < 5) }' || { echo "unexpected torque: $torque" >&2; exit 1; }
