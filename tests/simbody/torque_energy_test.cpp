@@ -67,6 +67,7 @@ double harmonic_difference(const hb::PeriodicSolution& a, const hb::PeriodicSolu
 
 TimeDomainOptions accurate() {
   TimeDomainOptions o;
+  o.max_cpu_s = 1e4;  // correctness, not speed: sanitizer builds run ~5x slower
   o.accuracy = 1e-10;
   o.tolerance = 1e-9;
   o.harmonics = 24;
