@@ -34,6 +34,7 @@ struct CommonOptions {
 struct HbOptions {
   std::string harmonics, kinematics, geometric_stiffness, stability, floquet_steps;
   std::string max_memory_gb, max_cpu;
+  std::string target_error;  ///< hb only
 };
 
 // Strict parsing of option values; every failure throws model::InputError

@@ -128,7 +128,29 @@ Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions&
 
 void run_hb(const CommonOptions& o, const HbOptions& h) {
   model::MechanismSpec spec = load_with_overrides(o);
-  const hb::SteadyStateOptions so = steady_options(h, spec);
+  hb::SteadyStateOptions so = steady_options(h, spec);
+  hb::TargetChoice target;
+  double tolerance = 0;
+  if (!h.target_error.empty()) {
+    tolerance = parse_double("--target-error", h.target_error);
+    if (!(tolerance >= 1e-12 && tolerance <= 0.1)) {
+      throw model::InputError("option --target-error: expected a number in [1e-12, 0.1], got '" + h.target_error + "'");
+    }
+    if (!o.elements.empty() || !h.harmonics.empty()) {
+      throw model::InputError("option --target-error conflicts with --elements and --harmonics: it chooses them");
+    }
+    const mechanism::PeriodicModel probe = model::make_periodic_model(spec);
+    target = hb::choose_for_target_error(probe.mesh().section(), probe.kinematics(), probe.options(), spec.Omega,
+                                         so.kinematics, tolerance);
+    if (!target.met) {
+      std::ostringstream os;
+      os << "option --target-error: " << tolerance << " is out of reach with up to 64 elements (estimated "
+         << target.discretization_error << " at 64)";
+      throw model::InputError(os.str());
+    }
+    spec.elements = target.elements;
+    so.harmonics = target.harmonics;
+  }
   check_memory(h, spec, so);
   {
     const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(spec.lambda());
@@ -141,8 +163,22 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   require_ok(s);
   warn_if_unstable(s);
   if (o.json) {
-    std::cout << steady_json(spec, so, solver, s).dump(2) << "\n";
+    Json j = steady_json(spec, so, solver, s);
+    if (tolerance > 0) {
+      j["target_error"] = Json{{"requested", tolerance},
+                               {"elements", target.elements},
+                               {"harmonics", target.harmonics},
+                               {"discretization_estimate", target.discretization_error},
+                               {"truncation_estimate", target.truncation_error},
+                               {"convergence_order", target.order}};
+    }
+    std::cout << j.dump(2) << "\n";
     return;
+  }
+  if (tolerance > 0) {
+    std::cout << "Target error " << tolerance << ": n = " << target.elements << " elements, H = " << target.harmonics
+              << " (estimated discretisation " << target.discretization_error << ", order " << target.order
+              << "; truncation " << target.truncation_error << ")\n";
   }
   const hb::PeriodicSolution& x = s.hb.solution;
   std::cout << "Steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
@@ -1026,6 +1062,8 @@ void register_hb(CLI::App& app) {
   CLI::App* c = app.add_subcommand("hb", "periodic steady state by harmonic balance, with Floquet stability");
   add_common(c, *o, false);
   add_hb(c, *h);
+  c->add_option("--target-error", h->target_error,
+                "choose the cheapest elements and harmonics for this error (psi_1 per harmonic; see README)");
   c->callback([o, h] { run_hb(*o, *h); });
 }
 

@@ -446,6 +446,41 @@ TEST(Cli, LinearizationErrorShrinksLikeLambda) {
   EXPECT_NEAR(v[6][0], 0.5, 1e-12);
 }
 
+TEST(Cli, TargetErrorChoosesTheCheapestModelThatMeetsIt) {
+  // hb --target-error TOL picks n and H; the pick's actual psi_1 error
+  // against a converged answer (hb exact, n = 64, H = 24) must be below TOL,
+  // and a looser target must pick a model no bigger.
+  auto psi1_harmonics = [&](const std::string& extra) {
+    const Outcome r = run("hb " + kModel + " --json --stability off " + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const auto& rows = j["coefficients"]["rows"];
+    EXPECT_EQ(j["dofs"][0], "psi_1");  // values[row][dof], psi_1 first
+    std::vector<double> a;
+    for (size_t k = 1; k + 1 < rows.size(); k += 2) {
+      const double s = j["coefficients"]["values"][k][0], c = j["coefficients"]["values"][k + 1][0];
+      a.push_back(std::hypot(s, c));
+    }
+    return std::make_pair(a, j);
+  };
+  const auto [ref, ref_json] = psi1_harmonics("--elements 64 --harmonics 24");
+  const double scale = *std::max_element(ref.begin(), ref.end());
+  int previous_n = 1000;
+  for (double tol : {1e-6, 1e-4, 1e-2}) {
+    const auto [a, j] = psi1_harmonics("--target-error " + std::to_string(tol));
+    const int n = j["target_error"]["elements"];
+    double err = 0;
+    for (size_t k = 0; k < ref.size(); ++k) err = std::max(err, std::abs((k < a.size() ? a[k] : 0.0) - ref[k]));
+    std::printf("target %.0e: n = %d, H = %d, actual %.3g\n", tol, n, j["target_error"]["harmonics"].get<int>(),
+                err / scale);
+    EXPECT_LT(err / scale, tol) << tol;
+    EXPECT_LE(n, previous_n);
+    previous_n = n;
+  }
+  EXPECT_EQ(run("hb " + kModel + " --target-error 1e-6 --elements 8").err,
+            "flexcrank: option --target-error conflicts with --elements and --harmonics: it chooses them\n");
+}
+
 TEST(Cli, CompareShowsTheThreeMethods) {
   const Outcome r = run("compare " + kModel + " --json");
   ASSERT_EQ(r.status, 0) << r.err;

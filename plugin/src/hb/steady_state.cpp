@@ -1,6 +1,8 @@
 #include "flexcrank/hb/steady_state.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "flexcrank/hb/fourier.h"
 
@@ -64,6 +66,48 @@ SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const St
     s.has_floquet = true;
   }
   return s;
+}
+
+TargetChoice choose_for_target_error(const fe::BeamSection& section, const mechanism::SliderCrankKinematics& k,
+                                     const mechanism::PeriodicModelOptions& options, double Omega,
+                                     mechanism::Kinematics kinematics, double tolerance) {
+  TargetChoice c;
+  // The response's harmonics fall in pairs like ~1.7 rho^(2 ceil(H/2))
+  // (measured: flexcrank workprecision), so truncation after H costs about
+  // 2 rho^H: smallest H with that below tolerance / 2.
+  const double lambda = k.lambda(), rho = lambda / (1 + std::sqrt(1 - lambda * lambda));
+  c.harmonics = default_harmonics(lambda, rho * tolerance / 4);
+  c.truncation_error = 2 * std::pow(rho, c.harmonics);
+  // psi_1's harmonic amplitudes on mesh n.
+  auto psi1 = [&](int n) {
+    const mechanism::PeriodicModel m(fe::RodMesh(section, k.L(), n), k, options);
+    const HbResult r = HarmonicBalance(m, kinematics, c.harmonics).solve(Omega);
+    if (r.status != HbStatus::ok) {
+      throw std::runtime_error("target error: harmonic balance failed on " + std::to_string(n) + " elements");
+    }
+    return Eigen::VectorXd(r.solution.harmonic_amplitudes().col(r.solution.find("psi_1")));
+  };
+  // a[j] is mesh 2^j. Each solved triple (m, 2m, 4m) gives the order p
+  // and the error C n^-p of all three meshes: m: d1 / (1 - 2^-p),
+  // 2m: d1 / (2^p - 1), 4m: d2 / (2^p - 1) (d1 = |a_m - a_2m|,
+  // d2 = |a_2m - a_4m|). The cheapest mesh that passes wins.
+  std::vector<Eigen::VectorXd> a = {psi1(1), psi1(2)};
+  for (int M = 4; M <= 64 && !c.met; M *= 2) {
+    a.push_back(psi1(M));
+    const size_t j = a.size() - 3;
+    const double d1 = (a[j] - a[j + 1]).cwiseAbs().maxCoeff(), d2 = (a[j + 1] - a[j + 2]).cwiseAbs().maxCoeff();
+    const double scale = a[j + 2].cwiseAbs().maxCoeff();
+    const double p = d2 > 0 && d1 > 0 ? std::clamp(std::log2(d1 / d2), 1.0, 6.0) : 6.0;
+    const double q = std::pow(2.0, p);
+    const double estimate[3] = {d1 / (1 - 1 / q) / scale, d1 / (q - 1) / scale, d2 / (q - 1) / scale};
+    for (int i = 0; i < 3 && !c.met; ++i) {
+      c.elements = (M / 4) << i;
+      c.discretization_error = estimate[i];
+      c.order = p;
+      c.met = estimate[i] <= tolerance / 2;
+    }
+  }
+  return c;
 }
 
 }  // namespace flexcrank::hb

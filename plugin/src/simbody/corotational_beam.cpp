@@ -14,8 +14,10 @@ using namespace SimTK;
 double wrap(double x) { return x - 2 * Pi * std::round(x / (2 * Pi)); }
 
 double angle_of(const MobilizedBody& b, const State& s) {
-  const Rotation& R = b.getBodyRotation(s);
-  return std::atan2(R[1][0], R[0][0]);
+  // The body's x axis in Ground (a UnitVec: indexing the Rotation's rows
+  // trips GCC's -Warray-bounds inside SimTK's Row.h in sanitizer builds).
+  const UnitVec3 x = b.getBodyRotation(s).x();
+  return std::atan2(x[1], x[0]);
 }
 
 // One element's chord frame and natural deformations (and their rates).
@@ -100,7 +102,11 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
     const double m = share * section.rhoA() * l, J = share * section.rhoI() * l;
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
     if (i == 0) {
-      const Transform X_PF(Rotation(angle, ZAxis), station);
+      // Built in place: Transform(Rotation(angle, ZAxis), station) trips GCC's
+      // -Warray-bounds inside SimTK's Row.h in sanitizer builds.
+      Transform X_PF;
+      X_PF.updR().setRotationFromAngleAboutZ(angle);
+      X_PF.updP() = station;
       if (attachment == BeamAttachment::pin) {
         nodes_.push_back(MobilizedBody::Pin(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body,
                                             Transform())
