@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <cstring>
 #include <iostream>
 
@@ -81,6 +82,17 @@ bool parse_on_off(const std::string& option, const std::string& t) {
   bad(option, "on or off", t);
 }
 
+double parse_limit(const std::string& option, const std::string& text, double fallback, double hi) {
+  if (text.empty()) return fallback;
+  const double v = parse_double(option, text);
+  if (!(v > 0 && v <= hi)) {
+    bad(option, "a number in (0, 1e" + std::to_string(static_cast<int>(std::lround(std::log10(hi)))) + "]", text);
+  }
+  return v;
+}
+
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 model::MechanismSpec load_with_overrides(const CommonOptions& o) {
   model::MechanismSpec s = model::load_model(o.model);
   if (!o.elements.empty()) {
@@ -138,11 +150,7 @@ hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& 
 }
 
 void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb::SteadyStateOptions& so) {
-  double limit_gb = 4;
-  if (!o.max_memory_gb.empty()) {
-    limit_gb = parse_double("--max-memory-gb", o.max_memory_gb);
-    if (!(limit_gb > 0 && limit_gb <= 1e6)) bad("--max-memory-gb", "a number in (0, 1e6]", o.max_memory_gb);
-  }
+  const double limit_gb = parse_limit("--max-memory-gb", o.max_memory_gb, 4, 1e6);
   const int N = independent_dofs(spec);
   const int H = so.harmonics > 0 ? so.harmonics : hb::default_harmonics(spec.lambda());
   const double gb = hb::estimate_memory_bytes(N, H, so.kinematics) / 1e9;
@@ -159,11 +167,7 @@ int independent_dofs(const model::MechanismSpec& spec) {
 }
 
 void check_cpu_estimate(const std::string& max_cpu_text, const std::string& what, double estimate_s) {
-  double limit = 86400;
-  if (!max_cpu_text.empty()) {
-    limit = parse_double("--max-cpu", max_cpu_text);
-    if (!(limit > 0 && limit <= 1e9)) bad("--max-cpu", "a number in (0, 1e9]", max_cpu_text);
-  }
+  const double limit = parse_limit("--max-cpu", max_cpu_text, 86400, 1e9);
   if (estimate_s > limit) {
     std::ostringstream os;
     os.precision(2);

@@ -46,6 +46,11 @@ void check_range(const std::string& option, model::Param p, double value);
 fe::BoundaryCondition parse_bc(const std::string& option, const std::string& text);
 fe::MassModel parse_mass(const std::string& option, const std::string& text);
 bool parse_on_off(const std::string& option, const std::string& text);
+/// A resource limit (--max-cpu, --max-memory-gb): `fallback` when text is
+/// empty, else a number in (0, hi], hi a power of ten.
+double parse_limit(const std::string& option, const std::string& text, double fallback, double hi);
+/// Process CPU time [s].
+double cpu_now();
 
 /// Loads the model and applies the common overrides.
 model::MechanismSpec load_with_overrides(const CommonOptions& o);

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <ctime>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -492,9 +491,7 @@ std::string rod_animation(const mechanism::PeriodicModel& m, const simbody::Time
   for (Eigen::Index i = 0; i < r.last_period.rows(); ++i) {
     const mechanism::RigidMotion k = m.kinematics().exact(Omega * r.sample_times(i));
     Eigen::VectorXd& qi = q[static_cast<size_t>(i)];
-    qi = Eigen::VectorXd::Zero(mesh.dofs());
-    for (int j = 0; j < d.size(); ++j) qi(d.full_index[static_cast<size_t>(j)]) = r.last_period(i, j);
-    if (d.tip_u >= 0) qi(d.tip_v_full) = k.tau * r.last_period(i, d.tip_u);
+    qi = d.expand(r.last_period.row(i).transpose(), mesh.dofs(), k.tau);
     for (int n = 0; n < mesh.nodes(); ++n) {
       largest = std::max({largest, std::abs(qi(fe::RodMesh::u(n))), std::abs(qi(fe::RodMesh::v(n)))});
     }
@@ -588,14 +585,7 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   {
     // Memory: ~24 dense matrices over the 3 (n + 1) nodal dofs (the rod's
     // full-space and free-dof copies, the carriers' factors), 8 bytes each.
-    double limit_gb = 4;
-    if (!w.max_memory_gb.empty()) {
-      limit_gb = parse_double("--max-memory-gb", w.max_memory_gb);
-      if (!(limit_gb > 0 && limit_gb <= 1e6)) {
-        throw model::InputError("option --max-memory-gb: expected a number in (0, 1e6], got '" + w.max_memory_gb +
-                                "'");
-      }
-    }
+    const double limit_gb = parse_limit("--max-memory-gb", w.max_memory_gb, 4, 1e6);
     const double nd = 3.0 * (spec.elements + 1), gb = 24 * nd * nd * 8 / 1e9;
     if (gb > limit_gb) {
       std::ostringstream os;
@@ -723,8 +713,6 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
 }
 
 // -------------------------------------------------------------- compare ---
-
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void run_compare(const CommonOptions& o) {
   const model::MechanismSpec spec = load_with_overrides(o);

@@ -15,7 +15,6 @@
 //   hb exact on n = 16, 32, 64, Richardson-extrapolated with the order the
 //   three meshes show.
 #include <cmath>
-#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -27,8 +26,6 @@
 
 namespace flexcrank::cli {
 namespace {
-
-double cpu_clock() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Row {
   std::string method, parameter;
@@ -52,10 +49,10 @@ double harmonic_error(const hb::PeriodicSolution& s, const hb::PeriodicSolution&
 
 hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
                               double& cpu) {
-  const double c0 = cpu_clock();
+  const double c0 = cpu_now();
   const hb::HarmonicBalance solver(m, k, H);
   const hb::HbResult r = solver.solve(Omega);
-  cpu = cpu_clock() - c0;
+  cpu = cpu_now() - c0;
   if (r.status != hb::HbStatus::ok) throw NumericalFailure("workprecision: harmonic balance failed at H = " + std::to_string(H));
   return r.solution;
 }
@@ -73,13 +70,7 @@ struct WorkPrecisionOptions {
 
 void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   model::MechanismSpec spec = load_with_overrides(o);
-  double cap = 1;
-  if (!w.max_cpu.empty()) {
-    cap = parse_double("--max-cpu", w.max_cpu);
-    if (!(cap > 0 && cap <= 1e5)) {
-      throw model::InputError("option --max-cpu: expected a number in (0, 1e5], got '" + w.max_cpu + "'");
-    }
-  }
+  const double cap = parse_limit("--max-cpu", w.max_cpu, 1, 1e5);
   ensure_output_dir("--out", w.out);
   const double Omega = spec.Omega;
   using mechanism::Kinematics;

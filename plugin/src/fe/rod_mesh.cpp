@@ -85,6 +85,13 @@ int DofMap::find(const std::string& name) const {
   return -1;
 }
 
+Eigen::VectorXd DofMap::expand(const Eigen::VectorXd& x, int nodal_dofs, double tan_phi) const {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nodal_dofs);
+  for (int i = 0; i < size(); ++i) q(full_index[static_cast<size_t>(i)]) = x(i);
+  if (tip_u >= 0) q(tip_v_full) = tan_phi * x(tip_u);
+  return q;
+}
+
 DofMap make_dof_map(const RodMesh& mesh, BoundaryCondition bc) {
   DofMap map;
   map.bc = bc;

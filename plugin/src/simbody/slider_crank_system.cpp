@@ -220,20 +220,22 @@ State SliderCrankSystem::rest_state(double t) const {
   return s;
 }
 
+Eigen::VectorXd SliderCrankSystem::independent_part(const Eigen::VectorXd& full) const {
+  Eigen::VectorXd x(model_.size());
+  for (int i = 0; i < model_.size(); ++i) x(i) = full(model_.dofs().full_index[static_cast<size_t>(i)]);
+  return x;
+}
+
 Eigen::VectorXd SliderCrankSystem::independent_dofs(const State& s) const {
   Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
-  Eigen::VectorXd x(model_.size());
-  for (int i = 0; i < model_.size(); ++i) x(i) = q(model_.dofs().full_index[static_cast<size_t>(i)]);
-  return x;
+  return independent_part(q);
 }
 
 Eigen::VectorXd SliderCrankSystem::independent_rates(const State& s) const {
   Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
-  Eigen::VectorXd x(model_.size());
-  for (int i = 0; i < model_.size(); ++i) x(i) = qd(model_.dofs().full_index[static_cast<size_t>(i)]);
-  return x;
+  return independent_part(qd);
 }
 
 void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& xd) const {
@@ -242,16 +244,11 @@ void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, 
   }
   const fe::DofMap& dofs = model_.dofs();
   const int nd = model_.mesh().dofs(), last = model_.mesh().nodes() - 1;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(nd), qd = Eigen::VectorXd::Zero(nd);
-  for (int i = 0; i < dofs.size(); ++i) {
-    q(dofs.full_index[static_cast<size_t>(i)]) = x(i);
-    qd(dofs.full_index[static_cast<size_t>(i)]) = xd(i);
-  }
   const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * t);
-  if (slider_end_) {  // v_B = u_B tan(phi), exactly on the constraint
-    q(dofs.tip_v_full) = x(dofs.tip_u) * m.tau;
-    qd(dofs.tip_v_full) = xd(dofs.tip_u) * m.tau + x(dofs.tip_u) * Omega_ * m.tau1;
-  }
+  // v_B = u_B tan(phi), exactly on the constraint, and its time derivative.
+  const Eigen::VectorXd q = dofs.expand(x, nd, m.tau);
+  Eigen::VectorXd qd = dofs.expand(xd, nd, m.tau);
+  if (slider_end_) qd(dofs.tip_v_full) += x(dofs.tip_u) * Omega_ * m.tau1;
   s.updTime() = t;
   set_nodal_state(s, q, qd);
   if (has_slider_body()) {

@@ -84,6 +84,9 @@ struct DofMap {
   int size() const { return static_cast<int>(full_index.size()); }
   /// Independent index of a dof name, or -1.
   int find(const std::string& name) const;
+  /// The full nodal vector (nodal_dofs entries) of independent dofs x:
+  /// x at full_index, v_{n+1} = tan_phi u_{n+1} for the slider, zeros else.
+  Eigen::VectorXd expand(const Eigen::VectorXd& x, int nodal_dofs, double tan_phi) const;
 };
 
 DofMap make_dof_map(const RodMesh& mesh, BoundaryCondition bc);

@@ -134,6 +134,8 @@ class SliderCrankSystem {
   void add_rod_force(SimTK::Force::Custom::Implementation* impl);
   /// Owned system: realizes the topology and sets the initial state; call last.
   void finish();
+  /// The entries of a full nodal vector at the independent dofs.
+  Eigen::VectorXd independent_part(const Eigen::VectorXd& full) const;
   /// Sets the rod's q and u from full nodal deformation and rates.
   virtual void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const = 0;
   /// Rate of linear momentum of the rod alone (Ground, [N]) and moment of its
