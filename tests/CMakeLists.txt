@@ -17,7 +17,7 @@ flexcrank_test(fe_test SOURCES fe/timoshenko_element_test.cpp fe/modes_test.cpp
   LIBS flexcrank::mechanism)
 flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
   mechanism/periodic_model_test.cpp LIBS flexcrank::mechanism)
-flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp
+flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp hb/modal_reduction_test.cpp
   LIBS flexcrank::hb flexcrank::model)
 flexcrank_test(model_test SOURCES model/model_loader_test.cpp LIBS flexcrank::model)
 flexcrank_test(cli_test SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)

@@ -121,6 +121,15 @@ model::MechanismSpec load_with_overrides(const CommonOptions& o) {
   }
   if (!o.bc.empty()) s.bc = parse_bc("--bc", o.bc);
   if (!o.mass.empty()) s.mass = parse_mass("--mass", o.mass);
+  if (!o.modes.empty()) {
+    const int k = parse_int("--modes", o.modes);
+    const int interior = 3 * s.elements - 1;
+    if (k < 0 || k > interior) {
+      throw InputError("option --modes: expected an integer in 0.." + std::to_string(interior) + " for " +
+                       std::to_string(s.elements) + " elements, got " + std::to_string(k));
+    }
+    s.modes = k;
+  }
   model::validate(s, o.model + " (with options)");
   return s;
 }
@@ -162,6 +171,8 @@ void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb
 }
 
 int independent_dofs(const model::MechanismSpec& spec) {
+  const bool slider = spec.bc == fe::BoundaryCondition::slider;
+  if (spec.modes > 0) return spec.modes + (slider ? 1 : 0);
   // 3 (n+1) nodal dofs less u_1, v_1 and v_B (slider) or u_B, v_B (pinned).
   return 3 * (spec.elements + 1) - (spec.bc == fe::BoundaryCondition::slider ? 3 : 4);
 }
@@ -193,6 +204,7 @@ Json model_json(const model::MechanismSpec& s) {
   j["area_m2"] = s.A;
   j["second_moment_m4"] = s.I;
   j["elements"] = s.elements;
+  j["modes"] = s.modes;
   j["rayleigh_alpha_1_s"] = s.alpha;
   j["rayleigh_beta_s"] = s.beta;
   j["slider_mass_kg"] = s.slider_mass;

@@ -28,7 +28,7 @@ class NumericalFailure : public std::runtime_error {
 /// Raw option text as given on the command line (empty: not given).
 struct CommonOptions {
   std::string model;
-  std::string elements, lambda, omega, damping, bc, mass;
+  std::string elements, lambda, omega, damping, bc, mass, modes;
   bool json = false;
 };
 struct HbOptions {
@@ -63,7 +63,8 @@ void check_memory(const HbOptions& o, const model::MechanismSpec& spec, const hb
 /// Refuses up front (InputError naming `what`) when the CPU estimate [s]
 /// exceeds --max-cpu (max_cpu_text; default one day).
 void check_cpu_estimate(const std::string& max_cpu_text, const std::string& what, double estimate_s);
-/// Independent dofs of the spec's mesh and end condition.
+/// Coordinates of the spec's equations: the independent dofs of its mesh and
+/// end condition, or with modal reduction the kept modes (+1 slider end).
 int independent_dofs(const model::MechanismSpec& spec);
 
 /// Every resolved model parameter, SI.

@@ -32,6 +32,8 @@ void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
   }
   c->add_option("--damping", o.damping, "Rayleigh ALPHA,BETA [1/s, s]");
   c->add_option("--mass", o.mass, "consistent|lumped");
+  c->add_option("--modes", o.modes,
+                "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model");
   c->add_flag("--json", o.json, "machine-readable JSON on stdout");
 }
 
@@ -135,9 +137,11 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
     if (!(tolerance >= 1e-12 && tolerance <= 0.1)) {
       throw model::InputError("option --target-error: expected a number in [1e-12, 0.1], got '" + h.target_error + "'");
     }
-    if (!o.elements.empty() || !h.harmonics.empty()) {
-      throw model::InputError("option --target-error conflicts with --elements and --harmonics: it chooses them");
+    if (!o.elements.empty() || !h.harmonics.empty() || !o.modes.empty()) {
+      throw model::InputError(
+          "option --target-error conflicts with --elements, --harmonics and --modes: it chooses them");
     }
+    spec.modes = 0;
     const mechanism::PeriodicModel probe = model::make_periodic_model(spec);
     target = hb::choose_for_target_error(probe.mesh().section(), probe.kinematics(), probe.options(), spec.Omega,
                                          so.kinematics, tolerance);
@@ -148,6 +152,7 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
       throw model::InputError(os.str());
     }
     spec.elements = target.elements;
+    spec.modes = target.modes;
     so.harmonics = target.harmonics;
   }
   check_memory(h, spec, so);
@@ -167,7 +172,10 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
       j["target_error"] = Json{{"requested", tolerance},
                                {"elements", target.elements},
                                {"harmonics", target.harmonics},
+                               {"modes", target.modes},
+                               {"coordinates", target.coordinates},
                                {"discretization_estimate", target.discretization_error},
+                               {"reduction_error", target.reduction_error},
                                {"truncation_estimate", target.truncation_error},
                                {"convergence_order", target.order}};
     }
@@ -176,13 +184,17 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   }
   if (tolerance > 0) {
     std::cout << "Target error " << tolerance << ": n = " << target.elements << " elements, H = " << target.harmonics
-              << " (estimated discretisation " << target.discretization_error << ", order " << target.order
-              << "; truncation " << target.truncation_error << ")\n";
+              << ", " << (target.modes > 0 ? std::to_string(target.modes) + " modes" : std::string("no reduction"))
+              << " (" << target.coordinates << " coordinates; estimated discretisation " << target.discretization_error
+              << ", order " << target.order << "; reduction " << target.reduction_error << "; truncation "
+              << target.truncation_error << ")\n";
   }
   const hb::PeriodicSolution& x = s.hb.solution;
   std::cout << "Steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << mechanism::to_string(so.kinematics)
-            << " kinematics, H = " << x.harmonics << " (" << s.hb.method << ")\n";
+            << " kinematics, H = " << x.harmonics << " (" << s.hb.method << ")";
+  if (m.reduced()) std::cout << ", " << spec.modes << " modes (" << m.size() << " coordinates)";
+  std::cout << "\n";
   const Eigen::VectorXd A = x.amplitude();
   const Eigen::MatrixXd Hk = x.harmonic_amplitudes();
   const int show = std::min(3, x.harmonics);

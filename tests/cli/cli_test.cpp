@@ -191,6 +191,9 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --lambda 1.2", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 1.2"},
       {"hb " + M + " --lambda 0", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 0"},
       {"hb " + M + " --elements 0", "flexcrank: option --elements: expected an integer in 1..1000, got 0"},
+      {"hb " + M + " --modes 12", "flexcrank: option --modes: expected an integer in 0..11 for 4 elements, got 12"},
+      {"simulate " + M + " --modes -1", "flexcrank: option --modes: expected an integer in 0..11 for 4 elements, got -1"},
+      {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
       {"hb " + M + " --elements four", "flexcrank: option --elements: expected an integer, got 'four'"},
       {"hb " + M + " --omega -5", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got -5"},
       {"hb " + M + " --omega nan", "flexcrank: option --omega: expected a finite number, got 'nan'"},
@@ -471,14 +474,22 @@ TEST(Cli, TargetErrorChoosesTheCheapestModelThatMeetsIt) {
     const int n = j["target_error"]["elements"];
     double err = 0;
     for (size_t k = 0; k < ref.size(); ++k) err = std::max(err, std::abs((k < a.size() ? a[k] : 0.0) - ref[k]));
-    std::printf("target %.0e: n = %d, H = %d, actual %.3g\n", tol, n, j["target_error"]["harmonics"].get<int>(),
-                err / scale);
+    std::printf("target %.0e: n = %d, H = %d, %d modes (%d coordinates), actual %.3g\n", tol, n,
+                j["target_error"]["harmonics"].get<int>(), j["target_error"]["modes"].get<int>(),
+                j["target_error"]["coordinates"].get<int>(), err / scale);
     EXPECT_LT(err / scale, tol) << tol;
+    // From 4 elements on (12 dofs) the chosen model is reduced (1e-6: 9
+    // coordinates instead of 48), and reported as such.
+    if (n >= 4) {
+      EXPECT_GT(j["target_error"]["modes"].get<int>(), 0) << tol;
+      EXPECT_LT(j["target_error"]["coordinates"].get<int>(), 3 * n) << tol;
+    }
+    EXPECT_EQ(j["model"]["modes"], j["target_error"]["modes"]);
     EXPECT_LE(n, previous_n);
     previous_n = n;
   }
   EXPECT_EQ(run("hb " + kModel + " --target-error 1e-6 --elements 8").err,
-            "flexcrank: option --target-error conflicts with --elements and --harmonics: it chooses them\n");
+            "flexcrank: option --target-error conflicts with --elements, --harmonics and --modes: it chooses them\n");
 }
 
 TEST(Cli, CompareShowsTheThreeMethods) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,7 @@ Simulation simulate(const System& sys, const mechanism::PeriodicModel& m, int pe
   const int samples = 64;
   const double T = sys.period(), t0 = (periods - 1) * T;
   ts.stepTo(t0);
-  Eigen::MatrixXd x(samples, m.size());
+  Eigen::MatrixXd x(samples, m.dofs().size());
   for (int i = 0; i < samples; ++i) {
     if (i > 0) ts.stepTo(t0 + T * i / samples);
     x.row(i) = sys.independent_dofs(integ.getState()).transpose();
@@ -121,6 +122,36 @@ TEST_P(SteadyState, ConsistentRepresentationWithLumpedMassIsTheNodeBodyModel) {
   const Simulation a = simulate(carriers, m, 1, 12, 1e-10), b = simulate(nodes, m, 1, 12, 1e-10);
   const double scale = b.steady.coefficients.cwiseAbs().maxCoeff();
   EXPECT_LT((a.steady.coefficients - b.steady.coefficients).cwiseAbs().maxCoeff(), 1e-7 * scale);
+}
+
+TEST_P(SteadyState, ModalMatchesHarmonicBalanceOfTheReducedModel) {
+  // Issue 4: the reduced model (1 fixed-interface mode + load statics +
+  // the slider-end mode, 16 elements) in Simbody's carriers against hb of
+  // the same reduced model. Simbody against hb of the full models is
+  // 5e-10 .. 1e-8 at accuracy 1e-10, so 1e-7 here; the reduction itself
+  // changes the answer by more than 1e-6 (so the check sees which model
+  // Simbody integrated). Consistent and lumped mass.
+  for (fe::MassModel mass : {fe::MassModel::consistent, fe::MassModel::lumped}) {
+    model::MechanismSpec s = seed(mass, GetParam(), 0.5);
+    s.elements = 16;
+    const mechanism::PeriodicModel full = model::make_periodic_model(s);
+    s.modes = 1;
+    const mechanism::PeriodicModel m = model::make_periodic_model(s);
+    const std::unique_ptr<SliderCrankSystem> sys = make_slider_crank_system(m, 100);
+    EXPECT_STREQ(sys->representation(), "modal (Craig-Bampton, mass-orthonormal carriers)");
+    const int H = 24;
+    const Eigen::MatrixXd ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
+    const Eigen::MatrixXd unreduced =
+        hb::HarmonicBalance(full, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
+    const Simulation run = simulate(*sys, m, 3, H, 1e-10);
+    const double scale = ref.cwiseAbs().maxCoeff();
+    const double err = (run.steady.harmonic_amplitudes() - ref).cwiseAbs().maxCoeff() / scale;
+    const double reduction = (unreduced - ref).cwiseAbs().maxCoeff() / scale;
+    std::printf("modal %s, %s: %d coordinates; Simbody vs hb %.3g, reduced vs full %.3g, %d CPodes steps\n",
+                fe::to_string(mass), fe::to_string(GetParam()), m.size(), err, reduction, run.steps);
+    EXPECT_LT(err, 1e-7);
+    EXPECT_GT(reduction, 1e-6);
+  }
 }
 
 TEST(NodeBodySimbody, RigidLimitFollowsTheRigidSliderCrank) {

@@ -78,9 +78,13 @@ TargetChoice choose_for_target_error(const fe::BeamSection& section, const mecha
   const double lambda = k.lambda(), rho = lambda / (1 + std::sqrt(1 - lambda * lambda));
   c.harmonics = default_harmonics(lambda, rho * tolerance / 4);
   c.truncation_error = 2 * std::pow(rho, c.harmonics);
-  // psi_1's harmonic amplitudes on mesh n.
-  auto psi1 = [&](int n) {
-    const mechanism::PeriodicModel m(fe::RodMesh(section, k.L(), n), k, options);
+  // psi_1's harmonic amplitudes on mesh n with `modes` kept.
+  auto psi1 = [&](int n, int modes = 0) {
+    mechanism::PeriodicModelOptions mo = options;
+    mo.modes = modes;
+    const mechanism::PeriodicModel m(fe::RodMesh(section, k.L(), n), k, mo);
+    if (modes == 0) c.coordinates = m.size();
+    else if (m.size() >= c.coordinates) return Eigen::VectorXd();  // no smaller than the full model
     const HbResult r = HarmonicBalance(m, kinematics, c.harmonics).solve(Omega);
     if (r.status != HbStatus::ok) {
       throw std::runtime_error("target error: harmonic balance failed on " + std::to_string(n) + " elements");
@@ -105,6 +109,22 @@ TargetChoice choose_for_target_error(const fe::BeamSection& section, const mecha
       c.discretization_error = estimate[i];
       c.order = p;
       c.met = estimate[i] <= tolerance / 2;
+    }
+  }
+  if (!c.met) return c;
+  const Eigen::VectorXd full = psi1(c.elements);  // sets c.coordinates
+  const double slack = tolerance / 2 - c.discretization_error, scale = full.cwiseAbs().maxCoeff();
+  for (int modes = 1; modes < 3 * c.elements - 1; ++modes) {
+    const Eigen::VectorXd reduced = psi1(c.elements, modes);
+    if (reduced.size() == 0) break;
+    const double err = (reduced - full).cwiseAbs().maxCoeff() / scale;
+    if (err <= slack) {
+      c.modes = modes;
+      c.reduction_error = err;
+      mechanism::PeriodicModelOptions mo = options;
+      mo.modes = modes;
+      c.coordinates = mechanism::PeriodicModel(fe::RodMesh(section, k.L(), c.elements), k, mo).size();
+      break;
     }
   }
   return c;

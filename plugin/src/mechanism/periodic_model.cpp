@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 namespace flexcrank::mechanism {
 
@@ -58,6 +60,73 @@ void reduce(const Eigen::VectorXd& f, const fe::DofMap& d, Eigen::VectorXd& f0,
   if (d.tip_u >= 0) fE(d.tip_u) = f(d.tip_v_full);
 }
 
+// The constant part (no kinematic factor, no Omega) of a term list: the
+// coefficient at rest.
+Eigen::MatrixXd at_rest(const std::vector<MatrixTerm>& terms, int n) {
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, n);
+  for (const MatrixTerm& t : terms) {
+    if (t.c.factors.empty() && t.c.omega_power == 0) X += t.c.prefactor * t.B;
+  }
+  return X;
+}
+
+// Craig-Bampton basis over the independent dofs (docs/model.md "Modal
+// reduction"): `modes` fixed-interface modes (u_B = 0; mass-normalised
+// eigenvectors of the interior block at rest), the fixed-interface static
+// responses to the load vectors (the rigid motion's inertia loads, which
+// excite every mode quasi-statically), mass-orthogonalised against the
+// modes and each other, and, for the slider end, the static constraint mode
+// of u_B, (-K_II^{-1} K_Ib, 1).
+Eigen::MatrixXd craig_bampton(const Eigen::MatrixXd& M, const Eigen::MatrixXd& K, const std::vector<VectorTerm>& loads,
+                              int tip, int modes) {
+  const int n = static_cast<int>(M.rows());
+  std::vector<int> interior;
+  for (int i = 0; i < n; ++i) {
+    if (i != tip) interior.push_back(i);
+  }
+  const int ni = static_cast<int>(interior.size());
+  auto at = [&](int a) { return interior[static_cast<size_t>(a)]; };
+  Eigen::MatrixXd MII(ni, ni), KII(ni, ni);
+  Eigen::VectorXd KIb = Eigen::VectorXd::Zero(ni);
+  for (int a = 0; a < ni; ++a) {
+    for (int b = 0; b < ni; ++b) {
+      MII(a, b) = M(at(a), at(b));
+      KII(a, b) = K(at(a), at(b));
+    }
+    if (tip >= 0) KIb(a) = K(at(a), tip);
+  }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(KII, MII);
+  if (es.info() != Eigen::Success) throw std::runtime_error("modal reduction: interior eigenproblem failed");
+  const Eigen::LDLT<Eigen::MatrixXd> Kf(KII);
+  std::vector<Eigen::VectorXd> columns;  // interior parts, M_II-orthonormal
+  for (int j = 0; j < modes; ++j) columns.push_back(es.eigenvectors().col(j));
+  if (modes < ni) {
+    for (const VectorTerm& load : loads) {
+      Eigen::VectorXd f(ni);
+      for (int a = 0; a < ni; ++a) f(a) = load.b(at(a));
+      if (f.squaredNorm() == 0) continue;
+      Eigen::VectorXd v = Kf.solve(f);
+      const double before = std::sqrt(v.dot(MII * v));
+      for (int pass = 0; pass < 2; ++pass) {  // Gram-Schmidt, twice is enough
+        for (const Eigen::VectorXd& c : columns) v -= c.dot(MII * v) * c;
+      }
+      const double after = std::sqrt(v.dot(MII * v));
+      if (after > 1e-8 * before && static_cast<int>(columns.size()) < ni) columns.push_back(v / after);
+    }
+  }
+  const int nc = static_cast<int>(columns.size());
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(n, nc + (tip >= 0 ? 1 : 0));
+  for (int j = 0; j < nc; ++j) {
+    for (int a = 0; a < ni; ++a) T(at(a), j) = columns[static_cast<size_t>(j)](a);
+  }
+  if (tip >= 0) {
+    const Eigen::VectorXd psi = -Kf.solve(KIb);
+    for (int a = 0; a < ni; ++a) T(at(a), nc) = psi(a);
+    T(tip, nc) = 1;
+  }
+  return T;
+}
+
 void require_nonnegative(double value, const char* name) {
   if (std::isfinite(value) && value >= 0) return;
   std::ostringstream os;
@@ -68,6 +137,11 @@ void require_nonnegative(double value, const char* name) {
 
 }  // namespace
 
+int interior_dofs(const fe::RodMesh& mesh, fe::BoundaryCondition bc) {
+  const fe::DofMap d = fe::make_dof_map(mesh, bc);
+  return d.size() - (d.tip_u >= 0 ? 1 : 0);
+}
+
 PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
                              const PeriodicModelOptions& options)
     : mesh_(mesh), kin_(kinematics), options_(options), dofs_(fe::make_dof_map(mesh, options.bc)) {
@@ -76,6 +150,11 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
   require_nonnegative(options.slider_mass, "slider_mass");
   if (std::abs(kinematics.L() - mesh.length()) > 1e-14 * mesh.length()) {
     throw std::invalid_argument("periodic model: kinematics and mesh have different rod lengths");
+  }
+  const int interior = dofs_.size() - (dofs_.tip_u >= 0 ? 1 : 0);
+  if (options.modes < 0 || options.modes > interior) {
+    throw std::invalid_argument("periodic model: modes must be in [0, " + std::to_string(interior) + "] for " +
+                                std::to_string(mesh.elements()) + " elements, got " + std::to_string(options.modes));
   }
   rod_ = mesh_.assemble(options.mass, options.slider_mass);
   Cd_ = options.rayleigh_alpha * rod_.M + options.rayleigh_beta * rod_.K;
@@ -149,6 +228,39 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
   add_force(-1, {kAj}, rod_.f_v);
   add_force(1, {kPhi1, kPhi1}, rod_.f_us);
   add_force(1, {kPhi2}, rod_.f_vs + rod_.f_psi);
+
+  size_ = dofs_.size();
+  if (options.modes > 0) {
+    // x = T y: every term B -> T^T B T, b -> T^T b (T is constant, so the
+    // reduced equations keep the structure above).
+    // Loads of the interior: the load vectors, and (slider) the interior
+    // columns of the couplings to v_B = tan(phi) u_B (the terms with a
+    // tan(phi) factor): the moving end drags the interior quasi-statically.
+    std::vector<VectorTerm> loads = force_;
+    if (slider) {
+      for (const auto* list : {&stiffness_, &mass_}) {
+        for (const MatrixTerm& t : *list) {
+          if (t.c.factors.size() == 1 && t.c.factors[0] == kTau) loads.push_back({t.c, t.B.col(dofs_.tip_u)});
+        }
+      }
+    }
+    basis_ = craig_bampton(at_rest(mass_, size_), at_rest(stiffness_, size_), loads, dofs_.tip_u, options.modes);
+    for (auto* list : {&mass_, &damping_, &stiffness_}) {
+      for (MatrixTerm& t : *list) t.B = basis_.transpose() * t.B * basis_;
+    }
+    for (VectorTerm& t : force_) t.b = basis_.transpose() * t.b;
+    size_ = static_cast<int>(basis_.cols());
+  }
+}
+
+Eigen::MatrixXd PeriodicModel::to_dofs(const Eigen::MatrixXd& y_rows) const {
+  if (!reduced()) return y_rows;
+  return y_rows * basis_.transpose();
+}
+
+Eigen::VectorXd PeriodicModel::to_coordinates(const Eigen::VectorXd& x) const {
+  if (!reduced()) return x;
+  return basis_.colPivHouseholderQr().solve(x);
 }
 
 KinematicScalars PeriodicModel::scalars(double theta, Kinematics k) const {
@@ -230,13 +342,11 @@ double PeriodicModel::explicit_euler_step_limit(double t, double Omega, Kinemati
 
 Eigen::VectorXd PeriodicModel::natural_frequencies(Eigen::MatrixXd* shapes) const {
   // At rest theta = 0 and tan(phi) = 0: only the constant terms remain.
-  const Eigen::MatrixXd M = reduce(rod_.M, dofs_).X00;
-  const Eigen::MatrixXd K = reduce(rod_.K, dofs_).X00;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(at_rest(stiffness_, size_), at_rest(mass_, size_));
   if (es.info() != Eigen::Success) {
     throw std::runtime_error("natural frequencies: generalized eigenproblem failed");
   }
-  if (shapes) *shapes = es.eigenvectors();
+  if (shapes) *shapes = reduced() ? Eigen::MatrixXd(basis_ * es.eigenvectors()) : es.eigenvectors();
   return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
 }
 

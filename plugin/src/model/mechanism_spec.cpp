@@ -55,6 +55,10 @@ std::string range_error(Param p, double v) {
       range = "an integer in 1..64";
       ok = ok && v >= 1 && v <= 64 && v == std::floor(v);
       break;
+    case Param::modes:
+      range = "an integer in 0..2999";
+      ok = ok && v >= 0 && v <= 2999 && v == std::floor(v);
+      break;
     case Param::Omega:
       range = "in (0, 1e6] rad/s";
       ok = ok && v > 0 && v <= 1e6;
@@ -89,6 +93,13 @@ void validate(const MechanismSpec& s, const std::string& where) {
     const std::string e = range_error(it.p, it.v);
     if (!e.empty()) throw InputError(where + ": " + it.name + ": " + e);
   }
+  // Every mesh has 3 n - 1 interior dofs (slider: 3 n independent minus
+  // u_B; pinned: 3 n - 1), the most fixed-interface modes it has.
+  const int interior = 3 * s.elements - 1;
+  if (!range_error(Param::modes, s.modes).empty() || s.modes > interior) {
+    throw InputError(where + ": modes: expected an integer in 0.." + std::to_string(interior) + " for " +
+                     std::to_string(s.elements) + " elements, got " + std::to_string(s.modes));
+  }
 }
 
 fe::BeamSection make_section(const MechanismSpec& s) {
@@ -103,6 +114,7 @@ mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
   o.rayleigh_alpha = s.alpha;
   o.rayleigh_beta = s.beta;
   o.slider_mass = s.slider_mass;
+  o.modes = s.modes;
   return mechanism::PeriodicModel(fe::RodMesh(make_section(s), s.L, s.elements),
                                   mechanism::SliderCrankKinematics(s.r, s.L), o);
 }

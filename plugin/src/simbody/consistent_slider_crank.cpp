@@ -12,22 +12,20 @@ namespace {
 
 using namespace SimTK;
 
-// What the force needs over the free dofs (rod without the slider mass).
-struct FreeSystem {
+// What the force needs, projected on the carriers' coordinates p (q = B p
+// over the free dofs, B^T M B = I; rod without the slider mass).
+struct CarrierSystem {
   Eigen::MatrixXd K, Cd, S, Mt, G[3];
   Eigen::VectorXd f_u, f_v, f_us, f_vpsi;
-  Eigen::MatrixXd L;       // Cholesky factor R of M (lower)
-  Eigen::MatrixXd Rt_inv;  // R^{-T}
 };
-
-// R^{-1} Q on the carriers; Q from the moving-frame equations (docs/model.md).
+// B^T Q on the carriers; Q from the moving-frame equations (docs/model.md).
 class CarrierForce : public Force::Custom::Implementation {
  public:
   struct Scratch {
-    Eigen::VectorXd p, pd, q, qd, Q;
+    Eigen::VectorXd p, pd, Q;
   };
   CarrierForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
-               std::vector<MobilizedBodyIndex> carriers, FreeSystem sys, const mechanism::PeriodicModel& model,
+               std::vector<MobilizedBodyIndex> carriers, CarrierSystem sys, const mechanism::PeriodicModel& model,
                double Omega)
       : matter_(matter),
         forces_(forces),
@@ -49,16 +47,15 @@ class CarrierForce : public Force::Custom::Implementation {
     Q.noalias() += (-W2 * m.a_j) * s_.f_v;
     Q.noalias() += (pt * pt) * s_.f_us;
     Q.noalias() += ptt * s_.f_vpsi;
-    Q.noalias() -= s_.K * w.q;
-    Q.noalias() += (pt * pt) * (s_.Mt * w.q);
-    Q.noalias() -= ptt * (s_.S * w.q);
-    Q.noalias() -= (2 * pt) * (s_.S * w.qd);
-    Q.noalias() -= s_.Cd * w.qd;
+    Q.noalias() -= s_.K * w.p;
+    Q.noalias() += (pt * pt) * (s_.Mt * w.p);
+    Q.noalias() -= ptt * (s_.S * w.p);
+    Q.noalias() -= (2 * pt) * (s_.S * w.pd);
+    Q.noalias() -= s_.Cd * w.pd;
     if (model_.options().geometric_stiffness) {
       const std::array<double, 3> N = model_.axial_force(s.getTime(), Omega_, mechanism::Kinematics::exact);
-      for (int k = 0; k < 3; ++k) Q.noalias() -= N[static_cast<size_t>(k)] * (s_.G[k] * w.q);
+      for (int k = 0; k < 3; ++k) Q.noalias() -= N[static_cast<size_t>(k)] * (s_.G[k] * w.p);
     }
-    s_.L.triangularView<Eigen::Lower>().solveInPlace(Q);  // R^{-1} Q
     for (size_t j = 0; j < carriers_.size(); ++j) {
       matter_.getMobilizedBody(carriers_[j]).applyOneMobilityForce(s, 0, Q(static_cast<Eigen::Index>(j)), mobility);
     }
@@ -66,13 +63,13 @@ class CarrierForce : public Force::Custom::Implementation {
   Real calcPotentialEnergy(const State& s) const override {
     Scratch& w = scratch_.get(forces_, s);
     gather(s, w);
-    return 0.5 * w.q.dot(s_.K * w.q);
+    return 0.5 * w.p.dot(s_.K * w.p);
   }
 
  private:
   static Scratch make_scratch(int n) {
     const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
-    return {z, z, z, z, z};
+    return {z, z, z};
   }
   void gather(const State& s, Scratch& w) const {
     for (size_t j = 0; j < carriers_.size(); ++j) {
@@ -80,14 +77,12 @@ class CarrierForce : public Force::Custom::Implementation {
       w.p(static_cast<Eigen::Index>(j)) = mb.getOneQ(s, 0);
       w.pd(static_cast<Eigen::Index>(j)) = mb.getOneU(s, 0);
     }
-    w.q.noalias() = s_.Rt_inv * w.p;
-    w.qd.noalias() = s_.Rt_inv * w.pd;
   }
 
   const SimbodyMatterSubsystem& matter_;
   const GeneralForceSubsystem& forces_;
   std::vector<MobilizedBodyIndex> carriers_;
-  FreeSystem s_;
+  CarrierSystem s_;
   const mechanism::PeriodicModel& model_;
   double Omega_;
   internal::ScratchSpace<Scratch> scratch_;
@@ -119,22 +114,43 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     for (int i = 0; i < nf; ++i) y(i) = x(free_[static_cast<size_t>(i)]);
     return y;
   };
-  FreeSystem fs;
-  fs.K = sub(rod_.K);
-  fs.Cd = sub(model.rayleigh_damping());  // alpha M with the slider mass (MODEL.md "Damping")
-  fs.S = sub(rod_.S);
-  fs.Mt = sub(rod_.Mt);
-  for (int k = 0; k < 3; ++k) fs.G[k] = sub(rod_.G[k]);
-  fs.f_u = subv(rod_.f_u);
-  fs.f_v = subv(rod_.f_v);
-  fs.f_us = subv(rod_.f_us);
-  fs.f_vpsi = subv(rod_.f_vs + rod_.f_psi);
-  Eigen::LLT<Eigen::MatrixXd> llt(sub(rod_.M));
+  // Carrier coordinates p: q_free = B p with B^T M B = I. Full model:
+  // B = R^{-T} (M = R R^T, Cholesky). Reduced model (docs/model.md "Modal
+  // reduction"): the model's basis over the independent dofs with v_B = 0,
+  // plus the unit v_B column for the slider end (v_B = tan(phi) u_B is the
+  // constraint, as in the full model), mass-orthonormalised.
+  const Eigen::MatrixXd Mf = sub(rod_.M);
+  Eigen::MatrixXd B0;
+  if (model.reduced()) {
+    const fe::DofMap& d = model.dofs();
+    const int extra = slider_end_ ? 1 : 0;
+    B0.setZero(nf, model.size() + extra);
+    for (int i = 0; i < nf; ++i) {
+      const int full = free_[static_cast<size_t>(i)];
+      for (int a = 0; a < d.size(); ++a) {
+        if (d.full_index[static_cast<size_t>(a)] == full) B0.row(i).head(model.size()) = model.basis().row(a);
+      }
+      if (slider_end_ && full == d.tip_v_full) B0(i, model.size()) = 1;
+    }
+  } else {
+    B0.setIdentity(nf, nf);
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(B0.transpose() * Mf * B0);
   if (llt.info() != Eigen::Success) throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
-  fs.L = llt.matrixL();
-  fs.Rt_inv = fs.L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(nf, nf));
-  L_ = fs.L;
-  Rt_inv_ = fs.Rt_inv;
+  basis_ = llt.matrixU().solve<Eigen::OnTheRight>(B0);  // B0 U^{-1}, U = L^T
+  project_ = basis_.transpose() * Mf;                   // p = B^T M q
+  auto proj = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd { return basis_.transpose() * sub(X) * basis_; };
+  auto projv = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return basis_.transpose() * subv(x); };
+  CarrierSystem cs;
+  cs.K = proj(rod_.K);
+  cs.Cd = proj(model.rayleigh_damping());  // alpha M with the slider mass (MODEL.md "Damping")
+  cs.S = proj(rod_.S);
+  cs.Mt = proj(rod_.Mt);
+  for (int k = 0; k < 3; ++k) cs.G[k] = proj(rod_.G[k]);
+  cs.f_u = projv(rod_.f_u);
+  cs.f_v = projv(rod_.f_v);
+  cs.f_us = projv(rod_.f_us);
+  cs.f_vpsi = projv(rod_.f_vs + rod_.f_psi);
   Eigen::VectorXd rot = Eigen::VectorXd::Zero(mesh.dofs());
   for (int i = 0; i <= last; ++i) {
     rot(fe::RodMesh::v(i)) = mesh.node_position(i);
@@ -152,26 +168,26 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     if (free_[static_cast<size_t>(i)] == fe::RodMesh::u(last)) iu = i;
     if (free_[static_cast<size_t>(i)] == fe::RodMesh::v(last)) iv = i;
   }
-  for (int i = 0; i < nf; ++i) {
+  for (int i = 0; i < basis_.cols(); ++i) {
     MobilizedBody::Slider c(matter_.Ground(), Transform(), unit, Transform());
     carriers_.push_back(c.getMobilizedBodyIndex());
-    // u_B = a_u . p, v_B = a_v . p: the rows of R^{-T} for u_B, v_B.
-    if (slider_end_) end.push_back({c, 0, Rt_inv_(iu, i), Rt_inv_(iv, i)});
+    // u_B = a_u . p, v_B = a_v . p: the rows of B for u_B, v_B.
+    if (slider_end_) end.push_back({c, 0, basis_(iu, i), basis_(iv, i)});
   }
   if (slider_end_ || has_slider_body()) {
     const MobilizedBody* sb = has_slider_body() ? &slider_body() : nullptr;
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
     if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  add_rod_force(new CarrierForce(matter_, forces_, carriers_, std::move(fs), model, Omega));
+  add_rod_force(new CarrierForce(matter_, forces_, carriers_, std::move(cs), model, Omega));
   finish();
 }
 
 void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                                         Eigen::VectorXd* qdd) const {
-  const Eigen::Index nf = static_cast<Eigen::Index>(carriers_.size());
-  Eigen::VectorXd p(nf), pd(nf), pdd(nf);
-  for (Eigen::Index j = 0; j < nf; ++j) {
+  const Eigen::Index nc = static_cast<Eigen::Index>(carriers_.size());
+  Eigen::VectorXd p(nc), pd(nc), pdd(nc);
+  for (Eigen::Index j = 0; j < nc; ++j) {
     const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
     p(j) = mb.getOneQ(s, 0);
     pd(j) = mb.getOneU(s, 0);
@@ -180,27 +196,27 @@ void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eige
   const int nd = model_.mesh().dofs();
   q.setZero(nd);
   qd.setZero(nd);
-  const Eigen::VectorXd x = Rt_inv_ * p, xd = Rt_inv_ * pd;
-  for (Eigen::Index j = 0; j < nf; ++j) {
-    q(free_[static_cast<size_t>(j)]) = x(j);
-    qd(free_[static_cast<size_t>(j)]) = xd(j);
+  const Eigen::VectorXd x = basis_ * p, xd = basis_ * pd;
+  for (size_t j = 0; j < free_.size(); ++j) {
+    q(free_[j]) = x(static_cast<Eigen::Index>(j));
+    qd(free_[j]) = xd(static_cast<Eigen::Index>(j));
   }
   if (qdd) {
     qdd->setZero(nd);
-    const Eigen::VectorXd xdd = Rt_inv_ * pdd;
-    for (Eigen::Index j = 0; j < nf; ++j) (*qdd)(free_[static_cast<size_t>(j)]) = xdd(j);
+    const Eigen::VectorXd xdd = basis_ * pdd;
+    for (size_t j = 0; j < free_.size(); ++j) (*qdd)(free_[j]) = xdd(static_cast<Eigen::Index>(j));
   }
 }
 
 void ConsistentSliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  const Eigen::Index nf = static_cast<Eigen::Index>(carriers_.size());
+  const Eigen::Index nf = static_cast<Eigen::Index>(free_.size());
   Eigen::VectorXd x(nf), xd(nf);
   for (Eigen::Index j = 0; j < nf; ++j) {
     x(j) = q(free_[static_cast<size_t>(j)]);
     xd(j) = qd(free_[static_cast<size_t>(j)]);
   }
-  const Eigen::VectorXd p = L_.transpose() * x, pd = L_.transpose() * xd;  // p = R^T q
-  for (Eigen::Index j = 0; j < nf; ++j) {
+  const Eigen::VectorXd p = project_ * x, pd = project_ * xd;  // p = B^T M q (exact for q = B p)
+  for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(carriers_.size()); ++j) {
     const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
     mb.setOneQ(s, 0, p(j));
     mb.setOneU(s, 0, pd(j));

@@ -83,6 +83,10 @@ NodeBodySliderCrank::NodeBodySliderCrank(MultibodySystem& system, SimbodyMatterS
 
 void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
   const mechanism::PeriodicModel& model = model_;
+  if (model.reduced()) {
+    throw std::invalid_argument("node-body Simbody model: the nodes are bodies, a modally reduced model cannot be "
+                                "represented (use ConsistentSliderCrank)");
+  }
   const double Omega = Omega_;
   const mechanism::PeriodicModelOptions& o = model.options();
   if (o.mass != fe::MassModel::lumped) {

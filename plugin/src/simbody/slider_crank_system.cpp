@@ -215,14 +215,14 @@ const State& SliderCrankSystem::initial_state() const {
 
 State SliderCrankSystem::rest_state(double t) const {
   State s = system_.getDefaultState();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_.size());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_.dofs().size());
   set_state(s, t, zero, zero);
   return s;
 }
 
 Eigen::VectorXd SliderCrankSystem::independent_part(const Eigen::VectorXd& full) const {
-  Eigen::VectorXd x(model_.size());
-  for (int i = 0; i < model_.size(); ++i) x(i) = full(model_.dofs().full_index[static_cast<size_t>(i)]);
+  Eigen::VectorXd x(model_.dofs().size());
+  for (int i = 0; i < model_.dofs().size(); ++i) x(i) = full(model_.dofs().full_index[static_cast<size_t>(i)]);
   return x;
 }
 
@@ -239,8 +239,8 @@ Eigen::VectorXd SliderCrankSystem::independent_rates(const State& s) const {
 }
 
 void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& xd) const {
-  if (x.size() != model_.size() || xd.size() != model_.size()) {
-    throw std::invalid_argument("set_state: expected " + std::to_string(model_.size()) + " dofs and rates");
+  if (x.size() != model_.dofs().size() || xd.size() != model_.dofs().size()) {
+    throw std::invalid_argument("set_state: expected " + std::to_string(model_.dofs().size()) + " dofs and rates");
   }
   const fe::DofMap& dofs = model_.dofs();
   const int nd = model_.mesh().dofs(), last = model_.mesh().nodes() - 1;
@@ -316,7 +316,9 @@ double SliderCrankSystem::dissipation_rate(const State& s) const {
 }
 
 std::unique_ptr<SliderCrankSystem> make_slider_crank_system(const mechanism::PeriodicModel& model, double Omega) {
-  if (model.options().mass == fe::MassModel::lumped) return std::make_unique<NodeBodySliderCrank>(model, Omega);
+  if (model.options().mass == fe::MassModel::lumped && !model.reduced()) {
+    return std::make_unique<NodeBodySliderCrank>(model, Omega);
+  }
   return std::make_unique<ConsistentSliderCrank>(model, Omega);
 }
 

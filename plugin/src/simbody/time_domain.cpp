@@ -106,7 +106,7 @@ class Run {
 
   /// Samples the period starting at t0 (not before the current time) into r.
   bool sample_period(double t0) {
-    const int S = o_.samples, N = rep_.model().size();
+    const int S = o_.samples, N = rep_.model().dofs().size();
     const double T = rep_.period();
     r_.last_period.resize(S, N);
     r_.sample_times.resize(S);
@@ -201,19 +201,25 @@ void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDo
 }
 
 void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r) {
-  const int N = rep.model().size();
+  // z = (y, y') at theta = 0 -> the same one period later (y the model's
+  // coordinates: the dofs x, or the modal coordinates of a reduced model);
+  // samples the period on request.
+  const mechanism::PeriodicModel& model = rep.model();
+  const int N = model.size();
   const double T = rep.period();
   Run run(rep, o, r);
-  // z = (x, x') at theta = 0 -> the same one period later; samples the
-  // period on request.
+  auto to_x = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+    return model.reduced() ? Eigen::VectorXd(model.basis() * y) : y;
+  };
   auto propagate = [&](const Eigen::VectorXd& z, bool sample, Eigen::VectorXd& zT) {
     SimTK::State s = rep.initial_state();
-    rep.set_state(s, 0, z.head(N), z.tail(N));
+    rep.set_state(s, 0, to_x(z.head(N)), to_x(z.tail(N)));
     run.start(s);
     if (sample && !run.sample_period(0)) return false;
     if (!run.advance(T)) return false;
     zT.resize(2 * N);
-    zT << rep.independent_dofs(run.state()), rep.independent_rates(run.state());
+    zT << model.to_coordinates(rep.independent_dofs(run.state())),
+        model.to_coordinates(rep.independent_rates(run.state()));
     ++r.periods;
     return true;
   };
@@ -245,7 +251,7 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
     const Eigen::VectorXd dz = lu.solve(zT - z);
     const double X = std::max(r.last_period.cwiseAbs().maxCoeff(), 1e-300);
     const double previous = r.error_estimate;
-    r.error_estimate = dz.head(N).cwiseAbs().maxCoeff() / X;
+    r.error_estimate = to_x(dz.head(N)).cwiseAbs().maxCoeff() / X;
     r.newton_iterations = it + 1;
     if (!std::isfinite(r.error_estimate)) {
       run.fail(TimeDomainResult::Status::diverged, "shooting: NaN in the periodicity residual");

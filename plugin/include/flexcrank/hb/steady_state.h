@@ -59,9 +59,17 @@ int resolved_harmonics(const mechanism::PeriodicModel& model, const SteadyStateO
 /// tolerance / 2 is chosen. a_m is psi_1 (the
 /// rotation at A, a dof of every mesh), per harmonic, relative to the
 /// largest harmonic: the same measure as flexcrank workprecision.
+/// Modal reduction gets what the chosen mesh leaves of its half,
+/// tolerance / 2 - discretization_error: the fewest fixed-interface modes
+/// whose reduced model differs from the full one on that mesh (same H,
+/// same measure, computed) by no more, if it has fewer coordinates; else
+/// no reduction (modes 0).
 struct TargetChoice {
   int elements = 0, harmonics = 0;
+  int modes = 0;                    ///< fixed-interface modes kept (0: full model)
+  int coordinates = 0;              ///< size of the chosen model's equations
   double discretization_error = 0;  ///< estimated, of the chosen mesh
+  double reduction_error = 0;       ///< reduced against full on the chosen mesh
   double truncation_error = 0;      ///< 2 rho^H
   double order = 0;                 ///< measured convergence order
   bool met = false;                 ///< false: 64 elements did not suffice

@@ -39,7 +39,16 @@ struct PeriodicModelOptions {
   double rayleigh_alpha = 0;  ///< [1/s], >= 0
   double rayleigh_beta = 0;   ///< [s], >= 0
   double slider_mass = 0;     ///< M4 [kg], >= 0
+  /// Modal reduction (Craig-Bampton, docs/model.md "Modal reduction"): keep
+  /// this many fixed-interface modes of the rod (u_{n+1} = 0, i.e. pinned),
+  /// plus, for the slider end, the static constraint mode of u_{n+1}.
+  /// 0: no reduction. At most interior_dofs().
+  int modes = 0;
 };
+
+/// Number of independent dofs other than the slider-end dof u_{n+1}: the
+/// most fixed-interface modes a mesh has.
+int interior_dofs(const fe::RodMesh& mesh, fe::BoundaryCondition bc);
 
 /// The kinematic quantities that the coefficient monomials are made of
 /// (derivatives with respect to theta, i.e. Omega = 1).
@@ -81,8 +90,19 @@ class PeriodicModel {
   PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
                 const PeriodicModelOptions& options);
 
-  int size() const { return dofs_.size(); }
+  /// Number of coordinates y the coefficients act on: the independent dofs
+  /// x, or with modal reduction the kept modes (plus the slider-end mode),
+  /// x = basis() y.
+  int size() const { return size_; }
+  /// The independent dofs x (what solutions are reported in).
   const fe::DofMap& dofs() const { return dofs_; }
+  bool reduced() const { return options_.modes > 0; }
+  /// x = basis() y (dofs().size() x size()); empty without reduction.
+  const Eigen::MatrixXd& basis() const { return basis_; }
+  /// Rows of coordinates y (one column per coordinate) as rows of dofs x.
+  Eigen::MatrixXd to_dofs(const Eigen::MatrixXd& y_rows) const;
+  /// The coordinates y of dofs x (least squares: exact for x in the span).
+  Eigen::VectorXd to_coordinates(const Eigen::VectorXd& x) const;
   const fe::RodMesh& mesh() const { return mesh_; }
   const SliderCrankKinematics& kinematics() const { return kin_; }
   const PeriodicModelOptions& options() const { return options_; }
@@ -111,7 +131,8 @@ class PeriodicModel {
   std::array<double, 3> axial_force(double t, double Omega, Kinematics k) const;
 
   /// Natural frequencies at rest (Omega = 0, theta = 0) [rad/s], ascending,
-  /// with the mode shapes (columns, mass-normalised) if wanted.
+  /// with the mode shapes (columns over dofs x, mass-normalised) if wanted.
+  /// Of the reduced model when reduced.
   Eigen::VectorXd natural_frequencies(Eigen::MatrixXd* shapes = nullptr) const;
 
   /// Eigenvalues [1/s] of the first-order system y' = A y, y = (x, x'),
@@ -134,6 +155,8 @@ class PeriodicModel {
   fe::DofMap dofs_;
   fe::RodMatrices rod_;
   Eigen::MatrixXd Cd_;
+  int size_ = 0;
+  Eigen::MatrixXd basis_;
   std::vector<MatrixTerm> mass_, damping_, stiffness_;
   std::vector<VectorTerm> force_;
 };

@@ -34,6 +34,9 @@ struct MechanismSpec {
   double beta = 0;    ///< Rayleigh stiffness factor [s]
   bool geometric_stiffness = false;
   fe::MassModel mass = fe::MassModel::consistent;
+  /// Modal reduction: fixed-interface modes kept (0: none; at most
+  /// 3 elements - 1; PeriodicModelOptions::modes).
+  int modes = 0;
   // Crank, drive, slider, closure.
   double r = 0;            ///< crank length [m]
   double Omega = 0;        ///< crank speed [rad/s]
@@ -45,7 +48,7 @@ struct MechanismSpec {
 
 /// A parameter with a valid range in MODEL.md.
 enum class Param {
-  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass
+  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass, modes
 };
 
 /// "" if value is in the valid range of p, else "expected <range>, got <value>".

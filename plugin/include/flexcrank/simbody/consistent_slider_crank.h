@@ -5,10 +5,10 @@
 ///
 /// Over the free nodal dofs q (all but u_1, v_1; also but u_B, v_B when
 /// pinned) the rod's mass matrix is factored once, M = R R^T (Cholesky).
-/// The coordinates p = R^T q ride on unit-mass Slider mobilizers ("carriers")
+/// The coordinates p = R^T q (q = B p, B = R^{-T}) ride on unit-mass Slider mobilizers ("carriers")
 /// hanging from Ground, so Simbody's mass matrix for them is exactly the
 /// identity and Simbody adds no inertia of its own to them. A Force::Custom
-/// computes q = R^{-T} p, q' = R^{-T} p' and applies R^{-1} Q with
+/// applies B^T Q (with every matrix projected once: B^T K B p, ...) for
 ///   Q = F(t) - (2 phi_t S + Cd) q' - (K + K_G(t) - phi_t^2 M_t + phi_tt S) q
 /// (elastic, geometric stiffness, Rayleigh, and every inertia term of the
 /// prescribed reference motion: docs/model.md); the rod-end conditions are a
@@ -19,7 +19,11 @@
 /// out of M, M_t, S and the load vectors here.
 ///
 /// Accepts a consistent or a lumped PeriodicModel (the lumped one must match
-/// the node-body model).
+/// the node-body model), full or modally reduced: for a reduced model the
+/// carriers carry the model's Craig-Bampton coordinates plus v_B (whose
+/// constraint is the same), mass-orthonormalised, so Simbody integrates
+/// exactly the reduced equations hb solves (docs/model.md "Modal
+/// reduction").
 
 #include <vector>
 
@@ -33,7 +37,9 @@ class ConsistentSliderCrank : public SliderCrankSystem {
   /// @throws std::invalid_argument for Omega <= 0.
   ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega);
 
-  const char* representation() const override { return "consistent (mass-orthonormal carriers)"; }
+  const char* representation() const override {
+    return model_.reduced() ? "modal (Craig-Bampton, mass-orthonormal carriers)" : "consistent (mass-orthonormal carriers)";
+  }
   void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                    Eigen::VectorXd* qdd = nullptr) const override;
   double kinetic_energy(const SimTK::State& s) const override;
@@ -48,8 +54,8 @@ class ConsistentSliderCrank : public SliderCrankSystem {
   fe::RodMatrices rod_;  ///< the rod's own matrices, without the slider mass
   std::vector<SimTK::MobilizedBodyIndex> carriers_;
   std::vector<int> free_;  ///< full-space index of each free dof (carrier order)
-  Eigen::MatrixXd L_;      ///< Cholesky factor R of the free M (lower)
-  Eigen::MatrixXd Rt_inv_; ///< R^{-T}: q = R^{-T} p
+  Eigen::MatrixXd basis_;   ///< B: q_free = B p, B^T M B = I
+  Eigen::MatrixXd project_; ///< B^T M: p = B^T M q_free
   double rotary_ = 0;      ///< int rhoI ds (f_psi on the rigid rotation)
 };
 

@@ -158,7 +158,9 @@ class SliderCrankSystem {
 };
 
 /// The representation that the model's mass model calls for: lumped ->
-/// NodeBodySliderCrank, consistent -> ConsistentSliderCrank.
+/// NodeBodySliderCrank, consistent -> ConsistentSliderCrank; a modally
+/// reduced model (either mass model) -> ConsistentSliderCrank on its modal
+/// coordinates.
 /// @throws std::invalid_argument for Omega <= 0.
 std::unique_ptr<SliderCrankSystem> make_slider_crank_system(const mechanism::PeriodicModel& model, double Omega);
 
