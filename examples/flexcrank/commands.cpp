@@ -127,32 +127,84 @@ Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions&
   return j;
 }
 
+// --target-error TOL (hb, sweep, simulate): refuses what it conflicts with
+// (`given`: the options it chooses that were given), chooses the cheapest
+// model meeting TOL at every speed in `omegas`, crank ratio in `lambdas` and
+// end in `bcs` (empty: the spec's) (hb::choose_for_target_error) and
+// applies it to spec.
+hb::TargetChoice apply_target_error(const std::string& text, const std::vector<std::string>& given,
+                                    model::MechanismSpec& spec, mechanism::Kinematics kinematics,
+                                    const std::vector<double>& omegas, const std::vector<double>& lambdas,
+                                    const std::vector<fe::BoundaryCondition>& bcs) {
+  const double tolerance = parse_double("--target-error", text);
+  if (!(tolerance >= 1e-12 && tolerance <= 0.1)) {
+    throw model::InputError("option --target-error: expected a number in [1e-12, 0.1], got '" + text + "'");
+  }
+  if (!given.empty()) {
+    std::string list;
+    for (size_t i = 0; i < given.size(); ++i) list += (i == 0 ? "" : i + 1 == given.size() ? " and " : ", ") + given[i];
+    throw model::InputError("option --target-error conflicts with " + list + ": it chooses them");
+  }
+  spec.modes = 0;
+  std::vector<hb::TargetCase> cases;
+  const std::vector<double> ls = lambdas.empty() ? std::vector<double>{-1} : lambdas;  // -1: the spec's
+  const std::vector<fe::BoundaryCondition> ends = bcs.empty() ? std::vector<fe::BoundaryCondition>{spec.bc} : bcs;
+  for (double l : ls) {
+    for (fe::BoundaryCondition bc : ends) {
+      model::MechanismSpec probe = spec;
+      if (l > 0) probe.r = l * probe.L;
+      probe.bc = bc;
+      const mechanism::PeriodicModel m = model::make_periodic_model(probe);
+      for (double W : omegas) cases.push_back({m.kinematics(), m.options(), W});
+    }
+  }
+  const hb::TargetChoice c =
+      hb::choose_for_target_error(model::make_section(spec), cases, kinematics, tolerance);
+  if (!c.met) {
+    std::ostringstream os;
+    os << "option --target-error: " << tolerance << " is out of reach with up to 64 elements (estimated "
+       << c.discretization_error << " at 64)";
+    throw model::InputError(os.str());
+  }
+  spec.elements = c.elements;
+  spec.modes = c.modes;
+  return c;
+}
+
+Json target_json(double tolerance, const hb::TargetChoice& t) {
+  return Json{{"requested", tolerance},
+              {"elements", t.elements},
+              {"harmonics", t.harmonics},
+              {"modes", t.modes},
+              {"coordinates", t.coordinates},
+              {"discretization_estimate", t.discretization_error},
+              {"reduction_error", t.reduction_error},
+              {"truncation_estimate", t.truncation_error},
+              {"convergence_order", t.order}};
+}
+
+void print_target(std::ostream& os, double tolerance, const hb::TargetChoice& t, bool harmonics) {
+  os << "Target error " << tolerance << ": n = " << t.elements << " elements, ";
+  if (harmonics) os << "H = " << t.harmonics << ", ";
+  os << (t.modes > 0 ? std::to_string(t.modes) + " modes" : std::string("no reduction")) << " (" << t.coordinates
+     << " coordinates; estimated discretisation " << t.discretization_error << ", order " << t.order
+     << "; reduction " << t.reduction_error;
+  if (harmonics) os << "; truncation " << t.truncation_error;
+  os << ")\n";
+}
+
 void run_hb(const CommonOptions& o, const HbOptions& h) {
   model::MechanismSpec spec = load_with_overrides(o);
   hb::SteadyStateOptions so = steady_options(h, spec);
   hb::TargetChoice target;
   double tolerance = 0;
   if (!h.target_error.empty()) {
+    std::vector<std::string> given;
+    if (!o.elements.empty()) given.push_back("--elements");
+    if (!h.harmonics.empty()) given.push_back("--harmonics");
+    if (!o.modes.empty()) given.push_back("--modes");
+    target = apply_target_error(h.target_error, given, spec, so.kinematics, {spec.Omega}, {}, {});
     tolerance = parse_double("--target-error", h.target_error);
-    if (!(tolerance >= 1e-12 && tolerance <= 0.1)) {
-      throw model::InputError("option --target-error: expected a number in [1e-12, 0.1], got '" + h.target_error + "'");
-    }
-    if (!o.elements.empty() || !h.harmonics.empty() || !o.modes.empty()) {
-      throw model::InputError(
-          "option --target-error conflicts with --elements, --harmonics and --modes: it chooses them");
-    }
-    spec.modes = 0;
-    const mechanism::PeriodicModel probe = model::make_periodic_model(spec);
-    target = hb::choose_for_target_error(probe.mesh().section(), probe.kinematics(), probe.options(), spec.Omega,
-                                         so.kinematics, tolerance);
-    if (!target.met) {
-      std::ostringstream os;
-      os << "option --target-error: " << tolerance << " is out of reach with up to 64 elements (estimated "
-         << target.discretization_error << " at 64)";
-      throw model::InputError(os.str());
-    }
-    spec.elements = target.elements;
-    spec.modes = target.modes;
     so.harmonics = target.harmonics;
   }
   check_memory(h, spec, so);
@@ -168,27 +220,11 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   warn_if_unstable(s);
   if (o.json) {
     Json j = steady_json(spec, so, solver, s);
-    if (tolerance > 0) {
-      j["target_error"] = Json{{"requested", tolerance},
-                               {"elements", target.elements},
-                               {"harmonics", target.harmonics},
-                               {"modes", target.modes},
-                               {"coordinates", target.coordinates},
-                               {"discretization_estimate", target.discretization_error},
-                               {"reduction_error", target.reduction_error},
-                               {"truncation_estimate", target.truncation_error},
-                               {"convergence_order", target.order}};
-    }
+    if (tolerance > 0) j["target_error"] = target_json(tolerance, target);
     std::cout << j.dump(2) << "\n";
     return;
   }
-  if (tolerance > 0) {
-    std::cout << "Target error " << tolerance << ": n = " << target.elements << " elements, H = " << target.harmonics
-              << ", " << (target.modes > 0 ? std::to_string(target.modes) + " modes" : std::string("no reduction"))
-              << " (" << target.coordinates << " coordinates; estimated discretisation " << target.discretization_error
-              << ", order " << target.order << "; reduction " << target.reduction_error << "; truncation "
-              << target.truncation_error << ")\n";
-  }
+  if (tolerance > 0) print_target(std::cout, tolerance, target, true);
   const hb::PeriodicSolution& x = s.hb.solution;
   std::cout << "Steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << mechanism::to_string(so.kinematics)
@@ -280,7 +316,13 @@ struct SweepCase {
   std::vector<std::string> dofs, derived;
 };
 
-std::string lambda_tag(double l) { return model::format_number(l); }
+// File-name tag of a crank ratio: 12 significant digits, so the model
+// file's r / L = 0.0508 / 0.254 = 0.19999999999999998 is "0.2".
+std::string lambda_tag(double l) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", l);
+  return buf;
+}
 
 class Progress {
  public:
@@ -333,7 +375,8 @@ void parallel_for(int n, Fn fn) {
 void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w) {
   refuse_single_omega(o, "sweep");
   model::MechanismSpec base = load_with_overrides(o);
-  const hb::SteadyStateOptions so = steady_options(h, base);
+  hb::SteadyStateOptions so = steady_options(h, base);
+  hb::TargetChoice target;
   const SpeedGrid grid = parse_speed_grid(w.omega_min, w.omega_max, w.points, 100000);
   const int K = grid.K;
   const double half_cell = std::pow(grid.w1 / grid.w0, 0.5 / (K - 1));  // shading around a point
@@ -343,6 +386,20 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
     bcs.push_back(base.bc);
   } else {
     for (const std::string& t : split_list(w.bcs)) bcs.push_back(parse_bc("--bc", t));
+  }
+  if (!h.target_error.empty()) {
+    // One model for the whole sweep (the charts share its nodes), meeting
+    // the target at the lowest, middle and highest speed of every case.
+    std::vector<std::string> given;
+    if (!o.elements.empty()) given.push_back("--elements");
+    if (!h.harmonics.empty()) given.push_back("--harmonics");
+    if (!o.modes.empty()) given.push_back("--modes");
+    const hb::TargetChoice best = apply_target_error(h.target_error, given, base, so.kinematics,
+                                                     {grid.w0, std::sqrt(grid.w0 * grid.w1), grid.w1}, lambdas, bcs);
+    base.elements = best.elements;
+    base.modes = best.modes;
+    so.harmonics = best.harmonics;
+    target = best;
   }
   double cpu = 0;
   for (double l : lambdas) {
@@ -476,10 +533,12 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
     Json j;
     j["schema"] = kSchemaSweep;
     j["model"] = model_json(base);
+    if (target.elements > 0) j["target_error"] = target_json(parse_double("--target-error", h.target_error), target);
     j["files"] = written;
     j["unstable_points"] = unstable;
     std::cout << j.dump(2) << "\n";
   } else {
+    if (target.elements > 0) print_target(std::cout, parse_double("--target-error", h.target_error), target, true);
     for (const std::string& f : written) std::cout << "wrote " << f << "\n";
   }
 }
@@ -488,7 +547,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
 
 struct SimulateOptions {
   std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance, animate,
-      exaggerate, max_memory_gb;
+      exaggerate, max_memory_gb, target_error;
 };
 
 // The reported period as an animated SVG: rod positions A + (s + K u) e_i +
@@ -533,7 +592,7 @@ std::string rod_animation(const mechanism::PeriodicModel& m, const simbody::Time
 }
 
 void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
-  const model::MechanismSpec spec = load_with_overrides(o);
+  model::MechanismSpec spec = load_with_overrides(o);
   simbody::TimeDomainOptions to;
   if (!w.integrator.empty()) {
     if (!simbody::is_integrator(w.integrator)) {
@@ -587,6 +646,31 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     to.harmonics = parse_int("--harmonics", w.harmonics);
     check_range("--harmonics", model::Param::harmonics, to.harmonics);
     to.samples = std::max(64, 4 * to.harmonics);
+  }
+  hb::TargetChoice target;
+  double target_tol = 0;
+  if (!w.target_error.empty()) {
+    // Half the budget for the model (elements and modes, as hb chooses
+    // them), half for the time domain: the steady-state estimate to a
+    // quarter, the integrator's accuracy 100 times below the budget (its
+    // error on the steady state is up to ~20x the accuracy: README
+    // work-precision table). The reported harmonics cover the truncation
+    // hb would need.
+    std::vector<std::string> given;
+    for (const auto& [name, text] : {std::pair<const char*, const std::string&>{"--elements", o.elements},
+                                     {"--modes", o.modes}, {"--accuracy", w.accuracy},
+                                     {"--tolerance", w.tolerance}, {"--fixed-step", w.fixed_step},
+                                     {"--periods", w.periods}}) {
+      if (!text.empty()) given.push_back(name);
+    }
+    target = apply_target_error(w.target_error, given, spec, mechanism::Kinematics::exact, {spec.Omega}, {}, {});
+    target_tol = parse_double("--target-error", w.target_error);
+    to.tolerance = target_tol / 4;
+    to.accuracy = target_tol / 100;
+    if (w.harmonics.empty()) {
+      to.harmonics = std::max(to.harmonics, target.harmonics);
+      to.samples = std::max(64, 4 * to.harmonics);
+    }
   }
   for (const auto& [name, path] : {std::pair<const char*, const std::string&>{"--out", w.out}, {"--animate", w.animate}}) {
     struct stat st {};
@@ -696,8 +780,14 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
                              {"mean_power_W", r.crank_torque.mean() * spec.Omega}};
     j["representation"] = r.representation;
     j["integrator"] = to.integrator;
+    j["accuracy"] = to.accuracy;
+    if (target_tol > 0) j["target_error"] = target_json(target_tol, target);
     std::cout << j.dump(2) << "\n";
     return;
+  }
+  if (target_tol > 0) {
+    print_target(std::cout, target_tol, target, false);
+    std::cout << "  time domain: accuracy " << to.accuracy << ", steady-state tolerance " << to.tolerance << "\n";
   }
   std::cout << "Simbody steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << r.representation << ", integrator " << to.integrator
@@ -1046,6 +1136,8 @@ void register_simulate(CLI::App& app) {
   c->add_option("--animate", w->animate, "animated SVG of the deformed rod over the reported period");
   c->add_option("--max-memory-gb", w->max_memory_gb, "refuse up front above this memory estimate (default 4)");
   c->add_option("--exaggerate", w->exaggerate, "deformation scale of --animate (default: largest at 5% of L)");
+  c->add_option("--target-error", w->target_error,
+                "choose elements, modes, accuracy and tolerance for this error of the steady state (see README)");
   c->callback([o, w] { run_simulate(*o, *w); });
 }
 
@@ -1063,7 +1155,7 @@ void register_hb(CLI::App& app) {
   add_common(c, *o, false);
   add_hb(c, *h);
   c->add_option("--target-error", h->target_error,
-                "choose the cheapest elements and harmonics for this error (psi_1 per harmonic; see README)");
+                "choose the cheapest elements, harmonics and modes for this error (psi_1 per harmonic; see README)");
   c->callback([o, h] { run_hb(*o, *h); });
 }
 
@@ -1074,6 +1166,8 @@ void register_sweep(CLI::App& app) {
   CLI::App* c = app.add_subcommand("sweep", "frequency sweep: CSV per case and charts (seed's Figs. 4-6)");
   add_common(c, *o, true);
   add_hb(c, *h);
+  c->add_option("--target-error", h->target_error,
+                "choose the cheapest elements, harmonics and modes for this error over the sweep (see README)");
   c->add_option("--omega-min", w->omega_min, "lowest crank speed [rad/s]")->required();
   c->add_option("--omega-max", w->omega_max, "highest crank speed [rad/s]")->required();
   c->add_option("--points", w->points, "log-spaced points per case (2..100000)")->required();

@@ -488,8 +488,59 @@ TEST(Cli, TargetErrorChoosesTheCheapestModelThatMeetsIt) {
     EXPECT_LE(n, previous_n);
     previous_n = n;
   }
-  EXPECT_EQ(run("hb " + kModel + " --target-error 1e-6 --elements 8").err,
-            "flexcrank: option --target-error conflicts with --elements, --harmonics and --modes: it chooses them\n");
+  EXPECT_EQ(run("hb " + kModel + " --target-error 1e-6 --elements 8 --modes 2").err,
+            "flexcrank: option --target-error conflicts with --elements and --modes: it chooses them\n");
+
+  // simulate --target-error: the model as hb chooses it, the time domain
+  // within the other half; the Simbody answer's actual psi_1 error against
+  // the same converged reference must be below the target.
+  for (double tol : {1e-4, 1e-6}) {
+    const Outcome r = run("simulate " + kModel + " --json --target-error " + std::to_string(tol));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const auto& v = j["coefficients"]["values"];
+    double err = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      const size_t row = 2 * k + 1;
+      const double a = row + 1 < v.size() ? std::hypot(v[row][0].get<double>(), v[row + 1][0].get<double>()) : 0.0;
+      err = std::max(err, std::abs(a - ref[k]));
+    }
+    std::printf("simulate target %.0e: n = %d, %d modes, %s, accuracy %.0e: actual %.3g, %.3g s\n", tol,
+                j["target_error"]["elements"].get<int>(), j["target_error"]["modes"].get<int>(),
+                j["representation"].get<std::string>().c_str(), j["accuracy"].get<double>(), err / scale,
+                j["cpu_s"].get<double>());
+    EXPECT_LT(err / scale, tol) << tol;
+    EXPECT_EQ(j["model"]["modes"], j["target_error"]["modes"]);
+  }
+  EXPECT_EQ(run("simulate " + kModel + " --target-error 1e-6 --accuracy 1e-8").err,
+            "flexcrank: option --target-error conflicts with --accuracy: it chooses them\n");
+}
+
+TEST(Cli, SweepTargetErrorChoosesOneModelForTheSweep) {
+  // sweep --target-error: one model for all cases (the largest choice at
+  // the lowest, middle and highest speed of each). Check at the highest
+  // speed: the swept A_psi_1 = sum_k |X_k| against hb on a converged model
+  // (n = 64, H = 24): each harmonic is within TOL of the largest, so A_p is
+  // within H TOL max_k |X_k| <= H TOL A_p.
+  const double tol = 1e-5;
+  const std::string dir = temp_dir() + "/sweep";
+  const Outcome r = run("sweep " + kModel + " --json --omega-min 50 --omega-max 2000 --points 5 --target-error " +
+                        std::to_string(tol) + " --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const int H = j["target_error"]["harmonics"];
+  EXPECT_GT(j["target_error"]["modes"].get<int>(), 0);
+  EXPECT_EQ(j["model"]["elements"], j["target_error"]["elements"]);
+  const std::string csv = slurp(dir + "/sweep_slider_lambda_0.2.csv");
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  const double omega = std::stod(last), a = std::stod(last.substr(last.find(',') + 1));
+  EXPECT_NEAR(omega, 2000, 1e-9);
+  const Outcome ref = run("hb " + kModel + " --json --stability off --elements 64 --harmonics 24 --omega 2000");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const double a_ref = nlohmann::json::parse(ref.out)["amplitude"]["psi_1"];
+  std::printf("sweep target %.0e: A_psi_1 at 2000 rad/s %.10g vs %.10g: %.3g (bound %.3g)\n", tol, a, a_ref,
+              std::abs(a / a_ref - 1), H * tol);
+  EXPECT_LT(std::abs(a - a_ref), H * tol * a_ref);
 }
 
 TEST(Cli, CompareShowsTheThreeMethods) {

@@ -71,59 +71,114 @@ SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const St
 TargetChoice choose_for_target_error(const fe::BeamSection& section, const mechanism::SliderCrankKinematics& k,
                                      const mechanism::PeriodicModelOptions& options, double Omega,
                                      mechanism::Kinematics kinematics, double tolerance) {
+  return choose_for_target_error(section, {TargetCase{k, options, Omega}}, kinematics, tolerance);
+}
+
+TargetChoice choose_for_target_error(const fe::BeamSection& section, const std::vector<TargetCase>& cases,
+                                     mechanism::Kinematics kinematics, double tolerance) {
+  if (cases.empty()) throw std::invalid_argument("target error: no case");
   TargetChoice c;
   // The response's harmonics fall in pairs like ~1.7 rho^(2 ceil(H/2))
   // (measured: flexcrank workprecision), so truncation after H costs about
-  // 2 rho^H: smallest H with that below tolerance / 2.
-  const double lambda = k.lambda(), rho = lambda / (1 + std::sqrt(1 - lambda * lambda));
-  c.harmonics = default_harmonics(lambda, rho * tolerance / 4);
-  c.truncation_error = 2 * std::pow(rho, c.harmonics);
-  // psi_1's harmonic amplitudes on mesh n with `modes` kept.
-  auto psi1 = [&](int n, int modes = 0) {
-    mechanism::PeriodicModelOptions mo = options;
+  // 2 rho^H: smallest H with that below tolerance / 2 (the largest lambda
+  // decides).
+  for (const TargetCase& tc : cases) {
+    const double lambda = tc.kinematics.lambda(), rho = lambda / (1 + std::sqrt(1 - lambda * lambda));
+    const int H = default_harmonics(lambda, rho * tolerance / 4);
+    if (H >= c.harmonics) {
+      c.harmonics = H;
+      c.truncation_error = std::max(c.truncation_error, 2 * std::pow(rho, H));
+    }
+  }
+  auto model = [&](const TargetCase& tc, int n, int modes) {
+    mechanism::PeriodicModelOptions mo = tc.options;
     mo.modes = modes;
-    const mechanism::PeriodicModel m(fe::RodMesh(section, k.L(), n), k, mo);
-    if (modes == 0) c.coordinates = m.size();
-    else if (m.size() >= c.coordinates) return Eigen::VectorXd();  // no smaller than the full model
+    return mechanism::PeriodicModel(fe::RodMesh(section, tc.kinematics.L(), n), tc.kinematics, mo);
+  };
+  // psi_1's harmonic amplitudes of a model at one speed.
+  auto psi1 = [&](const mechanism::PeriodicModel& m, double Omega) {
     const HbResult r = HarmonicBalance(m, kinematics, c.harmonics).solve(Omega);
     if (r.status != HbStatus::ok) {
-      throw std::runtime_error("target error: harmonic balance failed on " + std::to_string(n) + " elements");
+      throw std::runtime_error("target error: harmonic balance failed on " + std::to_string(m.mesh().elements()) +
+                               " elements");
     }
     return Eigen::VectorXd(r.solution.harmonic_amplitudes().col(r.solution.find("psi_1")));
   };
-  // a[j] is mesh 2^j. Each solved triple (m, 2m, 4m) gives the order p
-  // and the error C n^-p of all three meshes: m: d1 / (1 - 2^-p),
+  // Per case: a[j] is mesh 2^j. Each solved triple (m, 2m, 4m) gives the
+  // order p and the error C n^-p of all three meshes: m: d1 / (1 - 2^-p),
   // 2m: d1 / (2^p - 1), 4m: d2 / (2^p - 1) (d1 = |a_m - a_2m|,
-  // d2 = |a_2m - a_4m|). The cheapest mesh that passes wins.
-  std::vector<Eigen::VectorXd> a = {psi1(1), psi1(2)};
-  for (int M = 4; M <= 64 && !c.met; M *= 2) {
-    a.push_back(psi1(M));
-    const size_t j = a.size() - 3;
-    const double d1 = (a[j] - a[j + 1]).cwiseAbs().maxCoeff(), d2 = (a[j + 1] - a[j + 2]).cwiseAbs().maxCoeff();
-    const double scale = a[j + 2].cwiseAbs().maxCoeff();
-    const double p = d2 > 0 && d1 > 0 ? std::clamp(std::log2(d1 / d2), 1.0, 6.0) : 6.0;
-    const double q = std::pow(2.0, p);
-    const double estimate[3] = {d1 / (1 - 1 / q) / scale, d1 / (q - 1) / scale, d2 / (q - 1) / scale};
-    for (int i = 0; i < 3 && !c.met; ++i) {
-      c.elements = (M / 4) << i;
-      c.discretization_error = estimate[i];
-      c.order = p;
-      c.met = estimate[i] <= tolerance / 2;
+  // d2 = |a_2m - a_4m|). The cheapest mesh that passes wins; over the
+  // cases, the finest of those.
+  struct PerCase {
+    int elements = 0;
+    double error = 0, order = 0;  // of `elements`
+  };
+  std::vector<PerCase> per(cases.size());
+  for (size_t w = 0; w < cases.size(); ++w) {
+    const TargetCase& tc = cases[w];
+    std::vector<Eigen::VectorXd> a = {psi1(model(tc, 1, 0), tc.Omega), psi1(model(tc, 2, 0), tc.Omega)};
+    bool met = false;
+    for (int M = 4; M <= 64 && !met; M *= 2) {
+      a.push_back(psi1(model(tc, M, 0), tc.Omega));
+      const size_t j = a.size() - 3;
+      const double d1 = (a[j] - a[j + 1]).cwiseAbs().maxCoeff(), d2 = (a[j + 1] - a[j + 2]).cwiseAbs().maxCoeff();
+      const double scale = a[j + 2].cwiseAbs().maxCoeff();
+      const double p = d2 > 0 && d1 > 0 ? std::clamp(std::log2(d1 / d2), 1.0, 6.0) : 6.0;
+      const double q = std::pow(2.0, p);
+      const double estimate[3] = {d1 / (1 - 1 / q) / scale, d1 / (q - 1) / scale, d2 / (q - 1) / scale};
+      for (int i = 0; i < 3 && !met; ++i) {
+        per[w] = {(M / 4) << i, estimate[i], p};
+        met = estimate[i] <= tolerance / 2;
+      }
+    }
+    if (!met) {
+      c.elements = per[w].elements;
+      c.discretization_error = per[w].error;
+      c.order = per[w].order;
+      return c;  // met = false
+    }
+    if (per[w].elements >= c.elements) {
+      c.elements = per[w].elements;
+      c.order = per[w].order;
     }
   }
-  if (!c.met) return c;
-  const Eigen::VectorXd full = psi1(c.elements);  // sets c.coordinates
-  const double slack = tolerance / 2 - c.discretization_error, scale = full.cwiseAbs().maxCoeff();
+  c.met = true;
+  // Each case's estimate carried to the common (finest) mesh: C n^-p.
+  std::vector<double> slack(cases.size());
+  for (size_t w = 0; w < cases.size(); ++w) {
+    const double e = per[w].error * std::pow(double(per[w].elements) / c.elements, per[w].order);
+    c.discretization_error = std::max(c.discretization_error, e);
+    slack[w] = tolerance / 2 - e;
+  }
+  // Modal reduction: the fewest modes meeting every case's slack, if that
+  // model has fewer coordinates than the full one (in every case).
+  std::vector<Eigen::VectorXd> reference;
+  int full_size = 0;
+  for (const TargetCase& tc : cases) {
+    const mechanism::PeriodicModel full = model(tc, c.elements, 0);
+    full_size = std::max(full_size, full.size());
+    reference.push_back(psi1(full, tc.Omega));
+  }
+  c.coordinates = full_size;
   for (int modes = 1; modes < 3 * c.elements - 1; ++modes) {
-    const Eigen::VectorXd reduced = psi1(c.elements, modes);
-    if (reduced.size() == 0) break;
-    const double err = (reduced - full).cwiseAbs().maxCoeff() / scale;
-    if (err <= slack) {
+    bool ok = true, smaller = true;
+    double worst = 0;
+    int size = 0;
+    for (size_t w = 0; w < cases.size() && ok && smaller; ++w) {
+      const mechanism::PeriodicModel m = model(cases[w], c.elements, modes);
+      size = std::max(size, m.size());
+      smaller = m.size() < model(cases[w], c.elements, 0).size();
+      if (!smaller) break;
+      const double err =
+          (psi1(m, cases[w].Omega) - reference[w]).cwiseAbs().maxCoeff() / reference[w].cwiseAbs().maxCoeff();
+      worst = std::max(worst, err);
+      ok = err <= slack[w];
+    }
+    if (!smaller) break;
+    if (ok) {
       c.modes = modes;
-      c.reduction_error = err;
-      mechanism::PeriodicModelOptions mo = options;
-      mo.modes = modes;
-      c.coordinates = mechanism::PeriodicModel(fe::RodMesh(section, k.L(), c.elements), k, mo).size();
+      c.reduction_error = worst;
+      c.coordinates = size;
       break;
     }
   }

@@ -4,6 +4,7 @@
 /// outputs (v_{n+1}, D_B) and the Floquet check.
 
 #include <string>
+#include <vector>
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/harmonic_balance.h"
@@ -76,6 +77,18 @@ struct TargetChoice {
 };
 TargetChoice choose_for_target_error(const fe::BeamSection& section, const mechanism::SliderCrankKinematics& k,
                                      const mechanism::PeriodicModelOptions& options, double Omega,
+                                     mechanism::Kinematics kinematics, double tolerance);
+/// One case of a joint choice: a crank ratio, end condition and speed.
+struct TargetCase {
+  mechanism::SliderCrankKinematics kinematics;
+  mechanism::PeriodicModelOptions options;
+  double Omega = 0;
+};
+/// One model for several cases (a sweep: its speeds, lambdas and ends): H
+/// for the largest lambda, the finest of the cases' meshes (each case's
+/// estimate carried to it as C n^-p), and the fewest modes that meet every
+/// case's slack.
+TargetChoice choose_for_target_error(const fe::BeamSection& section, const std::vector<TargetCase>& cases,
                                      mechanism::Kinematics kinematics, double tolerance);
 
 }  // namespace flexcrank::hb
