@@ -14,10 +14,11 @@ namespace {
 
 using flexcrank::mechanism::Kinematics;
 
-flexcrank::mechanism::PeriodicModel seed_model(int elements) {
+flexcrank::mechanism::PeriodicModel seed_model(int elements, int modes = 0) {
   flexcrank::model::MechanismSpec s =
       flexcrank::model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
   s.elements = elements;
+  s.modes = modes;
   return flexcrank::model::make_periodic_model(s);
 }
 
@@ -54,6 +55,24 @@ void BM_HbSweep2000(benchmark::State& st) {
   st.counters["points/s"] = benchmark::Counter(2000.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_HbSweep2000)->ArgNames({"linear"})->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// Modal reduction: one exact point (H = 8) of n elements reduced to K modes
+// (docs/model.md "Modal reduction"); K = 0 is the full model. Args (n, K).
+void BM_HbModalPoint(benchmark::State& st) {
+  const auto m = seed_model(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+  const flexcrank::hb::HarmonicBalance hb(m, Kinematics::exact, 8);
+  double W = 100;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(hb.solve(W));
+    W = W < 1000 ? W * 1.001 : 100;
+  }
+  st.counters["coordinates"] = m.size();
+  st.counters["points/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HbModalPoint)
+    ->ArgNames({"n", "modes"})
+    ->Args({16, 0})->Args({16, 1})->Args({16, 4})->Args({64, 0})->Args({64, 4})
+    ->Unit(benchmark::kMicrosecond);
 
 // Floquet at one point of the default model (n = 4), default step control.
 void BM_Floquet(benchmark::State& st) {

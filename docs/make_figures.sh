@@ -19,6 +19,9 @@ $tool simulate models/fung_chen_1997.urdf --lambda 0.3 --omega 300 --animate doc
 wp=$(mktemp -d)
 $tool workprecision models/fung_chen_1997.urdf --out "$wp" >/dev/null
 cp "$wp/workprecision.svg" docs/figures/workprecision.svg
+# The same on 16 elements, where modal reduction pays (3.5 min: the full model's shooting runs into its cap).
+$tool workprecision models/fung_chen_1997.urdf --elements 16 --out "$wp" >/dev/null
+cp "$wp/workprecision.svg" docs/figures/workprecision_n16.svg
 $tool linearization models/fung_chen_1997.urdf --out "$wp" >/dev/null
 cp "$wp/linearization.svg" docs/figures/linearization.svg
 rm -rf "$wp"

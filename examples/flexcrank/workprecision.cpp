@@ -146,6 +146,57 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     capped += name;
   }
 
+  // Modal reduction (docs/model.md "Modal reduction") on this mesh, against
+  // the same reference: hb exact H = 16 over the kept modes; CPodes and the
+  // explicit integrators on the smallest reduced model within 1e-8 of it.
+  const int interior = mechanism::interior_dofs(mc.mesh(), cs.bc);
+  int modal_k = 0, last_size = 0;
+  for (int k = 1; k <= interior; k = k < 4 ? k + 1 : 2 * k) {
+    model::MechanismSpec s = cs;
+    s.modes = k;
+    const mechanism::PeriodicModel m = model::make_periodic_model(s);
+    if (m.size() >= mc.size() || m.size() == last_size) break;  // no smaller than the full model, or no bigger
+    last_size = m.size();
+    const double err = harmonic_error(hb_solve(m, Kinematics::exact, 16, Omega, cpu), ref_c);
+    rows.push_back({"hb modal", "modes=" + std::to_string(k) + " (" + std::to_string(m.size()) + " coords)", cpu, err});
+    if (modal_k == 0 && err <= 1e-8) modal_k = k;
+  }
+  double h_modal = NAN;
+  if (modal_k > 0) {
+    model::MechanismSpec s = cs;
+    s.modes = modal_k;
+    const mechanism::PeriodicModel mm = model::make_periodic_model(s);
+    h_modal = mm.explicit_euler_step_limit(0, Omega, Kinematics::exact);
+    const std::string tag = " (" + std::to_string(modal_k) + " modes)";
+    for (int e = 2; e <= 10; ++e) {
+      simbody::TimeDomainOptions to;
+      to.accuracy = std::pow(10.0, -e);
+      to.harmonics = H;
+      to.samples = 4 * H;
+      to.max_cpu_s = std::max(cap, 30.0);
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mm, Omega, to);
+      Row row{"cpodes modal", "accuracy=1e-" + std::to_string(e) + tag, r.cpu_s};
+      row.status = simbody::to_string(r.status);
+      if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref_c);
+      rows.push_back(row);
+    }
+    for (const char* name : simbody::kIntegrators) {
+      if (std::string(name) == "cpodes") continue;
+      simbody::TimeDomainOptions to;
+      to.integrator = name;
+      to.accuracy = 1e-4;
+      to.max_cpu_s = cap;
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mm, Omega, to);
+      Row row{"explicit modal (capped)", name + tag, r.cpu_s};
+      row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
+      if (r.status == simbody::TimeDomainResult::Status::ok) {
+        row.error = harmonic_error(r.steady, ref_c);
+        row.method = std::string("explicit modal ") + name;
+      }
+      rows.push_back(row);
+    }
+  }
+
   // Element count: psi_1 against the Richardson extrapolation of n = 16, 32, 64.
   std::vector<std::pair<int, hb::PeriodicSolution>> meshes;
   std::vector<double> mesh_cpu;
@@ -184,7 +235,8 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     p->ylabel = "error";
   }
   for (const Row& r : rows) {
-    if (!(r.error > 0) && r.method != "explicit (capped)") continue;
+    const bool capped_row = r.method == "explicit (capped)" || r.method == "explicit modal (capped)";
+    if (!(r.error > 0) && !capped_row) continue;
     Panel& p = (r.method.rfind("hb", 0) == 0 || r.method == "elements (psi_1)") ? fd : td;
     Series* s = nullptr;
     for (Series& t : p.series) {
@@ -201,14 +253,15 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   title << "Work-precision: steady state at " << sci(Omega) << " rad/s, lambda " << sci(spec.lambda()) << ", "
         << fe::to_string(spec.bc) << " end, n = " << spec.elements;
   foot << "reference hb exact H = 32; n: psi_1 vs Richardson(16,32,64), order " << std::setprecision(3) << order
-       << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s)";
+       << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s; modal ~"
+       << sci(h_modal) << " s)";
   write_file_atomic(w.out + "/workprecision.csv", csv.str());
   write_file_atomic(w.out + "/workprecision.svg", svg_chart(title.str(), {fd, td}, 2, foot.str()));
 
-  std::cout << std::left << std::setw(22) << "method" << std::setw(18) << "parameter" << std::right << std::setw(12)
+  std::cout << std::left << std::setw(26) << "method" << std::setw(28) << "parameter" << std::right << std::setw(12)
             << "cpu_s" << std::setw(12) << "error" << "  status\n";
   for (const Row& r : rows) {
-    std::cout << std::left << std::setw(22) << r.method << std::setw(18) << r.parameter << std::right << std::setw(12)
+    std::cout << std::left << std::setw(26) << r.method << std::setw(28) << r.parameter << std::right << std::setw(12)
               << sci(r.cpu_s) << std::setw(12) << sci(r.error) << "  " << r.status << "\n";
   }
   // The cheapest run that meets each target: overall, and in the time domain.

@@ -422,6 +422,14 @@ TEST(Cli, WorkPrecisionChartsEveryMethod) {
   EXPECT_GT(std::stod(field("hb linear,H=16,", 3)), 0.05);
   EXPECT_EQ(field("explicit (capped),rk-merson,", 4).rfind("cpu-limit", 0), 0u);
   EXPECT_LT(std::stod(field("elements (psi_1),n=32,", 3)), std::stod(field("elements (psi_1),n=4,", 3)));
+  // Modal reduction: converges in the modes (load statics: 2e-6 with 1
+  // mode, 2e-9 with 4 on these 4 elements), and Simbody integrates the
+  // reduced model to its reduction error.
+  const double m1 = std::stod(field("hb modal,modes=1 ", 3)), m4 = std::stod(field("hb modal,modes=4 ", 3));
+  EXPECT_LT(m4, 1e-8);
+  EXPECT_GT(m1, 10 * m4);
+  EXPECT_LT(std::stod(field("cpodes modal,accuracy=1e-10 ", 3)), 1e-7);
+  EXPECT_EQ(field("explicit modal (capped),rk-merson ", 4).rfind("cpu-limit", 0), 0u);
   EXPECT_EQ(slurp(dir + "/workprecision.svg").rfind("<svg", 0), 0u);
   EXPECT_NE(r.out.find("for 1e-08: hb exact"), std::string::npos) << r.out;
 }
