@@ -41,7 +41,7 @@ flexcrank_library(model
 # Simbody adapters (built without NDEBUG: see cmake/FlexcrankTargets.cmake).
 flexcrank_library(simbody
   SOURCES src/simbody/slider_crank_system.cpp src/simbody/node_body_slider_crank.cpp
-          src/simbody/corotational_beam.cpp src/simbody/consistent_slider_crank.cpp
+          src/simbody/corotational_beam.cpp src/simbody/corotational_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
           src/simbody/time_domain.cpp
   PUBLIC flexcrank::hb SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})

@@ -174,3 +174,31 @@ std::vector<CorotationalBeam::Resultants> CorotationalBeam::resultants(const Sta
 }
 
 }  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+
+SpatialVec CorotationalBeam::node_force(const State& s, int i) const {
+  const double l = L_ / (nodes() - 1);
+  SpatialVec F(Vec3(0), Vec3(0));
+  for (int e = std::max(0, i - 1); e <= std::min(i, nodes() - 2); ++e) {
+    const Element E = element(node(e), node(e + 1), s, l, beta_ > 0);
+    const Vec3 f = Kn_ * (E.d + beta_ * E.dd);
+    const Vec3 Fa = f[0] * E.e - (f[1] + f[2]) / E.ell * E.n;
+    if (e == i) F += SpatialVec(Vec3(0, 0, -f[1]), Fa);    // i is node a of element e
+    else F += SpatialVec(Vec3(0, 0, -f[2]), -Fa);          // i is node b
+  }
+  return F;
+}
+
+double CorotationalBeam::dissipation_rate(const State& s) const {
+  if (beta_ == 0) return 0;
+  const double l = L_ / (nodes() - 1);
+  double P = 0;
+  for (int e = 0; e + 1 < nodes(); ++e) {
+    const Element E = element(node(e), node(e + 1), s, l, true);
+    P += beta_ * dot(E.dd, Kn_ * E.dd);
+  }
+  return P;
+}
+
+}  // namespace flexcrank::simbody

@@ -72,6 +72,12 @@ class CorotationalBeam {
   SimTK::Vec3 deformation(const SimTK::State& s, int e) const;
   /// Stress resultants of every element (s through Velocity: damping included).
   std::vector<Resultants> resultants(const SimTK::State& s) const;
+  /// The beam's force on node i, (torque, force) in Ground (s through
+  /// Velocity; elastic and damping).
+  SimTK::SpatialVec node_force(const SimTK::State& s, int i) const;
+  /// Power dissipated by the damping, beta sum dd^T K_n dd >= 0 [W]
+  /// (s through Velocity).
+  double dissipation_rate(const SimTK::State& s) const;
 
  private:
   SimTK::SimbodyMatterSubsystem& matter_;

@@ -1,0 +1,125 @@
+#pragma once
+/// @file
+/// The slider-crank rebuilt on the corotational beam (issue 6): no
+/// prescribed rod frame, forces flow both ways.
+///
+/// - Crank: a Pin on Ground at O carrying the flywheel inertia J about Z;
+///   either at a prescribed constant speed (Motion::Steady) or driven by a
+///   motor torque T(w) = T_stall (1 - w / w_free) (linear torque-speed law),
+///   so the speed fluctuates as the rod and the slider load it.
+/// - Rod: a CorotationalBeam of `elements` node bodies, node 0 pinned to the
+///   crank at A = (r, 0) in the crank frame.
+/// - Slider end B: the last node is kept on the X axis (PointInPlane); with a
+///   slider mass M4 > 0 a slider body on a Slider mobilizer along X follows
+///   it (a second PointInPlane: same x).
+/// - Piston load on the slider: a gas force F(theta), periodic in the crank
+///   angle, linear between the points of a table, pushing the piston towards
+///   the crank (along -X) when positive; Coulomb friction
+///   -mu |N| tanh(v / v_s) along X, N the guide's normal force (from the
+///   y-forces on node B and the slider, which has no y-acceleration on its
+///   line); gravity along -Y when on.
+///
+/// Outputs (sample()): crank angle and speed, the crank torque (the motor's,
+/// or the prescribed motion's), the pin reactions at A (crank on rod) and B
+/// (guide and slider on rod), the guide's normal force, N, Q and M along the
+/// rod, and the peak normal stress |N| / A + |M| c / I (c = h / 2 of the
+/// rectangle with this A and I: h = sqrt(12 I / A)).
+
+#include <memory>
+#include <vector>
+
+#include <Simbody.h>
+
+#include "flexcrank/fe/beam_section.h"
+#include "flexcrank/simbody/corotational_beam.h"
+
+namespace flexcrank::simbody {
+
+struct CorotationalSliderCrankOptions {
+  double r = 0, L = 0;         ///< crank and rod length [m]
+  int elements = 4;
+  double rayleigh_beta = 0;    ///< [s] (damps the natural deformation rates)
+  bool torque_driven = false;  ///< false: prescribed speed Omega
+  double Omega = 100;          ///< prescribed speed, or the initial speed [rad/s]
+  double flywheel_inertia = 0; ///< J [kg m^2] (> 0 when torque-driven)
+  double stall_torque = 0;     ///< T_stall [N m]
+  double free_speed = 0;       ///< w_free [rad/s] (> 0 when torque-driven)
+  double slider_mass = 0;      ///< M4 [kg]
+  /// Gas force table (theta [rad] in [0, 2 pi), ascending; F [N]); empty:
+  /// none. Periodic, linear in between.
+  std::vector<double> gas_theta, gas_force;
+  double friction = 0;         ///< Coulomb coefficient mu >= 0
+  double friction_speed = 1e-3;///< v_s [m/s] of the tanh regularisation
+  bool gravity = false;
+  double g = 9.80665;          ///< [m/s^2], along -Y
+};
+
+class CorotationalSliderCrank {
+ public:
+  /// @throws std::invalid_argument for impossible options.
+  CorotationalSliderCrank(const fe::BeamSection& section, const CorotationalSliderCrankOptions& options);
+
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const CorotationalBeam& rod() const { return *rod_; }
+  const SimTK::MobilizedBody& crank() const { return matter_.getMobilizedBody(crank_); }
+  bool has_slider_body() const { return slider_.isValid(); }
+  const CorotationalSliderCrankOptions& options() const { return o_; }
+
+  /// The rigid mechanism at crank angle 0 and speed Omega, undeformed,
+  /// exactly on the constraints (realized through Velocity).
+  SimTK::State initial_state() const;
+
+  /// Gas force F(theta) [N] (periodic table; 0 without one).
+  double gas_force(double theta) const;
+  /// The guide's normal force on node B and the slider, +Y [N] (s through
+  /// Velocity).
+  double normal_force(const SimTK::State& s) const;
+  /// Motor torque at crank speed w (torque-driven), else 0.
+  double motor_torque(double w) const;
+
+  struct Sample {
+    double t, theta, omega;       ///< crank angle (unwrapped) and speed
+    double crank_torque;          ///< motor or prescribed-motion torque [N m]
+    SimTK::Vec2 reaction_A;       ///< crank's force on the rod at A (Ground) [N]
+    SimTK::Vec2 reaction_B;       ///< guide's and slider's force on the rod at B [N]
+    double normal_force;          ///< guide's normal force N (+Y on the piston) [N]
+    double slider_x, slider_v;    ///< B along X [m], [m/s]
+    std::vector<CorotationalBeam::Resultants> resultants;
+    double peak_stress;           ///< max over the rod's element ends [Pa]
+  };
+  /// Everything above at a state realized through Acceleration.
+  Sample sample(const SimTK::State& s) const;
+
+  /// Kinetic + strain + gravity energy [J] (s through Velocity).
+  double mechanical_energy(const SimTK::State& s) const;
+  /// Power into the mechanism from the motor or the prescribed motion,
+  /// the gas force and the friction, and the beam's dissipation [W]
+  /// (s through Acceleration).
+  struct Powers {
+    double drive, gas, friction, dissipation;
+  };
+  Powers powers(const SimTK::State& s) const;
+  /// The same integrated since the initial state (z states, integrated
+  /// with the motion): drive, gas and friction work, dissipated energy [J].
+  /// Energy balance: mechanical_energy(t) - mechanical_energy(0)
+  /// = drive + gas + friction - dissipation.
+  struct Work {
+    double drive, gas, friction, dissipation;
+  };
+  Work work(const SimTK::State& s) const;
+
+ private:
+  CorotationalSliderCrankOptions o_;
+  fe::BeamSection section_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  SimTK::MobilizedBodyIndex crank_, slider_;
+  std::unique_ptr<CorotationalBeam> rod_;
+  double height_;  ///< h = sqrt(12 I / A)
+  SimTK::ZIndex ledger_;  ///< first of the 4 work z states
+  friend class PistonForce;
+};
+
+}  // namespace flexcrank::simbody

@@ -1,0 +1,232 @@
+#include "flexcrank/simbody/corotational_slider_crank.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace flexcrank::simbody {
+
+using namespace SimTK;
+
+// The piston load on the slider (or on node B without a slider body): gas
+// force and Coulomb friction (header).
+class PistonForce : public Force::Custom::Implementation {
+ public:
+  explicit PistonForce(const CorotationalSliderCrank& m) : m_(m) {}
+  void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
+    const MobilizedBody& P = piston();
+    const double theta = m_.crank().getOneQ(s, 0);
+    const double v = P.getBodyOriginVelocity(s)[0];
+    double F = -m_.gas_force(theta);
+    if (m_.o_.friction > 0) {
+      F += -m_.o_.friction * std::abs(m_.normal_force(s)) * std::tanh(v / m_.o_.friction_speed);
+    }
+    P.applyBodyForce(s, SpatialVec(Vec3(0), Vec3(F, 0, 0)), bodyForces);
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  const MobilizedBody& piston() const {
+    return m_.has_slider_body() ? m_.matter_.getMobilizedBody(m_.slider_) : m_.rod().node(m_.rod().nodes() - 1);
+  }
+
+ private:
+  const CorotationalSliderCrank& m_;
+};
+
+// Integrates the powers into four z states (drive, gas, friction work and
+// the dissipated energy) with the integrator's own error control.
+class WorkLedger : public Force::Custom::Implementation {
+ public:
+  WorkLedger(const CorotationalSliderCrank& m, const GeneralForceSubsystem& forces, ZIndex& z)
+      : m_(m), forces_(forces), z_(z) {}
+  void calcForce(const State&, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector&) const override {}
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+  void realizeTopology(State& s) const override { z_ = forces_.allocateZ(s, Vector(4, 0.0)); }
+  void realizeAcceleration(const State& s) const override {
+    const CorotationalSliderCrank::Powers p = m_.powers(s);
+    Vector& zdot = forces_.updZDot(s);
+    const int i = z_;
+    zdot[i] = p.drive;
+    zdot[i + 1] = p.gas;
+    zdot[i + 2] = p.friction;
+    zdot[i + 3] = p.dissipation;
+  }
+
+ private:
+  const CorotationalSliderCrank& m_;
+  const GeneralForceSubsystem& forces_;
+  ZIndex& z_;
+};
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("corotational slider-crank: " + what);
+}
+
+}  // namespace
+
+CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
+                                                 const CorotationalSliderCrankOptions& o)
+    : o_(o), section_(section), matter_(system_), forces_(system_) {
+  require(std::isfinite(o.r) && std::isfinite(o.L) && o.r > 0 && o.L > 0 && o.r / o.L <= 0.95,
+          "expected 0 < r <= 0.95 L");
+  require(std::isfinite(o.Omega) && o.Omega > 0, "expected Omega > 0");
+  require(o.slider_mass >= 0 && o.friction >= 0 && o.friction_speed > 0 && o.flywheel_inertia >= 0,
+          "expected slider_mass, friction, flywheel_inertia >= 0 and friction_speed > 0");
+  require(!o.torque_driven || (o.flywheel_inertia > 0 && o.free_speed > 0),
+          "a torque-driven crank needs flywheel_inertia > 0 and free_speed > 0");
+  require(o.gas_theta.size() == o.gas_force.size(), "gas force table: theta and force differ in length");
+  for (size_t i = 0; i < o.gas_theta.size(); ++i) {
+    require(o.gas_theta[i] >= 0 && o.gas_theta[i] < 2 * Pi && (i == 0 || o.gas_theta[i] > o.gas_theta[i - 1]) &&
+                std::isfinite(o.gas_force[i]),
+            "gas force table: theta must ascend in [0, 2 pi), forces finite");
+  }
+  height_ = std::sqrt(12 * section.I() / section.A());
+
+  // Crank with the flywheel; a massless crank is fine when its motion is
+  // prescribed (it carries the rod's pin). Simbody wants a mass with an
+  // inertia: 1 kg at the pivot O, which neither moves nor has a moment.
+  const double J = o.flywheel_inertia;
+  const MassProperties crank_mass =
+      J > 0 ? MassProperties(1, Vec3(0), Inertia(J / 2, J / 2, J)) : MassProperties(0, Vec3(0), Inertia(0));
+  MobilizedBody::Pin crank(matter_.Ground(), Transform(), Body::Rigid(crank_mass), Transform());
+  crank_ = crank.getMobilizedBodyIndex();
+  if (o.torque_driven) {
+    // T(w) = T_stall - (T_stall / w_free) w: a constant torque and a damper.
+    Force::MobilityConstantForce(forces_, crank, 0, o.stall_torque);
+    Force::MobilityLinearDamper(forces_, crank, 0, o.stall_torque / o.free_speed);
+  } else {
+    Motion::Steady(crank, o.Omega);
+  }
+  rod_ = std::make_unique<CorotationalBeam>(matter_, forces_, section, o.L, o.elements, crank, Vec3(o.r, 0, 0),
+                                            BeamAttachment::pin, 0.0, o.rayleigh_beta);
+  const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
+  // B on the X axis: its origin in Ground's plane y = 0.
+  Constraint::PointInPlane(matter_.updGround(), UnitVec3(0, 1, 0), 0, matter_.updMobilizedBody(B.getMobilizedBodyIndex()),
+                           Vec3(0));
+  if (o.slider_mass > 0) {
+    MobilizedBody::Slider slider(matter_.Ground(), Transform(), Body::Rigid(MassProperties(o.slider_mass, Vec3(0), Inertia(0))),
+                                 Transform());
+    slider_ = slider.getMobilizedBodyIndex();
+    // Same x as B: B's origin in the slider's plane x = 0.
+    Constraint::PointInPlane(slider, UnitVec3(1, 0, 0), 0, matter_.updMobilizedBody(B.getMobilizedBodyIndex()), Vec3(0));
+  }
+  if (o.gravity) Force::Gravity(forces_, matter_, -YAxis, o.g);
+  if (!o.gas_theta.empty() || o.friction > 0) Force::Custom(forces_, new PistonForce(*this));
+  Force::Custom(forces_, new WorkLedger(*this, forces_, ledger_));
+  system_.realizeTopology();
+}
+
+double CorotationalSliderCrank::gas_force(double theta) const {
+  const std::vector<double>& th = o_.gas_theta;
+  const std::vector<double>& F = o_.gas_force;
+  if (th.empty()) return 0;
+  if (th.size() == 1) return F[0];
+  const double x = theta - 2 * Pi * std::floor(theta / (2 * Pi));  // [0, 2 pi)
+  // Segment [th[i], th[i+1]], the last one wrapping to th[0] + 2 pi.
+  const size_t n = th.size();
+  size_t i = static_cast<size_t>(std::upper_bound(th.begin(), th.end(), x) - th.begin());
+  i = (i + n - 1) % n;  // th[i] <= x (or x < th[0]: the wrap segment)
+  const double a = th[i], b = i + 1 < n ? th[i + 1] : th[0] + 2 * Pi;
+  const double xx = x < a ? x + 2 * Pi : x;
+  return F[i] + (F[(i + 1) % n] - F[i]) * (xx - a) / (b - a);
+}
+
+double CorotationalSliderCrank::normal_force(const State& s) const {
+  // Node B and the slider have no y-acceleration on the line: the guide's
+  // normal force balances every other y-force on them.
+  const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
+  double Fy = rod_->node_force(s, rod_->nodes() - 1)[1][1];
+  if (o_.gravity) Fy -= (B.getBodyMass(s) + o_.slider_mass) * o_.g;
+  return -Fy;
+}
+
+double CorotationalSliderCrank::motor_torque(double w) const {
+  return o_.torque_driven ? o_.stall_torque * (1 - w / o_.free_speed) : 0.0;
+}
+
+State CorotationalSliderCrank::initial_state() const {
+  State s = system_.getDefaultState();
+  const double W = o_.Omega, lambda = o_.r / o_.L;
+  crank().setOneQ(s, 0, 0);
+  crank().setOneU(s, 0, W);
+  // At theta = 0 the rod lies along +X and turns at -lambda Omega.
+  const MobilizedBody& n0 = rod_->node(0);
+  n0.setOneQ(s, 0, 0);
+  n0.setOneU(s, 0, -lambda * W - W);
+  system_.realize(s, Stage::Velocity);
+  rod_->set_rigid(s);
+  if (has_slider_body()) {
+    const MobilizedBody& sl = matter_.getMobilizedBody(slider_);
+    sl.setOneQ(s, 0, o_.r + o_.L);
+    sl.setOneU(s, 0, 0);
+  }
+  system_.realize(s, Stage::Velocity);
+  return s;
+}
+
+CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) const {
+  Sample r;
+  r.t = s.getTime();
+  r.theta = crank().getOneQ(s, 0);
+  r.omega = crank().getOneU(s, 0);
+  if (o_.torque_driven) {
+    r.crank_torque = motor_torque(r.omega);
+  } else {
+    Vector f;
+    matter_.findMotionForces(s, f);
+    r.crank_torque = crank().getOneFromUPartition(s, 0, f);
+  }
+  // Reactions from Newton on the end nodes (lumped, centre at the origin):
+  // R = m a - (the beam's force + gravity).
+  auto reaction = [&](int i) {
+    const MobilizedBody& b = rod_->node(i);
+    Vec3 R = b.getBodyMass(s) * b.getBodyOriginAcceleration(s) - rod_->node_force(s, i)[1];
+    if (o_.gravity) R[1] += b.getBodyMass(s) * o_.g;
+    return Vec2(R[0], R[1]);
+  };
+  r.reaction_A = reaction(0);
+  r.reaction_B = reaction(rod_->nodes() - 1);
+  const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
+  r.slider_x = B.getBodyOriginLocation(s)[0];
+  r.slider_v = B.getBodyOriginVelocity(s)[0];
+  r.normal_force = normal_force(s);
+  r.resultants = rod_->resultants(s);
+  r.peak_stress = 0;
+  const double c = height_ / 2;
+  for (const CorotationalBeam::Resultants& e : r.resultants) {
+    const double M = std::max(std::abs(e.M_a), std::abs(e.M_b));
+    r.peak_stress = std::max(r.peak_stress, std::abs(e.N) / section_.A() + M * c / section_.I());
+  }
+  return r;
+}
+
+double CorotationalSliderCrank::mechanical_energy(const State& s) const { return system_.calcEnergy(s); }
+
+CorotationalSliderCrank::Work CorotationalSliderCrank::work(const State& s) const {
+  const Vector& z = forces_.getZ(s);
+  const int i = ledger_;
+  return {z[i], z[i + 1], z[i + 2], z[i + 3]};
+}
+
+CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) const {
+  Powers p{};
+  const double w = crank().getOneU(s, 0);
+  if (o_.torque_driven) {
+    p.drive = motor_torque(w) * w;
+  } else {
+    Vector f;
+    matter_.findMotionForces(s, f);
+    p.drive = crank().getOneFromUPartition(s, 0, f) * w;
+  }
+  const MobilizedBody& P = has_slider_body() ? matter_.getMobilizedBody(slider_) : rod_->node(rod_->nodes() - 1);
+  const double v = P.getBodyOriginVelocity(s)[0];
+  p.gas = -gas_force(crank().getOneQ(s, 0)) * v;
+  if (o_.friction > 0) p.friction = -o_.friction * std::abs(normal_force(s)) * std::tanh(v / o_.friction_speed) * v;
+  p.dissipation = rod_->dissipation_rate(s);
+  return p;
+}
+
+}  // namespace flexcrank::simbody

@@ -1,0 +1,338 @@
+// The slider-crank rebuilt on the corotational beam (issue 6): against the
+// prescribed-frame node-body model with geometric stiffness, the energy
+// balance of the torque-driven crank with a piston load, and the flywheel's
+// speed fluctuation against the rigid mechanism's.
+#include <cmath>
+#include <cstdio>
+#include <array>
+#include <functional>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/node_body_slider_crank.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+using namespace SimTK;
+
+model::MechanismSpec seed() {
+  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+}
+
+CorotationalSliderCrankOptions options_of(const model::MechanismSpec& s) {
+  CorotationalSliderCrankOptions o;
+  o.r = s.r;
+  o.L = s.L;
+  o.elements = s.elements;
+  o.rayleigh_beta = s.beta;
+  o.Omega = s.Omega;
+  return o;
+}
+
+// CPodes from the system's initial state, calling visit at t_i = t0 + i dt.
+void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0, double dt, int samples,
+               const std::function<void(const State&)>& visit) {
+  CPodesIntegrator integ(sys, CPodes::BDF, CPodes::Newton);
+  integ.setAccuracy(accuracy);
+  integ.setConstraintTolerance(1e-4 * accuracy);
+  integ.setInternalStepLimit(1000000);
+  TimeStepper ts(sys, integ);
+  ts.initialize(s0);
+  for (int i = 0; i < samples; ++i) {
+    const double t = t0 + i * dt;
+    if (t > 0) ts.stepTo(t);
+    State s = integ.getState();
+    sys.realize(s, Stage::Acceleration);
+    visit(s);
+  }
+}
+
+// The corotational rod's nodal deformation in the rigid rod frame (origin
+// A, e_i along the rigid AB): u_i, v_i, psi_i per node, as the
+// prescribed-frame model's nodal vector.
+Eigen::VectorXd rigid_frame_dofs(const CorotationalSliderCrank& m, const State& s) {
+  const double r = m.options().r, L = m.options().L, th = m.crank().getOneQ(s, 0);
+  const double phi = std::asin(r / L * std::sin(th)), a = -phi;
+  const Vec3 A(r * std::cos(th), r * std::sin(th), 0), ei(std::cos(a), std::sin(a), 0), ej(-std::sin(a), std::cos(a), 0);
+  const int n = m.rod().nodes();
+  Eigen::VectorXd q(3 * n);
+  for (int i = 0; i < n; ++i) {
+    const MobilizedBody& b = m.rod().node(i);
+    const Vec3 d = b.getBodyOriginLocation(s) - A;
+    const UnitVec3 x = b.getBodyRotation(s).x();
+    double psi = std::atan2(x[1], x[0]) - a;
+    psi -= 2 * Pi * std::round(psi / (2 * Pi));
+    q(3 * i) = dot(d, ei) - i * L / (n - 1);
+    q(3 * i + 1) = dot(d, ej);
+    q(3 * i + 2) = psi;
+  }
+  return q;
+}
+
+struct Comparison {
+  double v, psi, u;      // max difference / max of the prescribed-frame model, per kind
+  double u_vs_shortening; // max |du - (-sum (dv)^2 / 2l)| / max |du|
+  double v_over_L;        // max |v| / L
+};
+
+Comparison compare_with_prescribed_frame(int n, double E_factor) {
+  model::MechanismSpec s = seed();
+  s.elements = n;
+  s.E *= E_factor;
+  s.mass = fe::MassModel::lumped;
+  s.alpha = 0;
+  s.geometric_stiffness = true;
+  const CorotationalSliderCrank corot(model::make_section(s), options_of(s));
+  const mechanism::PeriodicModel pm = model::make_periodic_model(s);
+  const NodeBodySliderCrank prescribed(pm, s.Omega);
+  const double T = 2 * Pi / s.Omega, l = s.L / n;
+  const int samples = 32;
+  std::vector<Eigen::VectorXd> qc, qp;
+  integrate(corot.system(), corot.initial_state(), 1e-10, 2 * T, T / samples, samples,
+            [&](const State& st) { qc.push_back(rigid_frame_dofs(corot, st)); });
+  integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples,
+            [&](const State& st) {
+              Eigen::VectorXd q, qd;
+              prescribed.nodal_state(st, q, qd);
+              qp.push_back(q);
+            });
+  double diff[3] = {0, 0, 0}, scale[3] = {0, 0, 0}, u_residual = 0;
+  for (size_t i = 0; i < qp.size(); ++i) {
+    double shortening = 0;  // the chords' foreshortening up to node j
+    for (int j = 0; j <= n; ++j) {
+      if (j > 0) shortening += std::pow(qp[i](3 * j + 1) - qp[i](3 * j - 2), 2) / (2 * l);
+      for (int k = 0; k < 3; ++k) {
+        diff[k] = std::max(diff[k], std::abs(qc[i](3 * j + k) - qp[i](3 * j + k)));
+        scale[k] = std::max(scale[k], std::abs(qp[i](3 * j + k)));
+      }
+      u_residual = std::max(u_residual, std::abs(qc[i](3 * j) - qp[i](3 * j) + shortening));
+    }
+  }
+  const Comparison c{diff[1] / scale[1], diff[2] / scale[2], diff[0] / scale[0], u_residual / diff[0], scale[1] / s.L};
+  std::printf("n = %d, E x %g: |v| / L = %.3g; corotational - prescribed frame: v %.3g, psi %.3g, u %.3g (of their "
+              "largest); u minus the chords' foreshortening: %.3g of the u difference\n",
+              n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening);
+  return c;
+}
+
+TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStiffness) {
+  // Small deformations: the corotational beam against the node-body
+  // prescribed-frame model (same lumped masses, beta damping only,
+  // geometric stiffness on) over the third period, nodal dofs in the rigid
+  // frame. The prescribed-frame model is linear in the deformation (its
+  // axial force is the rigid rod's); the corotational one is geometrically
+  // exact for rigid motions. So:
+  // - v and psi differ at the order of the deformation itself, O(|v| / L)
+  //   relative (measured 0.4-0.5 |v| / L), and the difference falls with it
+  //   (E x 10: deformation / 10, quasi-static at 100 rad/s);
+  // - u differs by the chords' foreshortening sum (dv)^2 / 2l, which the
+  //   linear model has not: second order, but larger than the axial
+  //   stretch itself here; the rest of the u difference is a small part.
+  // The element count does not change this (not a discretisation effect).
+  Comparison a{};
+  for (int n : {4, 8}) {
+    const Comparison c = compare_with_prescribed_frame(n, 1);
+    EXPECT_LT(c.v, 1.0 * c.v_over_L) << n;
+    EXPECT_LT(c.psi, 1.0 * c.v_over_L) << n;
+    EXPECT_GT(c.u, 1.0) << n;  // the foreshortening dominates the axial difference
+    EXPECT_LT(c.u_vs_shortening, 0.1) << n;
+    if (n == 4) a = c;
+  }
+  const Comparison b = compare_with_prescribed_frame(4, 10);
+  EXPECT_NEAR(a.v_over_L / b.v_over_L, 10, 0.5);  // quasi-static: deformation ~ 1 / E
+  EXPECT_GT(a.v / b.v, 5);                        // the relative difference falls with the deformation
+  EXPECT_GT(a.psi / b.psi, 5);
+}
+
+// A torque-driven crank with a flywheel, a slider mass, a gas force table,
+// Coulomb friction and gravity.
+CorotationalSliderCrankOptions loaded(const model::MechanismSpec& s) {
+  CorotationalSliderCrankOptions o = options_of(s);
+  o.torque_driven = true;
+  o.flywheel_inertia = 0.05;  // kg m^2: ~250 J at 100 rad/s against the rod's ~4 J
+  o.stall_torque = 20;
+  o.free_speed = 200;         // T(100 rad/s) = 10 N m
+  o.slider_mass = 0.2;
+  o.gas_theta = {0, Pi / 6, Pi / 2, Pi, 3 * Pi / 2, 11 * Pi / 6};
+  o.gas_force = {500, 300, 100, 0, 0, 100};  // N, towards the crank
+  o.friction = 0.1;
+  o.friction_speed = 0.01;
+  o.gravity = true;
+  return o;
+}
+
+TEST(CorotationalSliderCrank, TorqueDrivenEnergyBalance) {
+  // Motor work + gas work + friction work - beam dissipation = change of
+  // kinetic + strain + gravity energy, over two periods (the works are z
+  // states integrated with the motion; CPodes at 1e-9). Need 1e-6 of the
+  // gross work: the integrator's relative accuracy with margin.
+  const model::MechanismSpec s = seed();
+  const CorotationalSliderCrank m(model::make_section(s), loaded(s));
+  const State s0 = m.initial_state();
+  const double E0 = m.mechanical_energy(s0), T = 2 * Pi / s.Omega;
+  double worst = 0, gross = 0;
+  double w_min = INFINITY, w_max = 0;
+  integrate(m.system(), s0, 1e-9, 0, T / 50, 101, [&](const State& st) {
+    const CorotationalSliderCrank::Work w = m.work(st);
+    gross = std::max(gross, std::abs(w.drive) + std::abs(w.gas) + std::abs(w.friction) + w.dissipation);
+    worst = std::max(worst, std::abs(m.mechanical_energy(st) - E0 - (w.drive + w.gas + w.friction - w.dissipation)));
+    w_min = std::min(w_min, m.crank().getOneU(st, 0));
+    w_max = std::max(w_max, m.crank().getOneU(st, 0));
+  });
+  const CorotationalSliderCrank::Work w = m.work(m.initial_state());
+  EXPECT_EQ(w.drive, 0.0);
+  std::printf("energy balance over 2 periods: %.3g J of %.3g J gross; crank speed %.6g .. %.6g rad/s\n", worst, gross,
+              w_min, w_max);
+  EXPECT_GT(gross, 10.0);
+  EXPECT_LT(worst, 1e-6 * gross);
+  EXPECT_LT(w_min, w_max - 0.01);  // the speed fluctuates
+}
+
+// The rigid slider-crank with the same lumped masses (nodes m_i, J_i at
+// s_i = i L / n), slider mass, flywheel, motor, gas force and gravity:
+// I(theta) w' + I'(theta) w^2 / 2 = T(w) - F(theta) x_B'(theta) - g sum m y'(theta),
+// integrated with RK4 (h = T / 20000). Returns w at t = k dt, k = 0..samples-1.
+std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const CorotationalSliderCrank& m,
+                                const fe::BeamSection& section, double dt, int samples) {
+  const int n = o.elements;
+  const double r = o.r, L = o.L, lambda = r / L, l = L / n;
+  // Generalized inertia and the potential/gas generalized force at theta.
+  auto inertia = [&](double th) {
+    const double phi = std::asin(lambda * std::sin(th)), a1 = -lambda * std::cos(th) / std::cos(phi);  // alpha'
+    double I = o.flywheel_inertia;
+    for (int i = 0; i <= n; ++i) {
+      const double share = (i == 0 || i == n) ? 0.5 : 1.0, si = i * l, a = -phi;
+      const double dx = -r * std::sin(th) - si * std::sin(a) * a1, dy = r * std::cos(th) + si * std::cos(a) * a1;
+      I += share * section.rhoA() * l * (dx * dx + dy * dy) + share * section.rhoI() * l * a1 * a1;
+    }
+    const double xB1 = -r * std::sin(th) - L * std::sin(phi) * lambda * std::cos(th) / std::cos(phi);
+    return I + o.slider_mass * xB1 * xB1;
+  };
+  auto load = [&](double th) {  // -F x_B' - g sum m y'
+    const double phi = std::asin(lambda * std::sin(th)), a1 = -lambda * std::cos(th) / std::cos(phi);
+    const double xB1 = -r * std::sin(th) - L * std::sin(phi) * lambda * std::cos(th) / std::cos(phi);
+    double Q = -m.gas_force(th) * xB1;
+    if (o.gravity) {
+      for (int i = 0; i <= n; ++i) {
+        const double share = (i == 0 || i == n) ? 0.5 : 1.0, a = -phi;
+        Q -= o.g * share * section.rhoA() * l * (r * std::cos(th) + i * l * std::cos(a) * a1);
+      }
+    }
+    return Q;
+  };
+  auto rhs = [&](double th, double w, double& dth, double& dw) {
+    const double h = 1e-6, I = inertia(th), I1 = (inertia(th + h) - inertia(th - h)) / (2 * h);
+    dth = w;
+    dw = (m.motor_torque(w) + load(th) - 0.5 * I1 * w * w) / I;
+  };
+  std::vector<double> out;
+  double th = 0, w = o.Omega;
+  const int sub = 400;  // RK4 steps per sample
+  const double h = dt / sub;
+  for (int k = 0; k < samples; ++k) {
+    out.push_back(w);
+    for (int j = 0; j < sub; ++j) {
+      double k1t, k1w, k2t, k2w, k3t, k3w, k4t, k4w;
+      rhs(th, w, k1t, k1w);
+      rhs(th + h / 2 * k1t, w + h / 2 * k1w, k2t, k2w);
+      rhs(th + h / 2 * k2t, w + h / 2 * k2w, k3t, k3w);
+      rhs(th + h * k3t, w + h * k3w, k4t, k4w);
+      th += h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
+      w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    }
+  }
+  return out;
+}
+
+TEST(CorotationalSliderCrank, CrankSpeedWithAFlywheelApproachesTheRigidMechanism) {
+  // The crank speed with a flywheel over two periods from the rigid start
+  // (motor, gas force, gravity, slider mass; no friction: the rigid model
+  // would need the guide force): it rises from 100 to 126 rad/s with a
+  // fluctuation from the gas force and the rod's inertia. Against the rigid
+  // mechanism with the same masses: in the stiff limit the difference,
+  // relative to the rigid speed's range, falls like the deformation, 1 / E
+  // (measured 1e-3, 9e-5, 9e-6 for E x 1, 10, 100).
+  model::MechanismSpec s = seed();
+  CorotationalSliderCrankOptions o = loaded(s);
+  o.friction = 0;
+  const double T = 2 * Pi / s.Omega, dt = T / 50;
+  const int samples = 101;
+  double previous = INFINITY;
+  for (double factor : {1.0, 10.0, 100.0}) {
+    model::MechanismSpec sk = s;
+    sk.E *= factor;
+    const fe::BeamSection section = model::make_section(sk);
+    const CorotationalSliderCrank m(section, o);
+    const std::vector<double> rigid = rigid_speed(o, m, section, dt, samples);
+    std::vector<double> flexible;
+    integrate(m.system(), m.initial_state(), 1e-10, 0, dt, samples,
+              [&](const State& st) { flexible.push_back(m.crank().getOneU(st, 0)); });
+    double diff = 0, lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < samples; ++k) {
+      diff = std::max(diff, std::abs(flexible[static_cast<size_t>(k)] - rigid[static_cast<size_t>(k)]));
+      lo = std::min(lo, rigid[static_cast<size_t>(k)]);
+      hi = std::max(hi, rigid[static_cast<size_t>(k)]);
+    }
+    std::printf("E x %g: crank speed, flexible - rigid: %.3g rad/s of the rigid range %.4g .. %.4g (%.3g)\n", factor,
+                diff, lo, hi, diff / (hi - lo));
+    if (factor > 1) {
+      EXPECT_LT(diff / (hi - lo), previous / 5) << factor;
+    }
+    previous = diff / (hi - lo);
+  }
+  EXPECT_LT(previous, 1e-3);
+}
+
+TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
+  // Prescribed crank, seed model: (1) the reactions at A and B, from Newton
+  // on the end nodes, balance the whole rod: R_A + R_B + gravity = sum m a
+  // (the beam's forces are internal); (2) the axial force of each element
+  // against the rigid rod's N(s) at its middle (PeriodicModel::axial_force,
+  // the polynomial of the geometric stiffness): the lumped chain's N is the
+  // continuous one at element midpoints up to O(l^2), the rod's own axial
+  // dynamics and the deformation: within 1% (measured 3e-3 and 5e-3).
+  for (int n : {4, 8}) {
+    model::MechanismSpec s = seed();
+    s.elements = n;
+    s.mass = fe::MassModel::lumped;
+    CorotationalSliderCrankOptions o = options_of(s);
+    o.gravity = true;
+    const CorotationalSliderCrank m(model::make_section(s), o);
+    const mechanism::PeriodicModel pm = model::make_periodic_model(s);
+    const double T = 2 * Pi / s.Omega;
+    double balance = 0, force_scale = 0, dN = 0, N_scale = 0, peak = 0;
+    integrate(m.system(), m.initial_state(), 1e-10, 2 * T, T / 16, 16, [&](const State& st) {
+      const CorotationalSliderCrank::Sample x = m.sample(st);
+      Vec3 sum_ma(0);
+      double mass = 0;
+      for (int i = 0; i < m.rod().nodes(); ++i) {
+        const MobilizedBody& b = m.rod().node(i);
+        sum_ma += b.getBodyMass(st) * b.getBodyOriginAcceleration(st);
+        mass += b.getBodyMass(st);
+      }
+      const Vec2 R = x.reaction_A + x.reaction_B + Vec2(0, -mass * o.g);
+      balance = std::max(balance, std::max(std::abs(R[0] - sum_ma[0]), std::abs(R[1] - sum_ma[1])));
+      force_scale = std::max(force_scale, std::max(x.reaction_A.norm(), x.reaction_B.norm()));
+      const std::array<double, 3> N = pm.axial_force(st.getTime(), s.Omega, mechanism::Kinematics::exact);
+      for (int e = 0; e < n; ++e) {
+        const double sm = (e + 0.5) * s.L / n, Nr = N[0] + N[1] * sm + N[2] * sm * sm;
+        dN = std::max(dN, std::abs(x.resultants[static_cast<size_t>(e)].N - Nr));
+        N_scale = std::max(N_scale, std::abs(Nr));
+      }
+      peak = std::max(peak, x.peak_stress);
+    });
+    std::printf("n = %d: reaction balance %.3g N of %.3g N; axial force vs rigid N(s_mid) %.3g of %.3g N; peak "
+                "stress %.4g MPa\n",
+                n, balance, force_scale, dN, N_scale, peak / 1e6);
+    EXPECT_LT(balance, 1e-9 * force_scale);
+    EXPECT_LT(dN, 0.01 * N_scale);
+    EXPECT_GT(peak, 0);
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
