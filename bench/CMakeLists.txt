@@ -8,3 +8,8 @@ add_executable(bench_simulate simulate_bench.cpp)
 target_link_libraries(bench_simulate PRIVATE flexcrank::flexcrank)
 target_compile_definitions(bench_simulate PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 flexcrank_warnings(bench_simulate)
+
+add_executable(bench_corotational corotational_bench.cpp)
+target_link_libraries(bench_corotational PRIVATE flexcrank::flexcrank)
+target_compile_definitions(bench_corotational PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_corotational)

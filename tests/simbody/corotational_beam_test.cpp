@@ -4,9 +4,13 @@
 // centrifugal load.
 #include <cmath>
 #include <cstdio>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
+#include "flexcrank/fe/rod_mesh.h"
 #include "flexcrank/simbody/corotational_beam.h"
 
 namespace flexcrank::simbody {
@@ -122,6 +126,115 @@ TEST(CorotationalBeam, SpinningBeamKeepsItsShapeAndStretches) {
   EXPECT_NEAR(radius - L, expected, 1e-3 * expected);
   EXPECT_LT(std::abs(offset), 1e-2 * expected);
   EXPECT_LT(psi, 1e-2 * expected / L);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+// The first bending frequency of a pinned-pinned beam under tension P, from
+// the linearised corotational node forces (central differences of the
+// beam's forces about the straight, stretched equilibrium) with the lumped
+// node masses: transverse y and rotations, axial dofs left out (decoupled
+// at first order).
+double corotational_bending_frequency(int n, double P) {
+  Rig rig(n);
+  const fe::BeamSection sec = strip();
+  const double L = 0.254, l = L / n, stretch = 1 + P / (sec.E() * sec.A());
+  State s = rig.system.getDefaultState();
+  for (int i = 1; i <= n; ++i) rig.beam.node(i).setOneQ(s, 1, i * l * stretch);  // Planar q = (angle, x, y)
+  // Coordinates: theta_0; theta_i, y_i (i = 1..n-1); theta_n.
+  struct Dof {
+    int node, q;
+  };
+  std::vector<Dof> dofs = {{0, 0}};
+  for (int i = 1; i < n; ++i) {
+    dofs.push_back({i, 0});
+    dofs.push_back({i, 2});
+  }
+  dofs.push_back({n, 0});
+  const int N = static_cast<int>(dofs.size());
+  auto generalized = [&](State& st) {
+    rig.system.realize(st, Stage::Velocity);
+    Vector_<SpatialVec> bf(rig.matter.getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+    Vector_<Vec3> pf(rig.matter.getNumParticles(), Vec3(0));
+    Vector mf(st.getNU(), 0.0);
+    rig.beam.force().calcForceContribution(st, bf, pf, mf);
+    Eigen::VectorXd Q(N);
+    for (int k = 0; k < N; ++k) {
+      const SpatialVec& F = bf[rig.beam.node(dofs[static_cast<size_t>(k)].node).getMobilizedBodyIndex()];
+      Q(k) = dofs[static_cast<size_t>(k)].q == 0 ? F[0][2] : F[1][1];
+    }
+    return Q;
+  };
+  Eigen::MatrixXd K(N, N), M = Eigen::MatrixXd::Zero(N, N);
+  for (int k = 0; k < N; ++k) {
+    const Dof d = dofs[static_cast<size_t>(k)];
+    const double h = d.q == 0 ? 1e-7 : 1e-7 * l;
+    State sp = s, sm = s;
+    rig.beam.node(d.node).setOneQ(sp, d.q, rig.beam.node(d.node).getOneQ(s, d.q) + h);
+    rig.beam.node(d.node).setOneQ(sm, d.q, rig.beam.node(d.node).getOneQ(s, d.q) - h);
+    K.col(k) = -(generalized(sp) - generalized(sm)) / (2 * h);
+    rig.system.realize(s, Stage::Position);
+    const double share = (d.node == 0 || d.node == n) ? 0.5 : 1.0;
+    M(k, k) = d.q == 0 ? share * sec.rhoI() * l : share * sec.rhoA() * l;
+  }
+  const Eigen::MatrixXd Ks = 0.5 * (K + K.transpose());
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Ks, M);
+  return std::sqrt(es.eigenvalues()(0));
+}
+
+// The same from the prescribed-frame model's matrices: K + P G (consistent
+// geometric stiffness, MODEL.md) with the lumped mass, dofs v and psi.
+double consistent_bending_frequency(int n, double P) {
+  const fe::RodMesh mesh(strip(), 0.254, n);
+  const fe::RodMatrices rod = mesh.assemble(fe::MassModel::lumped, 0);
+  std::vector<int> keep;
+  for (int i = 0; i <= n; ++i) {
+    if (i > 0 && i < n) keep.push_back(fe::RodMesh::v(i));
+    keep.push_back(fe::RodMesh::psi(i));
+  }
+  const int N = static_cast<int>(keep.size());
+  Eigen::MatrixXd K(N, N), M(N, N);
+  for (int a = 0; a < N; ++a) {
+    for (int b = 0; b < N; ++b) {
+      K(a, b) = rod.K(keep[size_t(a)], keep[size_t(b)]) + P * rod.G[0](keep[size_t(a)], keep[size_t(b)]);
+      M(a, b) = rod.M(keep[size_t(a)], keep[size_t(b)]);
+    }
+  }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+  return std::sqrt(es.eigenvalues()(0));
+}
+
+TEST(CorotationalBeam, ReproducesTheAxialForceStiffeningAsElementsAreRefined) {
+  // Issue 6: geometric stiffness is not an option of the corotational beam
+  // but a consequence of its rotating chords. Pinned-pinned under tension
+  // P = pi^2 EI / L^2 (the Euler load): the first bending frequency rises
+  // by sqrt(1 + P L^2 / (pi^2 EI)) = sqrt(2) (Euler-Bernoulli; the ratio
+  // cancels most of the lumped mesh's own error). The chords act like a
+  // string between the nodes, whose stiffening converges like l^2: measured
+  // below, the error of the ratio must fall by ~4 per halving of l
+  // (measured 4.5e-2, 1.3e-2, 3.2e-3, 8e-4 for n = 2 .. 16). The
+  // prescribed-frame model's consistent geometric stiffness (cubic shape
+  // functions) is printed alongside; the two converge to the same limit.
+  const fe::BeamSection sec = strip();
+  const double L = 0.254, P = Pi * Pi * sec.E() * sec.I() / (L * L), exact = std::sqrt(2.0);
+  double previous = INFINITY;
+  for (int n : {2, 4, 8, 16}) {
+    const double ratio = corotational_bending_frequency(n, P) / corotational_bending_frequency(n, 0);
+    const double err = std::abs(ratio / exact - 1);
+    const double consistent = consistent_bending_frequency(n, P) / consistent_bending_frequency(n, 0);
+    std::printf("n = %2d: frequency ratio under the Euler load %.8f (exact %.8f): error %.3g; consistent K_G %.8f "
+                "(error %.3g)\n",
+                n, ratio, exact, err, consistent, std::abs(consistent / exact - 1));
+    if (n > 2) {
+      EXPECT_LT(err, previous / 3) << n;
+    }
+    previous = err;
+  }
+  EXPECT_LT(previous, 2e-3);
 }
 
 }  // namespace
