@@ -1,6 +1,6 @@
 # The command-line tool and the example programs.
 add_library(flexcrank_cli STATIC flexcrank/cli_common.cpp flexcrank/svg_chart.cpp
-  flexcrank/commands.cpp flexcrank/workprecision.cpp)
+  flexcrank/commands.cpp flexcrank/workprecision.cpp flexcrank/corotational.cpp)
 target_include_directories(flexcrank_cli PUBLIC flexcrank)
 find_package(Threads REQUIRED)
 target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank flexcrank::simbody nlohmann_json::nlohmann_json

@@ -93,8 +93,12 @@ double parse_limit(const std::string& option, const std::string& text, double fa
 
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-model::MechanismSpec load_with_overrides(const CommonOptions& o) {
+model::MechanismSpec load_with_overrides(const CommonOptions& o, bool corotational) {
   model::MechanismSpec s = model::load_model(o.model);
+  if (!corotational && s.has_corotational_loads()) {
+    throw InputError(o.model + ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank corotational` "
+                     "only (MODEL.md's mechanism, solved here, has none)");
+  }
   if (!o.elements.empty()) {
     const int n = parse_int("--elements", o.elements);
     check_range("--elements", model::Param::elements, n);

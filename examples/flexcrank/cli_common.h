@@ -52,8 +52,10 @@ double parse_limit(const std::string& option, const std::string& text, double fa
 /// Process CPU time [s].
 double cpu_now();
 
-/// Loads the model and applies the common overrides.
-model::MechanismSpec load_with_overrides(const CommonOptions& o);
+/// Loads the model and applies the common overrides. Unless `corotational`,
+/// refuses a model with a motor drive, piston load or gravity (MODEL.md's
+/// mechanism, which hb and simulate solve, has none).
+model::MechanismSpec load_with_overrides(const CommonOptions& o, bool corotational = false);
 /// Steady-state options from the hb flags (model values as defaults).
 hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& spec);
 

@@ -20,5 +20,6 @@ void register_compare(CLI::App& app);
 void register_stability(CLI::App& app);
 void register_workprecision(CLI::App& app);  // workprecision.cpp
 void register_linearization(CLI::App& app);  // workprecision.cpp
+void register_corotational(CLI::App& app);   // corotational.cpp
 
 }  // namespace flexcrank::cli

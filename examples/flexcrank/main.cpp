@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   register_stability(app);
   register_workprecision(app);
   register_linearization(app);
+  register_corotational(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -551,6 +551,44 @@ TEST(Cli, SweepTargetErrorChoosesOneModelForTheSweep) {
   EXPECT_LT(std::abs(a - a_ref), H * tol * a_ref);
 }
 
+TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
+  // The motor-driven compressor (models/fung_chen_1997_compressor.urdf):
+  // the mean speed settles where the motor's torque meets the load (below
+  // the initial 100 rad/s), the flywheel leaves a fluctuation, the energy
+  // ledger balances (1e-6 of the gross work at accuracy 1e-8), and the
+  // last revolution is written as CSV.
+  const std::string model = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf";
+  const std::string csv = temp_dir() + "/rev.csv";
+  const Outcome r = run("corotational " + model + " --json --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["drive"], "motor");
+  const double mean = j["mean_speed_rad_s"];
+  EXPECT_GT(mean, 80);
+  EXPECT_LT(mean, 100);
+  // Motor torque at the mean speed ~ the mean crank torque (the flywheel's
+  // speed varies, the torque law is linear: equal exactly on the mean).
+  EXPECT_NEAR(j["crank_torque"]["mean_Nm"].get<double>(), 20 * (1 - mean / 110), 0.02);
+  EXPECT_GT(j["speed_fluctuation"].get<double>(), 0.01);
+  EXPECT_LT(j["energy_balance_residual_J"].get<double>(), 1e-6 * j["gross_work_J"].get<double>());
+  EXPECT_GT(j["peak_stress_Pa"].get<double>(), 1e6);
+  const std::string text = slurp(csv);
+  EXPECT_EQ(text.rfind("t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N", 0), 0u);
+  EXPECT_GT(lines(text), 150);
+  // hb and simulate refuse what MODEL.md's mechanism does not have.
+  for (const char* cmd : {"hb", "simulate", "sweep"}) {
+    const Outcome h = run(std::string(cmd) + " " + model + " --omega-min 10 --omega-max 20 --points 2 --out /tmp/x");
+    EXPECT_EQ(h.status, 2) << cmd;
+  }
+  EXPECT_EQ(run("hb " + model).err,
+            "flexcrank: " + model + ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank "
+            "corotational` only (MODEL.md's mechanism, solved here, has none)\n");
+  EXPECT_EQ(run("corotational " + kModel + " --bc pinned").err,
+            "flexcrank: " + kModel + ": the corotational mechanism has the slider end only (got boundary pinned)\n");
+  EXPECT_EQ(run("corotational " + kModel + " --periods 1").err,
+            "flexcrank: option --periods: expected an integer in 2..100000, got 1\n");
+}
+
 TEST(Cli, CompareShowsTheThreeMethods) {
   const Outcome r = run("compare " + kModel + " --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -32,6 +32,21 @@ TEST(ModelLoader, BundledModelHasTheDocumentedValues) {
   const MechanismSpec l = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf");
   EXPECT_EQ(l.alpha, 0.0);
   EXPECT_EQ(l.beta, 1e-7);
+  EXPECT_FALSE(s.has_corotational_loads());
+  // The compressor: motor, piston load, gravity (flexcrank corotational).
+  const MechanismSpec c = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  EXPECT_TRUE(c.has_corotational_loads());
+  EXPECT_TRUE(c.motor.on);
+  EXPECT_EQ(c.motor.stall_torque, 20.0);
+  EXPECT_EQ(c.motor.free_speed, 110.0);
+  EXPECT_EQ(c.motor.flywheel_inertia, 0.02);
+  EXPECT_EQ(c.piston.gas_theta_deg, (std::vector<double>{0, 30, 60, 180, 270, 330}));
+  EXPECT_EQ(c.piston.gas_force, (std::vector<double>{600, 100, 0, 0, 100, 400}));
+  EXPECT_EQ(c.piston.friction, 0.05);
+  EXPECT_EQ(c.piston.friction_speed, 0.01);
+  EXPECT_TRUE(c.gravity);
+  EXPECT_EQ(c.g, 9.80665);
+  EXPECT_EQ(c.slider_mass, 0.5);
 }
 
 // A compact model; the line numbers in the expected messages refer to it.
@@ -127,6 +142,24 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
       {"unknown bc", with("type=\"slider_end\"", "type=\"slider_end\" boundary=\"clamped\""), "t.urdf: line 20: <loop_joint>: boundary: expected slider or pinned, got 'clamped'"},
       {"no loop", with("<loop_joint name=\"b\" type=\"slider_end\" link=\"rod\" slider=\"slider\"/>", ""), "t.urdf: missing required element <loop_joint>"},
       {"wrong slider", with("slider=\"slider\"", "slider=\"piston\""), "t.urdf: line 20: <loop_joint>: slider: no link named 'piston'"},
+      {"partial motor", with("<drive speed=\"100\"/>", "<drive speed=\"100\" stall_torque=\"5\"/>"),
+       "t.urdf: line 7: <drive>: a motor drive needs stall_torque, free_speed and flywheel_inertia together"},
+      {"motor free speed", with("<drive speed=\"100\"/>", "<drive speed=\"100\" stall_torque=\"5\" free_speed=\"0\" flywheel_inertia=\"0.1\"/>"),
+       "t.urdf: line 7: <drive>: free_speed: expected in (0, 1e6] rad/s, got 0"},
+      {"gravity g", with("<robot name=\"t\">", "<robot name=\"t\"><gravity g=\"-1\"/>"),
+       "t.urdf: line 2: <gravity>: g: expected in (0, 1e3] m/s^2, got -1"},
+      {"piston on the rod", with("second_moment=\"1.35492e-10\"/>", "second_moment=\"1.35492e-10\"/><piston_load friction=\"0.1\"/>"),
+       "t.urdf: line 10: <piston_load>: must be a direct child of the slider's <link name=\"slider\">"},
+      {"piston table lengths", with("</inertial></link>", "</inertial><piston_load gas_theta_deg=\"0 90\" gas_force=\"1\"/></link>"),
+       "t.urdf: line 15: <piston_load>: gas_theta_deg and gas_force: expected as many angles as forces, got 2 and 1"},
+      {"piston angles order", with("</inertial></link>", "</inertial><piston_load gas_theta_deg=\"0 90 45\" gas_force=\"1 2 3\"/></link>"),
+       "t.urdf: line 15: <piston_load>: gas_theta_deg: expected ascending angles in [0, 360), got 45 at position 3"},
+      {"piston angle 360", with("</inertial></link>", "</inertial><piston_load gas_theta_deg=\"0 360\" gas_force=\"1 2\"/></link>"),
+       "t.urdf: line 15: <piston_load>: gas_theta_deg: expected ascending angles in [0, 360), got 360 at position 2"},
+      {"piston list", with("</inertial></link>", "</inertial><piston_load gas_theta_deg=\"0 90\" gas_force=\"1 x\"/></link>"),
+       "t.urdf: line 15: <piston_load>: gas_force: expected finite numbers separated by spaces, got 'x'"},
+      {"piston friction", with("</inertial></link>", "</inertial><piston_load friction=\"-0.1\"/></link>"),
+       "t.urdf: line 15: <piston_load>: friction: expected in [0, 10], got -0.1"},
       {"negative slider mass", with("<mass value=\"0.5\"/>", "<mass value=\"-2\"/>"), "t.urdf: link 'slider' <inertial><mass value>: expected finite and >= 0, got -2"},
       {"crank axis", with("<child link=\"crank\"/><axis xyz=\"0 0 1\"/>", "<child link=\"crank\"/><axis xyz=\"0 1 0\"/>"),
        "t.urdf: joint 'drive_joint' axis: expected (0 0 1) for the crank (counter-clockwise about +Z), got (0 1 0)"},

@@ -165,6 +165,28 @@ CorotationalSliderCrankOptions loaded(const model::MechanismSpec& s) {
   return o;
 }
 
+TEST(CorotationalSliderCrank, PrescribedCrankEnergyBalance) {
+  // The prescribed motion's torque (from Simbody's motion multipliers):
+  // its work, with the gas force, friction and gravity, balances the energy
+  // change and the dissipation, and over a steady period its mean is the
+  // dissipated power / Omega (the seed's load-free model: ~3e-3 N m).
+  const model::MechanismSpec s = seed();
+  CorotationalSliderCrankOptions o = loaded(s);
+  o.torque_driven = false;
+  const CorotationalSliderCrank m(model::make_section(s), o);
+  const State s0 = m.initial_state();
+  const double E0 = m.mechanical_energy(s0), T = 2 * Pi / s.Omega;
+  double worst = 0, gross = 0;
+  integrate(m.system(), s0, 1e-9, 0, T / 50, 101, [&](const State& st) {
+    const CorotationalSliderCrank::Work w = m.work(st);
+    gross = std::max(gross, std::abs(w.drive) + std::abs(w.gas) + std::abs(w.friction) + w.dissipation);
+    worst = std::max(worst, std::abs(m.mechanical_energy(st) - E0 - (w.drive + w.gas + w.friction - w.dissipation)));
+  });
+  std::printf("prescribed crank: energy balance over 2 periods %.3g J of %.3g J gross\n", worst, gross);
+  EXPECT_GT(gross, 10.0);
+  EXPECT_LT(worst, 1e-6 * gross);
+}
+
 TEST(CorotationalSliderCrank, TorqueDrivenEnergyBalance) {
   // Motor work + gas work + friction work - beam dissipation = change of
   // kinetic + strain + gravity energy, over two periods (the works are z

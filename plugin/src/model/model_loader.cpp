@@ -158,6 +158,37 @@ class Loader {
       collect(c, tag, out);
     }
   }
+  // An attribute in [lo, hi] (range: the message's wording).
+  double bounded(const TiXmlElement* e, const char* name, double lo, double hi, const char* range) const {
+    const double v = number(e, name, true, 0);
+    if (!(v >= lo && v <= hi)) fail(e, std::string(name) + ": expected " + range + ", got " + format_number(v));
+    return v;
+  }
+  // A whitespace-separated list of finite numbers (at most 10000).
+  std::vector<double> numbers(const TiXmlElement* e, const char* name) const {
+    std::vector<double> out;
+    const char* text = attr(e, name);
+    if (!text) return out;
+    std::istringstream in(text);
+    std::string item;
+    while (in >> item) {
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
+        fail(e, std::string(name) + ": expected finite numbers separated by spaces, got '" + truncate(item) + "'");
+      }
+      if (out.size() >= 10000) fail(e, std::string(name) + ": more than 10000 numbers");
+      out.push_back(v);
+    }
+    return out;
+  }
+  // The element named tag, if there is one (at most one).
+  const TiXmlElement* optional(const TiXmlElement* root, const char* tag) const {
+    std::vector<const TiXmlElement*> all;
+    collect(root, tag, all);
+    if (all.size() > 1) fail(all[1], std::string("duplicated element <") + tag + "> (first at line " + std::to_string(all[0]->Row()) + ")");
+    return all.empty() ? nullptr : all[0];
+  }
   const TiXmlElement* unique(const TiXmlElement* root, const char* tag) const {
     std::vector<const TiXmlElement*> all;
     collect(root, tag, all);
@@ -306,8 +337,27 @@ class Loader {
         !drive_joint->Attribute("name") || crank_joint->name != drive_joint->Attribute("name")) {
       fail(drive, "must be inside the crank's joint '" + crank_joint->name + "'");
     }
-    only_attributes(drive, {"speed"});
+    only_attributes(drive, {"speed", "stall_torque", "free_speed", "flywheel_inertia"});
     s.Omega = checked(drive, "speed", Param::Omega, true, 0);
+    {
+      const int given = (attr(drive, "stall_torque") ? 1 : 0) + (attr(drive, "free_speed") ? 1 : 0) +
+                        (attr(drive, "flywheel_inertia") ? 1 : 0);
+      if (given > 0 && given < 3) {
+        fail(drive, "a motor drive needs stall_torque, free_speed and flywheel_inertia together");
+      }
+      if (given == 3) {
+        s.motor.on = true;
+        s.motor.stall_torque = bounded(drive, "stall_torque", 0, 1e9, "in [0, 1e9] N m");
+        s.motor.free_speed = bounded(drive, "free_speed", 1e-12, 1e6, "in (0, 1e6] rad/s");
+        s.motor.flywheel_inertia = bounded(drive, "flywheel_inertia", 1e-12, 1e9, "in (0, 1e9] kg m^2");
+      }
+    }
+    // Gravity along -Y (optional).
+    if (const TiXmlElement* g = optional(robot, "gravity")) {
+      only_attributes(g, {"g"});
+      s.gravity = true;
+      s.g = attr(g, "g") ? bounded(g, "g", 1e-12, 1e3, "in (0, 1e3] m/s^2") : 9.80665;
+    }
 
     // The closure at B.
     const TiXmlElement* loop = unique(robot, "loop_joint");
@@ -341,6 +391,35 @@ class Loader {
     const urdf::Vector3& g0 = guide->parent_to_joint_origin_transform.position;
     if (g0.y != 0 || g0.z != 0) {
       fail("joint '" + guide->name + "' origin xyz: the slider axis must be the X axis through O");
+    }
+    // Piston load (optional), inside the slider's link.
+    if (const TiXmlElement* p = optional(robot, "piston_load")) {
+      const TiXmlElement* holder = p->Parent() ? p->Parent()->ToElement() : nullptr;
+      if (!holder || std::strcmp(holder->Value(), "link") != 0 || !holder->Attribute("name") ||
+          std::string(holder->Attribute("name")) != slider) {
+        fail(p, "must be a direct child of the slider's <link name=\"" + truncate(slider) + "\">");
+      }
+      only_attributes(p, {"gas_theta_deg", "gas_force", "friction", "friction_speed"});
+      s.piston.gas_theta_deg = numbers(p, "gas_theta_deg");
+      s.piston.gas_force = numbers(p, "gas_force");
+      if (s.piston.gas_theta_deg.size() != s.piston.gas_force.size()) {
+        fail(p, "gas_theta_deg and gas_force: expected as many angles as forces, got " +
+                    std::to_string(s.piston.gas_theta_deg.size()) + " and " + std::to_string(s.piston.gas_force.size()));
+      }
+      for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
+        const double t = s.piston.gas_theta_deg[i];
+        if (!(t >= 0 && t < 360) || (i > 0 && !(t > s.piston.gas_theta_deg[i - 1]))) {
+          fail(p, "gas_theta_deg: expected ascending angles in [0, 360), got " + format_number(t) + " at position " +
+                      std::to_string(i + 1));
+        }
+        if (std::abs(s.piston.gas_force[i]) > 1e9) {
+          fail(p, "gas_force: expected forces in [-1e9, 1e9] N, got " + format_number(s.piston.gas_force[i]));
+        }
+      }
+      if (attr(p, "friction")) s.piston.friction = bounded(p, "friction", 0, 10, "in [0, 10]");
+      if (attr(p, "friction_speed")) {
+        s.piston.friction_speed = bounded(p, "friction_speed", 1e-9, 1e3, "in (0, 1e3] m/s");
+      }
     }
     if (slider_link->inertial) {
       s.slider_mass = slider_link->inertial->mass;

@@ -143,6 +143,15 @@ double CorotationalSliderCrank::normal_force(const State& s) const {
   return -Fy;
 }
 
+double CorotationalSliderCrank::prescribed_torque(const State& s) const {
+  // Simbody's motion "forces" are the multipliers, with the sign of a
+  // reaction: the torque the prescribed motion applies to the crank is
+  // their negative (checked by the energy balance test).
+  Vector f;
+  matter_.findMotionForces(s, f);
+  return -crank().getOneFromUPartition(s, 0, f);
+}
+
 double CorotationalSliderCrank::motor_torque(double w) const {
   return o_.torque_driven ? o_.stall_torque * (1 - w / o_.free_speed) : 0.0;
 }
@@ -175,9 +184,7 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   if (o_.torque_driven) {
     r.crank_torque = motor_torque(r.omega);
   } else {
-    Vector f;
-    matter_.findMotionForces(s, f);
-    r.crank_torque = crank().getOneFromUPartition(s, 0, f);
+    r.crank_torque = prescribed_torque(s);
   }
   // Reactions from Newton on the end nodes (lumped, centre at the origin):
   // R = m a - (the beam's force + gravity).
@@ -217,9 +224,7 @@ CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) 
   if (o_.torque_driven) {
     p.drive = motor_torque(w) * w;
   } else {
-    Vector f;
-    matter_.findMotionForces(s, f);
-    p.drive = crank().getOneFromUPartition(s, 0, f) * w;
+    p.drive = prescribed_torque(s) * w;
   }
   const MobilizedBody& P = has_slider_body() ? matter_.getMobilizedBody(slider_) : rod_->node(rod_->nodes() - 1);
   const double v = P.getBodyOriginVelocity(s)[0];

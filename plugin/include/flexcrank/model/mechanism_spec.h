@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "flexcrank/fe/rod_mesh.h"
 #include "flexcrank/mechanism/periodic_model.h"
@@ -43,7 +44,28 @@ struct MechanismSpec {
   double slider_mass = 0;  ///< M4 [kg]
   fe::BoundaryCondition bc = fe::BoundaryCondition::slider;
 
+  // Loads and drive beyond MODEL.md, for the corotational mechanism only
+  // (flexcrank corotational; README "Model file").
+  struct Motor {
+    bool on = false;               ///< torque-driven crank (else prescribed speed)
+    double stall_torque = 0;       ///< T_stall [N m]: T(w) = T_stall (1 - w / w_free)
+    double free_speed = 0;         ///< w_free [rad/s]
+    double flywheel_inertia = 0;   ///< J [kg m^2]
+  } motor;
+  struct PistonLoad {
+    std::vector<double> gas_theta_deg, gas_force;  ///< periodic table [deg], [N] (towards the crank > 0)
+    double friction = 0;           ///< Coulomb mu
+    double friction_speed = 1e-3;  ///< [m/s] tanh regularisation
+  } piston;
+  bool gravity = false;
+  double g = 9.80665;              ///< [m/s^2] along -Y
+
   double lambda() const { return r / L; }
+  /// A motor drive, a piston load or gravity: what MODEL.md's mechanism
+  /// (and so hb and simulate) does not have.
+  bool has_corotational_loads() const {
+    return motor.on || !piston.gas_force.empty() || piston.friction > 0 || gravity;
+  }
 };
 
 /// A parameter with a valid range in MODEL.md.

@@ -117,6 +117,7 @@ class CorotationalSliderCrank {
   SimTK::GeneralForceSubsystem forces_;
   SimTK::MobilizedBodyIndex crank_, slider_;
   std::unique_ptr<CorotationalBeam> rod_;
+  double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
   double height_;  ///< h = sqrt(12 I / A)
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
   friend class PistonForce;

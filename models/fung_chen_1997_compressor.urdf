@@ -1,0 +1,69 @@
+<?xml version="1.0"?>
+<!-- The seed's mechanism as a small compressor, for `flexcrank corotational`
+     (issue 6): a motor with a linear torque-speed law and a flywheel drives
+     the crank; the piston (0.5 kg) compresses gas on its outward stroke
+     (the force peaks at the outer dead centre, theta = 0) and rubs on its
+     guide (Coulomb, mu = 0.05). MODEL.md's mechanism has none of these, so
+     hb and simulate refuse this file. Everything else is the seed's:
+
+     The slider-crank of Fung & Chen, "Steady-state response of the flexible
+     connecting rod of a slider-crank mechanism with time-dependent boundary
+     condition", J. Sound Vib. 199 (1997): the seed's numerical example.
+     Parameters and their sources: ../shared/MODEL.md, "Default parameters".
+     Standard URDF carries the topology; <flexible>, <drive> and <loop_joint>
+     are flexcrank's extensions (README "Model file"). -->
+<robot name="fung_chen_1997_compressor">
+  <!-- Gravity along -Y (flexcrank corotational only). -->
+  <gravity g="9.80665"/>
+  <link name="world"/>
+
+  <!-- Rigid crank OA, r = 0.0508 m (the xyz of the pin joint below). -->
+  <link name="crank"/>
+  <joint name="crank_drive" type="continuous">
+    <parent link="world"/>
+    <child link="crank"/>
+    <origin xyz="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <!-- Initial speed [rad/s]; motor T(w) = stall_torque (1 - w / free_speed)
+         [N m], flywheel inertia about O [kg m^2]. -->
+    <drive speed="100" stall_torque="20" free_speed="110" flywheel_inertia="0.02"/>
+  </joint>
+
+  <!-- Flexible connecting rod AB: 2 in x 1/8 in steel strip, bending about
+       its weak axis. I = b h^3 / 12 is inferred (MODEL.md). Damping
+       "0.002 times the sum of mass and stiffness". -->
+  <link name="rod">
+    <flexible length="0.254" elements="4"
+              youngs_modulus="2.0684e11" poisson_ratio="0.3" shear_coefficient="0.85"
+              density="7747.96" area="1.6129e-4" second_moment="1.35492e-10"
+              rayleigh_alpha="0.002" rayleigh_beta="0.002"
+              geometric_stiffness="false" mass_model="consistent"/>
+  </link>
+  <joint name="crank_pin" type="continuous">
+    <parent link="crank"/>
+    <child link="rod"/>
+    <origin xyz="0.0508 0 0"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+
+  <!-- Slider on the X axis: a 0.5 kg piston. Gas force [N] towards the
+       crank at the crank angles [deg] (periodic, linear in between). -->
+  <link name="slider">
+    <inertial>
+      <mass value="0.5"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
+    </inertial>
+    <piston_load gas_theta_deg="0 30 60 180 270 330" gas_force="600 100 0 0 100 400"
+                 friction="0.05" friction_speed="0.01"/>
+  </link>
+  <joint name="slider_guide" type="prismatic">
+    <parent link="world"/>
+    <child link="slider"/>
+    <origin xyz="0 0 0"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="0" upper="1" effort="0" velocity="0"/>
+  </joint>
+
+  <!-- Closure at B: the rod's end stays on the slider axis. -->
+  <loop_joint name="slider_end" type="slider_end" boundary="slider" link="rod" slider="slider"/>
+</robot>
