@@ -239,3 +239,53 @@ TEST(CorotationalBeam, ReproducesTheAxialForceStiffeningAsElementsAreRefined) {
 
 }  // namespace
 }  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+// Midspan deflection under its own weight, both ends attached to Ground by
+// attach_end's pin or weld, settled by the beam's damping.
+double midspan_sag(EndAttachment kind, int n) {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  Force::Gravity(forces, matter, -YAxis, 9.81);
+  const double L = 0.254;
+  CorotationalBeam beam(matter, forces, strip(), L, n, matter.Ground(), Vec3(0),
+                        kind == EndAttachment::weld ? BeamAttachment::weld : BeamAttachment::pin, 0.0, 2e-3);
+  EXPECT_EQ(beam.attach_end(matter.updGround(), Vec3(L, 0, 0), kind), kind == EndAttachment::weld ? 3 : 2);
+  system.realizeTopology();
+  State s = system.getDefaultState();
+  beam.set_rigid(s);
+  CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
+  integ.setAccuracy(1e-8);
+  integ.setConstraintTolerance(1e-10);
+  TimeStepper ts(system, integ);
+  ts.initialize(s);
+  ts.stepTo(0.1);  // ~ 50 decay times of the first mode (beta = 2e-3 s)
+  return -beam.node(n / 2).getBodyOriginLocation(integ.getState())[1];
+}
+
+TEST(CorotationalBeam, EndAttachmentsGiveTheBeamDeflections) {
+  // attach_end: simply supported (pin, pin) and clamped (weld, weld) under
+  // the beam's own weight q = rhoA g: Timoshenko midspan sag, bending
+  // 5 q L^4 / (384 EI) or q L^4 / (384 EI) plus shear q L^2 / (8 kappa G A)
+  // (4e-4 and 1.9e-3 of the bending part). The lumped node loads converge
+  // to the uniform load like l^2: within 2% on 8 elements, closer on 16
+  // (measured pinned 1.3e-2, 3.3e-3; welded 1e-6, 5e-8). (CPodes needs a constraint tolerance
+  // of 1e-10 here: at 1e-12 it fails its step on the clamped beam.)
+  const fe::BeamSection sec = strip();
+  const double L = 0.254, q = sec.rhoA() * 9.81, EI = sec.E() * sec.I();
+  const double shear = q * L * L / (8 * sec.kappa() * sec.G() * sec.A());
+  for (EndAttachment kind : {EndAttachment::pin, EndAttachment::weld}) {
+    const double exact = (kind == EndAttachment::pin ? 5.0 : 1.0) * q * std::pow(L, 4) / (384 * EI) + shear;
+    const double e8 = std::abs(midspan_sag(kind, 8) / exact - 1), e16 = std::abs(midspan_sag(kind, 16) / exact - 1);
+    std::printf("%s ends: midspan sag error %.3g (8 elements), %.3g (16) of %.4g m\n",
+                kind == EndAttachment::pin ? "pinned" : "welded", e8, e16, exact);
+    EXPECT_LT(e8, 0.02);
+    EXPECT_LE(e16, e8 + 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody

@@ -77,6 +77,7 @@ struct Comparison {
   double v, psi, u;      // max difference / max of the prescribed-frame model, per kind
   double u_vs_shortening; // max |du - (-sum (dv)^2 / 2l)| / max |du|
   double v_over_L;        // max |v| / L
+  double torque;          // crank torque difference / largest
 };
 
 Comparison compare_with_prescribed_frame(int n, double E_factor) {
@@ -92,14 +93,23 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
   const double T = 2 * Pi / s.Omega, l = s.L / n;
   const int samples = 32;
   std::vector<Eigen::VectorXd> qc, qp;
-  integrate(corot.system(), corot.initial_state(), 1e-10, 2 * T, T / samples, samples,
-            [&](const State& st) { qc.push_back(rigid_frame_dofs(corot, st)); });
+  std::vector<double> tc, tp;
+  integrate(corot.system(), corot.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
+    qc.push_back(rigid_frame_dofs(corot, st));
+    tc.push_back(corot.sample(st).crank_torque);
+  });
   integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples,
             [&](const State& st) {
               Eigen::VectorXd q, qd;
               prescribed.nodal_state(st, q, qd);
               qp.push_back(q);
+              tp.push_back(prescribed.crank_torque(st));
             });
+  double dt = 0, ts = 0;
+  for (size_t i = 0; i < tc.size(); ++i) {
+    dt = std::max(dt, std::abs(tc[i] - tp[i]));
+    ts = std::max(ts, std::abs(tp[i]));
+  }
   double diff[3] = {0, 0, 0}, scale[3] = {0, 0, 0}, u_residual = 0;
   for (size_t i = 0; i < qp.size(); ++i) {
     double shortening = 0;  // the chords' foreshortening up to node j
@@ -112,10 +122,11 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
       u_residual = std::max(u_residual, std::abs(qc[i](3 * j) - qp[i](3 * j) + shortening));
     }
   }
-  const Comparison c{diff[1] / scale[1], diff[2] / scale[2], diff[0] / scale[0], u_residual / diff[0], scale[1] / s.L};
+  const Comparison c{diff[1] / scale[1], diff[2] / scale[2], diff[0] / scale[0], u_residual / diff[0], scale[1] / s.L,
+                     dt / ts};
   std::printf("n = %d, E x %g: |v| / L = %.3g; corotational - prescribed frame: v %.3g, psi %.3g, u %.3g (of their "
-              "largest); u minus the chords' foreshortening: %.3g of the u difference\n",
-              n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening);
+              "largest); u minus the chords' foreshortening: %.3g of the u difference; crank torque %.3g of %.4g N m\n",
+              n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening, c.torque, ts);
   return c;
 }
 
@@ -132,6 +143,9 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
   // - u differs by the chords' foreshortening sum (dv)^2 / 2l, which the
   //   linear model has not: second order, but larger than the axial
   //   stretch itself here; the rest of the u difference is a small part.
+  // - the physical crank torques (issue 3's generalized force of theta,
+  //   and the prescribed motion's torque here) agree to 2.5e-4 of the
+  //   largest, 3e-6 with E x 10.
   // The element count does not change this (not a discretisation effect).
   Comparison a{};
   for (int n : {4, 8}) {
@@ -140,6 +154,7 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
     EXPECT_LT(c.psi, 1.0 * c.v_over_L) << n;
     EXPECT_GT(c.u, 1.0) << n;  // the foreshortening dominates the axial difference
     EXPECT_LT(c.u_vs_shortening, 0.1) << n;
+    EXPECT_LT(c.torque, 1.0 * c.v_over_L) << n;  // the physical crank torque of both (issue 3's)
     if (n == 4) a = c;
   }
   const Comparison b = compare_with_prescribed_frame(4, 10);

@@ -123,6 +123,23 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
   force_ = Force::Custom(forces, new BeamForce(matter, nodes_, Kn_, l, rayleigh_beta)).getForceIndex();
 }
 
+int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAttachment kind,
+                                 const UnitVec3& direction) {
+  MobilizedBody& last = matter_.updMobilizedBody(nodes_.back());
+  // The node's origin in the body's plane(s) through the station: the
+  // line's normal for point_on_line, both in-plane axes for pin and weld.
+  const UnitVec3 along = kind == EndAttachment::point_on_line ? direction : UnitVec3(1, 0, 0);
+  const UnitVec3 normal(-along[1], along[0], 0);
+  Constraint::PointInPlane(body, normal, dot(normal, station), last, Vec3(0));
+  if (kind == EndAttachment::point_on_line) return 1;
+  Constraint::PointInPlane(body, along, dot(along, station), last, Vec3(0));
+  if (kind == EndAttachment::pin) return 2;
+  // Weld: the node's y axis stays perpendicular to `direction` (the
+  // ConstantAngle default, 90 degrees), so its x axis stays along it.
+  Constraint::ConstantAngle(body, direction, last, UnitVec3(0, 1, 0));
+  return 3;
+}
+
 const MobilizedBody& CorotationalBeam::node(int i) const {
   return matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i)));
 }

@@ -103,9 +103,8 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
   rod_ = std::make_unique<CorotationalBeam>(matter_, forces_, section, o.L, o.elements, crank, Vec3(o.r, 0, 0),
                                             BeamAttachment::pin, 0.0, o.rayleigh_beta);
   const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
-  // B on the X axis: its origin in Ground's plane y = 0.
-  Constraint::PointInPlane(matter_.updGround(), UnitVec3(0, 1, 0), 0, matter_.updMobilizedBody(B.getMobilizedBodyIndex()),
-                           Vec3(0));
+  // B on the X axis.
+  rod_->attach_end(matter_.updGround(), Vec3(0), EndAttachment::point_on_line, UnitVec3(1, 0, 0));
   if (o.slider_mass > 0) {
     MobilizedBody::Slider slider(matter_.Ground(), Transform(), Body::Rigid(MassProperties(o.slider_mass, Vec3(0), Inertia(0))),
                                  Transform());

@@ -37,6 +37,10 @@
 namespace flexcrank::simbody {
 
 enum class BeamAttachment { pin, weld };
+/// How the last node attaches (attach_end): pinned to a body's station,
+/// welded to it (the pin plus a constant angle), or kept on a line of the
+/// body through the station (a slider end: the node slides and turns).
+enum class EndAttachment { pin, weld, point_on_line };
 
 class CorotationalBeam {
  public:
@@ -55,6 +59,15 @@ class CorotationalBeam {
   CorotationalBeam(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                    const fe::BeamSection& section, double L, int elements, const SimTK::MobilizedBody& base,
                    const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0);
+
+  /// Attaches the last node to `body` at `station` (body frame) with
+  /// ordinary Simbody constraints (PointInPlane, ConstantAngle).
+  /// `direction` (body frame, in the XY plane): for point_on_line the
+  /// line's direction; for weld the direction the node's tangent (x axis)
+  /// keeps; unused for pin. Call before realizing the topology. Returns
+  /// the number of constraints (1 to 3).
+  int attach_end(SimTK::MobilizedBody& body, const SimTK::Vec3& station, EndAttachment kind,
+                 const SimTK::UnitVec3& direction = SimTK::UnitVec3(1, 0, 0));
 
   int nodes() const { return static_cast<int>(nodes_.size()); }
   double length() const { return L_; }
