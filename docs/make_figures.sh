@@ -27,3 +27,5 @@ cp "$wp/linearization.svg" docs/figures/linearization.svg
 rm -rf "$wp"
 # The flexible pendulum (corotational beam example).
 ./build/bin/flexible_pendulum docs/figures/flexible_pendulum.svg >/dev/null
+# The compressor on the corotational beam (motor, flywheel, gas force, friction, gravity).
+./build/bin/flexcrank corotational models/fung_chen_1997_compressor.urdf --chart docs/figures/compressor.svg >/dev/null

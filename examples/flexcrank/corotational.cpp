@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "commands.h"
+#include "svg_chart.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
 
 namespace flexcrank::cli {
@@ -17,7 +18,7 @@ namespace {
 const char* kSchemaCorotational = "flexcrank.corotational/1";
 
 struct CorotationalCliOptions {
-  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, max_cpu;
+  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu;
 };
 
 simbody::CorotationalSliderCrankOptions options_of(const model::MechanismSpec& s) {
@@ -72,10 +73,10 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   if (!(tolerance > 0 && tolerance <= 0.1)) throw model::InputError("option --tolerance: expected a number in (0, 0.1], got " + w.tolerance);
   if (!(accuracy > 0 && accuracy <= 0.1)) throw model::InputError("option --accuracy: expected a number in (0, 0.1], got " + w.accuracy);
   const double max_cpu = parse_limit("--max-cpu", w.max_cpu, 600, 1e6);
-  if (!w.out.empty()) {
+  for (const auto& [name, path] : {std::pair<const char*, const std::string&>{"--out", w.out}, {"--chart", w.chart}}) {
     struct stat st {};
-    if (::stat(w.out.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-      throw model::InputError("option --out: '" + w.out + "' is a directory, expected a file path");
+    if (!path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+      throw model::InputError(std::string("option ") + name + ": '" + path + "' is a directory, expected a file path");
     }
   }
 
@@ -198,6 +199,63 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
     }
     write_file_atomic(w.out, csv.str());
   }
+  if (!w.chart.empty()) {
+    // Over the last revolution against the crank angle; along the rod at
+    // the instant of the peak stress.
+    auto panel = [](const std::string& title, const std::string& ylabel) {
+      Panel p;
+      p.title = title;
+      p.xlabel = "crank angle [deg]";
+      p.ylabel = ylabel;
+      p.logx = p.logy = false;
+      return p;
+    };
+    Panel speed = panel("crank speed", "rad/s"), torque = panel("crank torque", "N m"),
+          forces = panel("pin reactions and guide force", "N"), rod = panel("along the rod at the peak stress", "");
+    speed.series.push_back({"omega", {}, {}});
+    torque.series.push_back({spec.motor.on ? "motor" : "prescribed motion", {}, {}});
+    forces.series = {{"|R_A|", {}, {}}, {"|R_B|", {}, {}}, {"guide N", {}, {}}};
+    const double turn = 2 * M_PI * (revolution - 1);
+    const simbody::CorotationalSliderCrank::Sample* at_peak = &last.front();
+    for (const auto& x : last) {
+      const double deg = (x.theta - turn) * 180 / M_PI;
+      speed.series[0].x.push_back(deg);
+      speed.series[0].y.push_back(x.omega);
+      torque.series[0].x.push_back(deg);
+      torque.series[0].y.push_back(x.crank_torque);
+      const double v[3] = {x.reaction_A.norm(), x.reaction_B.norm(), x.normal_force};
+      for (int k = 0; k < 3; ++k) {
+        forces.series[static_cast<size_t>(k)].x.push_back(deg);
+        forces.series[static_cast<size_t>(k)].y.push_back(v[k]);
+      }
+      if (x.peak_stress >= at_peak->peak_stress) at_peak = &x;
+    }
+    rod.xlabel = "s [m]";
+    rod.series = {{"N / 100 [N]", {}, {}}, {"Q [N]", {}, {}}, {"M x 10 [N m]", {}, {}}};
+    const double l = spec.L / spec.elements;
+    for (size_t e = 0; e < at_peak->resultants.size(); ++e) {
+      const auto& r = at_peak->resultants[e];
+      for (int end = 0; end < 2; ++end) {
+        const double sx = (static_cast<double>(e) + end) * l;
+        rod.series[0].x.push_back(sx);
+        rod.series[0].y.push_back(r.N / 100);
+        rod.series[1].x.push_back(sx);
+        rod.series[1].y.push_back(r.Q);
+        rod.series[2].x.push_back(sx);
+        rod.series[2].y.push_back(10 * (end == 0 ? -r.M_a : r.M_b));  // the moment in the rod: continuous at nodes
+      }
+    }
+    std::ostringstream title, foot;
+    title.precision(4);
+    title << "Corotational slider-crank (" << spec.elements << " elements, "
+          << (spec.motor.on ? "motor + flywheel" : "prescribed speed") << "): last of " << revolution
+          << " revolutions";
+    foot.precision(4);
+    foot << "mean speed " << mean << " rad/s, fluctuation " << (w_max - w_min) / mean << "; peak stress " << peak / 1e6
+         << " MPa at " << theta_deg << " deg (element " << peak_element << "); energy balance " << balance << " J of "
+         << gross << " J";
+    write_file_atomic(w.chart, svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str()));
+  }
   const std::string ignored = spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
   if (co.json) {
     Json j;
@@ -241,6 +299,7 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
             << "  energy balance over the run: " << balance << " J of " << gross << " J gross work\n";
   if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
   if (!w.out.empty()) std::cout << "wrote " << w.out << "\n";
+  if (!w.chart.empty()) std::cout << "wrote " << w.chart << "\n";
 }
 
 }  // namespace
@@ -259,6 +318,7 @@ void register_corotational(CLI::App& app) {
   c->add_option("--gravity", w->gravity, "on|off (default: the model file's <gravity>)");
   c->add_option("--max-cpu", w->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option("--out", w->out, "CSV of the last revolution: t, theta, speed, torque, reactions, N/Q/M per element");
+  c->add_option("--chart", w->chart, "SVG: speed, torque, reactions over the last revolution; N, Q, M along the rod");
   c->callback([o, w] { run_corotational(*o, *w); });
 }
 

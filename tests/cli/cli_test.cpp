@@ -559,7 +559,8 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
   // last revolution is written as CSV.
   const std::string model = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf";
   const std::string csv = temp_dir() + "/rev.csv";
-  const Outcome r = run("corotational " + model + " --json --out " + csv);
+  const std::string svg = temp_dir() + "/rev.svg";
+  const Outcome r = run("corotational " + model + " --json --out " + csv + " --chart " + svg);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["drive"], "motor");
@@ -575,6 +576,7 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
   const std::string text = slurp(csv);
   EXPECT_EQ(text.rfind("t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N", 0), 0u);
   EXPECT_GT(lines(text), 150);
+  EXPECT_EQ(slurp(svg).rfind("<svg", 0), 0u);
   // hb and simulate refuse what MODEL.md's mechanism does not have.
   for (const char* cmd : {"hb", "simulate", "sweep"}) {
     const Outcome h = run(std::string(cmd) + " " + model + " --omega-min 10 --omega-max 20 --points 2 --out /tmp/x");
