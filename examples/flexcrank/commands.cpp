@@ -71,7 +71,7 @@ std::string mode_kind(const mechanism::PeriodicModel& m, const Eigen::VectorXd& 
 }
 
 void run_modes(const CommonOptions& o) {
-  const model::MechanismSpec spec = load_with_overrides(o);
+  const model::MechanismSpec spec = load_with_overrides(o, true);  // the rod at rest: loads do not matter
   const mechanism::PeriodicModel m = model::make_periodic_model(spec);
   Eigen::MatrixXd shapes;
   const Eigen::VectorXd w = m.natural_frequencies(&shapes);

@@ -42,6 +42,13 @@ TEST(CorotationalBeam, RigidMotionsCarryNoStrain) {
     rig.beam.node(0).setOneU(s, 0, 3.0);  // spinning, too: rates are rigid
     rig.beam.set_rigid(s);
     EXPECT_LT(rig.beam.strain_energy(s), 1e-20) << angle;
+    // node_state: the last node L along the tangent, moving rigidly (w x r).
+    const CorotationalBeam::NodeState tip = rig.beam.node_state(s, 6);
+    EXPECT_NEAR(tip.position[0], 0.254 * std::cos(angle), 1e-15);
+    EXPECT_NEAR(tip.position[1], 0.254 * std::sin(angle), 1e-15);
+    EXPECT_NEAR(tip.velocity[0], -3.0 * 0.254 * std::sin(angle), 1e-14);
+    EXPECT_NEAR(std::remainder(tip.angle - angle, 2 * Pi), 0.0, 1e-15);
+    EXPECT_NEAR(tip.angular_velocity, 3.0, 1e-15);
     for (const CorotationalBeam::Resultants& r : rig.beam.resultants(s)) {
       EXPECT_LT(std::abs(r.N), 1e-6);
       EXPECT_LT(std::abs(r.M_a) + std::abs(r.M_b), 1e-9);

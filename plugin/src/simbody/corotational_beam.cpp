@@ -140,6 +140,12 @@ int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAt
   return 3;
 }
 
+CorotationalBeam::NodeState CorotationalBeam::node_state(const State& s, int i) const {
+  const MobilizedBody& b = node(i);
+  const Vec3 p = b.getBodyOriginLocation(s), v = b.getBodyOriginVelocity(s);
+  return {Vec2(p[0], p[1]), Vec2(v[0], v[1]), angle_of(b, s), b.getBodyAngularVelocity(s)[2]};
+}
+
 const MobilizedBody& CorotationalBeam::node(int i) const {
   return matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i)));
 }

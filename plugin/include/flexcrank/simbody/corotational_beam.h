@@ -69,6 +69,14 @@ class CorotationalBeam {
   int attach_end(SimTK::MobilizedBody& body, const SimTK::Vec3& station, EndAttachment kind,
                  const SimTK::UnitVec3& direction = SimTK::UnitVec3(1, 0, 0));
 
+  /// A node's planar state in Ground: position [m], tangent angle [rad]
+  /// (the body's x axis), and their rates (s through Velocity).
+  struct NodeState {
+    SimTK::Vec2 position, velocity;
+    double angle, angular_velocity;
+  };
+  NodeState node_state(const SimTK::State& s, int i) const;
+
   int nodes() const { return static_cast<int>(nodes_.size()); }
   double length() const { return L_; }
   const SimTK::MobilizedBody& node(int i) const;
