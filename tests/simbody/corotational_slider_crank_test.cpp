@@ -232,9 +232,9 @@ TEST(CorotationalSliderCrank, TorqueDrivenEnergyBalance) {
 // The rigid slider-crank with the same lumped masses (nodes m_i, J_i at
 // s_i = i L / n), slider mass, flywheel, motor, gas force and gravity:
 // I(theta) w' + I'(theta) w^2 / 2 = T(w) - F(theta) x_B'(theta) - g sum m y'(theta),
-// integrated with RK4 (h = T / 20000). Returns w at t = k dt, k = 0..samples-1.
+// integrated with RK4 (sub steps per sample). Returns w at t = k dt, k = 0..samples-1.
 std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const CorotationalSliderCrank& m,
-                                const fe::BeamSection& section, double dt, int samples) {
+                                const fe::BeamSection& section, double dt, int samples, int sub = 400) {
   const int n = o.elements;
   const double r = o.r, L = o.L, lambda = r / L, l = L / n;
   // Generalized inertia and the potential/gas generalized force at theta.
@@ -268,8 +268,7 @@ std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const C
   };
   std::vector<double> out;
   double th = 0, w = o.Omega;
-  const int sub = 400;  // RK4 steps per sample
-  const double h = dt / sub;
+  const double h = dt / sub;  // RK4 steps per sample: sub
   for (int k = 0; k < samples; ++k) {
     out.push_back(w);
     for (int j = 0; j < sub; ++j) {
@@ -322,6 +321,65 @@ TEST(CorotationalSliderCrank, CrankSpeedWithAFlywheelApproachesTheRigidMechanism
     previous = diff / (hi - lo);
   }
   EXPECT_LT(previous, 1e-3);
+}
+
+TEST(CorotationalSliderCrank, SteadySpeedFluctuationApproachesTheRigidMechanism) {
+  // The compressor's settled state (models/fung_chen_1997_compressor.urdf
+  // without friction: the rigid model would need the guide force): after 30
+  // nominal periods (the flywheel's time constant J w_free / T_stall is 1.7
+  // of them) the crank speed's mean and its fluctuation range over the last
+  // two nominal periods (more than a revolution) against the rigid
+  // mechanism's. Stiff limit: both differences fall like 1 / E (measured
+  // mean 1.8e-4 -> 1.6e-5, fluctuation range 6.4 rad/s to 6.7e-4 -> 7.4e-5
+  // for E x 1 -> 10; E x 100 gives 1.6e-6 and 1.4e-5, the range then near
+  // the integrators' floor, and is not run: 17 s more).
+  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  CorotationalSliderCrankOptions o = options_of(s);
+  o.torque_driven = true;
+  o.flywheel_inertia = s.motor.flywheel_inertia;
+  o.stall_torque = s.motor.stall_torque;
+  o.free_speed = s.motor.free_speed;
+  o.slider_mass = s.slider_mass;
+  for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
+    o.gas_theta.push_back(s.piston.gas_theta_deg[i] * Pi / 180);
+    o.gas_force.push_back(s.piston.gas_force[i]);
+  }
+  o.gravity = s.gravity;
+  const double T = 2 * Pi / s.Omega, dt = T / 100;
+  const int window = 200, start = 2800;  // samples: the last two of 30 nominal periods
+  auto stats = [&](const std::vector<double>& w) {
+    double lo = INFINITY, hi = -INFINITY, mean = 0;
+    for (size_t k = start; k < w.size(); ++k) {
+      lo = std::min(lo, w[k]);
+      hi = std::max(hi, w[k]);
+      mean += w[k] / window;
+    }
+    return std::array<double, 3>{mean, hi - lo, lo};
+  };
+  double previous_mean = INFINITY, previous_range = INFINITY;
+  for (double factor : {1.0, 10.0}) {
+    model::MechanismSpec sk = s;
+    sk.E *= factor;
+    const fe::BeamSection section = model::make_section(sk);
+    const CorotationalSliderCrank m(section, o);
+    // RK4 at h = T / 4000: (Omega h)^4 ~ 1e-11.
+    const std::array<double, 3> rigid = stats(rigid_speed(o, m, section, dt, start + window, 40));
+    std::vector<double> w;
+    integrate(m.system(), m.initial_state(), 1e-9, 0, dt, start + window,
+              [&](const State& st) { w.push_back(m.crank().getOneU(st, 0)); });
+    const std::array<double, 3> flex = stats(w);
+    const double dmean = std::abs(flex[0] - rigid[0]) / rigid[0], drange = std::abs(flex[1] - rigid[1]) / rigid[1];
+    std::printf("E x %g: settled speed %.6g (rigid %.6g), fluctuation %.5g (rigid %.5g) rad/s: %.3g, %.3g\n", factor,
+                flex[0], rigid[0], flex[1], rigid[1], dmean, drange);
+    if (factor > 1) {
+      EXPECT_LT(dmean, previous_mean / 5) << factor;
+      EXPECT_LT(drange, previous_range / 5) << factor;
+    }
+    previous_mean = dmean;
+    previous_range = drange;
+  }
+  EXPECT_LT(previous_mean, 3e-5);
+  EXPECT_LT(previous_range, 1.5e-4);
 }
 
 TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
