@@ -43,7 +43,7 @@ flexcrank_library(simbody
   SOURCES src/simbody/slider_crank_system.cpp src/simbody/node_body_slider_crank.cpp
           src/simbody/corotational_beam.cpp src/simbody/corotational_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
           src/simbody/time_domain.cpp
-  PUBLIC flexcrank::hb SimTKsimbody SimTKmath SimTKcommon)
+  PUBLIC flexcrank::hb flexcrank::model SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Debian's Simbody is built without NDEBUG and SimTKcommon's layout depends
 # on it: every consumer that includes these headers must not define it. The

@@ -171,6 +171,15 @@ hb::TargetChoice apply_target_error(const std::string& text, const std::vector<s
   return c;
 }
 
+// The options --target-error chooses for hb and sweep that were given.
+std::vector<std::string> hb_choices_given(const CommonOptions& o, const HbOptions& h) {
+  std::vector<std::string> given;
+  if (!o.elements.empty()) given.push_back("--elements");
+  if (!h.harmonics.empty()) given.push_back("--harmonics");
+  if (!o.modes.empty()) given.push_back("--modes");
+  return given;
+}
+
 Json target_json(double tolerance, const hb::TargetChoice& t) {
   return Json{{"requested", tolerance},
               {"elements", t.elements},
@@ -199,11 +208,7 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   hb::TargetChoice target;
   double tolerance = 0;
   if (!h.target_error.empty()) {
-    std::vector<std::string> given;
-    if (!o.elements.empty()) given.push_back("--elements");
-    if (!h.harmonics.empty()) given.push_back("--harmonics");
-    if (!o.modes.empty()) given.push_back("--modes");
-    target = apply_target_error(h.target_error, given, spec, so.kinematics, {spec.Omega}, {}, {});
+    target = apply_target_error(h.target_error, hb_choices_given(o, h), spec, so.kinematics, {spec.Omega}, {}, {});
     tolerance = parse_double("--target-error", h.target_error);
     so.harmonics = target.harmonics;
   }
@@ -390,11 +395,7 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   if (!h.target_error.empty()) {
     // One model for the whole sweep (the charts share its nodes), meeting
     // the target at the lowest, middle and highest speed of every case.
-    std::vector<std::string> given;
-    if (!o.elements.empty()) given.push_back("--elements");
-    if (!h.harmonics.empty()) given.push_back("--harmonics");
-    if (!o.modes.empty()) given.push_back("--modes");
-    const hb::TargetChoice best = apply_target_error(h.target_error, given, base, so.kinematics,
+    const hb::TargetChoice best = apply_target_error(h.target_error, hb_choices_given(o, h), base, so.kinematics,
                                                      {grid.w0, std::sqrt(grid.w0 * grid.w1), grid.w1}, lambdas, bcs);
     base.elements = best.elements;
     base.modes = best.modes;

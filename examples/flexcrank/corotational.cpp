@@ -21,29 +21,6 @@ struct CorotationalCliOptions {
   std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu;
 };
 
-simbody::CorotationalSliderCrankOptions options_of(const model::MechanismSpec& s) {
-  simbody::CorotationalSliderCrankOptions o;
-  o.r = s.r;
-  o.L = s.L;
-  o.elements = s.elements;
-  o.rayleigh_beta = s.beta;
-  o.Omega = s.Omega;
-  o.torque_driven = s.motor.on;
-  o.flywheel_inertia = s.motor.flywheel_inertia;
-  o.stall_torque = s.motor.stall_torque;
-  o.free_speed = s.motor.free_speed;
-  o.slider_mass = s.slider_mass;
-  for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
-    o.gas_theta.push_back(s.piston.gas_theta_deg[i] * M_PI / 180);
-    o.gas_force.push_back(s.piston.gas_force[i]);
-  }
-  o.friction = s.piston.friction;
-  o.friction_speed = s.piston.friction_speed;
-  o.gravity = s.gravity;
-  o.g = s.g;
-  return o;
-}
-
 void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) {
   model::MechanismSpec spec = load_with_overrides(co, true);
   if (spec.bc != fe::BoundaryCondition::slider) {
@@ -81,7 +58,7 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   }
 
   const fe::BeamSection section = model::make_section(spec);
-  const simbody::CorotationalSliderCrank m(section, options_of(spec));
+  const simbody::CorotationalSliderCrank m(section, simbody::corotational_options(spec));
   const SimTK::MultibodySystem& sys = m.system();
   SimTK::CPodesIntegrator integ(sys, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   integ.setAccuracy(accuracy);
@@ -169,12 +146,7 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
     if (x.peak_stress > peak) {
       peak = x.peak_stress;
       peak_theta = x.theta;
-      for (size_t e = 0; e < x.resultants.size(); ++e) {
-        const auto& r = x.resultants[e];
-        const double se = std::abs(r.N) / section.A() +
-                          std::max(std::abs(r.M_a), std::abs(r.M_b)) * std::sqrt(3 * section.I() / section.A()) / section.I();
-        if (se >= x.peak_stress * (1 - 1e-12)) peak_element = static_cast<int>(e) + 1;
-      }
+      peak_element = x.peak_element;
     }
   }
   const double theta_deg = std::fmod(peak_theta, 2 * M_PI) * 180 / M_PI;

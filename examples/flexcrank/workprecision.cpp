@@ -94,23 +94,45 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     }
   }
 
-  // Simbody: CPodes over accuracies, both representations; shooting.
+  // Simbody: CPodes over accuracies (both representations, and the reduced
+  // model below), each run's error against `ref`.
   const int H = 24;
-  for (const mechanism::PeriodicModel* m : {&mc, &ml}) {
-    const bool lumped = m == &ml;
+  auto cpodes_rows = [&](const mechanism::PeriodicModel& m, const std::string& method, const std::string& tag,
+                         const hb::PeriodicSolution& ref) {
     for (int e = 2; e <= 10; ++e) {
       simbody::TimeDomainOptions to;
       to.accuracy = std::pow(10.0, -e);
       to.harmonics = H;
       to.samples = 4 * H;
       to.max_cpu_s = std::max(cap, 30.0);  // CPodes is the method that works: let it finish
-      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(*m, Omega, to);
-      Row row{lumped ? "cpodes node-body" : "cpodes consistent", "accuracy=1e-" + std::to_string(e), r.cpu_s};
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, Omega, to);
+      Row row{method, "accuracy=1e-" + std::to_string(e) + tag, r.cpu_s};
       row.status = simbody::to_string(r.status);
-      if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, lumped ? ref_l : ref_c);
+      if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref);
       rows.push_back(row);
     }
-  }
+  };
+  // Explicit integrators: each once, under the cap (they cannot finish);
+  // rows "<prefix> (capped)", or "<prefix> NAME" should one finish.
+  auto explicit_rows = [&](const mechanism::PeriodicModel& m, const std::string& prefix, const std::string& tag) {
+    for (const char* name : simbody::kIntegrators) {
+      if (std::string(name) == "cpodes") continue;
+      simbody::TimeDomainOptions to;
+      to.integrator = name;
+      to.accuracy = 1e-4;
+      to.max_cpu_s = cap;
+      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, Omega, to);
+      Row row{prefix + " (capped)", name + tag, r.cpu_s};
+      row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
+      if (r.status == simbody::TimeDomainResult::Status::ok) {
+        row.error = harmonic_error(r.steady, ref_c);
+        row.method = prefix + " " + name;
+      }
+      rows.push_back(row);
+    }
+  };
+  cpodes_rows(mc, "cpodes consistent", "", ref_c);
+  cpodes_rows(ml, "cpodes node-body", "", ref_l);
   for (int e : {6, 8, 10}) {
     simbody::TimeDomainOptions to;
     to.steady = simbody::SteadyMethod::shooting;
@@ -125,26 +147,8 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref_c);
     rows.push_back(row);
   }
-  // Explicit integrators: each once, under the cap (they cannot finish).
   const double h_limit = mc.explicit_euler_step_limit(0, Omega, Kinematics::exact);
-  std::string capped;
-  for (const char* name : simbody::kIntegrators) {
-    if (std::string(name) == "cpodes") continue;
-    simbody::TimeDomainOptions to;
-    to.integrator = name;
-    to.accuracy = 1e-4;
-    to.max_cpu_s = cap;
-    const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mc, Omega, to);
-    Row row{"explicit (capped)", name, r.cpu_s};
-    row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
-    if (r.status == simbody::TimeDomainResult::Status::ok) {
-      row.error = harmonic_error(r.steady, ref_c);
-      row.method = std::string("explicit ") + name;
-    }
-    rows.push_back(row);
-    if (!capped.empty()) capped += ", ";
-    capped += name;
-  }
+  explicit_rows(mc, "explicit", "");
 
   // Modal reduction (docs/model.md "Modal reduction") on this mesh, against
   // the same reference: hb exact H = 16 over the kept modes; CPodes and the
@@ -168,33 +172,8 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     const mechanism::PeriodicModel mm = model::make_periodic_model(s);
     h_modal = mm.explicit_euler_step_limit(0, Omega, Kinematics::exact);
     const std::string tag = " (" + std::to_string(modal_k) + " modes)";
-    for (int e = 2; e <= 10; ++e) {
-      simbody::TimeDomainOptions to;
-      to.accuracy = std::pow(10.0, -e);
-      to.harmonics = H;
-      to.samples = 4 * H;
-      to.max_cpu_s = std::max(cap, 30.0);
-      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mm, Omega, to);
-      Row row{"cpodes modal", "accuracy=1e-" + std::to_string(e) + tag, r.cpu_s};
-      row.status = simbody::to_string(r.status);
-      if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref_c);
-      rows.push_back(row);
-    }
-    for (const char* name : simbody::kIntegrators) {
-      if (std::string(name) == "cpodes") continue;
-      simbody::TimeDomainOptions to;
-      to.integrator = name;
-      to.accuracy = 1e-4;
-      to.max_cpu_s = cap;
-      const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mm, Omega, to);
-      Row row{"explicit modal (capped)", name + tag, r.cpu_s};
-      row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
-      if (r.status == simbody::TimeDomainResult::Status::ok) {
-        row.error = harmonic_error(r.steady, ref_c);
-        row.method = std::string("explicit modal ") + name;
-      }
-      rows.push_back(row);
-    }
+    cpodes_rows(mm, "cpodes modal", tag, ref_c);
+    explicit_rows(mm, "explicit modal", tag);
   }
 
   // Element count: psi_1 against the Richardson extrapolation of n = 16, 32, 64.

@@ -23,16 +23,6 @@ model::MechanismSpec seed() {
   return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
 }
 
-CorotationalSliderCrankOptions options_of(const model::MechanismSpec& s) {
-  CorotationalSliderCrankOptions o;
-  o.r = s.r;
-  o.L = s.L;
-  o.elements = s.elements;
-  o.rayleigh_beta = s.beta;
-  o.Omega = s.Omega;
-  return o;
-}
-
 // CPodes from the system's initial state, calling visit at t_i = t0 + i dt.
 void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0, double dt, int samples,
                const std::function<void(const State&)>& visit) {
@@ -87,7 +77,7 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
   s.mass = fe::MassModel::lumped;
   s.alpha = 0;
   s.geometric_stiffness = true;
-  const CorotationalSliderCrank corot(model::make_section(s), options_of(s));
+  const CorotationalSliderCrank corot(model::make_section(s), corotational_options(s));
   const mechanism::PeriodicModel pm = model::make_periodic_model(s);
   const NodeBodySliderCrank prescribed(pm, s.Omega);
   const double T = 2 * Pi / s.Omega, l = s.L / n;
@@ -166,7 +156,7 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
 // A torque-driven crank with a flywheel, a slider mass, a gas force table,
 // Coulomb friction and gravity.
 CorotationalSliderCrankOptions loaded(const model::MechanismSpec& s) {
-  CorotationalSliderCrankOptions o = options_of(s);
+  CorotationalSliderCrankOptions o = corotational_options(s);
   o.torque_driven = true;
   o.flywheel_inertia = 0.05;  // kg m^2: ~250 J at 100 rad/s against the rod's ~4 J
   o.stall_torque = 20;
@@ -334,17 +324,8 @@ TEST(CorotationalSliderCrank, SteadySpeedFluctuationApproachesTheRigidMechanism)
   // for E x 1 -> 10; E x 100 gives 1.6e-6 and 1.4e-5, the range then near
   // the integrators' floor, and is not run: 17 s more).
   model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
-  CorotationalSliderCrankOptions o = options_of(s);
-  o.torque_driven = true;
-  o.flywheel_inertia = s.motor.flywheel_inertia;
-  o.stall_torque = s.motor.stall_torque;
-  o.free_speed = s.motor.free_speed;
-  o.slider_mass = s.slider_mass;
-  for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
-    o.gas_theta.push_back(s.piston.gas_theta_deg[i] * Pi / 180);
-    o.gas_force.push_back(s.piston.gas_force[i]);
-  }
-  o.gravity = s.gravity;
+  CorotationalSliderCrankOptions o = corotational_options(s);
+  o.friction = 0;
   const double T = 2 * Pi / s.Omega, dt = T / 100;
   const int window = 200, start = 2800;  // samples: the last two of 30 nominal periods
   auto stats = [&](const std::vector<double>& w) {
@@ -394,7 +375,7 @@ TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
     model::MechanismSpec s = seed();
     s.elements = n;
     s.mass = fe::MassModel::lumped;
-    CorotationalSliderCrankOptions o = options_of(s);
+    CorotationalSliderCrankOptions o = corotational_options(s);
     o.gravity = true;
     const CorotationalSliderCrank m(model::make_section(s), o);
     const mechanism::PeriodicModel pm = model::make_periodic_model(s);

@@ -357,7 +357,7 @@ HbResult HarmonicBalance::solve(double Omega) const {
     s.coefficients.row(2 * k - 1) = -2.0 * X[static_cast<size_t>(k)].imag().transpose();
     s.coefficients.row(2 * k) = 2.0 * X[static_cast<size_t>(k)].real().transpose();
   }
-  s.coefficients = model_.to_dofs(s.coefficients);  // reduced coordinates -> dofs x
+  if (model_.reduced()) s.coefficients = model_.to_dofs(s.coefficients);  // reduced coordinates -> dofs x
   if (!s.coefficients.allFinite()) result.status = HbStatus::non_finite;
   return result;
 }

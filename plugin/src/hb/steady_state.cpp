@@ -153,13 +153,13 @@ TargetChoice choose_for_target_error(const fe::BeamSection& section, const std::
   // Modal reduction: the fewest modes meeting every case's slack, if that
   // model has fewer coordinates than the full one (in every case).
   std::vector<Eigen::VectorXd> reference;
-  int full_size = 0;
+  std::vector<int> full_size;
   for (const TargetCase& tc : cases) {
     const mechanism::PeriodicModel full = model(tc, c.elements, 0);
-    full_size = std::max(full_size, full.size());
+    full_size.push_back(full.size());
     reference.push_back(psi1(full, tc.Omega));
   }
-  c.coordinates = full_size;
+  c.coordinates = *std::max_element(full_size.begin(), full_size.end());
   for (int modes = 1; modes < 3 * c.elements - 1; ++modes) {
     bool ok = true, smaller = true;
     double worst = 0;
@@ -167,7 +167,7 @@ TargetChoice choose_for_target_error(const fe::BeamSection& section, const std::
     for (size_t w = 0; w < cases.size() && ok && smaller; ++w) {
       const mechanism::PeriodicModel m = model(cases[w], c.elements, modes);
       size = std::max(size, m.size());
-      smaller = m.size() < model(cases[w], c.elements, 0).size();
+      smaller = m.size() < full_size[w];
       if (!smaller) break;
       const double err =
           (psi1(m, cases[w].Omega) - reference[w]).cwiseAbs().maxCoeff() / reference[w].cwiseAbs().maxCoeff();

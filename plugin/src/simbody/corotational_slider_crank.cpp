@@ -15,7 +15,7 @@ class PistonForce : public Force::Custom::Implementation {
  public:
   explicit PistonForce(const CorotationalSliderCrank& m) : m_(m) {}
   void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
-    const MobilizedBody& P = piston();
+    const MobilizedBody& P = m_.piston();
     const double theta = m_.crank().getOneQ(s, 0);
     const double v = P.getBodyOriginVelocity(s)[0];
     double F = -m_.gas_force(theta);
@@ -25,10 +25,6 @@ class PistonForce : public Force::Custom::Implementation {
     P.applyBodyForce(s, SpatialVec(Vec3(0), Vec3(F, 0, 0)), bodyForces);
   }
   Real calcPotentialEnergy(const State&) const override { return 0; }
-
-  const MobilizedBody& piston() const {
-    return m_.has_slider_body() ? m_.matter_.getMobilizedBody(m_.slider_) : m_.rod().node(m_.rod().nodes() - 1);
-  }
 
  private:
   const CorotationalSliderCrank& m_;
@@ -118,6 +114,29 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
   system_.realizeTopology();
 }
 
+CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& s) {
+  CorotationalSliderCrankOptions o;
+  o.r = s.r;
+  o.L = s.L;
+  o.elements = s.elements;
+  o.rayleigh_beta = s.beta;
+  o.Omega = s.Omega;
+  o.torque_driven = s.motor.on;
+  o.flywheel_inertia = s.motor.flywheel_inertia;
+  o.stall_torque = s.motor.stall_torque;
+  o.free_speed = s.motor.free_speed;
+  o.slider_mass = s.slider_mass;
+  for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
+    o.gas_theta.push_back(s.piston.gas_theta_deg[i] * Pi / 180);
+    o.gas_force.push_back(s.piston.gas_force[i]);
+  }
+  o.friction = s.piston.friction;
+  o.friction_speed = s.piston.friction_speed;
+  o.gravity = s.gravity;
+  o.g = s.g;
+  return o;
+}
+
 double CorotationalSliderCrank::gas_force(double theta) const {
   const std::vector<double>& th = o_.gas_theta;
   const std::vector<double>& F = o_.gas_force;
@@ -131,6 +150,10 @@ double CorotationalSliderCrank::gas_force(double theta) const {
   const double a = th[i], b = i + 1 < n ? th[i + 1] : th[0] + 2 * Pi;
   const double xx = x < a ? x + 2 * Pi : x;
   return F[i] + (F[(i + 1) % n] - F[i]) * (xx - a) / (b - a);
+}
+
+const MobilizedBody& CorotationalSliderCrank::piston() const {
+  return has_slider_body() ? matter_.getMobilizedBody(slider_) : rod_->node(rod_->nodes() - 1);
 }
 
 double CorotationalSliderCrank::normal_force(const State& s) const {
@@ -201,10 +224,15 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   r.normal_force = normal_force(s);
   r.resultants = rod_->resultants(s);
   r.peak_stress = 0;
+  r.peak_element = 0;
   const double c = height_ / 2;
-  for (const CorotationalBeam::Resultants& e : r.resultants) {
-    const double M = std::max(std::abs(e.M_a), std::abs(e.M_b));
-    r.peak_stress = std::max(r.peak_stress, std::abs(e.N) / section_.A() + M * c / section_.I());
+  for (size_t e = 0; e < r.resultants.size(); ++e) {
+    const CorotationalBeam::Resultants& x = r.resultants[e];
+    const double sigma = std::abs(x.N) / section_.A() + std::max(std::abs(x.M_a), std::abs(x.M_b)) * c / section_.I();
+    if (sigma > r.peak_stress) {
+      r.peak_stress = sigma;
+      r.peak_element = static_cast<int>(e) + 1;
+    }
   }
   return r;
 }
@@ -225,8 +253,7 @@ CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) 
   } else {
     p.drive = prescribed_torque(s) * w;
   }
-  const MobilizedBody& P = has_slider_body() ? matter_.getMobilizedBody(slider_) : rod_->node(rod_->nodes() - 1);
-  const double v = P.getBodyOriginVelocity(s)[0];
+  const double v = piston().getBodyOriginVelocity(s)[0];
   p.gas = -gas_force(crank().getOneQ(s, 0)) * v;
   if (o_.friction > 0) p.friction = -o_.friction * std::abs(normal_force(s)) * std::tanh(v / o_.friction_speed) * v;
   p.dissipation = rod_->dissipation_rate(s);

@@ -31,6 +31,7 @@
 #include <Simbody.h>
 
 #include "flexcrank/fe/beam_section.h"
+#include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/corotational_beam.h"
 
 namespace flexcrank::simbody {
@@ -53,6 +54,12 @@ struct CorotationalSliderCrankOptions {
   bool gravity = false;
   double g = 9.80665;          ///< [m/s^2], along -Y
 };
+
+/// The options a model file's spec gives: rod, drive (prescribed speed or
+/// its motor), slider mass, piston load (angles in degrees -> rad),
+/// gravity. Its rayleigh_alpha, mass model and end condition have no
+/// counterpart here (the caller decides what to do about them).
+CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& spec);
 
 class CorotationalSliderCrank {
  public:
@@ -87,6 +94,7 @@ class CorotationalSliderCrank {
     double slider_x, slider_v;    ///< B along X [m], [m/s]
     std::vector<CorotationalBeam::Resultants> resultants;
     double peak_stress;           ///< max over the rod's element ends [Pa]
+    int peak_element;             ///< where (1-based)
   };
   /// Everything above at a state realized through Acceleration.
   Sample sample(const SimTK::State& s) const;
@@ -118,6 +126,8 @@ class CorotationalSliderCrank {
   SimTK::MobilizedBodyIndex crank_, slider_;
   std::unique_ptr<CorotationalBeam> rod_;
   double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
+  /// The body the piston load acts on: the slider, or node B without one.
+  const SimTK::MobilizedBody& piston() const;
   double height_;  ///< h = sqrt(12 I / A)
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
   friend class PistonForce;
