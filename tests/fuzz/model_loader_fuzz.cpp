@@ -2,7 +2,7 @@
 // or a one-line InputError; nothing else may escape (no crash, no other
 // exception, no sanitizer report, no hang).
 //   build: cmake -DFLEXCRANK_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 ...
-//   run:   model_loader_fuzz corpus/ -max_total_time=600 (seed: models/)
+//   run:   see tests/fuzz/README.md (CI: regressions/, then a seeded run)
 #include <cstddef>
 #include <cstdint>
 #include <string>

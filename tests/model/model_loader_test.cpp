@@ -88,6 +88,12 @@ std::string nested(int depth) {
   return s;
 }
 
+TEST(ModelLoader, PercentInACommentIsHarmless) {
+  // Comments never reach urdfdom's messages, so '%' stays allowed there.
+  const MechanismSpec s = parse_model(with("<link name=\"world\"/>", "<!-- 5% damping, %n --><link name=\"world\"/>"), "t.urdf");
+  EXPECT_EQ(s.elements, 4);
+}
+
 TEST(ModelLoader, TemplateLoadsWithDefaults) {
   const MechanismSpec s = parse_model(kTemplate, "t.urdf");
   EXPECT_EQ(s.nu, 0.3);
@@ -171,6 +177,13 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
       {"unknown child link", with("<child link=\"rod\"/>", "<child link=\"rdo\"/>"),
        "t.urdf: not a valid URDF: Failed to build tree: child link [rdo] of joint [pin] not found"},
       {"deep nesting", with("<link name=\"world\"/>", nested(2000)), "t.urdf: elements nested 2001 deep (limit 64)"},
+      // urdfdom logs some of the file's text as a printf format: '%n' crashed it (fuzzer, CI run of 1656b21).
+      {"percent in a number", with("<origin xyz=\"0.0508 0 0\"/>", "<origin xyz=\"%n%n%n\"/>"),
+       "t.urdf: line 13: <origin>: xyz='%n%n%n': '%' is refused in model files (urdfdom would read it as a printf format)"},
+      {"percent entity in a name", with("<joint name=\"pin\"", "<joint name=\"p&#37;s\""),
+       "t.urdf: line 12: <joint>: name='p%s': '%' is refused in model files (urdfdom would read it as a printf format)"},
+      {"percent in text", with("<link name=\"crank\"/>", "<link name=\"crank\">%s</link>"),
+       "t.urdf: line 4: <link>: text '%s': '%' is refused in model files (urdfdom would read it as a printf format)"},
   };
   for (const Bad& b : cases) {
     try {

@@ -197,6 +197,35 @@ class Loader {
     return all[0];
   }
 
+  // urdfdom 3.0 hands some messages that quote the file (a malformed number,
+  // a name) to console_bridge as the printf format itself, so a '%' in an
+  // attribute value or text (after entity decoding) reaches vsnprintf as a
+  // conversion: '%n' writes through a garbage pointer (found by the fuzzer).
+  // No URDF number or name needs one; refuse it before urdfdom sees the file.
+  // Comments are safe (the parser drops them).
+  void refuse_percent(const TiXmlNode* node) const {
+    for (const TiXmlNode* c = node->FirstChild(); c; c = c->NextSibling()) {
+      if (const TiXmlElement* e = c->ToElement()) {
+        if (std::strchr(e->Value(), '%')) fail(e, "'%' in an element name is refused");
+        for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+          if (std::strchr(a->Name(), '%') || std::strchr(a->Value(), '%')) {
+            fail(e, std::string(a->Name()) + "='" + truncate(a->Value()) +
+                        "': '%' is refused in model files (urdfdom would read it as a printf format)");
+          }
+        }
+        refuse_percent(e);
+      } else if (const TiXmlText* t = c->ToText()) {
+        if (std::strchr(t->Value(), '%')) {
+          const TiXmlElement* parent = node->ToElement();
+          const std::string what = "text '" + truncate(t->Value()) +
+                                   "': '%' is refused in model files (urdfdom would read it as a printf format)";
+          if (parent) fail(parent, what);
+          fail(what);
+        }
+      }
+    }
+  }
+
   MechanismSpec parse(const std::string& xml) {
     if (xml.size() > kMaxFileBytes) {
       fail("file too large: " + std::to_string(xml.size()) + " bytes (limit " + std::to_string(kMaxFileBytes) + ")");
@@ -219,6 +248,7 @@ class Loader {
       os << "not XML: " << doc.ErrorDesc() << " at line " << doc.ErrorRow();
       fail(os.str());
     }
+    refuse_percent(&doc);
     const TiXmlElement* robot = doc.RootElement();
     if (!robot || std::strcmp(robot->Value(), "robot") != 0) {
       fail(std::string("expected a <robot> root element, got <") + (robot ? truncate(robot->Value()) : "") + ">");
