@@ -134,6 +134,11 @@ model::MechanismSpec load_with_overrides(const CommonOptions& o, bool corotation
     }
     s.modes = k;
   }
+  if (!o.quasi_static.empty()) {
+    const double w = parse_double("--quasi-static", o.quasi_static);
+    check_range("--quasi-static", model::Param::quasi_static, w);
+    s.quasi_static_above = w;
+  }
   model::validate(s, o.model + " (with options)");
   return s;
 }
@@ -209,6 +214,7 @@ Json model_json(const model::MechanismSpec& s) {
   j["second_moment_m4"] = s.I;
   j["elements"] = s.elements;
   j["modes"] = s.modes;
+  j["quasi_static_above_rad_s"] = s.quasi_static_above;
   j["rayleigh_alpha_1_s"] = s.alpha;
   j["rayleigh_beta_s"] = s.beta;
   j["slider_mass_kg"] = s.slider_mass;

@@ -28,7 +28,7 @@ class NumericalFailure : public std::runtime_error {
 /// Raw option text as given on the command line (empty: not given).
 struct CommonOptions {
   std::string model;
-  std::string elements, lambda, omega, damping, bc, mass, modes;
+  std::string elements, lambda, omega, damping, bc, mass, modes, quasi_static;
   bool json = false;
 };
 struct HbOptions {

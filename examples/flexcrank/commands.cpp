@@ -34,6 +34,8 @@ void add_common(CLI::App* c, CommonOptions& o, bool list_options) {
   c->add_option("--mass", o.mass, "consistent|lumped");
   c->add_option("--modes", o.modes,
                 "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model");
+  c->add_option("--quasi-static", o.quasi_static,
+                "with --modes: the reduced shapes above W rad/s lose their inertia (follow the damping); 0: none");
   c->add_flag("--json", o.json, "machine-readable JSON on stdout");
 }
 
@@ -146,6 +148,7 @@ hb::TargetChoice apply_target_error(const std::string& text, const std::vector<s
     throw model::InputError("option --target-error conflicts with " + list + ": it chooses them");
   }
   spec.modes = 0;
+  spec.quasi_static_above = 0;
   std::vector<hb::TargetCase> cases;
   const std::vector<double> ls = lambdas.empty() ? std::vector<double>{-1} : lambdas;  // -1: the spec's
   const std::vector<fe::BoundaryCondition> ends = bcs.empty() ? std::vector<fe::BoundaryCondition>{spec.bc} : bcs;
@@ -177,6 +180,7 @@ std::vector<std::string> hb_choices_given(const CommonOptions& o, const HbOption
   if (!o.elements.empty()) given.push_back("--elements");
   if (!h.harmonics.empty()) given.push_back("--harmonics");
   if (!o.modes.empty()) given.push_back("--modes");
+  if (!o.quasi_static.empty()) given.push_back("--quasi-static");
   return given;
 }
 
@@ -235,6 +239,7 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
             << fe::to_string(spec.bc) << " end, " << mechanism::to_string(so.kinematics)
             << " kinematics, H = " << x.harmonics << " (" << s.hb.method << ")";
   if (m.reduced()) std::cout << ", " << spec.modes << " modes (" << m.size() << " coordinates)";
+  if (m.quasi_static() > 0) std::cout << ", " << m.quasi_static() << " quasi-static";
   std::cout << "\n";
   const Eigen::VectorXd A = x.amplitude();
   const Eigen::MatrixXd Hk = x.harmonic_amplitudes();
@@ -659,7 +664,8 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     // hb would need.
     std::vector<std::string> given;
     for (const auto& [name, text] : {std::pair<const char*, const std::string&>{"--elements", o.elements},
-                                     {"--modes", o.modes}, {"--accuracy", w.accuracy},
+                                     {"--modes", o.modes}, {"--quasi-static", o.quasi_static},
+                                     {"--accuracy", w.accuracy},
                                      {"--tolerance", w.tolerance}, {"--fixed-step", w.fixed_step},
                                      {"--periods", w.periods}}) {
       if (!text.empty()) given.push_back(name);

@@ -71,6 +71,9 @@ struct WorkPrecisionOptions {
 void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   model::MechanismSpec spec = load_with_overrides(o);
   const double cap = parse_limit("--max-cpu", w.max_cpu, 1, 1e5);
+  // The explicit runs on the quasi-static model finish (~3 s each here):
+  // they get 60 s unless a cap is given.
+  const double cap_qs = w.max_cpu.empty() ? 60.0 : cap;
   ensure_output_dir("--out", w.out);
   const double Omega = spec.Omega;
   using mechanism::Kinematics;
@@ -176,6 +179,51 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
     explicit_rows(mm, "explicit modal", tag);
   }
 
+  // Quasi-static shapes (docs/model.md): on the 1-mode model, the lowest
+  // cut (between successive Ritz frequencies) that changes its answer by at
+  // most 1e-9; then rk3 and rk-merson at accuracies 1e-4 and 1e-8 (they
+  // finish: the shapes no longer set the step; the cost is the stable step's).
+  double h_qs = NAN, qs_cut = 0;
+  if (cs.alpha > 0 || cs.beta > 0) {
+    model::MechanismSpec s = cs;
+    s.modes = 1;
+    s.quasi_static_above = 0;
+    const mechanism::PeriodicModel m1 = model::make_periodic_model(s);
+    const hb::PeriodicSolution a1 = hb_solve(m1, Kinematics::exact, 16, Omega, cpu);
+    const Eigen::VectorXd wr = m1.natural_frequencies();
+    for (Eigen::Index i = wr.size() - 1; i >= 1; --i) {
+      model::MechanismSpec t = s;
+      t.quasi_static_above = std::sqrt(wr(i - 1) * wr(i));
+      const mechanism::PeriodicModel mq = model::make_periodic_model(t);
+      if (mq.quasi_static() == 0) continue;
+      if (harmonic_error(hb_solve(mq, Kinematics::exact, 16, Omega, cpu), a1) > 1e-9) break;
+      qs_cut = t.quasi_static_above;
+    }
+    if (qs_cut > 0) {
+      s.quasi_static_above = qs_cut;
+      const mechanism::PeriodicModel mq = model::make_periodic_model(s);
+      h_qs = mq.explicit_euler_step_limit(0, Omega, Kinematics::exact);
+      const std::string tag = " (1 mode + " + std::to_string(mq.quasi_static()) + " quasi-static)";
+      rows.push_back({"hb quasi-static", "H=16" + tag, cpu,
+                      harmonic_error(hb_solve(mq, Kinematics::exact, 16, Omega, cpu), ref_c)});
+      for (const char* name : {"rk3", "rk-merson"}) {
+        for (int e : {4, 8}) {
+          simbody::TimeDomainOptions to;
+          to.integrator = name;
+          to.accuracy = std::pow(10.0, -e);
+          to.harmonics = H;
+          to.samples = 4 * H;
+          to.max_cpu_s = cap_qs;
+          const simbody::TimeDomainResult r = simbody::time_domain_steady_state(mq, Omega, to);
+          Row row{std::string("quasi-static ") + name, "accuracy=1e-" + std::to_string(e) + tag, r.cpu_s};
+          row.status = std::string(simbody::to_string(r.status)) + " at t=" + sci(r.time_reached) + " s";
+          if (r.status == simbody::TimeDomainResult::Status::ok) row.error = harmonic_error(r.steady, ref_c);
+          rows.push_back(row);
+        }
+      }
+    }
+  }
+
   // Element count: psi_1 against the Richardson extrapolation of n = 16, 32, 64.
   std::vector<std::pair<int, hb::PeriodicSolution>> meshes;
   std::vector<double> mesh_cpu;
@@ -233,7 +281,7 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
         << fe::to_string(spec.bc) << " end, n = " << spec.elements;
   foot << "reference hb exact H = 32; n: psi_1 vs Richardson(16,32,64), order " << std::setprecision(3) << order
        << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s; modal ~"
-       << sci(h_modal) << " s)";
+       << sci(h_modal) << " s; quasi-static above " << sci(qs_cut) << " rad/s ~" << sci(h_qs) << " s)";
   write_file_atomic(w.out + "/workprecision.csv", csv.str());
   write_file_atomic(w.out + "/workprecision.svg", svg_chart(title.str(), {fd, td}, 2, foot.str()));
 
@@ -343,7 +391,8 @@ void register_workprecision(CLI::App& app) {
   CLI::App* c = app.add_subcommand("workprecision", "CPU time against steady-state error, one curve per method");
   add_common(c, *o, false);
   c->add_option("--out", w->out, "directory for workprecision.csv and workprecision.svg")->required();
-  c->add_option("--max-cpu", w->max_cpu, "CPU cap [s] per explicit-integrator run (default 1)");
+  c->add_option("--max-cpu", w->max_cpu,
+                "CPU cap [s] per explicit-integrator run (default 1; 60 on the quasi-static model)");
   c->callback([o, w] { run_workprecision(*o, *w); });
 }
 

@@ -105,6 +105,23 @@ TEST(Cli, ModesAscending) {
   for (size_t i = 1; i < f.size(); ++i) EXPECT_GE(f[i].get<double>(), f[i - 1].get<double>());
 }
 
+TEST(Cli, HbWithQuasiStaticShapes) {
+  // --quasi-static W on a reduced model: reported in the model, and the
+  // answer within 1e-8 of the same reduced model's (tests/hb: 3e-10 on 16
+  // elements) while it is not the same computation (the text says so).
+  const Outcome a = run("hb " + kModel + " --json --elements 16 --modes 1");
+  const Outcome b = run("hb " + kModel + " --json --elements 16 --modes 1 --quasi-static 2.5e4");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["model"]["quasi_static_above_rad_s"], 25000.0);
+  EXPECT_EQ(ja["model"]["quasi_static_above_rad_s"], 0.0);
+  const double pa = ja["amplitude"]["psi_1"].get<double>(), pb = jb["amplitude"]["psi_1"].get<double>();
+  EXPECT_NEAR(pb, pa, 1e-8 * pa);
+  const Outcome t = run("hb " + kModel + " --elements 16 --modes 1 --quasi-static 2.5e4");
+  EXPECT_NE(t.out.find("1 modes (8 coordinates), 3 quasi-static"), std::string::npos) << t.out;
+}
+
 TEST(Cli, UnstableSteadyStateIsPrintedWithAWarning) {
   const Outcome r = run("hb " + kLight + " --geometric-stiffness on --omega 1000 --json");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -200,6 +217,17 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"corotational " + M + " --periods 4 --tolerance 1e-6",
        "flexcrank: options --periods and --tolerance/--max-periods conflict: give a count or a tolerance"},
       {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
+      {"hb " + M + " --quasi-static 3e4",
+       "flexcrank: " + M + " (with options): quasi_static_above: needs modal reduction (modes > 0), got 30000 with modes 0"},
+      {"simulate " + M + " --modes 1 --quasi-static -1",
+       "flexcrank: option --quasi-static: expected 0 (none) or in (0, 1e9] rad/s, got -1"},
+      {"hb " + M + " --modes 1 --quasi-static 3e4 --damping 0,0",
+       "flexcrank: " + M + " (with options): quasi_static_above: needs Rayleigh damping (the shapes follow it), got "
+       "30000 with rayleigh_alpha = rayleigh_beta = 0"},
+      {"hb " + M + " --modes 1 --quasi-static 3e4 --target-error 1e-6",
+       "flexcrank: option --target-error conflicts with --modes and --quasi-static: it chooses them"},
+      {"simulate " + M + " --modes 1 --quasi-static 3e4 --target-error 1e-6",
+       "flexcrank: option --target-error conflicts with --modes and --quasi-static: it chooses them"},
       {"hb " + M + " --elements four", "flexcrank: option --elements: expected an integer, got 'four'"},
       {"hb " + M + " --omega -5", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got -5"},
       {"hb " + M + " --omega nan", "flexcrank: option --omega: expected a finite number, got 'nan'"},
@@ -436,6 +464,10 @@ TEST(Cli, WorkPrecisionChartsEveryMethod) {
   EXPECT_GT(m1, 10 * m4);
   EXPECT_LT(std::stod(field("cpodes modal,accuracy=1e-10 ", 3)), 1e-7);
   EXPECT_EQ(field("explicit modal (capped),rk-merson ", 4).rfind("cpu-limit", 0), 0u);
+  // Quasi-static shapes on the 1-mode model: the answer of the reduction
+  // (2e-6 on 4 elements); the explicit runs are there, here under the cap.
+  EXPECT_LT(std::stod(field("hb quasi-static,H=16 ", 3)), 1e-5);
+  EXPECT_NE(csv.find("quasi-static rk3,accuracy=1e-4 "), std::string::npos);
   EXPECT_EQ(slurp(dir + "/workprecision.svg").rfind("<svg", 0), 0u);
   EXPECT_NE(r.out.find("for 1e-08: hb exact"), std::string::npos) << r.out;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "flexcrank/hb/harmonic_balance.h"
+#include "flexcrank/hb/radau.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/model_loader.h"
 
@@ -132,6 +133,74 @@ TEST_P(ModalReduction, FloquetMultiplierOfTheLightlyDampedRod) {
   EXPECT_NEAR(red.floquet.max_multiplier, full.floquet.max_multiplier, 1e-4 * full.floquet.max_multiplier);
 }
 
+// Quasi-static shapes (docs/model.md "Quasi-static shapes"): 16 elements,
+// 1 mode, the interior Ritz vectors above 2.5e4 rad/s lose their inertia
+// (slider end: 3 of 7, at 9.9e4, 2.1e5, 2.6e5 rad/s; pinned: 2 of 5).
+mechanism::PeriodicModel quasi_static(fe::BoundaryCondition bc, double cut) {
+  model::MechanismSpec s = seed(bc, 16, 1);
+  s.quasi_static_above = cut;
+  return model::make_periodic_model(s);
+}
+
+TEST_P(ModalReduction, QuasiStaticShapesKeepTheReducedAnswer) {
+  // What is dropped is the shapes' inertia, (k Omega / w)^2 <= (12 x 100 /
+  // 9.9e4)^2 = 1.5e-4 of their own response, itself a small part of the
+  // answer (the statics' correction to the 1-mode model is ~3e-6): measured
+  // 3e-10. Bound 1e-8, 300 times below the 1-mode reduction's own error.
+  const mechanism::PeriodicModel r = model::make_periodic_model(seed(GetParam(), 16, 1));
+  const mechanism::PeriodicModel q = quasi_static(GetParam(), 2.5e4);
+  ASSERT_EQ(q.size(), r.size());
+  EXPECT_EQ(q.quasi_static(), GetParam() == fe::BoundaryCondition::slider ? 3 : 2);
+  const int n = q.size(), ns = q.quasi_static();
+  // The shapes have u_B = 0 and no mass rows or columns.
+  if (GetParam() == fe::BoundaryCondition::slider) {
+    EXPECT_EQ(q.basis().row(q.dofs().tip_u).tail(ns).cwiseAbs().maxCoeff(), 0.0);
+  }
+  for (const mechanism::MatrixTerm& t : q.mass_terms()) {
+    EXPECT_EQ(t.B.bottomRows(ns).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(t.B.rightCols(ns).cwiseAbs().maxCoeff(), 0.0);
+  }
+  const Eigen::MatrixXd a = solve(q, 100, 16).harmonic_amplitudes(), b = solve(r, 100, 16).harmonic_amplitudes();
+  const double d = (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+  std::printf("%s: %d of %d coordinates quasi-static, change %.3g\n", fe::to_string(GetParam()), ns, n, d);
+  EXPECT_LT(d, 1e-8);
+}
+
+TEST_P(ModalReduction, QuasiStaticModelIntegratesToItsHarmonicBalance) {
+  // The singular mass matrix in the time domain: Radau IIA (stiffly
+  // accurate, so index-1 safe) on the same equations gives hb's steady
+  // state to the integrator's error (2000 steps per period: ~1e-14).
+  const mechanism::PeriodicModel q = quasi_static(GetParam(), 2.5e4);
+  const PeriodicSolution h = solve(q, 100, 12);
+  const mechanism::PeriodicModelAtSpeed sys(q, 100, Kinematics::exact);
+  PeriodicSolution t = time_domain_steady_state(sys, 2000, 12, {});
+  t.coefficients = q.to_dofs(t.coefficients);
+  const double d = harmonic_error(t, h);
+  std::printf("%s: Radau against hb %.3g\n", fe::to_string(GetParam()), d);
+  EXPECT_LT(d, 1e-11);
+}
+
+TEST_P(ModalReduction, QuasiStaticShapesLiftTheExplicitStepLimit) {
+  // The shapes relax at the damping's rate (~1/beta) instead of beta w^2:
+  // the explicit Euler limit grows from 1.5e-8 s (the stiffest statics,
+  // 2.6e5 rad/s) to what the kept shapes allow. Slider end: the constraint
+  // mode (3.2e4 rad/s, u_B != 0, never quasi-static) sets 8.1e-7 s, the
+  // overdamped 2 / (beta w^2) = 9.8e-7 s less its coupling (its frequency
+  // with the shapes held, 3.5e4 rad/s); pinned: the kept Ritz vectors, below
+  // the cut (2.3e-5 s).
+  const mechanism::PeriodicModel r = model::make_periodic_model(seed(GetParam(), 16, 1));
+  const mechanism::PeriodicModel q = quasi_static(GetParam(), 2.5e4);
+  const double hr = r.explicit_euler_step_limit(0, 100, Kinematics::exact);
+  const double hq = q.explicit_euler_step_limit(0, 100, Kinematics::exact);
+  const double wmax = q.natural_frequencies().maxCoeff();
+  std::printf("%s: explicit Euler limit %.3g s -> %.3g s (x %.0f); largest kept frequency %.4g rad/s\n",
+              fe::to_string(GetParam()), hr, hq, hq / hr, wmax);
+  EXPECT_GT(hq, 30 * hr);
+  EXPECT_LT(wmax, GetParam() == fe::BoundaryCondition::slider ? 4e4 : 2.5e4);
+  // The frozen eigenvalues of the (x_d, x_d', x_s) system: as many as states.
+  EXPECT_EQ(q.frozen_eigenvalues(0, 100, Kinematics::exact).size(), 2 * q.size() - q.quasi_static());
+}
+
 INSTANTIATE_TEST_SUITE_P(BothEnds, ModalReduction,
                          ::testing::Values(fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned),
                          [](const auto& p) { return std::string(fe::to_string(p.param)); });
@@ -141,6 +210,18 @@ TEST(ModalReductionInput, RejectsMoreModesThanTheMeshHas) {
   EXPECT_THROW(model::make_periodic_model(s), std::invalid_argument);
   s.modes = 5;
   EXPECT_NO_THROW(model::make_periodic_model(s));
+}
+
+TEST(ModalReductionInput, QuasiStaticShapesNeedReductionAndDamping) {
+  const mechanism::PeriodicModel r = model::make_periodic_model(seed(fe::BoundaryCondition::slider, 4, 1));
+  mechanism::PeriodicModelOptions o = r.options();
+  o.quasi_static_above = 3e4;
+  EXPECT_NO_THROW(mechanism::PeriodicModel(r.mesh(), r.kinematics(), o));
+  o.modes = 0;
+  EXPECT_THROW(mechanism::PeriodicModel(r.mesh(), r.kinematics(), o), std::invalid_argument);
+  o.modes = 1;
+  o.rayleigh_alpha = o.rayleigh_beta = 0;
+  EXPECT_THROW(mechanism::PeriodicModel(r.mesh(), r.kinematics(), o), std::invalid_argument);
 }
 
 }  // namespace

@@ -154,6 +154,30 @@ TEST_P(SteadyState, ModalMatchesHarmonicBalanceOfTheReducedModel) {
   }
 }
 
+TEST_P(SteadyState, QuasiStaticMatchesHarmonicBalanceOfTheSameModel) {
+  // The quasi-static shapes (docs/model.md) as z states of the carriers'
+  // force: Simbody (CPodes) against hb of the same quasi-static model, to
+  // the same 1e-7 as the reduced model above. Consistent and lumped mass.
+  for (fe::MassModel mass : {fe::MassModel::consistent, fe::MassModel::lumped}) {
+    model::MechanismSpec s = seed(mass, GetParam(), 0.5);
+    s.elements = 16;
+    s.modes = 1;
+    s.quasi_static_above = 2.5e4;
+    const mechanism::PeriodicModel m = model::make_periodic_model(s);
+    ASSERT_GT(m.quasi_static(), 0);
+    const std::unique_ptr<SliderCrankSystem> sys = make_slider_crank_system(m, 100);
+    EXPECT_STREQ(sys->representation(),
+                 "modal (Craig-Bampton, mass-orthonormal carriers, quasi-static shapes as z states)");
+    const int H = 24;
+    const Eigen::MatrixXd ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
+    const Simulation run = simulate(*sys, m, 3, H, 1e-10);
+    const double err = (run.steady.harmonic_amplitudes() - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
+    std::printf("quasi-static %s, %s: %d of %d coordinates; Simbody vs hb %.3g, %d CPodes steps\n",
+                fe::to_string(mass), fe::to_string(GetParam()), m.quasi_static(), m.size(), err, run.steps);
+    EXPECT_LT(err, 1e-7);
+  }
+}
+
 TEST(NodeBodySimbody, RigidLimitFollowsTheRigidSliderCrank) {
   // A very stiff rod (E = 1e15 Pa, 5000 times steel): B's position in
   // Ground, as Simbody computes it from its bodies, is the rigid slider

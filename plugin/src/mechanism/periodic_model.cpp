@@ -163,26 +163,26 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
   using F = std::vector<int>;
   // Adds c * T^T X T = c * (X00 + tau (X0E + XE0) + tau^2 XEE) to a term list.
   auto add_sandwich = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power,
-                          const Eigen::MatrixXd& X) {
+                          const Eigen::MatrixXd& X, bool inertia = false) {
     const Reduced r = reduce(X, dofs_);
-    list.push_back({{prefactor, factors, power}, r.X00});
+    list.push_back({{prefactor, factors, power}, r.X00, inertia});
     if (!slider) return;
     F f1 = factors;
     f1.push_back(kTau);
-    list.push_back({{prefactor, f1, power}, r.X0E + r.XE0});
+    list.push_back({{prefactor, f1, power}, r.X0E + r.XE0, inertia});
     F f2 = f1;
     f2.push_back(kTau);
-    list.push_back({{prefactor, f2, power}, r.XEE});
+    list.push_back({{prefactor, f2, power}, r.XEE, inertia});
   };
   // Adds c * T^T X E' = c * (X0E + tau XEE) (terms of Tdot and Tddot).
   auto add_right = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power,
-                       const Eigen::MatrixXd& X) {
+                       const Eigen::MatrixXd& X, bool inertia = false) {
     if (!slider) return;
     const Reduced r = reduce(X, dofs_);
-    list.push_back({{prefactor, factors, power}, r.X0E});
+    list.push_back({{prefactor, factors, power}, r.X0E, inertia});
     F f1 = factors;
     f1.push_back(kTau);
-    list.push_back({{prefactor, f1, power}, r.XEE});
+    list.push_back({{prefactor, f1, power}, r.XEE, inertia});
   };
 
   // Full-space equation (docs/model.md):
@@ -193,15 +193,16 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
   //   K_r = T^T (M Tddot + (2 phi_t S + Cd) Tdot + (K + K_G - phi_t^2 Mt + phi_tt S) T)
   //   F_r = T^T F.
   // Tdot = Omega tau1 E', Tddot = Omega^2 tau2 E', phi_t = Omega phi1, ...
-  add_sandwich(mass_, 1, {}, 0, rod_.M);
+  // (inertia: the terms of M q'' = M (T x'' + 2 Tdot x' + Tddot x).)
+  add_sandwich(mass_, 1, {}, 0, rod_.M, true);
 
   add_sandwich(damping_, 1, {}, 0, Cd_);
-  add_right(damping_, 2, {kTau1}, 1, rod_.M);
+  add_right(damping_, 2, {kTau1}, 1, rod_.M, true);
   add_sandwich(damping_, 2, {kPhi1}, 1, rod_.S);
 
   add_sandwich(stiffness_, 1, {}, 0, rod_.K);
   add_right(stiffness_, 1, {kTau1}, 1, Cd_);
-  add_right(stiffness_, 1, {kTau2}, 2, rod_.M);
+  add_right(stiffness_, 1, {kTau2}, 2, rod_.M, true);
   add_right(stiffness_, 2, {kPhi1, kTau1}, 2, rod_.S);
   add_sandwich(stiffness_, -1, {kPhi1, kPhi1}, 2, rod_.Mt);
   add_sandwich(stiffness_, 1, {kPhi2}, 2, rod_.S);
@@ -245,11 +246,54 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
       }
     }
     basis_ = craig_bampton(at_rest(mass_, size_), at_rest(stiffness_, size_), loads, dofs_.tip_u, options.modes);
-    for (auto* list : {&mass_, &damping_, &stiffness_}) {
-      for (MatrixTerm& t : *list) t.B = basis_.transpose() * t.B * basis_;
-    }
-    for (VectorTerm& t : force_) t.b = basis_.transpose() * t.b;
+    project(basis_);
     size_ = static_cast<int>(basis_.cols());
+    if (options.quasi_static_above > 0) make_quasi_static(options.quasi_static_above);
+  } else if (options.quasi_static_above != 0) {
+    throw std::invalid_argument("periodic model: quasi-static shapes need modal reduction (modes > 0)");
+  }
+}
+
+void PeriodicModel::project(const Eigen::MatrixXd& T) {
+  for (auto* list : {&mass_, &damping_, &stiffness_}) {
+    for (MatrixTerm& t : *list) t.B = T.transpose() * t.B * T;
+  }
+  for (VectorTerm& t : force_) t.b = T.transpose() * t.b;
+}
+
+// docs/model.md "Quasi-static shapes": the interior coordinates (u_B = 0:
+// all but the slider-end constraint mode, the last one) are rotated into
+// their Ritz vectors at rest; those above the cut go last and lose their
+// inertia. They have u_B = 0, hence v_B = 0 and T(t) x_s = T0 x_s: the rows
+// the Simbody force integrates as z states are exactly these.
+void PeriodicModel::make_quasi_static(double cut) {
+  if (!(std::isfinite(cut) && cut > 0)) {
+    throw std::invalid_argument("periodic model: quasi_static_above must be finite and > 0");
+  }
+  if (!(options_.rayleigh_alpha > 0 || options_.rayleigh_beta > 0)) {
+    throw std::invalid_argument("periodic model: quasi-static shapes need Rayleigh damping (alpha or beta > 0)");
+  }
+  const bool slider = dofs_.tip_u >= 0;
+  const int n = size_, ni = slider ? n - 1 : n;
+  const Eigen::MatrixXd M0 = at_rest(mass_, n), K0 = at_rest(stiffness_, n);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K0.topLeftCorner(ni, ni), M0.topLeftCorner(ni, ni));
+  if (es.info() != Eigen::Success) throw std::runtime_error("quasi-static shapes: Ritz eigenproblem failed");
+  int dynamic = 0;
+  while (dynamic < ni && std::sqrt(std::max(0.0, es.eigenvalues()(dynamic))) <= cut) ++dynamic;
+  quasi_static_ = ni - dynamic;
+  // y = R y~, y~ = (dynamic Ritz, constraint mode, quasi-static Ritz).
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
+  R.topLeftCorner(ni, dynamic) = es.eigenvectors().leftCols(dynamic);
+  if (slider) R(n - 1, dynamic) = 1;
+  R.topRightCorner(ni, quasi_static_) = es.eigenvectors().rightCols(quasi_static_);
+  project(R);
+  basis_ = basis_ * R;
+  for (auto* list : {&mass_, &damping_, &stiffness_}) {
+    for (MatrixTerm& t : *list) {
+      if (!t.inertia) continue;
+      t.B.bottomRows(quasi_static_).setZero();
+      if (list == &mass_) t.B.rightCols(quasi_static_).setZero();
+    }
   }
 }
 
@@ -323,12 +367,31 @@ Eigen::VectorXcd PeriodicModel::frozen_eigenvalues(double t, double Omega, Kinem
   Eigen::MatrixXd M, C, K;
   Eigen::VectorXd F;
   evaluate(t, Omega, k, M, C, K, F);
-  const int n = size();
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  A.topRightCorner(n, n).setIdentity();
-  A.bottomLeftCorner(n, n) = -lu.solve(K);
-  A.bottomRightCorner(n, n) = -lu.solve(C);
+  const int n = size(), ns = quasi_static_, nd = n - ns;
+  // Rows d: M_dd x_d'' + C_d. x' + K_d. x = 0; rows s (no inertia):
+  // C_s. x' + K_s. x = 0, so x_s' = -C_ss^{-1} (C_sd x_d' + K_s. x).
+  // State (x_d, x_d', x_s); without quasi-static shapes, (x, x').
+  const Eigen::PartialPivLU<Eigen::MatrixXd> cs(C.bottomRightCorner(ns, ns));
+  // x_s' = P x + Q x_d' (P: ns x n over x, Q: ns x nd).
+  const Eigen::MatrixXd P = ns ? Eigen::MatrixXd(-cs.solve(K.bottomRows(ns))) : Eigen::MatrixXd(0, n);
+  const Eigen::MatrixXd Q = ns ? Eigen::MatrixXd(-cs.solve(C.bottomLeftCorner(ns, nd))) : Eigen::MatrixXd(0, nd);
+  // M_dd x_d'' = -(K_d. + C_ds P) x - (C_dd + C_ds Q) x_d'.
+  const Eigen::PartialPivLU<Eigen::MatrixXd> md(M.topLeftCorner(nd, nd));
+  const Eigen::MatrixXd Cds = C.topRightCorner(nd, ns);
+  const Eigen::MatrixXd Kx = K.topRows(nd) + Cds * P, Cv = C.topLeftCorner(nd, nd) + Cds * Q;
+  // State z = (x_d, x_d', x_s): x = (z_d, z_s).
+  const int N = 2 * nd + ns;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);
+  A.block(0, nd, nd, nd).setIdentity();
+  const Eigen::MatrixXd Ax = -md.solve(Kx), Av = -md.solve(Cv);
+  A.block(nd, 0, nd, nd) = Ax.leftCols(nd);
+  A.block(nd, 2 * nd, nd, ns) = Ax.rightCols(ns);
+  A.block(nd, nd, nd, nd) = Av;
+  if (ns) {
+    A.block(2 * nd, 0, ns, nd) = P.leftCols(nd);
+    A.block(2 * nd, 2 * nd, ns, ns) = P.rightCols(ns);
+    A.block(2 * nd, nd, ns, nd) = Q;
+  }
   return A.eigenvalues();
 }
 
@@ -342,11 +405,13 @@ double PeriodicModel::explicit_euler_step_limit(double t, double Omega, Kinemati
 
 Eigen::VectorXd PeriodicModel::natural_frequencies(Eigen::MatrixXd* shapes) const {
   // At rest theta = 0 and tan(phi) = 0: only the constant terms remain.
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(at_rest(stiffness_, size_), at_rest(mass_, size_));
+  const int nd = size_ - quasi_static_;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(at_rest(stiffness_, size_).topLeftCorner(nd, nd),
+                                                               at_rest(mass_, size_).topLeftCorner(nd, nd));
   if (es.info() != Eigen::Success) {
     throw std::runtime_error("natural frequencies: generalized eigenproblem failed");
   }
-  if (shapes) *shapes = reduced() ? Eigen::MatrixXd(basis_ * es.eigenvectors()) : es.eigenvectors();
+  if (shapes) *shapes = reduced() ? Eigen::MatrixXd(basis_.leftCols(nd) * es.eigenvectors()) : es.eigenvectors();
   return es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
 }
 

@@ -59,6 +59,10 @@ std::string range_error(Param p, double v) {
       range = "an integer in 0..2999";
       ok = ok && v >= 0 && v <= 2999 && v == std::floor(v);
       break;
+    case Param::quasi_static:
+      range = "0 (none) or in (0, 1e9] rad/s";
+      ok = ok && v >= 0 && v <= 1e9;
+      break;
     case Param::Omega:
       range = "in (0, 1e6] rad/s";
       ok = ok && v > 0 && v <= 1e6;
@@ -100,6 +104,16 @@ void validate(const MechanismSpec& s, const std::string& where) {
     throw InputError(where + ": modes: expected an integer in 0.." + std::to_string(interior) + " for " +
                      std::to_string(s.elements) + " elements, got " + std::to_string(s.modes));
   }
+  const std::string qs = range_error(Param::quasi_static, s.quasi_static_above);
+  if (!qs.empty()) throw InputError(where + ": quasi_static_above: " + qs);
+  if (s.quasi_static_above > 0 && s.modes == 0) {
+    throw InputError(where + ": quasi_static_above: needs modal reduction (modes > 0), got " +
+                     format_number(s.quasi_static_above) + " with modes 0");
+  }
+  if (s.quasi_static_above > 0 && !(s.alpha > 0 || s.beta > 0)) {
+    throw InputError(where + ": quasi_static_above: needs Rayleigh damping (the shapes follow it), got " +
+                     format_number(s.quasi_static_above) + " with rayleigh_alpha = rayleigh_beta = 0");
+  }
 }
 
 fe::BeamSection make_section(const MechanismSpec& s) {
@@ -115,6 +129,7 @@ mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
   o.rayleigh_beta = s.beta;
   o.slider_mass = s.slider_mass;
   o.modes = s.modes;
+  o.quasi_static_above = s.quasi_static_above;
   return mechanism::PeriodicModel(fe::RodMesh(make_section(s), s.L, s.elements),
                                   mechanism::SliderCrankKinematics(s.r, s.L), o);
 }

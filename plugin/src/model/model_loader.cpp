@@ -301,7 +301,8 @@ class Loader {
     const std::string rod = rod_link->Attribute("name");
     only_attributes(flex, {"length", "elements", "youngs_modulus", "poisson_ratio",
                            "shear_coefficient", "density", "area", "second_moment",
-                           "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness", "mass_model", "modes"});
+                           "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness", "mass_model", "modes",
+                           "quasi_static_above"});
     s.L = checked(flex, "length", Param::L, true, 0);
     s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, 4));
     s.E = checked(flex, "youngs_modulus", Param::E, true, 0);
@@ -313,6 +314,7 @@ class Loader {
     s.alpha = checked(flex, "rayleigh_alpha", Param::alpha, false, 0);
     s.beta = checked(flex, "rayleigh_beta", Param::beta, false, 0);
     s.modes = static_cast<int>(checked(flex, "modes", Param::modes, false, 0));
+    s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, 0);
     if (const char* g = attr(flex, "geometric_stiffness")) {
       const std::string v(g);
       if (v == "true" || v == "1") s.geometric_stiffness = true;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include "internal.h"
 
@@ -12,33 +13,106 @@ namespace {
 
 using namespace SimTK;
 
-// What the force needs, projected on the carriers' coordinates p (q = B p
-// over the free dofs, B^T M B = I; rod without the slider mass).
+// What the force needs, projected on the generalized coordinates
+// g = (p, b): the carriers' p and the quasi-static shapes' b (z states),
+// q = G g over the free dofs, G = [B, T_s] (rod without the slider mass).
 struct CarrierSystem {
   Eigen::MatrixXd K, Cd, S, Mt, G[3];
   Eigen::VectorXd f_u, f_v, f_us, f_vpsi;
 };
-// B^T Q on the carriers; Q from the moving-frame equations (docs/model.md).
-class CarrierForce : public Force::Custom::Implementation {
+}  // namespace
+
+// G^T Q on the carriers; Q from the moving-frame equations (docs/model.md).
+// The quasi-static shapes (docs/model.md "Quasi-static shapes") have no
+// inertia, so their rows of G^T Q vanish: with Q0 = Q at b' = 0,
+//   (2 phi_t S_bb + Cd_bb) b' = Q0_b,  and the carriers get Q0_p - (2 phi_t S_pb + Cd_pb) b'.
+class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation {
  public:
   struct Scratch {
-    Eigen::VectorXd p, pd, Q;
+    Eigen::VectorXd g, gd, Q, bdot;
+    Eigen::MatrixXd Cbb;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    // What Q and bdot were evaluated at (realizeAcceleration reuses
+    // calcForce's evaluation of the same state).
+    double t = NAN;
+    Eigen::VectorXd at_g, at_gd;
   };
   CarrierForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
-               std::vector<MobilizedBodyIndex> carriers, CarrierSystem sys, const mechanism::PeriodicModel& model,
-               double Omega)
+               std::vector<MobilizedBodyIndex> carriers, int quasi_static, CarrierSystem sys,
+               const mechanism::PeriodicModel& model, double Omega)
       : matter_(matter),
         forces_(forces),
         carriers_(std::move(carriers)),
+        nc_(static_cast<int>(carriers_.size())),
+        ns_(quasi_static),
         s_(std::move(sys)),
         model_(model),
         Omega_(Omega),
-        scratch_(make_scratch(static_cast<int>(carriers_.size()))) {}
+        scratch_(make_scratch(nc_, ns_)) {}
 
-  void realizeTopology(State& s) const override { scratch_.allocate(forces_, s); }
+  void realizeTopology(State& s) const override {
+    scratch_.allocate(forces_, s);
+    if (ns_ > 0) z_ = forces_.allocateZ(s, Vector(ns_, 0.0));
+  }
+  void realizeAcceleration(const State& s) const override {
+    if (ns_ == 0) return;
+    Scratch& w = scratch_.get(forces_, s);
+    gather(s, w);
+    if (!(w.t == s.getTime() && w.g == w.at_g && w.gd == w.at_gd)) evaluate(s, w);
+    Vector& zdot = forces_.updZDot(s);
+    for (int i = 0; i < ns_; ++i) zdot[z_ + i] = w.bdot(i);
+  }
 
   void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobility) const override {
     Scratch& w = scratch_.get(forces_, s);
+    evaluate(s, w);
+    for (int j = 0; j < nc_; ++j) {
+      matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]).applyOneMobilityForce(s, 0, w.Q(j), mobility);
+    }
+  }
+  Real calcPotentialEnergy(const State& s) const override {
+    Scratch& w = scratch_.get(forces_, s);
+    gather(s, w);
+    return 0.5 * w.g.dot(s_.K * w.g);
+  }
+  /// b and b' of a state (positions and velocities set).
+  void quasi_static_state(const State& s, Eigen::VectorXd& b, Eigen::VectorXd& bdot) const {
+    Scratch& w = scratch_.get(forces_, s);
+    evaluate(s, w);
+    b = w.g.tail(ns_);
+    bdot = w.bdot;
+  }
+  void set_quasi_static(State& s, const Eigen::VectorXd& b) const {
+    Vector& z = forces_.updZ(s);
+    for (int i = 0; i < ns_; ++i) z[z_ + i] = b(i);
+  }
+
+ private:
+  static Scratch make_scratch(int nc, int ns) {
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(nc + ns);
+    Scratch w;
+    w.g = w.gd = w.Q = w.at_g = w.at_gd = z;
+    w.bdot = Eigen::VectorXd::Zero(ns);
+    w.Cbb = Eigen::MatrixXd::Zero(ns, ns);
+    w.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(ns);
+    return w;
+  }
+  void gather(const State& s, Scratch& w) const {
+    for (int j = 0; j < nc_; ++j) {
+      const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
+      w.g(j) = mb.getOneQ(s, 0);
+      w.gd(j) = mb.getOneU(s, 0);
+    }
+    if (ns_ > 0) {
+      const Vector& z = forces_.getZ(s);
+      for (int i = 0; i < ns_; ++i) {
+        w.g(nc_ + i) = z[z_ + i];
+        w.gd(nc_ + i) = 0;
+      }
+    }
+  }
+  // w.Q: the carriers' generalized forces (head nc), w.bdot.
+  void evaluate(const State& s, Scratch& w) const {
     gather(s, w);
     const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * s.getTime());
     const double W2 = Omega_ * Omega_, pt = Omega_ * m.phi1, ptt = W2 * m.phi2;
@@ -47,48 +121,36 @@ class CarrierForce : public Force::Custom::Implementation {
     Q.noalias() += (-W2 * m.a_j) * s_.f_v;
     Q.noalias() += (pt * pt) * s_.f_us;
     Q.noalias() += ptt * s_.f_vpsi;
-    Q.noalias() -= s_.K * w.p;
-    Q.noalias() += (pt * pt) * (s_.Mt * w.p);
-    Q.noalias() -= ptt * (s_.S * w.p);
-    Q.noalias() -= (2 * pt) * (s_.S * w.pd);
-    Q.noalias() -= s_.Cd * w.pd;
+    Q.noalias() -= s_.K * w.g;
+    Q.noalias() += (pt * pt) * (s_.Mt * w.g);
+    Q.noalias() -= ptt * (s_.S * w.g);
+    Q.noalias() -= (2 * pt) * (s_.S * w.gd);
+    Q.noalias() -= s_.Cd * w.gd;
     if (model_.options().geometric_stiffness) {
       const std::array<double, 3> N = model_.axial_force(s.getTime(), Omega_, mechanism::Kinematics::exact);
-      for (int k = 0; k < 3; ++k) Q.noalias() -= N[static_cast<size_t>(k)] * (s_.G[k] * w.p);
+      for (int k = 0; k < 3; ++k) Q.noalias() -= N[static_cast<size_t>(k)] * (s_.G[k] * w.g);
     }
-    for (size_t j = 0; j < carriers_.size(); ++j) {
-      matter_.getMobilizedBody(carriers_[j]).applyOneMobilityForce(s, 0, Q(static_cast<Eigen::Index>(j)), mobility);
-    }
-  }
-  Real calcPotentialEnergy(const State& s) const override {
-    Scratch& w = scratch_.get(forces_, s);
-    gather(s, w);
-    return 0.5 * w.p.dot(s_.K * w.p);
-  }
-
- private:
-  static Scratch make_scratch(int n) {
-    const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
-    return {z, z, z};
-  }
-  void gather(const State& s, Scratch& w) const {
-    for (size_t j = 0; j < carriers_.size(); ++j) {
-      const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[j]);
-      w.p(static_cast<Eigen::Index>(j)) = mb.getOneQ(s, 0);
-      w.pd(static_cast<Eigen::Index>(j)) = mb.getOneU(s, 0);
-    }
+    if (ns_ == 0) return;
+    w.Cbb = (2 * pt) * s_.S.bottomRightCorner(ns_, ns_) + s_.Cd.bottomRightCorner(ns_, ns_);
+    w.lu.compute(w.Cbb);
+    w.bdot = w.lu.solve(Q.tail(ns_));
+    Q.head(nc_).noalias() -= (2 * pt) * (s_.S.topRightCorner(nc_, ns_) * w.bdot);
+    Q.head(nc_).noalias() -= s_.Cd.topRightCorner(nc_, ns_) * w.bdot;
+    w.t = s.getTime();
+    w.at_g = w.g;
+    w.at_gd = w.gd;
   }
 
   const SimbodyMatterSubsystem& matter_;
   const GeneralForceSubsystem& forces_;
   std::vector<MobilizedBodyIndex> carriers_;
+  int nc_, ns_;
   CarrierSystem s_;
   const mechanism::PeriodicModel& model_;
   double Omega_;
   internal::ScratchSpace<Scratch> scratch_;
+  mutable ZIndex z_;
 };
-
-}  // namespace
 
 ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega)
     : SliderCrankSystem(model, Omega, "consistent"),
@@ -119,28 +181,38 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
   // reduction"): the model's basis over the independent dofs with v_B = 0,
   // plus the unit v_B column for the slider end (v_B = tan(phi) u_B is the
   // constraint, as in the full model), mass-orthonormalised.
+  // The quasi-static shapes (the model's last coordinates, u_B = v_B = 0)
+  // are z states: q_free = B p + T_s b (docs/model.md "Quasi-static shapes").
   const Eigen::MatrixXd Mf = sub(rod_.M);
+  const int ns = model.quasi_static(), nd = model.size() - ns;
   Eigen::MatrixXd B0;
   if (model.reduced()) {
     const fe::DofMap& d = model.dofs();
     const int extra = slider_end_ ? 1 : 0;
-    B0.setZero(nf, model.size() + extra);
+    B0.setZero(nf, nd + extra);
+    quasi_static_.setZero(nf, ns);
     for (int i = 0; i < nf; ++i) {
       const int full = free_[static_cast<size_t>(i)];
       for (int a = 0; a < d.size(); ++a) {
-        if (d.full_index[static_cast<size_t>(a)] == full) B0.row(i).head(model.size()) = model.basis().row(a);
+        if (d.full_index[static_cast<size_t>(a)] != full) continue;
+        B0.row(i).head(nd) = model.basis().row(a).head(nd);
+        quasi_static_.row(i) = model.basis().row(a).tail(ns);
       }
-      if (slider_end_ && full == d.tip_v_full) B0(i, model.size()) = 1;
+      if (slider_end_ && full == d.tip_v_full) B0(i, nd) = 1;
     }
   } else {
     B0.setIdentity(nf, nf);
+    quasi_static_.setZero(nf, 0);
   }
   Eigen::LLT<Eigen::MatrixXd> llt(B0.transpose() * Mf * B0);
   if (llt.info() != Eigen::Success) throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
   basis_ = llt.matrixU().solve<Eigen::OnTheRight>(B0);  // B0 U^{-1}, U = L^T
-  project_ = basis_.transpose() * Mf;                   // p = B^T M q
-  auto proj = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd { return basis_.transpose() * sub(X) * basis_; };
-  auto projv = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return basis_.transpose() * subv(x); };
+  Eigen::MatrixXd G(nf, basis_.cols() + ns);
+  G << basis_, quasi_static_;
+  // (p, b) = (G^T M G)^{-1} G^T M q (exact for q in the span; p = B^T M q without b).
+  project_ = (G.transpose() * Mf * G).ldlt().solve(G.transpose() * Mf);
+  auto proj = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd { return G.transpose() * sub(X) * G; };
+  auto projv = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return G.transpose() * subv(x); };
   CarrierSystem cs;
   cs.K = proj(rod_.K);
   cs.Cd = proj(model.rayleigh_damping());  // alpha M with the slider mass (MODEL.md "Damping")
@@ -179,8 +251,15 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
     if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  add_rod_force(new CarrierForce(matter_, forces_, carriers_, std::move(cs), model, Omega));
+  CarrierForce* force = new CarrierForce(matter_, forces_, carriers_, ns, std::move(cs), model, Omega);
+  force_ = force;
+  add_rod_force(force);
   finish();
+}
+
+const char* ConsistentSliderCrank::representation() const {
+  if (model_.quasi_static() > 0) return "modal (Craig-Bampton, mass-orthonormal carriers, quasi-static shapes as z states)";
+  return model_.reduced() ? "modal (Craig-Bampton, mass-orthonormal carriers)" : "consistent (mass-orthonormal carriers)";
 }
 
 void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
@@ -196,7 +275,14 @@ void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eige
   const int nd = model_.mesh().dofs();
   q.setZero(nd);
   qd.setZero(nd);
-  const Eigen::VectorXd x = basis_ * p, xd = basis_ * pd;
+  Eigen::VectorXd x = basis_ * p, xd = basis_ * pd;
+  if (quasi_static_.cols() > 0) {
+    // The quasi-static shapes carry no acceleration (their inertia is dropped).
+    Eigen::VectorXd b, bdot;
+    force_->quasi_static_state(s, b, bdot);
+    x.noalias() += quasi_static_ * b;
+    xd.noalias() += quasi_static_ * bdot;
+  }
   for (size_t j = 0; j < free_.size(); ++j) {
     q(free_[j]) = x(static_cast<Eigen::Index>(j));
     qd(free_[j]) = xd(static_cast<Eigen::Index>(j));
@@ -215,12 +301,15 @@ void ConsistentSliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, 
     x(j) = q(free_[static_cast<size_t>(j)]);
     xd(j) = qd(free_[static_cast<size_t>(j)]);
   }
-  const Eigen::VectorXd p = project_ * x, pd = project_ * xd;  // p = B^T M q (exact for q = B p)
-  for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(carriers_.size()); ++j) {
+  // (p, b) from q; the shapes' rates are not states (they follow from the rest).
+  const Eigen::VectorXd g = project_ * x, gd = project_ * xd;
+  const Eigen::Index nc = static_cast<Eigen::Index>(carriers_.size());
+  for (Eigen::Index j = 0; j < nc; ++j) {
     const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
-    mb.setOneQ(s, 0, p(j));
-    mb.setOneU(s, 0, pd(j));
+    mb.setOneQ(s, 0, g(j));
+    mb.setOneU(s, 0, gd(j));
   }
+  if (quasi_static_.cols() > 0) force_->set_quasi_static(s, g.tail(quasi_static_.cols()));
 }
 
 Eigen::VectorXd ConsistentSliderCrank::with_rigid_positions(const Eigen::VectorXd& q) const {

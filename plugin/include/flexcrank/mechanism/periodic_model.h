@@ -44,6 +44,14 @@ struct PeriodicModelOptions {
   /// plus, for the slider end, the static constraint mode of u_{n+1}.
   /// 0: no reduction. At most interior_dofs().
   int modes = 0;
+  /// Quasi-static shapes (docs/model.md "Quasi-static shapes"), with modal
+  /// reduction: of the reduced basis' interior part (u_{n+1} = 0), the Ritz
+  /// vectors at rest above this frequency [rad/s] lose their inertia (every
+  /// mass term in their rows and columns, and the moving end's inertia terms
+  /// in their rows): they follow damping and stiffness, a first-order
+  /// equation at the rate of the damping, instead of oscillating or relaxing
+  /// at beta w^2. 0: none. Needs Rayleigh damping (alpha or beta > 0).
+  double quasi_static_above = 0;
 };
 
 /// Number of independent dofs other than the slider-end dof u_{n+1}: the
@@ -77,6 +85,9 @@ struct Coefficient {
 struct MatrixTerm {
   Coefficient c;
   Eigen::MatrixXd B;
+  /// Built from the rod's mass matrix acting on accelerations (M q'' with
+  /// q = T(t) x): the terms a quasi-static shape's rows drop.
+  bool inertia = false;
 };
 struct VectorTerm {
   Coefficient c;
@@ -97,6 +108,9 @@ class PeriodicModel {
   /// The independent dofs x (what solutions are reported in).
   const fe::DofMap& dofs() const { return dofs_; }
   bool reduced() const { return options_.modes > 0; }
+  /// Number of quasi-static coordinates: the last ones of y (0 without
+  /// options().quasi_static_above). Their mass rows and columns are zero.
+  int quasi_static() const { return quasi_static_; }
   /// x = basis() y (dofs().size() x size()); empty without reduction.
   const Eigen::MatrixXd& basis() const { return basis_; }
   /// Rows of coordinates y (one column per coordinate) as rows of dofs x.
@@ -132,12 +146,14 @@ class PeriodicModel {
 
   /// Natural frequencies at rest (Omega = 0, theta = 0) [rad/s], ascending,
   /// with the mode shapes (columns over dofs x, mass-normalised) if wanted.
-  /// Of the reduced model when reduced.
+  /// Of the reduced model when reduced; with quasi-static shapes, of the
+  /// coordinates that keep their inertia, the quasi-static ones held at 0.
   Eigen::VectorXd natural_frequencies(Eigen::MatrixXd* shapes = nullptr) const;
 
   /// Eigenvalues [1/s] of the first-order system y' = A y, y = (x, x'),
   /// with the coefficients frozen at time t (the linearised system an
-  /// explicit integrator sees over one step).
+  /// explicit integrator sees over one step). With quasi-static shapes the
+  /// state is (x_d, x_d', x_s): their rates follow from C_ss x_s' = ....
   Eigen::VectorXcd frozen_eigenvalues(double t, double Omega, Kinematics k) const;
 
   /// Largest fixed step [s] for which explicit Euler is stable on the
@@ -149,6 +165,8 @@ class PeriodicModel {
   int mid_node() const { return mesh_.elements() / 2; }
 
  private:
+  void project(const Eigen::MatrixXd& T);  // every term B -> T' B T, b -> T' b
+  void make_quasi_static(double cut);
   fe::RodMesh mesh_;
   SliderCrankKinematics kin_;
   PeriodicModelOptions options_;
@@ -156,6 +174,7 @@ class PeriodicModel {
   fe::RodMatrices rod_;
   Eigen::MatrixXd Cd_;
   int size_ = 0;
+  int quasi_static_ = 0;
   Eigen::MatrixXd basis_;
   std::vector<MatrixTerm> mass_, damping_, stiffness_;
   std::vector<VectorTerm> force_;

@@ -38,6 +38,9 @@ struct MechanismSpec {
   /// Modal reduction: fixed-interface modes kept (0: none; at most
   /// 3 elements - 1; PeriodicModelOptions::modes).
   int modes = 0;
+  /// Quasi-static shapes above this frequency [rad/s] (docs/model.md
+  /// "Quasi-static shapes"); 0: none. Needs modes > 0 and damping.
+  double quasi_static_above = 0;
   // Crank, drive, slider, closure.
   double r = 0;            ///< crank length [m]
   double Omega = 0;        ///< crank speed [rad/s]
@@ -70,7 +73,8 @@ struct MechanismSpec {
 
 /// A parameter with a valid range in MODEL.md.
 enum class Param {
-  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass, modes
+  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass, modes,
+  quasi_static
 };
 
 /// "" if value is in the valid range of p, else "expected <range>, got <value>".

@@ -23,7 +23,10 @@
 /// carriers carry the model's Craig-Bampton coordinates plus v_B (whose
 /// constraint is the same), mass-orthonormalised, so Simbody integrates
 /// exactly the reduced equations hb solves (docs/model.md "Modal
-/// reduction").
+/// reduction"). Quasi-static shapes (docs/model.md "Quasi-static shapes")
+/// are not carriers but z states of the force: they have no inertia, and
+/// their rates solve their rows of the equations, (2 phi_t S + Cd)_bb b' = ...,
+/// at every evaluation.
 
 #include <vector>
 
@@ -37,14 +40,13 @@ class ConsistentSliderCrank : public SliderCrankSystem {
   /// @throws std::invalid_argument for Omega <= 0.
   ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega);
 
-  const char* representation() const override {
-    return model_.reduced() ? "modal (Craig-Bampton, mass-orthonormal carriers)" : "consistent (mass-orthonormal carriers)";
-  }
+  const char* representation() const override;
   void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
                    Eigen::VectorXd* qdd = nullptr) const override;
   double kinetic_energy(const SimTK::State& s) const override;
 
  private:
+  class CarrierForce;
   void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
   void rod_inertia_resultants(const SimTK::State& s, Eigen::Vector2d& F, double& H_A) const override;
   /// Full q plus the rigid positions (u_i = s_i), and the rigid rotation
@@ -54,8 +56,10 @@ class ConsistentSliderCrank : public SliderCrankSystem {
   fe::RodMatrices rod_;  ///< the rod's own matrices, without the slider mass
   std::vector<SimTK::MobilizedBodyIndex> carriers_;
   std::vector<int> free_;  ///< full-space index of each free dof (carrier order)
-  Eigen::MatrixXd basis_;   ///< B: q_free = B p, B^T M B = I
-  Eigen::MatrixXd project_; ///< B^T M: p = B^T M q_free
+  Eigen::MatrixXd basis_;   ///< B: q_free = B p (+ T_s b), B^T M B = I
+  Eigen::MatrixXd quasi_static_;  ///< T_s: the quasi-static shapes over the free dofs
+  Eigen::MatrixXd project_; ///< (p, b) = project_ q_free
+  const CarrierForce* force_ = nullptr;  ///< owned by the force subsystem
   double rotary_ = 0;      ///< int rhoI ds (f_psi on the rigid rotation)
 };
 
