@@ -59,4 +59,28 @@ int main(int argc, char** argv) {
     std::printf("%-12s hb exact (H = 12): %.4f s CPU (one point, including the Fourier transform)\n",
                 fe::to_string(mass), hb_cpu);
   }
+  // Quasi-static shapes (docs/model.md): 1 mode, the shapes above 3e4 rad/s
+  // without inertia; error against hb of the same model. The explicit
+  // integrators finish here (cap 30 x the above).
+  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.modes = 1;
+  s.quasi_static_above = 3e4;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const Eigen::MatrixXd b =
+      hb::HarmonicBalance(m, mechanism::Kinematics::exact, 12).solve(s.Omega).solution.harmonic_amplitudes();
+  std::printf("quasi-static (1 mode + %d shapes): explicit Euler limit %.3g s\n", m.quasi_static(),
+              m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact));
+  for (const char* integ : simbody::kIntegrators) {
+    simbody::TimeDomainOptions o;
+    o.integrator = integ;
+    o.accuracy = 1e-6;
+    o.max_cpu_s = 30 * cap;
+    const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, s.Omega, o);
+    double err = NAN;
+    if (r.status == simbody::TimeDomainResult::Status::ok) {
+      err = (r.steady.harmonic_amplitudes() - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+    }
+    std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s\n", "quasi-static", integ, o.accuracy, r.cpu_s,
+                r.stats.realizations, err, simbody::to_string(r.status));
+  }
 }

@@ -19,7 +19,8 @@ $tool simulate models/fung_chen_1997.urdf --lambda 0.3 --omega 300 --animate doc
 wp=$(mktemp -d)
 $tool workprecision models/fung_chen_1997.urdf --out "$wp" >/dev/null
 cp "$wp/workprecision.svg" docs/figures/workprecision.svg
-# The same on 16 elements, where modal reduction pays (3.5 min: the full model's shooting runs into its cap).
+# The same on 16 elements, where modal reduction pays (4.5 min: the full model's shooting runs into its cap,
+# the explicit runs on the quasi-static model take ~15 s each; the 4-element one 1.5 min).
 $tool workprecision models/fung_chen_1997.urdf --elements 16 --out "$wp" >/dev/null
 cp "$wp/workprecision.svg" docs/figures/workprecision_n16.svg
 $tool linearization models/fung_chen_1997.urdf --out "$wp" >/dev/null
