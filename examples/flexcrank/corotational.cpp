@@ -26,6 +26,16 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   if (spec.bc != fe::BoundaryCondition::slider) {
     throw model::InputError(co.model + ": the corotational mechanism has the slider end only (got boundary pinned)");
   }
+  // Its beam is node bodies, never reduced: reduction options on the
+  // command line are refused; a model file's are noted as ignored.
+  if (!co.modes.empty() && spec.modes > 0) {
+    throw model::InputError("option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " +
+                            co.modes);
+  }
+  if (!co.quasi_static.empty() && spec.quasi_static_above > 0) {
+    throw model::InputError("option --quasi-static: the corotational beam is not reduced (its node bodies carry every "
+                            "dof), got " + co.quasi_static);
+  }
   if (!w.gravity.empty()) spec.gravity = parse_on_off("--gravity", w.gravity);
   if (!w.periods.empty() && (!w.tolerance.empty() || !w.max_periods.empty())) {
     throw model::InputError("options --periods and --tolerance/--max-periods conflict: give a count or a tolerance");
@@ -228,7 +238,10 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
          << gross << " J";
     write_file_atomic(w.chart, svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str()));
   }
-  const std::string ignored = spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
+  std::string ignored = spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
+  if (spec.modes > 0) {
+    ignored += std::string(ignored.empty() ? "" : "; ") + "modes and quasi_static_above (the corotational beam is not reduced)";
+  }
   if (co.json) {
     Json j;
     j["schema"] = kSchemaCorotational;
