@@ -37,6 +37,19 @@ bool euler_stays_bounded(const SliderCrankSystem& sys, double h, int steps) {
   return x.allFinite() && x.cwiseAbs().maxCoeff() < 1e2;
 }
 
+// The observed fixed-step explicit Euler limit: bisection over 3000-step
+// runs between predicted / 2 (must stay bounded) and 2 predicted (must blow
+// up), to 0.5% of the prediction. NaN if those two do not bracket it.
+double observed_euler_limit(const SliderCrankSystem& sys, double predicted) {
+  double lo = 0.5 * predicted, hi = 2 * predicted;
+  if (!euler_stays_bounded(sys, lo, 3000) || euler_stays_bounded(sys, hi, 3000)) return NAN;
+  while (hi - lo > 0.005 * predicted) {
+    const double mid = 0.5 * (lo + hi);
+    (euler_stays_bounded(sys, mid, 3000) ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 TEST(StiffDamping, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
   // Default damping beta = 0.002 s: the stiffest mode's eigenvalue is about
   // -beta omega_max^2. Explicit Euler is stable for h <= -2 Re(l) / |l|^2;
@@ -47,14 +60,8 @@ TEST(StiffDamping, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   const double predicted = m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact);
   const ConsistentSliderCrank sys(m, s.Omega);
-  double lo = 0.5 * predicted, hi = 2 * predicted;
-  ASSERT_TRUE(euler_stays_bounded(sys, lo, 3000));
-  ASSERT_FALSE(euler_stays_bounded(sys, hi, 3000));
-  while (hi - lo > 0.005 * predicted) {
-    const double mid = 0.5 * (lo + hi);
-    (euler_stays_bounded(sys, mid, 3000) ? lo : hi) = mid;
-  }
-  const double observed = 0.5 * (lo + hi);
+  const double observed = observed_euler_limit(sys, predicted);
+  ASSERT_TRUE(std::isfinite(observed)) << "predicted / 2 and 2 predicted do not bracket the limit";
   std::printf("explicit Euler step limit: predicted %.4g s, observed %.4g s (ratio %.4f); period %.4g s\n", predicted,
               observed, observed / predicted, sys.period());
   EXPECT_NEAR(observed / predicted, 1.0, 0.1);
@@ -125,14 +132,8 @@ TEST(QuasiStaticShapes, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
   const double inertial = model::make_periodic_model(r).explicit_euler_step_limit(0, 100, mechanism::Kinematics::exact);
   const double predicted = m.explicit_euler_step_limit(0, 100, mechanism::Kinematics::exact);
   const ConsistentSliderCrank sys(m, 100);
-  double lo = 0.5 * predicted, hi = 2 * predicted;
-  ASSERT_TRUE(euler_stays_bounded(sys, lo, 3000));
-  ASSERT_FALSE(euler_stays_bounded(sys, hi, 3000));
-  while (hi - lo > 0.005 * predicted) {
-    const double mid = 0.5 * (lo + hi);
-    (euler_stays_bounded(sys, mid, 3000) ? lo : hi) = mid;
-  }
-  const double observed = 0.5 * (lo + hi);
+  const double observed = observed_euler_limit(sys, predicted);
+  ASSERT_TRUE(std::isfinite(observed)) << "predicted / 2 and 2 predicted do not bracket the limit";
   std::printf("quasi-static: explicit Euler step limit predicted %.4g s, observed %.4g s (ratio %.4f); "
               "with inertia everywhere %.4g s\n", predicted, observed, observed / predicted, inertial);
   EXPECT_NEAR(observed / predicted, 1.0, 0.1);
