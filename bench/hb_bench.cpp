@@ -36,11 +36,20 @@ void BM_HbPoint(benchmark::State& st) {
 }
 BENCHMARK(BM_HbPoint)
     ->ArgNames({"linear", "H", "n"})
-    ->Args({1, 8, 4})->Args({0, 8, 4})
-    ->Args({1, 4, 4})->Args({1, 16, 4})->Args({1, 32, 4})
-    ->Args({0, 4, 4})->Args({0, 16, 4})->Args({0, 32, 4})
-    ->Args({1, 8, 8})->Args({1, 8, 16})->Args({1, 8, 32})
-    ->Args({0, 8, 8})->Args({0, 8, 16})->Args({0, 8, 32})
+    ->Args({1, 8, 4})
+    ->Args({0, 8, 4})
+    ->Args({1, 4, 4})
+    ->Args({1, 16, 4})
+    ->Args({1, 32, 4})
+    ->Args({0, 4, 4})
+    ->Args({0, 16, 4})
+    ->Args({0, 32, 4})
+    ->Args({1, 8, 8})
+    ->Args({1, 8, 16})
+    ->Args({1, 8, 32})
+    ->Args({0, 8, 8})
+    ->Args({0, 8, 16})
+    ->Args({0, 8, 32})
     ->Unit(benchmark::kMicrosecond);
 
 // A 2000-point sweep, 10..10000 rad/s log-spaced, including the one-time
@@ -52,7 +61,8 @@ void BM_HbSweep2000(benchmark::State& st) {
     const flexcrank::hb::HarmonicBalance hb(m, k, 8);
     for (int i = 0; i < 2000; ++i) benchmark::DoNotOptimize(hb.solve(10 * std::pow(1000.0, i / 1999.0)));
   }
-  st.counters["points/s"] = benchmark::Counter(2000.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["points/s"] =
+      benchmark::Counter(2000.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_HbSweep2000)->ArgNames({"linear"})->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
@@ -71,7 +81,11 @@ void BM_HbModalPoint(benchmark::State& st) {
 }
 BENCHMARK(BM_HbModalPoint)
     ->ArgNames({"n", "modes"})
-    ->Args({16, 0})->Args({16, 1})->Args({16, 4})->Args({64, 0})->Args({64, 4})
+    ->Args({16, 0})
+    ->Args({16, 1})
+    ->Args({16, 4})
+    ->Args({64, 0})
+    ->Args({64, 4})
     ->Unit(benchmark::kMicrosecond);
 
 // Floquet at one point of the default model (n = 4), default step control.

@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
         }
         std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s%s\n", fe::to_string(mass), integ, acc, r.cpu_s,
                     r.stats.realizations, err, simbody::to_string(r.status),
-                    r.status == simbody::TimeDomainResult::Status::ok ? "" : (" (t = " + std::to_string(r.time_reached) + " s)").c_str());
+                    r.status == simbody::TimeDomainResult::Status::ok
+                        ? ""
+                        : (" (t = " + std::to_string(r.time_reached) + " s)").c_str());
       }
     }
     {

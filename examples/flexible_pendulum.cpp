@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
     frames.push_back(f);
     double M = 0;
     for (const auto& r : beam.resultants(st)) M = std::max({M, std::abs(r.M_a), std::abs(r.M_b)});
-    if (i % 15 == 0) std::printf("%6.2f %10.5f %10.5f %16.6f\n", st.getTime(), f.nodes.back().first, f.nodes.back().second, M);
+    if (i % 15 == 0)
+      std::printf("%6.2f %10.5f %10.5f %16.6f\n", st.getTime(), f.nodes.back().first, f.nodes.back().second, M);
   }
   if (argc > 1) {
     std::ofstream(argv[1]) << flexcrank::cli::svg_mechanism_animation(

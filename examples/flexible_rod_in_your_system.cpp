@@ -42,8 +42,8 @@ int main(int argc, char** argv) {
     system.realize(s, Stage::Acceleration);
     Eigen::VectorXd q, qd;
     rod.nodal_state(s, q, qd);
-    std::printf("%8.3f %16.6e %14.6e %14.6f\n", spec.Omega * s.getTime() - 4 * Pi,
-                q(flexcrank::fe::RodMesh::v(mid)), rod.slider_displacement(s), rod.crank_torque(s));
+    std::printf("%8.3f %16.6e %14.6e %14.6f\n", spec.Omega * s.getTime() - 4 * Pi, q(flexcrank::fe::RodMesh::v(mid)),
+                rod.slider_displacement(s), rod.crank_torque(s));
   }
   return 0;
 }

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 
 #include "flexcrank/model/model_loader.h"
@@ -40,8 +40,8 @@ int parse_int(const std::string& option, const std::string& text) {
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(b, &end, 10);
-  if (text.empty() || end == b || *end != '\0' || errno == ERANGE || v < -1000000000L ||
-      v > 1000000000L || std::isspace(static_cast<unsigned char>(text[0]))) {
+  if (text.empty() || end == b || *end != '\0' || errno == ERANGE || v < -1000000000L || v > 1000000000L ||
+      std::isspace(static_cast<unsigned char>(text[0]))) {
     bad(option, "an integer", text);
   }
   return static_cast<int>(v);
@@ -91,12 +91,15 @@ double parse_limit(const std::string& option, const std::string& text, double fa
   return v;
 }
 
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_now() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 model::MechanismSpec load_with_overrides(const CommonOptions& o, bool corotational) {
   model::MechanismSpec s = model::load_model(o.model);
   if (!corotational && s.has_corotational_loads()) {
-    throw InputError(o.model + ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank corotational` "
+    throw InputError(o.model +
+                     ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank corotational` "
                      "only (MODEL.md's mechanism, solved here, has none)");
   }
   if (!o.elements.empty()) {
@@ -151,9 +154,12 @@ hb::SteadyStateOptions steady_options(const HbOptions& o, model::MechanismSpec& 
     s.harmonics = H;
   }
   if (!o.kinematics.empty()) {
-    if (o.kinematics == "exact") s.kinematics = mechanism::Kinematics::exact;
-    else if (o.kinematics == "linear") s.kinematics = mechanism::Kinematics::linear;
-    else bad("--kinematics", "exact or linear", o.kinematics);
+    if (o.kinematics == "exact")
+      s.kinematics = mechanism::Kinematics::exact;
+    else if (o.kinematics == "linear")
+      s.kinematics = mechanism::Kinematics::linear;
+    else
+      bad("--kinematics", "exact or linear", o.kinematics);
   }
   if (!o.geometric_stiffness.empty()) {
     spec.geometric_stiffness = parse_on_off("--geometric-stiffness", o.geometric_stiffness);
@@ -227,8 +233,7 @@ Json model_json(const model::MechanismSpec& s) {
 Json solution_json(const hb::PeriodicSolution& s) {
   Json rows = Json::array(), values = Json::array();
   for (int r = 0; r < s.coefficients.rows(); ++r) {
-    rows.push_back(r == 0 ? std::string("c0")
-                          : std::string(r % 2 ? "a" : "b") + std::to_string((r + 1) / 2));
+    rows.push_back(r == 0 ? std::string("c0") : std::string(r % 2 ? "a" : "b") + std::to_string((r + 1) / 2));
     Json row = Json::array();
     for (int c = 0; c < s.coefficients.cols(); ++c) row.push_back(s.coefficients(r, c));
     values.push_back(row);
@@ -247,19 +252,18 @@ void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::Per
   j["dofs"] = x.names;
   j["coefficients"] = solution_json(x);
   j["amplitude"] = amplitude_json(x);
-  j["derived"] = Json{{"dofs", derived.names},
-                      {"coefficients", solution_json(derived)},
-                      {"amplitude", amplitude_json(derived)}};
+  j["derived"] =
+      Json{{"dofs", derived.names}, {"coefficients", solution_json(derived)}, {"amplitude", amplitude_json(derived)}};
 }
 
 void require_ok(const hb::SteadyState& s) {
   const std::string w = model::format_number(s.Omega);
   switch (s.hb.status) {
-    case hb::HbStatus::ok: break;
+    case hb::HbStatus::ok:
+      break;
     case hb::HbStatus::singular:
-      throw NumericalFailure("harmonic-balance system is singular at Omega = " + w +
-                             " rad/s (reciprocal condition " + model::format_number(s.hb.rcond) +
-                             "): an undamped resonance");
+      throw NumericalFailure("harmonic-balance system is singular at Omega = " + w + " rad/s (reciprocal condition " +
+                             model::format_number(s.hb.rcond) + "): an undamped resonance");
     case hb::HbStatus::non_finite:
       throw NumericalFailure("harmonic balance produced NaN or Inf at Omega = " + w + " rad/s");
   }
@@ -273,9 +277,9 @@ void require_ok(const hb::SteadyState& s) {
 
 void warn_if_unstable(const hb::SteadyState& s) {
   if (s.has_floquet && !s.floquet.stable) {
-    std::cerr << "flexcrank: warning: the periodic steady state at Omega = "
-              << model::format_number(s.Omega) << " rad/s is unstable (largest Floquet multiplier "
-              << model::format_number(s.floquet.max_multiplier) << " > 1)\n";
+    std::cerr << "flexcrank: warning: the periodic steady state at Omega = " << model::format_number(s.Omega)
+              << " rad/s is unstable (largest Floquet multiplier " << model::format_number(s.floquet.max_multiplier)
+              << " > 1)\n";
   }
 }
 
@@ -283,8 +287,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw InputError("cannot write " + path + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
+  const bool ok =
+      std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);

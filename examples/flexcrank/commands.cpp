@@ -4,17 +4,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <fstream>
 #include <cstdio>
+#include <exception>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <atomic>
-#include <exception>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <sstream>
+#include <thread>
 
 #include "cli_common.h"
 #include "flexcrank/simbody/time_domain.h"
@@ -46,7 +46,6 @@ const char* kSchemaHb = "flexcrank.hb/1";
 const char* kSchemaSweep = "flexcrank.sweep/1";
 const char* kSchemaSimulate = "flexcrank.simulate/1";
 
-
 void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--harmonics", o.harmonics, "harmonics H (1..64); default from lambda, see README");
   c->add_option("--kinematics", o.kinematics, "exact|linear (default exact)");
@@ -54,7 +53,9 @@ void add_hb(CLI::App* c, HbOptions& o) {
   c->add_option("--stability", o.stability, "on|off: Floquet check (default on)");
   c->add_option("--max-memory-gb", o.max_memory_gb, "refuse up front above this memory estimate (default 4)");
   c->add_option("--max-cpu", o.max_cpu, "refuse up front above this CPU estimate [s] (default 86400)");
-  c->add_option("--floquet-steps", o.floquet_steps, "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 relative (default: resolve the lowest natural frequency)");
+  c->add_option("--floquet-steps", o.floquet_steps,
+                "initial Radau IIA steps per period for Floquet, doubled until max|mu| changes by <= 1e-6 relative "
+                "(default: resolve the lowest natural frequency)");
 }
 
 std::string mode_kind(const mechanism::PeriodicModel& m, const Eigen::VectorXd& phi) {
@@ -92,8 +93,8 @@ void run_modes(const CommonOptions& o) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  std::cout << "Natural frequencies at rest, " << fe::to_string(spec.bc) << " end, " << spec.elements
-            << " elements, " << fe::to_string(spec.mass) << " mass\n";
+  std::cout << "Natural frequencies at rest, " << fe::to_string(spec.bc) << " end, " << spec.elements << " elements, "
+            << fe::to_string(spec.mass) << " mass\n";
   std::cout << "  mode   omega [rad/s]         f [Hz]  kind\n";
   for (int i = 0; i < w.size(); ++i) {
     std::cout << std::setw(6) << i + 1 << std::setw(16) << std::setprecision(8) << w(i) << std::setw(15)
@@ -101,8 +102,8 @@ void run_modes(const CommonOptions& o) {
   }
 }
 
-Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions& so,
-                 const hb::HarmonicBalance& solver, const hb::SteadyState& s) {
+Json steady_json(const model::MechanismSpec& spec, const hb::SteadyStateOptions& so, const hb::HarmonicBalance& solver,
+                 const hb::SteadyState& s) {
   Json j;
   j["schema"] = kSchemaHb;
   Json mj = model_json(spec);
@@ -161,8 +162,7 @@ hb::TargetChoice apply_target_error(const std::string& text, const std::vector<s
       for (double W : omegas) cases.push_back({m.kinematics(), m.options(), W});
     }
   }
-  const hb::TargetChoice c =
-      hb::choose_for_target_error(model::make_section(spec), cases, kinematics, tolerance);
+  const hb::TargetChoice c = hb::choose_for_target_error(model::make_section(spec), cases, kinematics, tolerance);
   if (!c.met) {
     std::ostringstream os;
     os << "option --target-error: " << tolerance << " is out of reach with up to 64 elements (estimated "
@@ -200,8 +200,8 @@ void print_target(std::ostream& os, double tolerance, const hb::TargetChoice& t,
   os << "Target error " << tolerance << ": n = " << t.elements << " elements, ";
   if (harmonics) os << "H = " << t.harmonics << ", ";
   os << (t.modes > 0 ? std::to_string(t.modes) + " modes" : std::string("no reduction")) << " (" << t.coordinates
-     << " coordinates; estimated discretisation " << t.discretization_error << ", order " << t.order
-     << "; reduction " << t.reduction_error;
+     << " coordinates; estimated discretisation " << t.discretization_error << ", order " << t.order << "; reduction "
+     << t.reduction_error;
   if (harmonics) os << "; truncation " << t.truncation_error;
   os << ")\n";
 }
@@ -260,8 +260,8 @@ void run_hb(const CommonOptions& o, const HbOptions& h) {
   }
   std::cout << "(units: m for u, v, D_B; rad for psi; mid node " << m.mid_node() + 1 << ")\n";
   if (s.has_floquet) {
-    std::cout << "Floquet: largest multiplier " << s.floquet.max_multiplier << ", exponent "
-              << s.floquet.exponent << " 1/s, " << (s.floquet.stable ? "stable" : "UNSTABLE") << "\n";
+    std::cout << "Floquet: largest multiplier " << s.floquet.max_multiplier << ", exponent " << s.floquet.exponent
+              << " 1/s, " << (s.floquet.stable ? "stable" : "UNSTABLE") << "\n";
   }
 }
 
@@ -345,8 +345,8 @@ class Progress {
     if (pct == last_ && done_ != total_) return;
     last_ = pct;
     const int bar = pct * 30 / 100;
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%% (%ld/%ld points)", bar, "##############################",
-                 30 - bar, "", pct, done_, total_);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%% (%ld/%ld points)", bar, "##############################", 30 - bar, "", pct,
+                 done_, total_);
     if (done_ == total_) std::fprintf(stderr, "\n");
   }
 
@@ -418,9 +418,10 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
       cpu += K * hb::estimate_cpu_seconds(independent_dofs(probe), H, so.kinematics, so.stability);
     }
   }
-  check_cpu_estimate(h.max_cpu, "options --elements " + std::to_string(base.elements) + " --points " +
-                                    std::to_string(K) + " (" + std::to_string(lambdas.size() * bcs.size()) +
-                                    " curves)", cpu);
+  check_cpu_estimate(h.max_cpu,
+                     "options --elements " + std::to_string(base.elements) + " --points " + std::to_string(K) + " (" +
+                         std::to_string(lambdas.size() * bcs.size()) + " curves)",
+                     cpu);
   ensure_output_dir("--out", w.out);
 
   const std::vector<double>& omegas = grid.omegas;
@@ -478,16 +479,17 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   // Charts in the form of the seed's Figures 4-6: amplitude against speed for
   // psi_A, u, v, psi at the mid node, u_B, psi_B.
   const int n_nodes = base.elements + 1, mid = base.elements / 2 + 1;
-  struct Quantity { std::string dof, title; };
-  const std::vector<Quantity> quantities = {
-      {"psi_1", "psi_A [rad]"},
-      {"u_" + std::to_string(mid), "u, mid node " + std::to_string(mid) + " [m]"},
-      {"v_" + std::to_string(mid), "v, mid node [m]"},
-      {"psi_" + std::to_string(mid), "psi, mid node [rad]"},
-      {"u_" + std::to_string(n_nodes), "u_B [m]"},
-      {"psi_" + std::to_string(n_nodes), "psi_B [rad]"}};
-  auto chart = [&](const std::vector<const SweepCase*>& group, const std::string& title,
-                   const std::string& path, bool label_by_bc) {
+  struct Quantity {
+    std::string dof, title;
+  };
+  const std::vector<Quantity> quantities = {{"psi_1", "psi_A [rad]"},
+                                            {"u_" + std::to_string(mid), "u, mid node " + std::to_string(mid) + " [m]"},
+                                            {"v_" + std::to_string(mid), "v, mid node [m]"},
+                                            {"psi_" + std::to_string(mid), "psi, mid node [rad]"},
+                                            {"u_" + std::to_string(n_nodes), "u_B [m]"},
+                                            {"psi_" + std::to_string(n_nodes), "psi_B [rad]"}};
+  auto chart = [&](const std::vector<const SweepCase*>& group, const std::string& title, const std::string& path,
+                   bool label_by_bc) {
     std::vector<Panel> panels;
     for (const Quantity& q : quantities) {
       Panel p;
@@ -496,7 +498,8 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
       p.ylabel = "amplitude A_p";
       for (const SweepCase* c : group) {
         int col = -1;
-        for (size_t i = 0; i < c->dofs.size(); ++i) if (c->dofs[i] == q.dof) col = static_cast<int>(i);
+        for (size_t i = 0; i < c->dofs.size(); ++i)
+          if (c->dofs[i] == q.dof) col = static_cast<int>(i);
         if (col < 0) continue;  // e.g. u_B under the pinned condition (zero)
         Series s;
         s.label = label_by_bc ? fe::to_string(c->bc) : "lambda " + lambda_tag(c->lambda);
@@ -519,14 +522,16 @@ void run_sweep(const CommonOptions& o, const HbOptions& h, const SweepOptions& w
   };
   for (fe::BoundaryCondition bc : bcs) {
     std::vector<const SweepCase*> g;
-    for (const SweepCase& c : cases) if (c.bc == bc) g.push_back(&c);
+    for (const SweepCase& c : cases)
+      if (c.bc == bc) g.push_back(&c);
     chart(g, std::string("Amplitudes, ") + fe::to_string(bc) + " end (cf. Fung & Chen 1997 Fig. 4)",
           w.out + "/sweep_" + fe::to_string(bc) + ".svg", false);
   }
   if (bcs.size() > 1) {
     for (double l : lambdas) {
       std::vector<const SweepCase*> g;
-      for (const SweepCase& c : cases) if (c.lambda == l) g.push_back(&c);
+      for (const SweepCase& c : cases)
+        if (c.lambda == l) g.push_back(&c);
       chart(g, "Slider against pinned end, lambda = " + lambda_tag(l) + " (cf. Fung & Chen 1997 Figs. 5-6)",
             w.out + "/sweep_lambda_" + lambda_tag(l) + ".svg", true);
     }
@@ -592,8 +597,8 @@ std::string rod_animation(const mechanism::PeriodicModel& m, const simbody::Time
   std::ostringstream title, foot;
   title << "Flexible connecting rod over one period at " << Omega << " rad/s, lambda " << m.kinematics().lambda()
         << ", " << fe::to_string(m.options().bc) << " end (deformation x" << std::setprecision(3) << K << ")";
-  foot << "flexcrank simulate (Simbody, " << r.representation << "); slowed down "
-       << std::setprecision(3) << 4.0 / (2 * M_PI / Omega) << " times";
+  foot << "flexcrank simulate (Simbody, " << r.representation << "); slowed down " << std::setprecision(3)
+       << 4.0 / (2 * M_PI / Omega) << " times";
   return cli::svg_mechanism_animation(title.str(), frames, 4.0, foot.str());
 }
 
@@ -626,8 +631,8 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
   auto positive = [](const std::string& name, const std::string& text, double hi) {
     const double v = parse_double(name, text);
     if (!(v > 0 && v <= hi)) {
-      throw model::InputError("option " + name + ": expected a number in (0, " + model::format_number(hi) +
-                              "], got " + model::format_number(v));
+      throw model::InputError("option " + name + ": expected a number in (0, " + model::format_number(hi) + "], got " +
+                              model::format_number(v));
     }
     return v;
   };
@@ -664,9 +669,11 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     // hb would need.
     std::vector<std::string> given;
     for (const auto& [name, text] : {std::pair<const char*, const std::string&>{"--elements", o.elements},
-                                     {"--modes", o.modes}, {"--quasi-static", o.quasi_static},
+                                     {"--modes", o.modes},
+                                     {"--quasi-static", o.quasi_static},
                                      {"--accuracy", w.accuracy},
-                                     {"--tolerance", w.tolerance}, {"--fixed-step", w.fixed_step},
+                                     {"--tolerance", w.tolerance},
+                                     {"--fixed-step", w.fixed_step},
                                      {"--periods", w.periods}}) {
       if (!text.empty()) given.push_back(name);
     }
@@ -679,7 +686,8 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
       to.samples = std::max(64, 4 * to.harmonics);
     }
   }
-  for (const auto& [name, path] : {std::pair<const char*, const std::string&>{"--out", w.out}, {"--animate", w.animate}}) {
+  for (const auto& [name, path] :
+       {std::pair<const char*, const std::string&>{"--out", w.out}, {"--animate", w.animate}}) {
     struct stat st {};
     if (!path.empty() && ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
       throw model::InputError(std::string("option ") + name + ": '" + path + "' is a directory, expected a file path");
@@ -708,8 +716,8 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     if (cpu > to.max_cpu_s) {
       std::ostringstream os;
       os.precision(2);
-      os << "options --fixed-step " << model::format_number(to.fixed_step) << ": " << steps << " steps for "
-         << periods << " periods need at least an estimated " << cpu << " s of CPU (limit --max-cpu "
+      os << "options --fixed-step " << model::format_number(to.fixed_step) << ": " << steps << " steps for " << periods
+         << " periods need at least an estimated " << cpu << " s of CPU (limit --max-cpu "
          << model::format_number(to.max_cpu_s) << " s)";
       throw model::InputError(os.str());
     }
@@ -797,8 +805,8 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
     std::cout << "  time domain: accuracy " << to.accuracy << ", steady-state tolerance " << to.tolerance << "\n";
   }
   std::cout << "Simbody steady state at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
-            << fe::to_string(spec.bc) << " end, " << r.representation << ", integrator " << to.integrator
-            << "\n  " << simbody::to_string(r.method) << ": " << r.periods << " periods";
+            << fe::to_string(spec.bc) << " end, " << r.representation << ", integrator " << to.integrator << "\n  "
+            << simbody::to_string(r.method) << ": " << r.periods << " periods";
   if (r.method == simbody::SteadyMethod::shooting) {
     std::cout << " (" << r.newton_iterations << " Newton steps)";
   }
@@ -809,7 +817,9 @@ void run_simulate(const CommonOptions& o, const SimulateOptions& w) {
             << "  crank torque: mean " << r.crank_torque.mean() << " N m (power " << r.crank_torque.mean() * spec.Omega
             << " W), peak " << r.crank_torque.cwiseAbs().maxCoeff() << " N m\n";
   const Eigen::VectorXd A = r.steady.amplitude();
-  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p" << "\n" << std::setprecision(6);
+  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p"
+            << "\n"
+            << std::setprecision(6);
   for (int i = 0; i < r.steady.size(); ++i) {
     std::cout << std::setw(8) << r.steady.names[static_cast<size_t>(i)] << std::setw(15) << r.steady.coefficients(0, i)
               << std::setw(15) << A(i) << "\n";
@@ -872,7 +882,8 @@ void run_compare(const CommonOptions& o) {
   std::cout << "Amplitudes A_p at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << fe::to_string(spec.mass) << " mass, H = " << H << "\n";
   std::cout << std::setw(8) << "dof" << std::setw(15) << "simulate" << std::setw(15) << "hb exact" << std::setw(15)
-            << "hb linear" << std::setw(13) << "sim/exact-1" << std::setw(13) << "lin/exact-1" << "\n"
+            << "hb linear" << std::setw(13) << "sim/exact-1" << std::setw(13) << "lin/exact-1"
+            << "\n"
             << std::setprecision(6);
   for (int i = 0; i < m.size(); ++i) {
     std::cout << std::setw(8) << m.dofs().names[static_cast<size_t>(i)] << std::setw(15) << cols[0].A(i)
@@ -907,7 +918,11 @@ std::vector<std::string> write_stability_outputs(const std::string& dir, std::ve
   // Panels by variant (bc, damping, geometric stiffness), rows by lambda.
   std::vector<std::string> variants;
   std::vector<double> lambdas, omegas;
-  struct Cell { std::string variant; double lambda, omega; bool unstable; };
+  struct Cell {
+    std::string variant;
+    double lambda, omega;
+    bool unstable;
+  };
   std::vector<Cell> cells;
   for (const MapRow& r : rows) {
     csv += r.text + "\n";
@@ -939,8 +954,8 @@ std::vector<std::string> write_stability_outputs(const std::string& dir, std::ve
     panels.push_back(std::move(p));
   }
   const std::string csv_path = dir + "/stability.csv", svg_path = dir + "/stability.svg";
-  const std::string svg = svg_map("Floquet stability of the periodic steady state (red: largest multiplier > 1)",
-                                  panels, 2, footnote);
+  const std::string svg =
+      svg_map("Floquet stability of the periodic steady state (red: largest multiplier > 1)", panels, 2, footnote);
   write_file_atomic(csv_path, csv);
   write_file_atomic(svg_path, svg);
   return {csv_path, svg_path};
@@ -975,10 +990,11 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     model::MechanismSpec probe = base;
     probe.bc = fe::BoundaryCondition::slider;
     const double points = std::ceil(8.0 * lambdas.size() * K / shards);
-    check_cpu_estimate(w.max_cpu, "options --elements " + std::to_string(base.elements) + " --points " +
-                                      std::to_string(K) + " --lambda (" + std::to_string(lambdas.size()) + " values)",
-                       points * hb::estimate_cpu_seconds(independent_dofs(probe), 0, mechanism::Kinematics::linear,
-                                                         true));
+    check_cpu_estimate(
+        w.max_cpu,
+        "options --elements " + std::to_string(base.elements) + " --points " + std::to_string(K) + " --lambda (" +
+            std::to_string(lambdas.size()) + " values)",
+        points * hb::estimate_cpu_seconds(independent_dofs(probe), 0, mechanism::Kinematics::linear, true));
   }
   ensure_output_dir("--out", w.out);
 
@@ -1029,8 +1045,8 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     }
     char buf[512];
     std::snprintf(buf, sizeof buf, "%ld,%s,%s,%s,%.17g,%.17g,%.17g,%s", i, fe::to_string(v.bc),
-                  v.light ? "light" : "model", v.geometric ? "on" : "off", lambdas[m % static_cast<size_t>(L)],
-                  omega, f.max_multiplier, f.stable ? "true" : "false");
+                  v.light ? "light" : "model", v.geometric ? "on" : "off", lambdas[m % static_cast<size_t>(L)], omega,
+                  f.max_multiplier, f.stable ? "true" : "false");
     rows[static_cast<size_t>(j)] = {i, buf};
     progress.step();
   });
@@ -1043,7 +1059,8 @@ void run_stability(const CommonOptions& o, const StabilityOptions& w) {
     written = write_stability_outputs(w.out, rows, foot.str());
   } else {
     std::string csv = std::string("# flexcrank stability shard ") + std::to_string(shard) + "/" +
-                      std::to_string(shards) + " of " + std::to_string(total) + " points; footnote: " + foot.str() + "\n";
+                      std::to_string(shards) + " of " + std::to_string(total) + " points; footnote: " + foot.str() +
+                      "\n";
     for (const MapRow& r : rows) csv += r.text + "\n";
     const std::string path = shard_path(w.out, shard, shards);
     write_file_atomic(path, csv);
@@ -1097,7 +1114,9 @@ void run_stability_merge(const std::string& dir, long shards) {
 void register_stability(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();
   auto w = std::make_shared<StabilityOptions>();
-  CLI::App* c = app.add_subcommand("stability", "Floquet stability map over crank speed and lambda: both ends, model and light damping, geometric stiffness off and on");
+  CLI::App* c = app.add_subcommand("stability",
+                                   "Floquet stability map over crank speed and lambda: both ends, model and light "
+                                   "damping, geometric stiffness off and on");
   add_common(c, *o, true);
   c->add_option("--omega-min", w->omega_min, "lowest crank speed [rad/s]")->required();
   c->add_option("--omega-max", w->omega_max, "highest crank speed [rad/s]")->required();
@@ -1129,15 +1148,18 @@ void register_compare(CLI::App& app) {
 void register_simulate(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();
   auto w = std::make_shared<SimulateOptions>();
-  CLI::App* c = app.add_subcommand("simulate", "steady state by Simbody time integration (consistent or node-body rod)");
+  CLI::App* c =
+      app.add_subcommand("simulate", "steady state by Simbody time integration (consistent or node-body rod)");
   add_common(c, *o, false);
   c->add_option("--periods", w->periods, "integrate exactly this many periods (default: until converged)");
-  c->add_option("--steady", w->steady, "periods (integrate until converged, default) or shooting (Newton on periodicity)");
+  c->add_option("--steady", w->steady,
+                "periods (integrate until converged, default) or shooting (Newton on periodicity)");
   c->add_option("--integrator", w->integrator, simbody::integrator_names("|") + " (default cpodes)");
   c->add_option("--accuracy", w->accuracy, "integrator accuracy (default 1e-9; 1e-10 with --steady shooting)");
   c->add_option("--fixed-step", w->fixed_step, "fixed step size [s] (no error control)");
   c->add_option("--max-cpu", w->max_cpu, "CPU-time cap [s] (default 60)");
-  c->add_option("--tolerance", w->tolerance, "steady-state error estimate to reach (default 1e-8; 1e-7 with --steady shooting)");
+  c->add_option("--tolerance", w->tolerance,
+                "steady-state error estimate to reach (default 1e-8; 1e-7 with --steady shooting)");
   c->add_option("--harmonics", w->harmonics, "harmonics of the reported steady state (default 12)");
   c->add_option("--out", w->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
   c->add_option("--animate", w->animate, "animated SVG of the deformed rod over the reported period");

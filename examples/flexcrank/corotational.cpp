@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 
 #include "commands.h"
-#include "svg_chart.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "svg_chart.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -29,12 +29,14 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   // Its beam is node bodies, never reduced: reduction options on the
   // command line are refused; a model file's are noted as ignored.
   if (!co.modes.empty() && spec.modes > 0) {
-    throw model::InputError("option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " +
-                            co.modes);
+    throw model::InputError(
+        "option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " + co.modes);
   }
   if (!co.quasi_static.empty() && spec.quasi_static_above > 0) {
-    throw model::InputError("option --quasi-static: the corotational beam is not reduced (its node bodies carry every "
-                            "dof), got " + co.quasi_static);
+    throw model::InputError(
+        "option --quasi-static: the corotational beam is not reduced (its node bodies carry every "
+        "dof), got " +
+        co.quasi_static);
   }
   if (!w.gravity.empty()) spec.gravity = parse_on_off("--gravity", w.gravity);
   if (!w.periods.empty() && (!w.tolerance.empty() || !w.max_periods.empty())) {
@@ -57,8 +59,10 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   const int samples = positive_int("--samples", w.samples, 16, 100000, 200);
   const double tolerance = w.tolerance.empty() ? 1e-6 : parse_double("--tolerance", w.tolerance);
   const double accuracy = w.accuracy.empty() ? 1e-8 : parse_double("--accuracy", w.accuracy);
-  if (!(tolerance > 0 && tolerance <= 0.1)) throw model::InputError("option --tolerance: expected a number in (0, 0.1], got " + w.tolerance);
-  if (!(accuracy > 0 && accuracy <= 0.1)) throw model::InputError("option --accuracy: expected a number in (0, 0.1], got " + w.accuracy);
+  if (!(tolerance > 0 && tolerance <= 0.1))
+    throw model::InputError("option --tolerance: expected a number in (0, 0.1], got " + w.tolerance);
+  if (!(accuracy > 0 && accuracy <= 0.1))
+    throw model::InputError("option --accuracy: expected a number in (0, 0.1], got " + w.accuracy);
   const double max_cpu = parse_limit("--max-cpu", w.max_cpu, 600, 1e6);
   for (const auto& [name, path] : {std::pair<const char*, const std::string&>{"--out", w.out}, {"--chart", w.chart}}) {
     struct stat st {};
@@ -97,15 +101,18 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
     sys.realize(s, SimTK::Stage::Acceleration);
     const simbody::CorotationalSliderCrank::Sample x = m.sample(s);
     if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
-      throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(s.getTime()) + " s");
+      throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(s.getTime()) +
+                             " s");
     }
     if (x.omega <= 0) {
-      throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(x.omega) + " rad/s at t = " +
-                             model::format_number(s.getTime()) + " s): the motor cannot drive this load");
+      throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(x.omega) +
+                             " rad/s at t = " + model::format_number(s.getTime()) +
+                             " s): the motor cannot drive this load");
     }
     const simbody::CorotationalSliderCrank::Work wk = m.work(s);
     gross = std::max(gross, std::abs(wk.drive) + std::abs(wk.gas) + std::abs(wk.friction) + wk.dissipation);
-    balance = std::max(balance, std::abs(m.mechanical_energy(s) - E0 - (wk.drive + wk.gas + wk.friction - wk.dissipation)));
+    balance =
+        std::max(balance, std::abs(m.mechanical_energy(s) - E0 - (wk.drive + wk.gas + wk.friction - wk.dissipation)));
     const int k = static_cast<int>(std::floor(x.theta / (2 * M_PI)));
     if (k > revolution) {
       // Revolution `revolution` ended between the last two samples: where
@@ -117,8 +124,7 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
       last = std::move(current);
       current.clear();
       revolution = k;
-      if (fixed ? revolution >= periods
-                : (revolution >= 2 && std::abs(mean - last_mean) <= tolerance * mean)) {
+      if (fixed ? revolution >= periods : (revolution >= 2 && std::abs(mean - last_mean) <= tolerance * mean)) {
         converged = true;
         break;
       }
@@ -164,7 +170,8 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
   if (!w.out.empty()) {
     std::ostringstream csv;
     csv.precision(17);
-    csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,peak_stress_Pa";
+    csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,peak_"
+           "stress_Pa";
     const int n = spec.elements;
     for (const char* q : {"N", "Q", "M_a", "M_b"}) {
       for (int e = 1; e <= n; ++e) csv << "," << q << "_" << e;
@@ -230,17 +237,18 @@ void run_corotational(const CommonOptions& co, const CorotationalCliOptions& w) 
     std::ostringstream title, foot;
     title.precision(4);
     title << "Corotational slider-crank (" << spec.elements << " elements, "
-          << (spec.motor.on ? "motor + flywheel" : "prescribed speed") << "): last of " << revolution
-          << " revolutions";
+          << (spec.motor.on ? "motor + flywheel" : "prescribed speed") << "): last of " << revolution << " revolutions";
     foot.precision(4);
     foot << "mean speed " << mean << " rad/s, fluctuation " << (w_max - w_min) / mean << "; peak stress " << peak / 1e6
          << " MPa at " << theta_deg << " deg (element " << peak_element << "); energy balance " << balance << " J of "
          << gross << " J";
     write_file_atomic(w.chart, svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str()));
   }
-  std::string ignored = spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
+  std::string ignored =
+      spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
   if (spec.modes > 0) {
-    ignored += std::string(ignored.empty() ? "" : "; ") + "modes and quasi_static_above (the corotational beam is not reduced)";
+    ignored += std::string(ignored.empty() ? "" : "; ") +
+               "modes and quasi_static_above (the corotational beam is not reduced)";
   }
   if (co.json) {
     Json j;
@@ -293,10 +301,13 @@ void register_corotational(CLI::App& app) {
   auto o = std::make_shared<CommonOptions>();
   auto w = std::make_shared<CorotationalCliOptions>();
   CLI::App* c = app.add_subcommand(
-      "corotational", "the slider-crank on the corotational beam: motor drive, piston load, gravity; reactions, stresses");
+      "corotational",
+      "the slider-crank on the corotational beam: motor drive, piston load, gravity; reactions, stresses");
   add_common(c, *o, false);
-  c->add_option("--periods", w->periods, "revolutions to run (default 3 prescribed; motor: until the mean speed settles)");
-  c->add_option("--tolerance", w->tolerance, "motor drive: relative change of the revolution's mean speed (default 1e-6)");
+  c->add_option("--periods", w->periods,
+                "revolutions to run (default 3 prescribed; motor: until the mean speed settles)");
+  c->add_option("--tolerance", w->tolerance,
+                "motor drive: relative change of the revolution's mean speed (default 1e-6)");
   c->add_option("--max-periods", w->max_periods, "motor drive: give up after this many revolutions (default 500)");
   c->add_option("--accuracy", w->accuracy, "CPodes accuracy (default 1e-8)");
   c->add_option("--samples", w->samples, "samples per revolution at the initial speed (default 200)");

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
-    for (char& c : what) if (c == '\n') c = ' ';
+    for (char& c : what)
+      if (c == '\n') c = ' ';
     std::cerr << "flexcrank: " << what << " (see flexcrank --help)\n";
     return kBadInput;
   } catch (const flexcrank::model::InputError& e) {

@@ -13,10 +13,14 @@ const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", 
 std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -99,8 +103,7 @@ struct Page {
     s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
       << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title)
-      << "</text>\n";
+      << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title) << "</text>\n";
   }
   void close(std::ostringstream& s, const std::string& footnote) const {
     s << "<text x=\"10\" y=\"" << H - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
@@ -137,21 +140,21 @@ std::string svg_chart(const std::string& title, const std::vector<Panel>& panels
     for (double t : ticks(ax)) {
       const double X = ax.map(t, x0, x1);
       s << "<line x1=\"" << X << "\" y1=\"" << y0 << "\" x2=\"" << X << "\" y2=\"" << y1
-        << "\" stroke=\"#e0e0e0\"/><text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">"
-        << num(t) << "</text>\n";
+        << "\" stroke=\"#e0e0e0\"/><text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(t)
+        << "</text>\n";
     }
     for (double t : ticks(ay)) {
       const double Y = ay.map(t, y0, y1);
       s << "<line x1=\"" << x0 << "\" y1=\"" << Y << "\" x2=\"" << x1 << "\" y2=\"" << Y
-        << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">"
-        << num(t) << "</text>\n";
+        << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">" << num(t)
+        << "</text>\n";
     }
     s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
       << esc(P.title) << "</text>\n"
       << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">" << esc(P.xlabel)
       << "</text>\n"
-      << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2
-      << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
+      << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+      << esc(P.ylabel) << "</text>\n";
     for (size_t k = 0; k < P.series.size(); ++k) {
       const Series& se = P.series[k];
       const char* color = kColors[k % 6];
@@ -202,8 +205,8 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
         const double a = ax.map(std::sqrt(lo * P.x[i]), x0, x1), b = ax.map(std::sqrt(P.x[i] * hi), x0, x1);
         const bool bad = r < P.unstable.size() && i < P.unstable[r].size() && P.unstable[r][i];
         s << "<rect x=\"" << std::clamp(a, x0, x1) << "\" y=\"" << top << "\" width=\""
-          << std::max(0.5, std::clamp(b, x0, x1) - std::clamp(a, x0, x1)) << "\" height=\"" << rh
-          << "\" fill=\"" << (bad ? "#d62728" : "#e8f4e8") << "\"/>\n";
+          << std::max(0.5, std::clamp(b, x0, x1) - std::clamp(a, x0, x1)) << "\" height=\"" << rh << "\" fill=\""
+          << (bad ? "#d62728" : "#e8f4e8") << "\"/>\n";
       }
       s << "<text x=\"" << x0 - 4 << "\" y=\"" << top + rh / 2 + 4 << "\" text-anchor=\"end\">" << esc(P.rows[r])
         << "</text>\n";
@@ -215,16 +218,16 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
       s << "<text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(t) << "</text>\n";
     }
     s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
-      << esc(P.title) << "</text>\n<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32
-      << "\" text-anchor=\"middle\">" << esc(P.xlabel) << "</text>\n<text transform=\"translate(" << ox + 14 << ","
-      << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
+      << esc(P.title) << "</text>\n<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">"
+      << esc(P.xlabel) << "</text>\n<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
   }
   page.close(s, footnote);
   return s.str();
 }
 
-std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
-                                    double seconds, const std::string& footnote, bool slider) {
+std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames, double seconds,
+                                    const std::string& footnote, bool slider) {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   for (const MechanismFrame& f : frames) {
     auto grow = [&](double x, double y) {
@@ -296,8 +299,7 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
   }
   for (size_t i = 0; i < f0.nodes.size(); ++i) {
     o << "<circle r=\"3.5\" fill=\"#1f77b4\" cx=\"" << px(f0.nodes[i].first) << "\" cy=\"" << py(f0.nodes[i].second)
-      << "\">"
-      << anim("cx", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes[i].first)); }))
+      << "\">" << anim("cx", values([&](const MechanismFrame& f) { return std::to_string(px(f.nodes[i].first)); }))
       << anim("cy", values([&](const MechanismFrame& f) { return std::to_string(py(f.nodes[i].second)); }))
       << "</circle>\n";
   }

@@ -26,9 +26,9 @@ struct Panel {
 /// (crank speed); cell (row, i) is unstable[row][i].
 struct MapPanel {
   std::string title, xlabel, ylabel;
-  std::vector<double> x;                   ///< cell centres, ascending, > 0
-  std::vector<std::string> rows;           ///< row labels, bottom to top
-  std::vector<std::vector<bool>> unstable; ///< [row][i]
+  std::vector<double> x;                    ///< cell centres, ascending, > 0
+  std::vector<std::string> rows;            ///< row labels, bottom to top
+  std::vector<std::vector<bool>> unstable;  ///< [row][i]
 };
 std::string svg_map(const std::string& title, const std::vector<MapPanel>& panels, int columns,
                     const std::string& footnote);
@@ -46,7 +46,7 @@ struct MechanismFrame {
 /// An animated SVG (SMIL, plays in browsers) of the frames over `seconds`,
 /// looping: crank (O to A), deformed rod with its nodes, and a block at the
 /// last node (the slider; with slider = false, a tip mass drawn as a disc).
-std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames,
-                                    double seconds, const std::string& footnote, bool slider = true);
+std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames, double seconds,
+                                    const std::string& footnote, bool slider = true);
 
 }  // namespace flexcrank::cli

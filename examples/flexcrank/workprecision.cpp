@@ -53,7 +53,8 @@ hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, mechanism::Kine
   const hb::HarmonicBalance solver(m, k, H);
   const hb::HbResult r = solver.solve(Omega);
   cpu = cpu_now() - c0;
-  if (r.status != hb::HbStatus::ok) throw NumericalFailure("workprecision: harmonic balance failed at H = " + std::to_string(H));
+  if (r.status != hb::HbStatus::ok)
+    throw NumericalFailure("workprecision: harmonic balance failed at H = " + std::to_string(H));
   return r.solution;
 }
 
@@ -92,8 +93,8 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   for (Kinematics k : {Kinematics::exact, Kinematics::linear}) {
     for (int H = 1; H <= 16; ++H) {
       const hb::PeriodicSolution s = hb_solve(mc, k, H, Omega, cpu);
-      rows.push_back({std::string("hb ") + mechanism::to_string(k), "H=" + std::to_string(H), cpu,
-                      harmonic_error(s, ref_c)});
+      rows.push_back(
+          {std::string("hb ") + mechanism::to_string(k), "H=" + std::to_string(H), cpu, harmonic_error(s, ref_c)});
     }
   }
 
@@ -252,7 +253,8 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   std::ostringstream csv;
   csv.precision(6);
   csv << "method,parameter,cpu_s,error,status\n";
-  for (const Row& r : rows) csv << r.method << "," << r.parameter << "," << r.cpu_s << "," << r.error << "," << r.status << "\n";
+  for (const Row& r : rows)
+    csv << r.method << "," << r.parameter << "," << r.cpu_s << "," << r.error << "," << r.status << "\n";
   // Two panels: frequency domain and mesh; Simbody time domain.
   Panel fd, td;
   fd.title = "harmonic balance (H) and elements (n)";
@@ -280,13 +282,14 @@ void run_workprecision(const CommonOptions& o, const WorkPrecisionOptions& w) {
   title << "Work-precision: steady state at " << sci(Omega) << " rad/s, lambda " << sci(spec.lambda()) << ", "
         << fe::to_string(spec.bc) << " end, n = " << spec.elements;
   foot << "reference hb exact H = 32; n: psi_1 vs Richardson(16,32,64), order " << std::setprecision(3) << order
-       << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s; modal ~"
-       << sci(h_modal) << " s; quasi-static above " << sci(qs_cut) << " rad/s ~" << sci(h_qs) << " s)";
+       << "; explicit: " << cap << " s cap, drawn at 1 (stable step ~" << sci(h_limit) << " s; modal ~" << sci(h_modal)
+       << " s; quasi-static above " << sci(qs_cut) << " rad/s ~" << sci(h_qs) << " s)";
   write_file_atomic(w.out + "/workprecision.csv", csv.str());
   write_file_atomic(w.out + "/workprecision.svg", svg_chart(title.str(), {fd, td}, 2, foot.str()));
 
   std::cout << std::left << std::setw(26) << "method" << std::setw(28) << "parameter" << std::right << std::setw(12)
-            << "cpu_s" << std::setw(12) << "error" << "  status\n";
+            << "cpu_s" << std::setw(12) << "error"
+            << "  status\n";
   for (const Row& r : rows) {
     std::cout << std::left << std::setw(26) << r.method << std::setw(28) << r.parameter << std::right << std::setw(12)
               << sci(r.cpu_s) << std::setw(12) << sci(r.error) << "  " << r.status << "\n";

@@ -73,7 +73,10 @@ inline double mathieu_first_boundary(double eps, double c, int sign) {
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     const double f = mathieu_hill_determinant(mid, eps, c);
-    if ((f > 0) == (f_lo > 0)) lo = mid; else hi = mid;
+    if ((f > 0) == (f_lo > 0))
+      lo = mid;
+    else
+      hi = mid;
     if (hi - lo < 1e-15) break;
   }
   return 0.5 * (lo + hi);

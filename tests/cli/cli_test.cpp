@@ -4,9 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -64,8 +64,8 @@ TEST(Cli, HbJsonHasEveryDocumentedKey) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* key : {"schema", "model", "dofs", "coefficients", "amplitude", "derived",
-                          "floquet_max_multiplier", "floquet_exponent", "stable"}) {
+  for (const char* key : {"schema", "model", "dofs", "coefficients", "amplitude", "derived", "floquet_max_multiplier",
+                          "floquet_exponent", "stable"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["dofs"].size(), 12u);
@@ -127,7 +127,8 @@ TEST(Cli, UnstableSteadyStateIsPrintedWithAWarning) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out)["stable"].get<bool>());
   EXPECT_EQ(lines(r.err), 1);
-  EXPECT_EQ(r.err.rfind("flexcrank: warning: the periodic steady state at Omega = 1000 rad/s is unstable", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("flexcrank: warning: the periodic steady state at Omega = 1000 rad/s is unstable", 0), 0u)
+      << r.err;
 }
 
 // The undamped pinned model's resonance near 724 rad/s (linear, H = 4), as
@@ -144,11 +145,13 @@ std::string resonance() {
 }
 
 TEST(Cli, SingularSystemExitsWithStatus3AndNoNumbers) {
-  const Outcome r = run("hb " + kModel + " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --json --omega " + resonance());
+  const Outcome r = run("hb " + kModel +
+                        " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --json --omega " + resonance());
   EXPECT_EQ(r.status, 3);
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(lines(r.err), 1);
-  EXPECT_EQ(r.err.rfind("flexcrank: numerical failure: harmonic-balance system is singular at Omega = 724.", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("flexcrank: numerical failure: harmonic-balance system is singular at Omega = 724.", 0), 0u)
+      << r.err;
 }
 
 struct BadArgs {
@@ -165,8 +168,10 @@ std::string write_model(const std::string& dir, const std::string& name, const s
 std::string model_with(const std::string& from, const std::string& to) {
   std::string s = slurp(kModel);
   const size_t p = s.find(from);
-  if (p == std::string::npos) ADD_FAILURE() << "bundled model lacks " << from;
-  else s.replace(p, from.size(), to);
+  if (p == std::string::npos)
+    ADD_FAILURE() << "bundled model lacks " << from;
+  else
+    s.replace(p, from.size(), to);
   return s;
 }
 
@@ -184,10 +189,14 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
   }();
   const std::string F = dir + "/";
   const std::string flex_line = ": line 25: <flexible>: ";
-  struct File { const char* name; std::string text; };
+  struct File {
+    const char* name;
+    std::string text;
+  };
   const File files[] = {
       {"not_xml.urdf", "this is not a model"},
-      {"dtd.urdf", "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY big \"aaaa\">]>\n<robot name=\"x\">&big;</robot>\n"},
+      {"dtd.urdf",
+       "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY big \"aaaa\">]>\n<robot name=\"x\">&big;</robot>\n"},
       {"nested.urdf", model_with("<link name=\"world\"/>", "<link name=\"world\"/>" + nested)},
       {"huge.urdf", model_with("density=\"7747.96\"", "density=\"" + std::string(200000, '7') + "\"")},
       {"latin1.urdf", model_with("Fung & Chen", "Fung \xe9 Chen")},
@@ -198,7 +207,9 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"noE.urdf", model_with("youngs_modulus=\"2.0684e11\"", "")},
       {"bc.urdf", model_with("boundary=\"slider\"", "boundary=\"clamped\"")},
       {"r_ge_L.urdf", model_with("xyz=\"0.0508 0 0\"", "xyz=\"0.254 0 0\"")},
-      {"dup.urdf", model_with("</robot>", "<loop_joint name=\"b2\" type=\"slider_end\" link=\"rod\" slider=\"slider\"/>\n</robot>")},
+      {"dup.urdf",
+       model_with("</robot>",
+                  "<loop_joint name=\"b2\" type=\"slider_end\" link=\"rod\" slider=\"slider\"/>\n</robot>")},
   };
   for (const File& f : files) write_model(dir, f.name, f.text);
   const std::string out_file = F + "afile";
@@ -209,7 +220,8 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --lambda 0", "flexcrank: option --lambda: expected lambda = r / L in (0, 0.95], got 0"},
       {"hb " + M + " --elements 0", "flexcrank: option --elements: expected an integer in 1..1000, got 0"},
       {"hb " + M + " --modes 12", "flexcrank: option --modes: expected an integer in 0..11 for 4 elements, got 12"},
-      {"simulate " + M + " --modes -1", "flexcrank: option --modes: expected an integer in 0..11 for 4 elements, got -1"},
+      {"simulate " + M + " --modes -1",
+       "flexcrank: option --modes: expected an integer in 0..11 for 4 elements, got -1"},
       {"corotational " + M + " --samples 5", "flexcrank: option --samples: expected an integer in 16..100000, got 5"},
       {"corotational " + M + " --modes 2",
        "flexcrank: option --modes: the corotational beam is not reduced (its node bodies carry every dof), got 2"},
@@ -222,12 +234,14 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
        "flexcrank: options --periods and --tolerance/--max-periods conflict: give a count or a tolerance"},
       {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
       {"hb " + M + " --quasi-static 3e4",
-       "flexcrank: " + M + " (with options): quasi_static_above: needs modal reduction (modes > 0), got 30000 with modes 0"},
+       "flexcrank: " + M +
+           " (with options): quasi_static_above: needs modal reduction (modes > 0), got 30000 with modes 0"},
       {"simulate " + M + " --modes 1 --quasi-static -1",
        "flexcrank: option --quasi-static: expected 0 (none) or in (0, 1e9] rad/s, got -1"},
       {"hb " + M + " --modes 1 --quasi-static 3e4 --damping 0,0",
-       "flexcrank: " + M + " (with options): quasi_static_above: needs Rayleigh damping (the shapes follow it), got "
-       "30000 with rayleigh_alpha = rayleigh_beta = 0"},
+       "flexcrank: " + M +
+           " (with options): quasi_static_above: needs Rayleigh damping (the shapes follow it), got "
+           "30000 with rayleigh_alpha = rayleigh_beta = 0"},
       {"hb " + M + " --modes 1 --quasi-static 3e4 --target-error 1e-6",
        "flexcrank: option --target-error conflicts with --modes and --quasi-static: it chooses them"},
       {"simulate " + M + " --modes 1 --quasi-static 3e4 --target-error 1e-6",
@@ -243,17 +257,21 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --mass diagonal", "flexcrank: option --mass: expected consistent or lumped, got 'diagonal'"},
       {"hb " + M + " --kinematics fast", "flexcrank: option --kinematics: expected exact or linear, got 'fast'"},
       {"hb " + M + " --harmonics 65", "flexcrank: option --harmonics: expected an integer in 1..64, got 65"},
-      {"hb " + M + " --geometric-stiffness maybe", "flexcrank: option --geometric-stiffness: expected on or off, got 'maybe'"},
+      {"hb " + M + " --geometric-stiffness maybe",
+       "flexcrank: option --geometric-stiffness: expected on or off, got 'maybe'"},
       {"hb " + M + " --elements 1000 --harmonics 64",
-       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 2647.3 GB (limit 4 GB; raise it with --max-memory-gb)"},
+       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 2647.3 GB (limit 4 GB; "
+       "raise it with --max-memory-gb)"},
       {"hb " + M + " --max-memory-gb 0", "flexcrank: option --max-memory-gb: expected a number in (0, 1e6], got '0'"},
       {"simulate " + M + " --integrator leapfrog",
-       "flexcrank: option --integrator: expected rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler, got 'leapfrog'"},
+       "flexcrank: option --integrator: expected "
+       "rk-merson|rk3|rk-feldberg|rk2|cpodes|verlet|semi-explicit-euler2|explicit-euler, got 'leapfrog'"},
       {"simulate " + M + " --steady shooting --periods 5",
        "flexcrank: options --periods and --steady shooting conflict: shooting chooses its own periods"},
       {"simulate " + M + " --accuracy 0", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 0"},
       {"simulate " + M + " --periods 1", "flexcrank: option --periods: expected an integer in 2..1000000, got 1"},
-      {"simulate " + M + " --out " + dir, "flexcrank: option --out: '" + dir + "' is a directory, expected a file path"},
+      {"simulate " + M + " --out " + dir,
+       "flexcrank: option --out: '" + dir + "' is a directory, expected a file path"},
       {"simulate " + M + " --animate " + dir,
        "flexcrank: option --animate: '" + dir + "' is a directory, expected a file path"},
       {"simulate " + M + " --exaggerate 100", "flexcrank: option --exaggerate: needs --animate FILE.svg"},
@@ -281,8 +299,10 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"sweep " + M + " --elements 100 --omega-min 10 --omega-max 50 --points 1000 --out " + F + "s6",
        "flexcrank: options --elements 100 --points 1000 (1 curves): an estimated 9.6e+04 s of CPU (limit 86400 s; "
        "raise it with --max-cpu)"},
-      {"stability " + M + " --elements 60 --omega-min 10 --omega-max 50 --points 1000 --lambda 0.2 --max-cpu 3600 "
-       "--out " + F + "s7",
+      {"stability " + M +
+           " --elements 60 --omega-min 10 --omega-max 50 --points 1000 --lambda 0.2 --max-cpu 3600 "
+           "--out " +
+           F + "s7",
        "flexcrank: options --elements 60 --points 1000 --lambda (1 values): an estimated 1.2e+05 s of CPU (limit "
        "3600 s; raise it with --max-cpu)"},
       {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --max-cpu 0 --out " + F + "s8",
@@ -301,21 +321,32 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
        "flexcrank: option --out: directory '/sys' is not writable"},
       // Model paths and files.
       {"hb /nonexistent.urdf", "flexcrank: /nonexistent.urdf: cannot open model file: No such file or directory"},
-      {"hb " + std::string(FLEXCRANK_MODELS_DIR), "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},
+      {"hb " + std::string(FLEXCRANK_MODELS_DIR),
+       "flexcrank: " + std::string(FLEXCRANK_MODELS_DIR) + ": is a directory, expected a model file"},
       {"hb " + F + "not_xml.urdf", "flexcrank: " + F + "not_xml.urdf: not XML: Error document empty. at line 0"},
-      {"hb " + F + "dtd.urdf", "flexcrank: " + F + "dtd.urdf: DOCTYPE declarations are refused (no DTDs or entities in model files)"},
+      {"hb " + F + "dtd.urdf",
+       "flexcrank: " + F + "dtd.urdf: DOCTYPE declarations are refused (no DTDs or entities in model files)"},
       {"hb " + F + "nested.urdf", "flexcrank: " + F + "nested.urdf: elements nested 101 deep (limit 64)"},
-      {"hb " + F + "huge.urdf", "flexcrank: " + F + "huge.urdf" + flex_line +
-       "density: expected a finite number, got '7777777777777777777777777777777777777777...(200000 bytes)'"},
+      {"hb " + F + "huge.urdf",
+       "flexcrank: " + F + "huge.urdf" + flex_line +
+           "density: expected a finite number, got '7777777777777777777777777777777777777777...(200000 bytes)'"},
       {"hb " + F + "latin1.urdf", "flexcrank: " + F + "latin1.urdf: not valid UTF-8 at byte offset 52"},
-      {"hb " + F + "e308.urdf", "flexcrank: " + F + "e308.urdf" + flex_line + "youngs_modulus: expected a finite number in [1e-12, 1e15], got 1e+308"},
-      {"hb " + F + "e-308.urdf", "flexcrank: " + F + "e-308.urdf" + flex_line + "area: expected a finite number in [1e-12, 1e15], got 1e-308"},
-      {"hb " + F + "negdamp.urdf", "flexcrank: " + F + "negdamp.urdf" + flex_line + "rayleigh_alpha: expected finite and >= 0, got -0.002"},
-      {"hb " + F + "nan.urdf", "flexcrank: " + F + "nan.urdf" + flex_line + "density: expected a finite number, got 'NaN'"},
-      {"hb " + F + "noE.urdf", "flexcrank: " + F + "noE.urdf" + flex_line + "missing required attribute youngs_modulus"},
-      {"hb " + F + "bc.urdf", "flexcrank: " + F + "bc.urdf: line 54: <loop_joint>: boundary: expected slider or pinned, got 'clamped'"},
-      {"hb " + F + "r_ge_L.urdf", "flexcrank: " + F + "r_ge_L.urdf: crank/rod ratio: expected lambda = r / L in (0, 0.95], got 1"},
-      {"hb " + F + "dup.urdf", "flexcrank: " + F + "dup.urdf: line 55: <loop_joint>: duplicated element <loop_joint> (first at line 54)"},
+      {"hb " + F + "e308.urdf", "flexcrank: " + F + "e308.urdf" + flex_line +
+                                    "youngs_modulus: expected a finite number in [1e-12, 1e15], got 1e+308"},
+      {"hb " + F + "e-308.urdf",
+       "flexcrank: " + F + "e-308.urdf" + flex_line + "area: expected a finite number in [1e-12, 1e15], got 1e-308"},
+      {"hb " + F + "negdamp.urdf",
+       "flexcrank: " + F + "negdamp.urdf" + flex_line + "rayleigh_alpha: expected finite and >= 0, got -0.002"},
+      {"hb " + F + "nan.urdf",
+       "flexcrank: " + F + "nan.urdf" + flex_line + "density: expected a finite number, got 'NaN'"},
+      {"hb " + F + "noE.urdf",
+       "flexcrank: " + F + "noE.urdf" + flex_line + "missing required attribute youngs_modulus"},
+      {"hb " + F + "bc.urdf",
+       "flexcrank: " + F + "bc.urdf: line 54: <loop_joint>: boundary: expected slider or pinned, got 'clamped'"},
+      {"hb " + F + "r_ge_L.urdf",
+       "flexcrank: " + F + "r_ge_L.urdf: crank/rod ratio: expected lambda = r / L in (0, 0.95], got 1"},
+      {"hb " + F + "dup.urdf",
+       "flexcrank: " + F + "dup.urdf: line 55: <loop_joint>: duplicated element <loop_joint> (first at line 54)"},
   };
   int count = 0;
   for (const BadArgs& c : cases) {
@@ -334,7 +365,9 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
   const Outcome tiny = run("hb " + M + " --omega 1e-308");
   EXPECT_EQ(tiny.status, 3);
   EXPECT_EQ(tiny.out, "");
-  EXPECT_EQ(tiny.err, "flexcrank: numerical failure: Floquet analysis needs a finite period, got T = inf s (crank speed too small)\n");
+  EXPECT_EQ(
+      tiny.err,
+      "flexcrank: numerical failure: Floquet analysis needs a finite period, got T = inf s (crank speed too small)\n");
   EXPECT_EQ(run("hb " + M + " --omega 1e-308 --stability off --json").status, 0);
   // Unknown options and missing arguments: CLI11's wording, still one line.
   for (const std::string& args : {"hb " + M + " --foo", std::string("hb"), "frobnicate " + M}) {
@@ -624,9 +657,9 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
     const Outcome h = run(std::string(cmd) + " " + model + " --omega-min 10 --omega-max 20 --points 2 --out /tmp/x");
     EXPECT_EQ(h.status, 2) << cmd;
   }
-  EXPECT_EQ(run("hb " + model).err,
-            "flexcrank: " + model + ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank "
-            "corotational` only (MODEL.md's mechanism, solved here, has none)\n");
+  EXPECT_EQ(run("hb " + model).err, "flexcrank: " + model +
+                                        ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank "
+                                        "corotational` only (MODEL.md's mechanism, solved here, has none)\n");
   EXPECT_EQ(run("corotational " + kModel + " --bc pinned").err,
             "flexcrank: " + kModel + ": the corotational mechanism has the slider end only (got boundary pinned)\n");
   EXPECT_EQ(run("corotational " + kModel + " --periods 1").err,
@@ -687,7 +720,9 @@ TEST(Cli, StabilityMapShardsMergeToTheUnshardedResultExactly) {
 
 TEST(Cli, SweepWritesCsvAndChartsAtomically) {
   const std::string dir = temp_dir() + "/sweep";
-  const Outcome r = run("sweep " + kLight + " --omega-min 50 --omega-max 5000 --points 40 --lambda 0.05,0.2 --bc slider,pinned --out " + dir);
+  const Outcome r =
+      run("sweep " + kLight +
+          " --omega-min 50 --omega-max 5000 --points 40 --lambda 0.05,0.2 --bc slider,pinned --out " + dir);
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"sweep_slider_lambda_0.05.csv", "sweep_pinned_lambda_0.2.csv", "sweep_slider.svg",
                         "sweep_pinned.svg", "sweep_lambda_0.05.svg", "sweep_lambda_0.2.svg"}) {
@@ -705,8 +740,9 @@ TEST(Cli, FailedSweepWritesNothing) {
   // A numerical failure (an undamped resonance as the first point) leaves
   // no output directory content at all.
   const std::string out = dir + "/out";
-  const Outcome s = run("sweep " + kModel + " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --omega-min " +
-                        resonance() + " --omega-max 800 --points 3 --out " + out);
+  const Outcome s =
+      run("sweep " + kModel + " --damping 0,0 --bc pinned --kinematics linear --harmonics 4 --omega-min " +
+          resonance() + " --omega-max 800 --points 3 --out " + out);
   EXPECT_EQ(s.status, 3) << s.err;
   EXPECT_EQ(lines(s.err), 1) << s.err;
   EXPECT_FALSE(exists(out + "/sweep_pinned_lambda_0.2.csv"));

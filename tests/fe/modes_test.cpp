@@ -3,8 +3,8 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "analytic/timoshenko_beam.h"
 #include "flexcrank/mechanism/periodic_model.h"
@@ -69,8 +69,8 @@ TEST(Modes, PinnedBendingConvergesToTimoshenkoWithFallingOrder) {
     EXPECT_LT(err.back(), 2e-7);
   }
   // The seed's default mesh (4 elements): within 3e-4 of the closed form.
-  EXPECT_NEAR(modes(4, fe::BoundaryCondition::pinned).bending[0] /
-                  analytic::timoshenko_pinned_bending(kSection, kL, 1), 1.0, 3e-4);
+  EXPECT_NEAR(modes(4, fe::BoundaryCondition::pinned).bending[0] / analytic::timoshenko_pinned_bending(kSection, kL, 1),
+              1.0, 3e-4);
 }
 
 TEST(Modes, AxialFixedFreeAndFixedFixedConvergeAtOrderTwo) {
@@ -90,8 +90,10 @@ TEST(Modes, AxialFixedFreeAndFixedFixedConvergeAtOrderTwo) {
       for (int n : {4, 8, 16, 32, 64}) {
         const double w = modes(n, c.bc, mass).axial.at(0);
         err.push_back(std::abs(w - c.exact) / c.exact);
-        if (mass == fe::MassModel::consistent) EXPECT_GT(w, c.exact);
-        else EXPECT_LT(w, c.exact);
+        if (mass == fe::MassModel::consistent)
+          EXPECT_GT(w, c.exact);
+        else
+          EXPECT_LT(w, c.exact);
       }
       for (double p : orders(err)) {
         EXPECT_NEAR(p, 2.0, 0.05) << fe::to_string(c.bc) << " " << fe::to_string(mass);

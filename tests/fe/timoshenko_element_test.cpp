@@ -2,8 +2,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "analytic/timoshenko_beam.h"
 #include "flexcrank/fe/rod_mesh.h"
@@ -15,7 +15,9 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // The seed's strip (MODEL.md defaults).
-BeamSection seed_section() { return BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10); }
+BeamSection seed_section() {
+  return BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);
+}
 
 // Tip deflection of a one-element cantilever clamped at node 1 under a tip
 // load P on v2: solve the 3x3 system of (u2, v2, psi2).
@@ -63,7 +65,7 @@ TEST(TimoshenkoElement, StiffnessHasExactlyTheRigidBodyNullSpace) {
   // Rigid modes of the linear planar beam: axial and transverse translation,
   // small rotation (v = theta x, psi = theta).
   Eigen::Matrix<double, 6, 3> R;
-  R << 1, 0, 0,  0, 1, 0,  0, 0, 1,  1, 0, 0,  0, 1, l,  0, 0, 1;
+  R << 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 0, 0, 1, l, 0, 0, 1;
   // Rounding of K R relative to |K| |R| (each entry a short sum).
   EXPECT_LT((K * R).norm(), 100 * kEps * K.norm() * R.norm());
   // Exactly three zero eigenvalues: the other three are far above rounding.

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "analytic/mathieu.h"
 #include <Eigen/Eigenvalues>
+#include "analytic/mathieu.h"
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/radau.h"

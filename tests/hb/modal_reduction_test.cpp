@@ -84,9 +84,9 @@ TEST_P(ModalReduction, AllModesIsAChangeOfBasis) {
   std::printf("%s: all %d modes against the full model: %.3g\n", fe::to_string(GetParam()), 3 * n - 1, err);
   EXPECT_LT(err, 1e-9);
   // The natural frequencies are the same too.
-  EXPECT_LT((ma.natural_frequencies() - mf.natural_frequencies()).cwiseAbs().maxCoeff() /
-                mf.natural_frequencies().maxCoeff(),
-            1e-10);
+  EXPECT_LT(
+      (ma.natural_frequencies() - mf.natural_frequencies()).cwiseAbs().maxCoeff() / mf.natural_frequencies().maxCoeff(),
+      1e-10);
 }
 
 TEST_P(ModalReduction, ConvergesInTheNumberOfModes) {

@@ -1,7 +1,7 @@
 // Downstream use of the installed Simbody plugin (README "Simbody users"):
 // the node-body rod in the caller's own system, one period, the crank torque.
-#include <cstdio>
 #include <Simbody.h>
+#include <cstdio>
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
 int main(int, char** argv) {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "flexcrank/mechanism/periodic_model.h"
 
@@ -66,10 +66,10 @@ std::vector<Carrier> carriers(const PeriodicModel& m) {
   const double l = m.mesh().length() / n, rhoA = kSection.rhoA(), rhoI = kSection.rhoI();
   std::vector<Carrier> c;
   if (m.options().mass == fe::MassModel::consistent) {
-    const double g[4] = {0.861136311594052575224, 0.339981043584856264803,
-                         -0.339981043584856264803, -0.861136311594052575224};
-    const double w[4] = {0.347854845137453857373, 0.652145154862546142627,
-                         0.652145154862546142627, 0.347854845137453857373};
+    const double g[4] = {0.861136311594052575224, 0.339981043584856264803, -0.339981043584856264803,
+                         -0.861136311594052575224};
+    const double w[4] = {0.347854845137453857373, 0.652145154862546142627, 0.652145154862546142627,
+                         0.347854845137453857373};
     for (int e = 0; e < n; ++e) {
       for (int k = 0; k < 4; ++k) c.push_back({e, 0.5 + 0.5 * g[k], 0.5 * w[k] * l * rhoA, 0.5 * w[k] * l * rhoI});
     }
@@ -84,8 +84,7 @@ std::vector<Carrier> carriers(const PeriodicModel& m) {
 }
 
 // Absolute position (x, y) and angle of a carrier at time t.
-Eigen::Vector3d absolute(const PeriodicModel& m, const Carrier& c, const Motion& mo, double Omega,
-                         double t) {
+Eigen::Vector3d absolute(const PeriodicModel& m, const Carrier& c, const Motion& mo, double Omega, double t) {
   const double th = Omega * t;
   const RigidMotion rm = m.kinematics().exact(th);
   const Eigen::VectorXd q = full_q(m, mo.x(t), th);
@@ -115,8 +114,8 @@ Eigen::VectorXd generalised_force(const PeriodicModel& m, const Motion& mo, doub
     const Eigen::Vector3d acc = (-p[0] + 16 * p[1] - 30 * p[2] + 16 * p[3] - p[4]) / (12 * h * h);
     const fe::ElementShape sh = m.mesh().element().shape(c.xi);
     const double ai = acc.head<2>().dot(ei), aj = acc.head<2>().dot(ej);
-    const Eigen::Matrix<double, 6, 1> g = c.m * (sh.Nu.transpose() * ai + sh.Nv.transpose() * aj) +
-                                          c.J * sh.Npsi.transpose() * acc(2);
+    const Eigen::Matrix<double, 6, 1> g =
+        c.m * (sh.Nu.transpose() * ai + sh.Nv.transpose() * aj) + c.J * sh.Npsi.transpose() * acc(2);
     Q.segment<6>(3 * c.element) += g;
   }
   // Deformation rate by a 4th-order central difference of q(t).
@@ -186,11 +185,13 @@ TEST(GeometricStiffness, AxialForceMatchesRigidInverseDynamics) {
       const SliderCrankKinematics& k = on.kinematics();
       auto point = [&](double sarc, double tt) {
         const RigidMotion r = k.exact(s.Omega * tt);
-        return Eigen::Vector2d(k.r() * std::cos(s.Omega * tt) + sarc * std::cos(r.phi), k.r() * std::sin(s.Omega * tt) - sarc * std::sin(r.phi));
+        return Eigen::Vector2d(k.r() * std::cos(s.Omega * tt) + sarc * std::cos(r.phi),
+                               k.r() * std::sin(s.Omega * tt) - sarc * std::sin(r.phi));
       };
       auto accel = [&](double sarc) {
         return Eigen::Vector2d((-point(sarc, t - 2 * h) + 16 * point(sarc, t - h) - 30 * point(sarc, t) +
-                                16 * point(sarc, t + h) - point(sarc, t + 2 * h)) / (12 * h * h));
+                                16 * point(sarc, t + h) - point(sarc, t + 2 * h)) /
+                               (12 * h * h));
       };
       auto angle_acc = [&] {
         auto a = [&](double tt) { return -k.exact(s.Omega * tt).phi; };
@@ -234,8 +235,10 @@ TEST(GeometricStiffness, AxialForceMatchesRigidInverseDynamics) {
       const Eigen::VectorXd q = full_q(on, x, th);
       double energy = 0;
       const double l = L / 4;
-      const double gp[4] = {0.861136311594052575224, 0.339981043584856264803, -0.339981043584856264803, -0.861136311594052575224};
-      const double gwt[4] = {0.347854845137453857373, 0.652145154862546142627, 0.652145154862546142627, 0.347854845137453857373};
+      const double gp[4] = {0.861136311594052575224, 0.339981043584856264803, -0.339981043584856264803,
+                            -0.861136311594052575224};
+      const double gwt[4] = {0.347854845137453857373, 0.652145154862546142627, 0.652145154862546142627,
+                             0.347854845137453857373};
       for (int e = 0; e < 4; ++e) {
         for (int g = 0; g < 4; ++g) {
           const double xi = 0.5 + 0.5 * gp[g];

@@ -19,7 +19,9 @@ namespace {
 using namespace SimTK;
 
 // The seed's strip (MODEL.md): steel, 2 in x 1/8 in.
-fe::BeamSection strip() { return fe::BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10); }
+fe::BeamSection strip() {
+  return fe::BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);
+}
 
 struct Rig {
   MultibodySystem system;
@@ -65,8 +67,7 @@ TEST(CorotationalBeam, StrainEnergyIsRotationInvariant) {
   std::vector<Vec3> pose;  // (angle, x, y) of nodes 1..n
   for (int i = 1; i < rig.beam.nodes(); ++i) {
     const MobilizedBody& b = rig.beam.node(i);
-    pose.emplace_back(b.getOneQ(s, 0) + 0.01 * std::sin(i), b.getOneQ(s, 1) * (1 + 1e-4),
-                      2e-4 * std::sin(1.3 * i));
+    pose.emplace_back(b.getOneQ(s, 0) + 0.01 * std::sin(i), b.getOneQ(s, 1) * (1 + 1e-4), 2e-4 * std::sin(1.3 * i));
   }
   double reference = 0;
   for (double turn : {0.0, Pi / 2, 33 * Pi / 180}) {
@@ -233,9 +234,10 @@ TEST(CorotationalBeam, ReproducesTheAxialForceStiffeningAsElementsAreRefined) {
     const double ratio = corotational_bending_frequency(n, P) / corotational_bending_frequency(n, 0);
     const double err = std::abs(ratio / exact - 1);
     const double consistent = consistent_bending_frequency(n, P) / consistent_bending_frequency(n, 0);
-    std::printf("n = %2d: frequency ratio under the Euler load %.8f (exact %.8f): error %.3g; consistent K_G %.8f "
-                "(error %.3g)\n",
-                n, ratio, exact, err, consistent, std::abs(consistent / exact - 1));
+    std::printf(
+        "n = %2d: frequency ratio under the Euler load %.8f (exact %.8f): error %.3g; consistent K_G %.8f "
+        "(error %.3g)\n",
+        n, ratio, exact, err, consistent, std::abs(consistent / exact - 1));
     if (n > 2) {
       EXPECT_LT(err, previous / 3) << n;
     }

@@ -2,9 +2,9 @@
 // prescribed-frame node-body model with geometric stiffness, the energy
 // balance of the torque-driven crank with a piston load, and the flywheel's
 // speed fluctuation against the rigid mechanism's.
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
 #include <functional>
 #include <memory>
 
@@ -47,7 +47,8 @@ void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0,
 Eigen::VectorXd rigid_frame_dofs(const CorotationalSliderCrank& m, const State& s) {
   const double r = m.options().r, L = m.options().L, th = m.crank().getOneQ(s, 0);
   const double phi = std::asin(r / L * std::sin(th)), a = -phi;
-  const Vec3 A(r * std::cos(th), r * std::sin(th), 0), ei(std::cos(a), std::sin(a), 0), ej(-std::sin(a), std::cos(a), 0);
+  const Vec3 A(r * std::cos(th), r * std::sin(th), 0), ei(std::cos(a), std::sin(a), 0),
+      ej(-std::sin(a), std::cos(a), 0);
   const int n = m.rod().nodes();
   Eigen::VectorXd q(3 * n);
   for (int i = 0; i < n; ++i) {
@@ -64,10 +65,10 @@ Eigen::VectorXd rigid_frame_dofs(const CorotationalSliderCrank& m, const State& 
 }
 
 struct Comparison {
-  double v, psi, u;      // max difference / max of the prescribed-frame model, per kind
-  double u_vs_shortening; // max |du - (-sum (dv)^2 / 2l)| / max |du|
-  double v_over_L;        // max |v| / L
-  double torque;          // crank torque difference / largest
+  double v, psi, u;        // max difference / max of the prescribed-frame model, per kind
+  double u_vs_shortening;  // max |du - (-sum (dv)^2 / 2l)| / max |du|
+  double v_over_L;         // max |v| / L
+  double torque;           // crank torque difference / largest
 };
 
 Comparison compare_with_prescribed_frame(int n, double E_factor) {
@@ -88,13 +89,12 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
     qc.push_back(rigid_frame_dofs(corot, st));
     tc.push_back(corot.sample(st).crank_torque);
   });
-  integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples,
-            [&](const State& st) {
-              Eigen::VectorXd q, qd;
-              prescribed.nodal_state(st, q, qd);
-              qp.push_back(q);
-              tp.push_back(prescribed.crank_torque(st));
-            });
+  integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
+    Eigen::VectorXd q, qd;
+    prescribed.nodal_state(st, q, qd);
+    qp.push_back(q);
+    tp.push_back(prescribed.crank_torque(st));
+  });
   double dt = 0, ts = 0;
   for (size_t i = 0; i < tc.size(); ++i) {
     dt = std::max(dt, std::abs(tc[i] - tp[i]));
@@ -112,11 +112,12 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
       u_residual = std::max(u_residual, std::abs(qc[i](3 * j) - qp[i](3 * j) + shortening));
     }
   }
-  const Comparison c{diff[1] / scale[1], diff[2] / scale[2], diff[0] / scale[0], u_residual / diff[0], scale[1] / s.L,
-                     dt / ts};
-  std::printf("n = %d, E x %g: |v| / L = %.3g; corotational - prescribed frame: v %.3g, psi %.3g, u %.3g (of their "
-              "largest); u minus the chords' foreshortening: %.3g of the u difference; crank torque %.3g of %.4g N m\n",
-              n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening, c.torque, ts);
+  const Comparison c{diff[1] / scale[1],   diff[2] / scale[2], diff[0] / scale[0],
+                     u_residual / diff[0], scale[1] / s.L,     dt / ts};
+  std::printf(
+      "n = %d, E x %g: |v| / L = %.3g; corotational - prescribed frame: v %.3g, psi %.3g, u %.3g (of their "
+      "largest); u minus the chords' foreshortening: %.3g of the u difference; crank torque %.3g of %.4g N m\n",
+      n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening, c.torque, ts);
   return c;
 }
 
@@ -160,7 +161,7 @@ CorotationalSliderCrankOptions loaded(const model::MechanismSpec& s) {
   o.torque_driven = true;
   o.flywheel_inertia = 0.05;  // kg m^2: ~250 J at 100 rad/s against the rod's ~4 J
   o.stall_torque = 20;
-  o.free_speed = 200;         // T(100 rad/s) = 10 N m
+  o.free_speed = 200;  // T(100 rad/s) = 10 N m
   o.slider_mass = 0.2;
   o.gas_theta = {0, Pi / 6, Pi / 2, Pi, 3 * Pi / 2, 11 * Pi / 6};
   o.gas_force = {500, 300, 100, 0, 0, 100};  // N, towards the crank
@@ -401,9 +402,10 @@ TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
       }
       peak = std::max(peak, x.peak_stress);
     });
-    std::printf("n = %d: reaction balance %.3g N of %.3g N; axial force vs rigid N(s_mid) %.3g of %.3g N; peak "
-                "stress %.4g MPa\n",
-                n, balance, force_scale, dN, N_scale, peak / 1e6);
+    std::printf(
+        "n = %d: reaction balance %.3g N of %.3g N; axial force vs rigid N(s_mid) %.3g of %.3g N; peak "
+        "stress %.4g MPa\n",
+        n, balance, force_scale, dN, N_scale, peak / 1e6);
     EXPECT_LT(balance, 1e-9 * force_scale);
     EXPECT_LT(dN, 0.01 * N_scale);
     EXPECT_GT(peak, 0);

@@ -4,8 +4,8 @@
 // (mass-orthonormal carriers), the custom slider-end constraint against
 // Simbody's PointInPlane, and its derivatives against finite differences.
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -69,8 +69,8 @@ double harmonic_error(const mechanism::PeriodicModel& m, double Omega, const cha
   const Simulation run = simulate(sys, m, 3, H, 1e-10);
   const Eigen::MatrixXd a = run.steady.harmonic_amplitudes(), b = ref.solution.harmonic_amplitudes();
   const double err = (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
-  std::printf("%s, %s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n",
-              what, fe::to_string(m.options().bc), m.kinematics().lambda(), err, run.steps);
+  std::printf("%s, %s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n", what,
+              fe::to_string(m.options().bc), m.kinematics().lambda(), err, run.steps);
   return err;
 }
 
@@ -106,8 +106,7 @@ TEST_P(SteadyState, ConsistentMatchesHarmonicBalanceOfTheConsistentModel) {
   // Issue 3: per-harmonic amplitudes within 1e-6 of the largest; integrator
   // accuracy 1e-10.
   for (double lambda : {0.2, 0.5}) {
-    const mechanism::PeriodicModel m =
-        model::make_periodic_model(seed(fe::MassModel::consistent, GetParam(), lambda));
+    const mechanism::PeriodicModel m = model::make_periodic_model(seed(fe::MassModel::consistent, GetParam(), lambda));
     EXPECT_LT(harmonic_error<ConsistentSliderCrank>(m, 100, "consistent"), 1e-6);
   }
 }
@@ -140,7 +139,8 @@ TEST_P(SteadyState, ModalMatchesHarmonicBalanceOfTheReducedModel) {
     const std::unique_ptr<SliderCrankSystem> sys = make_slider_crank_system(m, 100);
     EXPECT_STREQ(sys->representation(), "modal (Craig-Bampton, mass-orthonormal carriers)");
     const int H = 24;
-    const Eigen::MatrixXd ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
+    const Eigen::MatrixXd ref =
+        hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
     const Eigen::MatrixXd unreduced =
         hb::HarmonicBalance(full, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
     const Simulation run = simulate(*sys, m, 3, H, 1e-10);
@@ -169,11 +169,12 @@ TEST_P(SteadyState, QuasiStaticMatchesHarmonicBalanceOfTheSameModel) {
     EXPECT_STREQ(sys->representation(),
                  "modal (Craig-Bampton, mass-orthonormal carriers, quasi-static shapes as z states)");
     const int H = 24;
-    const Eigen::MatrixXd ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
+    const Eigen::MatrixXd ref =
+        hb::HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(100).solution.harmonic_amplitudes();
     const Simulation run = simulate(*sys, m, 3, H, 1e-10);
     const double err = (run.steady.harmonic_amplitudes() - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
-    std::printf("quasi-static %s, %s: %d of %d coordinates; Simbody vs hb %.3g, %d CPodes steps\n",
-                fe::to_string(mass), fe::to_string(GetParam()), m.quasi_static(), m.size(), err, run.steps);
+    std::printf("quasi-static %s, %s: %d of %d coordinates; Simbody vs hb %.3g, %d CPodes steps\n", fe::to_string(mass),
+                fe::to_string(GetParam()), m.quasi_static(), m.size(), err, run.steps);
     EXPECT_LT(err, 1e-7);
   }
 }
@@ -215,8 +216,8 @@ TEST(SliderEndConstraint, DerivativesAreExactTimeDerivatives) {
     const double u0 = U(), v0 = U(), ud = U(), vd = U(), udd = U(), vdd = U();
     const double p0 = 0.5 * U(), pt = U(), ptt = U();
     auto at = [&](double t) {
-      return slider_end_errors(u0 + ud * t + udd * t * t / 2, v0 + vd * t + vdd * t * t / 2, ud + udd * t,
-                               vd + vdd * t, udd, vdd, p0 + pt * t + ptt * t * t / 2, pt + ptt * t, ptt);
+      return slider_end_errors(u0 + ud * t + udd * t * t / 2, v0 + vd * t + vdd * t * t / 2, ud + udd * t, vd + vdd * t,
+                               udd, vdd, p0 + pt * t + ptt * t * t / 2, pt + ptt * t, ptt);
     };
     const double h = 1e-5;
     const ConstraintErrors e = at(0), a = at(h), b = at(-h);

@@ -134,8 +134,10 @@ TEST(QuasiStaticShapes, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
   const ConsistentSliderCrank sys(m, 100);
   const double observed = observed_euler_limit(sys, predicted);
   ASSERT_TRUE(std::isfinite(observed)) << "predicted / 2 and 2 predicted do not bracket the limit";
-  std::printf("quasi-static: explicit Euler step limit predicted %.4g s, observed %.4g s (ratio %.4f); "
-              "with inertia everywhere %.4g s\n", predicted, observed, observed / predicted, inertial);
+  std::printf(
+      "quasi-static: explicit Euler step limit predicted %.4g s, observed %.4g s (ratio %.4f); "
+      "with inertia everywhere %.4g s\n",
+      predicted, observed, observed / predicted, inertial);
   EXPECT_NEAR(observed / predicted, 1.0, 0.1);
   EXPECT_GT(predicted, 30 * inertial);
 }
@@ -161,9 +163,10 @@ TEST(QuasiStaticShapes, ErrorControlledExplicitIntegratorsReachTheSteadyState) {
     ASSERT_EQ(r.status, TimeDomainResult::Status::ok) << r.message;
     const double err = (r.steady.harmonic_amplitudes() - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff();
     const double mean_step = r.periods * 2 * M_PI / Omega / static_cast<double>(r.stats.steps_taken);
-    std::printf("%s on the quasi-static model: %d periods, %ld steps (mean %.3g s = %.2f Euler limits), "
-                "error against hb %.3g, %.2f s CPU\n", integrator, r.periods, r.stats.steps_taken, mean_step,
-                mean_step / limit, err, r.cpu_s);
+    std::printf(
+        "%s on the quasi-static model: %d periods, %ld steps (mean %.3g s = %.2f Euler limits), "
+        "error against hb %.3g, %.2f s CPU\n",
+        integrator, r.periods, r.stats.steps_taken, mean_step, mean_step / limit, err, r.cpu_s);
     EXPECT_LT(err, 2e-5);
     EXPECT_GT(mean_step, 0.3 * limit);
   }
@@ -191,7 +194,8 @@ TEST(ParametricInstability, TimeIntegrationGrowsByTheFloquetMultiplier) {
   std::vector<double> peak(8, 0.0);
   testing::visit_samples(sys, 1e-8, 0, 8 * sys.period(), 8 * 32, [&](const SimTK::State& st) {
     const int k = std::min(7, static_cast<int>(st.getTime() / sys.period() * (1 - 1e-12)));
-    peak[static_cast<size_t>(k)] = std::max(peak[static_cast<size_t>(k)], sys.independent_dofs(st).cwiseAbs().maxCoeff());
+    peak[static_cast<size_t>(k)] =
+        std::max(peak[static_cast<size_t>(k)], sys.independent_dofs(st).cwiseAbs().maxCoeff());
   });
   for (size_t k = 0; k < peak.size(); ++k) std::printf("period %zu: max |x| %.4g\n", k + 1, peak[k]);
   const double growth = peak[7] / peak[6];

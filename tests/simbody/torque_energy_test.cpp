@@ -30,19 +30,29 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace flexcrank::simbody {
 namespace {
 
-using testing::seed;
-using testing::visit_samples;
 using fe::BoundaryCondition;
 using fe::MassModel;
+using testing::seed;
+using testing::visit_samples;
 
 struct Case {
   MassModel mass;
@@ -124,14 +134,15 @@ TEST_P(Representations, SeedConclusionsHold) {
   const TimeDomainResult a = time_domain_steady_state(ms, 100, {}), b = time_domain_steady_state(mp, 100, {});
   ASSERT_EQ(a.status, TimeDomainResult::Status::ok);
   ASSERT_EQ(b.status, TimeDomainResult::Status::ok);
-  const double DB = a.slider_displacement.cwiseAbs().maxCoeff(), DB_pinned = b.slider_displacement.cwiseAbs().maxCoeff();
+  const double DB = a.slider_displacement.cwiseAbs().maxCoeff(),
+               DB_pinned = b.slider_displacement.cwiseAbs().maxCoeff();
   const std::string mid = std::to_string(ms.mid_node() + 1);
   const int us = ms.dofs().find("u_" + mid), vs = ms.dofs().find("v_" + mid);
   const int up = mp.dofs().find("u_" + mid), vp = mp.dofs().find("v_" + mid);
   const double v_ratio = a.steady.amplitude()(vs) / b.steady.amplitude()(vp);
   const double u_ratio = a.steady.amplitude()(us) / b.steady.amplitude()(up);
-  std::printf("max |D_B| %.3g m (pinned %.3g); mid-node amplitude ratio slider/pinned: v %.4f, u %.4f\n", DB,
-              DB_pinned, v_ratio, u_ratio);
+  std::printf("max |D_B| %.3g m (pinned %.3g); mid-node amplitude ratio slider/pinned: v %.4f, u %.4f\n", DB, DB_pinned,
+              v_ratio, u_ratio);
   EXPECT_GT(DB, 0.1 * a.last_period.col(us).cwiseAbs().maxCoeff());
   EXPECT_EQ(DB_pinned, 0.0);
   EXPECT_NEAR(v_ratio, 1.0, 0.1);
@@ -183,7 +194,8 @@ TEST(CrankTorque, InYourOwnSystemWithGravityAndAPistonSpring) {
   double worst = 0, big = 0, torque_change = 0;
   const NodeBodySliderCrank alone(m, s.Omega);
   std::vector<double> plain;
-  visit_samples(alone, 1e-8, 0, alone.period(), 30, [&](const SimTK::State& st) { plain.push_back(alone.crank_torque(st)); });
+  visit_samples(alone, 1e-8, 0, alone.period(), 30,
+                [&](const SimTK::State& st) { plain.push_back(alone.crank_torque(st)); });
   size_t i = 0;
   visit_samples(rod, 1e-8, 0, rod.period(), 30, [&](const SimTK::State& st) {
     const double P = matter.calcMotionPower(st) + matter.calcConstraintPower(st);
@@ -365,8 +377,8 @@ void shooting_reaches_the_steady_state_of_a_lightly_damped_rod(Case c) {
   ASSERT_EQ(r.status, TimeDomainResult::Status::ok) << r.message;
   const double err = harmonic_difference(r.steady, ref.solution);
   std::printf("%s, %s: shooting vs hb %.3g in %d periods (%d Newton), mu %.8f (hb %.8f), %.3g s CPU\n",
-              fe::to_string(c.mass), fe::to_string(c.bc), err, r.periods, r.newton_iterations,
-              r.floquet_multiplier, mu, r.cpu_s);
+              fe::to_string(c.mass), fe::to_string(c.bc), err, r.periods, r.newton_iterations, r.floquet_multiplier, mu,
+              r.cpu_s);
   EXPECT_LT(err, 1e-6);
   EXPECT_LE(r.periods, 2 * m.size() + 3);
   EXPECT_NEAR(r.floquet_multiplier, mu, 1e-4);
@@ -389,7 +401,8 @@ TEST_P(Representations, RodForceDoesNotAllocate) {
   SimTK::State st = sys->initial_state();
   sys->set_state(st, 0.01, Eigen::VectorXd::Constant(m.size(), 1e-6), Eigen::VectorXd::Constant(m.size(), 1e-4));
   const SimTK::Force& rod = sys->rod_force();
-  SimTK::Vector_<SimTK::SpatialVec> bodies(sys->matter().getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+  SimTK::Vector_<SimTK::SpatialVec> bodies(sys->matter().getNumBodies(),
+                                           SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
   SimTK::Vector_<SimTK::Vec3> particles(0);
   SimTK::Vector mobility(st.getNU(), 0.0);
   rod.calcForceContribution(st, bodies, particles, mobility);  // first call may set up

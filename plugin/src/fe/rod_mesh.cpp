@@ -6,7 +6,9 @@
 
 namespace flexcrank::fe {
 
-const char* to_string(MassModel m) { return m == MassModel::consistent ? "consistent" : "lumped"; }
+const char* to_string(MassModel m) {
+  return m == MassModel::consistent ? "consistent" : "lumped";
+}
 const char* to_string(BoundaryCondition bc) {
   return bc == BoundaryCondition::slider ? "slider" : "pinned";
 }
@@ -43,8 +45,7 @@ RodMatrices RodMesh::assemble(MassModel mass, double tip_mass) const {
   }
   for (Eigen::VectorXd* f : {&r.f_u, &r.f_v, &r.f_us, &r.f_vs, &r.f_psi}) f->setZero(N);
 
-  const ElementInertia& in = mass == MassModel::consistent ? element_.consistent_inertia()
-                                                            : element_.lumped_inertia();
+  const ElementInertia& in = mass == MassModel::consistent ? element_.consistent_inertia() : element_.lumped_inertia();
   for (int e = 0; e < n_; ++e) {
     const int o = 3 * e;  // element dofs are full dofs o .. o+5
     const double s0 = node_position(e);

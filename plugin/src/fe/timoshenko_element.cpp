@@ -11,12 +11,10 @@ namespace {
 // which covers every integrand here (mass: degree 6; geometric stiffness with a
 // quadratic axial force: degree 6).
 constexpr int kGaussPoints = 4;
-const double kGaussXi[kGaussPoints] = {
-    0.5 - 0.5 * 0.861136311594052575224, 0.5 - 0.5 * 0.339981043584856264803,
-    0.5 + 0.5 * 0.339981043584856264803, 0.5 + 0.5 * 0.861136311594052575224};
-const double kGaussW[kGaussPoints] = {
-    0.5 * 0.347854845137453857373, 0.5 * 0.652145154862546142627,
-    0.5 * 0.652145154862546142627, 0.5 * 0.347854845137453857373};
+const double kGaussXi[kGaussPoints] = {0.5 - 0.5 * 0.861136311594052575224, 0.5 - 0.5 * 0.339981043584856264803,
+                                       0.5 + 0.5 * 0.339981043584856264803, 0.5 + 0.5 * 0.861136311594052575224};
+const double kGaussW[kGaussPoints] = {0.5 * 0.347854845137453857373, 0.5 * 0.652145154862546142627,
+                                      0.5 * 0.652145154862546142627, 0.5 * 0.347854845137453857373};
 
 // Element dof indices.
 constexpr int U1 = 0, V1 = 1, P1 = 2, U2 = 3, V2 = 4, P2 = 5;
@@ -49,8 +47,7 @@ TimoshenkoElement::TimoshenkoElement(const BeamSection& section, double length)
     const double w = kGaussW[g] * l_;
     const double x = kGaussXi[g] * l_;
     const Row6 gamma = s.dNv - s.Npsi;  // shear strain v' - psi
-    K_ += w * (section.EA() * s.dNu.transpose() * s.dNu +
-               section.EI() * s.dNpsi.transpose() * s.dNpsi +
+    K_ += w * (section.EA() * s.dNu.transpose() * s.dNu + section.EI() * s.dNpsi.transpose() * s.dNpsi +
                section.kGA() * gamma.transpose() * gamma);
     const Mat6 trans = rhoA * (s.Nu.transpose() * s.Nu + s.Nv.transpose() * s.Nv);
     c.translational += w * trans;

@@ -28,8 +28,7 @@ void fft(std::vector<std::complex<double>>& a) {
     for (size_t i = 0; i < n; i += len) {
       for (size_t k = 0; k < len / 2; ++k) {
         // Twiddles computed directly (not by recurrence) for full accuracy.
-        const std::complex<double> w(std::cos(ang * static_cast<double>(k)),
-                                     std::sin(ang * static_cast<double>(k)));
+        const std::complex<double> w(std::cos(ang * static_cast<double>(k)), std::sin(ang * static_cast<double>(k)));
         const std::complex<double> u = a[i + k], v = a[i + k + len / 2] * w;
         a[i + k] = u + v;
         a[i + k + len / 2] = u - v;

@@ -54,9 +54,12 @@ double estimate_cpu_seconds(int N, int H, Kinematics k, bool floquet) {
 
 const char* to_string(HbStatus s) {
   switch (s) {
-    case HbStatus::ok: return "ok";
-    case HbStatus::singular: return "singular";
-    case HbStatus::non_finite: return "non-finite";
+    case HbStatus::ok:
+      return "ok";
+    case HbStatus::singular:
+      return "singular";
+    case HbStatus::non_finite:
+      return "non-finite";
   }
   return "?";
 }
@@ -88,12 +91,10 @@ struct HarmonicBalance::Blocks {
   }
 };
 
-HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinematics k,
-                                 int harmonics)
+HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinematics k, int harmonics)
     : model_(model), k_(k), H_(harmonics), J_(0), N_(model.size()), samples_(0) {
   if (harmonics < 1 || harmonics > 64) {
-    throw std::invalid_argument("harmonic balance: harmonics must be in 1..64, got " +
-                                std::to_string(harmonics));
+    throw std::invalid_argument("harmonic balance: harmonics must be in 1..64, got " + std::to_string(harmonics));
   }
   // Coefficient harmonics needed: |k - m| <= 2H (exact); 1 (linear: the
   // first-order coefficients are c + d cos(theta) + e sin(theta)).
@@ -110,15 +111,16 @@ HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinemati
     for (int i = 0; i < samples_; ++i) v[static_cast<size_t>(i)] = c.value(s[static_cast<size_t>(i)], k);
     return real_harmonics(v, J_);
   };
-  const std::vector<mechanism::MatrixTerm>* groups[3] = {
-      &model.mass_terms(), &model.damping_terms(), &model.stiffness_terms()};
+  const std::vector<mechanism::MatrixTerm>* groups[3] = {&model.mass_terms(), &model.damping_terms(),
+                                                         &model.stiffness_terms()};
   for (int g = 0; g < 3; ++g) {
     for (const mechanism::MatrixTerm& term : *groups[g]) {
       std::vector<MatrixXcd>& dst = coef_[g][static_cast<size_t>(term.c.omega_power)];
       if (dst.empty()) dst.assign(static_cast<size_t>(J_) + 1, MatrixXcd::Zero(N_, N_));
       const std::vector<cd> h = harmonics_of(term.c);
       for (int j = 0; j <= J_; ++j) {
-        if (h[static_cast<size_t>(j)] != 0.0) dst[static_cast<size_t>(j)] += h[static_cast<size_t>(j)] * term.B.cast<cd>();
+        if (h[static_cast<size_t>(j)] != 0.0)
+          dst[static_cast<size_t>(j)] += h[static_cast<size_t>(j)] * term.B.cast<cd>();
       }
     }
   }
@@ -126,7 +128,8 @@ HarmonicBalance::HarmonicBalance(const mechanism::PeriodicModel& model, Kinemati
   for (const mechanism::VectorTerm& term : model.force_terms()) {
     if (term.c.omega_power != 2) throw std::logic_error("harmonic balance: force not ~ Omega^2");
     const std::vector<cd> h = harmonics_of(term.c);
-    for (int j = 0; j <= std::min(H_, J_); ++j) force_[static_cast<size_t>(j)] += h[static_cast<size_t>(j)] * term.b.cast<cd>();
+    for (int j = 0; j <= std::min(H_, J_); ++j)
+      force_[static_cast<size_t>(j)] += h[static_cast<size_t>(j)] * term.b.cast<cd>();
   }
 }
 
@@ -177,8 +180,8 @@ struct TridiagonalFactor {
   std::vector<MatrixXcd> Z;                       // S_k^{-1} L_k, k = 1..H
   std::vector<MatrixXcd> U;                       // U_k = A_{k,k+1}, k = 0..H-1
   Eigen::PartialPivLU<MatrixXd> R0;
-  double rcond = 1;  // smallest singularity indicator over the factorisations
-  std::vector<VectorXcd> y;                       // scratch of solve()
+  double rcond = 1;          // smallest singularity indicator over the factorisations
+  std::vector<VectorXcd> y;  // scratch of solve()
   VectorXcd g;
 
   void factor(const HarmonicBalance_Blocks& b, int harmonics) {
@@ -268,8 +271,10 @@ HbResult HarmonicBalance::solve(double Omega) const {
         r = b.F;
         VectorXcd xm(N), xM(N), xC(N);
         for (int m = -H; m <= H; ++m) {
-          if (m >= 0) xm = x[static_cast<size_t>(m)];
-          else xm = x[static_cast<size_t>(-m)].conjugate();
+          if (m >= 0)
+            xm = x[static_cast<size_t>(m)];
+          else
+            xm = x[static_cast<size_t>(-m)].conjugate();
           const double w = m * Omega;
           xM = (-w * w) * xm;
           xC = cd(0, w) * xm;
@@ -292,8 +297,7 @@ HbResult HarmonicBalance::solve(double Omega) const {
       std::vector<VectorXcd> r, d;
       double previous = INFINITY;
       constexpr double kTolerance = 1e-14;
-      const double rounding_level =
-          std::max(1e-12, 10 * std::numeric_limits<double>::epsilon() / P.rcond);
+      const double rounding_level = std::max(1e-12, 10 * std::numeric_limits<double>::epsilon() / P.rcond);
       constexpr int kMaxSweeps = 200;
       for (int it = 1;; ++it) {
         apply(X, r);

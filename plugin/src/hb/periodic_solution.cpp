@@ -8,10 +8,8 @@ namespace flexcrank::hb {
 Eigen::MatrixXd PeriodicSolution::harmonic_amplitudes() const {
   Eigen::MatrixXd h(harmonics, size());
   for (int k = 1; k <= harmonics; ++k) {
-    h.row(k - 1) = (coefficients.row(2 * k - 1).array().square() +
-                    coefficients.row(2 * k).array().square())
-                       .sqrt()
-                       .matrix();
+    h.row(k - 1) =
+        (coefficients.row(2 * k - 1).array().square() + coefficients.row(2 * k).array().square()).sqrt().matrix();
   }
   return h;
 }
@@ -36,8 +34,7 @@ int PeriodicSolution::find(const std::string& name) const {
   return -1;
 }
 
-PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H,
-                              std::vector<std::string> names) {
+PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector<std::string> names) {
   const int n = static_cast<int>(samples.rows());
   if (n <= 2 * H) throw std::invalid_argument("fit_periodic: need more than 2 H samples");
   PeriodicSolution s;

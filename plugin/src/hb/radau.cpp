@@ -11,15 +11,13 @@ namespace {
 // Radau IIA, s = 3 (Hairer & Wanner II, Table 5.6).
 const double kS6 = std::sqrt(6.0);
 const double kC[3] = {(4 - kS6) / 10, (4 + kS6) / 10, 1.0};
-const double kA[3][3] = {
-    {(88 - 7 * kS6) / 360, (296 - 169 * kS6) / 1800, (-2 + 3 * kS6) / 225},
-    {(296 + 169 * kS6) / 1800, (88 + 7 * kS6) / 360, (-2 - 3 * kS6) / 225},
-    {(16 - kS6) / 36, (16 + kS6) / 36, 1.0 / 9}};
+const double kA[3][3] = {{(88 - 7 * kS6) / 360, (296 - 169 * kS6) / 1800, (-2 + 3 * kS6) / 225},
+                         {(296 + 169 * kS6) / 1800, (88 + 7 * kS6) / 360, (-2 - 3 * kS6) / 225},
+                         {(16 - kS6) / 36, (16 + kS6) / 36, 1.0 / 9}};
 
 }  // namespace
 
-StepMap radau_step(const mechanism::LinearPeriodicSystem& sys, double t, double h,
-                   bool with_forcing) {
+StepMap radau_step(const mechanism::LinearPeriodicSystem& sys, double t, double h, bool with_forcing) {
   const int N = sys.size();
   double A2[3][3];
   for (int i = 0; i < 3; ++i) {
@@ -43,8 +41,8 @@ StepMap radau_step(const mechanism::LinearPeriodicSystem& sys, double t, double 
       G.block(i * N, j * N, N, N) = h * kA[i][j] * C + h * h * A2[i][j] * K;
       if (i == j) G.block(i * N, j * N, N, N) += M;
     }
-    R.block(i * N, 0, N, N) = -K;                       // columns for x_n
-    R.block(i * N, N, N, N) = -C - (h * kC[i]) * K;     // columns for v_n
+    R.block(i * N, 0, N, N) = -K;                    // columns for x_n
+    R.block(i * N, N, N, N) = -C - (h * kC[i]) * K;  // columns for v_n
     R.block(i * N, 2 * N, N, 1) = with_forcing ? F : Eigen::VectorXd::Zero(N);
   }
   const Eigen::MatrixXd W = Eigen::PartialPivLU<Eigen::MatrixXd>(G).solve(R);
@@ -68,8 +66,8 @@ Eigen::MatrixXd monodromy(const mechanism::LinearPeriodicSystem& sys, int steps)
   return Phi;
 }
 
-PeriodicSolution time_domain_steady_state(const mechanism::LinearPeriodicSystem& sys, int steps,
-                                          int H, std::vector<std::string> names) {
+PeriodicSolution time_domain_steady_state(const mechanism::LinearPeriodicSystem& sys, int steps, int H,
+                                          std::vector<std::string> names) {
   if (steps <= 2 * H) throw std::invalid_argument("time-domain steady state: need steps > 2 H");
   const int N = sys.size();
   const double h = sys.period() / steps;

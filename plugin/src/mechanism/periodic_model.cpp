@@ -5,14 +5,16 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
 
 namespace flexcrank::mechanism {
 
-const char* to_string(Kinematics k) { return k == Kinematics::exact ? "exact" : "linear"; }
+const char* to_string(Kinematics k) {
+  return k == Kinematics::exact ? "exact" : "linear";
+}
 
 double Coefficient::value(const KinematicScalars& s, Kinematics k) const {
   if (k == Kinematics::linear && factors.size() > 1) return 0.0;
@@ -51,8 +53,7 @@ Reduced reduce(const Eigen::MatrixXd& X, const fe::DofMap& d) {
 }
 
 // Reduced load pieces: T^T f = f(idx) + tau e_{u_B} f(v_B).
-void reduce(const Eigen::VectorXd& f, const fe::DofMap& d, Eigen::VectorXd& f0,
-            Eigen::VectorXd& fE) {
+void reduce(const Eigen::VectorXd& f, const fe::DofMap& d, Eigen::VectorXd& f0, Eigen::VectorXd& fE) {
   const int n = d.size();
   f0.resize(n);
   for (int i = 0; i < n; ++i) f0(i) = f(d.full_index[i]);
@@ -175,8 +176,8 @@ PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematic
     list.push_back({{prefactor, f2, power}, r.XEE, inertia});
   };
   // Adds c * T^T X E' = c * (X0E + tau XEE) (terms of Tdot and Tddot).
-  auto add_right = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power,
-                       const Eigen::MatrixXd& X, bool inertia = false) {
+  auto add_right = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power, const Eigen::MatrixXd& X,
+                       bool inertia = false) {
     if (!slider) return;
     const Reduced r = reduce(X, dofs_);
     list.push_back({{prefactor, factors, power}, r.X0E, inertia});
@@ -341,8 +342,8 @@ std::array<double, 3> PeriodicModel::axial_force(double t, double Omega, Kinemat
   return {W2 * (s[kRBi] - s[kAi] * rhoA * L + 0.5 * rhoA * p11 * L * L), W2 * s[kAi] * rhoA, -0.5 * W2 * rhoA * p11};
 }
 
-void PeriodicModel::evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M,
-                             Eigen::MatrixXd& C, Eigen::MatrixXd& K, Eigen::VectorXd& F) const {
+void PeriodicModel::evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M, Eigen::MatrixXd& C,
+                             Eigen::MatrixXd& K, Eigen::VectorXd& F) const {
   const KinematicScalars s = scalars(Omega * t, k);
   const double pw[3] = {1.0, Omega, Omega * Omega};
   const int n = size();
@@ -425,10 +426,12 @@ PeriodicModelAtSpeed::PeriodicModelAtSpeed(const PeriodicModel& model, double Om
   }
 }
 
-double PeriodicModelAtSpeed::period() const { return 2.0 * M_PI / Omega_; }
+double PeriodicModelAtSpeed::period() const {
+  return 2.0 * M_PI / Omega_;
+}
 
-void PeriodicModelAtSpeed::evaluate(double t, Eigen::MatrixXd& M, Eigen::MatrixXd& C,
-                                    Eigen::MatrixXd& K, Eigen::VectorXd& F) const {
+void PeriodicModelAtSpeed::evaluate(double t, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K,
+                                    Eigen::VectorXd& F) const {
   model_.evaluate(t, Omega_, k_, M, C, K, F);
   if (homogeneous_) F.setZero();
 }

@@ -1,10 +1,10 @@
 #include "flexcrank/model/mechanism_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
 
 namespace flexcrank::model {
 
@@ -31,7 +31,12 @@ std::string range_error(Param p, double v) {
   const char* range = nullptr;
   bool ok = std::isfinite(v);
   switch (p) {
-    case Param::L: case Param::r: case Param::E: case Param::rho: case Param::A: case Param::I:
+    case Param::L:
+    case Param::r:
+    case Param::E:
+    case Param::rho:
+    case Param::A:
+    case Param::I:
       range = "a finite number in [1e-12, 1e15]";
       ok = ok && v >= 1e-12 && v <= 1e15;
       break;
@@ -67,7 +72,9 @@ std::string range_error(Param p, double v) {
       range = "in (0, 1e6] rad/s";
       ok = ok && v > 0 && v <= 1e6;
       break;
-    case Param::alpha: case Param::beta: case Param::slider_mass:
+    case Param::alpha:
+    case Param::beta:
+    case Param::slider_mass:
       range = "finite and >= 0";
       ok = ok && v >= 0;
       break;
@@ -83,13 +90,18 @@ void validate(const MechanismSpec& s, const std::string& where) {
     double v;
   };
   const Item items[] = {
-      {Param::L, "rod length", s.L},         {Param::r, "crank length", s.r},
-      {Param::E, "youngs_modulus", s.E},     {Param::rho, "density", s.rho},
-      {Param::A, "area", s.A},               {Param::I, "second_moment", s.I},
-      {Param::nu, "poisson_ratio", s.nu},    {Param::kappa, "shear_coefficient", s.kappa},
+      {Param::L, "rod length", s.L},
+      {Param::r, "crank length", s.r},
+      {Param::E, "youngs_modulus", s.E},
+      {Param::rho, "density", s.rho},
+      {Param::A, "area", s.A},
+      {Param::I, "second_moment", s.I},
+      {Param::nu, "poisson_ratio", s.nu},
+      {Param::kappa, "shear_coefficient", s.kappa},
       {Param::elements, "elements", double(s.elements)},
       {Param::Omega, "drive speed", s.Omega},
-      {Param::alpha, "rayleigh_alpha", s.alpha}, {Param::beta, "rayleigh_beta", s.beta},
+      {Param::alpha, "rayleigh_alpha", s.alpha},
+      {Param::beta, "rayleigh_beta", s.beta},
       {Param::slider_mass, "slider mass", s.slider_mass},
       {Param::lambda, "crank/rod ratio", s.r / s.L},
   };

@@ -100,9 +100,7 @@ class Loader {
  public:
   explicit Loader(std::string source) : source_(std::move(source)) {}
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(one_line(source_ + ": " + what));
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(one_line(source_ + ": " + what)); }
   [[noreturn]] void fail(const TiXmlElement* e, const std::string& what) const {
     std::ostringstream os;
     os << "line " << e->Row() << ": <" << e->Value() << ">: " << what;
@@ -131,8 +129,7 @@ class Loader {
     if (!std::isfinite(v)) fail(e, std::string(name) + ": expected a finite number, got '" + truncate(t) + "'");
     return v;
   }
-  double checked(const TiXmlElement* e, const char* name, Param p, bool required,
-                 double fallback) const {
+  double checked(const TiXmlElement* e, const char* name, Param p, bool required, double fallback) const {
     const double v = number(e, name, required, fallback);
     const std::string err = range_error(p, v);
     if (!err.empty()) fail(e, std::string(name) + ": " + err);
@@ -186,14 +183,18 @@ class Loader {
   const TiXmlElement* optional(const TiXmlElement* root, const char* tag) const {
     std::vector<const TiXmlElement*> all;
     collect(root, tag, all);
-    if (all.size() > 1) fail(all[1], std::string("duplicated element <") + tag + "> (first at line " + std::to_string(all[0]->Row()) + ")");
+    if (all.size() > 1)
+      fail(all[1],
+           std::string("duplicated element <") + tag + "> (first at line " + std::to_string(all[0]->Row()) + ")");
     return all.empty() ? nullptr : all[0];
   }
   const TiXmlElement* unique(const TiXmlElement* root, const char* tag) const {
     std::vector<const TiXmlElement*> all;
     collect(root, tag, all);
     if (all.empty()) fail(std::string("missing required element <") + tag + ">");
-    if (all.size() > 1) fail(all[1], std::string("duplicated element <") + tag + "> (first at line " + std::to_string(all[0]->Row()) + ")");
+    if (all.size() > 1)
+      fail(all[1],
+           std::string("duplicated element <") + tag + "> (first at line " + std::to_string(all[0]->Row()) + ")");
     return all[0];
   }
 
@@ -265,7 +266,8 @@ class Loader {
       for (const char* end : {"parent", "child"}) {
         const TiXmlElement* c = e->FirstChildElement(end);
         if (!c || !c->Attribute("link")) fail(e, std::string("missing <") + end + " link=...>");
-        if (c->NextSiblingElement(end)) fail(c->NextSiblingElement(end), std::string("duplicated element <") + end + ">");
+        if (c->NextSiblingElement(end))
+          fail(c->NextSiblingElement(end), std::string("duplicated element <") + end + ">");
       }
     }
 
@@ -299,10 +301,9 @@ class Loader {
       fail(flex, "must be a direct child of the rod's <link>");
     }
     const std::string rod = rod_link->Attribute("name");
-    only_attributes(flex, {"length", "elements", "youngs_modulus", "poisson_ratio",
-                           "shear_coefficient", "density", "area", "second_moment",
-                           "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness", "mass_model", "modes",
-                           "quasi_static_above"});
+    only_attributes(flex, {"length", "elements", "youngs_modulus", "poisson_ratio", "shear_coefficient", "density",
+                           "area", "second_moment", "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness",
+                           "mass_model", "modes", "quasi_static_above"});
     s.L = checked(flex, "length", Param::L, true, 0);
     s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, 4));
     s.E = checked(flex, "youngs_modulus", Param::E, true, 0);
@@ -317,15 +318,21 @@ class Loader {
     s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, 0);
     if (const char* g = attr(flex, "geometric_stiffness")) {
       const std::string v(g);
-      if (v == "true" || v == "1") s.geometric_stiffness = true;
-      else if (v == "false" || v == "0") s.geometric_stiffness = false;
-      else fail(flex, "geometric_stiffness: expected true or false, got '" + truncate(v) + "'");
+      if (v == "true" || v == "1")
+        s.geometric_stiffness = true;
+      else if (v == "false" || v == "0")
+        s.geometric_stiffness = false;
+      else
+        fail(flex, "geometric_stiffness: expected true or false, got '" + truncate(v) + "'");
     }
     if (const char* m = attr(flex, "mass_model")) {
       const std::string v(m);
-      if (v == "consistent") s.mass = fe::MassModel::consistent;
-      else if (v == "lumped") s.mass = fe::MassModel::lumped;
-      else fail(flex, "mass_model: expected consistent or lumped, got '" + truncate(v) + "'");
+      if (v == "consistent")
+        s.mass = fe::MassModel::consistent;
+      else if (v == "lumped")
+        s.mass = fe::MassModel::lumped;
+      else
+        fail(flex, "mass_model: expected consistent or lumped, got '" + truncate(v) + "'");
     }
 
     // The pin at A: the joint whose child is the rod; its parent is the crank.
@@ -339,8 +346,8 @@ class Loader {
     }
     const urdf::Vector3& pa = pin->parent_to_joint_origin_transform.position;
     if (pa.y != 0 || pa.z != 0) {
-      fail("joint '" + pin->name + "' origin xyz: expected (r 0 0) along the crank, got (" +
-           format_number(pa.x) + " " + format_number(pa.y) + " " + format_number(pa.z) + ")");
+      fail("joint '" + pin->name + "' origin xyz: expected (r 0 0) along the crank, got (" + format_number(pa.x) + " " +
+           format_number(pa.y) + " " + format_number(pa.z) + ")");
     }
     s.r = pa.x;
     if (const std::string e = range_error(Param::r, s.r); !e.empty()) {
@@ -358,15 +365,15 @@ class Loader {
       fail("joint '" + crank_joint->name + "' (crank): expected type revolute or continuous");
     }
     if (crank_joint->parent_link_name != urdf->getRoot()->name) {
-      fail("joint '" + crank_joint->name + "' (crank): its parent must be the root link '" +
-           urdf->getRoot()->name + "'");
+      fail("joint '" + crank_joint->name + "' (crank): its parent must be the root link '" + urdf->getRoot()->name +
+           "'");
     }
     require_axis(crank_joint, 0, 0, 1, "crank (counter-clockwise about +Z)");
     require_axis(pin, 0, 0, 1, "crank pin (about +Z)");
     const TiXmlElement* drive = unique(robot, "drive");
     const TiXmlElement* drive_joint = drive->Parent() ? drive->Parent()->ToElement() : nullptr;
-    if (!drive_joint || std::strcmp(drive_joint->Value(), "joint") != 0 ||
-        !drive_joint->Attribute("name") || crank_joint->name != drive_joint->Attribute("name")) {
+    if (!drive_joint || std::strcmp(drive_joint->Value(), "joint") != 0 || !drive_joint->Attribute("name") ||
+        crank_joint->name != drive_joint->Attribute("name")) {
       fail(drive, "must be inside the crank's joint '" + crank_joint->name + "'");
     }
     only_attributes(drive, {"speed", "stall_torque", "free_speed", "flywheel_inertia"});
@@ -401,9 +408,12 @@ class Loader {
     if (!attr(loop, "name")) fail(loop, "missing required attribute name");
     if (const char* b = attr(loop, "boundary")) {
       const std::string v(b);
-      if (v == "slider") s.bc = fe::BoundaryCondition::slider;
-      else if (v == "pinned") s.bc = fe::BoundaryCondition::pinned;
-      else fail(loop, "boundary: expected slider or pinned, got '" + truncate(v) + "'");
+      if (v == "slider")
+        s.bc = fe::BoundaryCondition::slider;
+      else if (v == "pinned")
+        s.bc = fe::BoundaryCondition::pinned;
+      else
+        fail(loop, "boundary: expected slider or pinned, got '" + truncate(v) + "'");
     }
     const char* link = attr(loop, "link");
     if (!link) fail(loop, "missing required attribute link");
@@ -436,7 +446,8 @@ class Loader {
       s.piston.gas_force = numbers(p, "gas_force");
       if (s.piston.gas_theta_deg.size() != s.piston.gas_force.size()) {
         fail(p, "gas_theta_deg and gas_force: expected as many angles as forces, got " +
-                    std::to_string(s.piston.gas_theta_deg.size()) + " and " + std::to_string(s.piston.gas_force.size()));
+                    std::to_string(s.piston.gas_theta_deg.size()) + " and " +
+                    std::to_string(s.piston.gas_force.size()));
       }
       for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
         const double t = s.piston.gas_theta_deg[i];
@@ -463,13 +474,12 @@ class Loader {
     return s;
   }
 
-  void require_axis(const urdf::JointConstSharedPtr& j, double x, double y, double z,
-                    const char* what) const {
+  void require_axis(const urdf::JointConstSharedPtr& j, double x, double y, double z, const char* what) const {
     const urdf::Vector3& a = j->axis;
     if (a.x != x || a.y != y || a.z != z) {
-      fail("joint '" + j->name + "' axis: expected (" + format_number(x) + " " + format_number(y) +
-           " " + format_number(z) + ") for the " + what + ", got (" + format_number(a.x) + " " +
-           format_number(a.y) + " " + format_number(a.z) + ")");
+      fail("joint '" + j->name + "' axis: expected (" + format_number(x) + " " + format_number(y) + " " +
+           format_number(z) + ") for the " + what + ", got (" + format_number(a.x) + " " + format_number(a.y) + " " +
+           format_number(a.z) + ")");
     }
   }
 

@@ -153,8 +153,7 @@ class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation
 };
 
 ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega)
-    : SliderCrankSystem(model, Omega, "consistent"),
-      rod_(model.mesh().assemble(model.options().mass, 0.0)) {
+    : SliderCrankSystem(model, Omega, "consistent"), rod_(model.mesh().assemble(model.options().mass, 0.0)) {
   const fe::RodMesh& mesh = model.mesh();
   const int last = mesh.nodes() - 1;
   // Free dofs: everything but u_1, v_1 (and u_B, v_B when pinned), in order.
@@ -205,7 +204,8 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     quasi_static_.setZero(nf, 0);
   }
   Eigen::LLT<Eigen::MatrixXd> llt(B0.transpose() * Mf * B0);
-  if (llt.info() != Eigen::Success) throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
   basis_ = llt.matrixU().solve<Eigen::OnTheRight>(B0);  // B0 U^{-1}, U = L^T
   Eigen::MatrixXd G(nf, basis_.cols() + ns);
   G << basis_, quasi_static_;
@@ -258,8 +258,10 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
 }
 
 const char* ConsistentSliderCrank::representation() const {
-  if (model_.quasi_static() > 0) return "modal (Craig-Bampton, mass-orthonormal carriers, quasi-static shapes as z states)";
-  return model_.reduced() ? "modal (Craig-Bampton, mass-orthonormal carriers)" : "consistent (mass-orthonormal carriers)";
+  if (model_.quasi_static() > 0)
+    return "modal (Craig-Bampton, mass-orthonormal carriers, quasi-static shapes as z states)";
+  return model_.reduced() ? "modal (Craig-Bampton, mass-orthonormal carriers)"
+                          : "consistent (mass-orthonormal carriers)";
 }
 
 void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,

@@ -11,7 +11,9 @@ namespace {
 
 using namespace SimTK;
 
-double wrap(double x) { return x - 2 * Pi * std::round(x / (2 * Pi)); }
+double wrap(double x) {
+  return x - 2 * Pi * std::round(x / (2 * Pi));
+}
 
 double angle_of(const MobilizedBody& b, const State& s) {
   // The body's x axis in Ground (a UnitVec: indexing the Rotation's rows
@@ -22,9 +24,9 @@ double angle_of(const MobilizedBody& b, const State& s) {
 
 // One element's chord frame and natural deformations (and their rates).
 struct Element {
-  Vec3 e, n;     // chord tangent and normal (z = 0)
-  double ell;    // chord length
-  Vec3 d, dd;    // (ell - l, psi_a, psi_b) and rates
+  Vec3 e, n;   // chord tangent and normal (z = 0)
+  double ell;  // chord length
+  Vec3 d, dd;  // (ell - l, psi_a, psi_b) and rates
 };
 
 Element element(const MobilizedBody& a, const MobilizedBody& b, const State& s, double l, bool rates) {
@@ -64,8 +66,8 @@ class BeamForce : public Force::Custom::Implementation {
   Real calcPotentialEnergy(const State& s) const override {
     double U = 0;
     for (size_t i = 0; i + 1 < nodes_.size(); ++i) {
-      const Element E = element(matter_.getMobilizedBody(nodes_[i]), matter_.getMobilizedBody(nodes_[i + 1]), s, l_,
-                                false);
+      const Element E =
+          element(matter_.getMobilizedBody(nodes_[i]), matter_.getMobilizedBody(nodes_[i + 1]), s, l_, false);
       U += 0.5 * dot(E.d, Kn_ * E.d);
     }
     return U;
@@ -108,13 +110,13 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
       X_PF.updR().setRotationFromAngleAboutZ(angle);
       X_PF.updP() = station;
       if (attachment == BeamAttachment::pin) {
-        nodes_.push_back(MobilizedBody::Pin(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body,
-                                            Transform())
-                             .getMobilizedBodyIndex());
+        nodes_.push_back(
+            MobilizedBody::Pin(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, Transform())
+                .getMobilizedBodyIndex());
       } else {
-        nodes_.push_back(MobilizedBody::Weld(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body,
-                                             Transform())
-                             .getMobilizedBodyIndex());
+        nodes_.push_back(
+            MobilizedBody::Weld(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, Transform())
+                .getMobilizedBodyIndex());
       }
     } else {
       nodes_.push_back(MobilizedBody::Planar(matter.Ground(), Transform(), body, Transform()).getMobilizedBodyIndex());
@@ -150,7 +152,9 @@ const MobilizedBody& CorotationalBeam::node(int i) const {
   return matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i)));
 }
 
-const Force& CorotationalBeam::force() const { return forces_.getForce(force_); }
+const Force& CorotationalBeam::force() const {
+  return forces_.getForce(force_);
+}
 
 void CorotationalBeam::set_rigid(State& s) const {
   const System& sys = matter_.getSystem();
@@ -207,8 +211,10 @@ SpatialVec CorotationalBeam::node_force(const State& s, int i) const {
     const Element E = element(node(e), node(e + 1), s, l, beta_ > 0);
     const Vec3 f = Kn_ * (E.d + beta_ * E.dd);
     const Vec3 Fa = f[0] * E.e - (f[1] + f[2]) / E.ell * E.n;
-    if (e == i) F += SpatialVec(Vec3(0, 0, -f[1]), Fa);    // i is node a of element e
-    else F += SpatialVec(Vec3(0, 0, -f[2]), -Fa);          // i is node b
+    if (e == i)
+      F += SpatialVec(Vec3(0, 0, -f[1]), Fa);  // i is node a of element e
+    else
+      F += SpatialVec(Vec3(0, 0, -f[2]), -Fa);  // i is node b
   }
   return F;
 }

@@ -102,11 +102,12 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
   // B on the X axis.
   rod_->attach_end(matter_.updGround(), Vec3(0), EndAttachment::point_on_line, UnitVec3(1, 0, 0));
   if (o.slider_mass > 0) {
-    MobilizedBody::Slider slider(matter_.Ground(), Transform(), Body::Rigid(MassProperties(o.slider_mass, Vec3(0), Inertia(0))),
-                                 Transform());
+    MobilizedBody::Slider slider(matter_.Ground(), Transform(),
+                                 Body::Rigid(MassProperties(o.slider_mass, Vec3(0), Inertia(0))), Transform());
     slider_ = slider.getMobilizedBodyIndex();
     // Same x as B: B's origin in the slider's plane x = 0.
-    Constraint::PointInPlane(slider, UnitVec3(1, 0, 0), 0, matter_.updMobilizedBody(B.getMobilizedBodyIndex()), Vec3(0));
+    Constraint::PointInPlane(slider, UnitVec3(1, 0, 0), 0, matter_.updMobilizedBody(B.getMobilizedBodyIndex()),
+                             Vec3(0));
   }
   if (o.gravity) Force::Gravity(forces_, matter_, -YAxis, o.g);
   if (!o.gas_theta.empty() || o.friction > 0) Force::Custom(forces_, new PistonForce(*this));
@@ -237,7 +238,9 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   return r;
 }
 
-double CorotationalSliderCrank::mechanical_energy(const State& s) const { return system_.calcEnergy(s); }
+double CorotationalSliderCrank::mechanical_energy(const State& s) const {
+  return system_.calcEnergy(s);
+}
 
 CorotationalSliderCrank::Work CorotationalSliderCrank::work(const State& s) const {
   const Vector& z = forces_.getZ(s);

@@ -84,8 +84,9 @@ NodeBodySliderCrank::NodeBodySliderCrank(MultibodySystem& system, SimbodyMatterS
 void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
   const mechanism::PeriodicModel& model = model_;
   if (model.reduced()) {
-    throw std::invalid_argument("node-body Simbody model: the nodes are bodies, a modally reduced model cannot be "
-                                "represented (use ConsistentSliderCrank)");
+    throw std::invalid_argument(
+        "node-body Simbody model: the nodes are bodies, a modally reduced model cannot be "
+        "represented (use ConsistentSliderCrank)");
   }
   const double Omega = Omega_;
   const mechanism::PeriodicModelOptions& o = model.options();
@@ -126,9 +127,9 @@ void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
   }
   if (constraint == SliderEndConstraint::point_in_plane && slider_end_) {
     // B's origin stays in Ground's plane y = 0 (normal +Y, height 0).
-    slider_constraint_ =
-        Constraint::PointInPlane(matter_.Ground(), UnitVec3(0, 1, 0), 0, matter_.updMobilizedBody(nodes_.back()), Vec3(0))
-            .getConstraintIndex();
+    slider_constraint_ = Constraint::PointInPlane(matter_.Ground(), UnitVec3(0, 1, 0), 0,
+                                                  matter_.updMobilizedBody(nodes_.back()), Vec3(0))
+                             .getConstraintIndex();
   } else if (slider_end_ || has_slider_body()) {
     const MobilizedBody* sb = has_slider_body() ? &slider_body() : nullptr;
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));

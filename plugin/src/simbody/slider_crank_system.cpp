@@ -18,8 +18,8 @@ ConstraintErrors slider_end_errors(double u, double v, double ud, double vd, dou
   ConstraintErrors e;
   e.perr = v * c - u * s;
   e.pverr = vd * c - ud * s - phi_t * (v * s + u * c);
-  e.paerr = vdd * c - udd * s - 2 * phi_t * (vd * s + ud * c) - phi_tt * (v * s + u * c) -
-            phi_t * phi_t * (v * c - u * s);
+  e.paerr =
+      vdd * c - udd * s - 2 * phi_t * (vd * s + ud * c) - phi_tt * (v * s + u * c) - phi_t * phi_t * (v * c - u * s);
   return e;
 }
 
@@ -77,8 +77,8 @@ void RodEndConstraint::errors(int level, double u[3], double v[3], double x[3], 
   auto pick = [level](const ConstraintErrors& e) { return level == 0 ? e.perr : level == 1 ? e.pverr : e.paerr; };
   int row = 0;
   if (slider_end_) {
-    err[row++] = pick(slider_end_errors(u[0], v[0], u[1], v[1], u[2], v[2], m.phi, Omega_ * m.phi1,
-                                        Omega_ * Omega_ * m.phi2));
+    err[row++] =
+        pick(slider_end_errors(u[0], v[0], u[1], v[1], u[2], v[2], m.phi, Omega_ * m.phi1, Omega_ * Omega_ * m.phi2));
   }
   if (slider_.isValid()) err[row++] = pick(slider_coupling_errors(u, v, x, m, Omega_));
 }
@@ -105,8 +105,8 @@ void RodEndConstraint::calcPositionDotDotErrors(const State& s, const Array_<Spa
   double u[3] = {}, v[3] = {}, x[3] = {};
   end_values([&](ConstrainedMobilizerIndex cm, MobilizerQIndex w) { return getOneQFromState(s, cm, w); }, u[0], v[0],
              x[0]);
-  end_values([&](ConstrainedMobilizerIndex cm, MobilizerQIndex w) { return getOneQDotFromState(s, cm, w); }, u[1],
-             v[1], x[1]);
+  end_values([&](ConstrainedMobilizerIndex cm, MobilizerQIndex w) { return getOneQDotFromState(s, cm, w); }, u[1], v[1],
+             x[1]);
   end_values([&](ConstrainedMobilizerIndex cm, MobilizerQIndex w) { return getOneQDotDot(s, qdd, cm, w); }, u[2], v[2],
              x[2]);
   errors(2, u, v, x, s, paerr);
@@ -159,8 +159,8 @@ SliderCrankSystem::SliderCrankSystem(const mechanism::PeriodicModel& model, doub
 }
 
 SliderCrankSystem::SliderCrankSystem(MultibodySystem& system, SimbodyMatterSubsystem& matter,
-                                     GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model,
-                                     double Omega, const char* who)
+                                     GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model, double Omega,
+                                     const char* who)
     : model_(model),
       Omega_(Omega),
       slider_end_(model.options().bc == fe::BoundaryCondition::slider),

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Simbody.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Simbody.h>
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
@@ -32,7 +32,9 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, cons
 
 constexpr double kConstraintToleranceFactor = 1e-4;
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -174,8 +176,7 @@ void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDo
   const mechanism::PeriodicModel& model = rep.model();
   // Largest Floquet multiplier of the same model (the transient's decay).
   const mechanism::PeriodicModelAtSpeed sys(model, rep.Omega(), mechanism::Kinematics::exact);
-  r.floquet_multiplier =
-      hb::floquet(sys.homogeneous(), hb::default_floquet_steps(model, rep.Omega())).max_multiplier;
+  r.floquet_multiplier = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(model, rep.Omega())).max_multiplier;
   Run run(rep, o, r);
   run.start(rep.initial_state());
   hb::PeriodicSolution previous;
@@ -271,8 +272,7 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
     r.status = TimeDomainResult::Status::not_converged;
     r.message = "shooting: steady state not reached in " + std::to_string(r.newton_iterations) +
                 " Newton steps (estimated error " + fmt(r.error_estimate) + " > tolerance " + fmt(o.tolerance) +
-                (stalled ? "; the corrections stopped shrinking at the integrator's error: lower the accuracy)"
-                         : ")");
+                (stalled ? "; the corrections stopped shrinking at the integrator's error: lower the accuracy)" : ")");
   }
 }
 
@@ -294,25 +294,34 @@ std::string integrator_names(const char* sep) {
 const char* to_string(TimeDomainResult::Status s) {
   using Status = TimeDomainResult::Status;
   switch (s) {
-    case Status::ok: return "ok";
-    case Status::not_converged: return "not-converged";
-    case Status::cpu_limit: return "cpu-limit";
-    case Status::step_limit: return "step-limit";
-    case Status::integrator_failed: return "integrator-failed";
-    case Status::diverged: return "diverged";
-    case Status::singular: return "singular";
+    case Status::ok:
+      return "ok";
+    case Status::not_converged:
+      return "not-converged";
+    case Status::cpu_limit:
+      return "cpu-limit";
+    case Status::step_limit:
+      return "step-limit";
+    case Status::integrator_failed:
+      return "integrator-failed";
+    case Status::diverged:
+      return "diverged";
+    case Status::singular:
+      return "singular";
   }
   return "?";
 }
 
-const char* to_string(SteadyMethod m) { return m == SteadyMethod::shooting ? "shooting" : "periods"; }
+const char* to_string(SteadyMethod m) {
+  return m == SteadyMethod::shooting ? "shooting" : "periods";
+}
 
 TimeDomainResult time_domain_steady_state(const mechanism::PeriodicModel& model, double Omega,
                                           const TimeDomainOptions& o) {
   if (o.samples <= 2 * o.harmonics) throw std::invalid_argument("time domain: need samples > 2 harmonics");
   if (!is_integrator(o.integrator)) {
-    throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" +
-                                o.integrator + "'");
+    throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" + o.integrator +
+                                "'");
   }
   const std::unique_ptr<SliderCrankSystem> rep = make_slider_crank_system(model, Omega);
   TimeDomainResult r;

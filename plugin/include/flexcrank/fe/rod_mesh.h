@@ -30,10 +30,10 @@ const char* to_string(BoundaryCondition bc);
 /// from A. The slider mass, when given, is a point mass at node n+1 and is
 /// included in every inertial quantity below.
 struct RodMatrices {
-  Eigen::MatrixXd K;   ///< elastic stiffness
-  Eigen::MatrixXd M;   ///< mass (translational + rotary)
-  Eigen::MatrixXd Mt;  ///< translational mass: centrifugal term
-  Eigen::MatrixXd S;   ///< skew coupling int rhoA (Nu'Nv - Nv'Nu): Coriolis, Euler
+  Eigen::MatrixXd K;           ///< elastic stiffness
+  Eigen::MatrixXd M;           ///< mass (translational + rotary)
+  Eigen::MatrixXd Mt;          ///< translational mass: centrifugal term
+  Eigen::MatrixXd S;           ///< skew coupling int rhoA (Nu'Nv - Nv'Nu): Coriolis, Euler
   Eigen::VectorXd f_u, f_v;    ///< int rhoA N_u', int rhoA N_v' [kg]
   Eigen::VectorXd f_us, f_vs;  ///< int rhoA s N_u', int rhoA s N_v' [kg m]
   Eigen::VectorXd f_psi;       ///< int rhoI N_psi' [kg m^2]
@@ -79,8 +79,8 @@ struct DofMap {
   BoundaryCondition bc;
   std::vector<int> full_index;     ///< full-space index of each independent dof
   std::vector<std::string> names;  ///< "psi_1", "u_2", ...
-  int tip_u = -1;       ///< independent index of u_{n+1} (slider only, else -1)
-  int tip_v_full = -1;  ///< full index of v_{n+1} (slider: dependent dof)
+  int tip_u = -1;                  ///< independent index of u_{n+1} (slider only, else -1)
+  int tip_v_full = -1;             ///< full index of v_{n+1} (slider: dependent dof)
   int size() const { return static_cast<int>(full_index.size()); }
   /// Independent index of a dof name, or -1.
   int find(const std::string& name) const;

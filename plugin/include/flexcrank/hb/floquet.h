@@ -16,7 +16,7 @@ struct FloquetResult {
   int steps = 0;                 ///< Radau IIA steps over the period (final)
   /// |max|mu|(steps) - max|mu|(steps / 2)|: the error estimate of max|mu|.
   double error_estimate = 0;
-  bool converged = false;        ///< error_estimate <= tolerance
+  bool converged = false;  ///< error_estimate <= tolerance
 };
 
 /// Initial Radau IIA steps per period for Floquet analysis.
@@ -32,8 +32,7 @@ inline constexpr int kMaxFloquetSteps = 8192;
 /// |mu| low, towards "stable": the step count therefore starts at `steps`
 /// and doubles until max|mu| changes by at most tolerance * max(1, max|mu|).
 /// @throws std::runtime_error if the eigenvalue computation fails.
-FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys,
-                      int steps = kDefaultFloquetSteps,
+FloquetResult floquet(const mechanism::LinearPeriodicSystem& sys, int steps = kDefaultFloquetSteps,
                       double tolerance = kDefaultFloquetTolerance);
 
 /// A starting step count that resolves an oscillation of angular frequency

@@ -65,17 +65,17 @@ double estimate_cpu_seconds(int N, int H, mechanism::Kinematics k, bool floquet)
 
 enum class HbStatus {
   ok,
-  singular,       ///< the Galerkin matrix is singular to working precision
-  non_finite,     ///< NaN or Inf in the result
+  singular,    ///< the Galerkin matrix is singular to working precision
+  non_finite,  ///< NaN or Inf in the result
 };
 const char* to_string(HbStatus s);
 
 struct HbResult {
   HbStatus status = HbStatus::ok;
   PeriodicSolution solution;
-  std::string method;     ///< "block-tridiagonal", "preconditioned-iteration" or "dense-lu"
-  int iterations = 0;     ///< preconditioned sweeps (exact kinematics)
-  double update = 0;      ///< last relative update of the iteration
+  std::string method;  ///< "block-tridiagonal", "preconditioned-iteration" or "dense-lu"
+  int iterations = 0;  ///< preconditioned sweeps (exact kinematics)
+  double update = 0;   ///< last relative update of the iteration
   /// Singularity indicator of the factorisation used: over the blocks of the
   /// elimination, the smallest pivot ratio, or Eigen's reciprocal condition
   /// estimate where that ratio is below 1e-9; for the dense LU its estimate.
@@ -101,7 +101,7 @@ class HarmonicBalance {
   /// Relative threshold below which a factorisation counts as singular.
   static constexpr double kSingularRcond = 1e-13;
 
- /// Per-Omega coefficient harmonics (implementation detail).
+  /// Per-Omega coefficient harmonics (implementation detail).
   struct Blocks;
 
  private:

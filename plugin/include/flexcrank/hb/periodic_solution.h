@@ -31,7 +31,6 @@ struct PeriodicSolution {
 /// Fourier coefficients (up to H) of equally spaced samples over one period:
 /// row s of `samples` is x(2 pi s / n). Exact for band-limited series with
 /// n > 2 H.
-PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H,
-                              std::vector<std::string> names);
+PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector<std::string> names);
 
 }  // namespace flexcrank::hb

@@ -21,8 +21,7 @@ struct StepMap {
   Eigen::MatrixXd Phi;  ///< 2N x 2N
   Eigen::VectorXd p;    ///< 2N
 };
-StepMap radau_step(const mechanism::LinearPeriodicSystem& sys, double t, double h,
-                   bool with_forcing);
+StepMap radau_step(const mechanism::LinearPeriodicSystem& sys, double t, double h, bool with_forcing);
 
 /// Monodromy matrix Phi(T) of the homogeneous system, with `steps` equal
 /// steps over one period.
@@ -32,7 +31,7 @@ Eigen::MatrixXd monodromy(const mechanism::LinearPeriodicSystem& sys, int steps)
 /// one more period from y0 sampled at the step points and fitted with H
 /// harmonics (steps > 2 H). @throws std::runtime_error if I - Phi(T) is
 /// singular (a multiplier at 1).
-PeriodicSolution time_domain_steady_state(const mechanism::LinearPeriodicSystem& sys, int steps,
-                                          int H, std::vector<std::string> names);
+PeriodicSolution time_domain_steady_state(const mechanism::LinearPeriodicSystem& sys, int steps, int H,
+                                          std::vector<std::string> names);
 
 }  // namespace flexcrank::hb

@@ -21,8 +21,8 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
 
 struct SteadyStateOptions {
   mechanism::Kinematics kinematics = mechanism::Kinematics::exact;
-  int harmonics = 0;        ///< 0: default_harmonics(lambda)
-  bool stability = true;    ///< run the Floquet check
+  int harmonics = 0;      ///< 0: default_harmonics(lambda)
+  bool stability = true;  ///< run the Floquet check
   /// Initial Radau IIA steps per period; 0: default_floquet_steps() (then
   /// doubled until converged).
   int floquet_steps = 0;

@@ -98,8 +98,7 @@ class PeriodicModel {
  public:
   /// @throws std::invalid_argument for negative damping or slider mass, or if
   /// the kinematics' rod length differs from the mesh's.
-  PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
-                const PeriodicModelOptions& options);
+  PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics, const PeriodicModelOptions& options);
 
   /// Number of coordinates y the coefficients act on: the independent dofs
   /// x, or with modal reduction the kept modes (plus the slider-end mode),
@@ -135,8 +134,8 @@ class PeriodicModel {
   KinematicScalars scalars(double theta, Kinematics k) const;
 
   /// The coefficients at time t for crank speed Omega [rad/s].
-  void evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M, Eigen::MatrixXd& C,
-                Eigen::MatrixXd& K, Eigen::VectorXd& F) const;
+  void evaluate(double t, double Omega, Kinematics k, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K,
+                Eigen::VectorXd& F) const;
 
   /// The rigid rod's axial force N(s) = n[0] + n[1] s + n[2] s^2 [N] (tension
   /// > 0; MODEL.md "Geometric stiffness") at time t for crank speed Omega, so

@@ -8,17 +8,17 @@ namespace flexcrank::mechanism {
 /// respect to theta, i.e. for Omega = 1. At crank speed Omega a k-th time
 /// derivative is Omega^k times the value here (theta = Omega t).
 struct RigidMotion {
-  double theta = 0;       ///< crank angle [rad]
-  double phi = 0;         ///< rod angle, L sin(phi) = r sin(theta) [rad]
-  double phi1 = 0;        ///< d phi / d theta [-]
-  double phi2 = 0;        ///< d^2 phi / d theta^2 [-]
-  double tau = 0;         ///< tan(phi), the slider condition's factor [-]
-  double tau1 = 0;        ///< d tan(phi) / d theta
-  double tau2 = 0;        ///< d^2 tan(phi) / d theta^2
-  double a_i = 0;         ///< acceleration of A along e_i, / Omega^2 [m]
-  double a_j = 0;         ///< acceleration of A along e_j, / Omega^2 [m]
-  double x_B = 0;         ///< rigid slider position r cos(theta) + L cos(phi) [m]
-  double x_B2 = 0;        ///< d^2 x_B / d theta^2 [m]
+  double theta = 0;  ///< crank angle [rad]
+  double phi = 0;    ///< rod angle, L sin(phi) = r sin(theta) [rad]
+  double phi1 = 0;   ///< d phi / d theta [-]
+  double phi2 = 0;   ///< d^2 phi / d theta^2 [-]
+  double tau = 0;    ///< tan(phi), the slider condition's factor [-]
+  double tau1 = 0;   ///< d tan(phi) / d theta
+  double tau2 = 0;   ///< d^2 tan(phi) / d theta^2
+  double a_i = 0;    ///< acceleration of A along e_i, / Omega^2 [m]
+  double a_j = 0;    ///< acceleration of A along e_j, / Omega^2 [m]
+  double x_B = 0;    ///< rigid slider position r cos(theta) + L cos(phi) [m]
+  double x_B2 = 0;   ///< d^2 x_B / d theta^2 [m]
 };
 
 /// Slider-crank with crank r and rod L, crank angle theta = Omega t from the

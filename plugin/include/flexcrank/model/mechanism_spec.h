@@ -23,16 +23,16 @@ class InputError : public std::invalid_argument {
 struct MechanismSpec {
   std::string source;  ///< where it came from (file path), for messages
   // Rod (<flexible> in the rod link).
-  double L = 0;       ///< rod length [m]
-  int elements = 4;   ///< finite elements
-  double E = 0;       ///< Young's modulus [Pa]
-  double nu = 0.3;    ///< Poisson's ratio
+  double L = 0;      ///< rod length [m]
+  int elements = 4;  ///< finite elements
+  double E = 0;      ///< Young's modulus [Pa]
+  double nu = 0.3;   ///< Poisson's ratio
   double kappa = 0.85;
-  double rho = 0;     ///< density [kg/m^3]
-  double A = 0;       ///< area [m^2]
-  double I = 0;       ///< second moment of area [m^4]
-  double alpha = 0;   ///< Rayleigh mass factor [1/s]
-  double beta = 0;    ///< Rayleigh stiffness factor [s]
+  double rho = 0;    ///< density [kg/m^3]
+  double A = 0;      ///< area [m^2]
+  double I = 0;      ///< second moment of area [m^4]
+  double alpha = 0;  ///< Rayleigh mass factor [1/s]
+  double beta = 0;   ///< Rayleigh stiffness factor [s]
   bool geometric_stiffness = false;
   fe::MassModel mass = fe::MassModel::consistent;
   /// Modal reduction: fixed-interface modes kept (0: none; at most
@@ -50,18 +50,18 @@ struct MechanismSpec {
   // Loads and drive beyond MODEL.md, for the corotational mechanism only
   // (flexcrank corotational; README "Model file").
   struct Motor {
-    bool on = false;               ///< torque-driven crank (else prescribed speed)
-    double stall_torque = 0;       ///< T_stall [N m]: T(w) = T_stall (1 - w / w_free)
-    double free_speed = 0;         ///< w_free [rad/s]
-    double flywheel_inertia = 0;   ///< J [kg m^2]
+    bool on = false;              ///< torque-driven crank (else prescribed speed)
+    double stall_torque = 0;      ///< T_stall [N m]: T(w) = T_stall (1 - w / w_free)
+    double free_speed = 0;        ///< w_free [rad/s]
+    double flywheel_inertia = 0;  ///< J [kg m^2]
   } motor;
   struct PistonLoad {
     std::vector<double> gas_theta_deg, gas_force;  ///< periodic table [deg], [N] (towards the crank > 0)
-    double friction = 0;           ///< Coulomb mu
-    double friction_speed = 1e-3;  ///< [m/s] tanh regularisation
+    double friction = 0;                           ///< Coulomb mu
+    double friction_speed = 1e-3;                  ///< [m/s] tanh regularisation
   } piston;
   bool gravity = false;
-  double g = 9.80665;              ///< [m/s^2] along -Y
+  double g = 9.80665;  ///< [m/s^2] along -Y
 
   double lambda() const { return r / L; }
   /// A motor drive, a piston load or gravity: what MODEL.md's mechanism
@@ -73,7 +73,22 @@ struct MechanismSpec {
 
 /// A parameter with a valid range in MODEL.md.
 enum class Param {
-  L, r, E, rho, A, I, nu, kappa, lambda, elements, harmonics, Omega, alpha, beta, slider_mass, modes,
+  L,
+  r,
+  E,
+  rho,
+  A,
+  I,
+  nu,
+  kappa,
+  lambda,
+  elements,
+  harmonics,
+  Omega,
+  alpha,
+  beta,
+  slider_mass,
+  modes,
   quasi_static
 };
 

@@ -55,12 +55,12 @@ class ConsistentSliderCrank : public SliderCrankSystem {
 
   fe::RodMatrices rod_;  ///< the rod's own matrices, without the slider mass
   std::vector<SimTK::MobilizedBodyIndex> carriers_;
-  std::vector<int> free_;  ///< full-space index of each free dof (carrier order)
-  Eigen::MatrixXd basis_;   ///< B: q_free = B p (+ T_s b), B^T M B = I
-  Eigen::MatrixXd quasi_static_;  ///< T_s: the quasi-static shapes over the free dofs
-  Eigen::MatrixXd project_; ///< (p, b) = project_ q_free
+  std::vector<int> free_;                ///< full-space index of each free dof (carrier order)
+  Eigen::MatrixXd basis_;                ///< B: q_free = B p (+ T_s b), B^T M B = I
+  Eigen::MatrixXd quasi_static_;         ///< T_s: the quasi-static shapes over the free dofs
+  Eigen::MatrixXd project_;              ///< (p, b) = project_ q_free
   const CarrierForce* force_ = nullptr;  ///< owned by the force subsystem
-  double rotary_ = 0;      ///< int rhoI ds (f_psi on the rigid rotation)
+  double rotary_ = 0;                    ///< int rhoI ds (f_psi on the rigid rotation)
 };
 
 }  // namespace flexcrank::simbody

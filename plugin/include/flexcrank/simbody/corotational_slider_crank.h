@@ -37,22 +37,22 @@
 namespace flexcrank::simbody {
 
 struct CorotationalSliderCrankOptions {
-  double r = 0, L = 0;         ///< crank and rod length [m]
+  double r = 0, L = 0;  ///< crank and rod length [m]
   int elements = 4;
-  double rayleigh_beta = 0;    ///< [s] (damps the natural deformation rates)
-  bool torque_driven = false;  ///< false: prescribed speed Omega
-  double Omega = 100;          ///< prescribed speed, or the initial speed [rad/s]
-  double flywheel_inertia = 0; ///< J [kg m^2] (> 0 when torque-driven)
-  double stall_torque = 0;     ///< T_stall [N m]
-  double free_speed = 0;       ///< w_free [rad/s] (> 0 when torque-driven)
-  double slider_mass = 0;      ///< M4 [kg]
+  double rayleigh_beta = 0;     ///< [s] (damps the natural deformation rates)
+  bool torque_driven = false;   ///< false: prescribed speed Omega
+  double Omega = 100;           ///< prescribed speed, or the initial speed [rad/s]
+  double flywheel_inertia = 0;  ///< J [kg m^2] (> 0 when torque-driven)
+  double stall_torque = 0;      ///< T_stall [N m]
+  double free_speed = 0;        ///< w_free [rad/s] (> 0 when torque-driven)
+  double slider_mass = 0;       ///< M4 [kg]
   /// Gas force table (theta [rad] in [0, 2 pi), ascending; F [N]); empty:
   /// none. Periodic, linear in between.
   std::vector<double> gas_theta, gas_force;
-  double friction = 0;         ///< Coulomb coefficient mu >= 0
-  double friction_speed = 1e-3;///< v_s [m/s] of the tanh regularisation
+  double friction = 0;           ///< Coulomb coefficient mu >= 0
+  double friction_speed = 1e-3;  ///< v_s [m/s] of the tanh regularisation
   bool gravity = false;
-  double g = 9.80665;          ///< [m/s^2], along -Y
+  double g = 9.80665;  ///< [m/s^2], along -Y
 };
 
 /// The options a model file's spec gives: rod, drive (prescribed speed or
@@ -86,15 +86,15 @@ class CorotationalSliderCrank {
   double motor_torque(double w) const;
 
   struct Sample {
-    double t, theta, omega;       ///< crank angle (unwrapped) and speed
-    double crank_torque;          ///< motor or prescribed-motion torque [N m]
-    SimTK::Vec2 reaction_A;       ///< crank's force on the rod at A (Ground) [N]
-    SimTK::Vec2 reaction_B;       ///< guide's and slider's force on the rod at B [N]
-    double normal_force;          ///< guide's normal force N (+Y on the piston) [N]
-    double slider_x, slider_v;    ///< B along X [m], [m/s]
+    double t, theta, omega;     ///< crank angle (unwrapped) and speed
+    double crank_torque;        ///< motor or prescribed-motion torque [N m]
+    SimTK::Vec2 reaction_A;     ///< crank's force on the rod at A (Ground) [N]
+    SimTK::Vec2 reaction_B;     ///< guide's and slider's force on the rod at B [N]
+    double normal_force;        ///< guide's normal force N (+Y on the piston) [N]
+    double slider_x, slider_v;  ///< B along X [m], [m/s]
     std::vector<CorotationalBeam::Resultants> resultants;
-    double peak_stress;           ///< max over the rod's element ends [Pa]
-    int peak_element;             ///< where (1-based)
+    double peak_stress;  ///< max over the rod's element ends [Pa]
+    int peak_element;    ///< where (1-based)
   };
   /// Everything above at a state realized through Acceleration.
   Sample sample(const SimTK::State& s) const;
@@ -128,7 +128,7 @@ class CorotationalSliderCrank {
   double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
-  double height_;  ///< h = sqrt(12 I / A)
+  double height_;         ///< h = sqrt(12 I / A)
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
   friend class PistonForce;
 };

@@ -31,8 +31,8 @@
 #include <memory>
 #include <string>
 
-#include <Eigen/Core>
 #include <Simbody.h>
+#include <Eigen/Core>
 
 #include "flexcrank/mechanism/periodic_model.h"
 
@@ -44,8 +44,8 @@ struct ConstraintErrors {
   double perr, pverr, paerr;
 };
 /// g = v_B cos(phi) - u_B sin(phi) (B on the slider axis).
-ConstraintErrors slider_end_errors(double u, double v, double ud, double vd, double udd, double vdd,
-                                   double phi, double phi_t, double phi_tt);
+ConstraintErrors slider_end_errors(double u, double v, double ud, double vd, double udd, double vdd, double phi,
+                                   double phi_t, double phi_tt);
 /// D - u_B cos(phi) - v_B sin(phi): the slider body at B, D = x_s - x_B(t)
 /// its displacement from the rigid slider position (x_s = r cos(theta) +
 /// (L + u_B) cos(phi) + v_B sin(phi) with the rigid part taken out);
@@ -144,7 +144,7 @@ class SliderCrankSystem {
 
   const mechanism::PeriodicModel& model_;
   double Omega_;
-  bool slider_end_;  ///< boundary condition slider (else pinned)
+  bool slider_end_;                                     ///< boundary condition slider (else pinned)
   std::unique_ptr<SimTK::MultibodySystem> own_system_;  ///< null when added to a caller's system
   std::unique_ptr<SimTK::SimbodyMatterSubsystem> own_matter_;
   std::unique_ptr<SimTK::GeneralForceSubsystem> own_forces_;
@@ -152,8 +152,8 @@ class SliderCrankSystem {
   SimTK::SimbodyMatterSubsystem& matter_;
   SimTK::GeneralForceSubsystem& forces_;
   SimTK::ForceIndex rod_force_;
-  SimTK::MobilizedBodyIndex slider_body_;      ///< invalid when M4 = 0
-  SimTK::ConstraintIndex slider_constraint_;   ///< the custom slider-end constraint, if any
+  SimTK::MobilizedBodyIndex slider_body_;     ///< invalid when M4 = 0
+  SimTK::ConstraintIndex slider_constraint_;  ///< the custom slider-end constraint, if any
   SimTK::State initial_;
 };
 

@@ -33,8 +33,8 @@
 namespace flexcrank::simbody {
 
 /// Names accepted by make_integrator().
-inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3", "rk-feldberg", "rk2", "cpodes",
-                                               "verlet", "semi-explicit-euler2", "explicit-euler"};
+inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3",    "rk-feldberg",          "rk2",
+                                               "cpodes",    "verlet", "semi-explicit-euler2", "explicit-euler"};
 
 /// Whether name is one of kIntegrators.
 bool is_integrator(const std::string& name);
@@ -46,17 +46,17 @@ const char* to_string(SteadyMethod m);
 
 struct TimeDomainOptions {
   SteadyMethod steady = SteadyMethod::periods;
-  int max_newton = 4;           ///< shooting: Newton corrections at most
+  int max_newton = 4;  ///< shooting: Newton corrections at most
   std::string integrator = "cpodes";
-  double accuracy = 1e-9;       ///< integrator accuracy (relative)
-  double fixed_step = 0;        ///< > 0: fixed step size [s] (no error control)
-  int periods = 0;              ///< > 0: exactly this many periods; 0: until converged
-  int max_periods = 2000;       ///< cap for the convergence loop
-  double tolerance = 1e-8;      ///< steady-state error estimate to reach (relative)
-  double max_cpu_s = 60;        ///< CPU-time cap [s]
-  long max_steps = 50000000;    ///< integrator step cap
-  int harmonics = 12;           ///< harmonics of the reported steady state
-  int samples = 64;             ///< samples per period (> 2 H)
+  double accuracy = 1e-9;     ///< integrator accuracy (relative)
+  double fixed_step = 0;      ///< > 0: fixed step size [s] (no error control)
+  int periods = 0;            ///< > 0: exactly this many periods; 0: until converged
+  int max_periods = 2000;     ///< cap for the convergence loop
+  double tolerance = 1e-8;    ///< steady-state error estimate to reach (relative)
+  double max_cpu_s = 60;      ///< CPU-time cap [s]
+  long max_steps = 50000000;  ///< integrator step cap
+  int harmonics = 12;         ///< harmonics of the reported steady state
+  int samples = 64;           ///< samples per period (> 2 H)
 };
 
 struct TimeDomainStats {
@@ -64,24 +64,32 @@ struct TimeDomainStats {
 };
 
 struct TimeDomainResult {
-  enum class Status { ok, not_converged, cpu_limit, step_limit, integrator_failed, diverged, singular } status = Status::ok;
-  std::string message;          ///< one line for every status but ok
-  double time_reached = 0;      ///< [s]
+  enum class Status {
+    ok,
+    not_converged,
+    cpu_limit,
+    step_limit,
+    integrator_failed,
+    diverged,
+    singular
+  } status = Status::ok;
+  std::string message;      ///< one line for every status but ok
+  double time_reached = 0;  ///< [s]
   SteadyMethod method = SteadyMethod::periods;
-  int periods = 0;              ///< periods integrated (all of them, for shooting)
-  int newton_iterations = 0;    ///< shooting only
-  hb::PeriodicSolution steady;  ///< the reported period (independent dofs)
-  Eigen::VectorXd sample_times; ///< its sample times [s]: start + i T / samples
-  Eigen::MatrixXd last_period;  ///< its samples, one row per sample time
+  int periods = 0;                      ///< periods integrated (all of them, for shooting)
+  int newton_iterations = 0;            ///< shooting only
+  hb::PeriodicSolution steady;          ///< the reported period (independent dofs)
+  Eigen::VectorXd sample_times;         ///< its sample times [s]: start + i T / samples
+  Eigen::MatrixXd last_period;          ///< its samples, one row per sample time
   Eigen::VectorXd slider_displacement;  ///< D_B at the sample times [m]
   Eigen::VectorXd crank_torque;         ///< physical crank torque at the sample times [N m]
-  double difference = 0;        ///< periods: d, last two periods relative to the largest coefficient
-  double floquet_multiplier = 0;  ///< periods: from hb::floquet; shooting: from Simbody's monodromy
-  bool stable = true;           ///< floquet_multiplier < 1
-  double error_estimate = 0;    ///< periods: d mu / (1 - mu); shooting: last correction
+  double difference = 0;                ///< periods: d, last two periods relative to the largest coefficient
+  double floquet_multiplier = 0;        ///< periods: from hb::floquet; shooting: from Simbody's monodromy
+  bool stable = true;                   ///< floquet_multiplier < 1
+  double error_estimate = 0;            ///< periods: d mu / (1 - mu); shooting: last correction
   TimeDomainStats stats;
   double cpu_s = 0;
-  std::string representation;   ///< "consistent (mass-orthonormal carriers)" or "node-body (lumped)"
+  std::string representation;  ///< "consistent (mass-orthonormal carriers)" or "node-body (lumped)"
 };
 
 /// Steady state at Omega of the Simbody representation chosen by the
