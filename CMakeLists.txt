@@ -30,6 +30,7 @@ find_package(CLI11 QUIET)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(plugin)
+add_subdirectory(apps)
 add_subdirectory(examples)
 
 if(FLEXCRANK_BUILD_TESTS)

@@ -34,12 +34,12 @@ int main(int argc, char** argv) {
   integ.setInternalStepLimit(100000);
   TimeStepper ts(system, integ);
   ts.initialize(s);
-  std::vector<flexcrank::cli::MechanismFrame> frames;
+  std::vector<flexcrank::chart::MechanismFrame> frames;
   std::printf("%6s %10s %10s %16s\n", "t [s]", "bob x", "bob y", "max |M| [N m]");
   for (int i = 0; i <= 150; ++i) {
     ts.stepTo(0.01 * i);
     const State& st = integ.getState();
-    flexcrank::cli::MechanismFrame f;  // pivot at the origin, then nodes 1..n
+    flexcrank::chart::MechanismFrame f;  // pivot at the origin, then nodes 1..n
     for (int k = 1; k <= n; ++k) {
       const Vec3 p = beam.node(k).getBodyOriginLocation(st);
       f.nodes.emplace_back(p[0], p[1]);
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       std::printf("%6.2f %10.5f %10.5f %16.6f\n", st.getTime(), f.nodes.back().first, f.nodes.back().second, M);
   }
   if (argc > 1) {
-    std::ofstream(argv[1]) << flexcrank::cli::svg_mechanism_animation(
+    std::ofstream(argv[1]) << flexcrank::chart::svg_mechanism_animation(
         "Flexible pendulum: corotational Timoshenko beam (8 node bodies) with a 0.5 kg bob", frames, 1.5,
         "flexcrank::simbody::CorotationalBeam in a plain Simbody system; real time, 1.5 s", false);
   }

@@ -25,7 +25,7 @@ flexcrank_library(mechanism
   PUBLIC flexcrank::fe)
 flexcrank_library(hb
   SOURCES src/hb/fourier.cpp src/hb/periodic_solution.cpp src/hb/harmonic_balance.cpp
-          src/hb/radau.cpp src/hb/floquet.cpp src/hb/steady_state.cpp
+          src/hb/radau.cpp src/hb/floquet.cpp src/hb/steady_state.cpp src/hb/target_error.cpp
   PUBLIC flexcrank::mechanism)
 # Element math: Eigen's internal assertions off (a pure speed switch; it
 # changes no layout, unlike NDEBUG for Simbody).
@@ -42,7 +42,7 @@ flexcrank_library(model
 flexcrank_library(simbody
   SOURCES src/simbody/slider_crank_system.cpp src/simbody/node_body_slider_crank.cpp
           src/simbody/corotational_beam.cpp src/simbody/corotational_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
-          src/simbody/time_domain.cpp
+          src/simbody/time_domain.cpp src/simbody/integrators.cpp src/simbody/corotational_run.cpp
   PUBLIC flexcrank::hb flexcrank::model SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Debian's Simbody is built without NDEBUG and SimTKcommon's layout depends

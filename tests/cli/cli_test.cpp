@@ -652,14 +652,14 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
   EXPECT_EQ(text.rfind("t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N", 0), 0u);
   EXPECT_GT(lines(text), 150);
   EXPECT_EQ(slurp(svg).rfind("<svg", 0), 0u);
-  // hb and simulate refuse what MODEL.md's mechanism does not have.
+  // hb and simulate refuse what the prescribed-frame mechanism does not have.
   for (const char* cmd : {"hb", "simulate", "sweep"}) {
     const Outcome h = run(std::string(cmd) + " " + model + " --omega-min 10 --omega-max 20 --points 2 --out /tmp/x");
     EXPECT_EQ(h.status, 2) << cmd;
   }
   EXPECT_EQ(run("hb " + model).err, "flexcrank: " + model +
                                         ": its motor drive, <piston_load> or <gravity> are modelled by `flexcrank "
-                                        "corotational` only (MODEL.md's mechanism, solved here, has none)\n");
+                                        "corotational` only (the prescribed-frame mechanism, solved here, has none)\n");
   EXPECT_EQ(run("corotational " + kModel + " --bc pinned").err,
             "flexcrank: " + kModel + ": the corotational mechanism has the slider end only (got boundary pinned)\n");
   EXPECT_EQ(run("corotational " + kModel + " --periods 1").err,

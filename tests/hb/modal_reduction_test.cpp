@@ -24,12 +24,6 @@ model::MechanismSpec seed(fe::BoundaryCondition bc, int elements, int modes) {
   return s;
 }
 
-// Per-harmonic amplitude difference / largest harmonic, over all dofs.
-double harmonic_error(const PeriodicSolution& a, const PeriodicSolution& b) {
-  const Eigen::MatrixXd A = a.harmonic_amplitudes(), B = b.harmonic_amplitudes();
-  return (A - B).cwiseAbs().maxCoeff() / B.cwiseAbs().maxCoeff();
-}
-
 PeriodicSolution solve(const mechanism::PeriodicModel& m, double Omega, int H) {
   const HbResult r = HarmonicBalance(m, Kinematics::exact, H).solve(Omega);
   EXPECT_EQ(r.status, HbStatus::ok);

@@ -1,5 +1,6 @@
 #include "flexcrank/hb/periodic_solution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -50,6 +51,23 @@ PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector
     }
   }
   return s;
+}
+
+namespace {
+// Per-harmonic amplitudes, zero-padded to `rows` harmonics.
+Eigen::MatrixXd padded(const PeriodicSolution& s, Eigen::Index rows) {
+  const Eigen::MatrixXd a = s.harmonic_amplitudes();
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(std::max(rows, a.rows()), a.cols());
+  p.topRows(a.rows()) = a;
+  return p;
+}
+}  // namespace
+
+double harmonic_error(const PeriodicSolution& s, const PeriodicSolution& reference) {
+  if (s.size() != reference.size()) throw std::invalid_argument("harmonic_error: different columns");
+  const Eigen::Index rows = std::max(s.harmonic_amplitudes().rows(), reference.harmonic_amplitudes().rows());
+  const Eigen::MatrixXd a = padded(s, rows), b = padded(reference, rows);
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
 }  // namespace flexcrank::hb

@@ -442,4 +442,22 @@ PeriodicModelAtSpeed PeriodicModelAtSpeed::homogeneous() const {
   return h;
 }
 
+const char* to_string(ModeKind k) {
+  return k == ModeKind::axial ? "axial" : "bending";
+}
+
+ModeKind classify_mode(const PeriodicModel& model, const Eigen::VectorXd& phi) {
+  const Eigen::MatrixXd& M = model.rod().M;
+  const fe::DofMap& d = model.dofs();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(M.rows());
+  for (int i = 0; i < d.size(); ++i) q(d.full_index[static_cast<size_t>(i)]) = phi(i);
+  const Eigen::VectorXd Mq = M * q;
+  double axial = 0, total = 0;
+  for (int i = 0; i < q.size(); ++i) {
+    total += q(i) * Mq(i);
+    if (i % 3 == 0) axial += q(i) * Mq(i);  // u_i (RodMesh::u)
+  }
+  return axial > 0.5 * total ? ModeKind::axial : ModeKind::bending;
+}
+
 }  // namespace flexcrank::mechanism

@@ -132,6 +132,12 @@ fe::BeamSection make_section(const MechanismSpec& s) {
   return fe::BeamSection(s.E, s.nu, s.kappa, s.rho, s.A, s.I);
 }
 
+int equation_size(const MechanismSpec& spec) {
+  const bool slider = spec.bc == fe::BoundaryCondition::slider;
+  if (spec.modes > 0) return spec.modes + (slider ? 1 : 0);
+  return 3 * (spec.elements + 1) - (slider ? 3 : 4);
+}
+
 mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
   mechanism::PeriodicModelOptions o;
   o.mass = s.mass;

@@ -1,5 +1,6 @@
 #include "flexcrank/simbody/time_domain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <memory>
@@ -12,25 +13,11 @@
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
+#include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
 
 namespace flexcrank::simbody {
 namespace {
-
-std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, const SimTK::System& sys) {
-  using namespace SimTK;
-  if (name == "rk-merson") return std::make_unique<RungeKuttaMersonIntegrator>(sys);
-  if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(sys);
-  if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(sys);
-  if (name == "rk2") return std::make_unique<RungeKutta2Integrator>(sys);
-  if (name == "cpodes") return std::make_unique<CPodesIntegrator>(sys, CPodes::BDF, CPodes::Newton);
-  if (name == "verlet") return std::make_unique<VerletIntegrator>(sys);
-  if (name == "semi-explicit-euler2") return std::make_unique<SemiExplicitEuler2Integrator>(sys);
-  if (name == "explicit-euler") return std::make_unique<ExplicitEulerIntegrator>(sys);
-  throw std::logic_error("unknown integrator " + name);  // names are checked by the caller
-}
-
-constexpr double kConstraintToleranceFactor = 1e-4;
 
 double cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
@@ -55,15 +42,12 @@ class Run {
     add_stats();
     integ_ = make_integrator(o_.integrator, rep_.system());
     if (o_.fixed_step > 0) {
+      // No error control; the projection keeps the constraint tolerance.
       integ_->setFixedStepSize(o_.fixed_step);
+      integ_->setConstraintTolerance(kConstraintToleranceFactor * o_.accuracy);
     } else {
-      integ_->setAccuracy(o_.accuracy);
+      set_accuracy(*integ_, o_.accuracy);  // and the constraint tolerance (integrators.h)
     }
-    // Simbody's constraint tolerance is absolute (metres here) while the
-    // deformation is ~1e-6 of the rod: without this the constraint drift
-    // allowed by the default (= accuracy) is a fair part of the deformation
-    // and CPodes fails its error test once the slider body is coupled.
-    integ_->setConstraintTolerance(kConstraintToleranceFactor * o_.accuracy);
     // Return often enough to check the caps: advance() steps at most T/64
     // (CPodes T/8) at a time, and the explicit integrators return quietly
     // every 2000 steps. CPodes prints a line each time it hits the limit
@@ -278,19 +262,6 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
 
 }  // namespace
 
-bool is_integrator(const std::string& name) {
-  for (const char* n : kIntegrators) {
-    if (name == n) return true;
-  }
-  return false;
-}
-
-std::string integrator_names(const char* sep) {
-  std::string list;
-  for (const char* n : kIntegrators) list += (list.empty() ? "" : sep) + std::string(n);
-  return list;
-}
-
 const char* to_string(TimeDomainResult::Status s) {
   using Status = TimeDomainResult::Status;
   switch (s) {
@@ -310,6 +281,16 @@ const char* to_string(TimeDomainResult::Status s) {
       return "singular";
   }
   return "?";
+}
+
+double estimate_memory_bytes(int elements) {
+  const double nd = 3.0 * (elements + 1);
+  return 24 * nd * nd * 8;
+}
+
+double estimate_fixed_step_cpu_seconds(double steps, int coordinates) {
+  const double N = coordinates;
+  return steps * 3e-5 * std::max(1.0, N * N / 144.0);
 }
 
 const char* to_string(SteadyMethod m) {

@@ -28,6 +28,12 @@ struct PeriodicSolution {
   int find(const std::string& name) const;
 };
 
+/// The error measure of every accuracy comparison: the largest difference of
+/// per-harmonic amplitudes (every column, every harmonic k >= 1; the shorter
+/// series zero-padded), relative to the largest harmonic amplitude of
+/// `reference`. The columns must match.
+double harmonic_error(const PeriodicSolution& s, const PeriodicSolution& reference);
+
 /// Fourier coefficients (up to H) of equally spaced samples over one period:
 /// row s of `samples` is x(2 pi s / n). Exact for band-limited series with
 /// n > 2 H.

@@ -179,6 +179,14 @@ class PeriodicModel {
   std::vector<VectorTerm> force_;
 };
 
+/// What a mode of the rod mostly is.
+enum class ModeKind { axial, bending };
+const char* to_string(ModeKind k);
+/// Axial if more than half of the mode's kinetic energy q^T M q (q the full
+/// nodal vector of the mode shape phi, phi over model.dofs()) lies in the
+/// axial dofs u_i; bending otherwise.
+ModeKind classify_mode(const PeriodicModel& model, const Eigen::VectorXd& phi);
+
 /// A PeriodicModel at one crank speed and kinematics variant, as a
 /// LinearPeriodicSystem for time integrators and Floquet analysis.
 class PeriodicModelAtSpeed : public LinearPeriodicSystem {

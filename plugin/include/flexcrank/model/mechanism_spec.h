@@ -102,6 +102,12 @@ void validate(const MechanismSpec& spec, const std::string& where);
 /// Number formatting used in every message: shortest round-trip form.
 std::string format_number(double value);
 
+/// Number of coordinates of the spec's equations (PeriodicModel::size()
+/// without building it): the independent dofs of its mesh and end
+/// condition, 3 (n + 1) less u_1, v_1 and v_B (slider) or u_B, v_B (pinned);
+/// with modal reduction the kept modes (+1 for the slider end).
+int equation_size(const MechanismSpec& spec);
+
 /// The engine objects for a spec.
 fe::BeamSection make_section(const MechanismSpec& spec);
 mechanism::PeriodicModel make_periodic_model(const MechanismSpec& spec);

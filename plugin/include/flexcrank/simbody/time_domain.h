@@ -29,17 +29,19 @@
 
 #include "flexcrank/hb/periodic_solution.h"
 #include "flexcrank/mechanism/periodic_model.h"
+#include "flexcrank/simbody/integrators.h"  // kIntegrators, is_integrator
 
 namespace flexcrank::simbody {
 
-/// Names accepted by make_integrator().
-inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3",    "rk-feldberg",          "rk2",
-                                               "cpodes",    "verlet", "semi-explicit-euler2", "explicit-euler"};
-
-/// Whether name is one of kIntegrators.
-bool is_integrator(const std::string& name);
-/// The names of kIntegrators joined by sep.
-std::string integrator_names(const char* sep);
+/// Memory [bytes] the Simbody rod of `elements` elements needs, estimated:
+/// ~24 dense matrices over the 3 (n + 1) nodal dofs (the rod's full-space
+/// and free-dof copies, the carriers' factors), 8 bytes each.
+double estimate_memory_bytes(int elements);
+/// CPU time [s] of `steps` fixed steps on a model of `coordinates`
+/// equations, a lower bound: one realization per step at the 3e-5 s
+/// measured for 4 elements (12 coordinates), growing like N^2 for the dense
+/// rod force.
+double estimate_fixed_step_cpu_seconds(double steps, int coordinates);
 
 enum class SteadyMethod { periods, shooting };
 const char* to_string(SteadyMethod m);

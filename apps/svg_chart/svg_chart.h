@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace flexcrank::cli {
+namespace flexcrank::chart {
 
 struct Series {
   std::string label;
@@ -49,4 +49,4 @@ struct MechanismFrame {
 std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames, double seconds,
                                     const std::string& footnote, bool slider = true);
 
-}  // namespace flexcrank::cli
+}  // namespace flexcrank::chart

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace flexcrank::cli {
+namespace flexcrank::chart {
 namespace {
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
@@ -307,4 +307,4 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
   return o.str();
 }
 
-}  // namespace flexcrank::cli
+}  // namespace flexcrank::chart

@@ -7,8 +7,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_common.h"
 #include "commands.h"
+#include "errors.h"
+#include "flexcrank/model/mechanism_spec.h"
 
 int main(int argc, char** argv) {
   using namespace flexcrank::cli;

@@ -1,0 +1,293 @@
+// flexcrank corotational: the slider-crank on the corotational beam, with
+// the model file's motor drive, piston load and gravity; outputs over the
+// last crank revolution.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "errors.h"
+#include "json_writer.h"
+#include "options.h"
+#include "output_files.h"
+#include "svg_chart.h"
+#include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/corotational_slider_crank.h"
+
+namespace flexcrank::cli {
+namespace {
+
+const char* kSchemaCorotational = "flexcrank.corotational/1";
+
+struct CorotationalOptions {
+  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu;
+};
+
+// Its beam is node bodies, never reduced: reduction options on the command
+// line are refused (a model file's are noted as ignored).
+model::MechanismSpec corotational_spec(const CommonOptions& common, const CorotationalOptions& options) {
+  model::MechanismSpec spec = load_with_overrides(common, true);
+  if (spec.bc != fe::BoundaryCondition::slider) {
+    throw model::InputError(common.model +
+                            ": the corotational mechanism has the slider end only (got boundary pinned)");
+  }
+  if (!common.modes.empty() && spec.modes > 0) {
+    throw model::InputError(
+        "option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " +
+        common.modes);
+  }
+  if (!common.quasi_static.empty() && spec.quasi_static_above > 0) {
+    throw model::InputError(
+        "option --quasi-static: the corotational beam is not reduced (its node bodies carry every dof), got " +
+        common.quasi_static);
+  }
+  if (!options.gravity.empty()) spec.gravity = parse_on_off("--gravity", options.gravity);
+  return spec;
+}
+
+// Prescribed crank: the default damping settles within a period, so 3
+// revolutions; torque-driven: until the revolution's mean speed settles.
+simbody::CorotationalRunOptions run_options(const CorotationalOptions& options, const model::MechanismSpec& spec) {
+  if (!options.periods.empty() && (!options.tolerance.empty() || !options.max_periods.empty())) {
+    throw model::InputError("options --periods and --tolerance/--max-periods conflict: give a count or a tolerance");
+  }
+  simbody::CorotationalRunOptions o;
+  o.until_settled = options.periods.empty() && spec.motor.on;
+  o.periods = parse_int_in("--periods", options.periods, 2, 100000, 3);
+  o.max_periods = parse_int_in("--max-periods", options.max_periods, 2, 100000, 500);
+  o.samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
+  if (!options.tolerance.empty()) o.tolerance = parse_positive("--tolerance", options.tolerance, 0.1);
+  if (!options.accuracy.empty()) o.accuracy = parse_positive("--accuracy", options.accuracy, 0.1);
+  o.max_cpu_s = parse_limit("--max-cpu", options.max_cpu, 600, 1e6);
+  refuse_directory("--out", options.out);
+  refuse_directory("--chart", options.chart);
+  return o;
+}
+
+// A failed run as one line (exit status 3).
+void require_ok(const simbody::CorotationalRun& run, const simbody::CorotationalRunOptions& o) {
+  using Status = simbody::CorotationalRun::Status;
+  switch (run.status) {
+    case Status::ok:
+      return;
+    case Status::cpu_limit:
+      throw NumericalFailure("corotational: CPU limit " + model::format_number(o.max_cpu_s) + " s reached after " +
+                             std::to_string(run.revolutions) + " revolutions (raise it with --max-cpu)");
+    case Status::non_finite:
+      throw NumericalFailure("corotational: NaN or Inf in the state at t = " +
+                             model::format_number(run.failure_time) + " s");
+    case Status::stalled:
+      throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(run.failure_speed) +
+                             " rad/s at t = " + model::format_number(run.failure_time) +
+                             " s): the motor cannot drive this load");
+    case Status::not_settled:
+      throw NumericalFailure(
+          "corotational: the mean crank speed did not settle in " + std::to_string(o.max_periods) +
+          " revolutions (last change " +
+          model::format_number(std::abs(run.mean_speed - run.previous_mean_speed) / run.mean_speed) +
+          " > tolerance " + model::format_number(o.tolerance) + ")");
+  }
+}
+
+std::string corotational_csv(const simbody::CorotationalRun& run, int elements) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,"
+         "peak_stress_Pa";
+  for (const char* q : {"N", "Q", "M_a", "M_b"}) {
+    for (int e = 1; e <= elements; ++e) csv << "," << q << "_" << e;
+  }
+  csv << "\n";
+  for (const auto& x : run.last_revolution) {
+    csv << x.t << "," << x.theta << "," << x.omega << "," << x.crank_torque << "," << x.reaction_A[0] << ","
+        << x.reaction_A[1] << "," << x.reaction_B[0] << "," << x.reaction_B[1] << "," << x.normal_force << ","
+        << x.slider_x << "," << x.peak_stress;
+    for (int q = 0; q < 4; ++q) {
+      for (const auto& r : x.resultants) csv << "," << (q == 0 ? r.N : q == 1 ? r.Q : q == 2 ? r.M_a : r.M_b);
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
+chart::Panel angle_panel(const std::string& title, const std::string& ylabel) {
+  chart::Panel p;
+  p.title = title;
+  p.xlabel = "crank angle [deg]";
+  p.ylabel = ylabel;
+  p.logx = p.logy = false;
+  return p;
+}
+
+// N, Q and M along the rod at one instant.
+chart::Panel rod_panel(const simbody::CorotationalSliderCrank::Sample& x, double L, int elements) {
+  chart::Panel rod = angle_panel("along the rod at the peak stress", "");
+  rod.xlabel = "s [m]";
+  rod.series = {{"N / 100 [N]", {}, {}}, {"Q [N]", {}, {}}, {"M x 10 [N m]", {}, {}}};
+  const double l = L / elements;
+  for (size_t e = 0; e < x.resultants.size(); ++e) {
+    const auto& r = x.resultants[e];
+    for (int end = 0; end < 2; ++end) {
+      const double sx = (static_cast<double>(e) + end) * l;
+      rod.series[0].x.push_back(sx);
+      rod.series[0].y.push_back(r.N / 100);
+      rod.series[1].x.push_back(sx);
+      rod.series[1].y.push_back(r.Q);
+      rod.series[2].x.push_back(sx);
+      rod.series[2].y.push_back(10 * (end == 0 ? -r.M_a : r.M_b));  // the moment in the rod: continuous at nodes
+    }
+  }
+  return rod;
+}
+
+// Over the last revolution against the crank angle; along the rod at the
+// instant of the peak stress.
+std::string corotational_chart(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
+                               const simbody::RevolutionSummary& sum, double balance_J, double gross_J) {
+  chart::Panel speed = angle_panel("crank speed", "rad/s"), torque = angle_panel("crank torque", "N m"),
+               forces = angle_panel("pin reactions and guide force", "N");
+  speed.series.push_back({"omega", {}, {}});
+  torque.series.push_back({spec.motor.on ? "motor" : "prescribed motion", {}, {}});
+  forces.series = {{"|R_A|", {}, {}}, {"|R_B|", {}, {}}, {"guide N", {}, {}}};
+  const double turn = 2 * M_PI * (run.revolutions - 1);
+  const simbody::CorotationalSliderCrank::Sample* at_peak = &run.last_revolution.front();
+  for (const auto& x : run.last_revolution) {
+    const double deg = (x.theta - turn) * 180 / M_PI;
+    speed.series[0].x.push_back(deg);
+    speed.series[0].y.push_back(x.omega);
+    torque.series[0].x.push_back(deg);
+    torque.series[0].y.push_back(x.crank_torque);
+    const double v[3] = {x.reaction_A.norm(), x.reaction_B.norm(), x.normal_force};
+    for (int k = 0; k < 3; ++k) {
+      forces.series[static_cast<size_t>(k)].x.push_back(deg);
+      forces.series[static_cast<size_t>(k)].y.push_back(v[k]);
+    }
+    if (x.peak_stress >= at_peak->peak_stress) at_peak = &x;
+  }
+  const chart::Panel rod = rod_panel(*at_peak, spec.L, spec.elements);
+  std::ostringstream title, foot;
+  title.precision(4);
+  title << "Corotational slider-crank (" << spec.elements << " elements, "
+        << (spec.motor.on ? "motor + flywheel" : "prescribed speed") << "): last of " << run.revolutions
+        << " revolutions";
+  foot.precision(4);
+  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
+  foot << "mean speed " << run.mean_speed << " rad/s, fluctuation " << (sum.speed_max - sum.speed_min) / run.mean_speed
+       << "; peak stress " << sum.peak_stress / 1e6 << " MPa at " << theta_deg << " deg (element "
+       << sum.peak_stress_element << "); energy balance " << balance_J << " J of " << gross_J << " J";
+  return chart::svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str());
+}
+
+// What the model file says that this mechanism does not model.
+std::string ignored_parameters(const model::MechanismSpec& spec) {
+  std::string ignored =
+      spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
+  if (spec.modes > 0) {
+    ignored += std::string(ignored.empty() ? "" : "; ") +
+               "modes and quasi_static_above (the corotational beam is not reduced)";
+  }
+  return ignored;
+}
+
+void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
+                             const simbody::RevolutionSummary& sum) {
+  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
+  Json j;
+  j["schema"] = kSchemaCorotational;
+  j["model"] = model_json(spec);
+  j["drive"] = spec.motor.on ? "motor" : "prescribed";
+  j["revolutions"] = run.revolutions;
+  j["cpu_s"] = run.cpu_s;
+  j["mean_speed_rad_s"] = run.mean_speed;
+  j["speed_min_rad_s"] = sum.speed_min;
+  j["speed_max_rad_s"] = sum.speed_max;
+  j["speed_fluctuation"] = (sum.speed_max - sum.speed_min) / run.mean_speed;
+  j["crank_torque"] = Json{{"mean_Nm", sum.torque_mean}, {"peak_abs_Nm", sum.torque_peak}};
+  j["reaction_A_max_N"] = sum.reaction_A_max;
+  j["reaction_B_max_N"] = sum.reaction_B_max;
+  j["guide_normal_max_N"] = sum.guide_normal_max;
+  j["axial_force_max_N"] = sum.axial_max;
+  j["shear_force_max_N"] = sum.shear_max;
+  j["bending_moment_max_Nm"] = sum.moment_max;
+  j["peak_stress_Pa"] = sum.peak_stress;
+  j["peak_stress_element"] = sum.peak_stress_element;
+  j["peak_stress_theta_deg"] = theta_deg;
+  j["energy_balance_residual_J"] = run.energy_balance_residual;
+  j["gross_work_J"] = run.gross_work;
+  const std::string ignored = ignored_parameters(spec);
+  if (!ignored.empty()) j["ignored"] = ignored;
+  std::cout << j.dump(2) << "\n";
+}
+
+void write_corotational_text(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
+                             const simbody::RevolutionSummary& sum) {
+  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
+  const double mean = run.mean_speed;
+  std::cout << "Corotational slider-crank, " << spec.elements << " elements, "
+            << (spec.motor.on ? "motor-driven" : "prescribed speed") << (spec.gravity ? ", gravity" : "")
+            << (spec.piston.gas_force.empty() ? "" : ", gas force") << (spec.piston.friction > 0 ? ", friction" : "")
+            << ": " << run.revolutions << " revolutions, " << run.cpu_s << " s CPU\n";
+  std::cout << std::setprecision(6) << "  crank speed: mean " << mean << " rad/s, " << sum.speed_min << " .. "
+            << sum.speed_max << " (fluctuation " << (sum.speed_max - sum.speed_min) / mean << ")\n"
+            << "  crank torque: mean " << sum.torque_mean << " N m, peak " << sum.torque_peak << " N m\n"
+            << "  pin reactions: |R_A| <= " << sum.reaction_A_max << " N, |R_B| <= " << sum.reaction_B_max
+            << " N; guide normal force <= " << sum.guide_normal_max << " N\n"
+            << "  along the rod: |N| <= " << sum.axial_max << " N, |Q| <= " << sum.shear_max << " N, |M| <= "
+            << sum.moment_max << " N m\n"
+            << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, element "
+            << sum.peak_stress_element << ", theta " << theta_deg << " deg)\n"
+            << "  energy balance over the run: " << run.energy_balance_residual << " J of " << run.gross_work
+            << " J gross work\n";
+  const std::string ignored = ignored_parameters(spec);
+  if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
+}
+
+void run_corotational(const CommonOptions& common, const CorotationalOptions& options) {
+  const model::MechanismSpec spec = corotational_spec(common, options);
+  const simbody::CorotationalRunOptions ro = run_options(options, spec);
+  const simbody::CorotationalSliderCrank m(model::make_section(spec), simbody::corotational_options(spec));
+  const simbody::CorotationalRun run = simbody::run_corotational(m, ro);
+  require_ok(run, ro);
+  const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
+  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run, spec.elements));
+  if (!options.chart.empty()) {
+    write_file_atomic(options.chart,
+                      corotational_chart(spec, run, sum, run.energy_balance_residual, run.gross_work));
+  }
+  if (common.json) {
+    write_corotational_json(spec, run, sum);
+    return;
+  }
+  write_corotational_text(spec, run, sum);
+  if (!options.out.empty()) std::cout << "wrote " << options.out << "\n";
+  if (!options.chart.empty()) std::cout << "wrote " << options.chart << "\n";
+}
+
+}  // namespace
+
+void register_corotational(CLI::App& app) {
+  auto common = std::make_shared<CommonOptions>();
+  auto options = std::make_shared<CorotationalOptions>();
+  CLI::App* c = app.add_subcommand(
+      "corotational",
+      "the slider-crank on the corotational beam: motor drive, piston load, gravity; reactions, stresses");
+  add_common_options(c, *common, false);
+  c->add_option("--periods", options->periods,
+                "revolutions to run (default 3 prescribed; motor: until the mean speed settles)");
+  c->add_option("--tolerance", options->tolerance,
+                "motor drive: relative change of the revolution's mean speed (default 1e-6)");
+  c->add_option("--max-periods", options->max_periods, "motor drive: give up after this many revolutions (default 500)");
+  c->add_option("--accuracy", options->accuracy, "CPodes accuracy (default 1e-8)");
+  c->add_option("--samples", options->samples, "samples per revolution at the initial speed (default 200)");
+  c->add_option("--gravity", options->gravity, "on|off (default: the model file's <gravity>)");
+  c->add_option("--max-cpu", options->max_cpu, "CPU-time cap [s] (default 600)");
+  c->add_option("--out", options->out,
+                "CSV of the last revolution: t, theta, speed, torque, reactions, N/Q/M per element");
+  c->add_option("--chart", options->chart,
+                "SVG: speed, torque, reactions over the last revolution; N, Q, M along the rod");
+  c->callback([common, options] { run_corotational(*common, *options); });
+}
+
+}  // namespace flexcrank::cli

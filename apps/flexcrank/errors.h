@@ -1,0 +1,26 @@
+#pragma once
+// How the flexcrank tool fails: exit statuses, the numerical-failure error,
+// and the checks every steady state passes before it is printed.
+
+#include <stdexcept>
+
+#include "flexcrank/hb/steady_state.h"
+
+namespace flexcrank::cli {
+
+/// Exit statuses (README "Exit status").
+enum Exit : int { kOk = 0, kBadInput = 2, kNumericalFailure = 3 };
+
+/// A numerical failure: reported in one line, exit status 3. Bad input is
+/// model::InputError (exit status 2).
+class NumericalFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws NumericalFailure unless the steady state is usable.
+void require_ok(const hb::SteadyState& s);
+/// One-line warning on stderr for an unstable steady state.
+void warn_if_unstable(const hb::SteadyState& s);
+
+}  // namespace flexcrank::cli

@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// Simbody's integrators by name, and the settings every flexcrank run gives
+/// them: the accuracy, and a constraint tolerance tied to it.
+///
+/// Simbody's constraint tolerance is absolute (metres for the slider and pin
+/// conditions here) while the rod's deformation is ~1e-6 of its length:
+/// with the default (tolerance = accuracy) the constraint drift is a fair part
+/// of the deformation and CPodes fails its error test once a slider body is
+/// coupled. So the tolerance is kConstraintToleranceFactor * accuracy.
+
+#include <memory>
+#include <string>
+
+#include <Simbody.h>
+
+namespace flexcrank::simbody {
+
+/// Names accepted by make_integrator().
+inline constexpr const char* kIntegrators[] = {"rk-merson", "rk3",    "rk-feldberg",          "rk2",
+                                               "cpodes",    "verlet", "semi-explicit-euler2", "explicit-euler"};
+
+/// Whether name is one of kIntegrators.
+bool is_integrator(const std::string& name);
+/// The names of kIntegrators joined by sep.
+std::string integrator_names(const char* sep);
+
+/// Constraint tolerance [m] per unit of integrator accuracy (file comment).
+inline constexpr double kConstraintToleranceFactor = 1e-4;
+
+/// The integrator called `name` (one of kIntegrators; CPodes as BDF with
+/// Newton iterations, Simbody's only stiff integrator) on sys, not yet
+/// initialized. @throws std::invalid_argument for another name.
+std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, const SimTK::System& sys);
+
+/// Error-controlled stepping at `accuracy` (relative), with the constraint
+/// tolerance kConstraintToleranceFactor * accuracy.
+void set_accuracy(SimTK::Integrator& integrator, double accuracy);
+
+/// CPodes (BDF, Newton) at `accuracy`, as set_accuracy() sets it.
+std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, double accuracy);
+
+}  // namespace flexcrank::simbody

@@ -1,0 +1,44 @@
+#include "flexcrank/simbody/integrators.h"
+
+#include <stdexcept>
+
+namespace flexcrank::simbody {
+
+bool is_integrator(const std::string& name) {
+  for (const char* n : kIntegrators) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
+std::string integrator_names(const char* sep) {
+  std::string list;
+  for (const char* n : kIntegrators) list += (list.empty() ? "" : sep) + std::string(n);
+  return list;
+}
+
+std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, const SimTK::System& sys) {
+  using namespace SimTK;
+  if (name == "rk-merson") return std::make_unique<RungeKuttaMersonIntegrator>(sys);
+  if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(sys);
+  if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(sys);
+  if (name == "rk2") return std::make_unique<RungeKutta2Integrator>(sys);
+  if (name == "cpodes") return std::make_unique<CPodesIntegrator>(sys, CPodes::BDF, CPodes::Newton);
+  if (name == "verlet") return std::make_unique<VerletIntegrator>(sys);
+  if (name == "semi-explicit-euler2") return std::make_unique<SemiExplicitEuler2Integrator>(sys);
+  if (name == "explicit-euler") return std::make_unique<ExplicitEulerIntegrator>(sys);
+  throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" + name + "'");
+}
+
+void set_accuracy(SimTK::Integrator& integrator, double accuracy) {
+  integrator.setAccuracy(accuracy);
+  integrator.setConstraintTolerance(kConstraintToleranceFactor * accuracy);
+}
+
+std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, double accuracy) {
+  auto integrator = std::make_unique<SimTK::CPodesIntegrator>(sys, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  set_accuracy(*integrator, accuracy);
+  return integrator;
+}
+
+}  // namespace flexcrank::simbody
