@@ -6,10 +6,12 @@
 //   ./build/bin/bench_corotational
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <string>
 
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
 
 namespace {
@@ -20,9 +22,8 @@ struct Cost {
 };
 
 Cost run(const SimTK::MultibodySystem& sys, const SimTK::State& s0, double accuracy, double T) {
-  SimTK::CPodesIntegrator integ(sys, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
-  integ.setAccuracy(accuracy);
-  integ.setConstraintTolerance(1e-4 * accuracy);
+  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = flexcrank::simbody::make_cpodes(sys, accuracy);
+  SimTK::CPodesIntegrator& integ = *cpodes;
   integ.setInternalStepLimit(1000000);
   SimTK::TimeStepper ts(sys, integ);
   ts.initialize(s0);

@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-# One executable per folder, mirroring plugin/ (../shared/STYLE.md).
+# One executable per folder, mirroring plugin/ (docs/architecture.md).
 function(flexcrank_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -16,10 +16,11 @@ endfunction()
 flexcrank_test(fe_test SOURCES fe/timoshenko_element_test.cpp fe/modes_test.cpp
   LIBS flexcrank::mechanism)
 flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
-  mechanism/periodic_model_test.cpp LIBS flexcrank::mechanism)
+  mechanism/periodic_model_test.cpp mechanism/mode_kind_test.cpp LIBS flexcrank::mechanism)
 flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp hb/modal_reduction_test.cpp
+  hb/target_error_test.cpp hb/periodic_solution_test.cpp hb/lifetime_test.cpp
   LIBS flexcrank::hb flexcrank::model)
-flexcrank_test(model_test SOURCES model/model_loader_test.cpp LIBS flexcrank::model)
+flexcrank_test(model_test SOURCES model/model_loader_test.cpp model/mechanism_spec_test.cpp LIBS flexcrank::model)
 flexcrank_test(cli_test SOURCES cli/cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
 add_dependencies(cli_test flexcrank)
 
@@ -31,6 +32,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   simbody/stability_limits_test.cpp simbody/corotational_beam_test.cpp simbody/corotational_slider_crank_test.cpp
+  simbody/corotational_run_test.cpp simbody/lifetime_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.

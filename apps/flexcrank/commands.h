@@ -6,14 +6,14 @@
 
 namespace flexcrank::cli {
 
-void register_modes(CLI::App& app);           // modes_command.cpp
-void register_hb(CLI::App& app);              // hb_command.cpp
-void register_sweep(CLI::App& app);           // sweep_command.cpp
-void register_simulate(CLI::App& app);        // simulate_command.cpp
-void register_compare(CLI::App& app);         // compare_command.cpp
-void register_stability(CLI::App& app);       // stability_command.cpp (and stability-merge)
-void register_workprecision(CLI::App& app);   // workprecision_command.cpp
-void register_linearization(CLI::App& app);   // linearization_command.cpp
-void register_corotational(CLI::App& app);    // corotational_command.cpp
+void register_modes(CLI::App& app);          // modes_command.cpp
+void register_hb(CLI::App& app);             // hb_command.cpp
+void register_sweep(CLI::App& app);          // sweep_command.cpp
+void register_simulate(CLI::App& app);       // simulate_command.cpp
+void register_compare(CLI::App& app);        // compare_command.cpp
+void register_stability(CLI::App& app);      // stability_command.cpp (and stability-merge)
+void register_workprecision(CLI::App& app);  // workprecision_command.cpp
+void register_linearization(CLI::App& app);  // linearization_command.cpp
+void register_corotational(CLI::App& app);   // corotational_command.cpp
 
 }  // namespace flexcrank::cli

@@ -7,9 +7,9 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/simbody/time_domain.h"
 #include "json_writer.h"
 #include "options.h"
-#include "flexcrank/simbody/time_domain.h"
 
 namespace flexcrank::cli {
 namespace {

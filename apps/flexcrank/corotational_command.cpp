@@ -9,12 +9,12 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/corotational_slider_crank.h"
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
 #include "svg_chart.h"
-#include "flexcrank/simbody/corotational_run.h"
-#include "flexcrank/simbody/corotational_slider_crank.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -35,8 +35,7 @@ model::MechanismSpec corotational_spec(const CommonOptions& common, const Corota
   }
   if (!common.modes.empty() && spec.modes > 0) {
     throw model::InputError(
-        "option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " +
-        common.modes);
+        "option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " + common.modes);
   }
   if (!common.quasi_static.empty() && spec.quasi_static_above > 0) {
     throw model::InputError(
@@ -76,18 +75,17 @@ void require_ok(const simbody::CorotationalRun& run, const simbody::Corotational
       throw NumericalFailure("corotational: CPU limit " + model::format_number(o.max_cpu_s) + " s reached after " +
                              std::to_string(run.revolutions) + " revolutions (raise it with --max-cpu)");
     case Status::non_finite:
-      throw NumericalFailure("corotational: NaN or Inf in the state at t = " +
-                             model::format_number(run.failure_time) + " s");
+      throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(run.failure_time) +
+                             " s");
     case Status::stalled:
       throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(run.failure_speed) +
                              " rad/s at t = " + model::format_number(run.failure_time) +
                              " s): the motor cannot drive this load");
     case Status::not_settled:
-      throw NumericalFailure(
-          "corotational: the mean crank speed did not settle in " + std::to_string(o.max_periods) +
-          " revolutions (last change " +
-          model::format_number(std::abs(run.mean_speed - run.previous_mean_speed) / run.mean_speed) +
-          " > tolerance " + model::format_number(o.tolerance) + ")");
+      throw NumericalFailure("corotational: the mean crank speed did not settle in " + std::to_string(o.max_periods) +
+                             " revolutions (last change " +
+                             model::format_number(std::abs(run.mean_speed - run.previous_mean_speed) / run.mean_speed) +
+                             " > tolerance " + model::format_number(o.tolerance) + ")");
   }
 }
 
@@ -234,10 +232,10 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
             << "  crank torque: mean " << sum.torque_mean << " N m, peak " << sum.torque_peak << " N m\n"
             << "  pin reactions: |R_A| <= " << sum.reaction_A_max << " N, |R_B| <= " << sum.reaction_B_max
             << " N; guide normal force <= " << sum.guide_normal_max << " N\n"
-            << "  along the rod: |N| <= " << sum.axial_max << " N, |Q| <= " << sum.shear_max << " N, |M| <= "
-            << sum.moment_max << " N m\n"
-            << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, element "
-            << sum.peak_stress_element << ", theta " << theta_deg << " deg)\n"
+            << "  along the rod: |N| <= " << sum.axial_max << " N, |Q| <= " << sum.shear_max
+            << " N, |M| <= " << sum.moment_max << " N m\n"
+            << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, element " << sum.peak_stress_element
+            << ", theta " << theta_deg << " deg)\n"
             << "  energy balance over the run: " << run.energy_balance_residual << " J of " << run.gross_work
             << " J gross work\n";
   const std::string ignored = ignored_parameters(spec);
@@ -253,8 +251,7 @@ void run_corotational(const CommonOptions& common, const CorotationalOptions& op
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run, spec.elements));
   if (!options.chart.empty()) {
-    write_file_atomic(options.chart,
-                      corotational_chart(spec, run, sum, run.energy_balance_residual, run.gross_work));
+    write_file_atomic(options.chart, corotational_chart(spec, run, sum, run.energy_balance_residual, run.gross_work));
   }
   if (common.json) {
     write_corotational_json(spec, run, sum);
@@ -278,7 +275,8 @@ void register_corotational(CLI::App& app) {
                 "revolutions to run (default 3 prescribed; motor: until the mean speed settles)");
   c->add_option("--tolerance", options->tolerance,
                 "motor drive: relative change of the revolution's mean speed (default 1e-6)");
-  c->add_option("--max-periods", options->max_periods, "motor drive: give up after this many revolutions (default 500)");
+  c->add_option("--max-periods", options->max_periods,
+                "motor drive: give up after this many revolutions (default 500)");
   c->add_option("--accuracy", options->accuracy, "CPodes accuracy (default 1e-8)");
   c->add_option("--samples", options->samples, "samples per revolution at the initial speed (default 200)");
   c->add_option("--gravity", options->gravity, "on|off (default: the model file's <gravity>)");

@@ -28,16 +28,16 @@ HbRequest parse_hb(const CommonOptions& common, const HbOptions& options) {
   q.spec = load_with_overrides(common);
   q.steady = steady_options(options, q.spec);
   if (!options.target_error.empty()) {
-    q.target = apply_target_error(options.target_error, hb_choices_given(common, options), q.spec,
-                                  q.steady.kinematics, {q.spec.Omega}, {}, {});
+    q.target = apply_target_error(options.target_error, hb_choices_given(common, options), q.spec, q.steady.kinematics,
+                                  {q.spec.Omega}, {}, {});
     q.tolerance = parse_target_error(options.target_error);
     q.steady.harmonics = q.target.harmonics;
   }
   check_memory(options, q.spec, q.steady);
   const int H = q.steady.harmonics > 0 ? q.steady.harmonics : hb::default_harmonics(q.spec.lambda());
-  check_cpu_estimate(options.max_cpu, "options --elements " + std::to_string(q.spec.elements),
-                     hb::estimate_cpu_seconds(model::equation_size(q.spec), H, q.steady.kinematics,
-                                              q.steady.stability));
+  check_cpu_estimate(
+      options.max_cpu, "options --elements " + std::to_string(q.spec.elements),
+      hb::estimate_cpu_seconds(model::equation_size(q.spec), H, q.steady.kinematics, q.steady.stability));
   return q;
 }
 
@@ -80,7 +80,8 @@ void print_row(const std::string& name, double c0, double amplitude, const Eigen
 void print_rows(const hb::PeriodicSolution& x, int show) {
   const Eigen::VectorXd A = x.amplitude();
   const Eigen::MatrixXd Hk = x.harmonic_amplitudes();
-  for (int i = 0; i < x.size(); ++i) print_row(x.names[static_cast<size_t>(i)], x.coefficients(0, i), A(i), Hk, i, show);
+  for (int i = 0; i < x.size(); ++i)
+    print_row(x.names[static_cast<size_t>(i)], x.coefficients(0, i), A(i), Hk, i, show);
 }
 
 void write_hb_text(const HbRequest& q, const mechanism::PeriodicModel& m, const hb::SteadyState& s) {

@@ -7,10 +7,10 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/hb/harmonic_balance.h"
 #include "options.h"
 #include "output_files.h"
 #include "svg_chart.h"
-#include "flexcrank/hb/harmonic_balance.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -87,9 +87,9 @@ void run_linearization(const CommonOptions& common, const LinearizationOptions& 
   title << "Linearisation error at " << sci(base.Omega) << " rad/s, " << fe::to_string(base.bc) << " end, "
         << fe::to_string(base.mass) << " mass";
   write_file_atomic(options.out + "/linearization.csv", c.csv);
-  write_file_atomic(options.out + "/linearization.svg",
-                    chart::svg_chart(title.str(), {p}, 1,
-                                     "exact: hb exact; linear: the seed's first-order model (docs/model.md)"));
+  write_file_atomic(
+      options.out + "/linearization.svg",
+      chart::svg_chart(title.str(), {p}, 1, "exact: hb exact; linear: the seed's first-order model (docs/model.md)"));
   std::cout << "lambda " << sci(c.error.x.back()) << ": error " << sci(c.error.y.back()) << "; lambda "
             << sci(c.error.x.front()) << ": error " << sci(c.error.y.front()) << " (error / lambda "
             << sci(c.first_ratio) << ")\n"

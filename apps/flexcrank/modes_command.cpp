@@ -43,13 +43,13 @@ void write_modes_json(const model::MechanismSpec& spec, const Modes& r) {
 }
 
 void write_modes_text(const model::MechanismSpec& spec, const Modes& r) {
-  std::cout << "Natural frequencies at rest, " << fe::to_string(spec.bc) << " end, " << spec.elements
-            << " elements, " << fe::to_string(spec.mass) << " mass\n";
+  std::cout << "Natural frequencies at rest, " << fe::to_string(spec.bc) << " end, " << spec.elements << " elements, "
+            << fe::to_string(spec.mass) << " mass\n";
   std::cout << "  mode   omega [rad/s]         f [Hz]  kind\n";
   for (int i = 0; i < r.frequencies.size(); ++i) {
     const double w = r.frequencies(i);
-    std::cout << std::setw(6) << i + 1 << std::setw(16) << std::setprecision(8) << w << std::setw(15)
-              << w / (2 * M_PI) << "  " << mechanism::to_string(r.kinds[static_cast<size_t>(i)]) << "\n";
+    std::cout << std::setw(6) << i + 1 << std::setw(16) << std::setprecision(8) << w << std::setw(15) << w / (2 * M_PI)
+              << "  " << mechanism::to_string(r.kinds[static_cast<size_t>(i)]) << "\n";
   }
 }
 

@@ -62,8 +62,9 @@ void add_common_options(CLI::App* command, CommonOptions& options, bool list_opt
   command->add_option("--mass", options.mass, "consistent|lumped");
   command->add_option("--modes", options.modes,
                       "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model");
-  command->add_option("--quasi-static", options.quasi_static,
-                      "with --modes: the reduced shapes above W rad/s lose their inertia (follow the damping); 0: none");
+  command->add_option(
+      "--quasi-static", options.quasi_static,
+      "with --modes: the reduced shapes above W rad/s lose their inertia (follow the damping); 0: none");
   command->add_flag("--json", options.json, "machine-readable JSON on stdout");
 }
 
@@ -106,8 +107,8 @@ int parse_int(const std::string& option, const std::string& text) {
 int parse_int_in(const std::string& option, const std::string& text, int lo, int hi) {
   const int v = parse_int(option, text);
   if (v < lo || v > hi) {
-    throw InputError("option " + option + ": expected an integer in " + std::to_string(lo) + ".." +
-                     std::to_string(hi) + ", got " + text);
+    throw InputError("option " + option + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                     ", got " + text);
   }
   return v;
 }
@@ -176,7 +177,9 @@ void refuse_directory(const std::string& option, const std::string& path) {
   }
 }
 
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_now() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 model::MechanismSpec load_with_overrides(const CommonOptions& options, bool corotational) {
   model::MechanismSpec s = model::load_model(options.model);

@@ -26,8 +26,8 @@ class Progress {
     if (pct == last_ && done_ != total_) return;
     last_ = pct;
     const int bar = pct * 30 / 100;
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%% (%ld/%ld points)", bar, "##############################", 30 - bar, "",
-                 pct, done_, total_);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%% (%ld/%ld points)", bar, "##############################", 30 - bar, "", pct,
+                 done_, total_);
     if (done_ == total_) std::fprintf(stderr, "\n");
   }
 

@@ -10,12 +10,12 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/simbody/time_domain.h"
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
 #include "svg_chart.h"
 #include "target_error_options.h"
-#include "flexcrank/simbody/time_domain.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -31,7 +31,7 @@ struct SimulateRequest {
   model::MechanismSpec spec;
   simbody::TimeDomainOptions time_domain;
   hb::TargetChoice target;
-  double tolerance = 0;  // > 0: --target-error was given
+  double tolerance = 0;   // > 0: --target-error was given
   double exaggerate = 0;  // 0: default
 };
 
@@ -99,8 +99,8 @@ void apply_simulate_target(const CommonOptions& common, const SimulateOptions& o
                                    {"--periods", options.periods}}) {
     if (!text.empty()) given.push_back(name);
   }
-  q.target = apply_target_error(options.target_error, given, q.spec, mechanism::Kinematics::exact, {q.spec.Omega},
-                                {}, {});
+  q.target =
+      apply_target_error(options.target_error, given, q.spec, mechanism::Kinematics::exact, {q.spec.Omega}, {}, {});
   q.tolerance = parse_target_error(options.target_error);
   q.time_domain.tolerance = q.tolerance / 4;
   q.time_domain.accuracy = q.tolerance / 100;
@@ -345,8 +345,7 @@ void register_simulate(CLI::App& app) {
   c->add_option("--out", options->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
   c->add_option("--animate", options->animate, "animated SVG of the deformed rod over the reported period");
   c->add_option("--max-memory-gb", options->max_memory_gb, "refuse up front above this memory estimate (default 4)");
-  c->add_option("--exaggerate", options->exaggerate,
-                "deformation scale of --animate (default: largest at 5% of L)");
+  c->add_option("--exaggerate", options->exaggerate, "deformation scale of --animate (default: largest at 5% of L)");
   c->add_option("--target-error", options->target_error,
                 "choose elements, modes, accuracy and tolerance for this error of the steady state (see README)");
   c->callback([common, options] { run_simulate(*common, *options); });

@@ -12,11 +12,11 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/hb/floquet.h"
 #include "options.h"
 #include "output_files.h"
 #include "parallel.h"
 #include "svg_chart.h"
-#include "flexcrank/hb/floquet.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -84,8 +84,8 @@ std::vector<std::string> write_stability_outputs(const std::string& dir, std::ve
   std::string csv = kMapHeader;
   for (const MapRow& r : rows) csv += r.text + "\n";
   const std::string csv_path = dir + "/stability.csv", svg_path = dir + "/stability.svg";
-  const std::string svg = chart::svg_map(
-      "Floquet stability of the periodic steady state (red: largest multiplier > 1)", map_panels(rows), 2, footnote);
+  const std::string svg = chart::svg_map("Floquet stability of the periodic steady state (red: largest multiplier > 1)",
+                                         map_panels(rows), 2, footnote);
   write_file_atomic(csv_path, csv);
   write_file_atomic(svg_path, svg);
   return {csv_path, svg_path};
@@ -138,11 +138,11 @@ StabilityRequest parse_stability(const CommonOptions& common, const StabilityOpt
   model::MechanismSpec probe = q.base;
   probe.bc = fe::BoundaryCondition::slider;
   const double points = std::ceil(8.0 * q.lambdas.size() * q.grid.points / q.shards);
-  check_cpu_estimate(options.max_cpu,
-                     "options --elements " + std::to_string(q.base.elements) + " --points " +
-                         std::to_string(q.grid.points) + " --lambda (" + std::to_string(q.lambdas.size()) + " values)",
-                     points * hb::estimate_cpu_seconds(model::equation_size(probe), 0, mechanism::Kinematics::linear,
-                                                       true));
+  check_cpu_estimate(
+      options.max_cpu,
+      "options --elements " + std::to_string(q.base.elements) + " --points " + std::to_string(q.grid.points) +
+          " --lambda (" + std::to_string(q.lambdas.size()) + " values)",
+      points * hb::estimate_cpu_seconds(model::equation_size(probe), 0, mechanism::Kinematics::linear, true));
   q.out = options.out;
   ensure_output_dir("--out", q.out);
   for (fe::BoundaryCondition bc : {fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned}) {
@@ -191,13 +191,12 @@ std::vector<MapRow> compute_map(const StabilityRequest& q, long& total) {
     const mechanism::PeriodicModelAtSpeed sys(*models[m], omega, mechanism::Kinematics::exact);
     const hb::FloquetResult f = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(*models[m], omega));
     if (!std::isfinite(f.max_multiplier)) {
-      throw NumericalFailure("Floquet multipliers are NaN or Inf at Omega = " + model::format_number(omega) +
-                             " rad/s");
+      throw NumericalFailure("Floquet multipliers are NaN or Inf at Omega = " + model::format_number(omega) + " rad/s");
     }
     char buf[512];
     std::snprintf(buf, sizeof buf, "%ld,%s,%s,%s,%.17g,%.17g,%.17g,%s", i, fe::to_string(v.bc),
-                  v.light ? "light" : "model", v.geometric ? "on" : "off", q.lambdas[m % static_cast<size_t>(L)],
-                  omega, f.max_multiplier, f.stable ? "true" : "false");
+                  v.light ? "light" : "model", v.geometric ? "on" : "off", q.lambdas[m % static_cast<size_t>(L)], omega,
+                  f.max_multiplier, f.stable ? "true" : "false");
     rows[static_cast<size_t>(j)] = {i, buf};
     progress.step();
   });

@@ -28,8 +28,8 @@ hb::TargetChoice apply_target_error(const std::string& text, const std::vector<s
   spec.quasi_static_above = 0;
   const mechanism::PeriodicModel base = model::make_periodic_model(spec);
   const hb::TargetChoice c = hb::choose_for_target_error(
-      model::make_section(spec), hb::target_cases(base.kinematics(), base.options(), omegas, lambdas, bcs),
-      kinematics, tolerance);
+      model::make_section(spec), hb::target_cases(base.kinematics(), base.options(), omegas, lambdas, bcs), kinematics,
+      tolerance);
   if (!c.met) {
     std::ostringstream os;
     os << "option --target-error: " << tolerance << " is out of reach with up to 64 elements (estimated "

@@ -19,11 +19,11 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/hb/harmonic_balance.h"
+#include "flexcrank/simbody/time_domain.h"
 #include "options.h"
 #include "output_files.h"
 #include "svg_chart.h"
-#include "flexcrank/hb/harmonic_balance.h"
-#include "flexcrank/simbody/time_domain.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -139,8 +139,8 @@ void shooting_rows(Study& st) {
     simbody::TimeDomainOptions to = time_domain_options("cpodes", std::pow(10.0, -e), std::max(st.cap, 60.0));
     to.steady = simbody::SteadyMethod::shooting;
     to.tolerance = 1e-3;  // one Newton step: the model is linear, the rest is integrator error
-    st.rows.push_back(time_domain_row(*st.consistent, st, to, "shooting consistent",
-                                      "accuracy=1e-" + std::to_string(e), st.ref_consistent, false));
+    st.rows.push_back(time_domain_row(*st.consistent, st, to, "shooting consistent", "accuracy=1e-" + std::to_string(e),
+                                      st.ref_consistent, false));
   }
 }
 

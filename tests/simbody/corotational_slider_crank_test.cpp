@@ -12,6 +12,7 @@
 
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
 
 namespace flexcrank::simbody {
@@ -26,9 +27,8 @@ model::MechanismSpec seed() {
 // CPodes from the system's initial state, calling visit at t_i = t0 + i dt.
 void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0, double dt, int samples,
                const std::function<void(const State&)>& visit) {
-  CPodesIntegrator integ(sys, CPodes::BDF, CPodes::Newton);
-  integ.setAccuracy(accuracy);
-  integ.setConstraintTolerance(1e-4 * accuracy);
+  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = flexcrank::simbody::make_cpodes(sys, accuracy);
+  SimTK::CPodesIntegrator& integ = *cpodes;
   integ.setInternalStepLimit(1000000);
   TimeStepper ts(sys, integ);
   ts.initialize(s0);

@@ -2,11 +2,13 @@
 // Shared by the Simbody tests: the seed's model with changes, and a CPodes
 // run that visits sample times.
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <Simbody.h>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
 
 namespace flexcrank::simbody::testing {
@@ -24,9 +26,8 @@ inline model::MechanismSpec seed(fe::MassModel mass, fe::BoundaryCondition bc, d
 /// t = t0 + i (t1 - t0) / samples, i = 0..samples.
 inline void visit_samples(const SliderCrankSystem& sys, double accuracy, double t0, double t1, int samples,
                           const std::function<void(const SimTK::State&)>& visit) {
-  SimTK::CPodesIntegrator integ(sys.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
-  integ.setAccuracy(accuracy);
-  integ.setConstraintTolerance(1e-4 * accuracy);  // as time_domain.cpp: constraint errors are absolute [m]
+  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = flexcrank::simbody::make_cpodes(sys.system(), accuracy);
+  SimTK::CPodesIntegrator& integ = *cpodes;
   integ.setInternalStepLimit(1000000);
   SimTK::TimeStepper ts(sys.system(), integ);
   ts.initialize(sys.rest_state());

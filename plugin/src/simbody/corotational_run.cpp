@@ -11,7 +11,9 @@ namespace flexcrank::simbody {
 
 namespace {
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 // The energy ledger over a run: the largest residual of the balance and the
 // largest gross work.
@@ -40,8 +42,9 @@ bool usable(const CorotationalSliderCrank::Sample& x, double t, CorotationalRun&
 void check(const CorotationalRunOptions& o) {
   if (o.periods < 1 || o.max_periods < 1 || o.samples < 2 || !(o.tolerance > 0) || !(o.accuracy > 0) ||
       !(o.max_cpu_s > 0)) {
-    throw std::invalid_argument("run_corotational: expected periods, max_periods >= 1, samples >= 2 and positive "
-                                "tolerance, accuracy and CPU limit");
+    throw std::invalid_argument(
+        "run_corotational: expected periods, max_periods >= 1, samples >= 2 and positive "
+        "tolerance, accuracy and CPU limit");
   }
 }
 

@@ -88,6 +88,8 @@ class HarmonicBalance {
   /// only through powers of Omega). @param harmonics H in [1, 64].
   /// @throws std::invalid_argument otherwise.
   HarmonicBalance(const mechanism::PeriodicModel& model, mechanism::Kinematics k, int harmonics);
+  /// It keeps a reference to the model: a temporary would dangle.
+  HarmonicBalance(const mechanism::PeriodicModel&& model, mechanism::Kinematics k, int harmonics) = delete;
 
   int harmonics() const { return H_; }
   int coefficient_harmonics() const { return J_; }

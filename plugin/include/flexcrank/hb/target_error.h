@@ -60,6 +60,7 @@ TargetChoice choose_for_target_error(const fe::BeamSection& section, const std::
 /// @throws std::invalid_argument for a crank ratio outside (0, 1).
 std::vector<TargetCase> target_cases(const mechanism::SliderCrankKinematics& kinematics,
                                      const mechanism::PeriodicModelOptions& options, const std::vector<double>& omegas,
-                                     const std::vector<double>& lambdas, const std::vector<fe::BoundaryCondition>& ends);
+                                     const std::vector<double>& lambdas,
+                                     const std::vector<fe::BoundaryCondition>& ends);
 
 }  // namespace flexcrank::hb

@@ -193,6 +193,8 @@ class PeriodicModelAtSpeed : public LinearPeriodicSystem {
  public:
   /// @param Omega crank speed [rad/s], > 0.
   PeriodicModelAtSpeed(const PeriodicModel& model, double Omega, Kinematics k);
+  /// It keeps a reference to the model: a temporary would dangle.
+  PeriodicModelAtSpeed(const PeriodicModel&& model, double Omega, Kinematics k) = delete;
   int size() const override { return model_.size(); }
   double period() const override;
   void evaluate(double t, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K,

@@ -102,10 +102,12 @@ void validate(const MechanismSpec& spec, const std::string& where);
 /// Number formatting used in every message: shortest round-trip form.
 std::string format_number(double value);
 
-/// Number of coordinates of the spec's equations (PeriodicModel::size()
-/// without building it): the independent dofs of its mesh and end
-/// condition, 3 (n + 1) less u_1, v_1 and v_B (slider) or u_B, v_B (pinned);
-/// with modal reduction the kept modes (+1 for the slider end).
+/// Number of coordinates of the spec's equations, without building them,
+/// for cost estimates: without modal reduction exactly PeriodicModel::size(),
+/// the independent dofs 3 (n + 1) less u_1, v_1 and v_B (slider) or u_B, v_B
+/// (pinned); with it a lower bound, the kept modes (+1 for the slider end):
+/// the load statics the reduction adds depend on the rank of the loads and
+/// are known only once the model is built.
 int equation_size(const MechanismSpec& spec);
 
 /// The engine objects for a spec.

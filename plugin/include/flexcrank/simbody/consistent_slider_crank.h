@@ -39,6 +39,8 @@ class ConsistentSliderCrank : public SliderCrankSystem {
  public:
   /// @throws std::invalid_argument for Omega <= 0.
   ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega);
+  /// It keeps a reference to the model: a temporary would dangle.
+  ConsistentSliderCrank(const mechanism::PeriodicModel&& model, double Omega) = delete;
 
   const char* representation() const override;
   void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,

@@ -38,11 +38,11 @@ struct CorotationalRun {
     stalled,      ///< the crank stopped or turned back (the motor cannot drive the load)
     not_settled,  ///< until_settled: max_periods revolutions without settling
   } status = Status::ok;
-  double failure_time = 0;   ///< non_finite, stalled: when [s]
-  double failure_speed = 0;  ///< stalled: the crank speed then [rad/s]
-  int revolutions = 0;       ///< completed
-  double mean_speed = 0;     ///< of the last revolution [rad/s]
-  double previous_mean_speed = 0;   ///< of the one before (NaN if none)
+  double failure_time = 0;             ///< non_finite, stalled: when [s]
+  double failure_speed = 0;            ///< stalled: the crank speed then [rad/s]
+  int revolutions = 0;                 ///< completed
+  double mean_speed = 0;               ///< of the last revolution [rad/s]
+  double previous_mean_speed = 0;      ///< of the one before (NaN if none)
   double energy_balance_residual = 0;  ///< max over the samples [J]
   double gross_work = 0;               ///< max of |drive| + |gas| + |friction| + dissipation [J]
   double cpu_s = 0;
@@ -58,13 +58,13 @@ CorotationalRun run_corotational(const CorotationalSliderCrank& mechanism, const
 
 /// Extremes and means over one revolution's samples.
 struct RevolutionSummary {
-  double speed_min = 0, speed_max = 0;      ///< [rad/s]
-  double torque_mean = 0, torque_peak = 0;  ///< mean, max |.| [N m]
+  double speed_min = 0, speed_max = 0;                                  ///< [rad/s]
+  double torque_mean = 0, torque_peak = 0;                              ///< mean, max |.| [N m]
   double reaction_A_max = 0, reaction_B_max = 0, guide_normal_max = 0;  ///< [N]
   double axial_max = 0, shear_max = 0, moment_max = 0;                  ///< |N|, |Q| [N]; |M| [N m]
-  double peak_stress = 0;        ///< [Pa]
-  double peak_stress_theta = 0;  ///< crank angle of the peak (unwrapped) [rad]
-  int peak_stress_element = 0;   ///< 1-based
+  double peak_stress = 0;                                               ///< [Pa]
+  double peak_stress_theta = 0;                                         ///< crank angle of the peak (unwrapped) [rad]
+  int peak_stress_element = 0;                                          ///< 1-based
 };
 /// @throws std::invalid_argument for no samples.
 RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank::Sample>& samples);

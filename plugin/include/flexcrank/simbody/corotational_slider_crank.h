@@ -65,6 +65,9 @@ class CorotationalSliderCrank {
  public:
   /// @throws std::invalid_argument for impossible options.
   CorotationalSliderCrank(const fe::BeamSection& section, const CorotationalSliderCrankOptions& options);
+  /// Its forces hold a reference to it: neither copyable nor movable.
+  CorotationalSliderCrank(const CorotationalSliderCrank&) = delete;
+  CorotationalSliderCrank& operator=(const CorotationalSliderCrank&) = delete;
 
   const SimTK::MultibodySystem& system() const { return system_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }

@@ -32,6 +32,9 @@ class NodeBodySliderCrank : public SliderCrankSystem {
   /// @throws std::invalid_argument otherwise.
   NodeBodySliderCrank(const mechanism::PeriodicModel& model, double Omega,
                       SliderEndConstraint constraint = SliderEndConstraint::custom);
+  /// It keeps a reference to the model: a temporary would dangle.
+  NodeBodySliderCrank(const mechanism::PeriodicModel&& model, double Omega,
+                      SliderEndConstraint constraint = SliderEndConstraint::custom) = delete;
   /// The same bodies, constraints and rod force added to a caller's system
   /// (examples/flexible_rod_in_your_system.cpp): add your own bodies and
   /// forces, realize the topology, start from rest_state(). Its node and
@@ -40,6 +43,9 @@ class NodeBodySliderCrank : public SliderCrankSystem {
   NodeBodySliderCrank(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
                       SimTK::GeneralForceSubsystem& forces, const mechanism::PeriodicModel& model, double Omega,
                       SliderEndConstraint constraint = SliderEndConstraint::custom);
+  NodeBodySliderCrank(SimTK::MultibodySystem& system, SimTK::SimbodyMatterSubsystem& matter,
+                      SimTK::GeneralForceSubsystem& forces, const mechanism::PeriodicModel&& model, double Omega,
+                      SliderEndConstraint constraint = SliderEndConstraint::custom) = delete;
 
   const char* representation() const override { return "node-body (lumped masses as Simbody bodies)"; }
   void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,

@@ -163,5 +163,8 @@ class SliderCrankSystem {
 /// coordinates.
 /// @throws std::invalid_argument for Omega <= 0.
 std::unique_ptr<SliderCrankSystem> make_slider_crank_system(const mechanism::PeriodicModel& model, double Omega);
+/// The system keeps a reference to the model: a temporary would dangle.
+std::unique_ptr<SliderCrankSystem> make_slider_crank_system(const mechanism::PeriodicModel&& model,
+                                                            double Omega) = delete;
 
 }  // namespace flexcrank::simbody
