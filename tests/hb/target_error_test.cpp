@@ -13,7 +13,9 @@ namespace {
 
 using mechanism::Kinematics;
 
-model::MechanismSpec seed() { return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf"); }
+model::MechanismSpec seed() {
+  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+}
 
 // psi_1's per-harmonic amplitudes (the measure the choice uses).
 Eigen::VectorXd psi1(const model::MechanismSpec& s, int H) {
@@ -27,9 +29,8 @@ TEST(TargetError, ChosenModelMeetsTheBudgetAgainstAConvergedAnswer) {
   const model::MechanismSpec s = seed();
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   for (double tolerance : {1e-3, 1e-5}) {
-    const TargetChoice c =
-        choose_for_target_error(model::make_section(s), m.kinematics(), m.options(), s.Omega, Kinematics::exact,
-                                tolerance);
+    const TargetChoice c = choose_for_target_error(model::make_section(s), m.kinematics(), m.options(), s.Omega,
+                                                   Kinematics::exact, tolerance);
     ASSERT_TRUE(c.met) << tolerance;
     EXPECT_LE(c.discretization_error + c.reduction_error, tolerance / 2 + 1e-15);
     EXPECT_LE(c.truncation_error, tolerance / 2);
@@ -48,9 +49,8 @@ TEST(TargetError, ChosenModelMeetsTheBudgetAgainstAConvergedAnswer) {
 TEST(TargetError, CasesAreLambdaThenEndThenSpeed) {
   const model::MechanismSpec s = seed();
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
-  const std::vector<TargetCase> cases =
-      target_cases(m.kinematics(), m.options(), {50, 100}, {0.1, 0.3},
-                   {fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned});
+  const std::vector<TargetCase> cases = target_cases(m.kinematics(), m.options(), {50, 100}, {0.1, 0.3},
+                                                     {fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned});
   ASSERT_EQ(cases.size(), 8u);
   EXPECT_DOUBLE_EQ(cases[0].kinematics.lambda(), 0.1);
   EXPECT_EQ(cases[0].options.bc, fe::BoundaryCondition::slider);

@@ -11,7 +11,9 @@
 namespace flexcrank::simbody {
 namespace {
 
-model::MechanismSpec load(const char* file) { return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + file); }
+model::MechanismSpec load(const char* file) {
+  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + file);
+}
 
 TEST(CorotationalRun, PrescribedSpeedRunsTheRevolutionsAsked) {
   const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
