@@ -242,7 +242,8 @@ double norm(const std::vector<VectorXcd>& X) {
 
 }  // namespace
 
-HbResult HarmonicBalance::solve(double Omega) const {
+// To be split with the node-major solver (docs/architecture.md).
+HbResult HarmonicBalance::solve(double Omega) const {  // NOLINT(readability-function-size)
   if (!(std::isfinite(Omega) && Omega > 0)) {
     std::ostringstream os;
     os.precision(17);

@@ -143,116 +143,146 @@ int interior_dofs(const fe::RodMesh& mesh, fe::BoundaryCondition bc) {
   return d.size() - (d.tip_u >= 0 ? 1 : 0);
 }
 
-PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
-                             const PeriodicModelOptions& options)
-    : mesh_(mesh), kin_(kinematics), options_(options), dofs_(fe::make_dof_map(mesh, options.bc)) {
-  require_nonnegative(options.rayleigh_alpha, "rayleigh_alpha");
-  require_nonnegative(options.rayleigh_beta, "rayleigh_beta");
-  require_nonnegative(options.slider_mass, "slider_mass");
-  if (std::abs(kinematics.L() - mesh.length()) > 1e-14 * mesh.length()) {
-    throw std::invalid_argument("periodic model: kinematics and mesh have different rod lengths");
-  }
-  const int interior = dofs_.size() - (dofs_.tip_u >= 0 ? 1 : 0);
-  if (options.modes < 0 || options.modes > interior) {
-    throw std::invalid_argument("periodic model: modes must be in [0, " + std::to_string(interior) + "] for " +
-                                std::to_string(mesh.elements()) + " elements, got " + std::to_string(options.modes));
-  }
-  rod_ = mesh_.assemble(options.mass, options.slider_mass);
-  Cd_ = options.rayleigh_alpha * rod_.M + options.rayleigh_beta * rod_.K;
+namespace {
 
-  const bool slider = options.bc == fe::BoundaryCondition::slider;
+// Builds the reduced terms c * T^T X T of a full-space matrix X, and c * T^T f
+// of a full-space vector, for T = T0 + tan(phi) E' (slider end) or T0.
+class TermBuilder {
+ public:
   using F = std::vector<int>;
+  TermBuilder(const fe::DofMap& dofs, bool slider) : dofs_(dofs), slider_(slider) {}
+
   // Adds c * T^T X T = c * (X00 + tau (X0E + XE0) + tau^2 XEE) to a term list.
-  auto add_sandwich = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power,
-                          const Eigen::MatrixXd& X, bool inertia = false) {
+  void sandwich(std::vector<MatrixTerm>& list, double prefactor, F factors, int power, const Eigen::MatrixXd& X,
+                bool inertia = false) const {
     const Reduced r = reduce(X, dofs_);
     list.push_back({{prefactor, factors, power}, r.X00, inertia});
-    if (!slider) return;
+    if (!slider_) return;
     F f1 = factors;
     f1.push_back(kTau);
     list.push_back({{prefactor, f1, power}, r.X0E + r.XE0, inertia});
     F f2 = f1;
     f2.push_back(kTau);
     list.push_back({{prefactor, f2, power}, r.XEE, inertia});
-  };
+  }
   // Adds c * T^T X E' = c * (X0E + tau XEE) (terms of Tdot and Tddot).
-  auto add_right = [&](std::vector<MatrixTerm>& list, double prefactor, F factors, int power, const Eigen::MatrixXd& X,
-                       bool inertia = false) {
-    if (!slider) return;
+  void right(std::vector<MatrixTerm>& list, double prefactor, F factors, int power, const Eigen::MatrixXd& X,
+             bool inertia = false) const {
+    if (!slider_) return;
     const Reduced r = reduce(X, dofs_);
     list.push_back({{prefactor, factors, power}, r.X0E, inertia});
     F f1 = factors;
     f1.push_back(kTau);
     list.push_back({{prefactor, f1, power}, r.XEE, inertia});
-  };
-
-  // Full-space equation (docs/model.md):
-  //   M q'' + (2 phi_t S + Cd) q' + (K + K_G - phi_t^2 Mt + phi_tt S) q = F,
-  // with q = T(t) x, T = T0 + tan(phi) E', reduced by virtual work with T^T:
-  //   M_r = T^T M T
-  //   C_r = T^T (2 M Tdot + (2 phi_t S + Cd) T)
-  //   K_r = T^T (M Tddot + (2 phi_t S + Cd) Tdot + (K + K_G - phi_t^2 Mt + phi_tt S) T)
-  //   F_r = T^T F.
-  // Tdot = Omega tau1 E', Tddot = Omega^2 tau2 E', phi_t = Omega phi1, ...
-  // (inertia: the terms of M q'' = M (T x'' + 2 Tdot x' + Tddot x).)
-  add_sandwich(mass_, 1, {}, 0, rod_.M, true);
-
-  add_sandwich(damping_, 1, {}, 0, Cd_);
-  add_right(damping_, 2, {kTau1}, 1, rod_.M, true);
-  add_sandwich(damping_, 2, {kPhi1}, 1, rod_.S);
-
-  add_sandwich(stiffness_, 1, {}, 0, rod_.K);
-  add_right(stiffness_, 1, {kTau1}, 1, Cd_);
-  add_right(stiffness_, 1, {kTau2}, 2, rod_.M, true);
-  add_right(stiffness_, 2, {kPhi1, kTau1}, 2, rod_.S);
-  add_sandwich(stiffness_, -1, {kPhi1, kPhi1}, 2, rod_.Mt);
-  add_sandwich(stiffness_, 1, {kPhi2}, 2, rod_.S);
-  if (options.geometric_stiffness) {
-    // Rigid axial force N(s) = R_Bi - rhoA [a_i (L - s) - phi_t^2 (L^2 - s^2) / 2]
-    // = R_Bi + a_i rhoA (s - L) + phi_t^2 rhoA (L^2 - s^2) / 2, and
-    // K_G = int N N_v'^T N_v' ds (MODEL.md "Geometric stiffness").
-    const double L = mesh.length(), rhoA = mesh.section().rhoA();
-    add_sandwich(stiffness_, 1, {kRBi}, 2, rod_.G[0]);
-    add_sandwich(stiffness_, rhoA, {kAi}, 2, rod_.G[1] - L * rod_.G[0]);
-    add_sandwich(stiffness_, 0.5 * rhoA, {kPhi1, kPhi1}, 2, L * L * rod_.G[0] - rod_.G[2]);
   }
-
-  // F = -a_i f_u - a_j f_v + phi_t^2 f_us + phi_tt (f_vs + f_psi)  (all Omega^2).
-  auto add_force = [&](double prefactor, F factors, const Eigen::VectorXd& f) {
+  // Adds c * T^T f (an Omega^2 load).
+  void force(std::vector<VectorTerm>& list, double prefactor, F factors, const Eigen::VectorXd& f) const {
     Eigen::VectorXd f0, fE;
     reduce(f, dofs_, f0, fE);
-    force_.push_back({{prefactor, factors, 2}, f0});
-    if (!slider) return;
+    list.push_back({{prefactor, factors, 2}, f0});
+    if (!slider_) return;
     factors.push_back(kTau);
-    force_.push_back({{prefactor, factors, 2}, fE});
-  };
-  add_force(-1, {kAi}, rod_.f_u);
-  add_force(-1, {kAj}, rod_.f_v);
-  add_force(1, {kPhi1, kPhi1}, rod_.f_us);
-  add_force(1, {kPhi2}, rod_.f_vs + rod_.f_psi);
+    list.push_back({{prefactor, factors, 2}, fE});
+  }
 
+ private:
+  const fe::DofMap& dofs_;
+  bool slider_;
+};
+
+}  // namespace
+
+PeriodicModel::PeriodicModel(const fe::RodMesh& mesh, const SliderCrankKinematics& kinematics,
+                             const PeriodicModelOptions& options)
+    : mesh_(mesh), kin_(kinematics), options_(options), dofs_(fe::make_dof_map(mesh, options.bc)) {
+  check_options();
+  rod_ = mesh_.assemble(options.mass, options.slider_mass);
+  Cd_ = options.rayleigh_alpha * rod_.M + options.rayleigh_beta * rod_.K;
+  add_matrix_terms();
+  add_force_terms();
   size_ = dofs_.size();
   if (options.modes > 0) {
-    // x = T y: every term B -> T^T B T, b -> T^T b (T is constant, so the
-    // reduced equations keep the structure above).
-    // Loads of the interior: the load vectors, and (slider) the interior
-    // columns of the couplings to v_B = tan(phi) u_B (the terms with a
-    // tan(phi) factor): the moving end drags the interior quasi-statically.
-    std::vector<VectorTerm> loads = force_;
-    if (slider) {
-      for (const auto* list : {&stiffness_, &mass_}) {
-        for (const MatrixTerm& t : *list) {
-          if (t.c.factors.size() == 1 && t.c.factors[0] == kTau) loads.push_back({t.c, t.B.col(dofs_.tip_u)});
-        }
-      }
-    }
-    basis_ = craig_bampton(at_rest(mass_, size_), at_rest(stiffness_, size_), loads, dofs_.tip_u, options.modes);
-    project(basis_);
-    size_ = static_cast<int>(basis_.cols());
+    reduce_to_modes();
     if (options.quasi_static_above > 0) make_quasi_static(options.quasi_static_above);
   } else if (options.quasi_static_above != 0) {
     throw std::invalid_argument("periodic model: quasi-static shapes need modal reduction (modes > 0)");
   }
+}
+
+void PeriodicModel::check_options() const {
+  require_nonnegative(options_.rayleigh_alpha, "rayleigh_alpha");
+  require_nonnegative(options_.rayleigh_beta, "rayleigh_beta");
+  require_nonnegative(options_.slider_mass, "slider_mass");
+  if (std::abs(kin_.L() - mesh_.length()) > 1e-14 * mesh_.length()) {
+    throw std::invalid_argument("periodic model: kinematics and mesh have different rod lengths");
+  }
+  const int interior = dofs_.size() - (dofs_.tip_u >= 0 ? 1 : 0);
+  if (options_.modes < 0 || options_.modes > interior) {
+    throw std::invalid_argument("periodic model: modes must be in [0, " + std::to_string(interior) + "] for " +
+                                std::to_string(mesh_.elements()) + " elements, got " + std::to_string(options_.modes));
+  }
+}
+
+// Full-space equation (docs/model.md):
+//   M q'' + (2 phi_t S + Cd) q' + (K + K_G - phi_t^2 Mt + phi_tt S) q = F,
+// with q = T(t) x, T = T0 + tan(phi) E', reduced by virtual work with T^T:
+//   M_r = T^T M T
+//   C_r = T^T (2 M Tdot + (2 phi_t S + Cd) T)
+//   K_r = T^T (M Tddot + (2 phi_t S + Cd) Tdot + (K + K_G - phi_t^2 Mt + phi_tt S) T)
+//   F_r = T^T F.
+// Tdot = Omega tau1 E', Tddot = Omega^2 tau2 E', phi_t = Omega phi1, ...
+// (inertia: the terms of M q'' = M (T x'' + 2 Tdot x' + Tddot x).)
+void PeriodicModel::add_matrix_terms() {
+  const TermBuilder b(dofs_, options_.bc == fe::BoundaryCondition::slider);
+  b.sandwich(mass_, 1, {}, 0, rod_.M, true);
+
+  b.sandwich(damping_, 1, {}, 0, Cd_);
+  b.right(damping_, 2, {kTau1}, 1, rod_.M, true);
+  b.sandwich(damping_, 2, {kPhi1}, 1, rod_.S);
+
+  b.sandwich(stiffness_, 1, {}, 0, rod_.K);
+  b.right(stiffness_, 1, {kTau1}, 1, Cd_);
+  b.right(stiffness_, 1, {kTau2}, 2, rod_.M, true);
+  b.right(stiffness_, 2, {kPhi1, kTau1}, 2, rod_.S);
+  b.sandwich(stiffness_, -1, {kPhi1, kPhi1}, 2, rod_.Mt);
+  b.sandwich(stiffness_, 1, {kPhi2}, 2, rod_.S);
+  if (options_.geometric_stiffness) {
+    // Rigid axial force N(s) = R_Bi - rhoA [a_i (L - s) - phi_t^2 (L^2 - s^2) / 2]
+    // = R_Bi + a_i rhoA (s - L) + phi_t^2 rhoA (L^2 - s^2) / 2, and
+    // K_G = int N N_v'^T N_v' ds (docs/model.md "Geometric stiffness").
+    const double L = mesh_.length(), rhoA = mesh_.section().rhoA();
+    b.sandwich(stiffness_, 1, {kRBi}, 2, rod_.G[0]);
+    b.sandwich(stiffness_, rhoA, {kAi}, 2, rod_.G[1] - L * rod_.G[0]);
+    b.sandwich(stiffness_, 0.5 * rhoA, {kPhi1, kPhi1}, 2, L * L * rod_.G[0] - rod_.G[2]);
+  }
+}
+
+// F = -a_i f_u - a_j f_v + phi_t^2 f_us + phi_tt (f_vs + f_psi)  (all Omega^2).
+void PeriodicModel::add_force_terms() {
+  const TermBuilder b(dofs_, options_.bc == fe::BoundaryCondition::slider);
+  b.force(force_, -1, {kAi}, rod_.f_u);
+  b.force(force_, -1, {kAj}, rod_.f_v);
+  b.force(force_, 1, {kPhi1, kPhi1}, rod_.f_us);
+  b.force(force_, 1, {kPhi2}, rod_.f_vs + rod_.f_psi);
+}
+
+// x = T y: every term B -> T^T B T, b -> T^T b (T is constant, so the
+// reduced equations keep the structure above). Loads of the interior: the
+// load vectors, and (slider) the interior columns of the couplings to
+// v_B = tan(phi) u_B (the terms with a tan(phi) factor): the moving end
+// drags the interior quasi-statically.
+void PeriodicModel::reduce_to_modes() {
+  std::vector<VectorTerm> loads = force_;
+  if (options_.bc == fe::BoundaryCondition::slider) {
+    for (const auto* list : {&stiffness_, &mass_}) {
+      for (const MatrixTerm& t : *list) {
+        if (t.c.factors.size() == 1 && t.c.factors[0] == kTau) loads.push_back({t.c, t.B.col(dofs_.tip_u)});
+      }
+    }
+  }
+  basis_ = craig_bampton(at_rest(mass_, size_), at_rest(stiffness_, size_), loads, dofs_.tip_u, options_.modes);
+  project(basis_);
+  size_ = static_cast<int>(basis_.cols());
 }
 
 void PeriodicModel::project(const Eigen::MatrixXd& T) {

@@ -17,8 +17,8 @@ using namespace SimTK;
 // g = (p, b): the carriers' p and the quasi-static shapes' b (z states),
 // q = G g over the free dofs, G = [B, T_s] (rod without the slider mass).
 struct CarrierSystem {
-  Eigen::MatrixXd K, Cd, S, Mt, G[3];
-  Eigen::VectorXd f_u, f_v, f_us, f_vpsi;
+  ::Eigen::MatrixXd K, Cd, S, Mt, G[3];
+  ::Eigen::VectorXd f_u, f_v, f_us, f_vpsi;
 };
 }  // namespace
 
@@ -29,13 +29,13 @@ struct CarrierSystem {
 class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation {
  public:
   struct Scratch {
-    Eigen::VectorXd g, gd, Q, bdot;
-    Eigen::MatrixXd Cbb;
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    ::Eigen::VectorXd g, gd, Q, bdot;
+    ::Eigen::MatrixXd Cbb;
+    ::Eigen::PartialPivLU<::Eigen::MatrixXd> lu;
     // What Q and bdot were evaluated at (realizeAcceleration reuses
     // calcForce's evaluation of the same state).
     double t = NAN;
-    Eigen::VectorXd at_g, at_gd;
+    ::Eigen::VectorXd at_g, at_gd;
   };
   CarrierForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
                std::vector<MobilizedBodyIndex> carriers, int quasi_static, CarrierSystem sys,
@@ -76,25 +76,25 @@ class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation
     return 0.5 * w.g.dot(s_.K * w.g);
   }
   /// b and b' of a state (positions and velocities set).
-  void quasi_static_state(const State& s, Eigen::VectorXd& b, Eigen::VectorXd& bdot) const {
+  void quasi_static_state(const State& s, ::Eigen::VectorXd& b, ::Eigen::VectorXd& bdot) const {
     Scratch& w = scratch_.get(forces_, s);
     evaluate(s, w);
     b = w.g.tail(ns_);
     bdot = w.bdot;
   }
-  void set_quasi_static(State& s, const Eigen::VectorXd& b) const {
+  void set_quasi_static(State& s, const ::Eigen::VectorXd& b) const {
     Vector& z = forces_.updZ(s);
     for (int i = 0; i < ns_; ++i) z[z_ + i] = b(i);
   }
 
  private:
   static Scratch make_scratch(int nc, int ns) {
-    const Eigen::VectorXd z = Eigen::VectorXd::Zero(nc + ns);
+    const ::Eigen::VectorXd z = ::Eigen::VectorXd::Zero(nc + ns);
     Scratch w;
     w.g = w.gd = w.Q = w.at_g = w.at_gd = z;
-    w.bdot = Eigen::VectorXd::Zero(ns);
-    w.Cbb = Eigen::MatrixXd::Zero(ns, ns);
-    w.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(ns);
+    w.bdot = ::Eigen::VectorXd::Zero(ns);
+    w.Cbb = ::Eigen::MatrixXd::Zero(ns, ns);
+    w.lu = ::Eigen::PartialPivLU<::Eigen::MatrixXd>(ns);
     return w;
   }
   void gather(const State& s, Scratch& w) const {
@@ -116,7 +116,7 @@ class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation
     gather(s, w);
     const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * s.getTime());
     const double W2 = Omega_ * Omega_, pt = Omega_ * m.phi1, ptt = W2 * m.phi2;
-    Eigen::VectorXd& Q = w.Q;
+    ::Eigen::VectorXd& Q = w.Q;
     Q.noalias() = (-W2 * m.a_i) * s_.f_u;
     Q.noalias() += (-W2 * m.a_j) * s_.f_v;
     Q.noalias() += (pt * pt) * s_.f_us;
@@ -152,6 +152,43 @@ class ConsistentSliderCrank::CarrierForce : public Force::Custom::Implementation
   mutable ZIndex z_;
 };
 
+namespace {
+
+// Rows and columns of the free dofs.
+::Eigen::MatrixXd free_part(const ::Eigen::MatrixXd& X, const std::vector<int>& free) {
+  const int nf = static_cast<int>(free.size());
+  ::Eigen::MatrixXd Y(nf, nf);
+  for (int i = 0; i < nf; ++i) {
+    for (int j = 0; j < nf; ++j) Y(i, j) = X(free[static_cast<size_t>(i)], free[static_cast<size_t>(j)]);
+  }
+  return Y;
+}
+::Eigen::VectorXd free_part(const ::Eigen::VectorXd& x, const std::vector<int>& free) {
+  ::Eigen::VectorXd y(static_cast<::Eigen::Index>(free.size()));
+  for (size_t i = 0; i < free.size(); ++i) y(static_cast<::Eigen::Index>(i)) = x(free[i]);
+  return y;
+}
+
+// The rod's matrices and loads on the carriers and shapes G = [B, T_s].
+CarrierSystem project_rod(const fe::RodMatrices& rod, const mechanism::PeriodicModel& model,
+                          const std::vector<int>& free, const ::Eigen::MatrixXd& G) {
+  auto proj = [&](const ::Eigen::MatrixXd& X) -> ::Eigen::MatrixXd { return G.transpose() * free_part(X, free) * G; };
+  auto projv = [&](const ::Eigen::VectorXd& x) -> ::Eigen::VectorXd { return G.transpose() * free_part(x, free); };
+  CarrierSystem cs;
+  cs.K = proj(rod.K);
+  cs.Cd = proj(model.rayleigh_damping());  // alpha M with the slider mass (docs/model.md "Damping")
+  cs.S = proj(rod.S);
+  cs.Mt = proj(rod.Mt);
+  for (int k = 0; k < 3; ++k) cs.G[k] = proj(rod.G[k]);
+  cs.f_u = projv(rod.f_u);
+  cs.f_v = projv(rod.f_v);
+  cs.f_us = projv(rod.f_us);
+  cs.f_vpsi = projv(rod.f_vs + rod.f_psi);
+  return cs;
+}
+
+}  // namespace
+
 ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& model, double Omega)
     : SliderCrankSystem(model, Omega, "consistent"), rod_(model.mesh().assemble(model.options().mass, 0.0)) {
   const fe::RodMesh& mesh = model.mesh();
@@ -162,29 +199,37 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
                        (!slider_end_ && (d == fe::RodMesh::u(last) || d == fe::RodMesh::v(last)));
     if (!fixed) free_.push_back(d);
   }
+  const ::Eigen::MatrixXd G = build_carrier_basis(model);
+  CarrierSystem cs = project_rod(rod_, model, free_, G);
+  ::Eigen::VectorXd rot = ::Eigen::VectorXd::Zero(mesh.dofs());
+  for (int i = 0; i <= last; ++i) {
+    rot(fe::RodMesh::v(i)) = mesh.node_position(i);
+    rot(fe::RodMesh::psi(i)) = 1;
+  }
+  rotary_ = rod_.f_psi.dot(rot);
+
+  add_crank_and_rod_frame();
+  add_slider_body();
+  add_carriers(model, Omega);
+  CarrierForce* force =
+      new CarrierForce(matter_, forces_, carriers_, model.quasi_static(), std::move(cs), model, Omega);
+  force_ = force;
+  add_rod_force(force);
+  finish();
+}
+
+// Carrier coordinates p: q_free = B p with B^T M B = I. Full model:
+// B = R^{-T} (M = R R^T, Cholesky). Reduced model (docs/model.md "Modal
+// reduction"): the model's basis over the independent dofs with v_B = 0,
+// plus the unit v_B column for the slider end (v_B = tan(phi) u_B is the
+// constraint, as in the full model), mass-orthonormalised.
+// The quasi-static shapes (the model's last coordinates, u_B = v_B = 0)
+// are z states: q_free = B p + T_s b (docs/model.md "Quasi-static shapes").
+::Eigen::MatrixXd ConsistentSliderCrank::build_carrier_basis(const mechanism::PeriodicModel& model) {
   const int nf = static_cast<int>(free_.size());
-  auto sub = [&](const Eigen::MatrixXd& X) {
-    Eigen::MatrixXd Y(nf, nf);
-    for (int i = 0; i < nf; ++i) {
-      for (int j = 0; j < nf; ++j) Y(i, j) = X(free_[static_cast<size_t>(i)], free_[static_cast<size_t>(j)]);
-    }
-    return Y;
-  };
-  auto subv = [&](const Eigen::VectorXd& x) {
-    Eigen::VectorXd y(nf);
-    for (int i = 0; i < nf; ++i) y(i) = x(free_[static_cast<size_t>(i)]);
-    return y;
-  };
-  // Carrier coordinates p: q_free = B p with B^T M B = I. Full model:
-  // B = R^{-T} (M = R R^T, Cholesky). Reduced model (docs/model.md "Modal
-  // reduction"): the model's basis over the independent dofs with v_B = 0,
-  // plus the unit v_B column for the slider end (v_B = tan(phi) u_B is the
-  // constraint, as in the full model), mass-orthonormalised.
-  // The quasi-static shapes (the model's last coordinates, u_B = v_B = 0)
-  // are z states: q_free = B p + T_s b (docs/model.md "Quasi-static shapes").
-  const Eigen::MatrixXd Mf = sub(rod_.M);
+  const ::Eigen::MatrixXd Mf = free_part(rod_.M, free_);
   const int ns = model.quasi_static(), nd = model.size() - ns;
-  Eigen::MatrixXd B0;
+  ::Eigen::MatrixXd B0;
   if (model.reduced()) {
     const fe::DofMap& d = model.dofs();
     const int extra = slider_end_ ? 1 : 0;
@@ -203,36 +248,22 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     B0.setIdentity(nf, nf);
     quasi_static_.setZero(nf, 0);
   }
-  Eigen::LLT<Eigen::MatrixXd> llt(B0.transpose() * Mf * B0);
-  if (llt.info() != Eigen::Success)
+  ::Eigen::LLT<::Eigen::MatrixXd> llt(B0.transpose() * Mf * B0);
+  if (llt.info() != ::Eigen::Success) {
     throw std::runtime_error("consistent Simbody model: mass matrix not positive definite");
-  basis_ = llt.matrixU().solve<Eigen::OnTheRight>(B0);  // B0 U^{-1}, U = L^T
-  Eigen::MatrixXd G(nf, basis_.cols() + ns);
+  }
+  basis_ = llt.matrixU().solve<::Eigen::OnTheRight>(B0);  // B0 U^{-1}, U = L^T
+  ::Eigen::MatrixXd G(nf, basis_.cols() + ns);
   G << basis_, quasi_static_;
   // (p, b) = (G^T M G)^{-1} G^T M q (exact for q in the span; p = B^T M q without b).
   project_ = (G.transpose() * Mf * G).ldlt().solve(G.transpose() * Mf);
-  auto proj = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd { return G.transpose() * sub(X) * G; };
-  auto projv = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return G.transpose() * subv(x); };
-  CarrierSystem cs;
-  cs.K = proj(rod_.K);
-  cs.Cd = proj(model.rayleigh_damping());  // alpha M with the slider mass (MODEL.md "Damping")
-  cs.S = proj(rod_.S);
-  cs.Mt = proj(rod_.Mt);
-  for (int k = 0; k < 3; ++k) cs.G[k] = proj(rod_.G[k]);
-  cs.f_u = projv(rod_.f_u);
-  cs.f_v = projv(rod_.f_v);
-  cs.f_us = projv(rod_.f_us);
-  cs.f_vpsi = projv(rod_.f_vs + rod_.f_psi);
-  Eigen::VectorXd rot = Eigen::VectorXd::Zero(mesh.dofs());
-  for (int i = 0; i <= last; ++i) {
-    rot(fe::RodMesh::v(i)) = mesh.node_position(i);
-    rot(fe::RodMesh::psi(i)) = 1;
-  }
-  rotary_ = rod_.f_psi.dot(rot);
+  return G;
+}
 
-  add_crank_and_rod_frame();
-  add_slider_body();
-  // Unit-mass carriers on Ground: Simbody's mass matrix for p is I.
+// Unit-mass carriers on Ground (Simbody's mass matrix for p is I), and the
+// slider end's constraint on them.
+void ConsistentSliderCrank::add_carriers(const mechanism::PeriodicModel& model, double Omega) {
+  const int last = model.mesh().nodes() - 1, nf = static_cast<int>(free_.size());
   Body::Rigid unit(MassProperties(1, Vec3(0), Inertia(1)));
   std::vector<internal::EndCoordinate> end;
   int iu = -1, iv = -1;
@@ -251,10 +282,6 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
     Constraint::Custom c(new internal::RodEndConstraint(matter_, end, slider_end_, sb, model.kinematics(), Omega));
     if (slider_end_) slider_constraint_ = c.getConstraintIndex();
   }
-  CarrierForce* force = new CarrierForce(matter_, forces_, carriers_, ns, std::move(cs), model, Omega);
-  force_ = force;
-  add_rod_force(force);
-  finish();
 }
 
 const char* ConsistentSliderCrank::representation() const {
@@ -264,11 +291,11 @@ const char* ConsistentSliderCrank::representation() const {
                           : "consistent (mass-orthonormal carriers)";
 }
 
-void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
-                                        Eigen::VectorXd* qdd) const {
-  const Eigen::Index nc = static_cast<Eigen::Index>(carriers_.size());
-  Eigen::VectorXd p(nc), pd(nc), pdd(nc);
-  for (Eigen::Index j = 0; j < nc; ++j) {
+void ConsistentSliderCrank::nodal_state(const State& s, ::Eigen::VectorXd& q, ::Eigen::VectorXd& qd,
+                                        ::Eigen::VectorXd* qdd) const {
+  const ::Eigen::Index nc = static_cast<::Eigen::Index>(carriers_.size());
+  ::Eigen::VectorXd p(nc), pd(nc), pdd(nc);
+  for (::Eigen::Index j = 0; j < nc; ++j) {
     const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
     p(j) = mb.getOneQ(s, 0);
     pd(j) = mb.getOneU(s, 0);
@@ -277,36 +304,36 @@ void ConsistentSliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eige
   const int nd = model_.mesh().dofs();
   q.setZero(nd);
   qd.setZero(nd);
-  Eigen::VectorXd x = basis_ * p, xd = basis_ * pd;
+  ::Eigen::VectorXd x = basis_ * p, xd = basis_ * pd;
   if (quasi_static_.cols() > 0) {
     // The quasi-static shapes carry no acceleration (their inertia is dropped).
-    Eigen::VectorXd b, bdot;
+    ::Eigen::VectorXd b, bdot;
     force_->quasi_static_state(s, b, bdot);
     x.noalias() += quasi_static_ * b;
     xd.noalias() += quasi_static_ * bdot;
   }
   for (size_t j = 0; j < free_.size(); ++j) {
-    q(free_[j]) = x(static_cast<Eigen::Index>(j));
-    qd(free_[j]) = xd(static_cast<Eigen::Index>(j));
+    q(free_[j]) = x(static_cast<::Eigen::Index>(j));
+    qd(free_[j]) = xd(static_cast<::Eigen::Index>(j));
   }
   if (qdd) {
     qdd->setZero(nd);
-    const Eigen::VectorXd xdd = basis_ * pdd;
-    for (size_t j = 0; j < free_.size(); ++j) (*qdd)(free_[j]) = xdd(static_cast<Eigen::Index>(j));
+    const ::Eigen::VectorXd xdd = basis_ * pdd;
+    for (size_t j = 0; j < free_.size(); ++j) (*qdd)(free_[j]) = xdd(static_cast<::Eigen::Index>(j));
   }
 }
 
-void ConsistentSliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-  const Eigen::Index nf = static_cast<Eigen::Index>(free_.size());
-  Eigen::VectorXd x(nf), xd(nf);
-  for (Eigen::Index j = 0; j < nf; ++j) {
+void ConsistentSliderCrank::set_nodal_state(State& s, const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& qd) const {
+  const ::Eigen::Index nf = static_cast<::Eigen::Index>(free_.size());
+  ::Eigen::VectorXd x(nf), xd(nf);
+  for (::Eigen::Index j = 0; j < nf; ++j) {
     x(j) = q(free_[static_cast<size_t>(j)]);
     xd(j) = qd(free_[static_cast<size_t>(j)]);
   }
   // (p, b) from q; the shapes' rates are not states (they follow from the rest).
-  const Eigen::VectorXd g = project_ * x, gd = project_ * xd;
-  const Eigen::Index nc = static_cast<Eigen::Index>(carriers_.size());
-  for (Eigen::Index j = 0; j < nc; ++j) {
+  const ::Eigen::VectorXd g = project_ * x, gd = project_ * xd;
+  const ::Eigen::Index nc = static_cast<::Eigen::Index>(carriers_.size());
+  for (::Eigen::Index j = 0; j < nc; ++j) {
     const MobilizedBody& mb = matter_.getMobilizedBody(carriers_[static_cast<size_t>(j)]);
     mb.setOneQ(s, 0, g(j));
     mb.setOneU(s, 0, gd(j));
@@ -314,19 +341,19 @@ void ConsistentSliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, 
   if (quasi_static_.cols() > 0) force_->set_quasi_static(s, g.tail(quasi_static_.cols()));
 }
 
-Eigen::VectorXd ConsistentSliderCrank::with_rigid_positions(const Eigen::VectorXd& q) const {
-  Eigen::VectorXd qbar = q;
+::Eigen::VectorXd ConsistentSliderCrank::with_rigid_positions(const ::Eigen::VectorXd& q) const {
+  ::Eigen::VectorXd qbar = q;
   for (int i = 0; i < model_.mesh().nodes(); ++i) qbar(fe::RodMesh::u(i)) += model_.mesh().node_position(i);
   return qbar;
 }
 
-void ConsistentSliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d& F, double& H_A) const {
+void ConsistentSliderCrank::rod_inertia_resultants(const State& s, ::Eigen::Vector2d& F, double& H_A) const {
   // Material point A + rho(s), rho = (s + u) e_i + v e_j, frame angular
   // velocity -phi_t: r'' = a_A + rho'' + 2 w x rho' + w' x rho + w x (w x rho)
   // (frame components), integrated with the rod's own matrices (docs/model.md).
-  Eigen::VectorXd q, qd, qdd;
+  ::Eigen::VectorXd q, qd, qdd;
   nodal_state(s, q, qd, &qdd);
-  const Eigen::VectorXd qbar = with_rigid_positions(q);
+  const ::Eigen::VectorXd qbar = with_rigid_positions(q);
   const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * s.getTime());
   const double W2 = Omega_ * Omega_, pt = Omega_ * m.phi1, ptt = W2 * m.phi2;
   const double mass = rod_.f_u.sum();
@@ -337,15 +364,15 @@ void ConsistentSliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector
   const double Fi = mass * ai + Pddi + 2 * pt * Pdj + ptt * Pj - pt * pt * Pi;
   const double Fj = mass * aj + Pddj - 2 * pt * Pdi - ptt * Pi - pt * pt * Pj;
   const double c = std::cos(m.phi), sn = std::sin(m.phi);  // e_i = (c, -sn), e_j = (sn, c)
-  F = Eigen::Vector2d(Fi * c + Fj * sn, -Fi * sn + Fj * c);
+  F = ::Eigen::Vector2d(Fi * c + Fj * sn, -Fi * sn + Fj * c);
   H_A = (Pi * aj - Pj * ai) + qbar.dot(rod_.S * qdd) - 2 * pt * qbar.dot(rod_.Mt * qd) -
         ptt * qbar.dot(rod_.Mt * qbar) + rod_.f_psi.dot(qdd) - ptt * rotary_;
 }
 
 double ConsistentSliderCrank::kinetic_energy(const State& s) const {
-  Eigen::VectorXd q, qd;
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
-  const Eigen::VectorXd qbar = with_rigid_positions(q);
+  const ::Eigen::VectorXd qbar = with_rigid_positions(q);
   const double th = Omega_ * s.getTime();
   const mechanism::RigidMotion m = model_.kinematics().exact(th);
   const double pt = Omega_ * m.phi1, r = model_.kinematics().r();

@@ -15,7 +15,7 @@ using Slot = NodeBodySliderCrank::Slot;
 class RodForce : public Force::Custom::Implementation {
  public:
   struct Scratch {
-    Eigen::VectorXd q, u, f;
+    ::Eigen::VectorXd q, u, f;
   };
   RodForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
            const mechanism::PeriodicModel& model, double Omega, std::vector<Slot> slots)
@@ -24,8 +24,8 @@ class RodForce : public Force::Custom::Implementation {
         model_(model),
         Omega_(Omega),
         slots_(std::move(slots)),
-        scratch_(Scratch{Eigen::VectorXd::Zero(model.mesh().dofs()), Eigen::VectorXd::Zero(model.mesh().dofs()),
-                         Eigen::VectorXd::Zero(model.mesh().dofs())}) {}
+        scratch_(Scratch{::Eigen::VectorXd::Zero(model.mesh().dofs()), ::Eigen::VectorXd::Zero(model.mesh().dofs()),
+                         ::Eigen::VectorXd::Zero(model.mesh().dofs())}) {}
 
   void realizeTopology(State& s) const override { scratch_.allocate(forces_, s); }
 
@@ -50,7 +50,7 @@ class RodForce : public Force::Custom::Implementation {
   }
 
  private:
-  void gather(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& u) const {
+  void gather(const State& s, ::Eigen::VectorXd& q, ::Eigen::VectorXd& u) const {
     for (const Slot& sl : slots_) {
       const MobilizedBody& mb = matter_.getMobilizedBody(sl.mobod);
       q(sl.full) = mb.getOneQ(s, sl.which);
@@ -138,8 +138,8 @@ void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
   add_rod_force(new RodForce(matter_, forces_, model, Omega, slots_));
 }
 
-void NodeBodySliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
-                                      Eigen::VectorXd* qdd) const {
+void NodeBodySliderCrank::nodal_state(const State& s, ::Eigen::VectorXd& q, ::Eigen::VectorXd& qd,
+                                      ::Eigen::VectorXd* qdd) const {
   const int nd = model_.mesh().dofs();
   q.setZero(nd);
   qd.setZero(nd);
@@ -152,7 +152,7 @@ void NodeBodySliderCrank::nodal_state(const State& s, Eigen::VectorXd& q, Eigen:
   }
 }
 
-void NodeBodySliderCrank::set_nodal_state(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+void NodeBodySliderCrank::set_nodal_state(State& s, const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& qd) const {
   for (const Slot& sl : slots_) {
     const MobilizedBody& mb = matter_.getMobilizedBody(sl.mobod);
     mb.setOneQ(s, sl.which, q(sl.full));
@@ -164,7 +164,7 @@ double NodeBodySliderCrank::kinetic_energy(const State& s) const {
   return matter_.calcKineticEnergy(s);  // crank and rod frame are massless
 }
 
-void NodeBodySliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d& F, double& H_A) const {
+void NodeBodySliderCrank::rod_inertia_resultants(const State& s, ::Eigen::Vector2d& F, double& H_A) const {
   // From Simbody's own body accelerations and applied body forces (f, t):
   // F = sum (m a - f), H_A = sum (r - A) x (m a - f) + J alpha - t.
   const double th = Omega_ * s.getTime(), r = model_.kinematics().r();
@@ -177,7 +177,7 @@ void NodeBodySliderCrank::rod_inertia_resultants(const State& s, Eigen::Vector2d
     const Vec3 p = b.getBodyOriginLocation(s);
     const SpatialVec& applied = system_.getRigidBodyForces(s, Stage::Dynamics)[i];
     const Vec3 f = m * b.getBodyOriginAcceleration(s) - applied[1];
-    F += Eigen::Vector2d(f[0], f[1]);
+    F += ::Eigen::Vector2d(f[0], f[1]);
     H_A += (p[0] - Ax) * f[1] - (p[1] - Ay) * f[0] + J * b.getBodyAngularAcceleration(s)[2] - applied[0][2];
   }
 }
@@ -186,9 +186,9 @@ const MobilizedBody& NodeBodySliderCrank::node(int i) const {
   return matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i)));
 }
 
-Eigen::Vector2d NodeBodySliderCrank::node_position(const SimTK::State& s, int i) const {
+::Eigen::Vector2d NodeBodySliderCrank::node_position(const SimTK::State& s, int i) const {
   const SimTK::Vec3 p = matter_.getMobilizedBody(nodes_.at(static_cast<size_t>(i))).getBodyOriginLocation(s);
-  return Eigen::Vector2d(p[0], p[1]);
+  return ::Eigen::Vector2d(p[0], p[1]);
 }
 
 }  // namespace flexcrank::simbody

@@ -215,30 +215,30 @@ const State& SliderCrankSystem::initial_state() const {
 
 State SliderCrankSystem::rest_state(double t) const {
   State s = system_.getDefaultState();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model_.dofs().size());
+  const ::Eigen::VectorXd zero = ::Eigen::VectorXd::Zero(model_.dofs().size());
   set_state(s, t, zero, zero);
   return s;
 }
 
-Eigen::VectorXd SliderCrankSystem::independent_part(const Eigen::VectorXd& full) const {
-  Eigen::VectorXd x(model_.dofs().size());
+::Eigen::VectorXd SliderCrankSystem::independent_part(const ::Eigen::VectorXd& full) const {
+  ::Eigen::VectorXd x(model_.dofs().size());
   for (int i = 0; i < model_.dofs().size(); ++i) x(i) = full(model_.dofs().full_index[static_cast<size_t>(i)]);
   return x;
 }
 
-Eigen::VectorXd SliderCrankSystem::independent_dofs(const State& s) const {
-  Eigen::VectorXd q, qd;
+::Eigen::VectorXd SliderCrankSystem::independent_dofs(const State& s) const {
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
   return independent_part(q);
 }
 
-Eigen::VectorXd SliderCrankSystem::independent_rates(const State& s) const {
-  Eigen::VectorXd q, qd;
+::Eigen::VectorXd SliderCrankSystem::independent_rates(const State& s) const {
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
   return independent_part(qd);
 }
 
-void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& xd) const {
+void SliderCrankSystem::set_state(State& s, double t, const ::Eigen::VectorXd& x, const ::Eigen::VectorXd& xd) const {
   if (x.size() != model_.dofs().size() || xd.size() != model_.dofs().size()) {
     throw std::invalid_argument("set_state: expected " + std::to_string(model_.dofs().size()) + " dofs and rates");
   }
@@ -246,8 +246,8 @@ void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, 
   const int nd = model_.mesh().dofs(), last = model_.mesh().nodes() - 1;
   const mechanism::RigidMotion m = model_.kinematics().exact(Omega_ * t);
   // v_B = u_B tan(phi), exactly on the constraint, and its time derivative.
-  const Eigen::VectorXd q = dofs.expand(x, nd, m.tau);
-  Eigen::VectorXd qd = dofs.expand(xd, nd, m.tau);
+  const ::Eigen::VectorXd q = dofs.expand(x, nd, m.tau);
+  ::Eigen::VectorXd qd = dofs.expand(xd, nd, m.tau);
   if (slider_end_) qd(dofs.tip_v_full) += x(dofs.tip_u) * Omega_ * m.tau1;
   s.updTime() = t;
   set_nodal_state(s, q, qd);
@@ -266,7 +266,7 @@ void SliderCrankSystem::set_state(State& s, double t, const Eigen::VectorXd& x, 
 
 double SliderCrankSystem::slider_displacement(const State& s) const {
   if (!slider_end_) return 0;
-  Eigen::VectorXd q, qd;
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
   return q(fe::RodMesh::u(model_.mesh().nodes() - 1)) / std::cos(model_.kinematics().exact(Omega_ * s.getTime()).phi);
 }
@@ -275,10 +275,10 @@ double SliderCrankSystem::crank_torque(const State& s) const {
   const mechanism::SliderCrankKinematics& k = model_.kinematics();
   const double theta = Omega_ * s.getTime();
   const mechanism::RigidMotion m = k.exact(theta);
-  Eigen::Vector2d F;
+  ::Eigen::Vector2d F;
   double H = 0;
   rod_inertia_resultants(s, F, H);
-  const Eigen::Vector2d A(k.r() * std::cos(theta), k.r() * std::sin(theta));
+  const ::Eigen::Vector2d A(k.r() * std::cos(theta), k.r() * std::sin(theta));
   if (has_slider_body()) {
     // Its inertia force less the body forces applied to it (a piston load),
     // along the axis only: across it the slider's own mobilizer (the guide)
@@ -289,10 +289,10 @@ double SliderCrankSystem::crank_torque(const State& s) const {
     F.x() += fx;
     H += -(p[1] - A.y()) * fx;
   }
-  const Eigen::Vector2d A_theta(-A.y(), A.x());
+  const ::Eigen::Vector2d A_theta(-A.y(), A.x());
   double tau = A_theta.dot(F) - m.phi1 * H;
   if (slider_end_) {
-    Eigen::VectorXd q, qd;
+    ::Eigen::VectorXd q, qd;
     nodal_state(s, q, qd);
     const int last = model_.mesh().nodes() - 1;
     const double uB = q(fe::RodMesh::u(last)), vB = q(fe::RodMesh::v(last));
@@ -304,13 +304,13 @@ double SliderCrankSystem::crank_torque(const State& s) const {
 }
 
 double SliderCrankSystem::strain_energy(const State& s) const {
-  Eigen::VectorXd q, qd;
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
   return 0.5 * q.dot(model_.rod().K * q);
 }
 
 double SliderCrankSystem::dissipation_rate(const State& s) const {
-  Eigen::VectorXd q, qd;
+  ::Eigen::VectorXd q, qd;
   nodal_state(s, q, qd);
   return qd.dot(model_.rayleigh_damping() * qd);
 }

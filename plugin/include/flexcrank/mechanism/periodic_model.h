@@ -164,6 +164,10 @@ class PeriodicModel {
   int mid_node() const { return mesh_.elements() / 2; }
 
  private:
+  void check_options() const;
+  void add_matrix_terms();                 // mass_, damping_, stiffness_ in the dofs
+  void add_force_terms();                  // force_ in the dofs
+  void reduce_to_modes();                  // basis_, and every term projected on it
   void project(const Eigen::MatrixXd& T);  // every term B -> T' B T, b -> T' b
   void make_quasi_static(double cut);
   fe::RodMesh mesh_;

@@ -49,6 +49,9 @@ class ConsistentSliderCrank : public SliderCrankSystem {
 
  private:
   class CarrierForce;
+  /// basis_, quasi_static_ and project_; returns G = [B, T_s].
+  Eigen::MatrixXd build_carrier_basis(const mechanism::PeriodicModel& model);
+  void add_carriers(const mechanism::PeriodicModel& model, double Omega);
   void set_nodal_state(SimTK::State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const override;
   void rod_inertia_resultants(const SimTK::State& s, Eigen::Vector2d& F, double& H_A) const override;
   /// Full q plus the rigid positions (u_i = s_i), and the rigid rotation
