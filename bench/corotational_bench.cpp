@@ -44,13 +44,13 @@ int main() {
       model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
       s.elements = n;
       s.mass = fe::MassModel::lumped;
-      s.alpha = 0;  // the corotational beam has stiffness-proportional damping only
+      s.rayleigh_alpha = 0;  // the corotational beam has stiffness-proportional damping only
       s.geometric_stiffness = true;
       simbody::CorotationalSliderCrankOptions o;
       o.r = s.r;
       o.L = s.L;
       o.elements = n;
-      o.rayleigh_beta = s.beta;
+      o.rayleigh_beta = s.rayleigh_beta;
       o.Omega = s.Omega;
       const simbody::CorotationalSliderCrank corot(model::make_section(s), o);
       const mechanism::PeriodicModel pm = model::make_periodic_model(s);

@@ -53,7 +53,7 @@ simbody::CorotationalRunOptions run_options(const CorotationalOptions& options, 
     throw model::InputError("options --periods and --tolerance/--max-periods conflict: give a count or a tolerance");
   }
   simbody::CorotationalRunOptions o;
-  o.until_settled = options.periods.empty() && spec.motor.on;
+  o.until_settled = options.periods.empty() && spec.motor.torque_driven;
   o.periods = parse_int_in("--periods", options.periods, 2, 100000, 3);
   o.max_periods = parse_int_in("--max-periods", options.max_periods, 2, 100000, 500);
   o.samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
@@ -147,7 +147,7 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   chart::Panel speed = angle_panel("crank speed", "rad/s"), torque = angle_panel("crank torque", "N m"),
                forces = angle_panel("pin reactions and guide force", "N");
   speed.series.push_back({"omega", {}, {}});
-  torque.series.push_back({spec.motor.on ? "motor" : "prescribed motion", {}, {}});
+  torque.series.push_back({spec.motor.torque_driven ? "motor" : "prescribed motion", {}, {}});
   forces.series = {{"|R_A|", {}, {}}, {"|R_B|", {}, {}}, {"guide N", {}, {}}};
   const double turn = 2 * M_PI * (run.revolutions - 1);
   const simbody::CorotationalSliderCrank::Sample* at_peak = &run.last_revolution.front();
@@ -168,7 +168,7 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   std::ostringstream title, foot;
   title.precision(4);
   title << "Corotational slider-crank (" << spec.elements << " elements, "
-        << (spec.motor.on ? "motor + flywheel" : "prescribed speed") << "): last of " << run.revolutions
+        << (spec.motor.torque_driven ? "motor + flywheel" : "prescribed speed") << "): last of " << run.revolutions
         << " revolutions";
   foot.precision(4);
   const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
@@ -181,7 +181,7 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
 // What the model file says that this mechanism does not model.
 std::string ignored_parameters(const model::MechanismSpec& spec) {
   std::string ignored =
-      spec.alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
+      spec.rayleigh_alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
   if (spec.modes > 0) {
     ignored += std::string(ignored.empty() ? "" : "; ") +
                "modes and quasi_static_above (the corotational beam is not reduced)";
@@ -195,7 +195,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   Json j;
   j["schema"] = kSchemaCorotational;
   j["model"] = model_json(spec);
-  j["drive"] = spec.motor.on ? "motor" : "prescribed";
+  j["drive"] = spec.motor.torque_driven ? "motor" : "prescribed";
   j["revolutions"] = run.revolutions;
   j["cpu_s"] = run.cpu_s;
   j["mean_speed_rad_s"] = run.mean_speed;
@@ -224,7 +224,7 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
   const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
   const double mean = run.mean_speed;
   std::cout << "Corotational slider-crank, " << spec.elements << " elements, "
-            << (spec.motor.on ? "motor-driven" : "prescribed speed") << (spec.gravity ? ", gravity" : "")
+            << (spec.motor.torque_driven ? "motor-driven" : "prescribed speed") << (spec.gravity ? ", gravity" : "")
             << (spec.piston.gas_force.empty() ? "" : ", gas force") << (spec.piston.friction > 0 ? ", friction" : "")
             << ": " << run.revolutions << " revolutions, " << run.cpu_s << " s CPU\n";
   std::cout << std::setprecision(6) << "  crank speed: mean " << mean << " rad/s, " << sum.speed_min << " .. "

@@ -22,8 +22,8 @@ Json model_json(const model::MechanismSpec& s) {
   j["elements"] = s.elements;
   j["modes"] = s.modes;
   j["quasi_static_above_rad_s"] = s.quasi_static_above;
-  j["rayleigh_alpha_1_s"] = s.alpha;
-  j["rayleigh_beta_s"] = s.beta;
+  j["rayleigh_alpha_1_s"] = s.rayleigh_alpha;
+  j["rayleigh_beta_s"] = s.rayleigh_beta;
   j["slider_mass_kg"] = s.slider_mass;
   j["boundary"] = fe::to_string(s.bc);
   j["mass_model"] = fe::to_string(s.mass);

@@ -20,10 +20,7 @@ struct LinearizationOptions {
 };
 
 std::string sci(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
+  return model::format_significant(v, 3);
 }
 
 hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega) {

@@ -27,8 +27,8 @@ void apply_damping(const std::string& text, model::MechanismSpec& spec) {
   const double a = parse_double("--damping", ab[0]), b = parse_double("--damping", ab[1]);
   check_range("--damping (alpha)", model::Param::alpha, a);
   check_range("--damping (beta)", model::Param::beta, b);
-  spec.alpha = a;
-  spec.beta = b;
+  spec.rayleigh_alpha = a;
+  spec.rayleigh_beta = b;
 }
 
 void apply_modes(const std::string& text, model::MechanismSpec& spec) {

@@ -161,8 +161,8 @@ mechanism::PeriodicModel map_model(const StabilityRequest& q, size_t m) {
   s.bc = v.bc;
   s.geometric_stiffness = v.geometric;
   if (v.light) {
-    s.alpha = 0;
-    s.beta = 1e-7;
+    s.rayleigh_alpha = 0;
+    s.rayleigh_beta = 1e-7;
   }
   s.r = q.lambdas[m % L] * s.L;
   return model::make_periodic_model(s);
@@ -206,7 +206,7 @@ std::vector<MapRow> compute_map(const StabilityRequest& q, long& total) {
 std::vector<std::string> write_map(const StabilityRequest& q, const std::vector<MapRow>& rows, long total) {
   std::ostringstream foot;
   foot << q.base.source << ": " << q.base.elements << " elements, " << fe::to_string(q.base.mass)
-       << " mass, exact kinematics; model damping alpha=" << q.base.alpha << " beta=" << q.base.beta
+       << " mass, exact kinematics; model damping alpha=" << q.base.rayleigh_alpha << " beta=" << q.base.rayleigh_beta
        << ", light damping alpha=0 beta=1e-7";
   if (q.shards == 1) return write_stability_outputs(q.out, rows, foot.str());
   std::string csv = std::string("# flexcrank stability shard ") + std::to_string(q.shard) + "/" +

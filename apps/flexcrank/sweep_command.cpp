@@ -196,7 +196,7 @@ std::string sweep_chart(const SweepRequest& q, const std::vector<const SweepCase
   }
   std::ostringstream foot;
   foot << q.base.source << ": " << q.base.elements << " elements, " << fe::to_string(q.base.mass)
-       << " mass, damping alpha=" << q.base.alpha << " 1/s beta=" << q.base.beta << " s, "
+       << " mass, damping alpha=" << q.base.rayleigh_alpha << " 1/s beta=" << q.base.rayleigh_beta << " s, "
        << mechanism::to_string(q.steady.kinematics) << " kinematics, geometric stiffness "
        << (q.base.geometric_stiffness ? "on" : "off") << "; grey: unstable (Floquet) for at least one curve";
   return chart::svg_chart(title, panels, 3, foot.str());

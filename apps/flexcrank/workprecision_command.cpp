@@ -38,10 +38,7 @@ struct Row {
 };
 
 std::string sci(double v) {
-  std::ostringstream os;
-  os.precision(3);
-  os << v;
-  return os.str();
+  return model::format_significant(v, 3);
 }
 
 hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, Kinematics k, int H, double Omega, double& cpu) {
@@ -194,7 +191,7 @@ double quasi_static_cut(const model::MechanismSpec& one_mode, double Omega) {
 // 1e-4 and 1e-8 on the 1-mode model with the cut above (they finish: the
 // shapes no longer set the step; the cost is the stable step's).
 void quasi_static_rows(Study& st) {
-  if (!(st.spec.alpha > 0 || st.spec.beta > 0)) return;
+  if (!(st.spec.rayleigh_alpha > 0 || st.spec.rayleigh_beta > 0)) return;
   model::MechanismSpec s = st.spec;
   s.modes = 1;
   s.quasi_static_above = 0;

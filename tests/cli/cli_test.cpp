@@ -135,7 +135,7 @@ TEST(Cli, UnstableSteadyStateIsPrintedWithAWarning) {
 // option text at full precision.
 std::string resonance() {
   flexcrank::model::MechanismSpec s = flexcrank::model::load_model(kModel);
-  s.alpha = s.beta = 0;
+  s.rayleigh_alpha = s.rayleigh_beta = 0;
   s.bc = flexcrank::fe::BoundaryCondition::pinned;
   const flexcrank::mechanism::PeriodicModel m = flexcrank::model::make_periodic_model(s);
   const flexcrank::hb::HarmonicBalance hb(m, flexcrank::mechanism::Kinematics::linear, 4);

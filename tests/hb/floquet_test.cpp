@@ -74,7 +74,7 @@ TEST(Floquet, MechanismFundamentalDecaysAtItsModalDamping) {
   const FloquetResult f =
       floquet(mechanism::PeriodicModelAtSpeed(m, s.Omega, mechanism::Kinematics::exact).homogeneous());
   EXPECT_TRUE(f.converged);
-  EXPECT_NEAR(f.exponent / (-s.beta * w1 * w1 / 2), 1.0, 0.01);
+  EXPECT_NEAR(f.exponent / (-s.rayleigh_beta * w1 * w1 / 2), 1.0, 0.01);
 }
 
 TEST(Floquet, MonodromyWhoseRealSchurFailsStillGetsMultipliers) {

@@ -8,6 +8,7 @@
 #include "flexcrank/hb/radau.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/model_loader.h"
+#include "support/bundled_models.h"
 #include "support/resonance.h"
 
 namespace flexcrank::hb {
@@ -16,8 +17,7 @@ namespace {
 using mechanism::Kinematics;
 
 model::MechanismSpec seed(bool light = false) {
-  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) +
-                           (light ? "/fung_chen_1997_light.urdf" : "/fung_chen_1997.urdf"));
+  return flexcrank::testing::bundled(light ? "fung_chen_1997_light.urdf" : "fung_chen_1997.urdf");
 }
 
 double max_rel_diff(const PeriodicSolution& a, const PeriodicSolution& b) {
@@ -122,7 +122,7 @@ TEST(HarmonicBalance, UndampedResonanceIsReportedSingular) {
   // of the crank speed meets a (modulated) natural frequency; locate it near
   // the first bending frequency (tests/support/resonance.h).
   model::MechanismSpec s = seed();
-  s.alpha = s.beta = 0;
+  s.rayleigh_alpha = s.rayleigh_beta = 0;
   s.bc = fe::BoundaryCondition::pinned;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   const HarmonicBalance hb(m, Kinematics::linear, 4);

@@ -10,6 +10,7 @@
 #include "flexcrank/hb/radau.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/model_loader.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::hb {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 using mechanism::Kinematics;
 
 model::MechanismSpec seed(fe::BoundaryCondition bc, int elements, int modes) {
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  model::MechanismSpec s = flexcrank::testing::bundled();
   s.bc = bc;
   s.elements = elements;
   s.modes = modes;
@@ -113,8 +114,8 @@ TEST_P(ModalReduction, FloquetMultiplierOfTheLightlyDampedRod) {
   // The largest multiplier belongs to the least-damped (lowest) mode: a
   // reduced model keeping it reproduces the full model's multiplier.
   model::MechanismSpec s = seed(GetParam(), 8, 0);
-  s.alpha = 0;
-  s.beta = 1e-6;
+  s.rayleigh_alpha = 0;
+  s.rayleigh_beta = 1e-6;
   const mechanism::PeriodicModel mf = model::make_periodic_model(s);
   s.modes = 4;
   const mechanism::PeriodicModel mr = model::make_periodic_model(s);

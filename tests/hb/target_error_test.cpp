@@ -7,6 +7,7 @@
 #include "flexcrank/hb/harmonic_balance.h"
 #include "flexcrank/hb/target_error.h"
 #include "flexcrank/model/model_loader.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::hb {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 using mechanism::Kinematics;
 
 model::MechanismSpec seed() {
-  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  return flexcrank::testing::bundled();
 }
 
 // psi_1's per-harmonic amplitudes (the measure the choice uses).
@@ -58,7 +59,7 @@ TEST(TargetError, CasesAreLambdaThenEndThenSpeed) {
   EXPECT_EQ(cases[2].options.bc, fe::BoundaryCondition::pinned);
   EXPECT_DOUBLE_EQ(cases[7].kinematics.lambda(), 0.3);
   EXPECT_EQ(cases[7].kinematics.L(), s.L);
-  EXPECT_EQ(cases[7].options.rayleigh_beta, s.beta);
+  EXPECT_EQ(cases[7].options.rayleigh_beta, s.rayleigh_beta);
   // Empty lists: the base's own crank ratio and end.
   const std::vector<TargetCase> own = target_cases(m.kinematics(), m.options(), {100}, {}, {});
   ASSERT_EQ(own.size(), 1u);

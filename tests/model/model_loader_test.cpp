@@ -1,5 +1,6 @@
 // The model file loader: the bundled model's values, and a table of bad
 // inputs, each refused with its exact one-line message.
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -23,24 +24,27 @@ TEST(ModelLoader, BundledModelHasTheDocumentedValues) {
   EXPECT_EQ(s.kappa, 0.85);
   EXPECT_EQ(s.nu, 0.3);
   EXPECT_EQ(s.slider_mass, 0.0);
-  EXPECT_EQ(s.alpha, 0.002);
-  EXPECT_EQ(s.beta, 0.002);
+  EXPECT_EQ(s.rayleigh_alpha, 0.002);
+  EXPECT_EQ(s.rayleigh_beta, 0.002);
   EXPECT_EQ(s.elements, 4);
   EXPECT_FALSE(s.geometric_stiffness);
   EXPECT_EQ(s.mass, fe::MassModel::consistent);
   EXPECT_EQ(s.bc, fe::BoundaryCondition::slider);
   const MechanismSpec l = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf");
-  EXPECT_EQ(l.alpha, 0.0);
-  EXPECT_EQ(l.beta, 1e-7);
+  EXPECT_EQ(l.rayleigh_alpha, 0.0);
+  EXPECT_EQ(l.rayleigh_beta, 1e-7);
   EXPECT_FALSE(s.has_corotational_loads());
   // The compressor: motor, piston load, gravity (flexcrank corotational).
   const MechanismSpec c = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
   EXPECT_TRUE(c.has_corotational_loads());
-  EXPECT_TRUE(c.motor.on);
+  EXPECT_TRUE(c.motor.torque_driven);
   EXPECT_EQ(c.motor.stall_torque, 20.0);
   EXPECT_EQ(c.motor.free_speed, 110.0);
   EXPECT_EQ(c.motor.flywheel_inertia, 0.02);
-  EXPECT_EQ(c.piston.gas_theta_deg, (std::vector<double>{0, 30, 60, 180, 270, 330}));
+  const std::vector<double> degrees = {0, 30, 60, 180, 270, 330};
+  ASSERT_EQ(c.piston.gas_theta.size(), degrees.size());
+  // The file's degrees in radians (exact: the same product).
+  for (size_t i = 0; i < degrees.size(); ++i) EXPECT_EQ(c.piston.gas_theta[i], degrees[i] * M_PI / 180);
   EXPECT_EQ(c.piston.gas_force, (std::vector<double>{600, 100, 0, 0, 100, 400}));
   EXPECT_EQ(c.piston.friction, 0.05);
   EXPECT_EQ(c.piston.friction_speed, 0.01);
@@ -101,7 +105,7 @@ TEST(ModelLoader, TemplateLoadsWithDefaults) {
   const MechanismSpec s = parse_model(kTemplate, "t.urdf");
   EXPECT_EQ(s.nu, 0.3);
   EXPECT_EQ(s.kappa, 0.85);
-  EXPECT_EQ(s.alpha, 0.0);
+  EXPECT_EQ(s.rayleigh_alpha, 0.0);
   EXPECT_EQ(s.slider_mass, 0.5);
   EXPECT_EQ(s.bc, fe::BoundaryCondition::slider);
 }

@@ -43,7 +43,7 @@ TEST(CorotationalRun, PrescribedSpeedRunsTheRevolutionsAsked) {
 
 TEST(CorotationalRun, TorqueDrivenCrankRunsUntilItsMeanSpeedSettles) {
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
-  ASSERT_TRUE(spec.motor.on);
+  ASSERT_TRUE(spec.motor.torque_driven);
   const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
   CorotationalRunOptions o;
   o.until_settled = true;

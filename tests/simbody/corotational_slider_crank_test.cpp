@@ -14,6 +14,7 @@
 #include "flexcrank/simbody/corotational_slider_crank.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -21,7 +22,7 @@ namespace {
 using namespace SimTK;
 
 model::MechanismSpec seed() {
-  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  return flexcrank::testing::bundled();
 }
 
 // CPodes from the system's initial state, calling visit at t_i = t0 + i dt.
@@ -76,7 +77,7 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
   s.elements = n;
   s.E *= E_factor;
   s.mass = fe::MassModel::lumped;
-  s.alpha = 0;
+  s.rayleigh_alpha = 0;
   s.geometric_stiffness = true;
   const CorotationalSliderCrank corot(model::make_section(s), corotational_options(s));
   const mechanism::PeriodicModel pm = model::make_periodic_model(s);

@@ -15,6 +15,7 @@
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/consistent_slider_crank.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -46,13 +47,7 @@ Simulation simulate(const System& sys, const mechanism::PeriodicModel& m, int pe
   return {hb::fit_periodic(x, H, m.dofs().names), integ.getNumStepsTaken()};
 }
 
-model::MechanismSpec seed(fe::MassModel mass, fe::BoundaryCondition bc, double lambda) {
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.mass = mass;
-  s.bc = bc;
-  s.r = lambda * s.L;
-  return s;
-}
+using flexcrank::testing::seed;
 
 model::MechanismSpec lumped(fe::BoundaryCondition bc, double lambda) {
   return seed(fe::MassModel::lumped, bc, lambda);

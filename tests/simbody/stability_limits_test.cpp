@@ -180,8 +180,8 @@ TEST(ParametricInstability, TimeIntegrationGrowsByTheFloquetMultiplier) {
   // Floquet mode dominates: the ratio of successive periods' largest
   // deformation within 5% of mu.
   model::MechanismSpec s = seed(fe::MassModel::lumped, fe::BoundaryCondition::slider, 0.2);
-  s.alpha = 0;
-  s.beta = 1e-7;
+  s.rayleigh_alpha = 0;
+  s.rayleigh_beta = 1e-7;
   s.geometric_stiffness = true;
   s.Omega = 1000;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);

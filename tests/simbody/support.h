@@ -10,16 +10,11 @@
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::simbody::testing {
 
-inline model::MechanismSpec seed(fe::MassModel mass, fe::BoundaryCondition bc, double lambda) {
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.mass = mass;
-  s.bc = bc;
-  s.r = lambda * s.L;
-  return s;
-}
+using flexcrank::testing::seed;
 
 /// Integrates sys from its initial state with CPodes (BDF, Newton) at the
 /// given accuracy and calls visit(state realized through Acceleration) at

@@ -316,7 +316,7 @@ TEST_P(Representations, WithoutDampingEnergyChangesByTheInputWork) {
   // The node-body model also against Simbody's own power reports and its
   // own kinetic energy.
   model::MechanismSpec s = seed(GetParam().mass, GetParam().bc, 0.3);
-  s.alpha = s.beta = 0;
+  s.rayleigh_alpha = s.rayleigh_beta = 0;
   s.elements = 2;
   s.slider_mass = 0.1;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
@@ -363,8 +363,8 @@ void shooting_reaches_the_steady_state_of_a_lightly_damped_rod(Case c) {
   // ~1e5 CPodes steps per period, so shooting costs ~1 min there; the CLI
   // offers it, the test does not wait for it.)
   model::MechanismSpec s = seed(c.mass, c.bc, 0.2);
-  s.alpha = 0;
-  s.beta = 1e-5;
+  s.rayleigh_alpha = 0;
+  s.rayleigh_beta = 1e-5;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   const hb::HbResult ref = hb::HarmonicBalance(m, mechanism::Kinematics::exact, 24).solve(s.Omega);
   ASSERT_EQ(ref.status, hb::HbStatus::ok);

@@ -5,8 +5,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 
 namespace flexcrank::model {
+
+std::string format_significant(double value, int digits) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << value;
+  return os.str();
+}
 
 std::string format_number(double value) {
   // Shortest %g form that reads back exactly; plain notation (no exponent)
@@ -100,8 +108,8 @@ void validate(const MechanismSpec& s, const std::string& where) {
       {Param::kappa, "shear_coefficient", s.kappa},
       {Param::elements, "elements", double(s.elements)},
       {Param::Omega, "drive speed", s.Omega},
-      {Param::alpha, "rayleigh_alpha", s.alpha},
-      {Param::beta, "rayleigh_beta", s.beta},
+      {Param::alpha, "rayleigh_alpha", s.rayleigh_alpha},
+      {Param::beta, "rayleigh_beta", s.rayleigh_beta},
       {Param::slider_mass, "slider mass", s.slider_mass},
       {Param::lambda, "crank/rod ratio", s.r / s.L},
   };
@@ -122,7 +130,7 @@ void validate(const MechanismSpec& s, const std::string& where) {
     throw InputError(where + ": quasi_static_above: needs modal reduction (modes > 0), got " +
                      format_number(s.quasi_static_above) + " with modes 0");
   }
-  if (s.quasi_static_above > 0 && !(s.alpha > 0 || s.beta > 0)) {
+  if (s.quasi_static_above > 0 && !(s.rayleigh_alpha > 0 || s.rayleigh_beta > 0)) {
     throw InputError(where + ": quasi_static_above: needs Rayleigh damping (the shapes follow it), got " +
                      format_number(s.quasi_static_above) + " with rayleigh_alpha = rayleigh_beta = 0");
   }
@@ -143,8 +151,8 @@ mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
   o.mass = s.mass;
   o.bc = s.bc;
   o.geometric_stiffness = s.geometric_stiffness;
-  o.rayleigh_alpha = s.alpha;
-  o.rayleigh_beta = s.beta;
+  o.rayleigh_alpha = s.rayleigh_alpha;
+  o.rayleigh_beta = s.rayleigh_beta;
   o.slider_mass = s.slider_mass;
   o.modes = s.modes;
   o.quasi_static_above = s.quasi_static_above;

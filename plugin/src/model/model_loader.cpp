@@ -227,7 +227,8 @@ class Loader {
     }
   }
 
-  MechanismSpec parse(const std::string& xml) {
+  // To be split with the model file's honour-or-refuse table (docs/architecture.md).
+  MechanismSpec parse(const std::string& xml) {  // NOLINT(readability-function-size)
     if (xml.size() > kMaxFileBytes) {
       fail("file too large: " + std::to_string(xml.size()) + " bytes (limit " + std::to_string(kMaxFileBytes) + ")");
     }
@@ -291,7 +292,7 @@ class Loader {
     }
     if (!urdf) fail("not a valid URDF: " + (urdf_error.empty() ? std::string("urdfdom rejected it") : urdf_error));
 
-    MechanismSpec s;
+    MechanismSpec s;  // its members hold the defaults of every optional attribute
     s.source = source_;
 
     // The rod: the link that holds <flexible>.
@@ -305,17 +306,17 @@ class Loader {
                            "area", "second_moment", "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness",
                            "mass_model", "modes", "quasi_static_above"});
     s.L = checked(flex, "length", Param::L, true, 0);
-    s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, 4));
+    s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, s.elements));
     s.E = checked(flex, "youngs_modulus", Param::E, true, 0);
-    s.nu = checked(flex, "poisson_ratio", Param::nu, false, 0.3);
-    s.kappa = checked(flex, "shear_coefficient", Param::kappa, false, 0.85);
+    s.nu = checked(flex, "poisson_ratio", Param::nu, false, s.nu);
+    s.kappa = checked(flex, "shear_coefficient", Param::kappa, false, s.kappa);
     s.rho = checked(flex, "density", Param::rho, true, 0);
     s.A = checked(flex, "area", Param::A, true, 0);
     s.I = checked(flex, "second_moment", Param::I, true, 0);
-    s.alpha = checked(flex, "rayleigh_alpha", Param::alpha, false, 0);
-    s.beta = checked(flex, "rayleigh_beta", Param::beta, false, 0);
-    s.modes = static_cast<int>(checked(flex, "modes", Param::modes, false, 0));
-    s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, 0);
+    s.rayleigh_alpha = checked(flex, "rayleigh_alpha", Param::alpha, false, s.rayleigh_alpha);
+    s.rayleigh_beta = checked(flex, "rayleigh_beta", Param::beta, false, s.rayleigh_beta);
+    s.modes = static_cast<int>(checked(flex, "modes", Param::modes, false, s.modes));
+    s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, s.quasi_static_above);
     if (const char* g = attr(flex, "geometric_stiffness")) {
       const std::string v(g);
       if (v == "true" || v == "1")
@@ -385,7 +386,7 @@ class Loader {
         fail(drive, "a motor drive needs stall_torque, free_speed and flywheel_inertia together");
       }
       if (given == 3) {
-        s.motor.on = true;
+        s.motor.torque_driven = true;
         s.motor.stall_torque = bounded(drive, "stall_torque", 0, 1e9, "in [0, 1e9] N m");
         s.motor.free_speed = bounded(drive, "free_speed", 1e-12, 1e6, "in (0, 1e6] rad/s");
         s.motor.flywheel_inertia = bounded(drive, "flywheel_inertia", 1e-12, 1e9, "in (0, 1e9] kg m^2");
@@ -395,7 +396,7 @@ class Loader {
     if (const TiXmlElement* g = optional(robot, "gravity")) {
       only_attributes(g, {"g"});
       s.gravity = true;
-      s.g = attr(g, "g") ? bounded(g, "g", 1e-12, 1e3, "in (0, 1e3] m/s^2") : 9.80665;
+      if (attr(g, "g")) s.g = bounded(g, "g", 1e-12, 1e3, "in (0, 1e3] m/s^2");
     }
 
     // The closure at B.
@@ -442,16 +443,16 @@ class Loader {
         fail(p, "must be a direct child of the slider's <link name=\"" + truncate(slider) + "\">");
       }
       only_attributes(p, {"gas_theta_deg", "gas_force", "friction", "friction_speed"});
-      s.piston.gas_theta_deg = numbers(p, "gas_theta_deg");
+      const std::vector<double> degrees = numbers(p, "gas_theta_deg");
       s.piston.gas_force = numbers(p, "gas_force");
-      if (s.piston.gas_theta_deg.size() != s.piston.gas_force.size()) {
+      if (degrees.size() != s.piston.gas_force.size()) {
         fail(p, "gas_theta_deg and gas_force: expected as many angles as forces, got " +
-                    std::to_string(s.piston.gas_theta_deg.size()) + " and " +
-                    std::to_string(s.piston.gas_force.size()));
+                    std::to_string(degrees.size()) + " and " + std::to_string(s.piston.gas_force.size()));
       }
-      for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
-        const double t = s.piston.gas_theta_deg[i];
-        if (!(t >= 0 && t < 360) || (i > 0 && !(t > s.piston.gas_theta_deg[i - 1]))) {
+      for (size_t i = 0; i < degrees.size(); ++i) {
+        const double t = degrees[i];
+        s.piston.gas_theta.push_back(t * M_PI / 180);
+        if (!(t >= 0 && t < 360) || (i > 0 && !(t > degrees[i - 1]))) {
           fail(p, "gas_theta_deg: expected ascending angles in [0, 360), got " + format_number(t) + " at position " +
                       std::to_string(i + 1));
         }

@@ -120,17 +120,15 @@ CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& 
   o.r = s.r;
   o.L = s.L;
   o.elements = s.elements;
-  o.rayleigh_beta = s.beta;
+  o.rayleigh_beta = s.rayleigh_beta;
   o.Omega = s.Omega;
-  o.torque_driven = s.motor.on;
+  o.torque_driven = s.motor.torque_driven;
   o.flywheel_inertia = s.motor.flywheel_inertia;
   o.stall_torque = s.motor.stall_torque;
   o.free_speed = s.motor.free_speed;
   o.slider_mass = s.slider_mass;
-  for (size_t i = 0; i < s.piston.gas_theta_deg.size(); ++i) {
-    o.gas_theta.push_back(s.piston.gas_theta_deg[i] * Pi / 180);
-    o.gas_force.push_back(s.piston.gas_force[i]);
-  }
+  o.gas_theta = s.piston.gas_theta;
+  o.gas_force = s.piston.gas_force;
   o.friction = s.piston.friction;
   o.friction_speed = s.piston.friction_speed;
   o.gravity = s.gravity;

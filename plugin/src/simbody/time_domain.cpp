@@ -13,6 +13,7 @@
 
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
+#include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
 
@@ -24,18 +25,15 @@ double cpu_seconds() {
 }
 
 std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
+  return model::format_significant(v, 6);
 }
 
 // One time-domain run: integrators (one per start, for shooting), the caps
 // on CPU time and steps over all of them, sampling, failure reports.
-class Run {
+class TimeDomainRun {
  public:
   using Status = TimeDomainResult::Status;
-  Run(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r)
+  TimeDomainRun(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r)
       : rep_(rep), o_(o), r_(r), cpu0_(cpu_seconds()), scale_limit_(1e3 * rep.model().mesh().length()) {}
 
   void start(const SimTK::State& s) {
@@ -161,7 +159,7 @@ void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDo
   // Largest Floquet multiplier of the same model (the transient's decay).
   const mechanism::PeriodicModelAtSpeed sys(model, rep.Omega(), mechanism::Kinematics::exact);
   r.floquet_multiplier = hb::floquet(sys.homogeneous(), hb::default_floquet_steps(model, rep.Omega())).max_multiplier;
-  Run run(rep, o, r);
+  TimeDomainRun run(rep, o, r);
   run.start(rep.initial_state());
   hb::PeriodicSolution previous;
   const int last = o.periods > 0 ? o.periods : o.max_periods;
@@ -192,7 +190,7 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
   const mechanism::PeriodicModel& model = rep.model();
   const int N = model.size();
   const double T = rep.period();
-  Run run(rep, o, r);
+  TimeDomainRun run(rep, o, r);
   auto to_x = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
     return model.reduced() ? Eigen::VectorXd(model.basis() * y) : y;
   };

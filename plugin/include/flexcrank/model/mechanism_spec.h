@@ -28,11 +28,11 @@ struct MechanismSpec {
   double E = 0;      ///< Young's modulus [Pa]
   double nu = 0.3;   ///< Poisson's ratio
   double kappa = 0.85;
-  double rho = 0;    ///< density [kg/m^3]
-  double A = 0;      ///< area [m^2]
-  double I = 0;      ///< second moment of area [m^4]
-  double alpha = 0;  ///< Rayleigh mass factor [1/s]
-  double beta = 0;   ///< Rayleigh stiffness factor [s]
+  double rho = 0;             ///< density [kg/m^3]
+  double A = 0;               ///< area [m^2]
+  double I = 0;               ///< second moment of area [m^4]
+  double rayleigh_alpha = 0;  ///< Rayleigh mass factor [1/s]
+  double rayleigh_beta = 0;   ///< Rayleigh stiffness factor [s]
   bool geometric_stiffness = false;
   fe::MassModel mass = fe::MassModel::consistent;
   /// Modal reduction: fixed-interface modes kept (0: none; at most
@@ -50,15 +50,17 @@ struct MechanismSpec {
   // Loads and drive beyond MODEL.md, for the corotational mechanism only
   // (flexcrank corotational; README "Model file").
   struct Motor {
-    bool on = false;              ///< torque-driven crank (else prescribed speed)
+    bool torque_driven = false;   ///< torque-driven crank (else prescribed speed)
     double stall_torque = 0;      ///< T_stall [N m]: T(w) = T_stall (1 - w / w_free)
     double free_speed = 0;        ///< w_free [rad/s]
     double flywheel_inertia = 0;  ///< J [kg m^2]
   } motor;
   struct PistonLoad {
-    std::vector<double> gas_theta_deg, gas_force;  ///< periodic table [deg], [N] (towards the crank > 0)
-    double friction = 0;                           ///< Coulomb mu
-    double friction_speed = 1e-3;                  ///< [m/s] tanh regularisation
+    /// Periodic table: crank angles [rad] in [0, 2 pi), ascending (the model
+    /// file gives degrees), and forces [N] (towards the crank > 0).
+    std::vector<double> gas_theta, gas_force;
+    double friction = 0;           ///< Coulomb mu
+    double friction_speed = 1e-3;  ///< [m/s] tanh regularisation
   } piston;
   bool gravity = false;
   double g = 9.80665;  ///< [m/s^2] along -Y
@@ -67,7 +69,7 @@ struct MechanismSpec {
   /// A motor drive, a piston load or gravity: what MODEL.md's mechanism
   /// (and so hb and simulate) does not have.
   bool has_corotational_loads() const {
-    return motor.on || !piston.gas_force.empty() || piston.friction > 0 || gravity;
+    return motor.torque_driven || !piston.gas_force.empty() || piston.friction > 0 || gravity;
   }
 };
 
@@ -101,6 +103,8 @@ void validate(const MechanismSpec& spec, const std::string& where);
 
 /// Number formatting used in every message: shortest round-trip form.
 std::string format_number(double value);
+/// `digits` significant digits, as an ostream prints them (charts, tables).
+std::string format_significant(double value, int digits);
 
 /// Number of coordinates of the spec's equations, without building them,
 /// for cost estimates: without modal reduction exactly PeriodicModel::size(),

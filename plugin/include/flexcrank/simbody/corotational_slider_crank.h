@@ -56,7 +56,7 @@ struct CorotationalSliderCrankOptions {
 };
 
 /// The options a model file's spec gives: rod, drive (prescribed speed or
-/// its motor), slider mass, piston load (angles in degrees -> rad),
+/// its motor), slider mass, piston load (its table in radians),
 /// gravity. Its rayleigh_alpha, mass model and end condition have no
 /// counterpart here (the caller decides what to do about them).
 CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& spec);
