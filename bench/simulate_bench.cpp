@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     const hb::HarmonicBalance hbs(m, mechanism::Kinematics::exact, 12);
     const hb::HbResult ref = hbs.solve(s.Omega);
     const double hb_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-    const Eigen::MatrixXd b = ref.solution.harmonic_amplitudes();
+    const hb::PeriodicSolution& b = ref.solution;
     for (const char* integ : simbody::kIntegrators) {
       for (double acc : {1e-6, 1e-8}) {
         simbody::TimeDomainOptions o;
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
         const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, s.Omega, o);
         double err = NAN;
         if (r.status == simbody::TimeDomainResult::Status::ok) {
-          err = (r.steady.harmonic_amplitudes() - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+          err = hb::harmonic_error(r.steady, b);
         }
         std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s%s\n", fe::to_string(mass), integ, acc, r.cpu_s,
                     r.stats.realizations, err, simbody::to_string(r.status),
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, s.Omega, o);
       double err = NAN;
       if (r.status == simbody::TimeDomainResult::Status::ok) {
-        err = (r.steady.harmonic_amplitudes() - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+        err = hb::harmonic_error(r.steady, b);
       }
       std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s (%d periods)\n", fe::to_string(mass), "cpodes shooting",
                   o.accuracy, r.cpu_s, r.stats.realizations, err, simbody::to_string(r.status), r.periods);
@@ -68,8 +68,7 @@ int main(int argc, char** argv) {
   s.modes = 1;
   s.quasi_static_above = 3e4;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
-  const Eigen::MatrixXd b =
-      hb::HarmonicBalance(m, mechanism::Kinematics::exact, 12).solve(s.Omega).solution.harmonic_amplitudes();
+  const hb::PeriodicSolution b = hb::HarmonicBalance(m, mechanism::Kinematics::exact, 12).solve(s.Omega).solution;
   std::printf("quasi-static (1 mode + %d shapes): explicit Euler limit %.3g s\n", m.quasi_static(),
               m.explicit_euler_step_limit(0, s.Omega, mechanism::Kinematics::exact));
   for (const char* integ : simbody::kIntegrators) {
@@ -80,7 +79,7 @@ int main(int argc, char** argv) {
     const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, s.Omega, o);
     double err = NAN;
     if (r.status == simbody::TimeDomainResult::Status::ok) {
-      err = (r.steady.harmonic_amplitudes() - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+      err = hb::harmonic_error(r.steady, b);
     }
     std::printf("%-12s %-22s %9.0e %10.3f %12ld %12.3g  %s\n", "quasi-static", integ, o.accuracy, r.cpu_s,
                 r.stats.realizations, err, simbody::to_string(r.status));

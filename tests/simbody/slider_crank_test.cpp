@@ -62,8 +62,7 @@ double harmonic_error(const mechanism::PeriodicModel& m, double Omega, const cha
   EXPECT_EQ(ref.status, hb::HbStatus::ok);
   const System sys(m, Omega);
   const Simulation run = simulate(sys, m, 3, H, 1e-10);
-  const Eigen::MatrixXd a = run.steady.harmonic_amplitudes(), b = ref.solution.harmonic_amplitudes();
-  const double err = (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+  const double err = hb::harmonic_error(run.steady, ref.solution);
   std::printf("%s, %s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n", what,
               fe::to_string(m.options().bc), m.kinematics().lambda(), err, run.steps);
   return err;
@@ -82,9 +81,8 @@ TEST_P(SteadyState, MatchesHarmonicBalanceOfTheLumpedModel) {
     const Simulation run = simulate(sys, m, 3, H, 1e-10);
     // Per-harmonic amplitudes within 1e-6 of the largest (issue 3), from an
     // integrator accuracy of 1e-10 relative.
-    const Eigen::MatrixXd a = run.steady.harmonic_amplitudes(), b = ref.solution.harmonic_amplitudes();
-    const double scale = b.cwiseAbs().maxCoeff();
-    const double err = (a - b).cwiseAbs().maxCoeff() / scale;
+    const double scale = ref.solution.harmonic_amplitudes().cwiseAbs().maxCoeff();
+    const double err = hb::harmonic_error(run.steady, ref.solution);
     RecordProperty("relative_error_lambda_" + std::to_string(lambda), std::to_string(err));
     std::printf("%s, lambda %.2f: max per-harmonic amplitude difference %.3g of the largest, %d CPodes steps\n",
                 fe::to_string(GetParam()), lambda, err, run.steps);

@@ -71,8 +71,7 @@ INSTANTIATE_TEST_SUITE_P(All, Representations,
 
 // Max per-harmonic amplitude difference relative to the largest.
 double harmonic_difference(const hb::PeriodicSolution& a, const hb::PeriodicSolution& b) {
-  const Eigen::MatrixXd x = a.harmonic_amplitudes(), y = b.harmonic_amplitudes();
-  return (x - y).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff();
+  return hb::harmonic_error(a, b);
 }
 
 TimeDomainOptions accurate() {
