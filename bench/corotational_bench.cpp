@@ -1,4 +1,4 @@
-// Cost per simulated period (issue 6): the slider-crank on the corotational
+// Cost per simulated period: the slider-crank on the corotational
 // beam against the prescribed-frame node-body representation, equal element
 // count and CPodes accuracy, default model at 100 rad/s (prescribed crank,
 // no load: the case both can run). Periods 2 and 3 from the rigid start are

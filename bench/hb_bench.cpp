@@ -1,4 +1,4 @@
-// Harmonic balance and Floquet cost (issue 2's speed goals, docs/benchmarks.md).
+// Harmonic balance and Floquet cost (the speed goals in docs/benchmarks.md).
 //   bench_hb --benchmark_filter=. [--benchmark_min_time=0.5]
 #include <cmath>
 #include <string>

@@ -1,4 +1,4 @@
-// Simbody steady state per integrator (issue 3's speed goal): default model,
+// Simbody steady state per integrator (the speed goal in docs/benchmarks.md): default model,
 // Omega = 100 rad/s, lambda = 0.2, both representations. Prints CPU seconds,
 // realizations and the amplitude error against harmonic balance (exact), and
 // the HB cost at the same accuracy.

@@ -1,4 +1,4 @@
-// A flexible pendulum from the same corotational beam (issue 6): a steel
+// A flexible pendulum from the same corotational beam: a steel
 // strip pinned to Ground, a 0.5 kg bob welded to its tip, gravity, released
 // 70 degrees from hanging. Prints the bob's path and the largest bending
 // moment; writes an animated SVG of the swing.
@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
   Force::Gravity(forces, matter, -YAxis, 9.81);
-  const flexcrank::fe::BeamSection strip(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);  // MODEL.md's rod
+  const flexcrank::fe::BeamSection strip(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4,
+                                         1.35492e-10);  // the seed's rod (docs/model.md)
   const int n = 8;
   const flexcrank::simbody::CorotationalBeam beam(matter, forces, strip, 0.5, n, matter.Ground(), Vec3(0),
                                                   flexcrank::simbody::BeamAttachment::pin, -Pi / 2, 1e-4);

@@ -2,7 +2,7 @@
 <!-- The slider-crank of Fung & Chen, "Steady-state response of the flexible
      connecting rod of a slider-crank mechanism with time-dependent boundary
      condition", J. Sound Vib. 199 (1997): the seed's numerical example.
-     Parameters and their sources: ../shared/MODEL.md, "Default parameters".
+     Parameters and their sources: docs/model.md, "Default parameters".
      Standard URDF carries the topology; <flexible>, <drive> and <loop_joint>
      are flexcrank's extensions (README "Model file"). -->
 <robot name="fung_chen_1997">
@@ -19,7 +19,7 @@
   </joint>
 
   <!-- Flexible connecting rod AB: 2 in x 1/8 in steel strip, bending about
-       its weak axis. I = b h^3 / 12 is inferred (MODEL.md). Damping
+       its weak axis. I = b h^3 / 12 is inferred (docs/model.md). Damping
        "0.002 times the sum of mass and stiffness". -->
   <link name="rod">
     <flexible length="0.254" elements="4"

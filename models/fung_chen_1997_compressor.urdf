@@ -1,15 +1,15 @@
 <?xml version="1.0"?>
-<!-- The seed's mechanism as a small compressor, for `flexcrank corotational`
-     (issue 6): a motor with a linear torque-speed law and a flywheel drives
+<!-- The seed's mechanism as a small compressor, for `flexcrank corotational`:
+     a motor with a linear torque-speed law and a flywheel drives
      the crank; the piston (0.5 kg) compresses gas on its outward stroke
      (the force peaks at the outer dead centre, theta = 0) and rubs on its
-     guide (Coulomb, mu = 0.05). MODEL.md's mechanism has none of these, so
+     guide (Coulomb, mu = 0.05). The prescribed-frame mechanism has none of these, so
      hb and simulate refuse this file. Everything else is the seed's:
 
      The slider-crank of Fung & Chen, "Steady-state response of the flexible
      connecting rod of a slider-crank mechanism with time-dependent boundary
      condition", J. Sound Vib. 199 (1997): the seed's numerical example.
-     Parameters and their sources: ../shared/MODEL.md, "Default parameters".
+     Parameters and their sources: docs/model.md, "Default parameters".
      Standard URDF carries the topology; <flexible>, <drive> and <loop_joint>
      are flexcrank's extensions (README "Model file"). -->
 <robot name="fung_chen_1997_compressor">
@@ -30,7 +30,7 @@
   </joint>
 
   <!-- Flexible connecting rod AB: 2 in x 1/8 in steel strip, bending about
-       its weak axis. I = b h^3 / 12 is inferred (MODEL.md). Damping
+       its weak axis. I = b h^3 / 12 is inferred (docs/model.md). Damping
        "0.002 times the sum of mass and stiffness". -->
   <link name="rod">
     <flexible length="0.254" elements="4"

@@ -1,12 +1,12 @@
 <?xml version="1.0"?>
 <!-- LIGHTLY DAMPED VARIANT (alpha = 0, beta = 1e-7 s) of the seed's mechanism,
      for the charts of the seed's Figures 4-6: with the seed's stated damping
-     no resonance peak survives (MODEL.md). Otherwise identical to
+     no resonance peak survives (docs/model.md). Otherwise identical to
      fung_chen_1997.urdf.
      The slider-crank of Fung & Chen, "Steady-state response of the flexible
      connecting rod of a slider-crank mechanism with time-dependent boundary
      condition", J. Sound Vib. 199 (1997): the seed's numerical example.
-     Parameters and their sources: ../shared/MODEL.md, "Default parameters".
+     Parameters and their sources: docs/model.md, "Default parameters".
      Standard URDF carries the topology; <flexible>, <drive> and <loop_joint>
      are flexcrank's extensions (README "Model file"). -->
 <robot name="fung_chen_1997_light">
@@ -23,7 +23,7 @@
   </joint>
 
   <!-- Flexible connecting rod AB: 2 in x 1/8 in steel strip, bending about
-       its weak axis. I = b h^3 / 12 is inferred (MODEL.md). Light
+       its weak axis. I = b h^3 / 12 is inferred (docs/model.md). Light
        stiffness-proportional damping. -->
   <link name="rod">
     <flexible length="0.254" elements="4"

@@ -1,4 +1,4 @@
-# One target per folder (../shared/STYLE.md): element math never includes
+# One target per folder (docs/architecture.md): element math never includes
 # Simbody or urdfdom.
 function(flexcrank_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})

@@ -176,7 +176,7 @@ std::string model_with(const std::string& from, const std::string& to) {
 }
 
 TEST(Cli, BadInputsGetOneLineAndStatus2) {
-  // One table of bad inputs through the executable (issue 5): each gets its
+  // One table of bad inputs through the executable: each gets its
   // exact one-line message on stderr, exit status 2, nothing on stdout and
   // no output file. Model-file cases are files written here; the loader's
   // own table (tests/model) covers more of them.
@@ -360,7 +360,7 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
   // No sweep output directory was created by any refused sweep.
   for (const char* d : {"s1", "s2", "s3", "s4", "s5"}) EXPECT_FALSE(exists(F + d)) << d;
   EXPECT_EQ(slurp(out_file), "keep");
-  // A crank speed inside MODEL.md's range whose period overflows: the
+  // A crank speed inside the valid range (docs/model.md) whose period overflows: the
   // harmonic balance is fine (static limit), Floquet is a numerical failure.
   const Outcome tiny = run("hb " + M + " --omega 1e-308");
   EXPECT_EQ(tiny.status, 3);
@@ -510,7 +510,7 @@ TEST(Cli, WorkPrecisionChartsEveryMethod) {
 }
 
 TEST(Cli, LinearizationErrorShrinksLikeLambda) {
-  // MODEL.md: the linear model's difference from exact shrinks like lambda.
+  // docs/model.md: the linear model's difference from exact shrinks like lambda.
   // error / lambda over the first (smallest) decade constant to 1%; large at
   // lambda 0.5 (measured 0.60, 0.933 lambda as lambda -> 0).
   const std::string dir = temp_dir() + "/lin";
@@ -692,7 +692,7 @@ TEST(Cli, StabilityMapShardsMergeToTheUnshardedResultExactly) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(slurp(whole + "/stability.svg"), slurp(parts + "/stability.svg"));
   EXPECT_EQ(lines(a), 1 + 8 * 2 * 5);  // header + variants x lambdas x speeds
-  // Physics (MODEL.md): without geometric stiffness the exact model loses
+  // Physics (docs/model.md): without geometric stiffness the exact model loses
   // stability at high speed (centrifugal softening); with it the thin rod
   // buckles dynamically above ~10^3 rad/s; at 500 rad/s all is stable.
   auto stable = [&](const std::string& variant, const std::string& lambda, const std::string& omega) {

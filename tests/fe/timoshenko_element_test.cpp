@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// The seed's strip (MODEL.md defaults).
+// The seed's strip (docs/model.md defaults).
 BeamSection seed_section() {
   return BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);
 }

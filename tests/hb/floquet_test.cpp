@@ -102,7 +102,7 @@ TEST(Floquet, MonodromyWhoseRealSchurFailsStillGetsMultipliers) {
 TEST(Floquet, DynamicBucklingIsFlaggedUnstable) {
   // Light damping, geometric stiffness on: above ~10^3 rad/s the rod's
   // inertial compression exceeds its Euler load over part of each turn
-  // (MODEL.md). At 100 rad/s it is stable.
+  // (docs/model.md). At 100 rad/s it is stable.
   model::MechanismSpec s = light();
   s.geometric_stiffness = true;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);

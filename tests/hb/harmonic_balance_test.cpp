@@ -88,7 +88,7 @@ TEST(HarmonicBalance, ConvergesGeometricallyInHarmonics) {
 }
 
 TEST(HarmonicBalance, LinearMinusExactHalvesWithLambda) {
-  // MODEL.md: the linearisation error is O(lambda) relative.
+  // docs/model.md: the linearisation error is O(lambda) relative.
   model::MechanismSpec s = seed();
   std::vector<double> d;
   for (double lambda : {0.04, 0.02, 0.01}) {

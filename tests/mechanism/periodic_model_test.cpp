@@ -1,5 +1,5 @@
 // The reduced periodic system against an independent computation from
-// MODEL.md's kinetic energy: absolute positions of the rod's material points
+// the kinetic energy of docs/model.md: absolute positions of the rod's material points
 // (or the lumped node masses) and of the slider, differentiated numerically
 // in time, give the generalised inertia forces; adding the elastic and
 // Rayleigh forces and reducing with the slider condition must reproduce
@@ -172,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{fe::MassModel::lumped, fe::BoundaryCondition::pinned, 0.2, 1000, 0.0}));
 
 TEST(GeometricStiffness, AxialForceMatchesRigidInverseDynamics) {
-  // K_G = int N(s,t) N_v'^T N_v' ds with N from MODEL.md. Independent N: the
+  // K_G = int N(s,t) N_v'^T N_v' ds with N from docs/model.md. Independent N: the
   // rigid rod's accelerations (numerical, from absolute positions), the
   // slider's force on the rod from the slider's X equation and the rod's
   // moment balance about A, and N(s) = R_B . e_i - int_s^L rhoA a . e_i.

@@ -1,4 +1,4 @@
-// The corotational Timoshenko beam of node bodies (issue 6, first part):
+// The corotational Timoshenko beam of node bodies:
 // rigid motions carry no strain, energy is rotation invariant, and a beam
 // spinning about its end keeps its shape while stretching by the
 // centrifugal load.
@@ -18,7 +18,7 @@ namespace {
 
 using namespace SimTK;
 
-// The seed's strip (MODEL.md): steel, 2 in x 1/8 in.
+// The seed's strip (docs/model.md): steel, 2 in x 1/8 in.
 fe::BeamSection strip() {
   return fe::BeamSection(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4, 1.35492e-10);
 }
@@ -195,7 +195,7 @@ double corotational_bending_frequency(int n, double P) {
 }
 
 // The same from the prescribed-frame model's matrices: K + P G (consistent
-// geometric stiffness, MODEL.md) with the lumped mass, dofs v and psi.
+// geometric stiffness, docs/model.md) with the lumped mass, dofs v and psi.
 double consistent_bending_frequency(int n, double P) {
   const fe::RodMesh mesh(strip(), 0.254, n);
   const fe::RodMatrices rod = mesh.assemble(fe::MassModel::lumped, 0);
@@ -217,7 +217,7 @@ double consistent_bending_frequency(int n, double P) {
 }
 
 TEST(CorotationalBeam, ReproducesTheAxialForceStiffeningAsElementsAreRefined) {
-  // Issue 6: geometric stiffness is not an option of the corotational beam
+  // geometric stiffness is not an option of the corotational beam
   // but a consequence of its rotating chords. Pinned-pinned under tension
   // P = pi^2 EI / L^2 (the Euler load): the first bending frequency rises
   // by sqrt(1 + P L^2 / (pi^2 EI)) = sqrt(2) (Euler-Bernoulli; the ratio

@@ -1,4 +1,4 @@
-// The slider-crank rebuilt on the corotational beam (issue 6): against the
+// The slider-crank rebuilt on the corotational beam: against the
 // prescribed-frame node-body model with geometric stiffness, the energy
 // balance of the torque-driven crank with a piston load, and the flywheel's
 // speed fluctuation against the rigid mechanism's.
@@ -135,7 +135,7 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
   // - u differs by the chords' foreshortening sum (dv)^2 / 2l, which the
   //   linear model has not: second order, but larger than the axial
   //   stretch itself here; the rest of the u difference is a small part.
-  // - the physical crank torques (issue 3's generalized force of theta,
+  // - the physical crank torques (the generalized force of theta,
   //   and the prescribed motion's torque here) agree to 2.5e-4 of the
   //   largest, 3e-6 with E x 10.
   // The element count does not change this (not a discretisation effect).
@@ -146,7 +146,7 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
     EXPECT_LT(c.psi, 1.0 * c.v_over_L) << n;
     EXPECT_GT(c.u, 1.0) << n;  // the foreshortening dominates the axial difference
     EXPECT_LT(c.u_vs_shortening, 0.1) << n;
-    EXPECT_LT(c.torque, 1.0 * c.v_over_L) << n;  // the physical crank torque of both (issue 3's)
+    EXPECT_LT(c.torque, 1.0 * c.v_over_L) << n;  // the physical crank torque of both
     if (n == 4) a = c;
   }
   const Comparison b = compare_with_prescribed_frame(4, 10);

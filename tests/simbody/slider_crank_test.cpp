@@ -79,7 +79,7 @@ TEST_P(SteadyState, MatchesHarmonicBalanceOfTheLumpedModel) {
     ASSERT_EQ(ref.status, hb::HbStatus::ok);
     const NodeBodySliderCrank sys(m, s.Omega);
     const Simulation run = simulate(sys, m, 3, H, 1e-10);
-    // Per-harmonic amplitudes within 1e-6 of the largest (issue 3), from an
+    // Per-harmonic amplitudes within 1e-6 of the largest, from an
     // integrator accuracy of 1e-10 relative.
     const double scale = ref.solution.harmonic_amplitudes().cwiseAbs().maxCoeff();
     const double err = hb::harmonic_error(run.steady, ref.solution);
@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(BothEnds, SteadyState,
                          ::testing::Values(fe::BoundaryCondition::pinned, fe::BoundaryCondition::slider));
 
 TEST_P(SteadyState, ConsistentMatchesHarmonicBalanceOfTheConsistentModel) {
-  // Issue 3: per-harmonic amplitudes within 1e-6 of the largest; integrator
+  // per-harmonic amplitudes within 1e-6 of the largest; integrator
   // accuracy 1e-10.
   for (double lambda : {0.2, 0.5}) {
     const mechanism::PeriodicModel m = model::make_periodic_model(seed(fe::MassModel::consistent, GetParam(), lambda));
@@ -117,7 +117,7 @@ TEST_P(SteadyState, ConsistentRepresentationWithLumpedMassIsTheNodeBodyModel) {
 }
 
 TEST_P(SteadyState, ModalMatchesHarmonicBalanceOfTheReducedModel) {
-  // Issue 4: the reduced model (1 fixed-interface mode + load statics +
+  // the reduced model (1 fixed-interface mode + load statics +
   // the slider-end mode, 16 elements) in Simbody's carriers against hb of
   // the same reduced model. Simbody against hb of the full models is
   // 5e-10 .. 1e-8 at accuracy 1e-10, so 1e-7 here; the reduction itself

@@ -1,4 +1,4 @@
-// Stability where methods fail (issue 4): explicit integrators on the stiff
+// Stability where methods fail: explicit integrators on the stiff
 // default damping (fixed steps blow up at the limit predicted from the
 // largest eigenvalue; error control collapses the step to it), and time
 // integration in a parametrically unstable range (grows by the Floquet
@@ -54,7 +54,7 @@ TEST(StiffDamping, FixedStepExplicitEulerBlowsUpAtThePredictedLimit) {
   // Default damping beta = 0.002 s: the stiffest mode's eigenvalue is about
   // -beta omega_max^2. Explicit Euler is stable for h <= -2 Re(l) / |l|^2;
   // the observed limit (bisection over 3000-step runs, 0.5% resolution) must
-  // be within 10% of that prediction (issue 4). Pinned end: no constraint
+  // be within 10% of that prediction. Pinned end: no constraint
   // projection in the way; consistent mass (the carriers).
   const model::MechanismSpec s = seed(fe::MassModel::consistent, fe::BoundaryCondition::pinned, 0.2);
   const mechanism::PeriodicModel m = model::make_periodic_model(s);

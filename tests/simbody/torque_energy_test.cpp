@@ -84,7 +84,7 @@ TimeDomainOptions accurate() {
 }
 
 TEST_P(Representations, SliderMassAndGeometricStiffnessMatchHarmonicBalance) {
-  // Issue 3: per-harmonic amplitudes within 1e-6 of the largest (integrator
+  // per-harmonic amplitudes within 1e-6 of the largest (integrator
   // accuracy 1e-10), now with a slider body (M4 = 1 kg, three times the
   // rod's mass) and with the geometric stiffness on (at 400 rad/s, where it
   // changes the answer by percent). Each variant must differ from the seed's
@@ -340,7 +340,7 @@ TEST_P(Representations, WithoutDampingEnergyChangesByTheInputWork) {
   gross *= h / 3;
   simbody_work *= h / 3;
   if (node_body) {
-    // Issue 3's check in Simbody's own terms: the powers of the prescribed
+    // The crank torque checked in Simbody's own terms: the powers of the prescribed
     // motions and of the time-dependent constraint, as Simbody reports them.
     std::printf("  node-body: Simbody's motion + constraint work %.8g J\n", simbody_work);
     EXPECT_NEAR(E1 - E0, simbody_work, 1e-6 * gross);
@@ -355,8 +355,8 @@ void shooting_reaches_the_steady_state_of_a_lightly_damped_rod(Case c) {
   // alpha = 0, beta = 1e-5 s: the first bending mode decays by only ~15% per
   // period (largest Floquet multiplier ~0.85: ~110 periods to 1e-8 period
   // after period) while the stiff axial modes stay heavily damped. Shooting
-  // with Simbody's monodromy: the harmonic-balance answer to 1e-6 (issue
-  // 3), in 2 N + 3 periods at most, with Simbody's multiplier = hb's Floquet
+  // with Simbody's monodromy: the harmonic-balance answer to 1e-6,
+  // in 2 N + 3 periods at most, with Simbody's multiplier = hb's Floquet
   // one to 1e-4 (its difference quotients carry the integrator's error).
   // (The shipped light model, beta = 1e-7, leaves the axial modes ringing:
   // ~1e5 CPodes steps per period, so shooting costs ~1 min there; the CLI

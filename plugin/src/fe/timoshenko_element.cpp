@@ -66,7 +66,7 @@ TimoshenkoElement::TimoshenkoElement(const BeamSection& section, double length)
   c.skew = 0.5 * (c.skew - c.skew.transpose()).eval();
 
   // Lumped: point masses rhoA l / 2 and rotary inertias rhoI l / 2 at the
-  // nodes; every inertial integral is then the point-mass sum (MODEL.md).
+  // nodes; every inertial integral is then the point-mass sum (docs/model.md).
   const double m = 0.5 * rhoA * l_, J = 0.5 * rhoI * l_;
   ElementInertia& p = lumped_;
   p.mass.setZero();

@@ -348,7 +348,7 @@ KinematicScalars PeriodicModel::scalars(double theta, Kinematics k) const {
   s[kPhi2] = m.phi2;
   s[kAi] = m.a_i;
   s[kAj] = m.a_j;
-  // Slider's force on the rod (MODEL.md): R_Bx = -M4 x_B'', R_Bj from the
+  // Slider's force on the rod (docs/model.md): R_Bx = -M4 x_B'', R_Bj from the
   // moments about A, R_Bi = R_Bx / cos(phi) - R_Bj tan(phi). R_Bj tan(phi)
   // is of second order and cos(phi) = 1 + O(lambda^2).
   const double L = mesh_.length(), rhoA = mesh_.section().rhoA(), rhoI = mesh_.section().rhoI();

@@ -14,7 +14,7 @@ namespace flexcrank::simbody::internal {
 using namespace SimTK;
 
 // Prescribes the rod frame's angle relative to the crank, -phi(t) - theta(t),
-// so that its absolute angle is -phi(t) (MODEL.md's e_i = (cos phi, -sin phi)).
+// so that its absolute angle is -phi(t) (the rod frame's e_i = (cos phi, -sin phi)).
 class RodFrameMotion : public Motion::Custom::Implementation {
  public:
   RodFrameMotion(const mechanism::SliderCrankKinematics& k, double Omega) : k_(k), Omega_(Omega) {}
@@ -97,7 +97,7 @@ struct EndCoordinate {
   double a_u, a_v;
 };
 
-/// The rod end's constraints (MODEL.md, issue 3), one custom
+/// The rod end's constraints (docs/model.md), one custom
 /// time-dependent Constraint with exact pverr and paerr:
 ///   [slider end] g = v_B cos(phi) - u_B sin(phi) = 0
 ///   [slider body] D - u_B cos(phi) - v_B sin(phi) = 0  (D = x_s - x_B(t))

@@ -103,7 +103,7 @@ void NodeBodySliderCrank::build(SliderEndConstraint constraint) {
   MobilizedBody frame = add_crank_and_rod_frame();
   add_slider_body();
 
-  // Node bodies with the lumped masses (MODEL.md "lumped").
+  // Node bodies with the lumped masses (docs/model.md, mass models: lumped).
   std::vector<internal::EndCoordinate> end;
   for (int i = 0; i <= n; ++i) {
     const bool tip = i == 0 || i == n;

@@ -13,9 +13,9 @@
 
 namespace flexcrank::fe {
 
-/// How the rod's inertia is discretised (MODEL.md "Mass").
+/// How the rod's inertia is discretised (docs/model.md "Deformation, energies, elements": mass models).
 enum class MassModel { consistent, lumped };
-/// End condition at B (MODEL.md "Boundary conditions"). At A always
+/// End condition at B (docs/model.md "Boundary conditions"). At A always
 /// u_1 = v_1 = 0 with psi_1 free.
 enum class BoundaryCondition {
   slider,  ///< B on the slider axis: v_{n+1} = u_{n+1} tan(phi(t)), psi free
@@ -74,7 +74,7 @@ class RodMesh {
 };
 
 /// The independent dofs of a boundary condition and their names
-/// (psi_1, u_2, v_2, psi_2, ..., node index from A, 1-based as in MODEL.md).
+/// (psi_1, u_2, v_2, psi_2, ..., node index from A, 1-based as in docs/model.md).
 struct DofMap {
   BoundaryCondition bc;
   std::vector<int> full_index;     ///< full-space index of each independent dof

@@ -35,7 +35,7 @@ struct ElementInertia {
 /// Timoshenko element of length l. The bending/shear interpolation is the
 /// exact static solution of the Timoshenko equations (Friedman & Kosmatka,
 /// Comput. Struct. 47 (1993) 473; Fung & Chen 1997, Appendix A, with the two
-/// misprints noted in MODEL.md corrected), with Phi = 12 EI / (kappa G A l^2).
+/// misprints noted in docs/model.md corrected), with Phi = 12 EI / (kappa G A l^2).
 class TimoshenkoElement {
  public:
   /// @param length element length [m], finite and > 0.
@@ -54,7 +54,7 @@ class TimoshenkoElement {
   const Mat6& stiffness() const { return K_; }
   /// Consistent inertia integrals (exact Gauss quadrature).
   const ElementInertia& consistent_inertia() const { return consistent_; }
-  /// Lumped inertia: rhoA l / 2 and rhoI l / 2 at each node (MODEL.md).
+  /// Lumped inertia: rhoA l / 2 and rhoI l / 2 at each node (docs/model.md).
   const ElementInertia& lumped_inertia() const { return lumped_; }
 
   /// int (w0 + w1 x + w2 x^2) Nv'^T Nv' dx, the geometric stiffness of an

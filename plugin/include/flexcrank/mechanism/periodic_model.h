@@ -2,7 +2,7 @@
 /// @file
 /// The reduced periodic system of the flexible slider-crank,
 /// M(t) x'' + C(t) x' + K(t) x = F(t), in the independent dofs x
-/// (MODEL.md; derivation in docs/model.md).
+/// (docs/model.md, with its derivation).
 ///
 /// Every coefficient is a sum of constant matrices times scalar functions of
 /// the crank angle, each scalar a monomial in the kinematic quantities
@@ -27,11 +27,11 @@
 
 namespace flexcrank::mechanism {
 
-/// How the rigid motion enters the deformation equations (MODEL.md).
+/// How the rigid motion enters the deformation equations (docs/model.md).
 enum class Kinematics { exact, linear };
 const char* to_string(Kinematics k);
 
-/// Options of the reduced model; defaults as in MODEL.md's table.
+/// Options of the reduced model; defaults as in the defaults table of docs/model.md.
 struct PeriodicModelOptions {
   fe::MassModel mass = fe::MassModel::consistent;
   fe::BoundaryCondition bc = fe::BoundaryCondition::slider;
@@ -138,7 +138,7 @@ class PeriodicModel {
                 Eigen::VectorXd& F) const;
 
   /// The rigid rod's axial force N(s) = n[0] + n[1] s + n[2] s^2 [N] (tension
-  /// > 0; MODEL.md "Geometric stiffness") at time t for crank speed Omega, so
+  /// > 0; docs/model.md "Geometric stiffness") at time t for crank speed Omega, so
   /// that K_G(t) = sum_k n[k] rod().G[k] over the full nodal dofs. The same
   /// polynomial the stiffness terms are built from.
   std::array<double, 3> axial_force(double t, double Omega, Kinematics k) const;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Exact rigid kinematics of the slider-crank (MODEL.md "Mechanism").
+/// Exact rigid kinematics of the slider-crank (docs/model.md "Mechanism and coordinates").
 
 namespace flexcrank::mechanism {
 
@@ -22,7 +22,7 @@ struct RigidMotion {
 };
 
 /// Slider-crank with crank r and rod L, crank angle theta = Omega t from the
-/// +X axis, slider on the +X axis (MODEL.md).
+/// +X axis, slider on the +X axis (docs/model.md).
 class SliderCrankKinematics {
  public:
   /// @param r crank length [m], @param L rod length [m]: finite, > 0, with
@@ -39,7 +39,7 @@ class SliderCrankKinematics {
   /// First-order part lambda d/dlambda at lambda = 0 (fixed theta and L) of
   /// every quantity of exact() except theta and x_B, which are returned
   /// exactly. Every such quantity vanishes at lambda = 0, so this is the
-  /// whole first-order approximation (MODEL.md "linear").
+  /// whole first-order approximation (docs/model.md "How the rigid motion enters").
   RigidMotion first_order(double theta) const;
 
  private:

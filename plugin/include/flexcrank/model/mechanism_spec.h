@@ -19,7 +19,7 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Every parameter of the seed's mechanism, SI units (MODEL.md).
+/// Every parameter of the seed's mechanism, SI units (docs/model.md).
 struct MechanismSpec {
   std::string source;  ///< where it came from (file path), for messages
   // Rod (<flexible> in the rod link).
@@ -47,7 +47,7 @@ struct MechanismSpec {
   double slider_mass = 0;  ///< M4 [kg]
   fe::BoundaryCondition bc = fe::BoundaryCondition::slider;
 
-  // Loads and drive beyond MODEL.md, for the corotational mechanism only
+  // Loads and drive beyond docs/model.md, for the corotational mechanism only
   // (flexcrank corotational; README "Model file").
   struct Motor {
     bool torque_driven = false;   ///< torque-driven crank (else prescribed speed)
@@ -66,14 +66,14 @@ struct MechanismSpec {
   double g = 9.80665;  ///< [m/s^2] along -Y
 
   double lambda() const { return r / L; }
-  /// A motor drive, a piston load or gravity: what MODEL.md's mechanism
+  /// A motor drive, a piston load or gravity: what the prescribed-frame mechanism
   /// (and so hb and simulate) does not have.
   bool has_corotational_loads() const {
     return motor.torque_driven || !piston.gas_force.empty() || piston.friction > 0 || gravity;
   }
 };
 
-/// A parameter with a valid range in MODEL.md.
+/// A parameter with a valid range in docs/model.md.
 enum class Param {
   L,
   r,

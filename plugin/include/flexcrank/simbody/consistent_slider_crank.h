@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The slider-crank with the flexible rod's exact consistent mass matrix
-/// inside Simbody, in mass-orthonormal coordinates (issue 3):
+/// inside Simbody, in mass-orthonormal coordinates:
 ///
 /// Over the free nodal dofs q (all but u_1, v_1; also but u_B, v_B when
 /// pinned) the rod's mass matrix is factored once, M = R R^T (Cholesky).

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A planar Timoshenko beam of node bodies for any Simbody system, in a
-/// corotational formulation (issue 6, first part).
+/// corotational formulation.
 ///
 /// Every node is a Simbody body with the lumped mass rhoA l / 2 per adjacent
 /// element and rotary inertia rhoI l / 2, so Simbody computes every inertia

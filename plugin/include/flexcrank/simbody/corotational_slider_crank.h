@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The slider-crank rebuilt on the corotational beam (issue 6): no
+/// The slider-crank rebuilt on the corotational beam: no
 /// prescribed rod frame, forces flow both ways.
 ///
 /// - Crank: a Pin on Ground at O carrying the flywheel inertia J about Z;

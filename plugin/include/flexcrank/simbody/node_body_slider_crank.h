@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The slider-crank with the flexible rod as a Simbody MultibodySystem, in the
-/// lumped node-body representation (issue 3): every FE node is a Simbody body
+/// lumped node-body representation: every FE node is a Simbody body
 /// with the lumped mass rhoA l/2 and rotary inertia rhoI l/2 on a Planar
 /// mobilizer (rotation psi, then u, v) in the rod's rigid reference frame, so
 /// Simbody computes every moving-frame inertia term itself; only the elastic,
@@ -12,7 +12,7 @@
 ///   node n+1: -Pin-> (pinned end) or -Planar-> plus the slider-end constraint
 ///   Ground -Slider(X)-> slider body (only when M4 > 0), coupled to node n+1
 ///
-/// The slider end is a custom time-dependent Constraint (MODEL.md):
+/// The slider end is a custom time-dependent Constraint (docs/model.md):
 ///   perr = v_B cos(phi(t)) - u_B sin(phi(t)) = 0
 /// with exact pverr, paerr (explicit time derivatives included), or, for the
 /// cross-check, Simbody's built-in PointInPlane (B's origin on Ground's y = 0).

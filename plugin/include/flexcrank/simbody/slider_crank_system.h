@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// What both Simbody representations of the flexible slider-crank share
-/// (issue 3): the MultibodySystem with the prescribed crank and rod frame,
+/// What both Simbody representations of the flexible slider-crank share:
+/// the MultibodySystem with the prescribed crank and rod frame,
 /// the slider body when the slider has mass, access to the rod's nodal
 /// deformation, setting a state from the independent dofs, the slider's
 /// displacement D_B and the physical crank torque.
@@ -87,7 +87,7 @@ class SliderCrankSystem {
   /// deformation, realized through Velocity (topology must be realized).
   SimTK::State rest_state(double t = 0) const;
 
-  /// Nodal deformation over all 3 (n + 1) dofs (u, v, psi per node; MODEL.md
+  /// Nodal deformation over all 3 (n + 1) dofs (u, v, psi per node; docs/model.md
   /// order), its rates, and, when qdd is given (state realized through
   /// Acceleration), its second derivatives.
   virtual void nodal_state(const SimTK::State& s, Eigen::VectorXd& q, Eigen::VectorXd& qd,
