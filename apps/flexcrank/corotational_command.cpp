@@ -14,6 +14,7 @@
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
+#include "parallel.h"
 #include "svg_chart.h"
 
 namespace flexcrank::cli {
@@ -244,9 +245,12 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
 
 void run_corotational(const CommonOptions& common, const CorotationalOptions& options) {
   const model::MechanismSpec spec = corotational_spec(common, options);
-  const simbody::CorotationalRunOptions ro = run_options(options, spec);
+  simbody::CorotationalRunOptions ro = run_options(options, spec);
   const simbody::CorotationalSliderCrank m(model::make_section(spec), simbody::corotational_options(spec));
+  Progress progress(ro.until_settled ? ro.max_periods : ro.periods, "revolutions");
+  ro.on_revolution = [&progress](int done, int most) { progress.set(done, most); };
   const simbody::CorotationalRun run = simbody::run_corotational(m, ro);
+  progress.finish();
   require_ok(run, ro);
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run, spec.elements));

@@ -14,6 +14,7 @@
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
+#include "parallel.h"
 #include "svg_chart.h"
 #include "target_error_options.h"
 
@@ -303,9 +304,12 @@ void write_simulate_text(const SimulateRequest& q, const simbody::TimeDomainResu
 }
 
 void run_simulate(const CommonOptions& common, const SimulateOptions& options) {
-  const SimulateRequest q = parse_simulate(common, options);
+  SimulateRequest q = parse_simulate(common, options);
   const mechanism::PeriodicModel m = model::make_periodic_model(q.spec);
+  Progress progress(1, "periods");
+  q.time_domain.on_period = [&progress](int done, int most) { progress.set(done, most); };
   const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, q.spec.Omega, q.time_domain);
+  progress.finish();
   if (r.status != simbody::TimeDomainResult::Status::ok) throw NumericalFailure("simulate: " + r.message);
   const hb::PeriodicSolution derived = hb::derived_outputs(m, r.steady);
   require_finite(r, derived);

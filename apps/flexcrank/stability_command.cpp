@@ -64,7 +64,7 @@ std::vector<chart::MapPanel> map_panels(const std::vector<MapRow>& rows) {
     p.xlabel = "crank speed Omega [rad/s]";
     p.ylabel = "lambda";
     p.x = omegas;
-    for (double l : lambdas) p.rows.push_back(model::format_number(l));
+    for (double l : lambdas) p.rows.push_back(model::format_significant(l, 12));  // 0.2, not 0.19999999999999998
     p.unstable.assign(lambdas.size(), std::vector<bool>(omegas.size(), false));
     for (const Cell& c : cells) {
       if (c.variant != v) continue;

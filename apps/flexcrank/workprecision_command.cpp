@@ -11,6 +11,7 @@
 // - the element count: psi_1 (the rotation at A, a dof of every mesh) from
 //   hb exact on n = 16, 32, 64, Richardson-extrapolated with the order the
 //   three meshes show.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -23,6 +24,7 @@
 #include "flexcrank/simbody/time_domain.h"
 #include "options.h"
 #include "output_files.h"
+#include "parallel.h"
 #include "svg_chart.h"
 
 namespace flexcrank::cli {
@@ -261,15 +263,25 @@ void compute_study(Study& st) {
   double cpu = 0;
   st.ref_consistent = hb_solve(*st.consistent, Kinematics::exact, 32, st.Omega, cpu);
   st.ref_lumped = hb_solve(*st.lumped, Kinematics::exact, 32, st.Omega, cpu);
+  Progress progress(8, "method groups");
   hb_rows(st);
+  progress.step();
   cpodes_rows(st, *st.consistent, "cpodes consistent", "", st.ref_consistent);
+  progress.step();
   cpodes_rows(st, *st.lumped, "cpodes node-body", "", st.ref_lumped);
+  progress.step();
   shooting_rows(st);
+  progress.step();
   st.h_limit = st.consistent->explicit_euler_step_limit(0, st.Omega, Kinematics::exact);
   explicit_rows(st, *st.consistent, "explicit", "");
+  progress.step();
   modal_rows(st);
+  progress.step();
   quasi_static_rows(st);
+  progress.step();
   mesh_rows(st);
+  progress.step();
+  progress.finish();
 }
 
 std::string workprecision_csv(const std::vector<Row>& rows) {
@@ -282,29 +294,41 @@ std::string workprecision_csv(const std::vector<Row>& rows) {
   return csv.str();
 }
 
-// Two panels: frequency domain and mesh; Simbody time domain.
+// Every method on one set of axes (the comparison the chart is for), then
+// the same curves in two detail panels: frequency domain and mesh; Simbody
+// time domain. A method has one colour and marker in every panel.
 std::string workprecision_chart(const Study& st) {
-  chart::Panel fd, td;
+  chart::Panel all, fd, td;
+  all.title = "every method";
   fd.title = "harmonic balance (H) and elements (n)";
   td.title = "Simbody time domain (integrator accuracy)";
-  for (chart::Panel* p : {&fd, &td}) {
+  for (chart::Panel* p : {&all, &fd, &td}) {
     p->xlabel = "CPU seconds";
     p->ylabel = "error";
   }
+  std::vector<std::string> methods;
+  auto add = [](chart::Panel& p, const std::string& method, int style, double x, double y) {
+    chart::Series* s = nullptr;
+    for (chart::Series& t : p.series) {
+      if (t.label == method) s = &t;
+    }
+    if (!s) {
+      p.series.push_back({method, {}, {}, style});
+      s = &p.series.back();
+    }
+    s->x.push_back(x);
+    s->y.push_back(y);
+  };
   for (const Row& r : st.rows) {
     const bool capped_row = r.method == "explicit (capped)" || r.method == "explicit modal (capped)";
     if (!(r.error > 0) && !capped_row) continue;
-    chart::Panel& p = (r.method.rfind("hb", 0) == 0 || r.method == "elements (psi_1)") ? fd : td;
-    chart::Series* s = nullptr;
-    for (chart::Series& t : p.series) {
-      if (t.label == r.method) s = &t;
-    }
-    if (!s) {
-      p.series.push_back({r.method, {}, {}});
-      s = &p.series.back();
-    }
-    s->x.push_back(std::max(r.cpu_s, 1e-6));
-    s->y.push_back(r.error > 0 ? std::max(r.error, 1e-16) : 1.0);  // capped runs drawn at error 1
+    auto found = std::find(methods.begin(), methods.end(), r.method);
+    if (found == methods.end()) found = methods.insert(methods.end(), r.method);
+    const int style = static_cast<int>(found - methods.begin());
+    const double x = std::max(r.cpu_s, 1e-6);
+    const double y = r.error > 0 ? std::max(r.error, 1e-16) : 1.0;  // capped runs drawn at error 1
+    add(all, r.method, style, x, y);
+    add((r.method.rfind("hb", 0) == 0 || r.method == "elements (psi_1)") ? fd : td, r.method, style, x, y);
   }
   std::ostringstream title, foot;
   title << "Work-precision: steady state at " << sci(st.Omega) << " rad/s, lambda " << sci(st.spec.lambda()) << ", "
@@ -312,7 +336,7 @@ std::string workprecision_chart(const Study& st) {
   foot << "reference hb exact H = 32; n: psi_1 vs Richardson(16,32,64), order " << std::setprecision(3) << st.order
        << "; explicit: " << st.cap << " s cap, drawn at 1 (stable step ~" << sci(st.h_limit) << " s; modal ~"
        << sci(st.h_modal) << " s; quasi-static above " << sci(st.qs_cut) << " rad/s ~" << sci(st.h_qs) << " s)";
-  return chart::svg_chart(title.str(), {fd, td}, 2, foot.str());
+  return chart::svg_chart(title.str(), {all, fd, td}, 2, foot.str());
 }
 
 // The table, then the cheapest run that meets each target: overall, and in

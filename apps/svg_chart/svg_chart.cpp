@@ -8,7 +8,68 @@
 namespace flexcrank::chart {
 namespace {
 
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+// Sixteen colours (Tableau 10, then six darker ones) and five markers:
+// series k gets colour k % 16 and marker (k + k / 16) % 5, so that the first
+// 16 series of a panel differ in colour and the first 80 in colour or marker.
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f",
+                         "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173", "#000000"};
+constexpr int kColorCount = 16, kMarkerCount = 5;
+const char* color_of(size_t k) {
+  return kColors[k % kColorCount];
+}
+int marker_of(size_t k) {
+  return static_cast<int>((k + k / kColorCount) % kMarkerCount);
+}
+
+// Average advance of a sans-serif character, as a fraction of the font size
+// (generous: digits and capitals are wider than the lower-case average).
+constexpr double kCharWidth = 0.62;
+
+// A marker centred at (x, y): circle, square, triangle, diamond, cross.
+std::string marker(int kind, double x, double y, const char* color) {
+  std::ostringstream m;
+  m.precision(6);
+  const double r = 3;
+  switch (kind) {
+    case 0:
+      m << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"" << r << "\" fill=\"" << color << "\"/>";
+      break;
+    case 1:
+      m << "<rect x=\"" << x - r << "\" y=\"" << y - r << "\" width=\"" << 2 * r << "\" height=\"" << 2 * r
+        << "\" fill=\"" << color << "\"/>";
+      break;
+    case 2:
+      m << "<path d=\"M" << x << " " << y - r - 0.5 << " L" << x + r << " " << y + r << " L" << x - r << " " << y + r
+        << " Z\" fill=\"" << color << "\"/>";
+      break;
+    case 3:
+      m << "<path d=\"M" << x << " " << y - r - 1 << " L" << x + r + 1 << " " << y << " L" << x << " " << y + r + 1
+        << " L" << x - r - 1 << " " << y << " Z\" fill=\"" << color << "\"/>";
+      break;
+    default:
+      m << "<path d=\"M" << x - r << " " << y - r << " L" << x + r << " " << y + r << " M" << x - r << " " << y + r
+        << " L" << x + r << " " << y - r << "\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>";
+  }
+  return m.str();
+}
+
+// Splits text into lines of at most `width` pixels at font size `font`,
+// at spaces.
+std::vector<std::string> wrap(const std::string& text, double width, double font) {
+  const size_t per_line = std::max<size_t>(10, static_cast<size_t>(width / (kCharWidth * font)));
+  std::vector<std::string> lines;
+  std::string line, word;
+  std::istringstream in(text);
+  while (in >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > per_line) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
 
 std::string esc(const std::string& s) {
   std::string o;
@@ -74,21 +135,31 @@ std::vector<double> ticks(const Axis& a) {
     const double span = a.hi - a.lo, raw = span / 5;
     const double mag = std::pow(10.0, std::floor(std::log10(raw)));
     const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
-    for (double v = std::ceil(a.lo / step) * step; v <= a.hi + 1e-12 * span; v += step) t.push_back(v);
+    for (double v = std::ceil(a.lo / step) * step; v <= a.hi + 1e-12 * span; v += step) {
+      t.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);  // no "-0" or 1e-17 from the accumulated steps
+    }
   }
   return t;
 }
 
-// A page of panels on a grid: its size, each panel's frame, and the SVG
-// opening (background, title) and closing (footnote) shared by both charts.
+// A page of panels on a grid: its size, each panel's frame (and legend
+// column beside it), and the SVG opening (background, title) and closing
+// (footnote) shared by both charts. Title and footnote wrap to the width.
 struct Page {
-  static constexpr int pw = 420, ml = 70, mr = 15, mt = 30, mb = 45;
-  int ph, cols, W, H;
-  Page(size_t panels, int columns, int panel_height) : ph(panel_height) {
+  static constexpr int plot_w = 420, ml = 70, mr = 25, mt = 30, mb = 45;
+  static constexpr double title_font = 15, foot_font = 10, line = 1.35;
+  int ph, lw, pw, cols, rows, W, H, top;
+  std::vector<std::string> title_lines, foot_lines;
+  Page(size_t panels, int columns, int panel_height, int legend_width, const std::string& title,
+       const std::string& footnote)
+      : ph(panel_height), lw(legend_width), pw(plot_w + legend_width) {
     cols = std::max(1, std::min(columns, static_cast<int>(panels)));
-    const int rows = (static_cast<int>(panels) + cols - 1) / cols;
+    rows = (static_cast<int>(panels) + cols - 1) / cols;
     W = cols * pw;
-    H = rows * ph + 60;
+    title_lines = wrap(title, W - 20, title_font);
+    foot_lines = wrap(footnote, W - 20, foot_font);
+    top = static_cast<int>(10 + title_lines.size() * title_font * line);
+    H = static_cast<int>(top + rows * ph + 10 + foot_lines.size() * foot_font * line + 6);
   }
   struct Frame {
     int ox, oy;
@@ -96,31 +167,120 @@ struct Page {
   };
   Frame frame(size_t p) const {
     const int ox = static_cast<int>(p % static_cast<size_t>(cols)) * pw;
-    const int oy = 30 + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
-    return {ox, oy, double(ox + ml), double(ox + pw - mr), double(oy + ph - mb), double(oy + mt)};
+    const int oy = top + static_cast<int>(p / static_cast<size_t>(cols)) * ph;
+    return {ox, oy, double(ox + ml), double(ox + plot_w - mr), double(oy + ph - mb), double(oy + mt)};
   }
-  void open(std::ostringstream& s, const std::string& title) const {
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-      << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << esc(title) << "</text>\n";
+  void open(std::ostringstream& s) const {
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
+      << " " << H << "\" font-family=\"sans-serif\" font-size=\"11\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    for (size_t i = 0; i < title_lines.size(); ++i) {
+      s << "<text x=\"" << W / 2 << "\" y=\"" << 6 + (i + 1) * title_font * line - 4
+        << "\" text-anchor=\"middle\" font-size=\"" << title_font << "\">" << esc(title_lines[i]) << "</text>\n";
+    }
   }
-  void close(std::ostringstream& s, const std::string& footnote) const {
-    s << "<text x=\"10\" y=\"" << H - 10 << "\" font-size=\"10\">" << esc(footnote) << "</text>\n</svg>\n";
+  void close(std::ostringstream& s) const {
+    const double y = top + rows * ph + 10;
+    for (size_t i = 0; i < foot_lines.size(); ++i) {
+      s << "<text x=\"10\" y=\"" << y + (i + 1) * foot_font * line << "\" font-size=\"" << foot_font << "\">"
+        << esc(foot_lines[i]) << "</text>\n";
+    }
+    s << "</svg>\n";
   }
 };
+
+// Width of the legend column beside every panel: the longest label (0: no
+// labels, no column).
+int legend_width(const std::vector<Panel>& panels) {
+  size_t longest = 0;
+  for (const Panel& p : panels) {
+    for (const Series& se : p.series) longest = std::max(longest, se.label.size());
+    if (!p.shaded.empty()) longest = std::max(longest, p.shaded_label.size());
+  }
+  return longest == 0 ? 0 : static_cast<int>(std::ceil(longest * kCharWidth * 11 + 42));
+}
+
+// Axes, grid, tick labels and the three panel texts.
+void draw_axes(std::ostringstream& s, const Panel& P, const Page::Frame& f, const Axis& ax, const Axis& ay) {
+  const auto [ox, oy, x0, x1, y0, y1] = f;
+  (void)oy;
+  s << "<rect x=\"" << x0 << "\" y=\"" << y1 << "\" width=\"" << x1 - x0 << "\" height=\"" << y0 - y1
+    << "\" fill=\"none\" stroke=\"black\"/>\n";
+  for (double t : ticks(ax)) {
+    const double X = ax.map(t, x0, x1);
+    s << "<line x1=\"" << X << "\" y1=\"" << y0 << "\" x2=\"" << X << "\" y2=\"" << y1
+      << "\" stroke=\"#e0e0e0\"/><text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(t)
+      << "</text>\n";
+  }
+  for (double t : ticks(ay)) {
+    const double Y = ay.map(t, y0, y1);
+    s << "<line x1=\"" << x0 << "\" y1=\"" << Y << "\" x2=\"" << x1 << "\" y2=\"" << Y
+      << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">" << num(t)
+      << "</text>\n";
+  }
+  s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
+    << esc(P.title) << "</text>\n"
+    << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">" << esc(P.xlabel)
+    << "</text>\n"
+    << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << esc(P.ylabel) << "</text>\n";
+}
+
+// A series as a polyline (gaps where a value is invalid) with its markers
+// (at most ~40 of them, evenly spread over the points).
+void draw_series(std::ostringstream& s, const Series& se, size_t place, const Page::Frame& f, const Axis& ax,
+                 const Axis& ay) {
+  const size_t k = se.style >= 0 ? static_cast<size_t>(se.style) : place;
+  const char* color = color_of(k);
+  std::string path, marks;
+  bool pen = false;
+  const size_t n = std::min(se.x.size(), se.y.size()), every = std::max<size_t>(1, n / 40);
+  for (size_t i = 0; i < n; ++i) {
+    if (!ax.valid(se.x[i]) || !ay.valid(se.y[i])) {
+      pen = false;
+      continue;
+    }
+    const double X = ax.map(se.x[i], f.x0, f.x1), Y = ay.map(se.y[i], f.y0, f.y1);
+    path += (pen ? " L" : " M") + num(X) + " " + num(Y);
+    if (i % every == 0) marks += marker(marker_of(k), X, Y, color);
+    pen = true;
+  }
+  s << "<path class=\"data\" d=\"" << path << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n"
+    << marks << "\n";
+}
+
+// The legend in the column beside the plot: it never covers data.
+void draw_legend(std::ostringstream& s, const Panel& P, const Page::Frame& f, int width) {
+  const size_t entries = P.series.size() + (P.shaded.empty() ? 0 : 1);
+  if (width == 0 || entries == 0) return;
+  const double lx = f.x1 + 10, ly = f.y1, h = 14.0 * entries + 8;
+  s << "<rect class=\"legend\" x=\"" << lx << "\" y=\"" << ly << "\" width=\"" << width - 20 << "\" height=\"" << h
+    << "\" fill=\"white\" stroke=\"#999\"/>\n";
+  for (size_t place = 0; place < P.series.size(); ++place) {
+    const double y = ly + 15 + 14.0 * place;
+    const size_t k = P.series[place].style >= 0 ? static_cast<size_t>(P.series[place].style) : place;
+    s << "<line x1=\"" << lx + 6 << "\" y1=\"" << y - 4 << "\" x2=\"" << lx + 26 << "\" y2=\"" << y - 4
+      << "\" stroke=\"" << color_of(k) << "\" stroke-width=\"2\"/>" << marker(marker_of(k), lx + 16, y - 4, color_of(k))
+      << "<text x=\"" << lx + 30 << "\" y=\"" << y << "\">" << esc(P.series[place].label) << "</text>\n";
+  }
+  if (!P.shaded.empty()) {
+    const double y = ly + 15 + 14.0 * P.series.size();
+    s << "<rect x=\"" << lx + 6 << "\" y=\"" << y - 9 << "\" width=\"20\" height=\"8\" fill=\"#bbbbbb\"/>"
+      << "<text x=\"" << lx + 30 << "\" y=\"" << y << "\">" << esc(P.shaded_label) << "</text>\n";
+  }
+}
 
 }  // namespace
 
 std::string svg_chart(const std::string& title, const std::vector<Panel>& panels, int columns,
                       const std::string& footnote) {
-  const Page page(panels.size(), columns, 300);
+  const int lw = legend_width(panels);
+  const Page page(panels.size(), columns, 300, lw, title, footnote);
   std::ostringstream s;
-  page.open(s, title);
+  page.open(s);
   for (size_t p = 0; p < panels.size(); ++p) {
     const Panel& P = panels[p];
-    const auto [ox, oy, x0, x1, y0, y1] = page.frame(p);
-    (void)oy;
+    const Page::Frame f = page.frame(p);
     std::vector<double> xs, ys;
     for (const Series& se : P.series) {
       xs.insert(xs.end(), se.x.begin(), se.x.end());
@@ -130,65 +290,24 @@ std::string svg_chart(const std::string& title, const std::vector<Panel>& panels
     // Shaded ranges first (behind the curves).
     for (const auto& r : P.shaded) {
       if (!ax.valid(r.first) || !ax.valid(r.second)) continue;
-      const double a = std::clamp(ax.map(r.first, x0, x1), x0, x1);
-      const double b = std::clamp(ax.map(r.second, x0, x1), x0, x1);
-      s << "<rect x=\"" << std::min(a, b) << "\" y=\"" << y1 << "\" width=\"" << std::max(1.0, std::abs(b - a))
-        << "\" height=\"" << y0 - y1 << "\" fill=\"#bbbbbb\" fill-opacity=\"0.5\"/>\n";
+      const double a = std::clamp(ax.map(r.first, f.x0, f.x1), f.x0, f.x1);
+      const double b = std::clamp(ax.map(r.second, f.x0, f.x1), f.x0, f.x1);
+      s << "<rect x=\"" << std::min(a, b) << "\" y=\"" << f.y1 << "\" width=\"" << std::max(1.0, std::abs(b - a))
+        << "\" height=\"" << f.y0 - f.y1 << "\" fill=\"#bbbbbb\" fill-opacity=\"0.5\"/>\n";
     }
-    s << "<rect x=\"" << x0 << "\" y=\"" << y1 << "\" width=\"" << x1 - x0 << "\" height=\"" << y0 - y1
-      << "\" fill=\"none\" stroke=\"black\"/>\n";
-    for (double t : ticks(ax)) {
-      const double X = ax.map(t, x0, x1);
-      s << "<line x1=\"" << X << "\" y1=\"" << y0 << "\" x2=\"" << X << "\" y2=\"" << y1
-        << "\" stroke=\"#e0e0e0\"/><text x=\"" << X << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(t)
-        << "</text>\n";
-    }
-    for (double t : ticks(ay)) {
-      const double Y = ay.map(t, y0, y1);
-      s << "<line x1=\"" << x0 << "\" y1=\"" << Y << "\" x2=\"" << x1 << "\" y2=\"" << Y
-        << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">" << num(t)
-        << "</text>\n";
-    }
-    s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
-      << esc(P.title) << "</text>\n"
-      << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">" << esc(P.xlabel)
-      << "</text>\n"
-      << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-      << esc(P.ylabel) << "</text>\n";
-    for (size_t k = 0; k < P.series.size(); ++k) {
-      const Series& se = P.series[k];
-      const char* color = kColors[k % 6];
-      std::string path;
-      bool pen = false;
-      for (size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
-        if (!ax.valid(se.x[i]) || !ay.valid(se.y[i])) {
-          pen = false;
-          continue;
-        }
-        path += (pen ? " L" : " M") + num(ax.map(se.x[i], x0, x1)) + " " + num(ay.map(se.y[i], y0, y1));
-        pen = true;
-      }
-      s << "<path d=\"" << path << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
-      const double ly = y1 + 14 + 14 * static_cast<double>(k);
-      s << "<line x1=\"" << x1 - 110 << "\" y1=\"" << ly - 4 << "\" x2=\"" << x1 - 90 << "\" y2=\"" << ly - 4
-        << "\" stroke=\"" << color << "\" stroke-width=\"2\"/><text x=\"" << x1 - 86 << "\" y=\"" << ly << "\">"
-        << esc(se.label) << "</text>\n";
-    }
-    if (!P.shaded.empty()) {
-      const double ly = y1 + 14 + 14 * static_cast<double>(P.series.size());
-      s << "<rect x=\"" << x1 - 110 << "\" y=\"" << ly - 9 << "\" width=\"20\" height=\"8\" fill=\"#bbbbbb\"/>"
-        << "<text x=\"" << x1 - 86 << "\" y=\"" << ly << "\">" << esc(P.shaded_label) << "</text>\n";
-    }
+    draw_axes(s, P, f, ax, ay);
+    for (size_t k = 0; k < P.series.size(); ++k) draw_series(s, P.series[k], k, f, ax, ay);
+    draw_legend(s, P, f, lw);
   }
-  page.close(s, footnote);
+  page.close(s);
   return s.str();
 }
 
 std::string svg_map(const std::string& title, const std::vector<MapPanel>& panels, int columns,
                     const std::string& footnote) {
-  const Page page(panels.size(), columns, 200);
+  const Page page(panels.size(), columns, 200, 0, title, footnote);
   std::ostringstream s;
-  page.open(s, title);
+  page.open(s);
   for (size_t p = 0; p < panels.size(); ++p) {
     const MapPanel& P = panels[p];
     const auto [ox, oy, x0, x1, y0, y1] = page.frame(p);
@@ -222,7 +341,7 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
       << esc(P.xlabel) << "</text>\n<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2
       << ") rotate(-90)\" text-anchor=\"middle\">" << esc(P.ylabel) << "</text>\n";
   }
-  page.close(s, footnote);
+  page.close(s);
   return s.str();
 }
 
@@ -244,9 +363,11 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
   x1 += pad;
   y0 -= pad;
   y1 += pad;
-  const double W = 900, scale = W / (x1 - x0), H = (y1 - y0) * scale + 70;
+  const double W = 900, scale = W / (x1 - x0);
+  const std::vector<std::string> title_lines = wrap(title, W - 20, 15), foot_lines = wrap(footnote, W - 20, 12);
+  const double top = 12 + 20.0 * title_lines.size(), H = (y1 - y0) * scale + top + 16 + 16.0 * foot_lines.size();
   auto px = [&](double x) { return (x - x0) * scale; };
-  auto py = [&](double y) { return 40 + (y1 - y) * scale; };  // y up
+  auto py = [&](double y) { return top + (y1 - y) * scale; };  // y up
   std::ostringstream o;
   o.precision(6);
   auto values = [&](auto point) {
@@ -266,9 +387,11 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
     return p.str();
   };
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
-    << " " << H << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"10\" y=\"22\" font-size=\"15\">" << title << "</text>\n"
-    << "<line x1=\"0\" x2=\"" << W << "\" y1=\"" << py(0) << "\" y2=\"" << py(0)
+    << " " << H << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (size_t i = 0; i < title_lines.size(); ++i) {
+    o << "<text x=\"10\" y=\"" << 22 + 20.0 * i << "\" font-size=\"15\">" << esc(title_lines[i]) << "</text>\n";
+  }
+  o << "<line x1=\"0\" x2=\"" << W << "\" y1=\"" << py(0) << "\" y2=\"" << py(0)
     << "\" stroke=\"#bbb\" stroke-dasharray=\"6,4\"/>\n"
     << "<circle cx=\"" << px(0) << "\" cy=\"" << py(0) << "\" r=\"5\" fill=\"black\"/>\n";
   const MechanismFrame& f0 = frames.front();
@@ -303,7 +426,11 @@ std::string svg_mechanism_animation(const std::string& title, const std::vector<
       << anim("cy", values([&](const MechanismFrame& f) { return std::to_string(py(f.nodes[i].second)); }))
       << "</circle>\n";
   }
-  o << "<text x=\"10\" y=\"" << H - 10 << "\" font-size=\"12\" fill=\"#555\">" << footnote << "</text>\n</svg>\n";
+  for (size_t i = 0; i < foot_lines.size(); ++i) {
+    o << "<text x=\"10\" y=\"" << H - 8 - 16.0 * (foot_lines.size() - 1 - i) << "\" font-size=\"12\" fill=\"#555\">"
+      << esc(foot_lines[i]) << "</text>\n";
+  }
+  o << "</svg>\n";
   return o.str();
 }
 

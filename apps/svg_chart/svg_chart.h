@@ -11,6 +11,9 @@ namespace flexcrank::chart {
 struct Series {
   std::string label;
   std::vector<double> x, y;  ///< points with y <= 0 are gaps on a log axis
+  /// Colour and marker: style k (< 0: the series' place in its panel). Give
+  /// the same style to the same quantity in several panels.
+  int style = -1;
 };
 
 struct Panel {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_support.h"
 #include "flexcrank/hb/harmonic_balance.h"
 #include "flexcrank/model/model_loader.h"
 #include "support/resonance.h"
@@ -23,30 +24,10 @@ namespace {
 const std::string kModel = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf";
 const std::string kLight = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf";
 
-struct Outcome {
-  int status;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string temp_dir() {
-  char tmpl[] = "/tmp/flexcrank_cli_XXXXXX";
-  return mkdtemp(tmpl);
-}
-
-Outcome run(const std::string& args) {
-  static const std::string dir = temp_dir();
-  const std::string out = dir + "/stdout", err = dir + "/stderr";
-  const std::string cmd = std::string(FLEXCRANK_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-}
+using flexcrank::testing::Outcome;
+using flexcrank::testing::run;
+using flexcrank::testing::slurp;
+using flexcrank::testing::temp_dir;
 
 int lines(const std::string& s) {
   int n = 0;

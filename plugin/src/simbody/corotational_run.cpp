@@ -88,6 +88,7 @@ CorotationalRun run_corotational(const CorotationalSliderCrank& m, const Corotat
       current.clear();
       run.revolutions = k;
       run.mean_speed = mean;
+      if (o.on_revolution) o.on_revolution(run.revolutions, o.until_settled ? o.max_periods : o.periods);
       const bool settled = run.revolutions >= 2 && std::abs(mean - run.previous_mean_speed) <= o.tolerance * mean;
       if (o.until_settled ? settled : run.revolutions >= o.periods) break;
       if (o.until_settled && run.revolutions >= o.max_periods) {

@@ -166,6 +166,7 @@ void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDo
   for (int k = 0; k < last; ++k) {
     if (!run.sample_period(k * rep.period())) return;
     r.periods = k + 1;
+    if (o.on_period) o.on_period(r.periods, last);
     if (k > 0) {
       const double big = std::max(r.steady.coefficients.cwiseAbs().maxCoeff(), 1e-300);
       r.difference = (r.steady.coefficients - previous.coefficients).cwiseAbs().maxCoeff() / big;
@@ -204,6 +205,7 @@ void by_shooting(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeD
     zT << model.to_coordinates(rep.independent_dofs(run.state())),
         model.to_coordinates(rep.independent_rates(run.state()));
     ++r.periods;
+    if (o.on_period) o.on_period(r.periods, 2 * N + 2 + o.max_newton);
     return true;
   };
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(2 * N);

@@ -13,6 +13,7 @@
 /// of a torque-driven crank. Along the way the energy balance
 /// (CorotationalSliderCrank::Work) is checked at every sample.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,10 @@ struct CorotationalRunOptions {
   double accuracy = 1e-8;      ///< CPodes accuracy (integrators.h)
   int samples = 200;           ///< samples per revolution at the initial speed, >= 2
   double max_cpu_s = 600;      ///< CPU-time cap [s] (process CPU time)
+  /// Called after every completed revolution with the revolutions so far
+  /// and the most the run will make (periods, or max_periods when
+  /// until_settled), e.g. for a progress bar. May be empty.
+  std::function<void(int done, int most)> on_revolution;
 };
 
 struct CorotationalRun {

@@ -25,6 +25,7 @@
 /// slider displacement D_B and the physical crank torque
 /// (SliderCrankSystem::crank_torque).
 
+#include <functional>
 #include <string>
 
 #include "flexcrank/hb/periodic_solution.h"
@@ -59,6 +60,10 @@ struct TimeDomainOptions {
   long max_steps = 50000000;  ///< integrator step cap
   int harmonics = 12;         ///< harmonics of the reported steady state
   int samples = 64;           ///< samples per period (> 2 H)
+  /// Called after every integrated period with the periods so far and the
+  /// most the method will integrate (periods: the period count or its cap;
+  /// shooting: 2 N + 2 + max_newton), e.g. for a progress bar. May be empty.
+  std::function<void(int done, int most)> on_period;
 };
 
 struct TimeDomainStats {
