@@ -1,6 +1,7 @@
 #include "svg_chart.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -345,24 +346,29 @@ std::string svg_map(const std::string& title, const std::vector<MapPanel>& panel
   return s.str();
 }
 
-std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames, double seconds,
-                                    const std::string& footnote, bool slider) {
+namespace {
+// The extent of every frame (the pivot O included), padded by 8%.
+std::array<double, 4> scene_bounds(const std::vector<MechanismFrame>& frames) {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  auto grow = [&](double x, double y) {
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
   for (const MechanismFrame& f : frames) {
-    auto grow = [&](double x, double y) {
-      x0 = std::min(x0, x);
-      x1 = std::max(x1, x);
-      y0 = std::min(y0, y);
-      y1 = std::max(y1, y);
-    };
     grow(f.Ax, f.Ay);
     for (const auto& [x, y] : f.nodes) grow(x, y);
   }
-  const double span = std::max(x1 - x0, y1 - y0), pad = 0.08 * span;
-  x0 -= pad;
-  x1 += pad;
-  y0 -= pad;
-  y1 += pad;
+  const double pad = 0.08 * std::max(x1 - x0, y1 - y0);
+  return {x0 - pad, x1 + pad, y0 - pad, y1 + pad};
+}
+}  // namespace
+
+std::string svg_mechanism_animation(const std::string& title, const std::vector<MechanismFrame>& frames, double seconds,
+                                    const std::string& footnote, bool slider) {
+  const std::array<double, 4> bounds = scene_bounds(frames);
+  const double x0 = bounds[0], x1 = bounds[1], y0 = bounds[2], y1 = bounds[3];
   const double W = 900, scale = W / (x1 - x0);
   const std::vector<std::string> title_lines = wrap(title, W - 20, 15), foot_lines = wrap(footnote, W - 20, 12);
   const double top = 12 + 20.0 * title_lines.size(), H = (y1 - y0) * scale + top + 16 + 16.0 * foot_lines.size();

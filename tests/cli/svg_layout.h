@@ -29,7 +29,8 @@ inline std::vector<std::string> layout_problems(const std::string& svg) {
   std::smatch m;
   if (!std::regex_search(svg, m, std::regex("<svg[^>]*>"))) return {"no <svg> element"};
   const std::string root = m[0];
-  const double W = attribute(root, "width", 0), H = attribute(root, "height", 0), base = attribute(root, "font-size", 16);
+  const double W = attribute(root, "width", 0), H = attribute(root, "height", 0),
+               base = attribute(root, "font-size", 16);
   const std::regex text_re("<text([^>]*)>([^<]*)</text>");
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text_re); it != std::sregex_iterator(); ++it) {
     const std::string attrs = (*it)[1], content = (*it)[2];
@@ -39,7 +40,8 @@ inline std::vector<std::string> layout_problems(const std::string& svg) {
     const double w = 0.62 * font * static_cast<double>(plain.size());
     double x = attribute(attrs, "x", 0), y = attribute(attrs, "y", 0);
     std::smatch t;
-    const bool rotated = std::regex_search(attrs, t, std::regex("translate\\(([-0-9.eE+]+),([-0-9.eE+]+)\\) rotate\\(-90\\)"));
+    const bool rotated =
+        std::regex_search(attrs, t, std::regex("translate\\(([-0-9.eE+]+),([-0-9.eE+]+)\\) rotate\\(-90\\)"));
     if (rotated) {
       x = std::stod(t[1]);
       y = std::stod(t[2]);
@@ -71,7 +73,8 @@ inline std::vector<std::string> layout_problems(const std::string& svg) {
       for (const Box& l : legends) {
         // The point, and 16 points along the segment from the last one.
         bool hit = l.contains(x, y);
-        for (int k = 1; line_to && k < 16 && !hit; ++k) hit = l.contains(px + (x - px) * k / 16, py + (y - py) * k / 16);
+        for (int k = 1; line_to && k < 16 && !hit; ++k)
+          hit = l.contains(px + (x - px) * k / 16, py + (y - py) * k / 16);
         if (hit) problems.push_back("a legend box covers a data curve");
       }
       px = x;
