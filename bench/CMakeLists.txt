@@ -13,3 +13,10 @@ add_executable(bench_corotational corotational_bench.cpp)
 target_link_libraries(bench_corotational PRIVATE flexcrank::flexcrank)
 target_compile_definitions(bench_corotational PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 flexcrank_warnings(bench_corotational)
+
+# Accuracy per node of the corotational beam (docs/model.md; writes the chart).
+find_package(Threads REQUIRED)
+add_executable(bench_corotational_convergence corotational_convergence.cpp)
+target_link_libraries(bench_corotational_convergence PRIVATE flexcrank::flexcrank flexcrank_svg_chart Threads::Threads)
+target_compile_definitions(bench_corotational_convergence PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_corotational_convergence)

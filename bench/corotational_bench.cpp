@@ -50,6 +50,7 @@ int main() {
       o.r = s.r;
       o.L = s.L;
       o.elements = n;
+      o.element = fe::CorotationalElementKind::two_node_lumped;  // the node-body model's masses
       o.rayleigh_beta = s.rayleigh_beta;
       o.Omega = s.Omega;
       const simbody::CorotationalSliderCrank corot(model::make_section(s), o);

@@ -30,3 +30,6 @@ rm -rf "$wp"
 ./build/bin/flexible_pendulum docs/figures/flexible_pendulum.svg >/dev/null
 # The compressor on the corotational beam (motor, flywheel, gas force, friction, gravity).
 ./build/bin/flexcrank corotational models/fung_chen_1997_compressor.urdf --chart docs/figures/compressor.svg >/dev/null
+# Accuracy per node of the corotational beam's two elements (25 min on 2 cores; the CSV keeps the numbers,
+# `bench_corotational_convergence docs/figures --chart-only` redraws the chart from it).
+./build/bin/bench_corotational_convergence docs/figures >/dev/null

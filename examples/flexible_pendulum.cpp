@@ -20,10 +20,10 @@ int main(int argc, char** argv) {
   Force::Gravity(forces, matter, -YAxis, 9.81);
   const flexcrank::fe::BeamSection strip(2.0684e11, 0.3, 0.85, 7747.96, 1.6129e-4,
                                          1.35492e-10);  // the seed's rod (docs/model.md)
-  const int n = 8;
+  const int n = 4;                                      // 3-node elements (the default): 9 node bodies
   const flexcrank::simbody::CorotationalBeam beam(matter, forces, strip, 0.5, n, matter.Ground(), Vec3(0),
                                                   flexcrank::simbody::BeamAttachment::pin, -Pi / 2, 1e-4);
-  MobilizedBody::Weld(matter.updMobilizedBody(beam.node(n).getMobilizedBodyIndex()), Transform(),
+  MobilizedBody::Weld(matter.updMobilizedBody(beam.last_node().getMobilizedBodyIndex()), Transform(),
                       Body::Rigid(MassProperties(0.5, Vec3(0), Inertia(1e-5))), Transform());
   system.realizeTopology();
   State s = system.getDefaultState();
@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i <= 150; ++i) {
     ts.stepTo(0.01 * i);
     const State& st = integ.getState();
-    flexcrank::chart::MechanismFrame f;  // pivot at the origin, then nodes 1..n
-    for (int k = 1; k <= n; ++k) {
+    flexcrank::chart::MechanismFrame f;  // pivot at the origin, then the other nodes
+    for (int k = 1; k < beam.nodes(); ++k) {
       const Vec3 p = beam.node(k).getBodyOriginLocation(st);
       f.nodes.emplace_back(p[0], p[1]);
     }
@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   }
   if (argc > 1) {
     std::ofstream(argv[1]) << flexcrank::chart::svg_mechanism_animation(
-        "Flexible pendulum: corotational Timoshenko beam (8 node bodies) with a 0.5 kg bob", frames, 1.5,
-        "flexcrank::simbody::CorotationalBeam in a plain Simbody system; real time, 1.5 s", false);
+        "Flexible pendulum: corotational Timoshenko beam (4 3-node elements, 9 node bodies) with a 0.5 kg bob", frames,
+        1.5, "flexcrank::simbody::CorotationalBeam in a plain Simbody system; real time, 1.5 s", false);
   }
   return 0;
 }

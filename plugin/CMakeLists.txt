@@ -19,6 +19,7 @@ endfunction()
 
 flexcrank_library(fe
   SOURCES src/fe/beam_section.cpp src/fe/timoshenko_element.cpp src/fe/rod_mesh.cpp
+          src/fe/corotational_element.cpp
   PUBLIC Eigen3::Eigen)
 flexcrank_library(mechanism
   SOURCES src/mechanism/slider_crank_kinematics.cpp src/mechanism/periodic_model.cpp

@@ -14,6 +14,7 @@ function(flexcrank_test name)
 endfunction()
 
 flexcrank_test(fe_test SOURCES fe/timoshenko_element_test.cpp fe/modes_test.cpp fe/rod_mesh_test.cpp
+  fe/corotational_element_test.cpp
   LIBS flexcrank::mechanism)
 flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
   mechanism/periodic_model_test.cpp mechanism/mode_kind_test.cpp LIBS flexcrank::mechanism)

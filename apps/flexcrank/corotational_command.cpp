@@ -20,10 +20,10 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaCorotational = "flexcrank.corotational/1";
+const char* kSchemaCorotational = "flexcrank.corotational/2";
 
 struct CorotationalOptions {
-  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu;
+  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu, element;
 };
 
 // Its beam is node bodies, never reduced: reduction options on the command
@@ -43,8 +43,26 @@ model::MechanismSpec corotational_spec(const CommonOptions& common, const Corota
         "option --quasi-static: the corotational beam is not reduced (its node bodies carry every dof), got " +
         common.quasi_static);
   }
+  if (!common.mass.empty()) {
+    throw model::InputError(
+        "option --mass: the corotational beam's masses come with its element (--element "
+        "2-node|3-node), got " +
+        common.mass);
+  }
   if (!options.gravity.empty()) spec.gravity = parse_on_off("--gravity", options.gravity);
   return spec;
+}
+
+fe::CorotationalElementKind element_kind(const CorotationalOptions& options) {
+  fe::CorotationalElementKind kind = fe::CorotationalElementKind::three_node_lobatto;
+  if (!options.element.empty() && !fe::parse_element_kind(options.element, kind)) {
+    throw model::InputError("option --element: expected 2-node or 3-node, got " + options.element);
+  }
+  return kind;
+}
+
+double peak_stress_degrees(const simbody::RevolutionSummary& sum) {
+  return std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
 }
 
 // Prescribed crank: the default damping settles within a period, so 3
@@ -90,19 +108,22 @@ void require_ok(const simbody::CorotationalRun& run, const simbody::Corotational
   }
 }
 
-std::string corotational_csv(const simbody::CorotationalRun& run, int elements) {
+// N, Q, M_a, M_b per sub-element (the rod's nodes from A: 2-node elements
+// have one sub-element each, 3-node elements two).
+std::string corotational_csv(const simbody::CorotationalRun& run) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,"
-         "peak_stress_Pa";
+         "midspan_deflection_m,peak_stress_Pa";
+  const size_t subs = run.last_revolution.front().resultants.size();
   for (const char* q : {"N", "Q", "M_a", "M_b"}) {
-    for (int e = 1; e <= elements; ++e) csv << "," << q << "_" << e;
+    for (size_t e = 1; e <= subs; ++e) csv << "," << q << "_" << e;
   }
   csv << "\n";
   for (const auto& x : run.last_revolution) {
     csv << x.t << "," << x.theta << "," << x.omega << "," << x.crank_torque << "," << x.reaction_A[0] << ","
         << x.reaction_A[1] << "," << x.reaction_B[0] << "," << x.reaction_B[1] << "," << x.normal_force << ","
-        << x.slider_x << "," << x.peak_stress;
+        << x.slider_x << "," << x.midspan_deflection << "," << x.peak_stress;
     for (int q = 0; q < 4; ++q) {
       for (const auto& r : x.resultants) csv << "," << (q == 0 ? r.N : q == 1 ? r.Q : q == 2 ? r.M_a : r.M_b);
     }
@@ -121,11 +142,11 @@ chart::Panel angle_panel(const std::string& title, const std::string& ylabel) {
 }
 
 // N, Q and M along the rod at one instant.
-chart::Panel rod_panel(const simbody::CorotationalSliderCrank::Sample& x, double L, int elements) {
+chart::Panel rod_panel(const simbody::CorotationalSliderCrank::Sample& x, double L) {
   chart::Panel rod = angle_panel("along the rod at the peak stress", "");
   rod.xlabel = "s [m]";
   rod.series = {{"N / 100 [N]", {}, {}}, {"Q [N]", {}, {}}, {"M x 10 [N m]", {}, {}}};
-  const double l = L / elements;
+  const double l = L / static_cast<double>(x.resultants.size());
   for (size_t e = 0; e < x.resultants.size(); ++e) {
     const auto& r = x.resultants[e];
     for (int end = 0; end < 2; ++end) {
@@ -143,8 +164,8 @@ chart::Panel rod_panel(const simbody::CorotationalSliderCrank::Sample& x, double
 
 // Over the last revolution against the crank angle; along the rod at the
 // instant of the peak stress.
-std::string corotational_chart(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
-                               const simbody::RevolutionSummary& sum, double balance_J, double gross_J) {
+std::string corotational_chart(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
+                               const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
   chart::Panel speed = angle_panel("crank speed", "rad/s"), torque = angle_panel("crank torque", "N m"),
                forces = angle_panel("pin reactions and guide force", "N");
   speed.series.push_back({"omega", {}, {}});
@@ -165,17 +186,17 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
     }
     if (x.peak_stress >= at_peak->peak_stress) at_peak = &x;
   }
-  const chart::Panel rod = rod_panel(*at_peak, spec.L, spec.elements);
+  const chart::Panel rod = rod_panel(*at_peak, spec.L);
   std::ostringstream title, foot;
   title.precision(4);
-  title << "Corotational slider-crank (" << spec.elements << " elements, "
-        << (spec.motor.torque_driven ? "motor + flywheel" : "prescribed speed") << "): last of " << run.revolutions
-        << " revolutions";
+  title << "Corotational slider-crank (" << spec.elements << " " << fe::element_name(m.rod().element_kind())
+        << " elements, " << (spec.motor.torque_driven ? "motor + flywheel" : "prescribed speed") << "): last of "
+        << run.revolutions << " revolutions";
   foot.precision(4);
-  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
   foot << "mean speed " << run.mean_speed << " rad/s, fluctuation " << (sum.speed_max - sum.speed_min) / run.mean_speed
-       << "; peak stress " << sum.peak_stress / 1e6 << " MPa at " << theta_deg << " deg (element "
-       << sum.peak_stress_element << "); energy balance " << balance_J << " J of " << gross_J << " J";
+       << "; peak stress " << sum.peak_stress / 1e6 << " MPa at " << peak_stress_degrees(sum) << " deg (sub-element "
+       << sum.peak_stress_element << "); energy balance " << run.energy_balance_residual << " J of " << run.gross_work
+       << " J";
   return chart::svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str());
 }
 
@@ -190,12 +211,23 @@ std::string ignored_parameters(const model::MechanismSpec& spec) {
   return ignored;
 }
 
-void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
-                             const simbody::RevolutionSummary& sum) {
-  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
+// The rod as it runs: the element, where its masses sit, its node bodies.
+// Its stiffening by the axial force is geometric (the chord rotation), so
+// the model's mass_model and geometric_stiffness say what runs here.
+Json rod_json(const model::MechanismSpec& spec, const simbody::CorotationalBeam& rod) {
+  Json j = model_json(spec);
+  j["mass_model"] = fe::mass_representation(rod.element_kind());
+  j["geometric_stiffness"] = true;
+  j["element"] = fe::element_name(rod.element_kind());
+  j["node_bodies"] = rod.nodes();
+  return j;
+}
+
+void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
+                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
   Json j;
   j["schema"] = kSchemaCorotational;
-  j["model"] = model_json(spec);
+  j["model"] = rod_json(spec, m.rod());
   j["drive"] = spec.motor.torque_driven ? "motor" : "prescribed";
   j["revolutions"] = run.revolutions;
   j["cpu_s"] = run.cpu_s;
@@ -210,9 +242,12 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["axial_force_max_N"] = sum.axial_max;
   j["shear_force_max_N"] = sum.shear_max;
   j["bending_moment_max_Nm"] = sum.moment_max;
+  j["midspan_deflection"] = Json{{"min_m", sum.deflection_min},
+                                 {"max_m", sum.deflection_max},
+                                 {"swing_m", sum.deflection_max - sum.deflection_min}};
   j["peak_stress_Pa"] = sum.peak_stress;
   j["peak_stress_element"] = sum.peak_stress_element;
-  j["peak_stress_theta_deg"] = theta_deg;
+  j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
   j["energy_balance_residual_J"] = run.energy_balance_residual;
   j["gross_work_J"] = run.gross_work;
   const std::string ignored = ignored_parameters(spec);
@@ -220,14 +255,16 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   std::cout << j.dump(2) << "\n";
 }
 
-void write_corotational_text(const model::MechanismSpec& spec, const simbody::CorotationalRun& run,
-                             const simbody::RevolutionSummary& sum) {
-  const double theta_deg = std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
+void write_corotational_text(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
+                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
   const double mean = run.mean_speed;
-  std::cout << "Corotational slider-crank, " << spec.elements << " elements, "
-            << (spec.motor.torque_driven ? "motor-driven" : "prescribed speed") << (spec.gravity ? ", gravity" : "")
-            << (spec.piston.gas_force.empty() ? "" : ", gas force") << (spec.piston.friction > 0 ? ", friction" : "")
-            << ": " << run.revolutions << " revolutions, " << run.cpu_s << " s CPU\n";
+  const simbody::CorotationalBeam& rod = m.rod();
+  std::cout << "Corotational slider-crank, " << spec.elements << " " << fe::element_name(rod.element_kind())
+            << " elements (" << fe::mass_representation(rod.element_kind()) << " masses, " << rod.nodes()
+            << " node bodies), " << (spec.motor.torque_driven ? "motor-driven" : "prescribed speed")
+            << (spec.gravity ? ", gravity" : "") << (spec.piston.gas_force.empty() ? "" : ", gas force")
+            << (spec.piston.friction > 0 ? ", friction" : "") << ": " << run.revolutions << " revolutions, "
+            << run.cpu_s << " s CPU\n";
   std::cout << std::setprecision(6) << "  crank speed: mean " << mean << " rad/s, " << sum.speed_min << " .. "
             << sum.speed_max << " (fluctuation " << (sum.speed_max - sum.speed_min) / mean << ")\n"
             << "  crank torque: mean " << sum.torque_mean << " N m, peak " << sum.torque_peak << " N m\n"
@@ -235,8 +272,10 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
             << " N; guide normal force <= " << sum.guide_normal_max << " N\n"
             << "  along the rod: |N| <= " << sum.axial_max << " N, |Q| <= " << sum.shear_max
             << " N, |M| <= " << sum.moment_max << " N m\n"
-            << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, element " << sum.peak_stress_element
-            << ", theta " << theta_deg << " deg)\n"
+            << "  midspan deflection from the chord AB: " << sum.deflection_min << " .. " << sum.deflection_max
+            << " m (swing " << sum.deflection_max - sum.deflection_min << " m)\n"
+            << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, sub-element "
+            << sum.peak_stress_element << ", theta " << peak_stress_degrees(sum) << " deg)\n"
             << "  energy balance over the run: " << run.energy_balance_residual << " J of " << run.gross_work
             << " J gross work\n";
   const std::string ignored = ignored_parameters(spec);
@@ -246,22 +285,22 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
 void run_corotational(const CommonOptions& common, const CorotationalOptions& options) {
   const model::MechanismSpec spec = corotational_spec(common, options);
   simbody::CorotationalRunOptions ro = run_options(options, spec);
-  const simbody::CorotationalSliderCrank m(model::make_section(spec), simbody::corotational_options(spec));
+  simbody::CorotationalSliderCrankOptions mo = simbody::corotational_options(spec);
+  mo.element = element_kind(options);
+  const simbody::CorotationalSliderCrank m(model::make_section(spec), mo);
   Progress progress(ro.until_settled ? ro.max_periods : ro.periods, "revolutions");
   ro.on_revolution = [&progress](int done, int most) { progress.set(done, most); };
   const simbody::CorotationalRun run = simbody::run_corotational(m, ro);
   progress.finish();
   require_ok(run, ro);
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
-  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run, spec.elements));
-  if (!options.chart.empty()) {
-    write_file_atomic(options.chart, corotational_chart(spec, run, sum, run.energy_balance_residual, run.gross_work));
-  }
+  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run));
+  if (!options.chart.empty()) write_file_atomic(options.chart, corotational_chart(spec, m, run, sum));
   if (common.json) {
-    write_corotational_json(spec, run, sum);
+    write_corotational_json(spec, m, run, sum);
     return;
   }
-  write_corotational_text(spec, run, sum);
+  write_corotational_text(spec, m, run, sum);
   if (!options.out.empty()) std::cout << "wrote " << options.out << "\n";
   if (!options.chart.empty()) std::cout << "wrote " << options.chart << "\n";
 }
@@ -281,12 +320,16 @@ void register_corotational(CLI::App& app) {
                 "motor drive: relative change of the revolution's mean speed (default 1e-6)");
   c->add_option("--max-periods", options->max_periods,
                 "motor drive: give up after this many revolutions (default 500)");
+  c->add_option("--element", options->element,
+                "rod element: 3-node (Gauss-Lobatto node masses, 2N+1 node bodies; default) or 2-node (lumped "
+                "masses, N+1)");
   c->add_option("--accuracy", options->accuracy, "CPodes accuracy (default 1e-8)");
   c->add_option("--samples", options->samples, "samples per revolution at the initial speed (default 200)");
   c->add_option("--gravity", options->gravity, "on|off (default: the model file's <gravity>)");
   c->add_option("--max-cpu", options->max_cpu, "CPU-time cap [s] (default 600)");
-  c->add_option("--out", options->out,
-                "CSV of the last revolution: t, theta, speed, torque, reactions, N/Q/M per element");
+  c->add_option(
+      "--out", options->out,
+      "CSV of the last revolution: t, theta, speed, torque, reactions, midspan deflection, N/Q/M per sub-element");
   c->add_option("--chart", options->chart,
                 "SVG: speed, torque, reactions over the last revolution; N, Q, M along the rod");
   c->callback([common, options] { run_corotational(*common, *options); });

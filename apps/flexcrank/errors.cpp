@@ -34,4 +34,13 @@ void warn_if_unstable(const hb::SteadyState& s) {
   }
 }
 
+hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
+                                   const std::string& command) {
+  const hb::HbResult r = hb::HarmonicBalance(m, k, H).solve(Omega);
+  if (r.status != hb::HbStatus::ok) {
+    throw NumericalFailure(command + ": harmonic balance failed at H = " + std::to_string(H));
+  }
+  return r.solution;
+}
+
 }  // namespace flexcrank::cli

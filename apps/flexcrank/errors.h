@@ -22,5 +22,9 @@ class NumericalFailure : public std::runtime_error {
 void require_ok(const hb::SteadyState& s);
 /// One-line warning on stderr for an unstable steady state.
 void warn_if_unstable(const hb::SteadyState& s);
+/// Harmonic balance with H harmonics at Omega; NumericalFailure naming the
+/// subcommand and H when it fails.
+hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
+                                   const std::string& command);
 
 }  // namespace flexcrank::cli

@@ -28,9 +28,9 @@ HbRequest parse_hb(const CommonOptions& common, const HbOptions& options) {
   q.spec = load_with_overrides(common);
   q.steady = steady_options(options, q.spec);
   if (!options.target_error.empty()) {
-    q.target = apply_target_error(options.target_error, hb_choices_given(common, options), q.spec, q.steady.kinematics,
-                                  {q.spec.Omega}, {}, {});
     q.tolerance = parse_target_error(options.target_error);
+    q.target = apply_target_error(q.tolerance, hb_choices_given(common, options), q.spec, q.steady.kinematics,
+                                  {q.spec.Omega}, {}, {});
     q.steady.harmonics = q.target.harmonics;
   }
   check_memory(options, q.spec, q.steady);

@@ -19,18 +19,6 @@ struct LinearizationOptions {
   std::string out, lambda_max, points;
 };
 
-std::string sci(double v) {
-  return model::format_significant(v, 3);
-}
-
-hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega) {
-  const hb::HbResult r = hb::HarmonicBalance(m, k, H).solve(Omega);
-  if (r.status != hb::HbStatus::ok) {
-    throw NumericalFailure("linearization: harmonic balance failed at H = " + std::to_string(H));
-  }
-  return r.solution;
-}
-
 struct Curve {
   std::string csv;
   chart::Series error{"linear vs exact (per-harmonic, all dofs)", {}, {}}, slope{"lambda (slope 1)", {}, {}};
@@ -50,8 +38,8 @@ Curve compute_linearization(const model::MechanismSpec& base, double lmax, int K
     s.r = l * s.L;
     const mechanism::PeriodicModel m = model::make_periodic_model(s);
     const int H = hb::default_harmonics(l);
-    const hb::PeriodicSolution ex = hb_solve(m, mechanism::Kinematics::exact, H, s.Omega);
-    const hb::PeriodicSolution li = hb_solve(m, mechanism::Kinematics::linear, H, s.Omega);
+    const hb::PeriodicSolution ex = solve_or_fail(m, mechanism::Kinematics::exact, H, s.Omega, "linearization");
+    const hb::PeriodicSolution li = solve_or_fail(m, mechanism::Kinematics::linear, H, s.Omega, "linearization");
     const double e = hb::harmonic_error(li, ex);
     const int j = ex.find("psi_1");
     csv << l << "," << e << "," << li.amplitude()(j) / ex.amplitude()(j) << "," << e / l << "\n";

@@ -56,4 +56,8 @@ void ensure_output_dir(const std::string& option, const std::string& dir) {
   ::unlink(probe.c_str());
 }
 
+std::string sci(double v) {
+  return model::format_significant(v, 3);
+}
+
 }  // namespace flexcrank::cli

@@ -100,9 +100,8 @@ void apply_simulate_target(const CommonOptions& common, const SimulateOptions& o
                                    {"--periods", options.periods}}) {
     if (!text.empty()) given.push_back(name);
   }
-  q.target =
-      apply_target_error(options.target_error, given, q.spec, mechanism::Kinematics::exact, {q.spec.Omega}, {}, {});
   q.tolerance = parse_target_error(options.target_error);
+  q.target = apply_target_error(q.tolerance, given, q.spec, mechanism::Kinematics::exact, {q.spec.Omega}, {}, {});
   q.time_domain.tolerance = q.tolerance / 4;
   q.time_domain.accuracy = q.tolerance / 100;
   if (options.harmonics.empty()) {

@@ -88,9 +88,9 @@ SweepRequest parse_sweep(const CommonOptions& common, const HbOptions& options, 
     // One model for the whole sweep (the charts share its nodes), meeting
     // the target at the lowest, middle and highest speed of every case.
     const double w0 = q.grid.lowest, w1 = q.grid.highest;
-    q.target = apply_target_error(options.target_error, hb_choices_given(common, options), q.base, q.steady.kinematics,
-                                  {w0, std::sqrt(w0 * w1), w1}, q.lambdas, q.bcs);
     q.tolerance = parse_target_error(options.target_error);
+    q.target = apply_target_error(q.tolerance, hb_choices_given(common, options), q.base, q.steady.kinematics,
+                                  {w0, std::sqrt(w0 * w1), w1}, q.lambdas, q.bcs);
     q.steady.harmonics = q.target.harmonics;
   }
   check_sweep_cost(options, q);

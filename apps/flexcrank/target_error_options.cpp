@@ -12,11 +12,9 @@ double parse_target_error(const std::string& text) {
   return tolerance;
 }
 
-hb::TargetChoice apply_target_error(const std::string& text, const std::vector<std::string>& given,
-                                    model::MechanismSpec& spec, mechanism::Kinematics kinematics,
-                                    const std::vector<double>& omegas, const std::vector<double>& lambdas,
-                                    const std::vector<fe::BoundaryCondition>& bcs) {
-  const double tolerance = parse_target_error(text);
+hb::TargetChoice apply_target_error(double tolerance, const std::vector<std::string>& given, model::MechanismSpec& spec,
+                                    mechanism::Kinematics kinematics, const std::vector<double>& omegas,
+                                    const std::vector<double>& lambdas, const std::vector<fe::BoundaryCondition>& bcs) {
   if (!given.empty()) {
     std::string list;
     for (size_t i = 0; i < given.size(); ++i) {

@@ -13,13 +13,13 @@
 namespace flexcrank::cli {
 
 /// Refuses what --target-error conflicts with (`given`: the options it
-/// chooses that were given), chooses the cheapest model meeting TOL at every
+/// chooses that were given), chooses the cheapest model meeting `tolerance`
+/// (parse_target_error) at every
 /// speed in `omegas`, crank ratio in `lambdas` and end in `bcs` (empty: the
 /// spec's) and applies its elements and modes to spec.
-hb::TargetChoice apply_target_error(const std::string& text, const std::vector<std::string>& given,
-                                    model::MechanismSpec& spec, mechanism::Kinematics kinematics,
-                                    const std::vector<double>& omegas, const std::vector<double>& lambdas,
-                                    const std::vector<fe::BoundaryCondition>& bcs);
+hb::TargetChoice apply_target_error(double tolerance, const std::vector<std::string>& given, model::MechanismSpec& spec,
+                                    mechanism::Kinematics kinematics, const std::vector<double>& omegas,
+                                    const std::vector<double>& lambdas, const std::vector<fe::BoundaryCondition>& bcs);
 /// The tolerance of --target-error TEXT, in [1e-12, 0.1].
 double parse_target_error(const std::string& text);
 

@@ -39,27 +39,12 @@ struct Row {
   bool finished = true;  // a time-domain run that reached its steady state
 };
 
-std::string sci(double v) {
-  return model::format_significant(v, 3);
-}
-
+// Harmonic balance, timed (CPU seconds into `cpu`).
 hb::PeriodicSolution hb_solve(const mechanism::PeriodicModel& m, Kinematics k, int H, double Omega, double& cpu) {
   const double c0 = cpu_now();
-  const hb::HarmonicBalance solver(m, k, H);
-  const hb::HbResult r = solver.solve(Omega);
+  hb::PeriodicSolution s = solve_or_fail(m, k, H, Omega, "workprecision");
   cpu = cpu_now() - c0;
-  if (r.status != hb::HbStatus::ok) {
-    throw NumericalFailure("workprecision: harmonic balance failed at H = " + std::to_string(H));
-  }
-  return r.solution;
-}
-
-// Per-harmonic amplitudes, zero-padded to `rows` harmonics.
-Eigen::MatrixXd padded(const hb::PeriodicSolution& s, Eigen::Index rows) {
-  const Eigen::MatrixXd a = s.harmonic_amplitudes();
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(std::max(rows, a.rows()), a.cols());
-  p.topRows(a.rows()) = a;
-  return p;
+  return s;
 }
 
 // What the rows are measured against, and what the footnote reports.
@@ -230,14 +215,14 @@ void mesh_rows(Study& st) {
     meshes.emplace_back(n, hb::PeriodicSolution{x.harmonics, x.coefficients.col(j), {"psi_1"}});
     mesh_cpu.push_back(cpu);
   }
-  const Eigen::Index R = meshes.back().second.harmonic_amplitudes().rows();
-  const Eigen::MatrixXd a16 = padded(meshes[4].second, R), a32 = padded(meshes[5].second, R),
-                        a64 = padded(meshes[6].second, R);
+  const int R = meshes.back().second.harmonics;
+  const Eigen::MatrixXd a16 = meshes[4].second.harmonic_amplitudes(R), a32 = meshes[5].second.harmonic_amplitudes(R),
+                        a64 = meshes[6].second.harmonic_amplitudes(R);
   const double ratio = (a16 - a32).cwiseAbs().maxCoeff() / (a32 - a64).cwiseAbs().maxCoeff();
   st.order = std::log2(ratio);
   const Eigen::MatrixXd ref_n = a64 + (a64 - a32) / (std::pow(2.0, st.order) - 1);
   for (size_t i = 0; i + 1 < meshes.size(); ++i) {
-    const Eigen::MatrixXd a = padded(meshes[i].second, R);
+    const Eigen::MatrixXd a = meshes[i].second.harmonic_amplitudes(R);
     st.rows.push_back({"elements (psi_1)", "n=" + std::to_string(meshes[i].first), mesh_cpu[i],
                        (a - ref_n).cwiseAbs().maxCoeff() / ref_n.cwiseAbs().maxCoeff()});
   }

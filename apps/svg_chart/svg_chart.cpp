@@ -219,8 +219,11 @@ void draw_axes(std::ostringstream& s, const Panel& P, const Page::Frame& f, cons
       << "\" stroke=\"#e0e0e0\"/><text x=\"" << x0 - 4 << "\" y=\"" << Y + 4 << "\" text-anchor=\"end\">" << num(t)
       << "</text>\n";
   }
-  s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"13\">"
-    << esc(P.title) << "</text>\n"
+  // The panel title on one line over the plot: smaller when it would be
+  // wider than the plot and its margins.
+  const double title_font = std::min(13.0, (x1 - x0 + 60) / (kCharWidth * std::max<size_t>(1, P.title.size())));
+  s << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y1 - 8 << "\" text-anchor=\"middle\" font-size=\"" << title_font
+    << "\">" << esc(P.title) << "</text>\n"
     << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 32 << "\" text-anchor=\"middle\">" << esc(P.xlabel)
     << "</text>\n"
     << "<text transform=\"translate(" << ox + 14 << "," << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"

@@ -211,6 +211,11 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"corotational " + M + " --tolerance 0", "flexcrank: option --tolerance: expected a number in (0, 0.1], got 0"},
       {"corotational " + M + " --accuracy 1", "flexcrank: option --accuracy: expected a number in (0, 0.1], got 1"},
       {"corotational " + M + " --gravity maybe", "flexcrank: option --gravity: expected on or off, got 'maybe'"},
+      {"corotational " + M + " --element quadratic",
+       "flexcrank: option --element: expected 2-node or 3-node, got quadratic"},
+      {"corotational " + M + " --mass lumped",
+       "flexcrank: option --mass: the corotational beam's masses come with its element (--element 2-node|3-node), "
+       "got lumped"},
       {"corotational " + M + " --periods 4 --tolerance 1e-6",
        "flexcrank: options --periods and --tolerance/--max-periods conflict: give a count or a tolerance"},
       {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
@@ -487,7 +492,10 @@ TEST(Cli, WorkPrecisionChartsEveryMethod) {
   EXPECT_LT(std::stod(field("hb quasi-static,H=16 ", 3)), 1e-5);
   EXPECT_NE(csv.find("quasi-static rk3,accuracy=1e-4 "), std::string::npos);
   EXPECT_EQ(slurp(dir + "/workprecision.svg").rfind("<svg", 0), 0u);
-  EXPECT_NE(r.out.find("for 1e-08: hb exact"), std::string::npos) << r.out;
+  // The cheapest for 1e-8 is harmonic balance; whether the full model
+  // (H = 10, ~1.2 ms) or the 4-mode one (~1.5 ms) is a matter of CPU-time
+  // jitter on a loaded machine, so either passes.
+  EXPECT_NE(r.out.find("for 1e-08: hb "), std::string::npos) << r.out;
 }
 
 TEST(Cli, LinearizationErrorShrinksLikeLambda) {
@@ -630,7 +638,10 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
   EXPECT_LT(j["energy_balance_residual_J"].get<double>(), 1e-6 * j["gross_work_J"].get<double>());
   EXPECT_GT(j["peak_stress_Pa"].get<double>(), 1e6);
   const std::string text = slurp(csv);
-  EXPECT_EQ(text.rfind("t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N", 0), 0u);
+  EXPECT_EQ(text.rfind("t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,"
+                       "slider_x_m,midspan_deflection_m,",
+                       0),
+            0u);
   EXPECT_GT(lines(text), 150);
   EXPECT_EQ(slurp(svg).rfind("<svg", 0), 0u);
   // hb and simulate refuse what the prescribed-frame mechanism does not have.
@@ -645,6 +656,32 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
             "flexcrank: " + kModel + ": the corotational mechanism has the slider end only (got boundary pinned)\n");
   EXPECT_EQ(run("corotational " + kModel + " --periods 1").err,
             "flexcrank: option --periods: expected an integer in 2..100000, got 1\n");
+}
+
+TEST(Cli, CorotationalSaysWhichElementRuns) {
+  // The JSON names the element and where its masses sit (the model file's
+  // mass_model belongs to the prescribed-frame models); the 3-node element
+  // is the default. Both carry the same physics: their midspan swings agree
+  // to the 2-node element's lumping error on 4 elements (-5%, docs/model.md),
+  // not more.
+  double swing[2] = {0, 0};
+  int k = 0;
+  for (const char* element : {"3-node", "2-node"}) {
+    const Outcome r = run("corotational " + kModel + " --json --periods 2" +
+                          (std::string(element) == "3-node" ? "" : " --element 2-node"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/2");
+    const bool three = std::string(element) == "3-node";
+    const int n = j["model"]["elements"];
+    EXPECT_EQ(j["model"]["element"], element);
+    EXPECT_EQ(j["model"]["mass_model"], three ? "gauss-lobatto" : "lumped");
+    EXPECT_EQ(j["model"]["geometric_stiffness"], true);
+    EXPECT_EQ(j["model"]["node_bodies"], three ? 2 * n + 1 : n + 1);
+    swing[k++] = j["midspan_deflection"]["swing_m"];
+  }
+  EXPECT_GT(swing[1], 0.9 * swing[0]);
+  EXPECT_LT(swing[1], swing[0]);
 }
 
 TEST(Cli, CompareShowsTheThreeMethods) {

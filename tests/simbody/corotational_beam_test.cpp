@@ -28,32 +28,38 @@ struct Rig {
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
   CorotationalBeam beam;
-  explicit Rig(int n, double beta = 0)
-      : beam(matter, forces, strip(), 0.254, n, matter.Ground(), Vec3(0), BeamAttachment::pin, 0.0, beta) {
+  // The 2-node lumped element unless asked: several closed forms below
+  // are written for its masses.
+  explicit Rig(int n, double beta = 0, fe::CorotationalElementKind kind = fe::CorotationalElementKind::two_node_lumped)
+      : beam(matter, forces, strip(), 0.254, n, matter.Ground(), Vec3(0), BeamAttachment::pin, 0.0, beta, kind) {
     system.realizeTopology();
   }
 };
 
 TEST(CorotationalBeam, RigidMotionsCarryNoStrain) {
   // Undeformed at 0 and rotated rigidly by 90 degrees (and 217): strain
-  // energy zero to rounding (d ~ 1e-17 -> U ~ EA 1e-34 l), resultants too.
-  Rig rig(6);
-  for (double angle : {0.0, Pi / 2, 217 * Pi / 180}) {
-    State s = rig.system.getDefaultState();
-    rig.beam.node(0).setOneQ(s, 0, angle);
-    rig.beam.node(0).setOneU(s, 0, 3.0);  // spinning, too: rates are rigid
-    rig.beam.set_rigid(s);
-    EXPECT_LT(rig.beam.strain_energy(s), 1e-20) << angle;
-    // node_state: the last node L along the tangent, moving rigidly (w x r).
-    const CorotationalBeam::NodeState tip = rig.beam.node_state(s, 6);
-    EXPECT_NEAR(tip.position[0], 0.254 * std::cos(angle), 1e-15);
-    EXPECT_NEAR(tip.position[1], 0.254 * std::sin(angle), 1e-15);
-    EXPECT_NEAR(tip.velocity[0], -3.0 * 0.254 * std::sin(angle), 1e-14);
-    EXPECT_NEAR(std::remainder(tip.angle - angle, 2 * Pi), 0.0, 1e-15);
-    EXPECT_NEAR(tip.angular_velocity, 3.0, 1e-15);
-    for (const CorotationalBeam::Resultants& r : rig.beam.resultants(s)) {
-      EXPECT_LT(std::abs(r.N), 1e-6);
-      EXPECT_LT(std::abs(r.M_a) + std::abs(r.M_b), 1e-9);
+  // energy zero to rounding (d ~ 1e-17 -> U ~ EA 1e-34 l), resultants too;
+  // both elements.
+  for (fe::CorotationalElementKind kind :
+       {fe::CorotationalElementKind::two_node_lumped, fe::CorotationalElementKind::three_node_lobatto}) {
+    Rig rig(6, 0, kind);
+    for (double angle : {0.0, Pi / 2, 217 * Pi / 180}) {
+      State s = rig.system.getDefaultState();
+      rig.beam.node(0).setOneQ(s, 0, angle);
+      rig.beam.node(0).setOneU(s, 0, 3.0);  // spinning, too: rates are rigid
+      rig.beam.set_rigid(s);
+      EXPECT_LT(rig.beam.strain_energy(s), 1e-20) << angle;
+      // node_state: the last node L along the tangent, moving rigidly (w x r).
+      const CorotationalBeam::NodeState tip = rig.beam.node_state(s, rig.beam.nodes() - 1);
+      EXPECT_NEAR(tip.position[0], 0.254 * std::cos(angle), 1e-15);
+      EXPECT_NEAR(tip.position[1], 0.254 * std::sin(angle), 1e-15);
+      EXPECT_NEAR(tip.velocity[0], -3.0 * 0.254 * std::sin(angle), 1e-14);
+      EXPECT_NEAR(std::remainder(tip.angle - angle, 2 * Pi), 0.0, 1e-15);
+      EXPECT_NEAR(tip.angular_velocity, 3.0, 1e-15);
+      for (const CorotationalBeam::Resultants& r : rig.beam.resultants(s)) {
+        EXPECT_LT(std::abs(r.N), 1e-6);
+        EXPECT_LT(std::abs(r.M_a) + std::abs(r.M_b), 1e-9);
+      }
     }
   }
 }
@@ -253,46 +259,64 @@ namespace flexcrank::simbody {
 namespace {
 
 // Midspan deflection under its own weight, both ends attached to Ground by
-// attach_end's pin or weld, settled by the beam's damping.
-double midspan_sag(EndAttachment kind, int n) {
+// attach_end's point on a line (a roller: no membrane tension) or weld,
+// settled by the beam's damping.
+double midspan_sag(EndAttachment kind, int n, fe::CorotationalElementKind element) {
   MultibodySystem system;
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
   Force::Gravity(forces, matter, -YAxis, 9.81);
   const double L = 0.254;
   CorotationalBeam beam(matter, forces, strip(), L, n, matter.Ground(), Vec3(0),
-                        kind == EndAttachment::weld ? BeamAttachment::weld : BeamAttachment::pin, 0.0, 2e-3);
-  EXPECT_EQ(beam.attach_end(matter.updGround(), Vec3(L, 0, 0), kind), kind == EndAttachment::weld ? 3 : 2);
+                        kind == EndAttachment::weld ? BeamAttachment::weld : BeamAttachment::pin, 0.0, 2e-3, element);
+  EXPECT_EQ(beam.attach_end(matter.updGround(), Vec3(L, 0, 0), kind), kind == EndAttachment::weld  ? 3
+                                                                      : kind == EndAttachment::pin ? 2
+                                                                                                   : 1);
   system.realizeTopology();
   State s = system.getDefaultState();
   beam.set_rigid(s);
   CPodesIntegrator integ(system, CPodes::BDF, CPodes::Newton);
-  integ.setAccuracy(1e-8);
+  // At accuracy 1e-8 CPodes fails its error test on the welded 3-node beam
+  // of 4 elements (not at 2 or 8, nor at 1e-7): 1e-7 settles to 1e-7.
+  integ.setAccuracy(1e-7);
   integ.setConstraintTolerance(1e-10);
+  integ.setInternalStepLimit(1000000);
   TimeStepper ts(system, integ);
   ts.initialize(s);
   ts.stepTo(0.1);  // ~ 50 decay times of the first mode (beta = 2e-3 s)
-  return -beam.node(n / 2).getBodyOriginLocation(integ.getState())[1];
+  return -beam.deflection_from_chord(integ.getState(), L / 2);
 }
 
 TEST(CorotationalBeam, EndAttachmentsGiveTheBeamDeflections) {
-  // attach_end: simply supported (pin, pin) and clamped (weld, weld) under
+  // attach_end: simply supported (pin, roller) and clamped (weld, weld) under
   // the beam's own weight q = rhoA g: Timoshenko midspan sag, bending
-  // 5 q L^4 / (384 EI) or q L^4 / (384 EI) plus shear q L^2 / (8 kappa G A)
-  // (4e-4 and 1.9e-3 of the bending part). The lumped node loads converge
-  // to the uniform load like l^2: within 2% on 8 elements, closer on 16
-  // (measured pinned 1.3e-2, 3.3e-3; welded 1e-6, 5e-8). (CPodes needs a constraint tolerance
-  // of 1e-10 here: at 1e-12 it fails its step on the clamped beam.)
+  // 5 q L^4 / (384 EI) or q L^4 / (384 EI) plus shear q L^2 / (8 kappa G A).
+  // The node loads are a quadrature of the distributed load against the
+  // midspan's Green's function (cubic on each half; the exact elements are
+  // nodally exact under point loads): the 2-node element's trapezoid errs by
+  // -q h^2 L^2 / (96 EI) when pinned (its f'(0) != 0) and not at all when
+  // clamped (f'(0) = f'(L/2) = 0); the 3-node element's Simpson rule is
+  // exact for cubics. What is left: clamped, the membrane tension of the
+  // immovable ends, N / P_E ~ 1.5e-6 (measured -1.5e-6 for both elements);
+  // settling and CPodes' error (1e-7 relative): asserted 1e-5. (CPodes
+  // needs a constraint tolerance of 1e-10 here: at 1e-12 it fails its step
+  // on the clamped beam.)
   const fe::BeamSection sec = strip();
   const double L = 0.254, q = sec.rhoA() * 9.81, EI = sec.E() * sec.I();
   const double shear = q * L * L / (8 * sec.kappa() * sec.G() * sec.A());
-  for (EndAttachment kind : {EndAttachment::pin, EndAttachment::weld}) {
-    const double exact = (kind == EndAttachment::pin ? 5.0 : 1.0) * q * std::pow(L, 4) / (384 * EI) + shear;
-    const double e8 = std::abs(midspan_sag(kind, 8) / exact - 1), e16 = std::abs(midspan_sag(kind, 16) / exact - 1);
-    std::printf("%s ends: midspan sag error %.3g (8 elements), %.3g (16) of %.4g m\n",
-                kind == EndAttachment::pin ? "pinned" : "welded", e8, e16, exact);
-    EXPECT_LT(e8, 0.02);
-    EXPECT_LE(e16, e8 + 1e-6);
+  for (EndAttachment kind : {EndAttachment::point_on_line, EndAttachment::weld}) {
+    const bool pinned = kind == EndAttachment::point_on_line;
+    const double exact = (pinned ? 5.0 : 1.0) * q * std::pow(L, 4) / (384 * EI) + shear;
+    const int n = 8;
+    const double h = L / n, trapezoid = pinned ? -q * h * h * L * L / (96 * EI) : 0;
+    const double lumped = midspan_sag(kind, n, fe::CorotationalElementKind::two_node_lumped);
+    const double lobatto = midspan_sag(kind, 4, fe::CorotationalElementKind::three_node_lobatto);
+    std::printf(
+        "%s ends: midspan sag %.6g m (exact %.6g): 2-node, 8 elements %.3g off (closed form %.3g); 3-node, 4 "
+        "elements %.3g off\n",
+        pinned ? "pinned" : "welded", exact, exact, lumped / exact - 1, trapezoid / exact, lobatto / exact - 1);
+    EXPECT_NEAR(lumped, exact + trapezoid, 1e-5 * exact);
+    EXPECT_NEAR(lobatto, exact, 1e-5 * exact);
   }
 }
 

@@ -79,7 +79,9 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
   s.mass = fe::MassModel::lumped;
   s.rayleigh_alpha = 0;
   s.geometric_stiffness = true;
-  const CorotationalSliderCrank corot(model::make_section(s), corotational_options(s));
+  CorotationalSliderCrankOptions o = corotational_options(s);
+  o.element = fe::CorotationalElementKind::two_node_lumped;  // the node-body model's lumped masses
+  const CorotationalSliderCrank corot(model::make_section(s), o);
   const mechanism::PeriodicModel pm = model::make_periodic_model(s);
   const NodeBodySliderCrank prescribed(pm, s.Omega);
   const double T = 2 * Pi / s.Omega, l = s.L / n;
@@ -225,18 +227,19 @@ TEST(CorotationalSliderCrank, TorqueDrivenEnergyBalance) {
 // s_i = i L / n), slider mass, flywheel, motor, gas force and gravity:
 // I(theta) w' + I'(theta) w^2 / 2 = T(w) - F(theta) x_B'(theta) - g sum m y'(theta),
 // integrated with RK4 (sub steps per sample). Returns w at t = k dt, k = 0..samples-1.
-std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const CorotationalSliderCrank& m,
-                                const fe::BeamSection& section, double dt, int samples, int sub = 400) {
-  const int n = o.elements;
-  const double r = o.r, L = o.L, lambda = r / L, l = L / n;
+std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const CorotationalSliderCrank& m, double dt,
+                                int samples, int sub = 400) {
+  const fe::CorotationalLayout& rod = m.rod().layout();  // node masses and stations
+  const size_t n = static_cast<size_t>(rod.nodes());
+  const double r = o.r, L = o.L, lambda = r / L;
   // Generalized inertia and the potential/gas generalized force at theta.
   auto inertia = [&](double th) {
     const double phi = std::asin(lambda * std::sin(th)), a1 = -lambda * std::cos(th) / std::cos(phi);  // alpha'
     double I = o.flywheel_inertia;
-    for (int i = 0; i <= n; ++i) {
-      const double share = (i == 0 || i == n) ? 0.5 : 1.0, si = i * l, a = -phi;
+    for (size_t i = 0; i < n; ++i) {
+      const double si = rod.station[i], a = -phi;
       const double dx = -r * std::sin(th) - si * std::sin(a) * a1, dy = r * std::cos(th) + si * std::cos(a) * a1;
-      I += share * section.rhoA() * l * (dx * dx + dy * dy) + share * section.rhoI() * l * a1 * a1;
+      I += rod.mass[i] * (dx * dx + dy * dy) + rod.rotary_inertia[i] * a1 * a1;
     }
     const double xB1 = -r * std::sin(th) - L * std::sin(phi) * lambda * std::cos(th) / std::cos(phi);
     return I + o.slider_mass * xB1 * xB1;
@@ -246,9 +249,8 @@ std::vector<double> rigid_speed(const CorotationalSliderCrankOptions& o, const C
     const double xB1 = -r * std::sin(th) - L * std::sin(phi) * lambda * std::cos(th) / std::cos(phi);
     double Q = -m.gas_force(th) * xB1;
     if (o.gravity) {
-      for (int i = 0; i <= n; ++i) {
-        const double share = (i == 0 || i == n) ? 0.5 : 1.0, a = -phi;
-        Q -= o.g * share * section.rhoA() * l * (r * std::cos(th) + i * l * std::cos(a) * a1);
+      for (size_t i = 0; i < n; ++i) {
+        Q -= o.g * rod.mass[i] * (r * std::cos(th) + rod.station[i] * std::cos(-phi) * a1);
       }
     }
     return Q;
@@ -295,7 +297,7 @@ TEST(CorotationalSliderCrank, CrankSpeedWithAFlywheelApproachesTheRigidMechanism
     sk.E *= factor;
     const fe::BeamSection section = model::make_section(sk);
     const CorotationalSliderCrank m(section, o);
-    const std::vector<double> rigid = rigid_speed(o, m, section, dt, samples);
+    const std::vector<double> rigid = rigid_speed(o, m, dt, samples);
     std::vector<double> flexible;
     integrate(m.system(), m.initial_state(), 1e-10, 0, dt, samples,
               [&](const State& st) { flexible.push_back(m.crank().getOneU(st, 0)); });
@@ -346,7 +348,7 @@ TEST(CorotationalSliderCrank, SteadySpeedFluctuationApproachesTheRigidMechanism)
     const fe::BeamSection section = model::make_section(sk);
     const CorotationalSliderCrank m(section, o);
     // RK4 at h = T / 4000: (Omega h)^4 ~ 1e-11.
-    const std::array<double, 3> rigid = stats(rigid_speed(o, m, section, dt, start + window, 40));
+    const std::array<double, 3> rigid = stats(rigid_speed(o, m, dt, start + window, 40));
     std::vector<double> w;
     integrate(m.system(), m.initial_state(), 1e-9, 0, dt, start + window,
               [&](const State& st) { w.push_back(m.crank().getOneU(st, 0)); });
@@ -379,6 +381,7 @@ TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
     s.mass = fe::MassModel::lumped;
     CorotationalSliderCrankOptions o = corotational_options(s);
     o.gravity = true;
+    o.element = fe::CorotationalElementKind::two_node_lumped;  // the lumped chain, one element per sub-element
     const CorotationalSliderCrank m(model::make_section(s), o);
     const mechanism::PeriodicModel pm = model::make_periodic_model(s);
     const double T = 2 * Pi / s.Omega;

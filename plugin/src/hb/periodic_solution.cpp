@@ -6,8 +6,8 @@
 
 namespace flexcrank::hb {
 
-Eigen::MatrixXd PeriodicSolution::harmonic_amplitudes() const {
-  Eigen::MatrixXd h(harmonics, size());
+Eigen::MatrixXd PeriodicSolution::harmonic_amplitudes(int rows) const {
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(std::max(rows, harmonics), size());
   for (int k = 1; k <= harmonics; ++k) {
     h.row(k - 1) =
         (coefficients.row(2 * k - 1).array().square() + coefficients.row(2 * k).array().square()).sqrt().matrix();
@@ -53,20 +53,10 @@ PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector
   return s;
 }
 
-namespace {
-// Per-harmonic amplitudes, zero-padded to `rows` harmonics.
-Eigen::MatrixXd padded(const PeriodicSolution& s, Eigen::Index rows) {
-  const Eigen::MatrixXd a = s.harmonic_amplitudes();
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(std::max(rows, a.rows()), a.cols());
-  p.topRows(a.rows()) = a;
-  return p;
-}
-}  // namespace
-
 double harmonic_error(const PeriodicSolution& s, const PeriodicSolution& reference) {
   if (s.size() != reference.size()) throw std::invalid_argument("harmonic_error: different columns");
-  const Eigen::Index rows = std::max(s.harmonic_amplitudes().rows(), reference.harmonic_amplitudes().rows());
-  const Eigen::MatrixXd a = padded(s, rows), b = padded(reference, rows);
+  const int rows = std::max(s.harmonics, reference.harmonics);
+  const Eigen::MatrixXd a = s.harmonic_amplitudes(rows), b = reference.harmonic_amplitudes(rows);
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 

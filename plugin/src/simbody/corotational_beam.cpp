@@ -1,19 +1,14 @@
 #include "flexcrank/simbody/corotational_beam.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include "flexcrank/fe/timoshenko_element.h"
 
 namespace flexcrank::simbody {
 namespace {
 
 using namespace SimTK;
-
-double wrap(double x) {
-  return x - 2 * Pi * std::round(x / (2 * Pi));
-}
 
 double angle_of(const MobilizedBody& b, const State& s) {
   // The body's x axis in Ground (a UnitVec: indexing the Rotation's rows
@@ -22,107 +17,89 @@ double angle_of(const MobilizedBody& b, const State& s) {
   return std::atan2(x[1], x[0]);
 }
 
-// One element's chord frame and natural deformations (and their rates).
-struct Element {
-  Vec3 e, n;   // chord tangent and normal (z = 0)
-  double ell;  // chord length
-  Vec3 d, dd;  // (ell - l, psi_a, psi_b) and rates
-};
-
-Element element(const MobilizedBody& a, const MobilizedBody& b, const State& s, double l, bool rates) {
-  Element E;
-  const Vec3 D = b.getBodyOriginLocation(s) - a.getBodyOriginLocation(s);
-  E.ell = std::sqrt(D[0] * D[0] + D[1] * D[1]);
-  E.e = Vec3(D[0] / E.ell, D[1] / E.ell, 0);
-  E.n = Vec3(-E.e[1], E.e[0], 0);
-  const double beta = std::atan2(E.e[1], E.e[0]);
-  E.d = Vec3(E.ell - l, wrap(angle_of(a, s) - beta), wrap(angle_of(b, s) - beta));
-  E.dd = Vec3(0);
-  if (rates) {
-    const Vec3 V = b.getBodyOriginVelocity(s) - a.getBodyOriginVelocity(s);
-    const double beta_dot = dot(E.n, V) / E.ell;
-    E.dd = Vec3(dot(E.e, V), a.getBodyAngularVelocity(s)[2] - beta_dot, b.getBodyAngularVelocity(s)[2] - beta_dot);
+fe::PlanarNode gather(const MobilizedBody& b, const State& s, bool with_rates) {
+  fe::PlanarNode p;
+  const Vec3 r = b.getBodyOriginLocation(s);
+  p.x = r[0];
+  p.y = r[1];
+  p.angle = angle_of(b, s);
+  if (with_rates) {
+    const Vec3 v = b.getBodyOriginVelocity(s);
+    p.vx = v[0];
+    p.vy = v[1];
+    p.angular_velocity = b.getBodyAngularVelocity(s)[2];
   }
-  return E;
+  return p;
 }
 
+std::vector<fe::PlanarNode> gather_all(const SimbodyMatterSubsystem& matter,
+                                       const std::vector<MobilizedBodyIndex>& nodes, const State& s, bool with_rates) {
+  std::vector<fe::PlanarNode> p;
+  p.reserve(nodes.size());
+  for (MobilizedBodyIndex i : nodes) p.push_back(gather(matter.getMobilizedBody(i), s, with_rates));
+  return p;
+}
+
+SpatialVec spatial(const fe::PlanarLoad& f) {
+  return SpatialVec(Vec3(0, 0, f.torque), Vec3(f.fx, f.fy, 0));
+}
+
+// Gathers the node states, evaluates the beam on plain numbers, scatters
+// the node loads.
 class BeamForce : public Force::Custom::Implementation {
  public:
-  BeamForce(const SimbodyMatterSubsystem& matter, std::vector<MobilizedBodyIndex> nodes, const Mat33& Kn, double l,
-            double beta)
-      : matter_(matter), nodes_(std::move(nodes)), Kn_(Kn), l_(l), beta_(beta) {}
+  BeamForce(const SimbodyMatterSubsystem& matter, std::vector<MobilizedBodyIndex> nodes,
+            const fe::CorotationalElement& sub)
+      : matter_(matter), nodes_(std::move(nodes)), sub_(sub) {}
 
   void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
-    for (size_t i = 0; i + 1 < nodes_.size(); ++i) {
-      const MobilizedBody& a = matter_.getMobilizedBody(nodes_[i]);
-      const MobilizedBody& b = matter_.getMobilizedBody(nodes_[i + 1]);
-      const Element E = element(a, b, s, l_, beta_ > 0);
-      const Vec3 f = Kn_ * (E.d + beta_ * E.dd);  // (N, M_a, M_b)
-      const Vec3 Fa = f[0] * E.e - (f[1] + f[2]) / E.ell * E.n;
-      a.applyBodyForce(s, SpatialVec(Vec3(0, 0, -f[1]), Fa), bodyForces);
-      b.applyBodyForce(s, SpatialVec(Vec3(0, 0, -f[2]), -Fa), bodyForces);
-    }
+    const bool rates = sub_.rayleigh_beta() > 0;
+    const std::vector<fe::PlanarLoad> f = fe::beam_loads(sub_, gather_all(matter_, nodes_, s, rates), rates);
+    for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(f[i]);
   }
   Real calcPotentialEnergy(const State& s) const override {
+    const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, false);
     double U = 0;
-    for (size_t i = 0; i + 1 < nodes_.size(); ++i) {
-      const Element E =
-          element(matter_.getMobilizedBody(nodes_[i]), matter_.getMobilizedBody(nodes_[i + 1]), s, l_, false);
-      U += 0.5 * dot(E.d, Kn_ * E.d);
-    }
+    for (size_t i = 0; i + 1 < p.size(); ++i) U += sub_.strain_energy(p[i], p[i + 1]);
     return U;
   }
 
  private:
   const SimbodyMatterSubsystem& matter_;
   std::vector<MobilizedBodyIndex> nodes_;
-  Mat33 Kn_;
-  double l_, beta_;
+  fe::CorotationalElement sub_;
 };
 
 }  // namespace
 
 CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
                                    const fe::BeamSection& section, double L, int elements, const MobilizedBody& base,
-                                   const Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta)
-    : matter_(matter), forces_(forces), L_(L), beta_(rayleigh_beta) {
-  if (!(std::isfinite(L) && L > 0) || elements < 1 || elements > 1000 ||
-      !(std::isfinite(rayleigh_beta) && rayleigh_beta >= 0)) {
-    std::ostringstream os;
-    os << "corotational beam: expected L > 0, 1..1000 elements and rayleigh_beta >= 0, got " << L << ", " << elements
-       << ", " << rayleigh_beta;
-    throw std::invalid_argument(os.str());
-  }
-  const double l = L / elements;
-  const fe::TimoshenkoElement el(section, l);
-  const int idx[3] = {3, 2, 5};  // u_2, psi_1, psi_2 of (u1, v1, psi1, u2, v2, psi2)
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) Kn_(i, j) = el.stiffness()(idx[i], idx[j]);
-  }
-  for (int i = 0; i <= elements; ++i) {
-    const double share = (i == 0 || i == elements) ? 0.5 : 1.0;
-    const double m = share * section.rhoA() * l, J = share * section.rhoI() * l;
+                                   const Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta,
+                                   fe::CorotationalElementKind element)
+    : matter_(matter),
+      forces_(forces),
+      layout_(fe::corotational_layout(section, L, elements, element)),
+      sub_(section, layout_.sub_length, rayleigh_beta) {
+  for (int i = 0; i < layout_.nodes(); ++i) {
+    const double m = layout_.mass[static_cast<size_t>(i)], J = layout_.rotary_inertia[static_cast<size_t>(i)];
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
-    if (i == 0) {
-      // Built in place: Transform(Rotation(angle, ZAxis), station) trips GCC's
-      // -Warray-bounds inside SimTK's Row.h in sanitizer builds.
-      Transform X_PF;
-      X_PF.updR().setRotationFromAngleAboutZ(angle);
-      X_PF.updP() = station;
-      if (attachment == BeamAttachment::pin) {
-        nodes_.push_back(
-            MobilizedBody::Pin(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, Transform())
-                .getMobilizedBodyIndex());
-      } else {
-        nodes_.push_back(
-            MobilizedBody::Weld(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, Transform())
-                .getMobilizedBodyIndex());
-      }
-    } else {
+    if (i > 0) {
       nodes_.push_back(MobilizedBody::Planar(matter.Ground(), Transform(), body, Transform()).getMobilizedBodyIndex());
+      continue;
+    }
+    // Built in place: Transform(Rotation(angle, ZAxis), station) trips GCC's
+    // -Warray-bounds inside SimTK's Row.h in sanitizer builds.
+    Transform X_PF;
+    X_PF.updR().setRotationFromAngleAboutZ(angle);
+    X_PF.updP() = station;
+    MobilizedBody& parent = matter.updMobilizedBody(base.getMobilizedBodyIndex());
+    if (attachment == BeamAttachment::pin) {
+      nodes_.push_back(MobilizedBody::Pin(parent, X_PF, body, Transform()).getMobilizedBodyIndex());
+    } else {
+      nodes_.push_back(MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex());
     }
   }
-  force_ = Force::Custom(forces, new BeamForce(matter, nodes_, Kn_, l, rayleigh_beta)).getForceIndex();
+  force_ = Force::Custom(forces, new BeamForce(matter, nodes_, sub_)).getForceIndex();
 }
 
 int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAttachment kind,
@@ -143,9 +120,12 @@ int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAt
 }
 
 CorotationalBeam::NodeState CorotationalBeam::node_state(const State& s, int i) const {
-  const MobilizedBody& b = node(i);
-  const Vec3 p = b.getBodyOriginLocation(s), v = b.getBodyOriginVelocity(s);
-  return {Vec2(p[0], p[1]), Vec2(v[0], v[1]), angle_of(b, s), b.getBodyAngularVelocity(s)[2]};
+  const fe::PlanarNode p = gather(node(i), s, true);
+  return {Vec2(p.x, p.y), Vec2(p.vx, p.vy), p.angle, p.angular_velocity};
+}
+
+std::vector<fe::PlanarNode> CorotationalBeam::planar_nodes(const State& s, bool with_rates) const {
+  return gather_all(matter_, nodes_, s, with_rates);
 }
 
 const MobilizedBody& CorotationalBeam::node(int i) const {
@@ -156,15 +136,19 @@ const Force& CorotationalBeam::force() const {
   return forces_.getForce(force_);
 }
 
+double CorotationalBeam::deflection_from_chord(const State& s, double at) const {
+  return fe::deflection_from_chord(layout_, planar_nodes(s, false), at);
+}
+
 void CorotationalBeam::set_rigid(State& s) const {
   const System& sys = matter_.getSystem();
   sys.realize(s, Stage::Velocity);
   const MobilizedBody& n0 = node(0);
   const Vec3 p0 = n0.getBodyOriginLocation(s), v0 = n0.getBodyOriginVelocity(s);
   const double th = angle_of(n0, s), w = n0.getBodyAngularVelocity(s)[2];
-  const double l = L_ / (nodes() - 1);
   for (int i = 1; i < nodes(); ++i) {
-    const Vec3 r(i * l * std::cos(th), i * l * std::sin(th), 0);
+    const double x = layout_.station[static_cast<size_t>(i)];
+    const Vec3 r(x * std::cos(th), x * std::sin(th), 0);
     const MobilizedBody& b = node(i);  // Planar: q = (angle, x, y), u = qdot
     b.setOneQ(s, 0, th);
     b.setOneQ(s, 1, p0[0] + r[0]);
@@ -177,56 +161,42 @@ void CorotationalBeam::set_rigid(State& s) const {
 }
 
 Vec3 CorotationalBeam::deformation(const State& s, int e) const {
-  return element(node(e), node(e + 1), s, L_ / (nodes() - 1), false).d;
+  const ::Eigen::Vector3d d = sub_.evaluate(gather(node(e), s, false), gather(node(e + 1), s, false), false).d;
+  return Vec3(d[0], d[1], d[2]);
 }
 
 double CorotationalBeam::strain_energy(const State& s) const {
+  const std::vector<fe::PlanarNode> p = planar_nodes(s, false);
   double U = 0;
-  for (int e = 0; e + 1 < nodes(); ++e) {
-    const Vec3 d = deformation(s, e);
-    U += 0.5 * dot(d, Kn_ * d);
-  }
+  for (size_t i = 0; i + 1 < p.size(); ++i) U += sub_.strain_energy(p[i], p[i + 1]);
   return U;
 }
 
 std::vector<CorotationalBeam::Resultants> CorotationalBeam::resultants(const State& s) const {
+  const bool rates = sub_.rayleigh_beta() > 0;
+  const std::vector<fe::PlanarNode> p = planar_nodes(s, rates);
   std::vector<Resultants> r;
-  const double l = L_ / (nodes() - 1);
-  for (int e = 0; e + 1 < nodes(); ++e) {
-    const Element E = element(node(e), node(e + 1), s, l, beta_ > 0);
-    const Vec3 f = Kn_ * (E.d + beta_ * E.dd);
-    r.push_back({f[0], -(f[1] + f[2]) / E.ell, f[1], f[2]});
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const fe::CorotationalEvaluation E = sub_.evaluate(p[i], p[i + 1], rates);
+    r.push_back({E.natural[0], -(E.natural[1] + E.natural[2]) / E.ell, E.natural[1], E.natural[2]});
   }
   return r;
 }
 
-}  // namespace flexcrank::simbody
-
-namespace flexcrank::simbody {
-
 SpatialVec CorotationalBeam::node_force(const State& s, int i) const {
-  const double l = L_ / (nodes() - 1);
+  const bool rates = sub_.rayleigh_beta() > 0;
   SpatialVec F(Vec3(0), Vec3(0));
-  for (int e = std::max(0, i - 1); e <= std::min(i, nodes() - 2); ++e) {
-    const Element E = element(node(e), node(e + 1), s, l, beta_ > 0);
-    const Vec3 f = Kn_ * (E.d + beta_ * E.dd);
-    const Vec3 Fa = f[0] * E.e - (f[1] + f[2]) / E.ell * E.n;
-    if (e == i)
-      F += SpatialVec(Vec3(0, 0, -f[1]), Fa);  // i is node a of element e
-    else
-      F += SpatialVec(Vec3(0, 0, -f[2]), -Fa);  // i is node b
-  }
+  if (i > 0) F += spatial(sub_.evaluate(gather(node(i - 1), s, rates), gather(node(i), s, rates), rates).on_b);
+  if (i + 1 < nodes())
+    F += spatial(sub_.evaluate(gather(node(i), s, rates), gather(node(i + 1), s, rates), rates).on_a);
   return F;
 }
 
 double CorotationalBeam::dissipation_rate(const State& s) const {
-  if (beta_ == 0) return 0;
-  const double l = L_ / (nodes() - 1);
+  if (sub_.rayleigh_beta() == 0) return 0;
+  const std::vector<fe::PlanarNode> p = planar_nodes(s, true);
   double P = 0;
-  for (int e = 0; e + 1 < nodes(); ++e) {
-    const Element E = element(node(e), node(e + 1), s, l, true);
-    P += beta_ * dot(E.dd, Kn_ * E.dd);
-  }
+  for (size_t i = 0; i + 1 < p.size(); ++i) P += sub_.dissipation_rate(p[i], p[i + 1]);
   return P;
 }
 

@@ -108,7 +108,11 @@ RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank
   if (samples.empty()) throw std::invalid_argument("summarize_revolution: no samples");
   RevolutionSummary r;
   r.speed_min = INFINITY;
+  r.deflection_min = INFINITY;
+  r.deflection_max = -INFINITY;
   for (const auto& x : samples) {
+    r.deflection_min = std::min(r.deflection_min, x.midspan_deflection);
+    r.deflection_max = std::max(r.deflection_max, x.midspan_deflection);
     r.speed_min = std::min(r.speed_min, x.omega);
     r.speed_max = std::max(r.speed_max, x.omega);
     r.torque_mean += x.crank_torque / samples.size();

@@ -97,7 +97,7 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
     Motion::Steady(crank, o.Omega);
   }
   rod_ = std::make_unique<CorotationalBeam>(matter_, forces_, section, o.L, o.elements, crank, Vec3(o.r, 0, 0),
-                                            BeamAttachment::pin, 0.0, o.rayleigh_beta);
+                                            BeamAttachment::pin, 0.0, o.rayleigh_beta, o.element);
   const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
   // B on the X axis.
   rod_->attach_end(matter_.updGround(), Vec3(0), EndAttachment::point_on_line, UnitVec3(1, 0, 0));
@@ -222,6 +222,7 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   r.slider_v = B.getBodyOriginVelocity(s)[0];
   r.normal_force = normal_force(s);
   r.resultants = rod_->resultants(s);
+  r.midspan_deflection = rod_->deflection_from_chord(s, o_.L / 2);
   r.peak_stress = 0;
   r.peak_element = 0;
   const double c = height_ / 2;

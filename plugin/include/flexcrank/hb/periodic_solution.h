@@ -21,7 +21,8 @@ struct PeriodicSolution {
   /// A_p = sum_k sqrt(a_k^2 + b_k^2) per dof (c0 excluded).
   Eigen::VectorXd amplitude() const;
   /// sqrt(a_k^2 + b_k^2) per harmonic k = 1..H (rows) and dof (columns).
-  Eigen::MatrixXd harmonic_amplitudes() const;
+  /// Zero-padded to `rows` harmonics when that is more than H.
+  Eigen::MatrixXd harmonic_amplitudes(int rows = 0) const;
   /// x(theta) for every dof.
   Eigen::VectorXd at(double theta) const;
   /// Index of a column by name, or -1.

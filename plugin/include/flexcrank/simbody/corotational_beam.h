@@ -3,36 +3,32 @@
 /// A planar Timoshenko beam of node bodies for any Simbody system, in a
 /// corotational formulation.
 ///
-/// Every node is a Simbody body with the lumped mass rhoA l / 2 per adjacent
-/// element and rotary inertia rhoI l / 2, so Simbody computes every inertia
-/// coupling both ways. Node 0 hangs from a body of the caller's system (a Pin
-/// or a Weld at a station); the other nodes are free planar bodies (Planar
-/// mobilizers on Ground: x, y, angle). Attach the last node with ordinary
-/// Simbody constraints (a pin to a body: two PointInPlane; a point on a
-/// line: one PointInPlane).
+/// Every node is a Simbody body carrying its share of the beam's mass and
+/// rotary inertia, so Simbody computes every inertia coupling both ways.
+/// Node 0 hangs from a body of the caller's system (a Pin or a Weld at a
+/// station); the other nodes are free planar bodies (Planar mobilizers on
+/// Ground; Simbody's q order is angle, x, y, with u = q'). Attach the last
+/// node with ordinary Simbody constraints (attach_end: a pin to a body is
+/// two PointInPlane; a point on a line, one).
 ///
-/// Each element's frame follows its two end nodes: the chord from node a to
-/// node b, length ell at angle beta. Its natural deformations are the
-/// stretch ell - l and the section rotations relative to the chord,
-/// psi_a = theta_a - beta, psi_b = theta_b - beta (node body angles
-/// theta, whose x axes are the beam's tangent in the undeformed state).
-/// The natural forces (N, M_a, M_b) = K_n (ell - l, psi_a, psi_b) + beta_R
-/// K_n d/dt(...) with K_n the Timoshenko element stiffness on (u_2, psi_1,
-/// psi_2) (fe::TimoshenkoElement), and the node forces are the exact
-/// gradient of the strain energy 1/2 d^T K_n d:
-///   node a: N e - (M_a + M_b) / ell n,  torque M_a  (applied: the negative)
-///   node b: -N e + (M_a + M_b) / ell n, torque M_b
-/// with e, n the chord's unit tangent and normal. A rigid motion leaves d at
-/// zero exactly, whatever the rotation; the element is linear in d, so large
-/// rotations carry small strains correctly, and the stiffening of an axial
-/// force emerges from the chord rotation (what the prescribed-frame model
-/// adds as its geometric stiffness).
+/// The element math is on plain numbers in fe/corotational_element.h: the
+/// corotational natural deformations and forces, and the two elements
+/// (fe::CorotationalElementKind): the 3-node element with Gauss-Lobatto
+/// (Simpson) node masses, the default, whose inertia load converges like
+/// l^4, and the 2-node element with lumped masses (like l^2). A rigid motion
+/// leaves the deformations at zero exactly, whatever the rotation; the
+/// element is linear in them, so large rotations carry small strains
+/// correctly, and the stiffening of an axial force emerges from the chord
+/// rotation (what the prescribed-frame model adds as its geometric
+/// stiffness). This class gathers the node bodies' states, calls the
+/// element math and scatters the node loads onto the bodies.
 
 #include <vector>
 
 #include <Simbody.h>
 
 #include "flexcrank/fe/beam_section.h"
+#include "flexcrank/fe/corotational_element.h"
 
 namespace flexcrank::simbody {
 
@@ -51,14 +47,17 @@ class CorotationalBeam {
     double N, Q, M_a, M_b;
   };
 
-  /// A straight beam of length L [m] and `elements` equal elements.
-  /// Node 0 is attached to `base` at `station` (base frame) by `attachment`,
-  /// the beam pointing along the base frame's direction `angle` [rad] about
-  /// Z. rayleigh_beta [s] >= 0 damps the natural deformation rates.
+  /// A straight beam of length L [m] and `elements` equal elements of the
+  /// given kind (elements + 1 nodes for the 2-node element, 2 elements + 1
+  /// for the 3-node one). Node 0 is attached to `base` at `station` (base
+  /// frame) by `attachment`, the beam pointing along the base frame's
+  /// direction `angle` [rad] about Z. rayleigh_beta [s] >= 0 damps the
+  /// natural deformation rates.
   /// @throws std::invalid_argument for bad sizes or values.
   CorotationalBeam(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                    const fe::BeamSection& section, double L, int elements, const SimTK::MobilizedBody& base,
-                   const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0);
+                   const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0,
+                   fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto);
 
   /// Attaches the last node to `body` at `station` (body frame) with
   /// ordinary Simbody constraints (PointInPlane, ConstantAngle).
@@ -76,10 +75,21 @@ class CorotationalBeam {
     double angle, angular_velocity;
   };
   NodeState node_state(const SimTK::State& s, int i) const;
+  /// Every node's state on plain numbers (s through Velocity; rates zero
+  /// unless `with_rates`).
+  std::vector<fe::PlanarNode> planar_nodes(const SimTK::State& s, bool with_rates = true) const;
 
   int nodes() const { return static_cast<int>(nodes_.size()); }
-  double length() const { return L_; }
+  double length() const { return layout_.length; }
+  /// Elements, node stations and masses, sub-element length.
+  const fe::CorotationalLayout& layout() const { return layout_; }
+  fe::CorotationalElementKind element_kind() const { return layout_.kind; }
   const SimTK::MobilizedBody& node(int i) const;
+  const SimTK::MobilizedBody& last_node() const { return node(nodes() - 1); }
+  /// The deflection at arc length `at` [m] from node 0 relative to the chord
+  /// through the first and the last node (fe::deflection_from_chord; s
+  /// through Position).
+  double deflection_from_chord(const SimTK::State& s, double at) const;
   /// The force element (the beam's elastic and damping forces).
   const SimTK::Force& force() const;
 
@@ -89,9 +99,11 @@ class CorotationalBeam {
   void set_rigid(SimTK::State& s) const;
   /// Strain energy 1/2 sum d^T K_n d [J] (s realized through Position).
   double strain_energy(const SimTK::State& s) const;
-  /// Natural deformations (ell - l, psi_a, psi_b) of element e.
+  /// Natural deformations (ell - l, psi_a, psi_b) of sub-element e (node e
+  /// to node e + 1).
   SimTK::Vec3 deformation(const SimTK::State& s, int e) const;
-  /// Stress resultants of every element (s through Velocity: damping included).
+  /// Stress resultants of every sub-element (s through Velocity: damping
+  /// included).
   std::vector<Resultants> resultants(const SimTK::State& s) const;
   /// The beam's force on node i, (torque, force) in Ground (s through
   /// Velocity; elastic and damping).
@@ -103,11 +115,10 @@ class CorotationalBeam {
  private:
   SimTK::SimbodyMatterSubsystem& matter_;
   SimTK::GeneralForceSubsystem& forces_;
-  double L_;
+  fe::CorotationalLayout layout_;
+  fe::CorotationalElement sub_;
   std::vector<SimTK::MobilizedBodyIndex> nodes_;
   SimTK::ForceIndex force_;
-  SimTK::Mat33 Kn_;
-  double beta_;
 };
 
 }  // namespace flexcrank::simbody

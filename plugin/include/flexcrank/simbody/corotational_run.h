@@ -67,9 +67,10 @@ struct RevolutionSummary {
   double torque_mean = 0, torque_peak = 0;                              ///< mean, max |.| [N m]
   double reaction_A_max = 0, reaction_B_max = 0, guide_normal_max = 0;  ///< [N]
   double axial_max = 0, shear_max = 0, moment_max = 0;                  ///< |N|, |Q| [N]; |M| [N m]
+  double deflection_min = 0, deflection_max = 0;                        ///< midspan, from the chord AB [m]
   double peak_stress = 0;                                               ///< [Pa]
   double peak_stress_theta = 0;                                         ///< crank angle of the peak (unwrapped) [rad]
-  int peak_stress_element = 0;                                          ///< 1-based
+  int peak_stress_element = 0;                                          ///< 1-based sub-element
 };
 /// @throws std::invalid_argument for no samples.
 RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank::Sample>& samples);

@@ -7,8 +7,8 @@
 ///   either at a prescribed constant speed (Motion::Steady) or driven by a
 ///   motor torque T(w) = T_stall (1 - w / w_free) (linear torque-speed law),
 ///   so the speed fluctuates as the rod and the slider load it.
-/// - Rod: a CorotationalBeam of `elements` node bodies, node 0 pinned to the
-///   crank at A = (r, 0) in the crank frame.
+/// - Rod: a CorotationalBeam of `elements` elements (of either kind), node 0
+///   pinned to the crank at A = (r, 0) in the crank frame.
 /// - Slider end B: the last node is kept on the X axis (PointInPlane); with a
 ///   slider mass M4 > 0 a slider body on a Slider mobilizer along X follows
 ///   it (a second PointInPlane: same x).
@@ -22,7 +22,8 @@
 /// Outputs (sample()): crank angle and speed, the crank torque (the motor's,
 /// or the prescribed motion's), the pin reactions at A (crank on rod) and B
 /// (guide and slider on rod), the guide's normal force, N, Q and M along the
-/// rod, and the peak normal stress |N| / A + |M| c / I (c = h / 2 of the
+/// rod's sub-elements, the midspan deflection relative to the chord AB, and
+/// the peak normal stress |N| / A + |M| c / I (c = h / 2 of the
 /// rectangle with this A and I: h = sqrt(12 I / A)).
 
 #include <memory>
@@ -39,6 +40,9 @@ namespace flexcrank::simbody {
 struct CorotationalSliderCrankOptions {
   double r = 0, L = 0;  ///< crank and rod length [m]
   int elements = 4;
+  /// The rod's element (fe/corotational_element.h): 3-node with
+  /// Gauss-Lobatto masses (2 elements + 1 node bodies), or 2-node lumped.
+  fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto;
   double rayleigh_beta = 0;     ///< [s] (damps the natural deformation rates)
   bool torque_driven = false;   ///< false: prescribed speed Omega
   double Omega = 100;           ///< prescribed speed, or the initial speed [rad/s]
@@ -89,15 +93,16 @@ class CorotationalSliderCrank {
   double motor_torque(double w) const;
 
   struct Sample {
-    double t, theta, omega;     ///< crank angle (unwrapped) and speed
-    double crank_torque;        ///< motor or prescribed-motion torque [N m]
-    SimTK::Vec2 reaction_A;     ///< crank's force on the rod at A (Ground) [N]
-    SimTK::Vec2 reaction_B;     ///< guide's and slider's force on the rod at B [N]
-    double normal_force;        ///< guide's normal force N (+Y on the piston) [N]
-    double slider_x, slider_v;  ///< B along X [m], [m/s]
-    std::vector<CorotationalBeam::Resultants> resultants;
-    double peak_stress;  ///< max over the rod's element ends [Pa]
-    int peak_element;    ///< where (1-based)
+    double t, theta, omega;                                ///< crank angle (unwrapped) and speed
+    double crank_torque;                                   ///< motor or prescribed-motion torque [N m]
+    SimTK::Vec2 reaction_A;                                ///< crank's force on the rod at A (Ground) [N]
+    SimTK::Vec2 reaction_B;                                ///< guide's and slider's force on the rod at B [N]
+    double normal_force;                                   ///< guide's normal force N (+Y on the piston) [N]
+    double slider_x, slider_v;                             ///< B along X [m], [m/s]
+    std::vector<CorotationalBeam::Resultants> resultants;  ///< per sub-element, from A
+    double midspan_deflection;                             ///< at L / 2 from the chord AB, to its left [m]
+    double peak_stress;                                    ///< max over the rod's sub-element ends [Pa]
+    int peak_element;                                      ///< where (1-based sub-element)
   };
   /// Everything above at a state realized through Acceleration.
   Sample sample(const SimTK::State& s) const;
