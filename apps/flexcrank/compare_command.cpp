@@ -54,7 +54,7 @@ Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism:
 void write_compare_json(const model::MechanismSpec& spec, const mechanism::PeriodicModel& m, const Comparison& c) {
   const Eigen::VectorXd& ref = c.columns[1].A;  // hb exact
   Json j;
-  j["schema"] = "flexcrank.compare/1";
+  j["schema"] = "flexcrank.compare/2";
   j["model"] = model_json(spec);
   j["dofs"] = m.dofs().names;
   j["harmonics"] = c.harmonics;

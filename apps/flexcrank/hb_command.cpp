@@ -14,7 +14,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaHb = "flexcrank.hb/1";
+const char* kSchemaHb = "flexcrank.hb/2";
 
 struct HbRequest {
   model::MechanismSpec spec;

@@ -28,6 +28,7 @@ Json model_json(const model::MechanismSpec& s) {
   j["boundary"] = fe::to_string(s.bc);
   j["mass_model"] = fe::to_string(s.mass);
   j["geometric_stiffness"] = s.geometric_stiffness;
+  j["shear_deformation"] = s.shear_deformation;
   return j;
 }
 

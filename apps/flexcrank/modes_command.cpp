@@ -12,7 +12,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaModes = "flexcrank.modes/1";
+const char* kSchemaModes = "flexcrank.modes/2";
 
 struct Modes {
   Eigen::VectorXd frequencies;  // [rad/s]

@@ -60,6 +60,8 @@ void add_common_options(CLI::App* command, CommonOptions& options, bool list_opt
   }
   command->add_option("--damping", options.damping, "Rayleigh ALPHA,BETA [1/s, s]");
   command->add_option("--mass", options.mass, "consistent|lumped");
+  command->add_option("--shear", options.shear,
+                      "on|off: shear deformation (off: the Euler-Bernoulli limit; default: model file, on)");
   command->add_option("--modes", options.modes,
                       "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model");
   command->add_option(
@@ -198,6 +200,7 @@ model::MechanismSpec load_with_overrides(const CommonOptions& options, bool coro
   if (!options.damping.empty()) apply_damping(options.damping, s);
   if (!options.bc.empty()) s.bc = parse_bc("--bc", options.bc);
   if (!options.mass.empty()) s.mass = parse_mass("--mass", options.mass);
+  if (!options.shear.empty()) s.shear_deformation = parse_on_off("--shear", options.shear);
   if (!options.modes.empty()) apply_modes(options.modes, s);
   if (!options.quasi_static.empty()) {
     s.quasi_static_above = parse_param("--quasi-static", options.quasi_static, model::Param::quasi_static);

@@ -16,7 +16,7 @@ namespace flexcrank::cli {
 /// Raw option text as given on the command line (empty: not given).
 struct CommonOptions {
   std::string model;
-  std::string elements, lambda, omega, damping, bc, mass, modes, quasi_static;
+  std::string elements, lambda, omega, damping, bc, mass, modes, quasi_static, shear;
   bool json = false;
 };
 /// The harmonic-balance options of hb and sweep.

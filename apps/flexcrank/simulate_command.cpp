@@ -21,7 +21,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaSimulate = "flexcrank.simulate/1";
+const char* kSchemaSimulate = "flexcrank.simulate/2";
 
 struct SimulateOptions {
   std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance, animate,

@@ -19,7 +19,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaSweep = "flexcrank.sweep/1";
+const char* kSchemaSweep = "flexcrank.sweep/2";
 
 struct SweepOptions {
   std::string omega_min, omega_max, points, lambdas, bcs, out;

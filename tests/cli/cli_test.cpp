@@ -86,6 +86,23 @@ TEST(Cli, ModesAscending) {
   for (size_t i = 1; i < f.size(); ++i) EXPECT_GE(f[i].get<double>(), f[i - 1].get<double>());
 }
 
+TEST(Cli, ShearOffIsTheStifferEulerBernoulliBeam) {
+  // --shear off: the model says so, and every bending frequency rises (the
+  // shear-rigid beam is stiffer; the first by ~2e-4, tests/fe/modes_test).
+  const Outcome on = run("modes " + kModel + " --json");
+  const Outcome off = run("modes " + kModel + " --json --shear off");
+  ASSERT_EQ(on.status, 0) << on.err;
+  ASSERT_EQ(off.status, 0) << off.err;
+  const nlohmann::json a = nlohmann::json::parse(on.out), b = nlohmann::json::parse(off.out);
+  EXPECT_EQ(a["model"]["shear_deformation"], true);
+  EXPECT_EQ(b["model"]["shear_deformation"], false);
+  const double w_on = a["frequencies_rad_s"][0], w_off = b["frequencies_rad_s"][0];
+  EXPECT_GT(w_off / w_on - 1, 1e-4);
+  EXPECT_LT(w_off / w_on - 1, 1e-2);
+  EXPECT_EQ(run("modes " + kModel + " --shear maybe").err,
+            "flexcrank: option --shear: expected on or off, got 'maybe'\n");
+}
+
 TEST(Cli, HbWithQuasiStaticShapes) {
   // --quasi-static W on a reduced model: reported in the model, and the
   // answer within 1e-8 of the same reduced model's (tests/hb: 3e-10 on 16

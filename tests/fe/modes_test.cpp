@@ -1,6 +1,7 @@
 // Natural frequencies of the rod at rest against closed forms, with the
 // convergence order measured on n, 2n, 4n, ... elements.
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -21,11 +22,12 @@ struct Modes {
   std::vector<double> axial, bending;
 };
 
-Modes modes(int n, fe::BoundaryCondition bc, fe::MassModel mass = fe::MassModel::consistent) {
+Modes modes(int n, fe::BoundaryCondition bc, fe::MassModel mass = fe::MassModel::consistent,
+            const fe::BeamSection& section = kSection) {
   mechanism::PeriodicModelOptions o;
   o.bc = bc;
   o.mass = mass;
-  const mechanism::PeriodicModel m(fe::RodMesh(kSection, kL, n), mechanism::SliderCrankKinematics(kR, kL), o);
+  const mechanism::PeriodicModel m(fe::RodMesh(section, kL, n), mechanism::SliderCrankKinematics(kR, kL), o);
   Eigen::MatrixXd shapes;
   const Eigen::VectorXd w = m.natural_frequencies(&shapes);
   Modes out;
@@ -71,6 +73,33 @@ TEST(Modes, PinnedBendingConvergesToTimoshenkoWithFallingOrder) {
   // The seed's default mesh (4 elements): within 3e-4 of the closed form.
   EXPECT_NEAR(modes(4, fe::BoundaryCondition::pinned).bending[0] / analytic::timoshenko_pinned_bending(kSection, kL, 1),
               1.0, 3e-4);
+}
+
+TEST(Modes, EulerBernoulliLimitMatchesItsClosedForm) {
+  // Without shear deformation (Phi = 0) the element is the Hermite cubic
+  // with psi = v', and the consistent mass keeps rhoI psi^2: the pinned
+  // Rayleigh beam, w_m = k^2 sqrt(EI / rhoA) / sqrt(1 + (I / A) k^2),
+  // k = m pi / L. Hermite elements converge like l^4; the shear-rigid beam
+  // is stiffer than Timoshenko's by ~ EI k^2 / (2 kGA) (2e-4 for mode 1).
+  const fe::BeamSection eb = kSection.without_shear();
+  EXPECT_FALSE(eb.shear_deformation());
+  for (int mode = 1; mode <= 2; ++mode) {
+    const double k = mode * M_PI / kL;
+    const double exact = k * k * std::sqrt(eb.EI() / eb.rhoA()) / std::sqrt(1 + eb.I() / eb.A() * k * k);
+    std::vector<double> err;
+    for (int n : {4, 8, 16, 32}) {
+      const double w = modes(n, fe::BoundaryCondition::pinned, fe::MassModel::consistent, eb).bending[size_t(mode - 1)];
+      err.push_back(w / exact - 1);
+    }
+    const std::vector<double> p = orders(err);
+    std::printf("Euler-Bernoulli mode %d: errors %.3g %.3g %.3g %.3g, orders %.2f %.2f %.2f\n", mode, err[0], err[1],
+                err[2], err[3], p[0], p[1], p[2]);
+    EXPECT_NEAR(p.back(), 4, 0.1);  // the Hermite element's order, asymptotically
+    // Mode m on n elements errs like mode 1 on n / m (6.5e-8 and 1.0e-6 on 32).
+    EXPECT_LT(std::abs(err.back()), 1.5e-6 * std::pow(mode / 2.0, 4));
+    const double timoshenko = modes(32, fe::BoundaryCondition::pinned).bending[size_t(mode - 1)];
+    EXPECT_GT(exact / timoshenko - 1, 0.5 * eb.EI() * k * k / (2 * kSection.kGA()));  // shear softens
+  }
 }
 
 TEST(Modes, AxialFixedFreeAndFixedFixedConvergeAtOrderTwo) {

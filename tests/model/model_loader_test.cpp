@@ -28,6 +28,7 @@ TEST(ModelLoader, BundledModelHasTheDocumentedValues) {
   EXPECT_EQ(s.rayleigh_beta, 0.002);
   EXPECT_EQ(s.elements, 4);
   EXPECT_FALSE(s.geometric_stiffness);
+  EXPECT_TRUE(s.shear_deformation);
   EXPECT_EQ(s.mass, fe::MassModel::consistent);
   EXPECT_EQ(s.bc, fe::BoundaryCondition::slider);
   const MechanismSpec l = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_light.urdf");
@@ -157,10 +158,12 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
        (F + "mass_model: expected consistent or lumped, got 'diagonal'")},
       {"bad bool", with("elements=\"4\"", "elements=\"4\" geometric_stiffness=\"yes\""),
        (F + "geometric_stiffness: expected true or false, got 'yes'")},
+      {"bad shear bool", with("elements=\"4\"", "elements=\"4\" shear_deformation=\"off\""),
+       (F + "shear_deformation: expected true or false, got 'off'")},
       {"unknown attribute", with("elements=\"4\"", "elements=\"4\" colour=\"red\""),
        (F + "unknown attribute 'colour' (expected one of area, density, elements, geometric_stiffness, length, "
             "mass_model, modes, poisson_ratio, quasi_static_above, rayleigh_alpha, rayleigh_beta, second_moment, "
-            "shear_coefficient, youngs_modulus)")},
+            "shear_coefficient, shear_deformation, youngs_modulus)")},
       {"duplicate flexible",
        with("</link>\n  <joint name=\"pin\"", "<flexible length=\"1\"/></link>\n  <joint name=\"pin\""),
        "t.urdf: line 11: <flexible>: duplicated element <flexible> (first at line 10)"},

@@ -418,3 +418,60 @@ TEST(CorotationalSliderCrank, ReactionsAndAxialForceAreConsistent) {
 
 }  // namespace
 }  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+TEST(CorotationalSliderCrank, RestStateIsTheRigidMechanismOnItsConstraints) {
+  // At any time: the rigid mechanism, exactly on the constraints (B on the
+  // X axis, the slider at B's x) in position and velocity, undeformed;
+  // rest_state(0) is initial_state().
+  model::MechanismSpec s = seed();
+  s.slider_mass = 0.05;
+  const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
+  const double t = 1.1 / s.Omega;  // theta = 1.1 rad
+  const State st = m.rest_state(t);
+  EXPECT_LT(st.getQErr().normInf(), 1e-15);
+  EXPECT_LT(st.getUErr().normInf(), 1e-13);
+  EXPECT_LT(m.rod().strain_energy(st), 1e-20);
+  const fe::PlanarNode B = m.rod().planar_nodes(st).back();
+  const double phi = std::asin(s.lambda() * std::sin(1.1));
+  EXPECT_NEAR(B.x, s.r * std::cos(1.1) + s.L * std::cos(phi), 1e-15);
+  EXPECT_NEAR(B.angle, -phi, 1e-15);
+  EXPECT_NEAR(m.slider_body().getOneQ(st, 0), B.x, 1e-15);
+  EXPECT_NEAR(m.slider_body().getOneU(st, 0), B.vx, 1e-13);
+  const State a = m.rest_state(0), b = m.initial_state();
+  EXPECT_EQ((a.getQ() - b.getQ()).normInf(), 0.0);
+  const CorotationalSliderCrank bare(model::make_section(seed()), corotational_options(seed()));
+  EXPECT_THROW(bare.slider_body(), std::logic_error);
+}
+
+TEST(CorotationalBeam, SetNodeStateRoundTrips) {
+  // A node state set in Ground reads back the same, node 0 (its angle on
+  // the crank's pin) and an interior node (Planar).
+  const model::MechanismSpec s = seed();
+  const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
+  State st = m.rest_state(0.3 / s.Omega);
+  for (int i : {0, 3}) {
+    fe::PlanarNode p = m.rod().planar_nodes(st)[static_cast<size_t>(i)];
+    p.angle += 1e-3;
+    p.angular_velocity -= 2.0;
+    if (i > 0) {
+      p.x += 1e-5;
+      p.y -= 2e-5;
+      p.vx += 0.01;
+      p.vy -= 0.02;
+    }
+    m.rod().set_node_state(st, i, p);
+    const fe::PlanarNode q = m.rod().planar_nodes(st)[static_cast<size_t>(i)];
+    EXPECT_NEAR(q.angle, p.angle, 1e-15) << i;
+    EXPECT_NEAR(q.angular_velocity, p.angular_velocity, 1e-12) << i;
+    EXPECT_NEAR(q.x, p.x, 1e-16) << i;
+    EXPECT_NEAR(q.y, p.y, 1e-16) << i;
+    EXPECT_NEAR(q.vx, p.vx, 1e-13) << i;
+    EXPECT_NEAR(q.vy, p.vy, 1e-13) << i;
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody

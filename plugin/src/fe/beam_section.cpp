@@ -1,6 +1,7 @@
 #include "flexcrank/fe/beam_section.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,16 @@ BeamSection::BeamSection(double E, double nu, double kappa, double rho, double A
   require(std::isfinite(rho) && rho > 0, "rho", rho, "finite and > 0");
   require(std::isfinite(A) && A > 0, "A", A, "finite and > 0");
   require(std::isfinite(I) && I > 0, "I", I, "finite and > 0");
+}
+
+double BeamSection::kGA() const {
+  return shear_ ? kappa_ * G_ * A_ : std::numeric_limits<double>::infinity();
+}
+
+BeamSection BeamSection::without_shear() const {
+  BeamSection s = *this;
+  s.shear_ = false;
+  return s;
 }
 
 }  // namespace flexcrank::fe

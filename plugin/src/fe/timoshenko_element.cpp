@@ -29,7 +29,9 @@ TimoshenkoElement::TimoshenkoElement(const BeamSection& section, double length)
     os << "Timoshenko element: length must be finite and > 0, got " << length;
     throw std::invalid_argument(os.str());
   }
-  Phi_ = 12.0 * section.EI() / (section.kGA() * l_ * l_);
+  // Without shear deformation Phi = 0: the Hermite cubic, psi = v' exactly.
+  Phi_ = section.shear_deformation() ? 12.0 * section.EI() / (section.kGA() * l_ * l_) : 0.0;
+  const double kGA = section.shear_deformation() ? section.kGA() : 0.0;
 
   const double rhoA = section.rhoA(), rhoI = section.rhoI();
   K_.setZero();
@@ -48,7 +50,7 @@ TimoshenkoElement::TimoshenkoElement(const BeamSection& section, double length)
     const double x = kGaussXi[g] * l_;
     const Row6 gamma = s.dNv - s.Npsi;  // shear strain v' - psi
     K_ += w * (section.EA() * s.dNu.transpose() * s.dNu + section.EI() * s.dNpsi.transpose() * s.dNpsi +
-               section.kGA() * gamma.transpose() * gamma);
+               kGA * gamma.transpose() * gamma);
     const Mat6 trans = rhoA * (s.Nu.transpose() * s.Nu + s.Nv.transpose() * s.Nv);
     c.translational += w * trans;
     c.mass += w * (trans + rhoI * s.Npsi.transpose() * s.Npsi);

@@ -137,7 +137,8 @@ void validate(const MechanismSpec& s, const std::string& where) {
 }
 
 fe::BeamSection make_section(const MechanismSpec& s) {
-  return fe::BeamSection(s.E, s.nu, s.kappa, s.rho, s.A, s.I);
+  const fe::BeamSection section(s.E, s.nu, s.kappa, s.rho, s.A, s.I);
+  return s.shear_deformation ? section : section.without_shear();
 }
 
 int equation_size(const MechanismSpec& spec) {

@@ -135,6 +135,15 @@ class Loader {
     if (!err.empty()) fail(e, std::string(name) + ": " + err);
     return v;
   }
+  // true/1 or false/0; the fallback when absent.
+  bool boolean(const TiXmlElement* e, const char* name, bool fallback) const {
+    const char* text = attr(e, name);
+    if (!text) return fallback;
+    const std::string v(text);
+    if (v == "true" || v == "1") return true;
+    if (v == "false" || v == "0") return false;
+    fail(e, std::string(name) + ": expected true or false, got '" + truncate(v) + "'");
+  }
   static std::string truncate(const std::string& s) {
     return s.size() <= 40 ? s : s.substr(0, 40) + "...(" + std::to_string(s.size()) + " bytes)";
   }
@@ -304,7 +313,7 @@ class Loader {
     const std::string rod = rod_link->Attribute("name");
     only_attributes(flex, {"length", "elements", "youngs_modulus", "poisson_ratio", "shear_coefficient", "density",
                            "area", "second_moment", "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness",
-                           "mass_model", "modes", "quasi_static_above"});
+                           "shear_deformation", "mass_model", "modes", "quasi_static_above"});
     s.L = checked(flex, "length", Param::L, true, 0);
     s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, s.elements));
     s.E = checked(flex, "youngs_modulus", Param::E, true, 0);
@@ -317,15 +326,8 @@ class Loader {
     s.rayleigh_beta = checked(flex, "rayleigh_beta", Param::beta, false, s.rayleigh_beta);
     s.modes = static_cast<int>(checked(flex, "modes", Param::modes, false, s.modes));
     s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, s.quasi_static_above);
-    if (const char* g = attr(flex, "geometric_stiffness")) {
-      const std::string v(g);
-      if (v == "true" || v == "1")
-        s.geometric_stiffness = true;
-      else if (v == "false" || v == "0")
-        s.geometric_stiffness = false;
-      else
-        fail(flex, "geometric_stiffness: expected true or false, got '" + truncate(v) + "'");
-    }
+    s.geometric_stiffness = boolean(flex, "geometric_stiffness", s.geometric_stiffness);
+    s.shear_deformation = boolean(flex, "shear_deformation", s.shear_deformation);
     if (const char* m = attr(flex, "mass_model")) {
       const std::string v(m);
       if (v == "consistent")

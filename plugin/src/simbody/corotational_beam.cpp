@@ -140,6 +140,26 @@ double CorotationalBeam::deflection_from_chord(const State& s, double at) const 
   return fe::deflection_from_chord(layout_, planar_nodes(s, false), at);
 }
 
+void CorotationalBeam::set_node_state(State& s, int i, const fe::PlanarNode& p) const {
+  const MobilizedBody& b = node(i);
+  if (i > 0) {  // Planar: q = (angle, x, y), u = qdot
+    b.setOneQ(s, 0, p.angle);
+    b.setOneQ(s, 1, p.x);
+    b.setOneQ(s, 2, p.y);
+    b.setOneU(s, 0, p.angular_velocity);
+    b.setOneU(s, 1, p.vx);
+    b.setOneU(s, 2, p.vy);
+  } else if (b.getNumQ(s) == 1) {  // the Pin on the base: relative to its mobilizer frame F
+    matter_.getSystem().realize(s, Stage::Velocity);
+    const MobilizedBody& base = b.getParentMobilizedBody();
+    const UnitVec3 fx = base.getBodyRotation(s) * b.getDefaultInboardFrame().R().x();
+    const double w = base.getBodyAngularVelocity(s)[2];  // read before setting q invalidates it
+    b.setOneQ(s, 0, p.angle - std::atan2(fx[1], fx[0]));
+    b.setOneU(s, 0, p.angular_velocity - w);
+  }
+  matter_.getSystem().realize(s, Stage::Velocity);
+}
+
 void CorotationalBeam::set_rigid(State& s) const {
   const System& sys = matter_.getSystem();
   sys.realize(s, Stage::Velocity);

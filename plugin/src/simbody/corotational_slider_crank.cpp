@@ -178,23 +178,34 @@ double CorotationalSliderCrank::motor_torque(double w) const {
 }
 
 State CorotationalSliderCrank::initial_state() const {
+  return rest_state(0);
+}
+
+State CorotationalSliderCrank::rest_state(double t) const {
   State s = system_.getDefaultState();
-  const double W = o_.Omega, lambda = o_.r / o_.L;
-  crank().setOneQ(s, 0, 0);
+  s.updTime() = t;
+  const double W = o_.Omega, lambda = o_.r / o_.L, theta = W * t;
+  const double phi = std::asin(lambda * std::sin(theta)), phi_t = lambda * std::cos(theta) * W / std::cos(phi);
+  crank().setOneQ(s, 0, theta);
   crank().setOneU(s, 0, W);
-  // At theta = 0 the rod lies along +X and turns at -lambda Omega.
+  // The rod at -phi turning at -phi'; node 0's Pin angle is relative to the crank.
   const MobilizedBody& n0 = rod_->node(0);
-  n0.setOneQ(s, 0, 0);
-  n0.setOneU(s, 0, -lambda * W - W);
+  n0.setOneQ(s, 0, -phi - theta);
+  n0.setOneU(s, 0, -phi_t - W);
   system_.realize(s, Stage::Velocity);
   rod_->set_rigid(s);
   if (has_slider_body()) {
-    const MobilizedBody& sl = matter_.getMobilizedBody(slider_);
-    sl.setOneQ(s, 0, o_.r + o_.L);
-    sl.setOneU(s, 0, 0);
+    const MobilizedBody& sl = slider_body();
+    sl.setOneQ(s, 0, o_.r * std::cos(theta) + o_.L * std::cos(phi));
+    sl.setOneU(s, 0, -o_.r * std::sin(theta) * W - o_.L * std::sin(phi) * phi_t);
   }
   system_.realize(s, Stage::Velocity);
   return s;
+}
+
+const MobilizedBody& CorotationalSliderCrank::slider_body() const {
+  if (!has_slider_body()) throw std::logic_error("corotational slider-crank: no slider body (slider_mass is 0)");
+  return matter_.getMobilizedBody(slider_);
 }
 
 CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) const {

@@ -27,8 +27,13 @@ class BeamSection {
   double G() const { return G_; }
   double EA() const { return E_ * A_; }
   double EI() const { return E_ * I_; }
-  /// Shear stiffness kappa G A [N].
-  double kGA() const { return kappa_ * G_ * A_; }
+  /// Shear stiffness kappa G A [N]; +infinity without shear deformation.
+  double kGA() const;
+  /// False for the Euler-Bernoulli limit (without_shear()).
+  bool shear_deformation() const { return shear_; }
+  /// The same section with shear deformation switched off: rigid in shear,
+  /// the Euler-Bernoulli limit of every element built on it (Phi = 0).
+  BeamSection without_shear() const;
   /// Mass per unit length [kg/m].
   double rhoA() const { return rho_ * A_; }
   /// Rotary inertia per unit length [kg m].
@@ -36,6 +41,7 @@ class BeamSection {
 
  private:
   double E_, nu_, kappa_, rho_, A_, I_, G_;
+  bool shear_ = true;
 };
 
 }  // namespace flexcrank::fe

@@ -34,6 +34,8 @@ struct MechanismSpec {
   double rayleigh_alpha = 0;  ///< Rayleigh mass factor [1/s]
   double rayleigh_beta = 0;   ///< Rayleigh stiffness factor [s]
   bool geometric_stiffness = false;
+  /// false: the Euler-Bernoulli limit (fe::BeamSection::without_shear).
+  bool shear_deformation = true;
   fe::MassModel mass = fe::MassModel::consistent;
   /// Modal reduction: fixed-interface modes kept (0: none; at most
   /// 3 elements - 1; PeriodicModelOptions::modes).

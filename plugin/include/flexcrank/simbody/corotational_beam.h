@@ -7,7 +7,11 @@
 /// rotary inertia, so Simbody computes every inertia coupling both ways.
 /// Node 0 hangs from a body of the caller's system (a Pin or a Weld at a
 /// station); the other nodes are free planar bodies (Planar mobilizers on
-/// Ground; Simbody's q order is angle, x, y, with u = q'). Attach the last
+/// Ground). Coordinates: node 0's one q is its angle relative to the base's
+/// mobilizer frame (the base frame turned by `angle`; none when welded);
+/// node i > 0 has Simbody's Planar order q = (angle, x, y) in Ground, u = q'
+/// (angular velocity, vx, vy). The node states below (NodeState,
+/// fe::PlanarNode, set_node_state) are in Ground whatever the node. Attach the last
 /// node with ordinary Simbody constraints (attach_end: a pin to a body is
 /// two PointInPlane; a point on a line, one).
 ///
@@ -68,8 +72,8 @@ class CorotationalBeam {
   int attach_end(SimTK::MobilizedBody& body, const SimTK::Vec3& station, EndAttachment kind,
                  const SimTK::UnitVec3& direction = SimTK::UnitVec3(1, 0, 0));
 
-  /// A node's planar state in Ground: position [m], tangent angle [rad]
-  /// (the body's x axis), and their rates (s through Velocity).
+  /// A node's planar state in Ground: position (x, y) [m], tangent angle
+  /// [rad] (the body's x axis), and their rates (s through Velocity).
   struct NodeState {
     SimTK::Vec2 position, velocity;
     double angle, angular_velocity;
@@ -78,6 +82,11 @@ class CorotationalBeam {
   /// Every node's state on plain numbers (s through Velocity; rates zero
   /// unless `with_rates`).
   std::vector<fe::PlanarNode> planar_nodes(const SimTK::State& s, bool with_rates = true) const;
+  /// Sets node i's coordinates and speeds from its state in Ground (then
+  /// realizes s through Velocity). Node 0 follows its base: only its angle
+  /// and angular velocity are taken (relative to the base's mobilizer
+  /// frame), nothing when welded. Call after setting the base's state.
+  void set_node_state(SimTK::State& s, int i, const fe::PlanarNode& p) const;
 
   int nodes() const { return static_cast<int>(nodes_.size()); }
   double length() const { return layout_.length; }

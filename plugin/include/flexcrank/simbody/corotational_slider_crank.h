@@ -78,11 +78,21 @@ class CorotationalSliderCrank {
   const CorotationalBeam& rod() const { return *rod_; }
   const SimTK::MobilizedBody& crank() const { return matter_.getMobilizedBody(crank_); }
   bool has_slider_body() const { return slider_.isValid(); }
+  /// The slider (a Slider mobilizer along X, q = x of B [m]).
+  /// @throws std::logic_error without one (slider_mass 0: node B carries
+  /// the piston load).
+  const SimTK::MobilizedBody& slider_body() const;
   const CorotationalSliderCrankOptions& options() const { return o_; }
 
   /// The rigid mechanism at crank angle 0 and speed Omega, undeformed,
-  /// exactly on the constraints (realized through Velocity).
+  /// exactly on the constraints (realized through Velocity): rest_state(0).
   SimTK::State initial_state() const;
+  /// The same at time t: crank angle Omega t and speed Omega, the rod along
+  /// its rigid position (angle -phi, sin phi = lambda sin theta) turning at
+  /// -phi', every node on it undeformed and moving rigidly, the slider at
+  /// x_B = r cos theta + L cos phi with its rigid speed. Then set node states
+  /// (CorotationalBeam::set_node_state) for a deformed start.
+  SimTK::State rest_state(double t) const;
 
   /// Gas force F(theta) [N] (periodic table; 0 without one).
   double gas_force(double theta) const;
