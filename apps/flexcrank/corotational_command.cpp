@@ -2,6 +2,7 @@
 // the model file's motor drive, piston load and gravity; outputs over the
 // last crank revolution.
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "errors.h"
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/corotational_start.h"
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
@@ -24,6 +26,7 @@ const char* kSchemaCorotational = "flexcrank.corotational/2";
 
 struct CorotationalOptions {
   std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu, element;
+  std::string t_end, start, save_state;  // a transient instead of revolutions
 };
 
 // Its beam is node bodies, never reduced: reduction options on the command
@@ -110,17 +113,17 @@ void require_ok(const simbody::CorotationalRun& run, const simbody::Corotational
 
 // N, Q, M_a, M_b per sub-element (the rod's nodes from A: 2-node elements
 // have one sub-element each, 3-node elements two).
-std::string corotational_csv(const simbody::CorotationalRun& run) {
+std::string corotational_csv(const std::vector<simbody::CorotationalSliderCrank::Sample>& samples) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,"
          "midspan_deflection_m,peak_stress_Pa";
-  const size_t subs = run.last_revolution.front().resultants.size();
+  const size_t subs = samples.front().resultants.size();
   for (const char* q : {"N", "Q", "M_a", "M_b"}) {
     for (size_t e = 1; e <= subs; ++e) csv << "," << q << "_" << e;
   }
   csv << "\n";
-  for (const auto& x : run.last_revolution) {
+  for (const auto& x : samples) {
     csv << x.t << "," << x.theta << "," << x.omega << "," << x.crank_torque << "," << x.reaction_A[0] << ","
         << x.reaction_A[1] << "," << x.reaction_B[0] << "," << x.reaction_B[1] << "," << x.normal_force << ","
         << x.slider_x << "," << x.midspan_deflection << "," << x.peak_stress;
@@ -282,11 +285,122 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
   if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
 }
 
+// --t-end: a transient from the state file (--start) or the rigid start,
+// every sample written; --save-state keeps where it ended.
+struct Transient {
+  simbody::TransientOptions options;
+  std::string from;  // what it starts from, for the text
+};
+
+Transient transient_options(const CorotationalOptions& options, const model::MechanismSpec& spec) {
+  for (const auto& [name, text] : {std::pair<const char*, const std::string&>{"--periods", options.periods},
+                                   {"--tolerance", options.tolerance},
+                                   {"--max-periods", options.max_periods}}) {
+    if (!text.empty())
+      throw model::InputError(std::string("options --t-end and ") + name +
+                              " conflict: a transient runs to its end time");
+  }
+  Transient t;
+  t.options.t_end = parse_positive("--t-end", options.t_end, 1e6);
+  const int samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
+  t.options.dt = 2 * M_PI / spec.Omega / samples;
+  if (!options.accuracy.empty()) t.options.accuracy = parse_positive("--accuracy", options.accuracy, 0.1);
+  t.options.max_cpu_s = parse_limit("--max-cpu", options.max_cpu, 600, 1e6);
+  refuse_directory("--out", options.out);
+  refuse_directory("--save-state", options.save_state);
+  if (!options.chart.empty())
+    throw model::InputError("option --chart: not with --t-end (a transient has no revolution to chart)");
+  t.from = options.start.empty() ? "the rigid start" : options.start;
+  return t;
+}
+
+SimTK::State transient_start(const simbody::CorotationalSliderCrank& m, const std::string& file) {
+  if (file.empty()) return m.rest_state(0);
+  std::ifstream in(file);
+  if (!in) throw model::InputError("option --start: cannot read " + file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return simbody::state_from(m, simbody::parse_start(text.str(), file));
+  } catch (const model::InputError& e) {
+    const std::string what = e.what();
+    throw model::InputError(what.rfind(file, 0) == 0 ? what : file + ": " + what);
+  }
+}
+
+void require_ok(const simbody::TransientRun& run, const simbody::TransientOptions& o) {
+  using Status = simbody::CorotationalRun::Status;
+  if (run.status == Status::cpu_limit) {
+    throw NumericalFailure("corotational: CPU limit " + model::format_number(o.max_cpu_s) + " s reached at t = " +
+                           model::format_number(run.history.empty() ? 0.0 : run.history.back().t) +
+                           " s (raise it with --max-cpu)");
+  }
+  if (run.status == Status::non_finite) {
+    throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(run.failure_time) +
+                           " s");
+  }
+  if (run.status == Status::stalled) {
+    throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(run.failure_speed) +
+                           " rad/s at t = " + model::format_number(run.failure_time) + " s)");
+  }
+}
+
+void write_transient_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
+                          const simbody::TransientRun& run, const Transient& t) {
+  const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
+  Json j;
+  j["schema"] = kSchemaCorotational;
+  j["model"] = rod_json(spec, m.rod());
+  j["drive"] = spec.motor.torque_driven ? "motor" : "prescribed";
+  j["transient"] = Json{{"from", t.from},
+                        {"t_start_s", run.history.front().t},
+                        {"t_end_s", run.history.back().t},
+                        {"samples", run.history.size()}};
+  j["cpu_s"] = run.cpu_s;
+  j["speed_min_rad_s"] = sum.speed_min;
+  j["speed_max_rad_s"] = sum.speed_max;
+  j["midspan_deflection"] = Json{{"min_m", sum.deflection_min},
+                                 {"max_m", sum.deflection_max},
+                                 {"swing_m", sum.deflection_max - sum.deflection_min}};
+  j["peak_stress_Pa"] = sum.peak_stress;
+  j["energy_balance_residual_J"] = run.energy_balance_residual;
+  j["gross_work_J"] = run.gross_work;
+  std::cout << j.dump(2) << "\n";
+}
+
+void run_transient(const CommonOptions& common, const CorotationalOptions& options, const model::MechanismSpec& spec,
+                   const simbody::CorotationalSliderCrank& m) {
+  const Transient t = transient_options(options, spec);
+  const simbody::TransientRun run = simbody::run_transient(m, transient_start(m, options.start), t.options);
+  require_ok(run, t.options);
+  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.history));
+  if (!options.save_state.empty()) {
+    write_file_atomic(options.save_state, simbody::format_start(simbody::start_of(m, run.final_state)));
+  }
+  if (common.json) return write_transient_json(spec, m, run, t);
+  const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
+  std::cout << "Corotational slider-crank, transient from " << t.from << ": t = " << run.history.front().t << " .. "
+            << run.history.back().t << " s, " << run.history.size() << " samples, " << run.cpu_s << " s CPU\n"
+            << std::setprecision(6) << "  midspan deflection from the chord AB: " << sum.deflection_min << " .. "
+            << sum.deflection_max << " m; peak stress " << sum.peak_stress / 1e6 << " MPa\n"
+            << "  energy balance: " << run.energy_balance_residual << " J of " << run.gross_work << " J gross work\n";
+  if (!options.out.empty()) std::cout << "wrote " << options.out << "\n";
+  if (!options.save_state.empty()) std::cout << "wrote " << options.save_state << "\n";
+}
+
 void run_corotational(const CommonOptions& common, const CorotationalOptions& options) {
   const model::MechanismSpec spec = corotational_spec(common, options);
-  simbody::CorotationalRunOptions ro = run_options(options, spec);
   simbody::CorotationalSliderCrankOptions mo = simbody::corotational_options(spec);
   mo.element = element_kind(options);
+  if (options.t_end.empty() && (!options.start.empty() || !options.save_state.empty())) {
+    throw model::InputError(std::string("option ") + (options.start.empty() ? "--save-state" : "--start") +
+                            ": needs --t-end (a transient)");
+  }
+  if (!options.t_end.empty()) {
+    const simbody::CorotationalSliderCrank m(model::make_section(spec), mo);
+    return run_transient(common, options, spec, m);
+  }
+  simbody::CorotationalRunOptions ro = run_options(options, spec);
   const simbody::CorotationalSliderCrank m(model::make_section(spec), mo);
   Progress progress(ro.until_settled ? ro.max_periods : ro.periods, "revolutions");
   ro.on_revolution = [&progress](int done, int most) { progress.set(done, most); };
@@ -294,7 +408,7 @@ void run_corotational(const CommonOptions& common, const CorotationalOptions& op
   progress.finish();
   require_ok(run, ro);
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
-  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run));
+  if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.last_revolution));
   if (!options.chart.empty()) write_file_atomic(options.chart, corotational_chart(spec, m, run, sum));
   if (common.json) {
     write_corotational_json(spec, m, run, sum);
@@ -323,6 +437,10 @@ void register_corotational(CLI::App& app) {
   c->add_option("--element", options->element,
                 "rod element: 3-node (Gauss-Lobatto node masses, 2N+1 node bodies; default) or 2-node (lumped "
                 "masses, N+1)");
+  c->add_option("--t-end", options->t_end,
+                "a transient instead of revolutions: run to this time [s], every sample to --out");
+  c->add_option("--start", options->start, "with --t-end: start from this state file (docs/model.md; default: rigid)");
+  c->add_option("--save-state", options->save_state, "with --t-end: write the final state as a state file");
   c->add_option("--accuracy", options->accuracy, "CPodes accuracy (default 1e-8)");
   c->add_option("--samples", options->samples, "samples per revolution at the initial speed (default 200)");
   c->add_option("--gravity", options->gravity, "on|off (default: the model file's <gravity>)");

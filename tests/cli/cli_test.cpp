@@ -701,6 +701,42 @@ TEST(Cli, CorotationalSaysWhichElementRuns) {
   EXPECT_LT(swing[1], swing[0]);
 }
 
+TEST(Cli, CorotationalTransientFromAStateFile) {
+  // --t-end: every sample to --out, the final state to --save-state; a run
+  // split at 0.01 s through the state file ends where the whole run does,
+  // to the integrator's accuracy (CPodes 1e-8 on positions of ~0.1 m:
+  // 1e-9 m; measured 2.6e-11 m).
+  const std::string d = temp_dir(), s1 = d + "/s1.csv", s2 = d + "/s2.csv", s3 = d + "/s3.csv", h = d + "/h.csv";
+  const Outcome a = run("corotational " + kModel + " --t-end 0.01 --save-state " + s1 + " --out " + h);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(lines(slurp(h)), 1 + 33);  // header, t = 0 .. 0.01 every T / 200 = 3.14e-4 s
+  const Outcome b = run("corotational " + kModel + " --t-end 0.02 --json --start " + s1 + " --save-state " + s2);
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json j = nlohmann::json::parse(b.out);
+  EXPECT_EQ(j["transient"]["from"], s1);
+  EXPECT_NEAR(j["transient"]["t_start_s"].get<double>(), 0.01, 1e-15);
+  ASSERT_EQ(run("corotational " + kModel + " --t-end 0.02 --save-state " + s3).status, 0);
+  auto node = [](const std::string& text, int i) {
+    const size_t at = text.find("node," + std::to_string(i) + ",");
+    std::istringstream row(text.substr(at, text.find('\n', at) - at));
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(row, cell, ',')) {
+      if (cell != "node") v.push_back(std::stod(cell));
+    }
+    return v;
+  };
+  const std::vector<double> p2 = node(slurp(s2), 4), p3 = node(slurp(s3), 4);
+  EXPECT_NEAR(p2[1], p3[1], 1e-9);
+  EXPECT_NEAR(p2[2], p3[2], 1e-9);
+  // What a start file must be.
+  EXPECT_EQ(run("corotational " + kModel + " --start " + s1).err,
+            "flexcrank: option --start: needs --t-end (a transient)\n");
+  EXPECT_EQ(run("corotational " + kModel + " --t-end 0.02 --start " + s1 + " --element 2-node").err,
+            "flexcrank: " + s1 + ": start state: 9 nodes for a rod of 5 (2-node elements)\n");
+  EXPECT_EQ(run("corotational " + kModel + " --t-end 0.02 --periods 3").status, 2);
+}
+
 TEST(Cli, CompareShowsTheThreeMethods) {
   const Outcome r = run("compare " + kModel + " --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -2,11 +2,14 @@
 // where the crank angle passes 2 pi k, the settled speed of a torque-driven
 // crank, the energy ledger, failures reported as statuses.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "analytic/timoshenko_beam.h"
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/corotational_start.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -104,6 +107,90 @@ TEST(CorotationalRun, SummaryTakesExtremesAndMeans) {
   EXPECT_EQ(s.peak_stress_theta, 2);
   EXPECT_EQ(s.peak_stress_element, 2);
   EXPECT_THROW(summarize_revolution({}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+TEST(CorotationalTransient, FreeVibrationFromAStateFileHasTheBeamsFrequency) {
+  // A start state through its file: the rod bent into v = a sin(pi s / L)
+  // (sections along the slope) on a crank turning at 1e-3 rad/s, no damping.
+  // The rod is then a simply supported Timoshenko beam in free vibration
+  // (A on the nearly still crank pin, B on the slider axis): the midspan
+  // deflection oscillates at the first pinned frequency, closed form
+  // (tests/analytic). The 3-node elements' mesh error at 4 elements, the
+  // damping and the crossing interpolation (200 samples per period) are
+  // below 1e-4 (measured below).
+  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  spec.Omega = 1e-3;
+  spec.rayleigh_alpha = 0;
+  spec.rayleigh_beta = 1e-7;  // damps the axial and high bending modes, not the first (zeta 4e-5)
+  spec.elements = 4;
+  const fe::BeamSection section = model::make_section(spec);
+  const CorotationalSliderCrank m(section, corotational_options(spec));
+  CorotationalStart start = start_of(m, m.rest_state(0));
+  const double a = 1e-5, L = spec.L;
+  for (size_t i = 0; i < start.nodes.size(); ++i) {
+    const double s = m.rod().layout().station[i];
+    start.nodes[i].y += a * std::sin(M_PI * s / L);
+    start.nodes[i].angle += std::atan(a * M_PI / L * std::cos(M_PI * s / L));
+  }
+  const CorotationalStart read = parse_start(format_start(start), "start.csv");
+  ASSERT_EQ(read.nodes.size(), start.nodes.size());
+  EXPECT_EQ(read.nodes[4].y, start.nodes[4].y);  // 17 digits: exact round trip
+  const double w1 = analytic::timoshenko_pinned_bending(section, L, 1), T1 = 2 * M_PI / w1;
+  TransientOptions o;
+  o.t_end = 4 * T1;
+  o.dt = T1 / 200;
+  o.accuracy = 1e-8;
+  const SimTK::State s0 = state_from(m, read);
+  const TransientRun run = run_transient(m, s0, o);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok);
+  EXPECT_NEAR(run.history.front().midspan_deflection, a, 1e-12);
+  // Upward zero crossings of the midspan deflection, linearly interpolated.
+  std::vector<double> up;
+  for (size_t k = 1; k < run.history.size(); ++k) {
+    const double d0 = run.history[k - 1].midspan_deflection, d1 = run.history[k].midspan_deflection;
+    if (d0 < 0 && d1 >= 0)
+      up.push_back(run.history[k - 1].t + (run.history[k].t - run.history[k - 1].t) * d0 / (d0 - d1));
+  }
+  ASSERT_GE(up.size(), 3u);
+  const double period = (up.back() - up.front()) / static_cast<double>(up.size() - 1);
+  std::printf("free vibration: %.8g rad/s against Timoshenko's %.8g (%.3g)\n", 2 * M_PI / period, w1,
+              2 * M_PI / period / w1 - 1);
+  EXPECT_NEAR(2 * M_PI / period / w1, 1, 1e-4);
+  // The energy ledger balances to the integrator's accuracy of the strain
+  // energy it started with.
+  EXPECT_LT(run.energy_balance_residual, 1e-4 * m.rod().strain_energy(s0));
+}
+
+TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
+  const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+  auto error = [&](const std::string& text) {
+    try {
+      state_from(m, parse_start(text, "s.csv"));
+    } catch (const model::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "flexcrank-corotational-state,1\nt,0\ncrank,0,100\n";
+  EXPECT_EQ(error("t,0\n"), "s.csv: line 1: expected the header 'flexcrank-corotational-state,1'");
+  EXPECT_EQ(error(head + "node,0,1,2\n"), "s.csv: line 4: node takes 7 values, got 3");
+  EXPECT_EQ(error(head + "node,0,x,0,0,0,0,0\n"), "s.csv: line 4: expected a finite number, got 'x'");
+  EXPECT_EQ(error(head + "node,1,0,0,0,0,0,0\nnode,1,0,0,0,0,0,0\n"), "s.csv: line 5: node 1 given twice");
+  EXPECT_EQ(error(head + "node,1,0,0,0,0,0,0\n"), "s.csv: node 0 missing");
+  EXPECT_EQ(error(head + "node,0,0,0,0,0,0,0\nnode,1,0,0,0,0,0,0\n"),
+            "start state: 2 nodes for a rod of 9 (3-node elements)");
+  // The rest state with B lifted off the axis.
+  CorotationalStart s = start_of(m, m.rest_state(0));
+  s.nodes.back().y = 1e-6;
+  EXPECT_EQ(error(format_start(s)),
+            "start state: node B's y (the slider axis is y = 0) is off by 1e-06 (tolerance 1e-09)");
 }
 
 }  // namespace

@@ -104,6 +104,46 @@ CorotationalRun run_corotational(const CorotationalSliderCrank& m, const Corotat
   return run;
 }
 
+TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State& start, const TransientOptions& o) {
+  if (!(o.t_end > start.getTime()) || !(o.dt > 0) || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
+    throw std::invalid_argument(
+        "run_transient: expected t_end after the start, and positive dt, accuracy and CPU limit");
+  }
+  TransientRun run;
+  CorotationalRun ledger;  // the energy account and failure flags, as for revolutions
+  const SimTK::MultibodySystem& sys = m.system();
+  const std::unique_ptr<SimTK::CPodesIntegrator> integ = make_cpodes(sys, o.accuracy);
+  integ->setInternalStepLimit(1000000);
+  SimTK::TimeStepper ts(sys, *integ);
+  ts.initialize(start);
+  const double E0 = m.mechanical_energy(integ->getState()), t0 = start.getTime(), c0 = cpu_seconds();
+  const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));
+  for (long k = 0; k <= steps; ++k) {
+    if (cpu_seconds() - c0 > o.max_cpu_s) {
+      ledger.status = CorotationalRun::Status::cpu_limit;
+      break;
+    }
+    if (k > 0) ts.stepTo(std::min(t0 + k * o.dt, o.t_end));
+    SimTK::State s = integ->getState();
+    sys.realize(s, SimTK::Stage::Acceleration);
+    const CorotationalSliderCrank::Sample x = m.sample(s);
+    if (!usable(x, s.getTime(), ledger)) break;
+    account(m, s, E0, ledger);
+    run.history.push_back(x);
+    run.final_state = s;
+  }
+  // A copied State's cache is not trusted (its explicit prerequisites):
+  // realize the kept one again.
+  if (!run.history.empty()) sys.realize(run.final_state, SimTK::Stage::Acceleration);
+  run.status = ledger.status;
+  run.failure_time = ledger.failure_time;
+  run.failure_speed = ledger.failure_speed;
+  run.energy_balance_residual = ledger.energy_balance_residual;
+  run.gross_work = ledger.gross_work;
+  run.cpu_s = cpu_seconds() - c0;
+  return run;
+}
+
 RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank::Sample>& samples) {
   if (samples.empty()) throw std::invalid_argument("summarize_revolution: no samples");
   RevolutionSummary r;

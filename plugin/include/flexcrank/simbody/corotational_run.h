@@ -61,6 +61,28 @@ struct CorotationalRun {
 /// @throws std::invalid_argument for impossible options.
 CorotationalRun run_corotational(const CorotationalSliderCrank& mechanism, const CorotationalRunOptions& options);
 
+/// A transient: from `start` (any state of m, e.g. state_from() of a state
+/// file, or m.rest_state(t)) to t_end, a sample every `dt`.
+struct TransientOptions {
+  double t_end = 0;        ///< > the start's time [s]
+  double dt = 0;           ///< sample spacing [s], > 0
+  double accuracy = 1e-8;  ///< CPodes accuracy
+  double max_cpu_s = 600;  ///< CPU-time cap [s]
+};
+struct TransientRun {
+  CorotationalRun::Status status = CorotationalRun::Status::ok;  ///< ok, cpu_limit, non_finite or stalled
+  double failure_time = 0, failure_speed = 0;
+  /// Every sample from the start (included) to t_end, realized through
+  /// Acceleration.
+  std::vector<CorotationalSliderCrank::Sample> history;
+  double energy_balance_residual = 0, gross_work = 0;  ///< as in CorotationalRun (from the start)
+  double cpu_s = 0;
+  SimTK::State final_state;  ///< at the last sample
+};
+/// Never throws for a numerical failure: the status says what happened.
+/// @throws std::invalid_argument for impossible options.
+TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State& start, const TransientOptions& o);
+
 /// Extremes and means over one revolution's samples.
 struct RevolutionSummary {
   double speed_min = 0, speed_max = 0;                                  ///< [rad/s]
