@@ -35,7 +35,7 @@ foreach(t fe mechanism hb)
 endforeach()
 
 flexcrank_library(model
-  SOURCES src/model/mechanism_spec.cpp src/model/model_loader.cpp
+  SOURCES src/model/mechanism_spec.cpp src/model/model_loader.cpp src/model/state_file.cpp
   PUBLIC flexcrank::mechanism
   PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
 

@@ -321,7 +321,7 @@ SimTK::State transient_start(const simbody::CorotationalSliderCrank& m, const st
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return simbody::state_from(m, simbody::parse_start(text.str(), file));
+    return simbody::state_from(m, model::parse_start(text.str(), file));
   } catch (const model::InputError& e) {
     const std::string what = e.what();
     throw model::InputError(what.rfind(file, 0) == 0 ? what : file + ": " + what);
@@ -375,7 +375,7 @@ void run_transient(const CommonOptions& common, const CorotationalOptions& optio
   require_ok(run, t.options);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.history));
   if (!options.save_state.empty()) {
-    write_file_atomic(options.save_state, simbody::format_start(simbody::start_of(m, run.final_state)));
+    write_file_atomic(options.save_state, model::format_start(simbody::start_of(m, run.final_state)));
   }
   if (common.json) return write_transient_json(spec, m, run, t);
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);

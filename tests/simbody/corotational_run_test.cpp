@@ -138,7 +138,7 @@ TEST(CorotationalTransient, FreeVibrationFromAStateFileHasTheBeamsFrequency) {
     start.nodes[i].y += a * std::sin(M_PI * s / L);
     start.nodes[i].angle += std::atan(a * M_PI / L * std::cos(M_PI * s / L));
   }
-  const CorotationalStart read = parse_start(format_start(start), "start.csv");
+  const CorotationalStart read = model::parse_start(model::format_start(start), "start.csv");
   ASSERT_EQ(read.nodes.size(), start.nodes.size());
   EXPECT_EQ(read.nodes[4].y, start.nodes[4].y);  // 17 digits: exact round trip
   const double w1 = analytic::timoshenko_pinned_bending(section, L, 1), T1 = 2 * M_PI / w1;
@@ -172,7 +172,7 @@ TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
   const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
   auto error = [&](const std::string& text) {
     try {
-      state_from(m, parse_start(text, "s.csv"));
+      state_from(m, model::parse_start(text, "s.csv"));
     } catch (const model::InputError& e) {
       return std::string(e.what());
     }
@@ -189,7 +189,7 @@ TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
   // The rest state with B lifted off the axis.
   CorotationalStart s = start_of(m, m.rest_state(0));
   s.nodes.back().y = 1e-6;
-  EXPECT_EQ(error(format_start(s)),
+  EXPECT_EQ(error(model::format_start(s)),
             "start state: node B's y (the slider axis is y = 0) is off by 1e-06 (tolerance 1e-09)");
 }
 
