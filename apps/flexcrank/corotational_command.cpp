@@ -117,8 +117,11 @@ std::string corotational_csv(const std::vector<simbody::CorotationalSliderCrank:
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,"
-         "midspan_deflection_m,peak_stress_Pa";
-  const size_t subs = samples.front().resultants.size();
+         "midspan_deflection_m,peak_stress_Pa,rod_angle_rad,D_B_m,midspan_v_rigid_m";
+  const size_t subs = samples.front().resultants.size(), nodes = samples.front().node_displacement.size();
+  for (const char* q : {"u", "v"}) {
+    for (size_t i = 0; i < nodes; ++i) csv << "," << q << "_" << i << "_m";
+  }
   for (const char* q : {"N", "Q", "M_a", "M_b"}) {
     for (size_t e = 1; e <= subs; ++e) csv << "," << q << "_" << e;
   }
@@ -126,7 +129,11 @@ std::string corotational_csv(const std::vector<simbody::CorotationalSliderCrank:
   for (const auto& x : samples) {
     csv << x.t << "," << x.theta << "," << x.omega << "," << x.crank_torque << "," << x.reaction_A[0] << ","
         << x.reaction_A[1] << "," << x.reaction_B[0] << "," << x.reaction_B[1] << "," << x.normal_force << ","
-        << x.slider_x << "," << x.midspan_deflection << "," << x.peak_stress;
+        << x.slider_x << "," << x.midspan_deflection << "," << x.peak_stress << "," << x.rod_angle << "," << x.D_B
+        << "," << x.midspan_deflection_rigid;
+    for (int q = 0; q < 2; ++q) {
+      for (const SimTK::Vec2& d : x.node_displacement) csv << "," << d[q];
+    }
     for (int q = 0; q < 4; ++q) {
       for (const auto& r : x.resultants) csv << "," << (q == 0 ? r.N : q == 1 ? r.Q : q == 2 ? r.M_a : r.M_b);
     }
@@ -214,6 +221,18 @@ std::string ignored_parameters(const model::MechanismSpec& spec) {
   return ignored;
 }
 
+// The rod's shape over the samples: the midspan deflection from the chord
+// and in the rigid rod frame, the slider displacement D_B.
+void add_shape_outputs(Json& j, const simbody::RevolutionSummary& sum) {
+  j["midspan_deflection"] = Json{{"min_m", sum.deflection_min},
+                                 {"max_m", sum.deflection_max},
+                                 {"swing_m", sum.deflection_max - sum.deflection_min}};
+  j["midspan_deflection_rigid_frame"] = Json{{"min_m", sum.deflection_rigid_min},
+                                             {"max_m", sum.deflection_rigid_max},
+                                             {"swing_m", sum.deflection_rigid_max - sum.deflection_rigid_min}};
+  j["D_B"] = Json{{"min_m", sum.D_B_min}, {"max_m", sum.D_B_max}};
+}
+
 // The rod as it runs: the element, where its masses sit, its node bodies.
 // Its stiffening by the axial force is geometric (the chord rotation), so
 // the model's mass_model and geometric_stiffness say what runs here.
@@ -245,9 +264,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["axial_force_max_N"] = sum.axial_max;
   j["shear_force_max_N"] = sum.shear_max;
   j["bending_moment_max_Nm"] = sum.moment_max;
-  j["midspan_deflection"] = Json{{"min_m", sum.deflection_min},
-                                 {"max_m", sum.deflection_max},
-                                 {"swing_m", sum.deflection_max - sum.deflection_min}};
+  add_shape_outputs(j, sum);
   j["peak_stress_Pa"] = sum.peak_stress;
   j["peak_stress_element"] = sum.peak_stress_element;
   j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
@@ -359,9 +376,7 @@ void write_transient_json(const model::MechanismSpec& spec, const simbody::Corot
   j["cpu_s"] = run.cpu_s;
   j["speed_min_rad_s"] = sum.speed_min;
   j["speed_max_rad_s"] = sum.speed_max;
-  j["midspan_deflection"] = Json{{"min_m", sum.deflection_min},
-                                 {"max_m", sum.deflection_max},
-                                 {"swing_m", sum.deflection_max - sum.deflection_min}};
+  add_shape_outputs(j, sum);
   j["peak_stress_Pa"] = sum.peak_stress;
   j["energy_balance_residual_J"] = run.energy_balance_residual;
   j["gross_work_J"] = run.gross_work;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/corotational_slider_crank.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
@@ -471,6 +472,40 @@ TEST(CorotationalBeam, SetNodeStateRoundTrips) {
     EXPECT_NEAR(q.vx, p.vx, 1e-13) << i;
     EXPECT_NEAR(q.vy, p.vy, 1e-13) << i;
   }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+TEST(CorotationalSliderCrank, RigidFrameOutputsAgreeWithTheirDefinitions) {
+  // On a deformed state (0.01 s from the rigid start): D_B from the chords
+  // equals x_B minus its rigid position (their difference is rounding, 0.3 m
+  // x 1e-16), B's rigid-frame displacement is (D_B cos phi, D_B sin phi)
+  // (B on the X axis), node 0 does not move from A, and the midspan
+  // deflection in the rigid frame differs from the one from the chord by
+  // the chord's own offset there, v_B / 2 (2e-7 m), up to second order
+  // (|v_B| |v| / L ~ 1e-13 m; measured 6e-14).
+  const model::MechanismSpec s = seed();
+  const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
+  TransientOptions o;
+  o.t_end = 0.01;
+  o.dt = 0.005;
+  const TransientRun run = run_transient(m, m.rest_state(0), o);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok);
+  const CorotationalSliderCrank::Sample& x = run.history.back();
+  const double phi = std::asin(s.lambda() * std::sin(x.theta));
+  const double rigid = s.r * std::cos(x.theta) + s.L * std::cos(phi);
+  EXPECT_GT(std::abs(x.D_B), 1e-8);
+  EXPECT_NEAR(x.D_B, x.slider_x - rigid, 1e-15);
+  EXPECT_NEAR(x.node_displacement.back()[0], x.D_B * std::cos(phi), 1e-15);
+  EXPECT_NEAR(x.node_displacement.back()[1], x.D_B * std::sin(phi), 1e-15);
+  EXPECT_EQ(x.node_displacement.front()[0], 0.0);
+  const double vB = x.node_displacement.back()[1];
+  EXPECT_NEAR(x.midspan_deflection_rigid - x.midspan_deflection, vB / 2, 1e-12);
+  EXPECT_NEAR(x.rod_angle, -phi, 1e-2);
 }
 
 }  // namespace

@@ -133,32 +133,41 @@ std::vector<PlanarLoad> beam_loads(const CorotationalElement& sub, const std::ve
   return loads;
 }
 
-double deflection_from_chord(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double at) {
+std::array<double, 2> point_at(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double at) {
   if (static_cast<int>(nodes.size()) != layout.nodes() || !(at >= 0 && at <= layout.length)) {
-    throw std::invalid_argument("deflection_from_chord: expected one node state per node and 0 <= at <= L");
+    throw std::invalid_argument("corotational beam: expected one node state per node and 0 <= at <= L");
   }
-  const PlanarNode &A = nodes.front(), &B = nodes.back();
-  const double ell = std::hypot(B.x - A.x, B.y - A.y);
-  const double nx = -(B.y - A.y) / ell, ny = (B.x - A.x) / ell;
   const double h = layout.sub_length;
   const int k = std::min(static_cast<int>(at / h), layout.nodes() - 2);
   const double xi = (at - layout.station[static_cast<size_t>(k)]) / h;
   const PlanarNode &a = nodes[static_cast<size_t>(k)], &b = nodes[static_cast<size_t>(k) + 1];
-  double px = 0, py = 0;
-  if (std::abs(xi) < 1e-12 || std::abs(xi - 1) < 1e-12) {
-    const PlanarNode& p = std::abs(xi) < 1e-12 ? a : b;
-    px = p.x;
-    py = p.y;
-  } else {
-    // Hermite cubic relative to the sub-element's chord: v(0) = v(1) = 0,
-    // dv/dx = psi_a, psi_b at the ends.
-    const double cx = b.x - a.x, cy = b.y - a.y, c = std::hypot(cx, cy);
-    const double beta = std::atan2(cy, cx);
-    const double v = c * (xi * (1 - xi) * (1 - xi) * wrap(a.angle - beta) - xi * xi * (1 - xi) * wrap(b.angle - beta));
-    px = a.x + xi * cx - v * cy / c;
-    py = a.y + xi * cy + v * cx / c;
+  if (std::abs(xi) < 1e-12) return {a.x, a.y};
+  if (std::abs(xi - 1) < 1e-12) return {b.x, b.y};
+  // Hermite cubic relative to the sub-element's chord: v(0) = v(1) = 0,
+  // dv/dx = psi_a, psi_b at the ends.
+  const double cx = b.x - a.x, cy = b.y - a.y, c = std::hypot(cx, cy);
+  const double beta = std::atan2(cy, cx);
+  const double v = c * (xi * (1 - xi) * (1 - xi) * wrap(a.angle - beta) - xi * xi * (1 - xi) * wrap(b.angle - beta));
+  return {a.x + xi * cx - v * cy / c, a.y + xi * cy + v * cx / c};
+}
+
+double deflection_from_chord(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double at) {
+  const std::array<double, 2> p = point_at(layout, nodes, at);
+  const PlanarNode &A = nodes.front(), &B = nodes.back();
+  const double ell = std::hypot(B.x - A.x, B.y - A.y);
+  return ((p[0] - A.x) * -(B.y - A.y) + (p[1] - A.y) * (B.x - A.x)) / ell;
+}
+
+double axial_shift(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double rigid_angle) {
+  double shift = 0;
+  const double l = layout.sub_length;
+  for (size_t k = 0; k + 1 < nodes.size(); ++k) {
+    const double dx = nodes[k + 1].x - nodes[k].x, dy = nodes[k + 1].y - nodes[k].y;
+    const double ell = std::hypot(dx, dy), beta = std::atan2(dy, dx);
+    shift +=
+        (ell - l) * std::cos(beta) - 2 * l * std::sin((beta + rigid_angle) / 2) * std::sin((beta - rigid_angle) / 2);
   }
-  return (px - A.x) * nx + (py - A.y) * ny;
+  return shift;
 }
 
 }  // namespace flexcrank::fe

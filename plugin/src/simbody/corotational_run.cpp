@@ -148,11 +148,15 @@ RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank
   if (samples.empty()) throw std::invalid_argument("summarize_revolution: no samples");
   RevolutionSummary r;
   r.speed_min = INFINITY;
-  r.deflection_min = INFINITY;
-  r.deflection_max = -INFINITY;
+  r.deflection_min = r.deflection_rigid_min = r.D_B_min = INFINITY;
+  r.deflection_max = r.deflection_rigid_max = r.D_B_max = -INFINITY;
   for (const auto& x : samples) {
     r.deflection_min = std::min(r.deflection_min, x.midspan_deflection);
     r.deflection_max = std::max(r.deflection_max, x.midspan_deflection);
+    r.deflection_rigid_min = std::min(r.deflection_rigid_min, x.midspan_deflection_rigid);
+    r.deflection_rigid_max = std::max(r.deflection_rigid_max, x.midspan_deflection_rigid);
+    r.D_B_min = std::min(r.D_B_min, x.D_B);
+    r.D_B_max = std::max(r.D_B_max, x.D_B);
     r.speed_min = std::min(r.speed_min, x.omega);
     r.speed_max = std::max(r.speed_max, x.omega);
     r.torque_mean += x.crank_torque / samples.size();

@@ -234,6 +234,7 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   r.normal_force = normal_force(s);
   r.resultants = rod_->resultants(s);
   r.midspan_deflection = rod_->deflection_from_chord(s, o_.L / 2);
+  rigid_frame_outputs(s, r);
   r.peak_stress = 0;
   r.peak_element = 0;
   const double c = height_ / 2;
@@ -246,6 +247,27 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
     }
   }
   return r;
+}
+
+void CorotationalSliderCrank::rigid_frame_outputs(const State& s, Sample& r) const {
+  const std::vector<fe::PlanarNode> p = rod_->planar_nodes(s, false);
+  const fe::CorotationalLayout& lay = rod_->layout();
+  const double phi = std::asin(o_.r / o_.L * std::sin(r.theta)), a = -phi;  // the rigid rod's angle
+  r.rod_angle = std::atan2(p.back().y - p.front().y, p.back().x - p.front().x);
+  r.D_B = fe::axial_shift(lay, p, a);
+  const std::array<double, 2> mid = fe::point_at(lay, p, o_.L / 2);
+  r.midspan_deflection_rigid = (mid[0] - p[0].x) * std::sin(phi) + (mid[1] - p[0].y) * std::cos(phi);
+  // u_i, v_i: sums over the chords up to node i of their turn d = beta - a.
+  r.node_displacement.assign(p.size(), Vec2(0, 0));
+  double u = 0, v = 0;
+  for (size_t k = 0; k + 1 < p.size(); ++k) {
+    const double dx = p[k + 1].x - p[k].x, dy = p[k + 1].y - p[k].y;
+    const double ell = std::hypot(dx, dy), d = std::remainder(std::atan2(dy, dx) - a, 2 * Pi);
+    const double half = std::sin(d / 2);
+    u += (ell - lay.sub_length) * std::cos(d) - 2 * lay.sub_length * half * half;
+    v += ell * std::sin(d);
+    r.node_displacement[k + 1] = Vec2(u, v);
+  }
 }
 
 double CorotationalSliderCrank::mechanical_energy(const State& s) const {

@@ -90,6 +90,8 @@ struct RevolutionSummary {
   double reaction_A_max = 0, reaction_B_max = 0, guide_normal_max = 0;  ///< [N]
   double axial_max = 0, shear_max = 0, moment_max = 0;                  ///< |N|, |Q| [N]; |M| [N m]
   double deflection_min = 0, deflection_max = 0;                        ///< midspan, from the chord AB [m]
+  double deflection_rigid_min = 0, deflection_rigid_max = 0;            ///< midspan, rigid rod frame [m]
+  double D_B_min = 0, D_B_max = 0;                                      ///< slider displacement [m]
   double peak_stress = 0;                                               ///< [Pa]
   double peak_stress_theta = 0;                                         ///< crank angle of the peak (unwrapped) [rad]
   int peak_stress_element = 0;                                          ///< 1-based sub-element

@@ -111,8 +111,19 @@ class CorotationalSliderCrank {
     double slider_x, slider_v;                             ///< B along X [m], [m/s]
     std::vector<CorotationalBeam::Resultants> resultants;  ///< per sub-element, from A
     double midspan_deflection;                             ///< at L / 2 from the chord AB, to its left [m]
-    double peak_stress;                                    ///< max over the rod's sub-element ends [Pa]
-    int peak_element;                                      ///< where (1-based sub-element)
+    /// In the rigid rod frame (origin A, e_i = (cos phi, -sin phi) towards
+    /// the rigid B, e_j = (sin phi, cos phi); sin phi = lambda sin theta of
+    /// the crank angle): the midspan point's v [m], each node's (u, v)
+    /// displacement from its rigid place [m], summed from the chords so
+    /// that no two rod-length numbers are subtracted.
+    double midspan_deflection_rigid;
+    std::vector<SimTK::Vec2> node_displacement;
+    double rod_angle;  ///< of the chord AB in Ground [rad]
+    /// Slider displacement from its rigid position, x_B - (r cos theta + L
+    /// cos phi), from the chords (fe::axial_shift) [m].
+    double D_B;
+    double peak_stress;  ///< max over the rod's sub-element ends [Pa]
+    int peak_element;    ///< where (1-based sub-element)
   };
   /// Everything above at a state realized through Acceleration.
   Sample sample(const SimTK::State& s) const;
@@ -143,7 +154,8 @@ class CorotationalSliderCrank {
   SimTK::GeneralForceSubsystem forces_;
   SimTK::MobilizedBodyIndex crank_, slider_;
   std::unique_ptr<CorotationalBeam> rod_;
-  double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
+  double prescribed_torque(const SimTK::State& s) const;             ///< through Acceleration
+  void rigid_frame_outputs(const SimTK::State& s, Sample& r) const;  ///< the rigid-frame fields of r
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
   double height_;         ///< h = sqrt(12 I / A)
