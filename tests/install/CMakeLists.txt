@@ -11,3 +11,7 @@ target_link_libraries(my_app PRIVATE flexcrank::flexcrank)
 # flexcrank::simbody's interface undoes NDEBUG for Debian's Simbody ABI.
 add_executable(my_simbody_app simbody_main.cpp)
 target_link_libraries(my_simbody_app PRIVATE flexcrank::flexcrank)
+
+# The corotational beam from its headers: a transient from a state file's text.
+add_executable(my_corotational_app corotational_main.cpp)
+target_link_libraries(my_corotational_app PRIVATE flexcrank::flexcrank)

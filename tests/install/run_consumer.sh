@@ -18,3 +18,8 @@ case "$out" in 0.00072952*" 1") ;; *) echo "unexpected output: $out" >&2; exit 1
 torque=$("$tmp/b/my_simbody_app" "$tmp/prefix/share/flexcrank/models/fung_chen_1997.urdf")
 echo "crank torque $torque N m"
 awk -v t="$torque" 'BEGIN { exit !(t > 1 && t < 5) }' || { echo "unexpected torque: $torque" >&2; exit 1; }
+# The midspan deflection 0.01 s from the rigid start (flexcrank corotational
+# --t-end 0.01 prints 0 .. 5.5e-4 m over the run).
+deflection=$("$tmp/b/my_corotational_app" "$tmp/prefix/share/flexcrank/models/fung_chen_1997.urdf")
+echo "midspan deflection $deflection m"
+awk -v d="$deflection" 'BEGIN { exit !(d > 1e-4 && d < 1e-3) }' || { echo "unexpected deflection: $deflection" >&2; exit 1; }
