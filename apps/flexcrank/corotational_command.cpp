@@ -245,12 +245,18 @@ Json rod_json(const model::MechanismSpec& spec, const simbody::CorotationalBeam&
   return j;
 }
 
-void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
-                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
+// What every corotational JSON opens with: schema, the rod as it runs, the drive.
+Json corotational_json_head(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m) {
   Json j;
   j["schema"] = kSchemaCorotational;
   j["model"] = rod_json(spec, m.rod());
   j["drive"] = spec.motor.torque_driven ? "motor" : "prescribed";
+  return j;
+}
+
+void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
+                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
+  Json j = corotational_json_head(spec, m);
   j["revolutions"] = run.revolutions;
   j["cpu_s"] = run.cpu_s;
   j["mean_speed_rad_s"] = run.mean_speed;
@@ -365,10 +371,7 @@ void require_ok(const simbody::TransientRun& run, const simbody::TransientOption
 void write_transient_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
                           const simbody::TransientRun& run, const Transient& t) {
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
-  Json j;
-  j["schema"] = kSchemaCorotational;
-  j["model"] = rod_json(spec, m.rod());
-  j["drive"] = spec.motor.torque_driven ? "motor" : "prescribed";
+  Json j = corotational_json_head(spec, m);
   j["transient"] = Json{{"from", t.from},
                         {"t_start_s", run.history.front().t},
                         {"t_end_s", run.history.back().t},

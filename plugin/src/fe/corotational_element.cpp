@@ -158,16 +158,4 @@ double deflection_from_chord(const CorotationalLayout& layout, const std::vector
   return ((p[0] - A.x) * -(B.y - A.y) + (p[1] - A.y) * (B.x - A.x)) / ell;
 }
 
-double axial_shift(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double rigid_angle) {
-  double shift = 0;
-  const double l = layout.sub_length;
-  for (size_t k = 0; k + 1 < nodes.size(); ++k) {
-    const double dx = nodes[k + 1].x - nodes[k].x, dy = nodes[k + 1].y - nodes[k].y;
-    const double ell = std::hypot(dx, dy), beta = std::atan2(dy, dx);
-    shift +=
-        (ell - l) * std::cos(beta) - 2 * l * std::sin((beta + rigid_angle) / 2) * std::sin((beta - rigid_angle) / 2);
-  }
-  return shift;
-}
-
 }  // namespace flexcrank::fe

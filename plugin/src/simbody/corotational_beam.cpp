@@ -40,6 +40,17 @@ std::vector<fe::PlanarNode> gather_all(const SimbodyMatterSubsystem& matter,
   return p;
 }
 
+// A Planar node's q = (angle, x, y) and u = q' from its state in Ground
+// (invalidates s's Position stage).
+void set_planar(const MobilizedBody& b, State& s, const fe::PlanarNode& p) {
+  b.setOneQ(s, 0, p.angle);
+  b.setOneQ(s, 1, p.x);
+  b.setOneQ(s, 2, p.y);
+  b.setOneU(s, 0, p.angular_velocity);
+  b.setOneU(s, 1, p.vx);
+  b.setOneU(s, 2, p.vy);
+}
+
 SpatialVec spatial(const fe::PlanarLoad& f) {
   return SpatialVec(Vec3(0, 0, f.torque), Vec3(f.fx, f.fy, 0));
 }
@@ -142,13 +153,8 @@ double CorotationalBeam::deflection_from_chord(const State& s, double at) const 
 
 void CorotationalBeam::set_node_state(State& s, int i, const fe::PlanarNode& p) const {
   const MobilizedBody& b = node(i);
-  if (i > 0) {  // Planar: q = (angle, x, y), u = qdot
-    b.setOneQ(s, 0, p.angle);
-    b.setOneQ(s, 1, p.x);
-    b.setOneQ(s, 2, p.y);
-    b.setOneU(s, 0, p.angular_velocity);
-    b.setOneU(s, 1, p.vx);
-    b.setOneU(s, 2, p.vy);
+  if (i > 0) {
+    set_planar(b, s, p);
   } else if (b.getNumQ(s) == 1) {  // the Pin on the base: relative to its mobilizer frame F
     matter_.getSystem().realize(s, Stage::Velocity);
     const MobilizedBody& base = b.getParentMobilizedBody();
@@ -168,14 +174,15 @@ void CorotationalBeam::set_rigid(State& s) const {
   const double th = angle_of(n0, s), w = n0.getBodyAngularVelocity(s)[2];
   for (int i = 1; i < nodes(); ++i) {
     const double x = layout_.station[static_cast<size_t>(i)];
-    const Vec3 r(x * std::cos(th), x * std::sin(th), 0);
-    const MobilizedBody& b = node(i);  // Planar: q = (angle, x, y), u = qdot
-    b.setOneQ(s, 0, th);
-    b.setOneQ(s, 1, p0[0] + r[0]);
-    b.setOneQ(s, 2, p0[1] + r[1]);
-    b.setOneU(s, 0, w);
-    b.setOneU(s, 1, v0[0] - w * r[1]);
-    b.setOneU(s, 2, v0[1] + w * r[0]);
+    const double rx = x * std::cos(th), ry = x * std::sin(th);
+    fe::PlanarNode p;  // along node 0's tangent, moving rigidly with it (v = v0 + w z x r)
+    p.x = p0[0] + rx;
+    p.y = p0[1] + ry;
+    p.angle = th;
+    p.vx = v0[0] - w * ry;
+    p.vy = v0[1] + w * rx;
+    p.angular_velocity = w;
+    set_planar(node(i), s, p);
   }
   sys.realize(s, Stage::Velocity);
 }

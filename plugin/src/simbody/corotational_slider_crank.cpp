@@ -254,7 +254,6 @@ void CorotationalSliderCrank::rigid_frame_outputs(const State& s, Sample& r) con
   const fe::CorotationalLayout& lay = rod_->layout();
   const double phi = std::asin(o_.r / o_.L * std::sin(r.theta)), a = -phi;  // the rigid rod's angle
   r.rod_angle = std::atan2(p.back().y - p.front().y, p.back().x - p.front().x);
-  r.D_B = fe::axial_shift(lay, p, a);
   const std::array<double, 2> mid = fe::point_at(lay, p, o_.L / 2);
   r.midspan_deflection_rigid = (mid[0] - p[0].x) * std::sin(phi) + (mid[1] - p[0].y) * std::cos(phi);
   // u_i, v_i: sums over the chords up to node i of their turn d = beta - a.
@@ -268,6 +267,8 @@ void CorotationalSliderCrank::rigid_frame_outputs(const State& s, Sample& r) con
     v += ell * std::sin(d);
     r.node_displacement[k + 1] = Vec2(u, v);
   }
+  // B moved by u e_i + v e_j from its rigid place: its X component.
+  r.D_B = u * std::cos(phi) + v * std::sin(phi);
 }
 
 double CorotationalSliderCrank::mechanical_energy(const State& s) const {

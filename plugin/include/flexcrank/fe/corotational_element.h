@@ -124,11 +124,5 @@ double deflection_from_chord(const CorotationalLayout& layout, const std::vector
 /// The centre-line point at arc length `at` (as above: a node's position,
 /// or the sub-element's Hermite cubic) [m].
 std::array<double, 2> point_at(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double at);
-/// x_B - x_B0 for a rod whose first node is the origin of the sum: the
-/// chords' projections on X minus the rigid rod's L cos(phi), written as a
-/// sum of small terms, (ell_k - l) cos(beta_k) - 2 l sin((beta_k - a) / 2)
-/// sin((beta_k + a) / 2) with a = -phi the rigid rod's angle, so that no two
-/// rod-length numbers are subtracted [m].
-double axial_shift(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double rigid_angle);
 
 }  // namespace flexcrank::fe

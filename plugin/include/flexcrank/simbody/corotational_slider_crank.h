@@ -120,7 +120,7 @@ class CorotationalSliderCrank {
     std::vector<SimTK::Vec2> node_displacement;
     double rod_angle;  ///< of the chord AB in Ground [rad]
     /// Slider displacement from its rigid position, x_B - (r cos theta + L
-    /// cos phi), from the chords (fe::axial_shift) [m].
+    /// cos phi): the X component of B's (u, v) above [m].
     double D_B;
     double peak_stress;  ///< max over the rod's sub-element ends [Pa]
     int peak_element;    ///< where (1-based sub-element)
