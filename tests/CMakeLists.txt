@@ -22,7 +22,7 @@ flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp 
   hb/target_error_test.cpp hb/periodic_solution_test.cpp hb/lifetime_test.cpp hb/fourier_test.cpp hb/radau_test.cpp
   LIBS flexcrank::hb flexcrank::model)
 flexcrank_test(model_test SOURCES model/model_loader_test.cpp model/mechanism_spec_test.cpp LIBS flexcrank::model)
-flexcrank_test(cli_test SOURCES cli/cli_test.cpp cli/chart_layout_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
+flexcrank_test(cli_test SOURCES cli/cli_test.cpp cli/chart_layout_test.cpp cli/corotational_cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
 add_dependencies(cli_test flexcrank)
 
 # The exported CMake package, used from a downstream project.

@@ -22,34 +22,37 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaCorotational = "flexcrank.corotational/2";
+const char* kSchemaCorotational = "flexcrank.corotational/3";
+
+// Energy-balance residual, relative to the gross work, above which an
+// answer is flagged outside the model (its integration is not to be
+// trusted).
+constexpr double kEnergyTolerance = 1e-6;
 
 struct CorotationalOptions {
-  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu, element;
+  std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu, element, steady;
   std::string t_end, start, save_state;  // a transient instead of revolutions
 };
 
-// Its beam is node bodies, never reduced: reduction options on the command
-// line are refused (a model file's are noted as ignored).
+// Its beam is node bodies, never reduced, its masses come with its element:
+// the command line does not offer the reduction and mass options (a model
+// file's are noted as ignored).
 model::MechanismSpec corotational_spec(const CommonOptions& common, const CorotationalOptions& options) {
   model::MechanismSpec spec = load_with_overrides(common, true);
   if (spec.bc != fe::BoundaryCondition::slider) {
     throw model::InputError(common.model +
                             ": the corotational mechanism has the slider end only (got boundary pinned)");
   }
-  if (!common.modes.empty() && spec.modes > 0) {
-    throw model::InputError(
-        "option --modes: the corotational beam is not reduced (its node bodies carry every dof), got " + common.modes);
-  }
-  if (!common.quasi_static.empty() && spec.quasi_static_above > 0) {
-    throw model::InputError(
-        "option --quasi-static: the corotational beam is not reduced (its node bodies carry every dof), got " +
-        common.quasi_static);
+  for (const auto& [name, text] :
+       {std::pair<const char*, const std::string&>{"--modes", common.modes}, {"--quasi-static", common.quasi_static}}) {
+    if (!text.empty()) {
+      throw model::InputError(std::string("option ") + name +
+                              ": the corotational beam is not reduced (its node bodies carry every dof), got " + text);
+    }
   }
   if (!common.mass.empty()) {
     throw model::InputError(
-        "option --mass: the corotational beam's masses come with its element (--element "
-        "2-node|3-node), got " +
+        "option --mass: the corotational beam's masses come with its element (--element 2-node|3-node), got " +
         common.mass);
   }
   if (!options.gravity.empty()) spec.gravity = parse_on_off("--gravity", options.gravity);
@@ -68,15 +71,22 @@ double peak_stress_degrees(const simbody::RevolutionSummary& sum) {
   return std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
 }
 
-// Prescribed crank: the default damping settles within a period, so 3
-// revolutions; torque-driven: until the revolution's mean speed settles.
-simbody::CorotationalRunOptions run_options(const CorotationalOptions& options, const model::MechanismSpec& spec) {
+// Until the steady-state error estimate meets the tolerance, or a count.
+simbody::CorotationalRunOptions run_options(const CorotationalOptions& options) {
   if (!options.periods.empty() && (!options.tolerance.empty() || !options.max_periods.empty())) {
     throw model::InputError("options --periods and --tolerance/--max-periods conflict: give a count or a tolerance");
   }
   simbody::CorotationalRunOptions o;
-  o.until_settled = options.periods.empty() && spec.motor.torque_driven;
-  o.periods = parse_int_in("--periods", options.periods, 2, 100000, 3);
+  if (options.steady == "shooting") {
+    o.steady = simbody::CorotationalSteady::shooting;
+    if (!options.periods.empty()) {
+      throw model::InputError("option --periods: not with --steady shooting (Newton runs to the tolerance), got " +
+                              options.periods);
+    }
+  } else if (!options.steady.empty() && options.steady != "revolutions") {
+    throw model::InputError("option --steady: expected revolutions or shooting, got " + options.steady);
+  }
+  o.periods = options.periods.empty() ? 0 : parse_int_in("--periods", options.periods, 1, 100000, 1);
   o.max_periods = parse_int_in("--max-periods", options.max_periods, 2, 100000, 500);
   o.samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
   if (!options.tolerance.empty()) o.tolerance = parse_positive("--tolerance", options.tolerance, 0.1);
@@ -88,27 +98,32 @@ simbody::CorotationalRunOptions run_options(const CorotationalOptions& options, 
 }
 
 // A failed run as one line (exit status 3).
-void require_ok(const simbody::CorotationalRun& run, const simbody::CorotationalRunOptions& o) {
-  using Status = simbody::CorotationalRun::Status;
-  switch (run.status) {
-    case Status::ok:
-      return;
-    case Status::cpu_limit:
-      throw NumericalFailure("corotational: CPU limit " + model::format_number(o.max_cpu_s) + " s reached after " +
-                             std::to_string(run.revolutions) + " revolutions (raise it with --max-cpu)");
-    case Status::non_finite:
-      throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(run.failure_time) +
-                             " s");
-    case Status::stalled:
-      throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(run.failure_speed) +
-                             " rad/s at t = " + model::format_number(run.failure_time) +
-                             " s): the motor cannot drive this load");
-    case Status::not_settled:
-      throw NumericalFailure("corotational: the mean crank speed did not settle in " + std::to_string(o.max_periods) +
-                             " revolutions (last change " +
-                             model::format_number(std::abs(run.mean_speed - run.previous_mean_speed) / run.mean_speed) +
-                             " > tolerance " + model::format_number(o.tolerance) + ")");
+template <class Run>
+void require_ok(const Run& run) {
+  if (run.status == simbody::CorotationalRun::Status::ok) return;
+  const bool cpu = run.status == simbody::CorotationalRun::Status::cpu_limit;
+  throw NumericalFailure("corotational: " + run.message + (cpu ? " (raise it with --max-cpu)" : ""));
+}
+
+// What makes an answer outside the model: its peak strain above the
+// model's strain_limit, its energy balance off by more than
+// kEnergyTolerance of the gross work. Empty: valid.
+std::string validity(const model::MechanismSpec& spec, double peak_strain, double residual, double gross) {
+  std::ostringstream why;
+  why.precision(3);
+  if (peak_strain > spec.strain_limit) {
+    why << "peak strain " << peak_strain << " > strain_limit " << spec.strain_limit
+        << " (the linear material law's small-strain bound)";
   }
+  if (!(residual <= kEnergyTolerance * gross)) {
+    why << (why.tellp() > 0 ? "; " : "") << "energy balance off by " << residual / gross << " of the gross work (> "
+        << kEnergyTolerance << ": lower --accuracy)";
+  }
+  return why.str();
+}
+
+void warn_invalid(const std::string& why) {
+  if (!why.empty()) std::cerr << "warning: outside the model: " << why << "\n";
 }
 
 // N, Q, M_a, M_b per sub-element (the rod's nodes from A: 2-node elements
@@ -181,7 +196,7 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   speed.series.push_back({"omega", {}, {}});
   torque.series.push_back({spec.motor.torque_driven ? "motor" : "prescribed motion", {}, {}});
   forces.series = {{"|R_A|", {}, {}}, {"|R_B|", {}, {}}, {"guide N", {}, {}}};
-  const double turn = 2 * M_PI * (run.revolutions - 1);
+  const double turn = run.last_revolution.front().theta;  // 2 pi k: the reported revolution starts there
   const simbody::CorotationalSliderCrank::Sample* at_peak = &run.last_revolution.front();
   for (const auto& x : run.last_revolution) {
     const double deg = (x.theta - turn) * 180 / M_PI;
@@ -238,6 +253,7 @@ void add_shape_outputs(Json& j, const simbody::RevolutionSummary& sum) {
 // the model's mass_model and geometric_stiffness say what runs here.
 Json rod_json(const model::MechanismSpec& spec, const simbody::CorotationalBeam& rod) {
   Json j = model_json(spec);
+  j["strain_limit"] = spec.strain_limit;
   j["mass_model"] = fe::mass_representation(rod.element_kind());
   j["geometric_stiffness"] = true;
   j["element"] = fe::element_name(rod.element_kind());
@@ -254,11 +270,50 @@ Json corotational_json_head(const model::MechanismSpec& spec, const simbody::Cor
   return j;
 }
 
+// Finite numbers as they are; Inf and NaN (an estimate not yet known) as null.
+Json number_or_null(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+Json stats_json(const simbody::CorotationalStats& st) {
+  return Json{{"steps", st.steps},
+              {"attempts", st.attempts},
+              {"realizations", st.realizations},
+              {"error_test_failures", st.error_test_failures},
+              {"projections", st.projections},
+              {"warnings_captured", st.warnings}};
+}
+
+// The validity flags: peak strain, energy balance, why not valid.
+void add_validity(Json& j, double peak_strain, double residual, double gross, const std::string& why) {
+  j["peak_strain"] = peak_strain;
+  j["energy_balance_residual_J"] = residual;
+  j["gross_work_J"] = gross;
+  j["energy_balance_relative"] = number_or_null(residual / gross);
+  j["valid"] = why.empty();
+  if (!why.empty()) j["outside_model"] = why;
+}
+
+Json steady_json(const simbody::CorotationalRun& run, const simbody::CorotationalRunOptions& o) {
+  return Json{{"method", simbody::to_string(run.method)},
+              {"revolutions_integrated", run.revolutions},
+              {"newton_iterations", run.newton_iterations},
+              {"difference", number_or_null(run.difference)},
+              {"floquet_multiplier", number_or_null(run.floquet_multiplier)},
+              {"multiplier_source", run.multiplier_source},
+              {"steady_error_estimate", number_or_null(run.steady_error_estimate)},
+              {"tolerance", o.periods > 0 ? Json(nullptr) : Json(o.tolerance)},
+              {"samples_per_revolution", o.samples}};
+}
+
 void write_corotational_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
-                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
+                             const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum,
+                             const simbody::CorotationalRunOptions& o) {
   Json j = corotational_json_head(spec, m);
   j["revolutions"] = run.revolutions;
+  j["steady"] = steady_json(run, o);
   j["cpu_s"] = run.cpu_s;
+  j["integrator"] = stats_json(run.stats);
   j["mean_speed_rad_s"] = run.mean_speed;
   j["speed_min_rad_s"] = sum.speed_min;
   j["speed_max_rad_s"] = sum.speed_max;
@@ -274,11 +329,28 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["peak_stress_Pa"] = sum.peak_stress;
   j["peak_stress_element"] = sum.peak_stress_element;
   j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
-  j["energy_balance_residual_J"] = run.energy_balance_residual;
-  j["gross_work_J"] = run.gross_work;
+  add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
+               validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   const std::string ignored = ignored_parameters(spec);
   if (!ignored.empty()) j["ignored"] = ignored;
   std::cout << j.dump(2) << "\n";
+}
+
+// How the steady state was reached, one line.
+std::string steady_line(const simbody::CorotationalRun& run) {
+  std::ostringstream o;
+  o.precision(3);
+  o << "  steady state (" << simbody::to_string(run.method) << "): estimated error ";
+  if (std::isfinite(run.steady_error_estimate)) {
+    o << run.steady_error_estimate;
+  } else {
+    o << "unknown (too few revolutions)";
+  }
+  if (std::isfinite(run.floquet_multiplier)) {
+    o << ", largest multiplier " << run.floquet_multiplier << " (" << run.multiplier_source << ")";
+  }
+  if (run.method == simbody::CorotationalSteady::shooting) o << ", " << run.newton_iterations << " Newton steps";
+  return o.str() + "\n";
 }
 
 void write_corotational_text(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
@@ -302,8 +374,10 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
             << " m (swing " << sum.deflection_max - sum.deflection_min << " m)\n"
             << "  peak stress " << sum.peak_stress / 1e6 << " MPa (|N|/A + |M| c/I, sub-element "
             << sum.peak_stress_element << ", theta " << peak_stress_degrees(sum) << " deg)\n"
-            << "  energy balance over the run: " << run.energy_balance_residual << " J of " << run.gross_work
-            << " J gross work\n";
+            << "  energy balance: " << run.energy_balance_residual << " J of " << run.gross_work
+            << " J gross work over the last revolution\n"
+            << "  peak strain " << sum.peak_strain << " (strain_limit " << spec.strain_limit << ")\n"
+            << steady_line(run);
   const std::string ignored = ignored_parameters(spec);
   if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
 }
@@ -351,23 +425,6 @@ SimTK::State transient_start(const simbody::CorotationalSliderCrank& m, const st
   }
 }
 
-void require_ok(const simbody::TransientRun& run, const simbody::TransientOptions& o) {
-  using Status = simbody::CorotationalRun::Status;
-  if (run.status == Status::cpu_limit) {
-    throw NumericalFailure("corotational: CPU limit " + model::format_number(o.max_cpu_s) + " s reached at t = " +
-                           model::format_number(run.history.empty() ? 0.0 : run.history.back().t) +
-                           " s (raise it with --max-cpu)");
-  }
-  if (run.status == Status::non_finite) {
-    throw NumericalFailure("corotational: NaN or Inf in the state at t = " + model::format_number(run.failure_time) +
-                           " s");
-  }
-  if (run.status == Status::stalled) {
-    throw NumericalFailure("corotational: the crank stalled (speed " + model::format_number(run.failure_speed) +
-                           " rad/s at t = " + model::format_number(run.failure_time) + " s)");
-  }
-}
-
 void write_transient_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,
                           const simbody::TransientRun& run, const Transient& t) {
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
@@ -381,8 +438,9 @@ void write_transient_json(const model::MechanismSpec& spec, const simbody::Corot
   j["speed_max_rad_s"] = sum.speed_max;
   add_shape_outputs(j, sum);
   j["peak_stress_Pa"] = sum.peak_stress;
-  j["energy_balance_residual_J"] = run.energy_balance_residual;
-  j["gross_work_J"] = run.gross_work;
+  j["integrator"] = stats_json(run.stats);
+  add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
+               validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   std::cout << j.dump(2) << "\n";
 }
 
@@ -390,8 +448,12 @@ void run_transient(const CommonOptions& common, const CorotationalOptions& optio
                    const simbody::CorotationalSliderCrank& m) {
   const Transient t = transient_options(options, spec);
   const simbody::TransientRun run = simbody::run_transient(m, transient_start(m, options.start), t.options);
-  require_ok(run, t.options);
+  require_ok(run);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.history));
+  {
+    const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
+    warn_invalid(validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+  }
   if (!options.save_state.empty()) {
     write_file_atomic(options.save_state, model::format_start(simbody::start_of(m, run.final_state)));
   }
@@ -418,18 +480,23 @@ void run_corotational(const CommonOptions& common, const CorotationalOptions& op
     const simbody::CorotationalSliderCrank m(model::make_section(spec), mo);
     return run_transient(common, options, spec, m);
   }
-  simbody::CorotationalRunOptions ro = run_options(options, spec);
+  simbody::CorotationalRunOptions ro = run_options(options);
   const simbody::CorotationalSliderCrank m(model::make_section(spec), mo);
-  Progress progress(ro.until_settled ? ro.max_periods : ro.periods, "revolutions");
+  Progress progress(ro.periods > 0 ? ro.periods : ro.max_periods, "revolutions");
   ro.on_revolution = [&progress](int done, int most) { progress.set(done, most); };
   const simbody::CorotationalRun run = simbody::run_corotational(m, ro);
   progress.finish();
-  require_ok(run, ro);
+  require_ok(run);
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.last_revolution));
   if (!options.chart.empty()) write_file_atomic(options.chart, corotational_chart(spec, m, run, sum));
+  warn_invalid(validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+  if (ro.periods > 0 && !(run.steady_error_estimate <= ro.tolerance)) {
+    std::cerr << "warning: after " << run.revolutions << " revolutions (--periods) the steady-state error estimate is "
+              << run.steady_error_estimate << " (> " << ro.tolerance << "): not yet the steady state\n";
+  }
   if (common.json) {
-    write_corotational_json(spec, m, run, sum);
+    write_corotational_json(spec, m, run, sum, ro);
     return;
   }
   write_corotational_text(spec, m, run, sum);
@@ -445,13 +512,14 @@ void register_corotational(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "corotational",
       "the slider-crank on the corotational beam: motor drive, piston load, gravity; reactions, stresses");
-  add_common_options(c, *common, false);
+  add_common_options(c, *common, false, false);
+  c->add_option("--steady", options->steady,
+                "revolutions (default: revolution after revolution) or shooting (Newton on periodicity, for light "
+                "damping)");
+  c->add_option("--tolerance", options->tolerance, "steady-state error estimate to reach (default 1e-6)");
+  c->add_option("--max-periods", options->max_periods, "give up after this many revolutions (default 500)");
   c->add_option("--periods", options->periods,
-                "revolutions to run (default 3 prescribed; motor: until the mean speed settles)");
-  c->add_option("--tolerance", options->tolerance,
-                "motor drive: relative change of the revolution's mean speed (default 1e-6)");
-  c->add_option("--max-periods", options->max_periods,
-                "motor drive: give up after this many revolutions (default 500)");
+                "exactly this many revolutions instead of a tolerance (the estimate is reported)");
   c->add_option("--element", options->element,
                 "rod element: 3-node (Gauss-Lobatto node masses, 2N+1 node bodies; default) or 2-node (lumped "
                 "masses, N+1)");
@@ -459,8 +527,12 @@ void register_corotational(CLI::App& app) {
                 "a transient instead of revolutions: run to this time [s], every sample to --out");
   c->add_option("--start", options->start, "with --t-end: start from this state file (docs/model.md; default: rigid)");
   c->add_option("--save-state", options->save_state, "with --t-end: write the final state as a state file");
-  c->add_option("--accuracy", options->accuracy, "CPodes accuracy (default 1e-8)");
-  c->add_option("--samples", options->samples, "samples per revolution at the initial speed (default 200)");
+  c->add_option(
+      "--accuracy", options->accuracy,
+      "CPodes accuracy (default 1e-10: its noise in the steady state stays 100 times below the default tolerance)");
+  c->add_option("--samples", options->samples,
+                "samples per revolution, at crank angles 2 pi j / S (default 200; transient: per revolution at the "
+                "initial speed)");
   c->add_option("--gravity", options->gravity, "on|off (default: the model file's <gravity>)");
   c->add_option("--max-cpu", options->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option(

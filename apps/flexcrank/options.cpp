@@ -50,23 +50,30 @@ double parse_param(const std::string& option, const std::string& text, model::Pa
 
 }  // namespace
 
-void add_common_options(CLI::App* command, CommonOptions& options, bool list_options) {
+void add_common_options(CLI::App* command, CommonOptions& options, bool list_options, bool prescribed_frame) {
   command->add_option("MODEL", options.model, "model file (URDF with flexcrank extensions)")->required();
   command->add_option("--elements", options.elements, "finite elements N (1..1000)");
   command->add_option("--omega", options.omega, "crank speed [rad/s] (0, 1e6]");
   if (!list_options) {
     command->add_option("--lambda", options.lambda, "crank/rod ratio r/L (0, 0.95]; changes the crank length");
-    command->add_option("--bc", options.bc, "end condition at B: slider|pinned");
+    command->add_option("--bc", options.bc, "end condition at B: slider|pinned")
+        ->group(prescribed_frame ? "Options" : "");
   }
   command->add_option("--damping", options.damping, "Rayleigh ALPHA,BETA [1/s, s]");
-  command->add_option("--mass", options.mass, "consistent|lumped");
+  // Without prescribed_frame these are hidden (not in the help), parsed
+  // only to be refused with a message that says why.
+  const std::string group = prescribed_frame ? "Options" : "";
+  command->add_option("--mass", options.mass, "consistent|lumped")->group(group);
   command->add_option("--shear", options.shear,
                       "on|off: shear deformation (off: the Euler-Bernoulli limit; default: model file, on)");
-  command->add_option("--modes", options.modes,
-                      "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model");
-  command->add_option(
-      "--quasi-static", options.quasi_static,
-      "with --modes: the reduced shapes above W rad/s lose their inertia (follow the damping); 0: none");
+  command
+      ->add_option("--modes", options.modes,
+                   "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model")
+      ->group(group);
+  command
+      ->add_option("--quasi-static", options.quasi_static,
+                   "with --modes: the reduced shapes above W rad/s lose their inertia (follow the damping); 0: none")
+      ->group(group);
   command->add_flag("--json", options.json, "machine-readable JSON on stdout");
 }
 

@@ -27,8 +27,11 @@ struct HbOptions {
 };
 
 /// The model file and the options every subcommand takes (list_options:
-/// --lambda and --bc are lists, added by the subcommand).
-void add_common_options(CLI::App* command, CommonOptions& options, bool list_options);
+/// --lambda and --bc are lists, added by the subcommand). Without
+/// prescribed_frame (the corotational beam) the options only the
+/// prescribed-frame models honour are hidden from the help: --bc, --mass,
+/// --modes, --quasi-static (the subcommand refuses them with its reason).
+void add_common_options(CLI::App* command, CommonOptions& options, bool list_options, bool prescribed_frame = true);
 /// The harmonic-balance options (not --target-error: its help text differs).
 void add_hb_options(CLI::App* command, HbOptions& options);
 

@@ -671,8 +671,8 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
                                         "corotational` only (the prescribed-frame mechanism, solved here, has none)\n");
   EXPECT_EQ(run("corotational " + kModel + " --bc pinned").err,
             "flexcrank: " + kModel + ": the corotational mechanism has the slider end only (got boundary pinned)\n");
-  EXPECT_EQ(run("corotational " + kModel + " --periods 1").err,
-            "flexcrank: option --periods: expected an integer in 2..100000, got 1\n");
+  EXPECT_EQ(run("corotational " + kModel + " --periods 0").err,
+            "flexcrank: option --periods: expected an integer in 1..100000, got 0\n");
 }
 
 TEST(Cli, CorotationalSaysWhichElementRuns) {
@@ -688,7 +688,7 @@ TEST(Cli, CorotationalSaysWhichElementRuns) {
                           (std::string(element) == "3-node" ? "" : " --element 2-node"));
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["schema"], "flexcrank.corotational/2");
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/3");
     const bool three = std::string(element) == "3-node";
     const int n = j["model"]["elements"];
     EXPECT_EQ(j["model"]["element"], element);

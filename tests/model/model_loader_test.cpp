@@ -163,7 +163,7 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
       {"unknown attribute", with("elements=\"4\"", "elements=\"4\" colour=\"red\""),
        (F + "unknown attribute 'colour' (expected one of area, density, elements, geometric_stiffness, length, "
             "mass_model, modes, poisson_ratio, quasi_static_above, rayleigh_alpha, rayleigh_beta, second_moment, "
-            "shear_coefficient, shear_deformation, youngs_modulus)")},
+            "shear_coefficient, shear_deformation, strain_limit, youngs_modulus)")},
       {"duplicate flexible",
        with("</link>\n  <joint name=\"pin\"", "<flexible length=\"1\"/></link>\n  <joint name=\"pin\""),
        "t.urdf: line 11: <flexible>: duplicated element <flexible> (first at line 10)"},

@@ -1,6 +1,7 @@
-// simbody::run_corotational and summarize_revolution: revolutions counted
-// where the crank angle passes 2 pi k, the settled speed of a torque-driven
-// crank, the energy ledger, failures reported as statuses.
+// simbody::run_corotational and summarize_revolution: samples by crank
+// angle for either drive, the steady-state error estimate against a long
+// run, shooting against revolutions, the energy ledger, failures reported
+// as statuses.
 #include <cmath>
 #include <cstdio>
 
@@ -18,50 +19,61 @@ model::MechanismSpec load(const char* file) {
   return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + file);
 }
 
-TEST(CorotationalRun, PrescribedSpeedRunsTheRevolutionsAsked) {
-  const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
-  const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
-  CorotationalRunOptions o;
-  o.periods = 2;
-  o.samples = 64;
-  const CorotationalRun run = run_corotational(m, o);
-  ASSERT_EQ(run.status, CorotationalRun::Status::ok);
-  EXPECT_EQ(run.revolutions, 2);
-  // theta = Omega t exactly (Motion::Steady), so the interpolated ends of a
-  // revolution are exact but for rounding: the mean speed is Omega.
-  EXPECT_NEAR(run.mean_speed, spec.Omega, 1e-9 * spec.Omega);
-  EXPECT_NEAR(run.previous_mean_speed, spec.Omega, 1e-9 * spec.Omega);
-  // 64 samples per revolution; the one at theta = 2 pi k itself may fall on
-  // either side.
-  EXPECT_GE(run.last_revolution.size(), 63u);
-  EXPECT_LE(run.last_revolution.size(), 65u);
-  for (const auto& x : run.last_revolution) {
-    EXPECT_GE(x.theta, 2 * M_PI * (1 - 1e-12));
-    EXPECT_LE(x.theta, 4 * M_PI * (1 + 1e-12));
+TEST(CorotationalRun, PrescribedSpeedSamplesExactlyByCrankAngle) {
+  // S samples per revolution at theta = 2 pi (k + j / S), whatever the
+  // speed (the old time grid gave 199 to 201); theta = Omega t exactly
+  // (Motion::Steady), so the mean speed is Omega to rounding.
+  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  for (const double W : {77.0, 199.0, 1000.0}) {
+    spec.Omega = W;
+    const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+    CorotationalRunOptions o;
+    o.periods = 2;
+    o.samples = 64;
+    const CorotationalRun run = run_corotational(m, o);
+    ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+    EXPECT_EQ(run.revolutions, 2);
+    EXPECT_NEAR(run.mean_speed, W, 1e-9 * W);
+    ASSERT_EQ(run.last_revolution.size(), 64u) << W;
+    for (size_t j = 0; j < 64; ++j) {
+      EXPECT_NEAR(run.last_revolution[j].theta, 2 * M_PI * (1 + j / 64.0), 1e-12) << W << " " << j;
+    }
+    // The energy balance over the revolution to the integrator's accuracy:
+    // CPodes' 1e-8 is a local error per step; measured 2e-7 of the gross
+    // work (3-node element, 9 node bodies), asserted 1e-6 (the validity
+    // bound of the CLI).
+    EXPECT_GT(run.gross_work, 0);
+    EXPECT_LT(run.energy_balance_residual, 1e-6 * run.gross_work) << W;
   }
-  // The energy balance to the integrator's accuracy: CPodes' 1e-8 is a
-  // local error per step, so the residual grows with the steps and states
-  // (measured 1.4e-6 of the gross work with the 3-node element's 9 node
-  // bodies, 9.4e-7 with the 2-node element's 5): asserted 1e-5.
-  EXPECT_GT(run.gross_work, 0);
-  EXPECT_LT(run.energy_balance_residual, 1e-5 * run.gross_work);
 }
 
-TEST(CorotationalRun, TorqueDrivenCrankRunsUntilItsMeanSpeedSettles) {
+TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance) {
+  // The crank angle is a state: samples land on 2 pi (k + j / S) by
+  // prediction and Hermite interpolation, to 1e-12 of the angle.
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
   ASSERT_TRUE(spec.motor.torque_driven);
-  const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  mo.element = fe::CorotationalElementKind::two_node_lumped;
+  const CorotationalSliderCrank m(model::make_section(spec), mo);
   CorotationalRunOptions o;
-  o.until_settled = true;
   o.tolerance = 1e-5;
+  o.samples = 50;
   const CorotationalRun run = run_corotational(m, o);
-  ASSERT_EQ(run.status, CorotationalRun::Status::ok);
-  EXPECT_GE(run.revolutions, 2);
-  EXPECT_LE(std::abs(run.mean_speed - run.previous_mean_speed), o.tolerance * run.mean_speed);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  EXPECT_GE(run.revolutions, 4);
+  EXPECT_LE(run.steady_error_estimate, o.tolerance);
+  ASSERT_EQ(run.last_revolution.size(), 50u);
+  const double k = run.revolutions - 1;
+  for (size_t j = 0; j < 50; ++j) {
+    EXPECT_NEAR(run.last_revolution[j].theta, 2 * M_PI * (k + j / 50.0), 1e-10) << j;
+  }
+  EXPECT_NE(run.last_revolution[1].t - run.last_revolution[0].t, run.last_revolution[30].t - run.last_revolution[29].t);
   // Too few revolutions allowed: reported, not thrown.
-  o.max_periods = 1;
+  o.max_periods = 2;
   o.tolerance = 1e-12;
-  EXPECT_EQ(run_corotational(m, o).status, CorotationalRun::Status::not_settled);
+  const CorotationalRun capped = run_corotational(m, o);
+  EXPECT_EQ(capped.status, CorotationalRun::Status::not_converged);
+  EXPECT_NE(capped.message.find("2 revolutions"), std::string::npos) << capped.message;
 }
 
 TEST(CorotationalRun, CpuLimitIsAStatusAndBadOptionsThrow) {
@@ -71,7 +83,7 @@ TEST(CorotationalRun, CpuLimitIsAStatusAndBadOptionsThrow) {
   o.periods = 100000;
   o.max_cpu_s = 1e-3;
   EXPECT_EQ(run_corotational(m, o).status, CorotationalRun::Status::cpu_limit);
-  o.samples = 1;
+  o.samples = 3;
   EXPECT_THROW(run_corotational(m, o), std::invalid_argument);
 }
 
@@ -191,6 +203,84 @@ TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
   s.nodes.back().y = 1e-6;
   EXPECT_EQ(error(model::format_start(s)),
             "start state: node B's y (the slider axis is y = 0) is off by 1e-06 (tolerance 1e-09)");
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+// The compressor (motor drive, flywheel, gas load) on the 2-node element,
+// 64 samples per revolution: its slowest transient is the flywheel's speed
+// (mu ~0.57 per revolution), the rod's damping is heavy.
+struct Compressor {
+  model::MechanismSpec spec = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  CorotationalSliderCrankOptions options() const {
+    CorotationalSliderCrankOptions o = corotational_options(spec);
+    o.element = fe::CorotationalElementKind::two_node_lumped;
+    return o;
+  }
+};
+
+TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameState) {
+  const Compressor c;
+  const CorotationalSliderCrank m(model::make_section(c.spec), c.options());
+  CorotationalRunOptions o;
+  o.samples = 64;
+  o.tolerance = 1e-8;  // the reference: ~100 times the accuracy's noise floor (corotational_run.h)
+  const CorotationalRun ref = run_corotational(m, o);
+  ASSERT_EQ(ref.status, CorotationalRun::Status::ok) << ref.message;
+  // Eight revolutions: the estimate against the true distance from the
+  // reference. d mu / (1 - mu) is exact for one geometric mode; measured
+  // 1.545e-3 against 1.529e-3 (mu 0.574); 20% allows for the faster modes.
+  CorotationalRunOptions eight = o;
+  eight.periods = 8;
+  const CorotationalRun run = run_corotational(m, eight);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  EXPECT_EQ(run.multiplier_source, "observed contraction");
+  const double truth = revolution_difference(ref.last_revolution, run.last_revolution, true);
+  EXPECT_GT(truth, 1e-4);  // far from the reference: the comparison means something
+  EXPECT_NEAR(run.steady_error_estimate / truth, 1, 0.2);
+  // Shooting in the crank angle (the period an unknown): the same steady
+  // state, to the two tolerances plus the accuracy's noise floor (~1e-8;
+  // measured 2.2e-8).
+  CorotationalRunOptions sh = o;
+  sh.steady = CorotationalSteady::shooting;
+  sh.tolerance = 1e-7;
+  const CorotationalRun shot = run_corotational(m, sh);
+  ASSERT_EQ(shot.status, CorotationalRun::Status::ok) << shot.message;
+  EXPECT_EQ(shot.multiplier_source, "monodromy");
+  EXPECT_NEAR(shot.floquet_multiplier, 0.6, 0.1);
+  EXPECT_LT(revolution_difference(ref.last_revolution, shot.last_revolution, true), 3e-7);
+  EXPECT_NEAR(shot.mean_speed, ref.mean_speed, 1e-6 * ref.mean_speed);
+  ASSERT_EQ(shot.last_revolution.size(), 64u);
+  EXPECT_NEAR(shot.last_revolution[10].theta, 2 * M_PI * 10 / 64, 1e-12);
+}
+
+TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
+  // Prescribed speed, beta = 2e-5 s (the rod's first mode decays by ~0.7
+  // per revolution): revolutions (49 of them) and shooting (31) to 1e-7
+  // agree to the two tolerances plus the noise floor (measured 1.5e-8);
+  // the monodromy's largest multiplier is below 1.
+  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  spec.rayleigh_alpha = 0;
+  spec.rayleigh_beta = 2e-5;
+  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  mo.element = fe::CorotationalElementKind::two_node_lumped;
+  const CorotationalSliderCrank m(model::make_section(spec), mo);
+  CorotationalRunOptions o;
+  o.samples = 64;
+  o.tolerance = 1e-7;
+  const CorotationalRun rev = run_corotational(m, o);
+  ASSERT_EQ(rev.status, CorotationalRun::Status::ok) << rev.message;
+  o.steady = CorotationalSteady::shooting;
+  const CorotationalRun shot = run_corotational(m, o);
+  ASSERT_EQ(shot.status, CorotationalRun::Status::ok) << shot.message;
+  EXPECT_LT(shot.floquet_multiplier, 1);
+  EXPECT_GT(shot.floquet_multiplier, 0.3);
+  EXPECT_LT(revolution_difference(rev.last_revolution, shot.last_revolution, false), 3e-7);
+  EXPECT_THROW(revolution_difference(rev.last_revolution, {}, false), std::invalid_argument);
 }
 
 }  // namespace

@@ -510,3 +510,53 @@ TEST(CorotationalSliderCrank, RigidFrameOutputsAgreeWithTheirDefinitions) {
 
 }  // namespace
 }  // namespace flexcrank::simbody
+
+namespace flexcrank::simbody {
+namespace {
+
+TEST(CorotationalSliderCrank, IndependentCoordinatesRoundTripOnTheConstraints) {
+  // A deformed, moving state (a transient from the rigid start, with a
+  // slider body) at crank angle 1.1 rad: state_at(theta, independent_state)
+  // gives the same node positions and velocities and stays on the
+  // constraints; the rest state's coordinates are zero.
+  model::MechanismSpec spec = seed();
+  spec.slider_mass = 0.05;
+  for (const bool motor : {false, true}) {
+    model::MechanismSpec s = spec;
+    if (motor) {
+      s.motor = {true, 20, 2 * s.Omega, 0.05};
+    }
+    const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
+    ASSERT_EQ(m.independent_size(), 2 * (3 * m.rod().nodes() - 3) + (motor ? 1 : 0));
+    const Eigen::VectorXd rest = m.independent_state(m.rest_state(0.7 / s.Omega));
+    EXPECT_LT(rest.head(rest.size() - (motor ? 1 : 0)).cwiseAbs().maxCoeff(), 1e-13) << motor;
+    TransientOptions o;
+    o.t_end = 1.1 / s.Omega;
+    o.dt = o.t_end / 4;
+    const TransientRun run = run_transient(m, m.initial_state(), o);
+    ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+    const State& a = run.final_state;
+    const double theta = m.crank().getOneQ(a, 0);
+    const Eigen::VectorXd z = m.independent_state(a);
+    EXPECT_GT(z.head(3 * m.rod().nodes() - 3).cwiseAbs().maxCoeff(), 1e-6);  // deformed
+    const State b = m.state_at(theta, z);
+    EXPECT_LT(b.getQErr().normInf(), 1e-15);
+    EXPECT_LT(b.getUErr().normInf(), 1e-12);
+    const std::vector<fe::PlanarNode> p = m.rod().planar_nodes(a), q = m.rod().planar_nodes(b);
+    for (size_t i = 0; i < p.size(); ++i) {
+      // B's v follows from u_B (the slider axis): equal to the transient's
+      // constraint tolerance (1e-4 accuracy, integrators.h).
+      EXPECT_NEAR(q[i].x, p[i].x, 1e-12) << i;
+      EXPECT_NEAR(q[i].y, p[i].y, 1e-11) << i;
+      EXPECT_NEAR(q[i].angle, p[i].angle, 1e-13) << i;
+      EXPECT_NEAR(q[i].vx, p[i].vx, 1e-9) << i;
+      EXPECT_NEAR(q[i].vy, p[i].vy, 1e-9) << i;
+      EXPECT_NEAR(q[i].angular_velocity, p[i].angular_velocity, 1e-9) << i;
+    }
+    EXPECT_LT((m.independent_state(b) - z).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_THROW(m.state_at(0, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody

@@ -76,6 +76,10 @@ std::string range_error(Param p, double v) {
       range = "0 (none) or in (0, 1e9] rad/s";
       ok = ok && v >= 0 && v <= 1e9;
       break;
+    case Param::strain_limit:
+      range = "in (0, 1]";
+      ok = ok && v > 0 && v <= 1;
+      break;
     case Param::Omega:
       range = "in (0, 1e6] rad/s";
       ok = ok && v > 0 && v <= 1e6;
@@ -112,6 +116,7 @@ void validate(const MechanismSpec& s, const std::string& where) {
       {Param::beta, "rayleigh_beta", s.rayleigh_beta},
       {Param::slider_mass, "slider mass", s.slider_mass},
       {Param::lambda, "crank/rod ratio", s.r / s.L},
+      {Param::strain_limit, "strain_limit", s.strain_limit},
   };
   for (const Item& it : items) {
     const std::string e = range_error(it.p, it.v);

@@ -313,7 +313,7 @@ class Loader {
     const std::string rod = rod_link->Attribute("name");
     only_attributes(flex, {"length", "elements", "youngs_modulus", "poisson_ratio", "shear_coefficient", "density",
                            "area", "second_moment", "rayleigh_alpha", "rayleigh_beta", "geometric_stiffness",
-                           "shear_deformation", "mass_model", "modes", "quasi_static_above"});
+                           "shear_deformation", "mass_model", "modes", "quasi_static_above", "strain_limit"});
     s.L = checked(flex, "length", Param::L, true, 0);
     s.elements = static_cast<int>(checked(flex, "elements", Param::elements, false, s.elements));
     s.E = checked(flex, "youngs_modulus", Param::E, true, 0);
@@ -326,6 +326,7 @@ class Loader {
     s.rayleigh_beta = checked(flex, "rayleigh_beta", Param::beta, false, s.rayleigh_beta);
     s.modes = static_cast<int>(checked(flex, "modes", Param::modes, false, s.modes));
     s.quasi_static_above = checked(flex, "quasi_static_above", Param::quasi_static, false, s.quasi_static_above);
+    s.strain_limit = checked(flex, "strain_limit", Param::strain_limit, false, s.strain_limit);
     s.geometric_stiffness = boolean(flex, "geometric_stiffness", s.geometric_stiffness);
     s.shear_deformation = boolean(flex, "shear_deformation", s.shear_deformation);
     if (const char* m = attr(flex, "mass_model")) {

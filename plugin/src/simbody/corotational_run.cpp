@@ -2,8 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <memory>
+#include <sstream>
 #include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "flexcrank/simbody/integrators.h"
 
@@ -11,96 +18,481 @@ namespace flexcrank::simbody {
 
 namespace {
 
+using Sample = CorotationalSliderCrank::Sample;
+using Status = CorotationalRun::Status;
+
 double cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }
 
-// The energy ledger over a run: the largest residual of the balance and the
-// largest gross work.
-void account(const CorotationalSliderCrank& m, const SimTK::State& s, double E0, CorotationalRun& run) {
-  const CorotationalSliderCrank::Work wk = m.work(s);
-  run.gross_work =
-      std::max(run.gross_work, std::abs(wk.drive) + std::abs(wk.gas) + std::abs(wk.friction) + wk.dissipation);
-  run.energy_balance_residual =
-      std::max(run.energy_balance_residual,
-               std::abs(m.mechanical_energy(s) - E0 - (wk.drive + wk.gas + wk.friction - wk.dissipation)));
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
 }
 
-bool usable(const CorotationalSliderCrank::Sample& x, double t, CorotationalRun& run) {
-  if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
-    run.status = CorotationalRun::Status::non_finite;
-  } else if (x.omega <= 0) {
-    run.status = CorotationalRun::Status::stalled;
-    run.failure_speed = x.omega;
-  } else {
+// Caps, integrator statistics, captured warnings and the first failure of
+// a run over one or more integrations.
+struct RunLog {
+  double cpu0 = cpu_seconds(), max_cpu_s = 600;
+  Status status = Status::ok;
+  std::string message;
+  double failure_time = 0, failure_speed = 0;
+  CorotationalStats stats;
+  StderrCapture capture;
+
+  bool fail(Status s, const std::string& why, double t) {
+    if (status == Status::ok) {
+      status = s;
+      failure_time = t;
+      message = why + " at t = " + fmt(t) + " s";
+    }
+    return false;
+  }
+  double cpu() const { return cpu_seconds() - cpu0; }
+};
+
+bool finite(const SimTK::Vector& y) {
+  for (int i = 0; i < y.size(); ++i) {
+    if (!std::isfinite(y[i])) return false;
+  }
+  return true;
+}
+
+// One integration from a start state: to a time, or to a crank angle
+// (the file comment of the header).
+class Stepper {
+ public:
+  Stepper(const CorotationalSliderCrank& m, double accuracy, const SimTK::State& start, RunLog& log)
+      : m_(m), log_(log), integ_(make_cpodes(m.system(), accuracy)) {
+    integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
+    log_.capture.start();
+    integ_->initialize(start);
+    log_.capture.stop();
+    now_ = integ_->getState();
+    m_.system().realize(now_, SimTK::Stage::Acceleration);
+    keep_before();
+  }
+  ~Stepper() {
+    CorotationalStats& st = log_.stats;
+    st.steps += integ_->getNumStepsTaken();
+    st.attempts += integ_->getNumStepsAttempted();
+    st.realizations += integ_->getNumRealizations();
+    st.error_test_failures += integ_->getNumErrorTestFailures();
+    st.projections += integ_->getNumProjections();
+    st.warnings = log_.capture.lines();
+    st.first_warning = log_.capture.first_line();
+  }
+  Stepper(const Stepper&) = delete;
+  Stepper& operator=(const Stepper&) = delete;
+
+  /// The last target reached, realized through Acceleration.
+  const SimTK::State& state() const { return interpolated_ ? between_ : now_; }
+
+  bool to_time(double t) {
+    while (integ_->getTime() < t) {
+      if (log_.cpu() > log_.max_cpu_s) {
+        return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", integ_->getTime());
+      }
+      SimTK::Integrator::SuccessfulStepStatus st{};
+      log_.capture.start();
+      try {
+        st = integ_->stepTo(t);
+      } catch (const std::exception& e) {
+        log_.capture.stop();
+        std::string w = e.what();
+        for (char& c : w) c = c == '\n' ? ' ' : c;
+        return log_.fail(Status::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")", integ_->getTime());
+      }
+      log_.capture.stop();
+      if (st == SimTK::Integrator::EndOfSimulation) {
+        return log_.fail(Status::integrator_failed, "CPodes ended the simulation", integ_->getTime());
+      }
+    }
+    keep_before();
+    interpolated_ = false;
+    now_ = integ_->getState();
+    if (!finite(now_.getY())) return log_.fail(Status::non_finite, "NaN or Inf in the state", now_.getTime());
+    m_.system().realize(now_, SimTK::Stage::Acceleration);
     return true;
   }
-  run.failure_time = t;
-  return false;
+
+  bool to_angle(double target) {
+    const CorotationalSliderCrankOptions& o = m_.options();
+    if (!o.torque_driven) return to_time(target / o.Omega);
+    const double tol = 1e-12 * std::max(1.0, std::abs(target));
+    for (int it = 0; it < 50; ++it) {
+      const SimTK::MobilizedBody& crank = m_.crank();
+      const double theta = crank.getOneQ(now_, 0), w = crank.getOneU(now_, 0);
+      const double dth = target - theta;
+      if (std::abs(dth) <= tol) {
+        interpolated_ = false;
+        return true;
+      }
+      if (dth < 0) return interpolate(target);
+      if (!(w > 0)) return log_.fail(Status::stalled, "the crank stalled", now_.getTime());
+      const double a = crank.getOneUDot(now_, 0);
+      const double tau = 2 * dth / (w + std::sqrt(std::max(w * w + 2 * a * dth, 0.25 * w * w)));
+      if (!to_time(now_.getTime() + tau)) return false;
+    }
+    return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad not reached", now_.getTime());
+  }
+
+ private:
+  // The state where theta = target between the last two integrator
+  // reports, by cubic Hermite interpolation of every state variable.
+  bool interpolate(double target) {
+    const double t0 = t0_, t1 = now_.getTime(), h = t1 - t0;
+    const SimTK::Vector &y0 = y0_, &y1 = now_.getY(), &d0 = d0_, &d1 = now_.getYDot();
+    // Y = (q, u, z): the crank angle's place in it.
+    const int iq = now_.getQStart(m_.matter().getMySubsystemIndex()) + m_.crank().getFirstQIndex(now_);
+    auto at = [&](int i, double x) {
+      const double x2 = x * x, x3 = x2 * x;
+      return (2 * x3 - 3 * x2 + 1) * y0[i] + (x3 - 2 * x2 + x) * h * d0[i] + (-2 * x3 + 3 * x2) * y1[i] +
+             (x3 - x2) * h * d1[i];
+    };
+    if (!(h > 0) || !(at(iq, 0) <= target)) {
+      return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", t1);
+    }
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (at(iq, mid) < target ? lo : hi) = mid;
+    }
+    const double x = 0.5 * (lo + hi);
+    between_ = integ_->getState();  // a fresh copy (a copy of a copy has untrusted caches)
+    SimTK::Vector y(y0.size());
+    for (int i = 0; i < y.size(); ++i) y[i] = at(i, x);
+    between_.updY() = y;
+    between_.updTime() = t0 + x * h;
+    m_.system().realize(between_, SimTK::Stage::Acceleration);
+    interpolated_ = true;
+    return true;
+  }
+
+  // The integrator's last report, for the interpolation: time, Y, Y'.
+  void keep_before() {
+    if (now_.getNumSubsystems() == 0) return;
+    t0_ = now_.getTime();
+    y0_ = now_.getY();
+    d0_ = now_.getYDot();
+  }
+
+  const CorotationalSliderCrank& m_;
+  RunLog& log_;
+  std::unique_ptr<SimTK::CPodesIntegrator> integ_;
+  SimTK::State now_;      // the integrator's last report, realized through Acceleration
+  SimTK::State between_;  // interpolated at the caller's target, when interpolated_
+  bool interpolated_ = false;
+  double t0_ = 0;
+  SimTK::Vector y0_, d0_;
+};
+
+// A sample checked for what ends a run: non-finite values, a stalled crank,
+// a node further than L from its rigid place.
+bool usable(const CorotationalSliderCrank& m, const Sample& x, RunLog& log) {
+  if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
+    return log.fail(Status::non_finite, "NaN or Inf in the state", x.t);
+  }
+  if (x.omega <= 0) {
+    log.failure_speed = x.omega;
+    return log.fail(Status::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)", x.t);
+  }
+  for (size_t i = 0; i < x.node_displacement.size(); ++i) {
+    if (!(x.node_displacement[i].norm() <= m.options().L)) {
+      return log.fail(Status::diverged,
+                      "the motion diverged (node " + std::to_string(i) + " is " + fmt(x.node_displacement[i].norm()) +
+                          " m from its rigid place, more than the rod's length)",
+                      x.t);
+    }
+  }
+  return true;
+}
+
+// One revolution's samples and its energy ledger.
+struct Revolution {
+  std::vector<Sample> samples;
+  double residual = 0, gross = 0, duration = 0;
+  SimTK::State end;  // at theta = 2 pi (k + 1), realized through Acceleration
+};
+
+double ledger_work(const CorotationalSliderCrank::Work& w) {
+  return w.drive + w.gas + w.friction - w.dissipation;
+}
+
+double gross_power(const CorotationalSliderCrank::Powers& p) {
+  return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
+}
+
+// Revolution k from where the stepper stands (theta = 2 pi k).
+bool revolution(const CorotationalSliderCrank& m, Stepper& st, int k, int S, RunLog& log, Revolution& rev) {
+  rev.samples.clear();
+  rev.residual = rev.gross = 0;
+  const SimTK::State& s0 = st.state();
+  const double E0 = m.mechanical_energy(s0), W0 = ledger_work(m.work(s0)), t0 = s0.getTime();
+  double t_prev = t0, p_prev = gross_power(m.powers(s0));
+  for (int j = 0; j <= S; ++j) {
+    if (j > 0 && !st.to_angle(2 * M_PI * (k + static_cast<double>(j) / S))) return false;
+    const SimTK::State& s = st.state();
+    Sample x = m.sample(s);
+    if (!usable(m, x, log)) return false;
+    rev.residual = std::max(rev.residual, std::abs(m.mechanical_energy(s) - E0 - (ledger_work(m.work(s)) - W0)));
+    const double p = gross_power(m.powers(s));
+    rev.gross += 0.5 * (p + p_prev) * (s.getTime() - t_prev);
+    t_prev = s.getTime();
+    p_prev = p;
+    if (j < S) rev.samples.push_back(std::move(x));
+  }
+  rev.end = st.state();
+  m.system().realize(rev.end, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
+  rev.duration = rev.end.getTime() - t0;
+  return true;
+}
+
+// Per-revolution Fourier coefficients (mean, cos, sin up to (S - 1) / 2)
+// of every node's (u, v), and of the crank speed.
+struct Coefficients {
+  Eigen::MatrixXd displacement;
+  Eigen::VectorXd speed;
+};
+
+Coefficients coefficients(const std::vector<Sample>& samples) {
+  const int S = static_cast<int>(samples.size()), H = (S - 1) / 2;
+  const int nodes = static_cast<int>(samples.front().node_displacement.size());
+  Eigen::MatrixXd X(S, 2 * nodes + 1);
+  for (int j = 0; j < S; ++j) {
+    for (int i = 0; i < nodes; ++i) {
+      X(j, 2 * i) = samples[j].node_displacement[i][0];
+      X(j, 2 * i + 1) = samples[j].node_displacement[i][1];
+    }
+    X(j, 2 * nodes) = samples[j].omega;
+  }
+  Eigen::MatrixXd F(2 * H + 1, S);
+  for (int j = 0; j < S; ++j) {
+    F(0, j) = 1.0 / S;
+    for (int h = 1; h <= H; ++h) {
+      const double a = 2 * M_PI * h * j / S;
+      F(2 * h - 1, j) = 2.0 / S * std::cos(a);
+      F(2 * h, j) = 2.0 / S * std::sin(a);
+    }
+  }
+  const Eigen::MatrixXd C = F * X;
+  return {C.leftCols(2 * nodes), C.col(2 * nodes)};
+}
+
+// d: the relative change of the coefficients, displacements against their
+// largest, the crank speed (torque-driven) against the mean speed.
+double difference(const Coefficients& a, const Coefficients& b, bool with_speed) {
+  const double big = std::max(a.displacement.cwiseAbs().maxCoeff(), 1e-300);
+  double d = (a.displacement - b.displacement).cwiseAbs().maxCoeff() / big;
+  if (with_speed) d = std::max(d, (a.speed - b.speed).cwiseAbs().maxCoeff() / std::abs(a.speed(0)));
+  return d;
 }
 
 void check(const CorotationalRunOptions& o) {
-  if (o.periods < 1 || o.max_periods < 1 || o.samples < 2 || !(o.tolerance > 0) || !(o.accuracy > 0) ||
-      !(o.max_cpu_s > 0)) {
+  if (o.periods < 0 || o.max_periods < 1 || o.samples < 4 || o.max_newton < 1 || !(o.tolerance > 0) ||
+      !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
     throw std::invalid_argument(
-        "run_corotational: expected periods, max_periods >= 1, samples >= 2 and positive "
+        "run_corotational: expected periods >= 0, max_periods, max_newton >= 1, samples >= 4 and positive "
         "tolerance, accuracy and CPU limit");
+  }
+}
+
+void report(const Revolution& rev, CorotationalRun& run) {
+  run.mean_speed = 2 * M_PI / rev.duration;
+  run.energy_balance_residual = rev.residual;
+  run.gross_work = rev.gross;
+  run.last_revolution = rev.samples;
+}
+
+// The slowest decay the differences show: the largest of
+// (d_n / d_(n-w))^(1/w) over windows w = 1, 2, 4, ... (two close modes
+// beat, so one ratio can hide a slow decay; a window that shows none, a
+// ratio >= 1, means the differences have stopped falling).
+double observed_contraction(const std::vector<double>& d) {
+  const size_t n = d.size();
+  double mu = 0;
+  for (size_t w = 1; w < n; w *= 2) {
+    mu = std::max(mu, std::pow(d[n - 1] / d[n - 1 - w], 1.0 / static_cast<double>(w)));
+  }
+  return mu;
+}
+
+// Revolutions from `start` (at theta = 0) until the estimate meets the
+// tolerance; mu observed, or the given one (shooting's monodromy).
+void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
+                    CorotationalRun& run, const SimTK::State& start, double known_mu) {
+  const bool torque = m.options().torque_driven, observe = !std::isfinite(known_mu);
+  if (observe) run.multiplier_source = "observed contraction";
+  const int most = o.periods > 0 ? o.periods : o.max_periods;
+  Stepper st(m, o.accuracy, start, log);
+  Revolution rev;
+  Coefficients previous;
+  std::vector<double> d;
+  for (int k = 0; run.revolutions < most; ++k) {
+    if (!revolution(m, st, k, o.samples, log, rev)) return;
+    ++run.revolutions;
+    report(rev, run);
+    if (o.on_revolution) o.on_revolution(run.revolutions, most);
+    Coefficients c = coefficients(rev.samples);
+    if (k > 0) d.push_back(difference(c, previous, torque));
+    previous = std::move(c);
+    const size_t n = d.size();
+    if (n == 0) continue;
+    run.difference = d.back();
+    if (std::getenv("FLEXCRANK_DEBUG")) std::fprintf(stderr, "rev %d d %g\n", run.revolutions, d.back());
+    if (!observe) {
+      run.floquet_multiplier = known_mu;
+    } else if (n >= 2) {
+      run.floquet_multiplier = observed_contraction(d);
+    }
+    const double mu = run.floquet_multiplier;
+    if (std::isfinite(mu)) run.steady_error_estimate = mu < 1 ? run.difference * mu / (1 - mu) : INFINITY;
+    if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
+  }
+  if (o.periods == 0) {
+    const bool stuck = !(run.floquet_multiplier < 1);
+    log.fail(Status::not_converged,
+             "steady state not reached in " + std::to_string(run.revolutions) + " revolutions (estimated error " +
+                 fmt(run.steady_error_estimate) + " > tolerance " + fmt(o.tolerance) +
+                 (stuck ? "; the change between revolutions stopped falling, at the integrator's error: lower "
+                          "--accuracy)"
+                        : ")"),
+             rev.end.getTime());
+  }
+}
+
+// The size of the position, rate and crank-speed groups of z (shooting's
+// perturbations and its error measure).
+struct Groups {
+  int half;
+  bool speed;
+  double norm(const Eigen::VectorXd& z, int g) const {
+    if (g == 2) return speed ? std::abs(z(2 * half)) : 0.0;
+    return z.segment(g * half, half).cwiseAbs().maxCoeff();
+  }
+};
+
+// One revolution from the section state z (theta = 0): P(z), the samples
+// kept in rev.
+bool propagate(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+               const Eigen::VectorXd& z, Revolution& rev, Eigen::VectorXd& zT) {
+  Stepper st(m, o.accuracy, m.state_at(0, z), log);
+  if (!revolution(m, st, 0, o.samples, log, rev)) return false;
+  zT = m.independent_state(rev.end);
+  ++run.revolutions;
+  if (o.on_revolution)
+    o.on_revolution(run.revolutions, std::min(o.max_periods, static_cast<int>(z.size()) + 1 + o.max_newton));
+  if (run.revolutions >= o.max_periods) {
+    return log.fail(Status::not_converged,
+                    "shooting: " + std::to_string(run.revolutions) + " revolutions (the cap) before the tolerance",
+                    rev.end.getTime());
+  }
+  return true;
+}
+
+// The monodromy by differences around z0 (b = P(z0)).
+bool monodromy(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+               const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
+  const Eigen::VectorXd response = b - z0;
+  const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.options().L),
+                       std::max(g.norm(response, 1), 1e-9 * m.options().L * m.options().Omega),
+                       std::max(g.norm(response, 2), 1e-6 * m.options().Omega)};
+  const int n = static_cast<int>(z0.size());
+  Psi.resize(n, n);
+  Revolution rev;
+  Eigen::VectorXd zT;
+  for (int j = 0; j < n; ++j) {
+    const double hj = h[std::min(j / g.half, 2)];
+    Eigen::VectorXd z = z0;
+    z(j) += hj;
+    if (!propagate(m, o, log, run, z, rev, zT)) return false;
+    Psi.col(j) = (zT - b) / hj;
+  }
+  return true;
+}
+
+void by_shooting(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
+  run.multiplier_source = "monodromy";
+  const Eigen::VectorXd z0 = m.independent_state(m.initial_state());
+  const int n = static_cast<int>(z0.size());
+  const Groups g{(n - (m.options().torque_driven ? 1 : 0)) / 2, m.options().torque_driven};
+  Revolution rev;
+  Eigen::VectorXd b, zT;
+  Eigen::MatrixXd Psi;
+  if (!propagate(m, o, log, run, z0, rev, b) || !monodromy(m, o, log, run, z0, b, g, Psi)) return;
+  run.floquet_multiplier = Psi.eigenvalues().cwiseAbs().maxCoeff();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - Psi);
+  if (!(lu.rcond() > 1e-13)) {
+    log.fail(Status::singular,
+             "shooting: I - monodromy is singular (largest multiplier " + fmt(run.floquet_multiplier) + ", rcond " +
+                 fmt(lu.rcond()) + ")",
+             rev.end.getTime());
+    return;
+  }
+  Eigen::VectorXd z = z0 + lu.solve(b - z0);  // P(z) ~ b + Psi (z - z0) = z
+  for (int it = 0;; ++it) {
+    if (!propagate(m, o, log, run, z, rev, zT)) return;
+    report(rev, run);
+    const Eigen::VectorXd dz = lu.solve(zT - z);
+    double err = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (k < 2 || g.speed) err = std::max(err, g.norm(dz, k) / std::max(g.norm(zT, k), 1e-300));
+    }
+    const double previous = run.steady_error_estimate;
+    run.steady_error_estimate = run.difference = err;
+    run.newton_iterations = it + 1;
+    if (!std::isfinite(err)) {
+      log.fail(Status::non_finite, "shooting: NaN in the periodicity residual", rev.end.getTime());
+      return;
+    }
+    if (err <= o.tolerance) return;
+    // A correction that stops shrinking is at the error of a restarted
+    // integration; from the best iterate on, revolutions (one continued
+    // integration) take the rest, their estimate with the monodromy's mu.
+    if (it + 1 >= o.max_newton || (it > 0 && err > 0.5 * previous)) {
+      z += dz;
+      run.polished = true;
+      by_revolutions(m, o, log, run, m.state_at(0, z), run.floquet_multiplier);
+      return;
+    }
+    z += dz;
   }
 }
 
 }  // namespace
 
+double revolution_difference(const std::vector<Sample>& a, const std::vector<Sample>& b, bool with_speed) {
+  if (a.empty() || a.size() != b.size() || a.front().node_displacement.size() != b.front().node_displacement.size()) {
+    throw std::invalid_argument("revolution_difference: expected two revolutions of the same samples");
+  }
+  return difference(coefficients(a), coefficients(b), with_speed);
+}
+
+const char* to_string(CorotationalSteady m) {
+  return m == CorotationalSteady::shooting ? "shooting" : "revolutions";
+}
+
 CorotationalRun run_corotational(const CorotationalSliderCrank& m, const CorotationalRunOptions& o) {
   check(o);
   CorotationalRun run;
-  const SimTK::MultibodySystem& sys = m.system();
-  const std::unique_ptr<SimTK::CPodesIntegrator> integ = make_cpodes(sys, o.accuracy);
-  integ->setInternalStepLimit(1000000);
-  SimTK::TimeStepper ts(sys, *integ);
-  const SimTK::State s0 = m.initial_state();
-  const double E0 = m.mechanical_energy(s0);
-  ts.initialize(s0);
-
-  const double dt = 2 * M_PI / m.options().Omega / o.samples;
-  const double c0 = cpu_seconds();
-  std::vector<CorotationalSliderCrank::Sample> current;
-  double mean = NAN, start_t = 0, prev_t = 0, prev_theta = 0;
-  run.previous_mean_speed = NAN;
-  for (long step = 1;; ++step) {
-    if (cpu_seconds() - c0 > o.max_cpu_s) {
-      run.status = CorotationalRun::Status::cpu_limit;
-      break;
-    }
-    ts.stepTo(step * dt);
-    SimTK::State s = integ->getState();
-    sys.realize(s, SimTK::Stage::Acceleration);
-    const CorotationalSliderCrank::Sample x = m.sample(s);
-    if (!usable(x, s.getTime(), run)) break;
-    account(m, s, E0, run);
-    const int k = static_cast<int>(std::floor(x.theta / (2 * M_PI)));
-    if (k > run.revolutions) {
-      // Revolution `revolutions` ended between the last two samples.
-      const double t_end = prev_t + (2 * M_PI * k - prev_theta) / (x.theta - prev_theta) * (s.getTime() - prev_t);
-      run.previous_mean_speed = mean;
-      mean = 2 * M_PI / (t_end - start_t);
-      start_t = t_end;
-      run.last_revolution = std::move(current);
-      current.clear();
-      run.revolutions = k;
-      run.mean_speed = mean;
-      if (o.on_revolution) o.on_revolution(run.revolutions, o.until_settled ? o.max_periods : o.periods);
-      const bool settled = run.revolutions >= 2 && std::abs(mean - run.previous_mean_speed) <= o.tolerance * mean;
-      if (o.until_settled ? settled : run.revolutions >= o.periods) break;
-      if (o.until_settled && run.revolutions >= o.max_periods) {
-        run.status = CorotationalRun::Status::not_settled;
-        break;
-      }
-    }
-    current.push_back(x);
-    prev_t = s.getTime();
-    prev_theta = x.theta;
+  run.method = o.steady;
+  run.floquet_multiplier = NAN;
+  run.steady_error_estimate = INFINITY;
+  RunLog log;
+  log.max_cpu_s = o.max_cpu_s;
+  if (o.steady == CorotationalSteady::shooting) {
+    by_shooting(m, o, log, run);
+  } else {
+    by_revolutions(m, o, log, run, m.initial_state(), NAN);
   }
-  run.cpu_s = cpu_seconds() - c0;
+  run.status = log.status;
+  run.message = log.message;
+  run.failure_time = log.failure_time;
+  run.failure_speed = log.failure_speed;
+  run.stats = log.stats;
+  run.cpu_s = log.cpu();
   return run;
 }
 
@@ -110,37 +502,38 @@ TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State&
         "run_transient: expected t_end after the start, and positive dt, accuracy and CPU limit");
   }
   TransientRun run;
-  CorotationalRun ledger;  // the energy account and failure flags, as for revolutions
-  const SimTK::MultibodySystem& sys = m.system();
-  const std::unique_ptr<SimTK::CPodesIntegrator> integ = make_cpodes(sys, o.accuracy);
-  integ->setInternalStepLimit(1000000);
-  SimTK::TimeStepper ts(sys, *integ);
-  ts.initialize(start);
-  const double E0 = m.mechanical_energy(integ->getState()), t0 = start.getTime(), c0 = cpu_seconds();
-  const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));
-  for (long k = 0; k <= steps; ++k) {
-    if (cpu_seconds() - c0 > o.max_cpu_s) {
-      ledger.status = CorotationalRun::Status::cpu_limit;
-      break;
+  RunLog log;
+  log.max_cpu_s = o.max_cpu_s;
+  {
+    Stepper st(m, o.accuracy, start, log);
+    const double t0 = start.getTime();
+    const double E0 = m.mechanical_energy(st.state()), W0 = ledger_work(m.work(st.state()));
+    double t_prev = t0, p_prev = gross_power(m.powers(st.state()));
+    const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));
+    for (long k = 0; k <= steps; ++k) {
+      if (k > 0 && !st.to_time(std::min(t0 + k * o.dt, o.t_end))) break;
+      const SimTK::State& s = st.state();
+      Sample x = m.sample(s);
+      if (!usable(m, x, log)) break;
+      run.energy_balance_residual =
+          std::max(run.energy_balance_residual, std::abs(m.mechanical_energy(s) - E0 - (ledger_work(m.work(s)) - W0)));
+      const double p = gross_power(m.powers(s));
+      run.gross_work += 0.5 * (p + p_prev) * (s.getTime() - t_prev);
+      t_prev = s.getTime();
+      p_prev = p;
+      run.history.push_back(std::move(x));
+      run.final_state = s;
     }
-    if (k > 0) ts.stepTo(std::min(t0 + k * o.dt, o.t_end));
-    SimTK::State s = integ->getState();
-    sys.realize(s, SimTK::Stage::Acceleration);
-    const CorotationalSliderCrank::Sample x = m.sample(s);
-    if (!usable(x, s.getTime(), ledger)) break;
-    account(m, s, E0, ledger);
-    run.history.push_back(x);
-    run.final_state = s;
   }
   // A copied State's cache is not trusted (its explicit prerequisites):
   // realize the kept one again.
-  if (!run.history.empty()) sys.realize(run.final_state, SimTK::Stage::Acceleration);
-  run.status = ledger.status;
-  run.failure_time = ledger.failure_time;
-  run.failure_speed = ledger.failure_speed;
-  run.energy_balance_residual = ledger.energy_balance_residual;
-  run.gross_work = ledger.gross_work;
-  run.cpu_s = cpu_seconds() - c0;
+  if (!run.history.empty()) m.system().realize(run.final_state, SimTK::Stage::Acceleration);
+  run.status = log.status;
+  run.message = log.message;
+  run.failure_time = log.failure_time;
+  run.failure_speed = log.failure_speed;
+  run.stats = log.stats;
+  run.cpu_s = log.cpu();
   return run;
 }
 
@@ -169,6 +562,7 @@ RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank
       r.shear_max = std::max(r.shear_max, std::abs(e.Q));
       r.moment_max = std::max({r.moment_max, std::abs(e.M_a), std::abs(e.M_b)});
     }
+    r.peak_strain = std::max(r.peak_strain, x.peak_strain);
     if (x.peak_stress > r.peak_stress) {
       r.peak_stress = x.peak_stress;
       r.peak_stress_theta = x.theta;

@@ -1,5 +1,7 @@
 #include "flexcrank/simbody/integrators.h"
 
+#include <unistd.h>
+
 #include <stdexcept>
 
 namespace flexcrank::simbody {
@@ -39,6 +41,55 @@ std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, d
   auto integrator = std::make_unique<SimTK::CPodesIntegrator>(sys, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   set_accuracy(*integrator, accuracy);
   return integrator;
+}
+
+StderrCapture::StderrCapture() : file_(std::tmpfile()) {}
+
+StderrCapture::~StderrCapture() {
+  stop();
+  if (file_) std::fclose(file_);
+}
+
+void StderrCapture::start() {
+  if (on_ || !file_) return;
+  std::fflush(stderr);
+  saved_ = ::dup(2);
+  if (saved_ < 0) return;
+  ::dup2(::fileno(file_), 2);
+  on_ = true;
+}
+
+void StderrCapture::stop() {
+  if (!on_) return;
+  std::fflush(stderr);
+  ::dup2(saved_, 2);
+  ::close(saved_);
+  saved_ = -1;
+  on_ = false;
+}
+
+int StderrCapture::lines() const {
+  if (!file_) return 0;
+  std::fflush(file_);
+  std::rewind(file_);
+  int n = 0, c, last = '\n';
+  while ((c = std::fgetc(file_)) != EOF) {
+    if (c == '\n') ++n;
+    last = c;
+  }
+  std::fseek(file_, 0, SEEK_END);
+  return n + (last != '\n' ? 1 : 0);
+}
+
+std::string StderrCapture::first_line() const {
+  if (!file_) return "";
+  std::fflush(file_);
+  std::rewind(file_);
+  std::string line;
+  int c;
+  while ((c = std::fgetc(file_)) != EOF && c != '\n') line += static_cast<char>(c);
+  std::fseek(file_, 0, SEEK_END);
+  return line;
 }
 
 }  // namespace flexcrank::simbody

@@ -53,16 +53,21 @@ class TimeDomainRun {
     const bool cpodes = o_.integrator == "cpodes";
     integ_->setInternalStepLimit(cpodes ? 1000000 : 2000);
     chunk_ = rep_.period() / (cpodes ? 8 : 64);  // each stop costs CPodes a restart of its step size
+    capture_.start();
     integ_->initialize(s);
+    capture_.stop();
   }
 
   /// Integrates to t; false (and r's status and message set) on failure.
   bool advance(double t) {
     while (integ_->getTime() < t * (1 - 1e-14) - 1e-300) {
       SimTK::Integrator::SuccessfulStepStatus st;
+      capture_.start();  // CPodes prints its warnings on stderr: kept, counted, not shown
       try {
         st = integ_->stepTo(std::min(t, integ_->getTime() + chunk_));
+        capture_.stop();
       } catch (const std::exception& e) {
+        capture_.stop();
         std::string w = e.what();
         for (char& c : w) {
           if (c == '\n') c = ' ';
@@ -130,6 +135,7 @@ class TimeDomainRun {
     r_.stats = totals_;
     r_.time_reached = time_reached_;
     r_.cpu_s = cpu_seconds() - cpu0_;
+    r_.stats.integrator_warnings = capture_.lines();
   }
 
  private:
@@ -152,6 +158,7 @@ class TimeDomainRun {
   std::unique_ptr<SimTK::Integrator> integ_;
   TimeDomainStats totals_;
   double time_reached_ = 0;
+  StderrCapture capture_;
 };
 
 void by_periods(const SliderCrankSystem& rep, const TimeDomainOptions& o, TimeDomainResult& r) {

@@ -43,6 +43,10 @@ struct MechanismSpec {
   /// Quasi-static shapes above this frequency [rad/s] (docs/model.md
   /// "Quasi-static shapes"); 0: none. Needs modes > 0 and damping.
   double quasi_static_above = 0;
+  /// The small-strain bound of the linear material law (not a yield
+  /// point): a corotational answer whose peak strain |N| / (E A) +
+  /// |M| c / (E I) exceeds it is flagged outside the model.
+  double strain_limit = 1e-2;
   // Crank, drive, slider, closure.
   double r = 0;            ///< crank length [m]
   double Omega = 0;        ///< crank speed [rad/s]
@@ -93,7 +97,8 @@ enum class Param {
   beta,
   slider_mass,
   modes,
-  quasi_static
+  quasi_static,
+  strain_limit
 };
 
 /// "" if value is in the valid range of p, else "expected <range>, got <value>".

@@ -1,17 +1,45 @@
 #pragma once
 /// @file
-/// Running the corotational slider-crank revolution after revolution, and
-/// what its last revolution shows.
+/// The corotational slider-crank's periodic steady state, and transients.
 ///
-/// From the rigid start (CorotationalSliderCrank::initial_state()), CPodes
-/// steps in fixed time increments (a revolution at the initial speed over
-/// `samples`); a revolution ends where the crank angle passes 2 pi k (linear
-/// interpolation between samples, error O(dt^2)), and the revolution's mean
-/// speed is 2 pi over its duration. The run stops after `periods`
-/// revolutions, or, with `until_settled`, once two successive revolutions'
-/// mean speeds differ by at most `tolerance` (relative) — the settled speed
-/// of a torque-driven crank. Along the way the energy balance
-/// (CorotationalSliderCrank::Work) is checked at every sample.
+/// Samples by crank angle: every revolution k carries exactly `samples`
+/// samples S, at theta = 2 pi (k + j / S), j = 0 .. S - 1 (the next
+/// revolution's j = 0 closes it). At prescribed speed theta = Omega t, so
+/// the integrator stops at those times; a torque-driven crank's angle is a
+/// state: each target is approached by a quadratic prediction from the
+/// crank's speed and acceleration, and an overshoot is undone by cubic
+/// Hermite interpolation of the whole state between the integrator's last
+/// two reports (the overshoot is ~1e-9 of a sample spacing).
+///
+/// Two ways to the steady state (CorotationalRunOptions::steady):
+/// - revolutions: from the rigid start, revolution after revolution. The
+///   per-revolution Fourier coefficients of every node's displacement
+///   (u, v) in the rigid rod frame (and of the crank speed when
+///   torque-driven, relative to the mean speed) change by d from one
+///   revolution to the next; transients decay like mu^k, mu taken from the
+///   observed contraction of successive differences (the larger of the
+///   last two ratios d_k / d_(k-1)), so the distance left is about
+///   d mu / (1 - mu): the steady-state error estimate.
+/// - shooting: Newton on the periodicity of the independent coordinates
+///   (CorotationalSliderCrank::independent_state) on the section theta =
+///   0 mod 2 pi, for either drive (torque-driven: the crank speed is one of
+///   them and the period is whatever the revolution takes; the section is
+///   the phase condition). The monodromy comes from Simbody's integration
+///   by differences (one revolution per coordinate, perturbations the size
+///   of the first revolution's response), once at the rigid start; later
+///   Newton steps reuse it (chord iterations: the beam is geometrically
+///   nonlinear but its strains are small). The error estimate is the size
+///   of the last correction relative to the coordinates' size; mu is the
+///   monodromy's largest eigenvalue modulus. Every Newton step restarts the
+///   integrator, and a restart's own error (measured ~1e-4 of the
+///   deformation at accuracy 1e-8 on a lightly damped rod, ~1e-6 on a
+///   heavily damped one) bounds what the corrections can reach: once they
+///   stop shrinking (or after max_newton), revolutions from the last
+///   iterate, in one continued integration, take it the rest of the way,
+///   with the estimate d mu / (1 - mu) and the monodromy's mu (polished).
+///
+/// Integrator warnings that CPodes prints on stderr are captured (Simbody
+/// has no hook for them) and counted, never shown.
 
 #include <functional>
 #include <string>
@@ -21,62 +49,104 @@
 
 namespace flexcrank::simbody {
 
+enum class CorotationalSteady { revolutions, shooting };
+const char* to_string(CorotationalSteady m);
+
 struct CorotationalRunOptions {
-  int periods = 3;             ///< revolutions to run (without until_settled), >= 1
-  bool until_settled = false;  ///< run until the mean speed settles (torque-driven)
-  int max_periods = 500;       ///< until_settled: give up after this many
-  double tolerance = 1e-6;     ///< until_settled: relative change of the mean speed
-  double accuracy = 1e-8;      ///< CPodes accuracy (integrators.h)
-  int samples = 200;           ///< samples per revolution at the initial speed, >= 2
-  double max_cpu_s = 600;      ///< CPU-time cap [s] (process CPU time)
-  /// Called after every completed revolution with the revolutions so far
-  /// and the most the run will make (periods, or max_periods when
-  /// until_settled), e.g. for a progress bar. May be empty.
+  CorotationalSteady steady = CorotationalSteady::revolutions;
+  /// revolutions: > 0 exactly this many (the estimate is reported, not
+  /// required); 0: until steady_error_estimate <= tolerance.
+  int periods = 0;
+  int max_periods = 500;    ///< cap on the revolutions integrated (either method)
+  double tolerance = 1e-6;  ///< steady-state error estimate to reach (relative)
+  int max_newton = 8;       ///< shooting: Newton corrections at most
+  /// CPodes accuracy (integrators.h). Simbody's CPodes measures it on the
+  /// raw state (relative, absolute accuracy / 10), whose node positions are
+  /// ~L while the deformation is ~1e-3 L: the change between revolutions
+  /// stops falling at ~1e-6 (1e-8), ~7e-8 (1e-9), ~8e-9 (1e-10), measured
+  /// on the compressor; 1e-10 costs 1.3 times 1e-8.
+  double accuracy = 1e-10;
+  int samples = 200;       ///< S samples per revolution, >= 4
+  double max_cpu_s = 600;  ///< CPU-time cap [s] (process CPU time)
+  /// Called after every integrated revolution with the revolutions so far
+  /// and the most the run will make, e.g. for a progress bar. May be empty.
   std::function<void(int done, int most)> on_revolution;
+};
+
+/// Integrator work over a run (all its integrations).
+struct CorotationalStats {
+  long steps = 0, attempts = 0, realizations = 0, error_test_failures = 0, projections = 0;
+  int warnings = 0;           ///< lines CPodes printed (captured)
+  std::string first_warning;  ///< the first of them, if any
 };
 
 struct CorotationalRun {
   enum class Status {
     ok,
-    cpu_limit,    ///< max_cpu_s reached
-    non_finite,   ///< NaN or Inf in the state
-    stalled,      ///< the crank stopped or turned back (the motor cannot drive the load)
-    not_settled,  ///< until_settled: max_periods revolutions without settling
+    cpu_limit,          ///< max_cpu_s reached
+    non_finite,         ///< NaN or Inf in the state
+    diverged,           ///< a node left its rigid place by more than the rod's length
+    stalled,            ///< the crank stopped or turned back (the motor cannot drive the load)
+    not_converged,      ///< the tolerance not met within max_periods / max_newton
+    integrator_failed,  ///< CPodes gave up
+    singular,           ///< shooting: I - monodromy singular
   } status = Status::ok;
-  double failure_time = 0;             ///< non_finite, stalled: when [s]
-  double failure_speed = 0;            ///< stalled: the crank speed then [rad/s]
-  int revolutions = 0;                 ///< completed
-  double mean_speed = 0;               ///< of the last revolution [rad/s]
-  double previous_mean_speed = 0;      ///< of the one before (NaN if none)
-  double energy_balance_residual = 0;  ///< max over the samples [J]
-  double gross_work = 0;               ///< max of |drive| + |gas| + |friction| + dissipation [J]
+  std::string message;       ///< one line for every status but ok
+  double failure_time = 0;   ///< when the run stopped [s]
+  double failure_speed = 0;  ///< stalled: the crank speed then [rad/s]
+  CorotationalSteady method = CorotationalSteady::revolutions;
+  int revolutions = 0;               ///< integrated (shooting: all of its revolutions)
+  int newton_iterations = 0;         ///< shooting
+  bool polished = false;             ///< shooting: finished by revolutions from its last iterate
+  double mean_speed = 0;             ///< of the reported revolution: 2 pi / its duration [rad/s]
+  double difference = 0;             ///< revolutions: d of the last two; shooting: the last correction
+  double floquet_multiplier = 0;     ///< mu (NaN before two differences)
+  std::string multiplier_source;     ///< "observed contraction" or "monodromy"
+  double steady_error_estimate = 0;  ///< see the file comment (Inf when unknown)
+  /// Energy balance over the reported revolution: the largest
+  /// |E(t) - E(t0) - (W(t) - W(t0))| [J] (W = drive + gas + friction -
+  /// dissipation, integrated with the motion), and the gross work, the
+  /// integral of |drive| + |gas| + |friction| + dissipation power over it
+  /// (trapezoidal over the samples) [J].
+  double energy_balance_residual = 0, gross_work = 0;
   double cpu_s = 0;
-  /// The samples of the last completed revolution (each realized through
-  /// Acceleration), in time order.
+  CorotationalStats stats;
+  /// The reported revolution's samples (realized through Acceleration),
+  /// exactly `samples` of them at theta = 2 pi (k + j / S).
   std::vector<CorotationalSliderCrank::Sample> last_revolution;
 };
 
-/// Runs the mechanism from its initial state. Never throws for a numerical
-/// failure: the status says what happened.
+/// Runs the mechanism to its steady state. Never throws for a numerical
+/// failure: the status and message say what happened.
 /// @throws std::invalid_argument for impossible options.
 CorotationalRun run_corotational(const CorotationalSliderCrank& mechanism, const CorotationalRunOptions& options);
+
+/// d between two revolutions sampled at the same crank angles: the largest
+/// change of the Fourier coefficients (mean, cos, sin up to (S - 1) / 2) of
+/// every node's (u, v), relative to the largest of a's; with_speed: also
+/// of the crank speed, relative to a's mean speed.
+/// @throws std::invalid_argument for different or empty sample sets.
+double revolution_difference(const std::vector<CorotationalSliderCrank::Sample>& a,
+                             const std::vector<CorotationalSliderCrank::Sample>& b, bool with_speed);
 
 /// A transient: from `start` (any state of m, e.g. state_from() of a state
 /// file, or m.rest_state(t)) to t_end, a sample every `dt`.
 struct TransientOptions {
-  double t_end = 0;        ///< > the start's time [s]
-  double dt = 0;           ///< sample spacing [s], > 0
-  double accuracy = 1e-8;  ///< CPodes accuracy
-  double max_cpu_s = 600;  ///< CPU-time cap [s]
+  double t_end = 0;         ///< > the start's time [s]
+  double dt = 0;            ///< sample spacing [s], > 0
+  double accuracy = 1e-10;  ///< CPodes accuracy (as CorotationalRunOptions)
+  double max_cpu_s = 600;   ///< CPU-time cap [s]
 };
 struct TransientRun {
-  CorotationalRun::Status status = CorotationalRun::Status::ok;  ///< ok, cpu_limit, non_finite or stalled
+  CorotationalRun::Status status = CorotationalRun::Status::ok;  ///< ok, or a failure as for revolutions
+  std::string message;                                           ///< one line for every status but ok
   double failure_time = 0, failure_speed = 0;
   /// Every sample from the start (included) to t_end, realized through
   /// Acceleration.
   std::vector<CorotationalSliderCrank::Sample> history;
-  double energy_balance_residual = 0, gross_work = 0;  ///< as in CorotationalRun (from the start)
+  double energy_balance_residual = 0, gross_work = 0;  ///< as in CorotationalRun, from the start
   double cpu_s = 0;
+  CorotationalStats stats;
   SimTK::State final_state;  ///< at the last sample
 };
 /// Never throws for a numerical failure: the status says what happened.
@@ -93,6 +163,7 @@ struct RevolutionSummary {
   double deflection_rigid_min = 0, deflection_rigid_max = 0;            ///< midspan, rigid rod frame [m]
   double D_B_min = 0, D_B_max = 0;                                      ///< slider displacement [m]
   double peak_stress = 0;                                               ///< [Pa]
+  double peak_strain = 0;                                               ///< |N| / (E A) + |M| c / (E I)
   double peak_stress_theta = 0;                                         ///< crank angle of the peak (unwrapped) [rad]
   int peak_stress_element = 0;                                          ///< 1-based sub-element
 };

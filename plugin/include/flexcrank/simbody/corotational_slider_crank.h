@@ -30,6 +30,7 @@
 #include <vector>
 
 #include <Simbody.h>
+#include <Eigen/Core>
 
 #include "flexcrank/fe/beam_section.h"
 #include "flexcrank/model/mechanism_spec.h"
@@ -94,6 +95,21 @@ class CorotationalSliderCrank {
   /// (CorotationalBeam::set_node_state) for a deformed start.
   SimTK::State rest_state(double t) const;
 
+  /// The state's independent coordinates (s through Velocity): in the
+  /// rigid rod frame at its crank angle (origin A, axis towards the rigid
+  /// B), per node the displacement (u, v) from its rigid place and the
+  /// rotation delta of its tangent, then the rates of all of them (as seen
+  /// in that turning frame), and for a torque-driven crank its speed last.
+  /// The constraints fix node 0's (u, v) (pinned at A) and node B's v
+  /// (v_B = u_B tan phi on the slider axis): these are left out, so the
+  /// size is 2 (3 nodes - 3) (+ 1), and state_at() is its inverse.
+  Eigen::VectorXd independent_state(const SimTK::State& s) const;
+  int independent_size() const;
+  /// The state at crank angle theta (time theta / Omega) whose independent
+  /// coordinates are z (the slider body, if any, follows B), realized
+  /// through Velocity. @throws std::invalid_argument for a wrong size.
+  SimTK::State state_at(double theta, const Eigen::VectorXd& z) const;
+
   /// Gas force F(theta) [N] (periodic table; 0 without one).
   double gas_force(double theta) const;
   /// The guide's normal force on node B and the slider, +Y [N] (s through
@@ -123,6 +139,7 @@ class CorotationalSliderCrank {
     /// cos phi): the X component of B's (u, v) above [m].
     double D_B;
     double peak_stress;  ///< max over the rod's sub-element ends [Pa]
+    double peak_strain;  ///< the same for |N| / (E A) + |M| c / (E I)
     int peak_element;    ///< where (1-based sub-element)
   };
   /// Everything above at a state realized through Acceleration.
@@ -156,6 +173,13 @@ class CorotationalSliderCrank {
   std::unique_ptr<CorotationalBeam> rod_;
   double prescribed_torque(const SimTK::State& s) const;             ///< through Acceleration
   void rigid_frame_outputs(const SimTK::State& s, Sample& r) const;  ///< the rigid-frame fields of r
+  /// The rigid rod frame at crank angle theta and speed w: A, its velocity,
+  /// the frame's angle -phi and rate.
+  struct RigidFrame {
+    SimTK::Vec2 A, A_dot;
+    double angle, rate, phi;
+  };
+  RigidFrame rigid_frame(double theta, double w) const;
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
   double height_;         ///< h = sqrt(12 I / A)

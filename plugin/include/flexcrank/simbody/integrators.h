@@ -9,6 +9,7 @@
 /// of the deformation and CPodes fails its error test once a slider body is
 /// coupled. So the tolerance is kConstraintToleranceFactor * accuracy.
 
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -39,5 +40,28 @@ void set_accuracy(SimTK::Integrator& integrator, double accuracy);
 
 /// CPodes (BDF, Newton) at `accuracy`, as set_accuracy() sets it.
 std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, double accuracy);
+
+/// Keeps what the process writes on stderr (file descriptor 2) while
+/// capturing: CPodes prints its warnings there and Simbody offers no hook
+/// for them. Wrap each integrator call in start() / stop() and nothing
+/// else (a progress bar drawn in between still reaches the terminal).
+/// Not thread-safe across threads writing stderr; one capture at a time.
+class StderrCapture {
+ public:
+  StderrCapture();
+  ~StderrCapture();
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+  void start();
+  void stop();
+  /// Lines captured so far, and the first of them (without its newline).
+  int lines() const;
+  std::string first_line() const;
+
+ private:
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+  bool on_ = false;
+};
 
 }  // namespace flexcrank::simbody

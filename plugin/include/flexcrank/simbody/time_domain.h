@@ -68,6 +68,7 @@ struct TimeDomainOptions {
 
 struct TimeDomainStats {
   long steps_taken = 0, steps_attempted = 0, realizations = 0, error_test_failures = 0, projections = 0;
+  int integrator_warnings = 0;  ///< lines CPodes printed on stderr (captured, not shown)
 };
 
 struct TimeDomainResult {

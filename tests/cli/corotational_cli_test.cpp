@@ -1,0 +1,159 @@
+// flexcrank corotational as a user drives it: only the options it honours,
+// exactly S rows per revolution at every speed, the steady state and its
+// estimate in the JSON, answers outside the model flagged, caps and
+// divergence as numerical failures, CPodes' warnings kept off the terminal.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+
+namespace flexcrank::testing {
+namespace {
+
+const std::string kModel = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf";
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// The bundled model with one attribute of <flexible> added.
+std::string model_with_flexible(const std::string& attribute) {
+  std::string s = slurp(kModel);
+  const size_t p = s.find("<flexible ");
+  EXPECT_NE(p, std::string::npos);
+  s.insert(p + 10, attribute + " ");
+  const std::string path = temp_dir() + "/edited.urdf";
+  std::ofstream(path) << s;
+  return path;
+}
+
+TEST(CorotationalCli, HelpOffersOnlyTheOptionsItHonours) {
+  const Outcome h = run("corotational --help");
+  ASSERT_EQ(h.status, 0);
+  for (const char* o : {"--bc", "--mass", "--modes", "--quasi-static"}) {
+    EXPECT_EQ(h.out.find(std::string(o) + " "), std::string::npos) << o;
+  }
+  for (const char* o : {"--steady", "--tolerance", "--element", "--damping", "--shear"}) {
+    EXPECT_NE(h.out.find(o), std::string::npos) << o;
+  }
+  // The prescribed-frame subcommands keep them.
+  const Outcome hb = run("hb --help");
+  EXPECT_NE(hb.out.find("--mass"), std::string::npos);
+  // Given anyway: refused with the reason, one line, exit 2.
+  const Outcome m = run("corotational " + kModel + " --mass consistent");
+  EXPECT_EQ(m.status, 2);
+  EXPECT_EQ(m.err,
+            "flexcrank: option --mass: the corotational beam's masses come with its element (--element "
+            "2-node|3-node), got consistent\n");
+  EXPECT_EQ(run("corotational " + kModel + " --steady newton").err,
+            "flexcrank: option --steady: expected revolutions or shooting, got newton\n");
+  EXPECT_EQ(run("corotational " + kModel + " --steady shooting --periods 3").err,
+            "flexcrank: option --periods: not with --steady shooting (Newton runs to the tolerance), got 3\n");
+}
+
+TEST(CorotationalCli, WritesExactlySRowsPerRevolutionAtEverySpeed) {
+  // The old time grid wrote 199 to 201 rows; now S rows at theta = 2 pi
+  // (k + j / S) for the prescribed crank at any speed.
+  const std::string csv = temp_dir() + "/rev.csv";
+  for (const char* w : {"77", "199", "1000"}) {
+    const Outcome r =
+        run("corotational " + kModel + " --element 2-node --periods 2 --samples 50 --omega " + w + " --out " + csv);
+    ASSERT_EQ(r.status, 0) << w << r.err;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);  // header
+    int j = 0;
+    while (std::getline(in, line)) {
+      const double theta = std::stod(line.substr(line.find(',') + 1));
+      EXPECT_NEAR(theta, 2 * M_PI * (1 + j / 50.0), 1e-12) << w << " row " << j;
+      ++j;
+    }
+    EXPECT_EQ(j, 50) << w;
+  }
+}
+
+TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
+  // Default: revolutions until the estimate meets 1e-6; shooting finds the
+  // same state (the peak stress to 1e-6 of it: both tolerances).
+  double peak[2] = {0, 0};
+  int k = 0;
+  for (const char* method : {"revolutions", "shooting"}) {
+    const Outcome r = run("corotational " + kModel + " --element 2-node --samples 32 --json --steady " + method);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/3");
+    EXPECT_EQ(j["steady"]["method"], method);
+    EXPECT_EQ(j["steady"]["multiplier_source"], k == 0 ? "observed contraction" : "monodromy");
+    EXPECT_LE(j["steady"]["steady_error_estimate"].get<double>(), 1e-6);
+    EXPECT_EQ(j["steady"]["tolerance"], 1e-6);
+    EXPECT_EQ(j["steady"]["samples_per_revolution"], 32);
+    EXPECT_EQ(j["valid"], true);
+    EXPECT_GT(j["peak_strain"].get<double>(), 1e-5);
+    EXPECT_EQ(j["model"]["strain_limit"], 1e-2);
+    EXPECT_GT(j["integrator"]["steps"].get<long>(), 0);
+    peak[k++] = j["peak_stress_Pa"];
+  }
+  EXPECT_NEAR(peak[1], peak[0], 1e-6 * peak[0]);
+  // A count instead: the estimate reported, a warning when it is not met.
+  const Outcome c = run("corotational " + kModel + " --element 2-node --damping 0,2e-5 --periods 3 --json");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(count_lines(c.err), 1);
+  EXPECT_EQ(c.err.rfind("warning: after 3 revolutions (--periods) the steady-state error estimate is ", 0), 0u)
+      << c.err;
+  EXPECT_GT(nlohmann::json::parse(c.out)["steady"]["steady_error_estimate"].get<double>(), 1e-6);
+}
+
+TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {
+  // Peak strain above the model's strain_limit (default peak strain ~1.6e-4).
+  const Outcome s = run("corotational " + model_with_flexible("strain_limit=\"1e-4\"") + " --element 2-node --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_EQ(count_lines(s.err), 1);
+  EXPECT_EQ(s.err.rfind("warning: outside the model: peak strain ", 0), 0u) << s.err;
+  const nlohmann::json j = nlohmann::json::parse(s.out);
+  EXPECT_EQ(j["valid"], false);
+  EXPECT_NE(j["outside_model"].get<std::string>().find("strain_limit 0.0001"), std::string::npos);
+  // The energy balance off by more than 1e-6 of the gross work: a coarse
+  // integration (accuracy 1e-4 leaves ~3e-4).
+  const Outcome e = run("corotational " + kModel + " --element 2-node --accuracy 1e-4 --tolerance 1e-3 --json");
+  ASSERT_EQ(e.status, 0) << e.err;
+  EXPECT_EQ(count_lines(e.err), 1);
+  EXPECT_NE(e.err.find("energy balance off by "), std::string::npos) << e.err;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["valid"], false);
+  // A bad strain_limit is refused like any attribute.
+  const Outcome b = run("corotational " + model_with_flexible("strain_limit=\"2\"") + " --element 2-node");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("strain_limit: expected in (0, 1], got 2"), std::string::npos) << b.err;
+}
+
+TEST(CorotationalCli, CapsAndDivergenceAreNumericalFailures) {
+  // Stopped by its cap before the tolerance: exit 3, one line, no output file.
+  const std::string csv = temp_dir() + "/never.csv";
+  const Outcome cap = run("corotational " + kModel + " --element 2-node --max-periods 2 --tolerance 1e-9 --out " + csv);
+  EXPECT_EQ(cap.status, 3);
+  EXPECT_EQ(count_lines(cap.err), 1);
+  EXPECT_EQ(cap.err.rfind("flexcrank: numerical failure: corotational: steady state not reached in 2 revolutions", 0),
+            0u)
+      << cap.err;
+  EXPECT_FALSE(std::ifstream(csv).good());
+  // Far beyond the rod's critical speed the rod folds: diverged, not numbers.
+  const Outcome d = run("corotational " + kModel + " --element 2-node --omega 1e5");
+  EXPECT_EQ(d.status, 3);
+  EXPECT_EQ(count_lines(d.err), 1);
+  EXPECT_NE(d.err.find("the motion diverged"), std::string::npos) << d.err;
+  EXPECT_EQ(d.out, "");
+  // CPodes' own warnings stay off the terminal: one line (simulate too).
+  const Outcome s = run("simulate " + kModel + " --omega 1e6");
+  EXPECT_EQ(s.status, 3);
+  EXPECT_EQ(count_lines(s.err), 1) << s.err;
+  EXPECT_EQ(s.err.find("CPODES"), std::string::npos) << s.err;
+}
+
+}  // namespace
+}  // namespace flexcrank::testing
