@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <memory>
 #include <sstream>
@@ -341,7 +339,6 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
     const size_t n = d.size();
     if (n == 0) continue;
     run.difference = d.back();
-    if (std::getenv("FLEXCRANK_DEBUG")) std::fprintf(stderr, "rev %d d %g\n", run.revolutions, d.back());
     if (!observe) {
       run.floquet_multiplier = known_mu;
     } else if (n >= 2) {
