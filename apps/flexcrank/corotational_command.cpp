@@ -221,7 +221,8 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   foot << "mean speed " << run.mean_speed << " rad/s, fluctuation " << (sum.speed_max - sum.speed_min) / run.mean_speed
        << "; peak stress " << sum.peak_stress / 1e6 << " MPa at " << peak_stress_degrees(sum) << " deg (sub-element "
        << sum.peak_stress_element << "); energy balance " << run.energy_balance_residual << " J of " << run.gross_work
-       << " J";
+       << " J; steady-state error estimate " << run.steady_error_estimate << " (" << simbody::to_string(run.method)
+       << ")";
   return chart::svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str());
 }
 
