@@ -513,7 +513,7 @@ void register_corotational(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "corotational",
       "the slider-crank on the corotational beam: motor drive, piston load, gravity; reactions, stresses");
-  add_common_options(c, *common, false, false);
+  add_common_options(c, *common, false, CommonSet::corotational);
   c->add_option("--steady", options->steady,
                 "revolutions (default: revolution after revolution) or shooting (Newton on periodicity, for light "
                 "damping)");

@@ -68,7 +68,7 @@ void run_modes(const CommonOptions& common) {
 void register_modes(CLI::App& app) {
   auto common = std::make_shared<CommonOptions>();
   CLI::App* c = app.add_subcommand("modes", "natural frequencies of the rod at rest");
-  add_common_options(c, *common, false);
+  add_common_options(c, *common, false, CommonSet::rod_at_rest);
   c->callback([common] { run_modes(*common); });
 }
 

@@ -50,19 +50,20 @@ double parse_param(const std::string& option, const std::string& text, model::Pa
 
 }  // namespace
 
-void add_common_options(CLI::App* command, CommonOptions& options, bool list_options, bool prescribed_frame) {
+void add_common_options(CLI::App* command, CommonOptions& options, bool list_options, CommonSet set) {
+  const bool moving = set != CommonSet::rod_at_rest;
+  // The corotational beam's hidden ones are parsed only to be refused.
+  const std::string group = set == CommonSet::corotational ? "" : "Options";
   command->add_option("MODEL", options.model, "model file (URDF with flexcrank extensions)")->required();
   command->add_option("--elements", options.elements, "finite elements N (1..1000)");
-  command->add_option("--omega", options.omega, "crank speed [rad/s] (0, 1e6]");
+  if (moving) command->add_option("--omega", options.omega, "crank speed [rad/s] (0, 1e6]");
   if (!list_options) {
-    command->add_option("--lambda", options.lambda, "crank/rod ratio r/L (0, 0.95]; changes the crank length");
-    command->add_option("--bc", options.bc, "end condition at B: slider|pinned")
-        ->group(prescribed_frame ? "Options" : "");
+    if (moving) {
+      command->add_option("--lambda", options.lambda, "crank/rod ratio r/L (0, 0.95]; changes the crank length");
+    }
+    command->add_option("--bc", options.bc, "end condition at B: slider|pinned")->group(group);
   }
-  command->add_option("--damping", options.damping, "Rayleigh ALPHA,BETA [1/s, s]");
-  // Without prescribed_frame these are hidden (not in the help), parsed
-  // only to be refused with a message that says why.
-  const std::string group = prescribed_frame ? "Options" : "";
+  if (moving) command->add_option("--damping", options.damping, "Rayleigh ALPHA,BETA [1/s, s]");
   command->add_option("--mass", options.mass, "consistent|lumped")->group(group);
   command->add_option("--shear", options.shear,
                       "on|off: shear deformation (off: the Euler-Bernoulli limit; default: model file, on)");

@@ -26,12 +26,17 @@ struct HbOptions {
   std::string target_error;
 };
 
+/// Which of the common options a subcommand honours: all of them
+/// (the prescribed-frame mechanism at speed), the corotational mechanism's
+/// (no --bc, --mass, --modes, --quasi-static: hidden from the help and
+/// refused with their reason by the subcommand), or the rod at rest's (no
+/// --omega, --lambda, --damping: not offered).
+enum class CommonSet { prescribed_frame, corotational, rod_at_rest };
+
 /// The model file and the options every subcommand takes (list_options:
-/// --lambda and --bc are lists, added by the subcommand). Without
-/// prescribed_frame (the corotational beam) the options only the
-/// prescribed-frame models honour are hidden from the help: --bc, --mass,
-/// --modes, --quasi-static (the subcommand refuses them with its reason).
-void add_common_options(CLI::App* command, CommonOptions& options, bool list_options, bool prescribed_frame = true);
+/// --lambda and --bc are lists, added by the subcommand).
+void add_common_options(CLI::App* command, CommonOptions& options, bool list_options,
+                        CommonSet set = CommonSet::prescribed_frame);
 /// The harmonic-balance options (not --target-error: its help text differs).
 void add_hb_options(CLI::App* command, HbOptions& options);
 

@@ -1,4 +1,5 @@
-// flexcrank corotational as a user drives it: only the options it honours,
+// flexcrank corotational as a user drives it (and modes, the other
+// subcommand whose options are a subset): only the options it honours,
 // exactly S rows per revolution at every speed, the steady state and its
 // estimate in the JSON, answers outside the model flagged, caps and
 // divergence as numerical failures, CPodes' warnings kept off the terminal.
@@ -42,9 +43,15 @@ TEST(CorotationalCli, HelpOffersOnlyTheOptionsItHonours) {
   for (const char* o : {"--steady", "--tolerance", "--element", "--damping", "--shear"}) {
     EXPECT_NE(h.out.find(o), std::string::npos) << o;
   }
-  // The prescribed-frame subcommands keep them.
+  // The prescribed-frame subcommands keep them; the rod at rest (modes)
+  // has no speed, crank ratio or damping to take.
   const Outcome hb = run("hb --help");
   EXPECT_NE(hb.out.find("--mass"), std::string::npos);
+  const Outcome modes = run("modes --help");
+  for (const char* o : {"--omega", "--lambda", "--damping"}) {
+    EXPECT_EQ(modes.out.find(o), std::string::npos) << o;
+  }
+  EXPECT_EQ(run("modes " + kModel + " --omega 5").status, 2);
   // Given anyway: refused with the reason, one line, exit 2.
   const Outcome m = run("corotational " + kModel + " --mass consistent");
   EXPECT_EQ(m.status, 2);
