@@ -49,6 +49,16 @@ struct RunLog {
     return false;
   }
   double cpu() const { return cpu_seconds() - cpu0; }
+  /// Status, message, failure, statistics and CPU time into a result.
+  template <class Result>
+  void copy_to(Result& r) const {
+    r.status = status;
+    r.message = message;
+    r.failure_time = failure_time;
+    r.failure_speed = failure_speed;
+    r.stats = stats;
+    r.cpu_s = cpu();
+  }
 };
 
 bool finite(const SimTK::Vector& y) {
@@ -215,33 +225,52 @@ struct Revolution {
   SimTK::State end;  // at theta = 2 pi (k + 1), realized through Acceleration
 };
 
-double ledger_work(const CorotationalSliderCrank::Work& w) {
-  return w.drive + w.gas + w.friction - w.dissipation;
-}
+// The energy balance from a first state on: the largest residual of
+// E(t) - E(t0) = W(t) - W(t0) (W: drive + gas + friction - dissipation)
+// and the gross work, the integral of the powers' magnitudes
+// (trapezoidal over the states added).
+class EnergyAccount {
+ public:
+  EnergyAccount(const CorotationalSliderCrank& m, const SimTK::State& s0)
+      : m_(m), E0_(m.mechanical_energy(s0)), W0_(work(s0)), t_(s0.getTime()), p_(power(s0)) {}
+  void add(const SimTK::State& s) {
+    residual_ = std::max(residual_, std::abs(m_.mechanical_energy(s) - E0_ - (work(s) - W0_)));
+    const double p = power(s);
+    gross_ += 0.5 * (p + p_) * (s.getTime() - t_);
+    t_ = s.getTime();
+    p_ = p;
+  }
+  double residual() const { return residual_; }
+  double gross() const { return gross_; }
 
-double gross_power(const CorotationalSliderCrank::Powers& p) {
-  return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
-}
+ private:
+  double work(const SimTK::State& s) const {
+    const CorotationalSliderCrank::Work w = m_.work(s);
+    return w.drive + w.gas + w.friction - w.dissipation;
+  }
+  double power(const SimTK::State& s) const {
+    const CorotationalSliderCrank::Powers p = m_.powers(s);
+    return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
+  }
+  const CorotationalSliderCrank& m_;
+  double E0_, W0_, t_, p_, residual_ = 0, gross_ = 0;
+};
 
 // Revolution k from where the stepper stands (theta = 2 pi k).
 bool revolution(const CorotationalSliderCrank& m, Stepper& st, int k, int S, RunLog& log, Revolution& rev) {
   rev.samples.clear();
-  rev.residual = rev.gross = 0;
-  const SimTK::State& s0 = st.state();
-  const double E0 = m.mechanical_energy(s0), W0 = ledger_work(m.work(s0)), t0 = s0.getTime();
-  double t_prev = t0, p_prev = gross_power(m.powers(s0));
+  const double t0 = st.state().getTime();
+  EnergyAccount energy(m, st.state());
   for (int j = 0; j <= S; ++j) {
     if (j > 0 && !st.to_angle(2 * M_PI * (k + static_cast<double>(j) / S))) return false;
     const SimTK::State& s = st.state();
     Sample x = m.sample(s);
     if (!usable(m, x, log)) return false;
-    rev.residual = std::max(rev.residual, std::abs(m.mechanical_energy(s) - E0 - (ledger_work(m.work(s)) - W0)));
-    const double p = gross_power(m.powers(s));
-    rev.gross += 0.5 * (p + p_prev) * (s.getTime() - t_prev);
-    t_prev = s.getTime();
-    p_prev = p;
+    energy.add(s);
     if (j < S) rev.samples.push_back(std::move(x));
   }
+  rev.residual = energy.residual();
+  rev.gross = energy.gross();
   rev.end = st.state();
   m.system().realize(rev.end, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
   rev.duration = rev.end.getTime() - t0;
@@ -484,12 +513,7 @@ CorotationalRun run_corotational(const CorotationalSliderCrank& m, const Corotat
   } else {
     by_revolutions(m, o, log, run, m.initial_state(), NAN);
   }
-  run.status = log.status;
-  run.message = log.message;
-  run.failure_time = log.failure_time;
-  run.failure_speed = log.failure_speed;
-  run.stats = log.stats;
-  run.cpu_s = log.cpu();
+  log.copy_to(run);
   return run;
 }
 
@@ -504,33 +528,24 @@ TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State&
   {
     Stepper st(m, o.accuracy, start, log);
     const double t0 = start.getTime();
-    const double E0 = m.mechanical_energy(st.state()), W0 = ledger_work(m.work(st.state()));
-    double t_prev = t0, p_prev = gross_power(m.powers(st.state()));
+    EnergyAccount energy(m, st.state());
     const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));
     for (long k = 0; k <= steps; ++k) {
       if (k > 0 && !st.to_time(std::min(t0 + k * o.dt, o.t_end))) break;
       const SimTK::State& s = st.state();
       Sample x = m.sample(s);
       if (!usable(m, x, log)) break;
-      run.energy_balance_residual =
-          std::max(run.energy_balance_residual, std::abs(m.mechanical_energy(s) - E0 - (ledger_work(m.work(s)) - W0)));
-      const double p = gross_power(m.powers(s));
-      run.gross_work += 0.5 * (p + p_prev) * (s.getTime() - t_prev);
-      t_prev = s.getTime();
-      p_prev = p;
+      energy.add(s);
       run.history.push_back(std::move(x));
       run.final_state = s;
     }
+    run.energy_balance_residual = energy.residual();
+    run.gross_work = energy.gross();
   }
   // A copied State's cache is not trusted (its explicit prerequisites):
   // realize the kept one again.
   if (!run.history.empty()) m.system().realize(run.final_state, SimTK::Stage::Acceleration);
-  run.status = log.status;
-  run.message = log.message;
-  run.failure_time = log.failure_time;
-  run.failure_speed = log.failure_speed;
-  run.stats = log.stats;
-  run.cpu_s = log.cpu();
+  log.copy_to(run);
   return run;
 }
 
