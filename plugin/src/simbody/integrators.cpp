@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <stdexcept>
 
 namespace flexcrank::simbody {
@@ -43,7 +45,7 @@ std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, d
   return integrator;
 }
 
-StderrCapture::StderrCapture() : file_(std::tmpfile()) {}
+StderrCapture::StderrCapture() : file_(std::tmpfile()), keep_(std::getenv("FLEXCRANK_KEEP_STDERR") != nullptr) {}
 
 StderrCapture::~StderrCapture() {
   stop();
@@ -51,7 +53,7 @@ StderrCapture::~StderrCapture() {
 }
 
 void StderrCapture::start() {
-  if (on_ || !file_) return;
+  if (on_ || !file_ || keep_) return;
   std::fflush(stderr);
   saved_ = ::dup(2);
   if (saved_ < 0) return;

@@ -46,6 +46,9 @@ std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, d
 /// for them. Wrap each integrator call in start() / stop() and nothing
 /// else (a progress bar drawn in between still reaches the terminal).
 /// Not thread-safe across threads writing stderr; one capture at a time.
+/// A crash inside a capture (a sanitizer's report, say) would lose its
+/// message: with FLEXCRANK_KEEP_STDERR set in the environment nothing is
+/// captured.
 class StderrCapture {
  public:
   StderrCapture();
@@ -61,7 +64,7 @@ class StderrCapture {
  private:
   std::FILE* file_ = nullptr;
   int saved_ = -1;
-  bool on_ = false;
+  bool on_ = false, keep_ = false;
 };
 
 }  // namespace flexcrank::simbody
