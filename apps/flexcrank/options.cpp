@@ -64,9 +64,13 @@ void add_common_options(CLI::App* command, CommonOptions& options, bool list_opt
     command->add_option("--bc", options.bc, "end condition at B: slider|pinned")->group(group);
   }
   if (moving) command->add_option("--damping", options.damping, "Rayleigh ALPHA,BETA [1/s, s]");
-  command->add_option("--mass", options.mass, "consistent|lumped")->group(group);
   command->add_option("--shear", options.shear,
                       "on|off: shear deformation (off: the Euler-Bernoulli limit; default: model file, on)");
+  if (set == CommonSet::method_study) {
+    command->add_flag("--json", options.json, "machine-readable JSON on stdout");
+    return;
+  }
+  command->add_option("--mass", options.mass, "consistent|lumped")->group(group);
   command
       ->add_option("--modes", options.modes,
                    "modal reduction: keep K fixed-interface modes (+ the slider-end mode); 0: full model")

@@ -29,9 +29,11 @@ struct HbOptions {
 /// Which of the common options a subcommand honours: all of them
 /// (the prescribed-frame mechanism at speed), the corotational mechanism's
 /// (no --bc, --mass, --modes, --quasi-static: hidden from the help and
-/// refused with their reason by the subcommand), or the rod at rest's (no
-/// --omega, --lambda, --damping: not offered).
-enum class CommonSet { prescribed_frame, corotational, rod_at_rest };
+/// refused with their reason by the subcommand), the rod at rest's (no
+/// --omega, --lambda, --damping: not offered), or a study that varies the
+/// mass model and the reduction itself (workprecision: no --mass, --modes,
+/// --quasi-static).
+enum class CommonSet { prescribed_frame, corotational, rod_at_rest, method_study };
 
 /// The model file and the options every subcommand takes (list_options:
 /// --lambda and --bc are lists, added by the subcommand).

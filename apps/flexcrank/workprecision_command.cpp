@@ -375,7 +375,7 @@ void register_workprecision(CLI::App& app) {
   auto common = std::make_shared<CommonOptions>();
   auto options = std::make_shared<WorkPrecisionOptions>();
   CLI::App* c = app.add_subcommand("workprecision", "CPU time against steady-state error, one curve per method");
-  add_common_options(c, *common, false);
+  add_common_options(c, *common, false, CommonSet::method_study);
   c->add_option("--out", options->out, "directory for workprecision.csv and workprecision.svg")->required();
   c->add_option("--max-cpu", options->max_cpu,
                 "CPU cap [s] per explicit-integrator run (default 1; 60 on the quasi-static model)");

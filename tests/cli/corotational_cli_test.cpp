@@ -1,5 +1,5 @@
-// flexcrank corotational as a user drives it (and modes, the other
-// subcommand whose options are a subset): only the options it honours,
+// flexcrank corotational as a user drives it (and modes and workprecision,
+// the other subcommands whose options are a subset): only the options it honours,
 // exactly S rows per revolution at every speed, the steady state and its
 // estimate in the JSON, answers outside the model flagged, caps and
 // divergence as numerical failures, CPodes' warnings kept off the terminal.
@@ -52,6 +52,11 @@ TEST(CorotationalCli, HelpOffersOnlyTheOptionsItHonours) {
     EXPECT_EQ(modes.out.find(o), std::string::npos) << o;
   }
   EXPECT_EQ(run("modes " + kModel + " --omega 5").status, 2);
+  // workprecision varies the mass model and the reduction itself.
+  const Outcome wp = run("workprecision --help");
+  for (const char* o : {"--mass", "--modes", "--quasi-static"}) {
+    EXPECT_EQ(wp.out.find(o), std::string::npos) << o;
+  }
   // Given anyway: refused with the reason, one line, exit 2.
   const Outcome m = run("corotational " + kModel + " --mass consistent");
   EXPECT_EQ(m.status, 2);
