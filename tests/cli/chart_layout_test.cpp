@@ -50,7 +50,8 @@ TEST(ChartLayout, WorkPrecisionAndLinearization) {
 
 TEST(ChartLayout, CorotationalChartAndRodAnimation) {
   const std::string dir = temp_dir();
-  Outcome r = run("corotational " + kModels + "/fung_chen_1997_compressor.urdf --chart " + dir + "/c.svg");
+  Outcome r =
+      run("corotational " + kModels + "/fung_chen_1997_compressor.urdf --element 2-node --chart " + dir + "/c.svg");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_readable(dir + "/c.svg");
   r = run("simulate " + kModels + "/fung_chen_1997.urdf --animate " + dir + "/a.svg");

@@ -641,7 +641,9 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
   const std::string model = std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf";
   const std::string csv = temp_dir() + "/rev.csv";
   const std::string svg = temp_dir() + "/rev.svg";
-  const Outcome r = run("corotational " + model + " --json --out " + csv + " --chart " + svg);
+  // The 2-node element: this test is about the drive and the outputs, the
+  // element's accuracy has its own.
+  const Outcome r = run("corotational " + model + " --element 2-node --json --out " + csv + " --chart " + svg);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["drive"], "motor");
@@ -659,7 +661,7 @@ TEST(Cli, CorotationalRunsTheCompressorToItsSteadySpeed) {
                        "slider_x_m,midspan_deflection_m,",
                        0),
             0u);
-  EXPECT_GT(lines(text), 150);
+  EXPECT_EQ(lines(text), 201);  // the header and exactly 200 samples
   EXPECT_EQ(slurp(svg).rfind("<svg", 0), 0u);
   // hb and simulate refuse what the prescribed-frame mechanism does not have.
   for (const char* cmd : {"hb", "simulate", "sweep"}) {

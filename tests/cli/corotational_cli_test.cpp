@@ -96,7 +96,8 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
   double peak[2] = {0, 0};
   int k = 0;
   for (const char* method : {"revolutions", "shooting"}) {
-    const Outcome r = run("corotational " + kModel + " --element 2-node --samples 32 --json --steady " + method);
+    const Outcome r =
+        run("corotational " + kModel + " --element 2-node --elements 2 --samples 32 --json --steady " + method);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const nlohmann::json j = nlohmann::json::parse(r.out);

@@ -68,6 +68,16 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
     EXPECT_NEAR(run.last_revolution[j].theta, 2 * M_PI * (k + j / 50.0), 1e-10) << j;
   }
   EXPECT_NE(run.last_revolution[1].t - run.last_revolution[0].t, run.last_revolution[30].t - run.last_revolution[29].t);
+  // A tolerance below the integrator's floor (at accuracy 1e-6 the
+  // differences level off near 1e-4): stopped once they stop falling (16
+  // revolutions without a fall), not after max_periods.
+  CorotationalRunOptions coarse = o;
+  coarse.accuracy = 1e-6;
+  coarse.tolerance = 1e-7;
+  const CorotationalRun floor = run_corotational(m, coarse);
+  EXPECT_EQ(floor.status, CorotationalRun::Status::not_converged);
+  EXPECT_NE(floor.message.find("stopped falling"), std::string::npos) << floor.message;
+  EXPECT_LT(floor.revolutions, 100);
   // Too few revolutions allowed: reported, not thrown.
   o.max_periods = 2;
   o.tolerance = 1e-12;
@@ -211,11 +221,18 @@ TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
 namespace flexcrank::simbody {
 namespace {
 
-// The compressor (motor drive, flywheel, gas load) on the 2-node element,
+// Two elements: the steady-state machinery does not depend on the mesh,
+// and shooting's monodromy costs a revolution per coordinate.
+model::MechanismSpec two_elements(model::MechanismSpec s) {
+  s.elements = 2;
+  return s;
+}
+
+// The compressor (motor drive, flywheel, gas load) on two 2-node elements,
 // 64 samples per revolution: its slowest transient is the flywheel's speed
 // (mu ~0.57 per revolution), the rod's damping is heavy.
 struct Compressor {
-  model::MechanismSpec spec = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  model::MechanismSpec spec = two_elements(load("/fung_chen_1997_compressor.urdf"));
   CorotationalSliderCrankOptions options() const {
     CorotationalSliderCrankOptions o = corotational_options(spec);
     o.element = fe::CorotationalElementKind::two_node_lumped;
@@ -228,7 +245,7 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
   const CorotationalSliderCrank m(model::make_section(c.spec), c.options());
   CorotationalRunOptions o;
   o.samples = 64;
-  o.tolerance = 1e-8;  // the reference: ~100 times the accuracy's noise floor (corotational_run.h)
+  o.tolerance = 1e-7;  // the reference: ~10 times the accuracy's noise floor (corotational_run.h)
   const CorotationalRun ref = run_corotational(m, o);
   ASSERT_EQ(ref.status, CorotationalRun::Status::ok) << ref.message;
   // Eight revolutions: the estimate against the true distance from the
@@ -243,8 +260,7 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
   EXPECT_GT(truth, 1e-4);  // far from the reference: the comparison means something
   EXPECT_NEAR(run.steady_error_estimate / truth, 1, 0.2);
   // Shooting in the crank angle (the period an unknown): the same steady
-  // state, to the two tolerances plus the accuracy's noise floor (~1e-8;
-  // measured 2.2e-8).
+  // state, to the two tolerances plus the accuracy's noise floor (~1e-8).
   CorotationalRunOptions sh = o;
   sh.steady = CorotationalSteady::shooting;
   sh.tolerance = 1e-7;
@@ -263,7 +279,7 @@ TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   // per revolution): revolutions (49 of them) and shooting (31) to 1e-7
   // agree to the two tolerances plus the noise floor (measured 1.5e-8);
   // the monodromy's largest multiplier is below 1.
-  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  model::MechanismSpec spec = two_elements(load("/fung_chen_1997.urdf"));
   spec.rayleigh_alpha = 0;
   spec.rayleigh_beta = 2e-5;
   CorotationalSliderCrankOptions mo = corotational_options(spec);

@@ -346,6 +346,11 @@ double observed_contraction(const std::vector<double>& d) {
   return mu;
 }
 
+// Revolutions over which the differences must fall (they do by mu^16, 0.5
+// even at mu = 0.96) before a run counts as stalled at the integrator's
+// floor.
+constexpr size_t kStallWindow = 16;
+
 // Revolutions from `start` (at theta = 0) until the estimate meets the
 // tolerance; mu observed, or the given one (shooting's monodromy).
 void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
@@ -376,6 +381,9 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
     const double mu = run.floquet_multiplier;
     if (std::isfinite(mu)) run.steady_error_estimate = mu < 1 ? run.difference * mu / (1 - mu) : INFINITY;
     if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
+    // No fall over kStallWindow revolutions: the integrator's floor, which
+    // more revolutions cannot pass.
+    if (o.periods == 0 && n > kStallWindow && !(d[n - 1] < d[n - 1 - kStallWindow])) break;
   }
   if (o.periods == 0) {
     const bool stuck = !(run.floquet_multiplier < 1);
