@@ -250,7 +250,7 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
   ASSERT_EQ(ref.status, CorotationalRun::Status::ok) << ref.message;
   // Eight revolutions: the estimate against the true distance from the
   // reference. d mu / (1 - mu) is exact for one geometric mode; measured
-  // 1.545e-3 against 1.529e-3 (mu 0.574); 20% allows for the faster modes.
+  // 1.568e-3 against 1.551e-3 (mu 0.575); 20% allows for the faster modes.
   CorotationalRunOptions eight = o;
   eight.periods = 8;
   const CorotationalRun run = run_corotational(m, eight);
@@ -276,9 +276,9 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
 
 TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   // Prescribed speed, beta = 2e-5 s (the rod's first mode decays by ~0.7
-  // per revolution): revolutions (49 of them) and shooting (31) to 1e-7
-  // agree to the two tolerances plus the noise floor (measured 1.5e-8);
-  // the monodromy's largest multiplier is below 1.
+  // per revolution): revolutions and shooting to 1e-7 agree to the two
+  // tolerances plus the noise floor (on four elements: 49 revolutions
+  // against 31, 1.5e-8 apart); the monodromy's largest multiplier is below 1.
   model::MechanismSpec spec = two_elements(load("/fung_chen_1997.urdf"));
   spec.rayleigh_alpha = 0;
   spec.rayleigh_beta = 2e-5;
