@@ -4,12 +4,12 @@
 #include <cmath>
 #include <ctime>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 
 namespace flexcrank::simbody {
@@ -24,10 +24,7 @@ double cpu_seconds() {
 }
 
 std::string fmt(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
+  return model::format_significant(v, 6);  // as time_domain.cpp's messages
 }
 
 // Caps, integrator statistics, captured warnings and the first failure of
@@ -362,6 +359,7 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
   Revolution rev;
   Coefficients previous;
   std::vector<double> d;
+  bool stalled = false;  // the differences stopped falling
   for (int k = 0; run.revolutions < most; ++k) {
     if (!revolution(m, st, k, o.samples, log, rev)) return;
     ++run.revolutions;
@@ -383,16 +381,18 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
     if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
     // No fall over kStallWindow revolutions: the integrator's floor, which
     // more revolutions cannot pass.
-    if (o.periods == 0 && n > kStallWindow && !(d[n - 1] < d[n - 1 - kStallWindow])) break;
+    if (o.periods == 0 && n > kStallWindow && !(d[n - 1] < d[n - 1 - kStallWindow])) {
+      stalled = true;
+      break;
+    }
   }
   if (o.periods == 0) {
-    const bool stuck = !(run.floquet_multiplier < 1);
     log.fail(Status::not_converged,
              "steady state not reached in " + std::to_string(run.revolutions) + " revolutions (estimated error " +
                  fmt(run.steady_error_estimate) + " > tolerance " + fmt(o.tolerance) +
-                 (stuck ? "; the change between revolutions stopped falling, at the integrator's error: lower "
-                          "--accuracy)"
-                        : ")"),
+                 (stalled ? "; the change between revolutions stopped falling, at the integrator's error: lower "
+                            "--accuracy)"
+                          : ")"),
              rev.end.getTime());
   }
 }
