@@ -22,35 +22,42 @@ flexcrank::mechanism::PeriodicModel seed_model(int elements, int modes = 0) {
   return flexcrank::model::make_periodic_model(s);
 }
 
-// One frequency point: args (kinematics 0 exact / 1 linear, H, n).
+// One frequency point: args (kinematics 0 exact / 1 linear, H, n, ordering
+// 0 automatic / 1 harmonic-major / 2 node-major). Counters: the plan's flop
+// estimate per point and the rate it implies.
 void BM_HbPoint(benchmark::State& st) {
   const Kinematics k = st.range(0) ? Kinematics::linear : Kinematics::exact;
   const auto m = seed_model(static_cast<int>(st.range(2)));
-  const flexcrank::hb::HarmonicBalance hb(m, k, static_cast<int>(st.range(1)));
+  const auto ordering = static_cast<flexcrank::hb::Ordering>(st.range(3));
+  const flexcrank::hb::HarmonicBalance hb(m, k, static_cast<int>(st.range(1)), ordering);
   double W = 100;
   for (auto _ : st) {
     benchmark::DoNotOptimize(hb.solve(W));
     W = W < 1000 ? W * 1.001 : 100;  // march through a sweep
   }
-  st.counters["points/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  const double n = static_cast<double>(st.iterations());
+  st.counters["points/s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  st.counters["flop/s"] = benchmark::Counter(n * hb.plan().flops(), benchmark::Counter::kIsRate);
+  st.counters["node_major"] = hb.ordering() == flexcrank::hb::Ordering::node_major;
 }
-BENCHMARK(BM_HbPoint)
-    ->ArgNames({"linear", "H", "n"})
-    ->Args({1, 8, 4})
-    ->Args({0, 8, 4})
-    ->Args({1, 4, 4})
-    ->Args({1, 16, 4})
-    ->Args({1, 32, 4})
-    ->Args({0, 4, 4})
-    ->Args({0, 16, 4})
-    ->Args({0, 32, 4})
-    ->Args({1, 8, 8})
-    ->Args({1, 8, 16})
-    ->Args({1, 8, 32})
-    ->Args({0, 8, 8})
-    ->Args({0, 8, 16})
-    ->Args({0, 8, 32})
-    ->Unit(benchmark::kMicrosecond);
+// The default model's cases, then growth in n at H = 8 and in H at n = 16
+// for either ordering (harmonic-major only up to n = 64 for `exact`: ~5 s a
+// point at n = 128).
+void hb_point_args(benchmark::internal::Benchmark* b) {
+  for (int linear : {1, 0}) {
+    for (int H : {4, 8, 16, 32}) b->Args({linear, H, 4, 0});
+  }
+  for (int ordering : {1, 2}) {
+    for (int linear : {1, 0}) {
+      for (int n : {4, 8, 16, 32, 64, 128}) {
+        if (ordering == 1 && n > (linear ? 128 : 64)) continue;
+        b->Args({linear, 8, n, ordering});
+      }
+      for (int H : {4, 16, 32}) b->Args({linear, H, 16, ordering});
+    }
+  }
+}
+BENCHMARK(BM_HbPoint)->ArgNames({"linear", "H", "n", "ordering"})->Apply(hb_point_args)->Unit(benchmark::kMicrosecond);
 
 // A 2000-point sweep, 10..10000 rad/s log-spaced, including the one-time
 // Fourier transform of the coefficients (n = 4, H = 8, no Floquet).

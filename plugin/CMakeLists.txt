@@ -26,7 +26,8 @@ flexcrank_library(mechanism
   PUBLIC flexcrank::fe)
 flexcrank_library(hb
   SOURCES src/hb/fourier.cpp src/hb/periodic_solution.cpp src/hb/harmonic_balance.cpp
-          src/hb/radau.cpp src/hb/floquet.cpp src/hb/steady_state.cpp src/hb/target_error.cpp
+          src/hb/radau.cpp src/hb/floquet.cpp src/hb/steady_state.cpp src/hb/target_error.cpp src/hb/block_tridiagonal.cpp
+          src/hb/harmonic_major.cpp src/hb/node_major.cpp
   PUBLIC flexcrank::mechanism)
 # Element math: Eigen's internal assertions off (a pure speed switch; it
 # changes no layout, unlike NDEBUG for Simbody).

@@ -19,7 +19,7 @@ flexcrank_test(fe_test SOURCES fe/timoshenko_element_test.cpp fe/modes_test.cpp 
 flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
   mechanism/periodic_model_test.cpp mechanism/mode_kind_test.cpp LIBS flexcrank::mechanism)
 flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp hb/modal_reduction_test.cpp
-  hb/target_error_test.cpp hb/periodic_solution_test.cpp hb/lifetime_test.cpp hb/fourier_test.cpp hb/radau_test.cpp
+  hb/target_error_test.cpp hb/periodic_solution_test.cpp hb/lifetime_test.cpp hb/fourier_test.cpp hb/radau_test.cpp hb/block_tridiagonal_test.cpp
   LIBS flexcrank::hb flexcrank::model)
 flexcrank_test(model_test SOURCES model/model_loader_test.cpp model/mechanism_spec_test.cpp LIBS flexcrank::model)
 flexcrank_test(cli_test SOURCES cli/cli_test.cpp cli/chart_layout_test.cpp cli/corotational_cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)

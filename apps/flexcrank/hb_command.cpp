@@ -35,9 +35,9 @@ HbRequest parse_hb(const CommonOptions& common, const HbOptions& options) {
   }
   check_memory(options, q.spec, q.steady);
   const int H = q.steady.harmonics > 0 ? q.steady.harmonics : hb::default_harmonics(q.spec.lambda());
-  check_cpu_estimate(
-      options.max_cpu, "options --elements " + std::to_string(q.spec.elements),
-      hb::estimate_cpu_seconds(model::equation_size(q.spec), H, q.steady.kinematics, q.steady.stability));
+  check_cpu_estimate(options.max_cpu, "options --elements " + std::to_string(q.spec.elements),
+                     hb::estimate_cpu_seconds(model::equation_size(q.spec), q.spec.modes == 0, H, q.steady.kinematics,
+                                              q.steady.stability));
   return q;
 }
 

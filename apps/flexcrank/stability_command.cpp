@@ -138,11 +138,11 @@ StabilityRequest parse_stability(const CommonOptions& common, const StabilityOpt
   model::MechanismSpec probe = q.base;
   probe.bc = fe::BoundaryCondition::slider;
   const double points = std::ceil(8.0 * q.lambdas.size() * q.grid.points / q.shards);
-  check_cpu_estimate(
-      options.max_cpu,
-      "options --elements " + std::to_string(q.base.elements) + " --points " + std::to_string(q.grid.points) +
-          " --lambda (" + std::to_string(q.lambdas.size()) + " values)",
-      points * hb::estimate_cpu_seconds(model::equation_size(probe), 0, mechanism::Kinematics::linear, true));
+  check_cpu_estimate(options.max_cpu,
+                     "options --elements " + std::to_string(q.base.elements) + " --points " +
+                         std::to_string(q.grid.points) + " --lambda (" + std::to_string(q.lambdas.size()) + " values)",
+                     points * hb::estimate_cpu_seconds(model::equation_size(probe), probe.modes == 0, 0,
+                                                       mechanism::Kinematics::linear, true));
   q.out = options.out;
   ensure_output_dir("--out", q.out);
   for (fe::BoundaryCondition bc : {fe::BoundaryCondition::slider, fe::BoundaryCondition::pinned}) {

@@ -61,8 +61,8 @@ void check_sweep_cost(const HbOptions& options, const SweepRequest& q) {
       probe.bc = bc;
       check_memory(options, probe, q.steady);
       const int H = q.steady.harmonics > 0 ? q.steady.harmonics : hb::default_harmonics(l);
-      cpu += q.grid.points *
-             hb::estimate_cpu_seconds(model::equation_size(probe), H, q.steady.kinematics, q.steady.stability);
+      cpu += q.grid.points * hb::estimate_cpu_seconds(model::equation_size(probe), probe.modes == 0, H,
+                                                      q.steady.kinematics, q.steady.stability);
     }
   }
   check_cpu_estimate(options.max_cpu,

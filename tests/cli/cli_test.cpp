@@ -263,7 +263,7 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --geometric-stiffness maybe",
        "flexcrank: option --geometric-stiffness: expected on or off, got 'maybe'"},
       {"hb " + M + " --elements 1000 --harmonics 64",
-       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 2647.3 GB (limit 4 GB; "
+       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 9.1 GB (limit 4 GB; "
        "raise it with --max-memory-gb)"},
       {"hb " + M + " --max-memory-gb 0", "flexcrank: option --max-memory-gb: expected a number in (0, 1e6], got '0'"},
       {"simulate " + M + " --integrator leapfrog",
@@ -299,8 +299,8 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"sweep " + M + " --omega-min 10 --omega-max 50 --points 3 --out /proc/flexcrank_out",
        "flexcrank: option --out: cannot create '/proc/flexcrank_out': No such file or directory"},
       // Time refused up front, before any output directory exists.
-      {"sweep " + M + " --elements 100 --omega-min 10 --omega-max 50 --points 1000 --out " + F + "s6",
-       "flexcrank: options --elements 100 --points 1000 (1 curves): an estimated 9.6e+04 s of CPU (limit 86400 s; "
+      {"sweep " + M + " --elements 100 --omega-min 10 --omega-max 50 --points 2000 --out " + F + "s6",
+       "flexcrank: options --elements 100 --points 2000 (1 curves): an estimated 1.4e+05 s of CPU (limit 86400 s; "
        "raise it with --max-cpu)"},
       {"stability " + M +
            " --elements 60 --omega-min 10 --omega-max 50 --points 1000 --lambda 0.2 --max-cpu 3600 "

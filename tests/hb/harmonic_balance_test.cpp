@@ -134,6 +134,88 @@ TEST(HarmonicBalance, UndampedResonanceIsReportedSingular) {
   EXPECT_EQ(hb.solve(b * (1 + 1e-6)).status, HbStatus::ok);
 }
 
+struct OrderingCase {
+  Kinematics kinematics;
+  fe::BoundaryCondition bc;
+  bool geometric;
+  double slider_mass;  // [kg]
+};
+
+class BothOrderings : public ::testing::TestWithParam<OrderingCase> {};
+
+TEST_P(BothOrderings, GiveTheSameAnswerToRounding) {
+  const OrderingCase c = GetParam();
+  model::MechanismSpec s = seed();
+  s.elements = 6;
+  s.bc = c.bc;
+  s.geometric_stiffness = c.geometric;
+  s.slider_mass = c.slider_mass;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const HarmonicBalance harmonic(m, c.kinematics, 8, Ordering::harmonic_major);
+  const HarmonicBalance node(m, c.kinematics, 8, Ordering::node_major);
+  // At the bundled speed and near the first bending frequency, where the
+  // response is ~1e3 larger and the system ~1e3 worse conditioned.
+  for (double W : {s.Omega, 0.95 * m.natural_frequencies()(0)}) {
+    const HbResult a = harmonic.solve(W), b = node.solve(W);
+    ASSERT_EQ(a.status, HbStatus::ok);
+    ASSERT_EQ(b.status, HbStatus::ok);
+    EXPECT_EQ(b.method, "node-major");
+    // Two backward-stable solves (the iteration converged to 1e-14) differ
+    // by about eps / rcond: 1e-16 x 1e4 here, so 1e-11 leaves a margin.
+    EXPECT_LT(max_rel_diff(b.solution, a.solution), 1e-11)
+        << "Omega " << W << ", " << a.method << " rcond " << a.rcond << ", node-major " << b.rcond;
+    EXPECT_EQ(b.solution.names, a.solution.names);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EndsKinematicsGeometricStiffnessSliderMass, BothOrderings,
+                         ::testing::Values(OrderingCase{Kinematics::exact, fe::BoundaryCondition::slider, false, 0},
+                                           OrderingCase{Kinematics::exact, fe::BoundaryCondition::slider, true, 0.5},
+                                           OrderingCase{Kinematics::exact, fe::BoundaryCondition::pinned, true, 0},
+                                           OrderingCase{Kinematics::linear, fe::BoundaryCondition::slider, false, 0.5},
+                                           OrderingCase{Kinematics::linear, fe::BoundaryCondition::slider, true, 0},
+                                           OrderingCase{Kinematics::linear, fe::BoundaryCondition::pinned, false, 0}));
+
+TEST(HarmonicBalance, NodeMajorReportsAnUndampedResonanceSingular) {
+  model::MechanismSpec s = seed();
+  s.rayleigh_alpha = s.rayleigh_beta = 0;
+  s.bc = fe::BoundaryCondition::pinned;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const HarmonicBalance hb(m, Kinematics::linear, 4, Ordering::node_major);
+  const double b = testing::find_resonance(hb, m.natural_frequencies()(0));
+  const HbResult r = hb.solve(b);
+  EXPECT_EQ(r.status, HbStatus::singular) << "Omega* = " << b << ", rcond " << r.rcond;
+  EXPECT_EQ(hb.solve(b * (1 + 1e-6)).status, HbStatus::ok);
+}
+
+TEST(HarmonicBalance, ChoosesTheOrderingByItsCostEstimate) {
+  model::MechanismSpec s = seed();
+  s.elements = 64;
+  const mechanism::PeriodicModel fine = model::make_periodic_model(s);
+  const HarmonicBalance a(fine, Kinematics::exact, 8);
+  EXPECT_EQ(a.ordering(), Ordering::node_major);
+  // Node-major is linear in the elements, harmonic-major cubic: at n = 64
+  // the estimates are more than an order apart (37x).
+  EXPECT_LT(10 * a.plan().node_major_flops, a.plan().harmonic_major_flops);
+  // The estimate made before the model is built (CLI limits) is the same.
+  const SolvePlan before = plan_solve(model::equation_size(s), true, 8, Kinematics::exact);
+  EXPECT_EQ(before.ordering, a.plan().ordering);
+  EXPECT_DOUBLE_EQ(before.node_major_flops, a.plan().node_major_flops);
+  EXPECT_DOUBLE_EQ(before.node_major_bytes, a.plan().node_major_bytes);
+  // A modal model is dense in its coordinates: harmonic-major. (Its size
+  // is known only once built: the reduction adds load statics.)
+  s.modes = 4;
+  const mechanism::PeriodicModel modal = model::make_periodic_model(s);
+  const HarmonicBalance b(modal, Kinematics::exact, 8);
+  EXPECT_EQ(b.ordering(), Ordering::harmonic_major);
+  EXPECT_DOUBLE_EQ(plan_solve(modal.size(), false, 8, Kinematics::exact).harmonic_major_flops,
+                   b.plan().harmonic_major_flops);
+  // Memory follows the path that runs: O(n H^2) node-major, far below the
+  // dense fallback's ((2H+1) N)^2 complex.
+  EXPECT_LT(estimate_memory_bytes(3 * 512, true, 8, Kinematics::exact), 0.5e9);
+  EXPECT_GT(plan_solve(3 * 512, true, 8, Kinematics::exact).harmonic_major_bytes, 10e9);
+}
+
 TEST(HarmonicBalance, RefusesInvalidArguments) {
   const mechanism::PeriodicModel m = model::make_periodic_model(seed());
   EXPECT_THROW(HarmonicBalance(m, Kinematics::exact, 0), std::invalid_argument);

@@ -1,0 +1,252 @@
+// Harmonic-major solves: block elimination over the harmonics, the
+// preconditioned iteration for `exact` kinematics, and the dense LU that
+// backs both (harmonic_balance.h).
+#include <cmath>
+#include <complex>
+#include <limits>
+
+#include <Eigen/LU>
+
+#include "internal.h"
+
+namespace flexcrank::hb {
+
+using cd = std::complex<double>;
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXcd;
+using Eigen::VectorXd;
+
+namespace {
+
+// The coefficient harmonics as dense N x N matrices, and the Galerkin blocks.
+struct DenseBlocks {
+  double Omega = 0;
+  int J = 0;
+  std::vector<MatrixXcd> M, C, K;  // harmonics j = 0..J
+  const std::vector<VectorXcd>* F = nullptr;
+
+  DenseBlocks(const HarmonicBalance::Blocks& b, const std::vector<std::array<int, 2>>& entries, int N)
+      : Omega(b.Omega), J(static_cast<int>(b.M.rows()) - 1), F(&b.F) {
+    const Eigen::MatrixXcd* sparse[3] = {&b.M, &b.C, &b.K};
+    std::vector<MatrixXcd>* dense[3] = {&M, &C, &K};
+    for (int g = 0; g < 3; ++g) {
+      dense[g]->assign(static_cast<size_t>(J) + 1, MatrixXcd::Zero(N, N));
+      for (size_t e = 0; e < entries.size(); ++e) {
+        for (int j = 0; j <= J; ++j) {
+          (*dense[g])[static_cast<size_t>(j)](entries[e][0], entries[e][1]) =
+              (*sparse[g])(j, static_cast<Eigen::Index>(e));
+        }
+      }
+    }
+  }
+  // Galerkin block A_{k,m}, written into out (no temporaries).
+  void A(int k, int m, MatrixXcd& out) const {
+    const int j = k - m;
+    const double w = m * Omega;
+    const size_t u = static_cast<size_t>(std::abs(j));
+    if (std::abs(j) > J) {
+      out.setZero();
+    } else if (j >= 0) {
+      out.noalias() = K[u] - (w * w) * M[u] + cd(0, w) * C[u];
+    } else {
+      out.noalias() = K[u].conjugate() - (w * w) * M[u].conjugate() + cd(0, w) * C[u].conjugate();
+    }
+  }
+};
+
+// Singularity indicator of an LU factorisation. The smallest over largest
+// pivot magnitude is free but overestimates the reciprocal condition number
+// (it read 1e-12 at an exact resonance); Eigen's rcond() estimate costs
+// several extra solves. So the estimate is computed only for factorisations
+// whose pivot ratio is below kRcondGate (at an exact resonance the ratio
+// read 1e-12 with a true 1e-16: the gate keeps 4 orders above the 1e-13
+// singularity threshold).
+template <class LU>
+double singularity_indicator(const LU& lu) {
+  const auto d = lu.matrixLU().diagonal().cwiseAbs();
+  const double hi = d.maxCoeff(), lo = d.minCoeff();
+  const double ratio = std::isfinite(lo) && hi > 0 ? lo / hi : 0.0;
+  if (ratio >= kRcondGate) return ratio;
+  const double r = lu.rcond();
+  return std::isfinite(r) ? r : 0.0;
+}
+
+// Block elimination of the block-tridiagonal part of the system (see header).
+struct TridiagonalFactor {
+  int H = 0;
+  std::vector<Eigen::PartialPivLU<MatrixXcd>> S;  // S_k, k = 1..H
+  std::vector<MatrixXcd> Z;                       // S_k^{-1} L_k, k = 1..H
+  std::vector<MatrixXcd> U;                       // U_k = A_{k,k+1}, k = 0..H-1
+  Eigen::PartialPivLU<MatrixXd> R0;
+  double rcond = 1;          // smallest singularity indicator over the factorisations
+  std::vector<VectorXcd> y;  // scratch of solve()
+  VectorXcd g;
+
+  void factor(const DenseBlocks& b, int harmonics) {
+    H = harmonics;
+    const Eigen::Index N = b.M[0].rows();
+    S.resize(static_cast<size_t>(H) + 1);
+    Z.assign(static_cast<size_t>(H) + 1, MatrixXcd(N, N));
+    U.assign(static_cast<size_t>(H), MatrixXcd(N, N));
+    for (int k = 0; k < H; ++k) b.A(k, k + 1, U[static_cast<size_t>(k)]);
+    MatrixXcd Sk(N, N), Lk(N, N);
+    b.A(H, H, Sk);
+    for (int k = H; k >= 1; --k) {
+      const size_t u = static_cast<size_t>(k);
+      S[u].compute(Sk);
+      rcond = std::min(rcond, singularity_indicator(S[u]));
+      b.A(k, k - 1, Lk);
+      Z[u].noalias() = S[u].solve(Lk);
+      if (k > 1) {
+        b.A(k - 1, k - 1, Sk);
+        Sk.noalias() -= U[u - 1] * Z[u];
+      }
+    }
+    // Row 0 is real: D_0 X_0 + 2 Re(U_0 X_1) = F_0 with X_1 = y_1 - Z_1 X_0.
+    b.A(0, 0, Sk);
+    Lk.noalias() = U[0] * Z[1];
+    const MatrixXd R = Sk.real() - 2.0 * Lk.real();
+    R0.compute(R);
+    rcond = std::min(rcond, singularity_indicator(R0));
+  }
+
+  void solve(const std::vector<VectorXcd>& F, std::vector<VectorXcd>& X) {
+    y.resize(static_cast<size_t>(H) + 1);
+    g = F[static_cast<size_t>(H)];
+    for (int k = H; k >= 1; --k) {
+      const size_t u = static_cast<size_t>(k);
+      y[u] = S[u].solve(g);
+      if (k > 1) {
+        g = F[u - 1];
+        g.noalias() -= U[u - 1] * y[u];
+      }
+    }
+    const VectorXd h0 = F[0].real() - 2.0 * (U[0] * y[1]).real();
+    X.resize(static_cast<size_t>(H) + 1);
+    X[0] = R0.solve(h0).cast<cd>();
+    for (int k = 1; k <= H; ++k) {
+      const size_t u = static_cast<size_t>(k);
+      X[u] = y[u];
+      X[u].noalias() -= Z[u] * X[u - 1];
+    }
+  }
+};
+
+double norm(const std::vector<VectorXcd>& X) {
+  double s = 0;
+  for (const VectorXcd& x : X) s += x.squaredNorm();
+  return std::sqrt(s);
+}
+
+// r = F - A x over all coupled harmonics |k - m| <= J.
+void residual(const DenseBlocks& b, int H, const std::vector<VectorXcd>& x, std::vector<VectorXcd>& r) {
+  r = *b.F;
+  const Eigen::Index N = b.M[0].rows();
+  VectorXcd xm(N), xM(N), xC(N);
+  for (int m = -H; m <= H; ++m) {
+    if (m >= 0)
+      xm = x[static_cast<size_t>(m)];
+    else
+      xm = x[static_cast<size_t>(-m)].conjugate();
+    const double w = m * b.Omega;
+    xM = (-w * w) * xm;
+    xC = cd(0, w) * xm;
+    for (int k = std::max(0, m - b.J); k <= std::min(H, m + b.J); ++k) {
+      const int j = k - m;
+      VectorXcd& rk = r[static_cast<size_t>(k)];
+      const size_t u = static_cast<size_t>(std::abs(j));
+      if (j >= 0) {
+        rk.noalias() -= b.K[u] * xm;
+        rk.noalias() -= b.M[u] * xM;
+        rk.noalias() -= b.C[u] * xC;
+      } else {
+        rk.noalias() -= b.K[u].conjugate() * xm;
+        rk.noalias() -= b.M[u].conjugate() * xM;
+        rk.noalias() -= b.C[u].conjugate() * xC;
+      }
+    }
+  }
+}
+
+// The stationary iteration preconditioned by P (header). False when it does
+// not contract: the dense LU decides.
+bool iterate(const DenseBlocks& b, int H, TridiagonalFactor& P, std::vector<VectorXcd>& X, HbResult& result) {
+  std::vector<VectorXcd> r, d;
+  double previous = INFINITY;
+  constexpr double kTolerance = 1e-14;
+  const double rounding_level = std::max(1e-12, 10 * std::numeric_limits<double>::epsilon() / P.rcond);
+  constexpr int kMaxSweeps = 200;
+  for (int it = 1;; ++it) {
+    residual(b, H, X, r);
+    P.solve(r, d);
+    for (int k = 0; k <= H; ++k) X[static_cast<size_t>(k)] += d[static_cast<size_t>(k)];
+    const double upd = norm(d) / std::max(norm(X), 1e-300);
+    result.iterations = it;
+    result.update = upd;
+    if (!(upd >= kTolerance)) return true;  // converged (or NaN: caught by the caller)
+    // Stalled: at rounding level that is convergence (the update is the
+    // rounding noise of the residual, ~ eps / rcond, no worse than what a
+    // dense LU would deliver); well above it the iteration does not
+    // contract (near a resonance, or lambda near 1).
+    const bool stalled = it >= 3 && upd > 0.9 * previous;
+    if (stalled && upd < rounding_level) return true;
+    if (it >= kMaxSweeps || stalled) return false;
+    previous = upd;
+  }
+}
+
+// Whole Galerkin system over k, m = -H..H (its solution is
+// conjugate-symmetric), by LU with partial pivoting.
+void solve_dense(const DenseBlocks& b, int H, std::vector<VectorXcd>& X, HbResult& result) {
+  const Eigen::Index N = b.M[0].rows();
+  const Eigen::Index n = (2 * H + 1) * N;
+  MatrixXcd A(n, n), block(N, N);
+  VectorXcd F(n);
+  for (int k = -H; k <= H; ++k) {
+    const Eigen::Index row = (k + H) * N;
+    const VectorXcd& f = (*b.F)[static_cast<size_t>(std::abs(k))];
+    F.segment(row, N) = k >= 0 ? f : VectorXcd(f.conjugate());
+    for (int m = -H; m <= H; ++m) {
+      b.A(k, m, block);
+      A.block(row, (m + H) * N, N, N) = block;
+    }
+  }
+  Eigen::PartialPivLU<MatrixXcd> lu(A);
+  result.method = "dense-lu";
+  result.rcond = lu.rcond();
+  if (!(result.rcond >= HarmonicBalance::kSingularRcond)) {
+    result.status = HbStatus::singular;
+    return;
+  }
+  const VectorXcd Xall = lu.solve(F);
+  X.resize(static_cast<size_t>(H) + 1);
+  for (int k = 0; k <= H; ++k) X[static_cast<size_t>(k)] = Xall.segment((k + H) * N, N);
+  X[0] = X[0].real().cast<cd>();
+}
+
+}  // namespace
+
+HbResult HarmonicBalance::solve_harmonic_major(const Blocks& blocks, std::vector<VectorXcd>& X) const {
+  const DenseBlocks b(blocks, entries_, N_);
+  HbResult result;
+  // Block-tridiagonal part: the whole system for `linear`, the
+  // preconditioner for `exact`.
+  TridiagonalFactor P;
+  P.factor(b, H_);
+  result.rcond = P.rcond;
+  if (P.rcond < kSingularRcond) {
+    solve_dense(b, H_, X, result);
+    return result;
+  }
+  P.solve(blocks.F, X);
+  if (k_ == mechanism::Kinematics::linear) {
+    result.method = "harmonic-major";
+    return result;
+  }
+  result.method = "harmonic-major-iteration";
+  if (!iterate(b, H_, P, X, result)) solve_dense(b, H_, X, result);
+  return result;
+}
+
+}  // namespace flexcrank::hb
