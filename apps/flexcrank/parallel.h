@@ -1,6 +1,7 @@
 #pragma once
 // Work over many points on every core, with a progress bar on a terminal.
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -63,11 +64,20 @@ class Progress {
   std::mutex mutex_;
 };
 
-/// Runs fn(i) for i = 0..n-1 on every core; the first exception (in index
-/// order) is rethrown after all threads have joined.
+/// The cores this process may run on (its affinity mask, so that `taskset`
+/// and container limits are honoured), at least 1.
+inline int usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+/// Runs fn(i) for i = 0..n-1 on every usable core; the first exception (in
+/// index order) is rethrown after all threads have joined.
 template <class Fn>
 void parallel_for(int n, Fn fn) {
-  const int threads = std::max(1, std::min<int>(n, static_cast<int>(std::thread::hardware_concurrency())));
+  const int threads = std::max(1, std::min(n, usable_cores()));
   std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
   std::atomic<int> next{0};
   auto worker = [&] {
