@@ -95,16 +95,24 @@ BENCHMARK(BM_HbModalPoint)
     ->Args({64, 4})
     ->Unit(benchmark::kMicrosecond);
 
-// Floquet at one point of the default model (n = 4), default step control.
+// Floquet at one point of the default model with n elements, default step
+// control. Args (Omega, n).
 void BM_Floquet(benchmark::State& st) {
-  const auto m = seed_model(4);
+  const auto m = seed_model(static_cast<int>(st.range(1)));
   const double W = static_cast<double>(st.range(0));
   const flexcrank::mechanism::PeriodicModelAtSpeed sys(m, W, Kinematics::exact);
   const int steps = flexcrank::hb::default_floquet_steps(m, W);
   for (auto _ : st) benchmark::DoNotOptimize(flexcrank::hb::floquet(sys.homogeneous(), steps));
   st.counters["points/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Floquet)->ArgNames({"Omega"})->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Floquet)
+    ->ArgNames({"Omega", "n"})
+    ->Args({100, 4})
+    ->Args({1000, 4})
+    ->Args({100, 8})
+    ->Args({100, 16})
+    ->Args({100, 32})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -8,21 +8,27 @@
 namespace flexcrank::cli {
 
 void require_ok(const hb::SteadyState& s) {
-  const std::string w = model::format_number(s.Omega);
+  // Messages are built only on failure: this runs at every sweep point.
+  auto at = [&] { return " at Omega = " + model::format_number(s.Omega) + " rad/s"; };
   switch (s.hb.status) {
     case hb::HbStatus::ok:
       break;
     case hb::HbStatus::singular:
-      throw NumericalFailure("harmonic-balance system is singular at Omega = " + w + " rad/s (reciprocal condition " +
-                             model::format_number(s.hb.rcond) + "): an undamped resonance");
+      // What was measured, not a guess at the cause.
+      throw NumericalFailure("harmonic-balance system is singular" + at() + ": " +
+                             (std::isfinite(s.hb.rcond)
+                                  ? "reciprocal condition estimate " + model::format_number(s.hb.rcond) + " below " +
+                                        model::format_number(hb::HarmonicBalance::kSingularRcond)
+                                  : std::string("its factorisation holds non-finite numbers")) +
+                             " (" + s.hb.method + ")");
     case hb::HbStatus::non_finite:
-      throw NumericalFailure("harmonic balance produced NaN or Inf at Omega = " + w + " rad/s");
+      throw NumericalFailure("harmonic balance produced NaN or Inf" + at());
   }
   if (!s.derived.coefficients.allFinite()) {
-    throw NumericalFailure("derived outputs are NaN or Inf at Omega = " + w + " rad/s");
+    throw NumericalFailure("derived outputs are NaN or Inf" + at());
   }
   if (s.has_floquet && !std::isfinite(s.floquet.max_multiplier)) {
-    throw NumericalFailure("Floquet multipliers are NaN or Inf at Omega = " + w + " rad/s");
+    throw NumericalFailure("Floquet multipliers are NaN or Inf" + at());
   }
 }
 

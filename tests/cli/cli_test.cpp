@@ -150,6 +150,10 @@ TEST(Cli, SingularSystemExitsWithStatus3AndNoNumbers) {
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_EQ(r.err.rfind("flexcrank: numerical failure: harmonic-balance system is singular at Omega = 724.", 0), 0u)
       << r.err;
+  // It states what was measured (the estimate and the threshold), never nan.
+  EXPECT_NE(r.err.find("reciprocal condition estimate "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" below 1e-13 ("), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nan"), std::string::npos) << r.err;
 }
 
 struct BadArgs {
