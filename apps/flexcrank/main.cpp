@@ -24,6 +24,22 @@ int main(int argc, char** argv) {
   register_workprecision(app);
   register_linearization(app);
   register_corotational(app);
+  // A missing or unknown subcommand, named with the real ones (CLI11 would
+  // say only that one is required).
+  std::string names;
+  for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + c->get_name();
+  }
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (first.empty()) {
+    std::cerr << "flexcrank: a subcommand is required, one of: " << names << " (see flexcrank --help)\n";
+    return kBadInput;
+  }
+  if (first[0] != '-' && (", " + names + ", ").find(", " + first + ", ") == std::string::npos) {
+    std::cerr << "flexcrank: unknown subcommand '" << first << "', expected one of: " << names
+              << " (see flexcrank --help)\n";
+    return kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -253,7 +253,8 @@ void check_memory(const HbOptions& options, const model::MechanismSpec& spec, co
   const double limit_gb = parse_limit("--max-memory-gb", options.max_memory_gb, 4, 1e6);
   const int N = model::equation_size(spec);
   const int H = steady.harmonics > 0 ? steady.harmonics : hb::default_harmonics(spec.lambda());
-  const double gb = hb::estimate_memory_bytes(N, spec.modes == 0, H, steady.kinematics) / 1e9;
+  const double gb =
+      (model::model_memory_bytes(spec) + hb::estimate_memory_bytes(N, spec.modes == 0, H, steady.kinematics)) / 1e9;
   if (gb > limit_gb) {
     throw InputError("options --elements " + std::to_string(spec.elements) + " --harmonics " + std::to_string(H) +
                      ": harmonic balance needs an estimated " + model::format_number(std::round(gb * 10) / 10) +

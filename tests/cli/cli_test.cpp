@@ -240,6 +240,12 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"corotational " + M + " --periods 4 --tolerance 1e-6",
        "flexcrank: options --periods and --tolerance/--max-periods conflict: give a count or a tolerance"},
       {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
+      {"frobnicate " + M,
+       "flexcrank: unknown subcommand 'frobnicate', expected one of: modes, hb, sweep, simulate, compare, stability, "
+       "stability-merge, workprecision, linearization, corotational (see flexcrank --help)"},
+      {"",
+       "flexcrank: a subcommand is required, one of: modes, hb, sweep, simulate, compare, stability, "
+       "stability-merge, workprecision, linearization, corotational (see flexcrank --help)"},
       {"hb " + M + " --quasi-static 3e4",
        "flexcrank: " + M +
            " (with options): quasi_static_above: needs modal reduction (modes > 0), got 30000 with modes 0"},
@@ -258,7 +264,9 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --omega nan", "flexcrank: option --omega: expected a finite number, got 'nan'"},
       {"hb " + M + " --omega 1e308", "flexcrank: option --omega: expected in (0, 1e6] rad/s, got 1e+308"},
       {"hb " + M + " --damping 1", "flexcrank: option --damping: expected ALPHA,BETA, got '1'"},
-      {"hb " + M + " --damping -1,0", "flexcrank: option --damping (alpha): expected finite and >= 0, got -1"},
+      {"hb " + M + " --damping -1,0", "flexcrank: option --damping (alpha): expected in [0, 1e9] 1/s, got -1"},
+      {"hb " + M + " --damping 1e300,0", "flexcrank: option --damping (alpha): expected in [0, 1e9] 1/s, got 1e+300"},
+      {"hb " + M + " --damping 0,1e4", "flexcrank: option --damping (beta): expected in [0, 1e3] s, got 10000"},
       {"hb " + M + " --damping 0,inf", "flexcrank: option --damping: expected a finite number, got 'inf'"},
       {"hb " + M + " --bc clamped", "flexcrank: option --bc: expected slider or pinned, got 'clamped'"},
       {"hb " + M + " --mass diagonal", "flexcrank: option --mass: expected consistent or lumped, got 'diagonal'"},
@@ -267,7 +275,7 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --geometric-stiffness maybe",
        "flexcrank: option --geometric-stiffness: expected on or off, got 'maybe'"},
       {"hb " + M + " --elements 1000 --harmonics 64",
-       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 9.1 GB (limit 4 GB; "
+       "flexcrank: options --elements 1000 --harmonics 64: harmonic balance needs an estimated 11.9 GB (limit 4 GB; "
        "raise it with --max-memory-gb)"},
       {"hb " + M + " --max-memory-gb 0", "flexcrank: option --max-memory-gb: expected a number in (0, 1e6], got '0'"},
       {"simulate " + M + " --integrator leapfrog",
@@ -343,7 +351,7 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + F + "e-308.urdf",
        "flexcrank: " + F + "e-308.urdf" + flex_line + "area: expected a finite number in [1e-12, 1e15], got 1e-308"},
       {"hb " + F + "negdamp.urdf",
-       "flexcrank: " + F + "negdamp.urdf" + flex_line + "rayleigh_alpha: expected finite and >= 0, got -0.002"},
+       "flexcrank: " + F + "negdamp.urdf" + flex_line + "rayleigh_alpha: expected in [0, 1e9] 1/s, got -0.002"},
       {"hb " + F + "nan.urdf",
        "flexcrank: " + F + "nan.urdf" + flex_line + "density: expected a finite number, got 'NaN'"},
       {"hb " + F + "noE.urdf",

@@ -84,11 +84,20 @@ std::string range_error(Param p, double v) {
       range = "in (0, 1e6] rad/s";
       ok = ok && v > 0 && v <= 1e6;
       break;
+    // Upper bounds far above any physical value that keep the arithmetic
+    // finite (beta K Omega with the largest stiffness the other ranges allow
+    // stays below 1e80).
     case Param::alpha:
+      range = "in [0, 1e9] 1/s";
+      ok = ok && v >= 0 && v <= 1e9;
+      break;
     case Param::beta:
+      range = "in [0, 1e3] s";
+      ok = ok && v >= 0 && v <= 1e3;
+      break;
     case Param::slider_mass:
-      range = "finite and >= 0";
-      ok = ok && v >= 0;
+      range = "in [0, 1e15] kg";
+      ok = ok && v >= 0 && v <= 1e15;
       break;
   }
   if (ok) return "";
@@ -150,6 +159,11 @@ int equation_size(const MechanismSpec& spec) {
   const bool slider = spec.bc == fe::BoundaryCondition::slider;
   if (spec.modes > 0) return spec.modes + (slider ? 1 : 0);
   return 3 * (spec.elements + 1) - (slider ? 3 : 4);
+}
+
+double model_memory_bytes(const MechanismSpec& spec) {
+  const double N = 3.0 * (spec.elements + 1);
+  return 40 * N * N * 8;
 }
 
 mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {

@@ -121,6 +121,13 @@ std::string format_significant(double value, int digits);
 /// are known only once the model is built.
 int equation_size(const MechanismSpec& spec);
 
+/// Upper bound of the memory [bytes] of the spec's PeriodicModel: its terms
+/// are dense matrices over the independent dofs (at most 40 of them, with
+/// the full-space matrices and a modal basis), 40 N^2 doubles for N =
+/// 3 (n + 1) nodal dofs; n = 1000 measured 2.7 GB. For refusing impossible
+/// requests up front.
+double model_memory_bytes(const MechanismSpec& spec);
+
 /// The engine objects for a spec.
 fe::BeamSection make_section(const MechanismSpec& spec);
 mechanism::PeriodicModel make_periodic_model(const MechanismSpec& spec);
