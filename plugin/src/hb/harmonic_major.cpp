@@ -26,16 +26,20 @@ struct DenseBlocks {
   std::vector<MatrixXcd> M, C, K;  // harmonics j = 0..J
   const std::vector<VectorXcd>* F = nullptr;
 
-  DenseBlocks(const HarmonicBalance::Blocks& b, const std::vector<std::array<int, 2>>& entries, int N)
-      : Omega(b.Omega), J(static_cast<int>(b.M.rows()) - 1), F(&b.F) {
+  // Scatters b's sparse harmonics, reusing the storage of a previous call.
+  void assign(const HarmonicBalance::Blocks& b, const std::vector<std::array<int, 2>>& entries, int N) {
+    Omega = b.Omega;
+    J = static_cast<int>(b.M.rows()) - 1;
+    F = &b.F;
     const Eigen::MatrixXcd* sparse[3] = {&b.M, &b.C, &b.K};
     std::vector<MatrixXcd>* dense[3] = {&M, &C, &K};
     for (int g = 0; g < 3; ++g) {
-      dense[g]->assign(static_cast<size_t>(J) + 1, MatrixXcd::Zero(N, N));
-      for (size_t e = 0; e < entries.size(); ++e) {
-        for (int j = 0; j <= J; ++j) {
-          (*dense[g])[static_cast<size_t>(j)](entries[e][0], entries[e][1]) =
-              (*sparse[g])(j, static_cast<Eigen::Index>(e));
+      dense[g]->resize(static_cast<size_t>(J) + 1);
+      for (int j = 0; j <= J; ++j) {
+        MatrixXcd& d = (*dense[g])[static_cast<size_t>(j)];
+        d.setZero(N, N);
+        for (size_t e = 0; e < entries.size(); ++e) {
+          d(entries[e][0], entries[e][1]) = (*sparse[g])(j, static_cast<Eigen::Index>(e));
         }
       }
     }
@@ -83,14 +87,22 @@ struct TridiagonalFactor {
   std::vector<VectorXcd> y;  // scratch of solve()
   VectorXcd g;
 
+  MatrixXcd Sk, Lk;  // scratch of factor()
+
+  // Reuses the storage of a previous factorisation of the same size.
   void factor(const DenseBlocks& b, int harmonics) {
     H = harmonics;
+    rcond = 1;
     const Eigen::Index N = b.M[0].rows();
     S.resize(static_cast<size_t>(H) + 1);
-    Z.assign(static_cast<size_t>(H) + 1, MatrixXcd(N, N));
-    U.assign(static_cast<size_t>(H), MatrixXcd(N, N));
-    for (int k = 0; k < H; ++k) b.A(k, k + 1, U[static_cast<size_t>(k)]);
-    MatrixXcd Sk(N, N), Lk(N, N);
+    Z.resize(static_cast<size_t>(H) + 1);
+    U.resize(static_cast<size_t>(H));
+    for (int k = 0; k < H; ++k) {
+      U[static_cast<size_t>(k)].resize(N, N);
+      b.A(k, k + 1, U[static_cast<size_t>(k)]);
+    }
+    Sk.resize(N, N);
+    Lk.resize(N, N);
     b.A(H, H, Sk);
     for (int k = H; k >= 1; --k) {
       const size_t u = static_cast<size_t>(k);
@@ -228,11 +240,14 @@ void solve_dense(const DenseBlocks& b, int H, std::vector<VectorXcd>& X, HbResul
 }  // namespace
 
 HbResult HarmonicBalance::solve_harmonic_major(const Blocks& blocks, std::vector<VectorXcd>& X) const {
-  const DenseBlocks b(blocks, entries_, N_);
+  // Per-thread storage, reused by the next solve of the same size (a sweep):
+  // no allocation per point.
+  thread_local DenseBlocks b;
+  thread_local TridiagonalFactor P;
+  b.assign(blocks, entries_, N_);
   HbResult result;
   // Block-tridiagonal part: the whole system for `linear`, the
   // preconditioner for `exact`.
-  TridiagonalFactor P;
   P.factor(b, H_);
   result.rcond = P.rcond;
   if (P.rcond < kSingularRcond) {

@@ -140,7 +140,10 @@ class HarmonicBalance {
   const SolvePlan& plan() const { return plan_; }
   const mechanism::PeriodicModel& model() const { return model_; }
 
-  /// Steady state at crank speed Omega [rad/s] (> 0).
+  /// Steady state at crank speed Omega [rad/s] (> 0). Thread-safe; each
+  /// thread keeps the factorisation's storage (about plan().bytes() less the
+  /// coefficients) for its next solve until the thread ends, so a sweep does
+  /// not allocate per point.
   HbResult solve(double Omega) const;
 
   /// Relative threshold below which a factorisation counts as singular.
