@@ -1,6 +1,7 @@
 // flexcrank sweep: the steady state over crank speed, per crank ratio and
 // end condition: a CSV per case and charts in the form of the seed paper's
 // Figures 4-6.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -125,26 +126,32 @@ std::vector<SweepCase> compute_sweep(const SweepRequest& q) {
   return cases;
 }
 
+// The shortest text that reads back as the same double (std::to_chars):
+// exact like 17 significant digits, shorter, and several times faster than
+// an ostream (the CSV row was 6% of a sweep point).
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
 std::string sweep_csv(const SweepCase& c) {
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "omega_rad_s";
-  for (const std::string& d : c.dofs) csv << ",A_" << d;
-  for (const std::string& d : c.derived) csv << ",A_" << d;
-  csv << ",floquet_max_multiplier,stable\n";
+  std::string csv = "omega_rad_s";
+  for (const std::string& d : c.dofs) csv += ",A_" + d;
+  for (const std::string& d : c.derived) csv += ",A_" + d;
+  csv += ",floquet_max_multiplier,stable\n";
   for (const hb::SteadyState& s : c.points) {
-    csv << s.Omega;
+    append_number(csv, s.Omega);
     const Eigen::VectorXd a = s.hb.solution.amplitude(), ad = s.derived.amplitude();
-    for (int i = 0; i < a.size(); ++i) csv << "," << a(i);
-    for (int i = 0; i < ad.size(); ++i) csv << "," << ad(i);
+    for (int i = 0; i < a.size(); ++i) append_number(csv += ",", a(i));
+    for (int i = 0; i < ad.size(); ++i) append_number(csv += ",", ad(i));
     if (s.has_floquet) {
-      csv << "," << s.floquet.max_multiplier << "," << (s.floquet.stable ? "true" : "false");
-    } else {
-      csv << ",,";
+      append_number(csv += ",", s.floquet.max_multiplier);
+      csv += s.floquet.stable ? ",true" : ",false";
     }
-    csv << "\n";
+    csv += s.has_floquet ? "\n" : ",,\n";
   }
-  return csv.str();
+  return csv;
 }
 
 long unstable_points(const std::vector<SweepCase>& cases) {
