@@ -29,6 +29,20 @@ TEST(PeriodicSolution, AmplitudeAndFitAreExactForABandLimitedSeries) {
   EXPECT_EQ(f.find("y"), -1);
 }
 
+TEST(PeriodicSolution, SamplesAreTheSeriesAtEquallySpacedAngles) {
+  // at_samples takes its sines and cosines from a table of the n angles; it
+  // agrees with at(theta) to rounding (terms of size 3, 1e-14), and
+  // fit_periodic inverts it.
+  const PeriodicSolution s = three_terms(3);
+  const int n = 16;
+  const Eigen::MatrixXd x = s.at_samples(n);
+  ASSERT_EQ(x.rows(), n);
+  ASSERT_EQ(x.cols(), 1);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(x(i, 0), s.at(2 * M_PI * i / n)(0), 1e-14) << "sample " << i;
+  const PeriodicSolution f = fit_periodic(x, 3, {"x"});
+  EXPECT_LT((f.coefficients - s.coefficients).cwiseAbs().maxCoeff(), 1e-14);
+}
+
 TEST(PeriodicSolution, HarmonicErrorIsTheLargestPerHarmonicDifference) {
   const PeriodicSolution ref = three_terms(2);
   EXPECT_EQ(harmonic_error(ref, ref), 0.0);

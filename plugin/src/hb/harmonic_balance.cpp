@@ -2,11 +2,8 @@
 
 #include <cmath>
 #include <complex>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/LU>
 
 #include "flexcrank/hb/fourier.h"
 #include "internal.h"

@@ -59,21 +59,12 @@ struct DenseBlocks {
   }
 };
 
-// Singularity indicator of an LU factorisation. The smallest over largest
-// pivot magnitude is free but overestimates the reciprocal condition number
-// (it read 1e-12 at an exact resonance); Eigen's rcond() estimate costs
-// several extra solves. So the estimate is computed only for factorisations
-// whose pivot ratio is below kRcondGate (at an exact resonance the ratio
-// read 1e-12 with a true 1e-16: the gate keeps 4 orders above the 1e-13
-// singularity threshold).
+// singularity_indicator (internal.h) of an Eigen LU.
 template <class LU>
-double singularity_indicator(const LU& lu) {
+double lu_singularity(const LU& lu) {
   const auto d = lu.matrixLU().diagonal().cwiseAbs();
   const double hi = d.maxCoeff(), lo = d.minCoeff();
-  const double ratio = std::isfinite(lo) && hi > 0 ? lo / hi : 0.0;
-  if (ratio >= kRcondGate) return ratio;
-  const double r = lu.rcond();
-  return std::isfinite(r) ? r : 0.0;
+  return singularity_indicator(std::isfinite(lo) && hi > 0 ? lo / hi : 0.0, [&] { return lu.rcond(); });
 }
 
 // Block elimination of the block-tridiagonal part of the system (see header).
@@ -107,7 +98,7 @@ struct TridiagonalFactor {
     for (int k = H; k >= 1; --k) {
       const size_t u = static_cast<size_t>(k);
       S[u].compute(Sk);
-      rcond = std::min(rcond, singularity_indicator(S[u]));
+      rcond = std::min(rcond, lu_singularity(S[u]));
       b.A(k, k - 1, Lk);
       Z[u].noalias() = S[u].solve(Lk);
       if (k > 1) {
@@ -120,7 +111,7 @@ struct TridiagonalFactor {
     Lk.noalias() = U[0] * Z[1];
     const MatrixXd R = Sk.real() - 2.0 * Lk.real();
     R0.compute(R);
-    rcond = std::min(rcond, singularity_indicator(R0));
+    rcond = std::min(rcond, lu_singularity(R0));
   }
 
   void solve(const std::vector<VectorXcd>& F, std::vector<VectorXcd>& X) {

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the harmonic-balance strategies (not installed).
 
+#include <cmath>
 #include <complex>
 #include <vector>
 
@@ -22,8 +23,19 @@ struct HarmonicBalance::Blocks {
 // harmonics X_0..X_H: c_0 = X_0, a_k = -2 Im X_k, b_k = 2 Re X_k.
 Eigen::MatrixXd rows_of(const std::vector<Eigen::VectorXcd>& X);
 
-// Singularity indicator gate: factorisations whose pivot ratio is below it
-// get a condition estimate (see HbResult::rcond).
+// Singularity indicator of a factorisation (HbResult::rcond). The smallest
+// over largest pivot magnitude is free but overestimates the reciprocal
+// condition number (it read 1e-12 at an exact resonance); a condition
+// estimate costs several extra solves. So the estimate is computed only for
+// factorisations whose pivot ratio is below kRcondGate (at an exact
+// resonance the ratio read 1e-12 with a true 1e-16: the gate keeps 4 orders
+// above the 1e-13 singularity threshold). Non-finite reads as 0.
 inline constexpr double kRcondGate = 1e-9;
+template <class Estimate>
+double singularity_indicator(double pivot_ratio, Estimate estimate) {
+  if (pivot_ratio >= kRcondGate) return pivot_ratio;
+  const double r = estimate();
+  return std::isfinite(r) ? r : 0.0;
+}
 
 }  // namespace flexcrank::hb

@@ -96,8 +96,7 @@ HbResult HarmonicBalance::solve_node_major(const Blocks& b, MatrixXd& rows) cons
   lu.factor(sizes, fill);
   HbResult result;
   result.method = "node-major";
-  result.rcond = lu.pivot_ratio();
-  if (result.rcond < kRcondGate) result.rcond = lu.rcond_estimate();
+  result.rcond = singularity_indicator(lu.pivot_ratio(), [&] { return lu.rcond_estimate(); });
   if (!(result.rcond >= kSingularRcond)) {
     result.status = HbStatus::singular;
     return result;

@@ -17,40 +17,16 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   // shifted by up to H: alias-free onto harmonics <= H needs n >= 2H + margin,
   // i.e. J = 2H.
   const int n = alias_free_samples(model.kinematics().lambda(), 2 * H, 64);
-  // The sample angles are 2 pi i / n, so every harmonic's cosine and sine
-  // there is a table entry: cos(k theta_i) = cos(2 pi (k i mod n) / n).
-  Eigen::VectorXd c(n), s(n);
-  for (int j = 0; j < n; ++j) {
-    c(j) = std::cos(2.0 * M_PI * j / n);
-    s(j) = std::sin(2.0 * M_PI * j / n);
-  }
   Eigen::MatrixXd samples = Eigen::MatrixXd::Zero(n, 2);
   if (tip >= 0) {
-    const Eigen::VectorXd u_rows = x.coefficients.col(tip);
+    const Eigen::VectorXd u = x.at_samples(n).col(tip);
     for (int i = 0; i < n; ++i) {
-      double u = u_rows(0);
-      for (int k = 1; k <= H; ++k) {
-        const int j = static_cast<int>((static_cast<long>(k) * i) % n);
-        u += s(j) * u_rows(2 * k - 1) + c(j) * u_rows(2 * k);
-      }
       const mechanism::RigidMotion m = model.kinematics().exact(2.0 * M_PI * i / n);
-      samples(i, 0) = m.tau * u;
-      samples(i, 1) = u / std::cos(m.phi);
+      samples(i, 0) = m.tau * u(i);
+      samples(i, 1) = u(i) / std::cos(m.phi);
     }
   }
-  PeriodicSolution d;  // the samples' harmonics 0..H (as fit_periodic, with the table)
-  d.harmonics = H;
-  d.names = std::move(names);
-  d.coefficients.setZero(2 * H + 1, 2);
-  d.coefficients.row(0) = samples.colwise().mean();
-  for (int k = 1; k <= H; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const int j = static_cast<int>((static_cast<long>(k) * i) % n);
-      d.coefficients.row(2 * k - 1) += (2.0 / n) * s(j) * samples.row(i);
-      d.coefficients.row(2 * k) += (2.0 / n) * c(j) * samples.row(i);
-    }
-  }
-  return d;
+  return fit_periodic(samples, H, std::move(names));
 }
 
 int default_floquet_steps(const mechanism::PeriodicModel& model, double Omega) {

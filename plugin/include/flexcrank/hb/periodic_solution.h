@@ -25,6 +25,10 @@ struct PeriodicSolution {
   Eigen::MatrixXd harmonic_amplitudes(int rows = 0) const;
   /// x(theta) for every dof.
   Eigen::VectorXd at(double theta) const;
+  /// x at the n equally spaced angles 2 pi s / n (row s, one column per
+  /// dof): the samples fit_periodic inverts, every sine and cosine taken
+  /// from one table of the n angles. n >= 1.
+  Eigen::MatrixXd at_samples(int n) const;
   /// Index of a column by name, or -1.
   int find(const std::string& name) const;
 };
@@ -37,7 +41,8 @@ double harmonic_error(const PeriodicSolution& s, const PeriodicSolution& referen
 
 /// Fourier coefficients (up to H) of equally spaced samples over one period:
 /// row s of `samples` is x(2 pi s / n). Exact for band-limited series with
-/// n > 2 H.
+/// n > 2 H. The sines and cosines come from one table of the n angles
+/// (sin(k theta_s) = sin(2 pi (k s mod n) / n)): no trigonometry per term.
 PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector<std::string> names);
 
 }  // namespace flexcrank::hb
