@@ -1,5 +1,5 @@
 // flexcrank compare: the amplitudes from simulate, hb exact and hb linear
-// side by side.
+// side by side, the dofs' and the derived outputs' (v_B, D_B, D_B_total).
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
@@ -16,15 +16,24 @@ namespace {
 
 struct Column {
   std::string name;
-  Eigen::VectorXd A;
+  Eigen::VectorXd A;  // the dofs' amplitudes, then the derived outputs'
   double cpu;
 };
 
 struct Comparison {
   int harmonics = 0;
   simbody::TimeDomainResult simulated;
-  std::vector<Column> columns;  // simulate, hb exact, hb linear
+  std::vector<Column> columns;     // simulate, hb exact, hb linear
+  std::vector<std::string> names;  // the rows of Column::A
+  std::vector<std::string> derived;
 };
+
+Eigen::VectorXd amplitudes(const mechanism::PeriodicModel& m, const hb::PeriodicSolution& x) {
+  const Eigen::VectorXd a = x.amplitude(), d = hb::derived_outputs(m, x).amplitude();
+  Eigen::VectorXd all(a.size() + d.size());
+  all << a, d;
+  return all;
+}
 
 Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism::PeriodicModel& m) {
   Comparison c;
@@ -36,7 +45,7 @@ Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism:
   if (c.simulated.status != simbody::TimeDomainResult::Status::ok) {
     throw NumericalFailure("compare: " + c.simulated.message);
   }
-  c.columns = {{"simulate", c.simulated.steady.amplitude(), c.simulated.cpu_s}};
+  c.columns = {{"simulate", amplitudes(m, c.simulated.steady), c.simulated.cpu_s}};
   for (mechanism::Kinematics k : {mechanism::Kinematics::exact, mechanism::Kinematics::linear}) {
     const double c0 = cpu_now();
     const hb::HarmonicBalance solver(m, k, c.harmonics);
@@ -46,23 +55,28 @@ Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism:
     s.Omega = spec.Omega;
     s.hb = r;
     require_ok(s);
-    c.columns.push_back({std::string("hb ") + mechanism::to_string(k), r.solution.amplitude(), cpu});
+    c.columns.push_back({std::string("hb ") + mechanism::to_string(k), amplitudes(m, r.solution), cpu});
   }
+  c.derived = hb::derived_outputs(m, c.simulated.steady).names;
+  c.names = m.dofs().names;
+  c.names.insert(c.names.end(), c.derived.begin(), c.derived.end());
   return c;
 }
 
 void write_compare_json(const model::MechanismSpec& spec, const mechanism::PeriodicModel& m, const Comparison& c) {
   const Eigen::VectorXd& ref = c.columns[1].A;  // hb exact
   Json j;
-  j["schema"] = "flexcrank.compare/2";
+  j["schema"] = "flexcrank.compare/3";
   j["model"] = model_json(spec);
   j["dofs"] = m.dofs().names;
+  j["derived"] = c.derived;
   j["harmonics"] = c.harmonics;
   for (const Column& col : c.columns) {
     Json amp, rel;
-    for (int i = 0; i < m.size(); ++i) {
-      amp[m.dofs().names[static_cast<size_t>(i)]] = col.A(i);
-      rel[m.dofs().names[static_cast<size_t>(i)]] = (col.A(i) - ref(i)) / ref(i);
+    for (size_t i = 0; i < c.names.size(); ++i) {
+      const Eigen::Index r = static_cast<Eigen::Index>(i);
+      amp[c.names[i]] = col.A(r);
+      rel[c.names[i]] = ref(r) != 0 ? Json((col.A(r) - ref(r)) / ref(r)) : Json(nullptr);  // pinned: D_B = 0
     }
     j["methods"][col.name] = Json{{"amplitude", amp}, {"relative_to_hb_exact", rel}, {"cpu_s", col.cpu}};
   }
@@ -71,19 +85,22 @@ void write_compare_json(const model::MechanismSpec& spec, const mechanism::Perio
   std::cout << j.dump(2) << "\n";
 }
 
-void write_compare_text(const model::MechanismSpec& spec, const mechanism::PeriodicModel& m, const Comparison& c) {
+void write_compare_text(const model::MechanismSpec& spec, const Comparison& c) {
   const std::vector<Column>& cols = c.columns;
   const Eigen::VectorXd& ref = cols[1].A;  // hb exact
   std::cout << "Amplitudes A_p at Omega = " << spec.Omega << " rad/s, lambda = " << spec.lambda() << ", "
             << fe::to_string(spec.bc) << " end, " << fe::to_string(spec.mass) << " mass, H = " << c.harmonics << "\n";
-  std::cout << std::setw(8) << "dof" << std::setw(15) << "simulate" << std::setw(15) << "hb exact" << std::setw(15)
+  std::cout << std::setw(10) << "dof" << std::setw(15) << "simulate" << std::setw(15) << "hb exact" << std::setw(15)
             << "hb linear" << std::setw(13) << "sim/exact-1" << std::setw(13) << "lin/exact-1"
             << "\n"
             << std::setprecision(6);
-  for (int i = 0; i < m.size(); ++i) {
-    std::cout << std::setw(8) << m.dofs().names[static_cast<size_t>(i)] << std::setw(15) << cols[0].A(i)
-              << std::setw(15) << cols[1].A(i) << std::setw(15) << cols[2].A(i) << std::setw(13)
-              << cols[0].A(i) / ref(i) - 1 << std::setw(13) << cols[2].A(i) / ref(i) - 1 << "\n";
+  for (size_t i = 0; i < c.names.size(); ++i) {
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    std::cout << std::setw(10) << c.names[i] << std::setw(15) << cols[0].A(r) << std::setw(15) << cols[1].A(r)
+              << std::setw(15) << cols[2].A(r);
+    if (ref(r) != 0)
+      std::cout << std::setw(13) << cols[0].A(r) / ref(r) - 1 << std::setw(13) << cols[2].A(r) / ref(r) - 1;
+    std::cout << "\n";
   }
   std::cout << "CPU s: simulate " << cols[0].cpu << " (" << c.simulated.representation << ", cpodes, "
             << c.simulated.periods << " periods), hb exact " << cols[1].cpu << ", hb linear " << cols[2].cpu << "\n";
@@ -96,7 +113,7 @@ void run_compare(const CommonOptions& common) {
   if (common.json) {
     write_compare_json(spec, m, c);
   } else {
-    write_compare_text(spec, m, c);
+    write_compare_text(spec, c);
   }
 }
 

@@ -40,6 +40,14 @@ void warn_if_unstable(const hb::SteadyState& s) {
   }
 }
 
+void warn_if_large_slope(double max_slope, const std::string& where) {
+  if (max_slope > hb::kMaxSlopeForSecondOrder) {
+    std::cerr << "flexcrank: warning: the rod's slope reaches " << model::format_number(max_slope) << " rad " << where
+              << ": above " << hb::kMaxSlopeForSecondOrder
+              << " rad the small-slope expansion behind D_B_total and the linear strains lose accuracy\n";
+  }
+}
+
 hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
                                    const std::string& command) {
   const hb::HbResult r = hb::HarmonicBalance(m, k, H).solve(Omega);

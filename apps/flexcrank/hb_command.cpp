@@ -14,7 +14,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaHb = "flexcrank.hb/2";
+const char* kSchemaHb = "flexcrank.hb/3";
 
 struct HbRequest {
   model::MechanismSpec spec;
@@ -48,7 +48,7 @@ Json steady_json(const HbRequest& q, const hb::HarmonicBalance& solver, const hb
   mj["kinematics"] = mechanism::to_string(q.steady.kinematics);
   mj["harmonics"] = solver.harmonics();
   j["model"] = mj;
-  add_steady_state_json(j, s.hb.solution, s.derived);
+  add_steady_state_json(j, s.hb.solution, s.derived, s.max_slope);
   j["mid_node"] = solver.model().mid_node() + 1;
   if (s.has_floquet) {
     j["floquet_max_multiplier"] = s.floquet.max_multiplier;
@@ -72,7 +72,7 @@ Json steady_json(const HbRequest& q, const hb::HarmonicBalance& solver, const hb
 // A table row: c0, A_p and the first `show` harmonic amplitudes of a column.
 void print_row(const std::string& name, double c0, double amplitude, const Eigen::MatrixXd& harmonics, int col,
                int show) {
-  std::cout << std::setw(8) << name << std::setw(15) << c0 << std::setw(15) << amplitude;
+  std::cout << std::setw(10) << name << std::setw(15) << c0 << std::setw(15) << amplitude;
   for (int k = 1; k <= show; ++k) std::cout << std::setw(14) << harmonics(k - 1, col);
   std::cout << "\n";
 }
@@ -94,12 +94,14 @@ void write_hb_text(const HbRequest& q, const mechanism::PeriodicModel& m, const 
   if (m.quasi_static() > 0) std::cout << ", " << m.quasi_static() << " quasi-static";
   std::cout << "\n";
   const int show = std::min(3, x.harmonics);
-  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p";
+  std::cout << std::setw(10) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p";
   for (int k = 1; k <= show; ++k) std::cout << std::setw(14) << "|X_" + std::to_string(k) + "|";
   std::cout << "\n" << std::setprecision(6);
   print_rows(x, show);
   print_rows(s.derived, show);
-  std::cout << "(units: m for u, v, D_B; rad for psi; mid node " << m.mid_node() + 1 << ")\n";
+  std::cout << "(units: m for u, v, D_B; rad for psi; mid node " << m.mid_node() + 1
+            << "; D_B is the axial stretch's part, D_B_total adds the bent rod's end shortening)\n"
+            << "largest slope of the rod: " << s.max_slope << " rad\n";
   if (s.has_floquet) {
     std::cout << "Floquet: largest multiplier " << s.floquet.max_multiplier << ", exponent " << s.floquet.exponent
               << " 1/s, " << (s.floquet.stable ? "stable" : "UNSTABLE") << "\n";
@@ -113,6 +115,7 @@ void run_hb(const CommonOptions& common, const HbOptions& options) {
   const hb::SteadyState s = hb::solve_steady_state(solver, q.spec.Omega, q.steady);
   require_ok(s);
   warn_if_unstable(s);
+  warn_if_large_slope(s.max_slope, "at Omega = " + model::format_number(q.spec.Omega) + " rad/s");
   if (common.json) {
     std::cout << steady_json(q, solver, s).dump(2) << "\n";
   } else {

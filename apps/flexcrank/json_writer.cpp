@@ -50,12 +50,15 @@ Json amplitude_json(const hb::PeriodicSolution& s) {
   return j;
 }
 
-void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived) {
+void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived,
+                           double max_slope) {
   j["dofs"] = x.names;
   j["coefficients"] = solution_json(x);
   j["amplitude"] = amplitude_json(x);
-  j["derived"] =
-      Json{{"dofs", derived.names}, {"coefficients", solution_json(derived)}, {"amplitude", amplitude_json(derived)}};
+  j["derived"] = Json{{"dofs", derived.names},
+                      {"coefficients", solution_json(derived)},
+                      {"amplitude", amplitude_json(derived)},
+                      {"max_slope_rad", max_slope}};
 }
 
 Json target_json(double tolerance, const hb::TargetChoice& choice) {

@@ -15,8 +15,10 @@ using Json = nlohmann::ordered_json;
 Json model_json(const model::MechanismSpec& spec);
 Json solution_json(const hb::PeriodicSolution& solution);  // {"rows", "values"}
 Json amplitude_json(const hb::PeriodicSolution& solution);
-/// The keys dofs, coefficients, amplitude and derived of a steady state.
-void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived);
+/// The keys dofs, coefficients, amplitude and derived of a steady state;
+/// derived also carries max_slope_rad, the rod's largest slope.
+void add_steady_state_json(Json& j, const hb::PeriodicSolution& x, const hb::PeriodicSolution& derived,
+                           double max_slope);
 /// What --target-error chose (key "target_error").
 Json target_json(double tolerance, const hb::TargetChoice& choice);
 

@@ -21,7 +21,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaSimulate = "flexcrank.simulate/2";
+const char* kSchemaSimulate = "flexcrank.simulate/3";
 
 struct SimulateOptions {
   std::string periods, steady, integrator, accuracy, fixed_step, max_cpu, out, harmonics, tolerance, animate,
@@ -163,22 +163,22 @@ void require_finite(const simbody::TimeDomainResult& r, const hb::PeriodicSoluti
 }
 
 // The reported period: t, independent dofs, v_B (exact geometry), D_B and
-// the physical crank torque, as Simbody computed them.
+// the physical crank torque, as Simbody computed them, and D_B_total from
+// Simbody's dofs (hb::derived_at).
 std::string simulate_csv(const mechanism::PeriodicModel& m, const simbody::TimeDomainResult& r,
                          const hb::PeriodicSolution& derived, double Omega) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s";
   for (const std::string& d : m.dofs().names) csv << "," << d;
-  csv << "," << derived.names[0] << ",D_B_m,crank_torque_Nm\n";
-  const int tip = m.dofs().tip_u;
+  csv << "," << derived.names[0] << ",D_B_m,crank_torque_Nm,D_B_total_m\n";
+  const Eigen::MatrixXd samples = r.last_period.transpose();  // a sample per column
   for (int i = 0; i < r.last_period.rows(); ++i) {
     const double t = r.sample_times(i);
-    const mechanism::RigidMotion k = m.kinematics().exact(Omega * t);
-    const double u = tip >= 0 ? r.last_period(i, tip) : 0.0;
+    const hb::DerivedAt d = hb::derived_at(m, samples.col(i), Omega * t);
     csv << t;
     for (int j = 0; j < r.last_period.cols(); ++j) csv << "," << r.last_period(i, j);
-    csv << "," << k.tau * u << "," << r.slider_displacement(i) << "," << r.crank_torque(i) << "\n";
+    csv << "," << d.v_B << "," << r.slider_displacement(i) << "," << r.crank_torque(i) << "," << d.D_B_total << "\n";
   }
   return csv.str();
 }
@@ -233,7 +233,8 @@ std::string rod_animation(const mechanism::PeriodicModel& m, const simbody::Time
   return chart::svg_mechanism_animation(title.str(), frames, 4.0, foot.str());
 }
 
-Json simulate_json(const SimulateRequest& q, const simbody::TimeDomainResult& r, const hb::PeriodicSolution& derived) {
+Json simulate_json(const SimulateRequest& q, const simbody::TimeDomainResult& r, const hb::PeriodicSolution& derived,
+                   double max_slope) {
   const simbody::TimeDomainOptions& to = q.time_domain;
   Json j;
   j["schema"] = kSchemaSimulate;
@@ -241,7 +242,7 @@ Json simulate_json(const SimulateRequest& q, const simbody::TimeDomainResult& r,
   mj["kinematics"] = "exact";
   mj["harmonics"] = to.harmonics;
   j["model"] = mj;
-  add_steady_state_json(j, r.steady, derived);
+  add_steady_state_json(j, r.steady, derived, max_slope);
   j["stats"] = Json{{"steps_taken", r.stats.steps_taken},
                     {"steps_attempted", r.stats.steps_attempted},
                     {"realizations", r.stats.realizations},
@@ -273,7 +274,7 @@ Json simulate_json(const SimulateRequest& q, const simbody::TimeDomainResult& r,
 void print_amplitudes(const hb::PeriodicSolution& x) {
   const Eigen::VectorXd A = x.amplitude();
   for (int i = 0; i < x.size(); ++i) {
-    std::cout << std::setw(8) << x.names[static_cast<size_t>(i)] << std::setw(15) << x.coefficients(0, i)
+    std::cout << std::setw(10) << x.names[static_cast<size_t>(i)] << std::setw(15) << x.coefficients(0, i)
               << std::setw(15) << A(i) << "\n";
   }
 }
@@ -295,7 +296,7 @@ void write_simulate_text(const SimulateRequest& q, const simbody::TimeDomainResu
             << ", " << r.stats.steps_taken << " steps, " << r.cpu_s << " s CPU\n"
             << "  crank torque: mean " << r.crank_torque.mean() << " N m (power "
             << r.crank_torque.mean() * q.spec.Omega << " W), peak " << r.crank_torque.cwiseAbs().maxCoeff() << " N m\n";
-  std::cout << std::setw(8) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p"
+  std::cout << std::setw(10) << "dof" << std::setw(15) << "c0" << std::setw(15) << "A_p"
             << "\n"
             << std::setprecision(6);
   print_amplitudes(r.steady);
@@ -310,7 +311,8 @@ void run_simulate(const CommonOptions& common, const SimulateOptions& options) {
   const simbody::TimeDomainResult r = simbody::time_domain_steady_state(m, q.spec.Omega, q.time_domain);
   progress.finish();
   if (r.status != simbody::TimeDomainResult::Status::ok) throw NumericalFailure("simulate: " + r.message);
-  const hb::PeriodicSolution derived = hb::derived_outputs(m, r.steady);
+  double max_slope = 0;
+  const hb::PeriodicSolution derived = hb::derived_outputs(m, r.steady, &max_slope);
   require_finite(r, derived);
   if (!options.out.empty()) write_file_atomic(options.out, simulate_csv(m, r, derived, q.spec.Omega));
   if (!options.animate.empty()) {
@@ -320,8 +322,9 @@ void run_simulate(const CommonOptions& common, const SimulateOptions& options) {
     std::cerr << "flexcrank: warning: the periodic steady state is unstable (largest Floquet multiplier "
               << r.floquet_multiplier << " from Simbody's monodromy)\n";
   }
+  warn_if_large_slope(max_slope, "at Omega = " + model::format_number(q.spec.Omega) + " rad/s");
   if (common.json) {
-    std::cout << simulate_json(q, r, derived).dump(2) << "\n";
+    std::cout << simulate_json(q, r, derived, max_slope).dump(2) << "\n";
   } else {
     write_simulate_text(q, r, derived);
   }
@@ -345,7 +348,7 @@ void register_simulate(CLI::App& app) {
   c->add_option("--tolerance", options->tolerance,
                 "steady-state error estimate to reach (default 1e-8; 1e-7 with --steady shooting)");
   c->add_option("--harmonics", options->harmonics, "harmonics of the reported steady state (default 12)");
-  c->add_option("--out", options->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque");
+  c->add_option("--out", options->out, "CSV of the reported period: t, dofs, v_B, D_B, crank torque, D_B_total");
   c->add_option("--animate", options->animate, "animated SVG of the deformed rod over the reported period");
   c->add_option("--max-memory-gb", options->max_memory_gb, "refuse up front above this memory estimate (default 4)");
   c->add_option("--exaggerate", options->exaggerate, "deformation scale of --animate (default: largest at 5% of L)");

@@ -20,7 +20,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaSweep = "flexcrank.sweep/2";
+const char* kSchemaSweep = "flexcrank.sweep/3";
 
 struct SweepOptions {
   std::string omega_min, omega_max, points, lambdas, bcs, out;
@@ -139,12 +139,13 @@ std::string sweep_csv(const SweepCase& c) {
   std::string csv = "omega_rad_s";
   for (const std::string& d : c.dofs) csv += ",A_" + d;
   for (const std::string& d : c.derived) csv += ",A_" + d;
-  csv += ",floquet_max_multiplier,stable\n";
+  csv += ",max_slope_rad,floquet_max_multiplier,stable\n";
   for (const hb::SteadyState& s : c.points) {
     append_number(csv, s.Omega);
     const Eigen::VectorXd a = s.hb.solution.amplitude(), ad = s.derived.amplitude();
     for (int i = 0; i < a.size(); ++i) append_number(csv += ",", a(i));
     for (int i = 0; i < ad.size(); ++i) append_number(csv += ",", ad(i));
+    append_number(csv += ",", s.max_slope);
     if (s.has_floquet) {
       append_number(csv += ",", s.floquet.max_multiplier);
       csv += s.floquet.stable ? ",true" : ",false";
@@ -154,12 +155,21 @@ std::string sweep_csv(const SweepCase& c) {
   return csv;
 }
 
-long unstable_points(const std::vector<SweepCase>& cases) {
-  long unstable = 0;
+// How many swept points are unstable, and how many have a slope outside
+// D_B_total's range.
+struct PointCounts {
+  long unstable = 0, steep = 0;
+};
+
+PointCounts count_points(const std::vector<SweepCase>& cases) {
+  PointCounts n;
   for (const SweepCase& c : cases) {
-    for (const hb::SteadyState& s : c.points) unstable += s.has_floquet && !s.floquet.stable ? 1 : 0;
+    for (const hb::SteadyState& s : c.points) {
+      n.unstable += s.has_floquet && !s.floquet.stable ? 1 : 0;
+      n.steep += s.max_slope > hb::kMaxSlopeForSecondOrder ? 1 : 0;
+    }
   }
-  return unstable;
+  return n;
 }
 
 // One chart in the form of the seed's Figures 4-6: amplitude against speed
@@ -245,10 +255,15 @@ std::vector<std::string> write_sweep(const SweepRequest& q, const std::vector<Sw
 }
 
 void report_sweep(const CommonOptions& common, const SweepRequest& q, const std::vector<std::string>& written,
-                  long unstable) {
-  if (unstable > 0) {
-    std::cerr << "flexcrank: warning: " << unstable
+                  const PointCounts& counts) {
+  if (counts.unstable > 0) {
+    std::cerr << "flexcrank: warning: " << counts.unstable
               << " swept points have an unstable steady state (stable = false in the CSV, shaded in the charts)\n";
+  }
+  if (counts.steep > 0) {
+    std::cerr << "flexcrank: warning: at " << counts.steep << " swept points the rod's slope is above "
+              << hb::kMaxSlopeForSecondOrder
+              << " rad (max_slope_rad in the CSV): D_B_total and the linear strains lose accuracy there\n";
   }
   if (common.json) {
     Json j;
@@ -256,7 +271,8 @@ void report_sweep(const CommonOptions& common, const SweepRequest& q, const std:
     j["model"] = model_json(q.base);
     if (q.tolerance > 0) j["target_error"] = target_json(q.tolerance, q.target);
     j["files"] = written;
-    j["unstable_points"] = unstable;
+    j["unstable_points"] = counts.unstable;
+    j["steep_points"] = counts.steep;
     std::cout << j.dump(2) << "\n";
   } else {
     if (q.tolerance > 0) print_target(std::cout, q.tolerance, q.target, true);
@@ -268,7 +284,7 @@ void run_sweep(const CommonOptions& common, const HbOptions& options, const Swee
   const SweepRequest q = parse_sweep(common, options, sweep);
   const std::vector<SweepCase> cases = compute_sweep(q);
   const std::vector<std::string> written = write_sweep(q, cases);
-  report_sweep(common, q, written, unstable_points(cases));
+  report_sweep(common, q, written, count_points(cases));
 }
 
 }  // namespace

@@ -64,9 +64,32 @@ TEST(Cli, HbJsonHasEveryDocumentedKey) {
   for (int k = 1; k <= 12; ++k) A += std::hypot(v[2 * k - 1][2].get<double>(), v[2 * k][2].get<double>());
   EXPECT_DOUBLE_EQ(j["amplitude"]["v_2"].get<double>(), A);
   EXPECT_TRUE(j["stable"].get<bool>());
-  EXPECT_EQ(j["derived"]["dofs"][1], "D_B");
+  EXPECT_EQ(j["schema"], "flexcrank.hb/3");
+  EXPECT_EQ(j["derived"]["dofs"], (std::vector<std::string>{"v_5", "D_B", "D_B_total"}));
   // The slider condition lets B move along the axis: D_B is not zero.
   EXPECT_GT(j["derived"]["amplitude"]["D_B"].get<double>(), 1e-9);
+  // The bent rod's end shortening is larger than its axial stretch here
+  // (docs/model.md: f about three times the stretch at 100 rad/s), so the
+  // second-order displacement is several times the linear part; the slopes
+  // are small (v_3 7.3e-4 m on a 0.254 m rod: ~1e-2 rad), well inside the
+  // expansion's range, so no warning.
+  EXPECT_GT(j["derived"]["amplitude"]["D_B_total"].get<double>(), 3 * j["derived"]["amplitude"]["D_B"].get<double>());
+  const double slope = j["derived"]["max_slope_rad"].get<double>();
+  EXPECT_GT(slope, 1e-3);
+  EXPECT_LT(slope, 3e-2);
+}
+
+TEST(Cli, SteepRodIsWarnedAboutOnceAndStillAnswers) {
+  // The lightly damped rod at its first bending resonance: amplitudes far
+  // outside the linear theory, slope above 0.1 rad. A valid answer with one
+  // warning line naming the slope and the speed.
+  const Outcome r = run("hb " + kLight + " --omega 724 --stability off --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_NE(r.err.find("flexcrank: warning: the rod's slope reaches "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" rad at Omega = 724 rad/s: above 0.1 rad"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["derived"]["max_slope_rad"].get<double>(), 0.1);
 }
 
 TEST(Cli, PinnedEndDoesNotMoveAlongTheAxis) {
@@ -74,6 +97,8 @@ TEST(Cli, PinnedEndDoesNotMoveAlongTheAxis) {
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["derived"]["amplitude"]["D_B"].get<double>(), 0.0);
+  EXPECT_EQ(j["derived"]["amplitude"]["D_B_total"].get<double>(), 0.0);
+  EXPECT_GT(j["derived"]["max_slope_rad"].get<double>(), 1e-3);  // the rod still bends
   EXPECT_EQ(j["dofs"].size(), 11u);
 }
 
@@ -124,9 +149,12 @@ TEST(Cli, UnstableSteadyStateIsPrintedWithAWarning) {
   const Outcome r = run("hb " + kLight + " --geometric-stiffness on --omega 1000 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out)["stable"].get<bool>());
-  EXPECT_EQ(lines(r.err), 1);
+  // Dynamic buckling: the deflection grows past the small-slope range too,
+  // which the second line says.
+  EXPECT_EQ(lines(r.err), 2);
   EXPECT_EQ(r.err.rfind("flexcrank: warning: the periodic steady state at Omega = 1000 rad/s is unstable", 0), 0u)
       << r.err;
+  EXPECT_NE(r.err.find("\nflexcrank: warning: the rod's slope reaches "), std::string::npos) << r.err;
 }
 
 // The undamped pinned model's resonance near 724 rad/s (linear, H = 4), as
@@ -412,6 +440,12 @@ TEST(Cli, SimulateAgreesWithHbAndReportsItsCost) {
     for (auto& [k, v] : b["amplitude"].items()) {
       EXPECT_NEAR(a["amplitude"][k].get<double>(), v.get<double>(), 1e-6 * largest) << mass << " " << k;
     }
+    // The derived outputs from Simbody's dofs: relative to their own size
+    // (D_B_total is quadratic in the deflection: measured 1.5e-7).
+    for (auto& [k, v] : b["derived"]["amplitude"].items()) {
+      EXPECT_NEAR(a["derived"]["amplitude"][k].get<double>(), v.get<double>(), 1e-5 * v.get<double>())
+          << mass << " " << k;
+    }
   }
 }
 
@@ -433,7 +467,7 @@ TEST(Cli, SimulateWritesTheLastPeriod) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string text = slurp(csv);
   EXPECT_EQ(text.rfind("t_s,psi_1,u_2,v_2,psi_2", 0), 0u);
-  EXPECT_NE(text.find(",v_5,D_B_m,crank_torque_Nm\n"), std::string::npos);
+  EXPECT_NE(text.find(",v_5,D_B_m,crank_torque_Nm,D_B_total_m\n"), std::string::npos);
   EXPECT_EQ(lines(text), 65);  // header + 64 samples
 }
 
@@ -761,6 +795,12 @@ TEST(Cli, CompareShowsTheThreeMethods) {
   EXPECT_EQ(m["hb exact"]["relative_to_hb_exact"]["v_3"].get<double>(), 0.0);
   // The seed's linear model is off by O(lambda) at lambda = 0.2 (15%).
   EXPECT_GT(std::abs(m["hb linear"]["relative_to_hb_exact"]["v_3"].get<double>()), 0.05);
+  // The derived outputs too, each column from its own dofs; D_B_total is
+  // quadratic in the deflection (measured 1.5e-7 against 4e-8 for v_3).
+  EXPECT_EQ(j["schema"], "flexcrank.compare/3");
+  EXPECT_EQ(j["derived"], (std::vector<std::string>{"v_5", "D_B", "D_B_total"}));
+  EXPECT_LT(std::abs(m["simulate"]["relative_to_hb_exact"]["D_B_total"].get<double>()), 1e-5);
+  EXPECT_GT(std::abs(m["hb linear"]["relative_to_hb_exact"]["D_B_total"].get<double>()), 0.05);
 }
 
 TEST(Cli, StabilityMapShardsMergeToTheUnshardedResultExactly) {
@@ -816,6 +856,8 @@ TEST(Cli, SweepWritesCsvAndChartsAtomically) {
   const std::string csv = slurp(dir + "/sweep_slider_lambda_0.2.csv");
   EXPECT_EQ(lines(csv), 41);
   EXPECT_EQ(csv.rfind("omega_rad_s,A_psi_1,A_u_2", 0), 0u);
+  EXPECT_NE(csv.find(",A_psi_5,A_v_5,A_D_B,A_D_B_total,max_slope_rad,floquet_max_multiplier,stable\n"),
+            std::string::npos);
   // No temporary files left behind.
   EXPECT_FALSE(exists(dir + "/sweep_slider.svg.tmp." + std::to_string(::getpid())));
 }

@@ -1,5 +1,7 @@
 // RodMesh and DofMap: node positions, the independent dofs of each end
 // condition and their names, and expand's slider condition.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "flexcrank/fe/rod_mesh.h"
@@ -17,6 +19,40 @@ TEST(RodMesh, NodesAndDofs) {
   EXPECT_EQ(RodMesh::u(2), 6);
   EXPECT_EQ(RodMesh::v(2), 7);
   EXPECT_EQ(RodMesh::psi(2), 8);
+}
+
+// The cantilever under a tip load P (clamped at s = 0): the Timoshenko
+// static solution v = P s^2 (3L - s) / (6 EI) + P s / (kappa G A),
+// psi = P s (2L - s) / (2 EI), which the element's interpolation reproduces
+// exactly. Its slope v' = P / (kappa G A) + P L s / EI - P s^2 / (2 EI) is a
+// quadratic, so f = int v'^2 / 2 has a closed form, and 3-point Gauss per
+// element gets it to rounding at any element count.
+TEST(RodMesh, ForeshorteningIsExactForTheTimoshenkoCantilever) {
+  const double L = 0.254, P = 3.0, EI = kSection.E() * kSection.I();
+  const double c0 = P / (kSection.kappa() * kSection.G() * kSection.A()), c1 = P * L / EI, c2 = -P / (2 * EI);
+  const double exact = 0.5 * (c0 * c0 * L + c0 * c1 * L * L + (2 * c0 * c2 + c1 * c1) * std::pow(L, 3) / 3 +
+                              c1 * c2 * std::pow(L, 4) / 2 + c2 * c2 * std::pow(L, 5) / 5);
+  const double max_slope = c0 + c1 * L + c2 * L * L;  // at the tip
+  for (int n : {1, 3, 8}) {
+    const RodMesh mesh(kSection, L, n);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(mesh.dofs());
+    for (int i = 0; i < mesh.nodes(); ++i) {
+      const double s = mesh.node_position(i);
+      q(RodMesh::v(i)) = P * s * s * (3 * L - s) / (6 * EI) + c0 * s;
+      q(RodMesh::psi(i)) = P * s * (2 * L - s) / (2 * EI);
+    }
+    const RodMesh::Shortening f = mesh.foreshortening(q);
+    EXPECT_NEAR(f.f, exact, 1e-13 * exact) << n;  // rounding of a sum of ~10 n terms
+    EXPECT_NEAR(f.max_slope, max_slope, 1e-13 * max_slope) << n;
+  }
+  // The axial dofs and a rigid translation do not shorten the rod.
+  const RodMesh mesh(kSection, L, 2);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(mesh.dofs());
+  for (int i = 0; i < mesh.nodes(); ++i) {
+    q(RodMesh::u(i)) = 1e-3 * i;
+    q(RodMesh::v(i)) = 2e-3;
+  }
+  EXPECT_EQ(mesh.foreshortening(q).f, 0.0);
 }
 
 TEST(DofMap, IndependentDofsOfEachEnd) {

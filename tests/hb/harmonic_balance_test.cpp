@@ -1,6 +1,7 @@
 // Harmonic balance against direct time integration of the same periodic ODE,
 // convergence in H, the linearisation error, and singular systems.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -221,6 +222,54 @@ TEST(HarmonicBalance, RefusesInvalidArguments) {
   EXPECT_THROW(HarmonicBalance(m, Kinematics::exact, 0), std::invalid_argument);
   EXPECT_THROW(HarmonicBalance(m, Kinematics::exact, 65), std::invalid_argument);
   EXPECT_THROW(HarmonicBalance(m, Kinematics::exact, 4).solve(-1), std::invalid_argument);
+}
+
+// The derived series against the same quantities evaluated from the
+// solution at angles between the fit's samples: the fit is alias-free and
+// the truncation to H is the only difference. D_B_total's end shortening f
+// is a product of the solution's harmonics, so it has content above H:
+// measured 1e-10 of the largest derived amplitude at the default H = 12, and
+// it falls by orders of magnitude when H doubles (a truncation, not an
+// aliasing error). Also the definitions: D_B_total < D_B (f > 0 pulls B
+// towards A), and the pinned end's outputs are zero.
+double derived_series_error(fe::BoundaryCondition bc, int H) {
+  model::MechanismSpec s = seed();
+  s.bc = bc;
+  const mechanism::PeriodicModel m = model::make_periodic_model(s);
+  const HbResult r = HarmonicBalance(m, mechanism::Kinematics::exact, H).solve(s.Omega);
+  EXPECT_EQ(r.status, HbStatus::ok);
+  double max_slope = -1;
+  const PeriodicSolution d = derived_outputs(m, r.solution, &max_slope);
+  EXPECT_EQ(d.names, (std::vector<std::string>{"v_5", "D_B", "D_B_total"}));
+  const double scale = bc == fe::BoundaryCondition::pinned ? 1.0 : d.amplitude().maxCoeff();
+  double slope = 0, error = 0;
+  for (int i = 0; i < 7; ++i) {
+    const double theta = 0.37 + 0.9 * i;  // not on the fit's samples
+    const DerivedAt p = derived_at(m, r.solution.at(theta), theta);
+    const Eigen::VectorXd series = d.at(theta);
+    const Eigen::Vector3d pointwise(p.v_B, p.D_B, p.D_B_total);
+    slope = std::max(slope, p.max_slope);
+    error = std::max(error, (series - pointwise).cwiseAbs().maxCoeff() / scale);
+    if (bc == fe::BoundaryCondition::slider) {
+      EXPECT_LT(p.D_B_total, p.D_B) << i;
+    } else {
+      EXPECT_EQ(pointwise.cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+  // The sampled period's largest slope bounds these 7 angles' and is near them.
+  EXPECT_GE(max_slope, slope);
+  EXPECT_LT(max_slope, 1.5 * slope);
+  return error;
+}
+
+TEST(DerivedOutputs, SeriesMatchTheirPointwiseDefinitions) {
+  const int H = default_harmonics(seed().lambda());
+  const double e1 = derived_series_error(fe::BoundaryCondition::slider, H);
+  const double e2 = derived_series_error(fe::BoundaryCondition::slider, 2 * H);
+  std::printf("derived series against pointwise values: %.3g at H = %d, %.3g at H = %d\n", e1, H, e2, 2 * H);
+  EXPECT_LT(e1, 1e-9);  // 10x the measured 1e-10
+  EXPECT_LT(e2, 1e-2 * e1);
+  EXPECT_EQ(derived_series_error(fe::BoundaryCondition::pinned, H), 0.0);
 }
 
 }  // namespace

@@ -71,6 +71,8 @@ struct Comparison {
   double u_vs_shortening;  // max |du - (-sum (dv)^2 / 2l)| / max |du|
   double v_over_L;         // max |v| / L
   double torque;           // crank torque difference / largest
+  double D_B_total;        // max |D_B_total (prescribed frame) - D_B (corotational)| / max |D_B (corotational)|
+  double D_B_linear;       // the same for the linear part D_B = u_B / cos(phi)
 };
 
 Comparison compare_with_prescribed_frame(int n, double E_factor) {
@@ -88,21 +90,29 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
   const double T = 2 * Pi / s.Omega, l = s.L / n;
   const int samples = 32;
   std::vector<Eigen::VectorXd> qc, qp;
-  std::vector<double> tc, tp;
+  std::vector<double> tc, tp, dc, dp, dl;  // torques; D_B corotational, D_B_total and D_B prescribed frame
   integrate(corot.system(), corot.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
     qc.push_back(rigid_frame_dofs(corot, st));
-    tc.push_back(corot.sample(st).crank_torque);
+    const CorotationalSliderCrank::Sample x = corot.sample(st);
+    tc.push_back(x.crank_torque);
+    dc.push_back(x.D_B);
   });
   integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
     Eigen::VectorXd q, qd;
     prescribed.nodal_state(st, q, qd);
     qp.push_back(q);
     tp.push_back(prescribed.crank_torque(st));
+    const double cos_phi = std::cos(pm.kinematics().exact(s.Omega * st.getTime()).phi), u_B = q(3 * n);
+    dp.push_back((u_B - pm.mesh().foreshortening(q).f) / cos_phi);
+    dl.push_back(u_B / cos_phi);
   });
-  double dt = 0, ts = 0;
+  double dt = 0, ts = 0, dd = 0, ddl = 0, ds = 0;
   for (size_t i = 0; i < tc.size(); ++i) {
     dt = std::max(dt, std::abs(tc[i] - tp[i]));
     ts = std::max(ts, std::abs(tp[i]));
+    dd = std::max(dd, std::abs(dp[i] - dc[i]));
+    ddl = std::max(ddl, std::abs(dl[i] - dc[i]));
+    ds = std::max(ds, std::abs(dc[i]));
   }
   double diff[3] = {0, 0, 0}, scale[3] = {0, 0, 0}, u_residual = 0;
   for (size_t i = 0; i < qp.size(); ++i) {
@@ -116,12 +126,19 @@ Comparison compare_with_prescribed_frame(int n, double E_factor) {
       u_residual = std::max(u_residual, std::abs(qc[i](3 * j) - qp[i](3 * j) + shortening));
     }
   }
-  const Comparison c{diff[1] / scale[1],   diff[2] / scale[2], diff[0] / scale[0],
-                     u_residual / diff[0], scale[1] / s.L,     dt / ts};
+  const Comparison c{diff[1] / scale[1],
+                     diff[2] / scale[2],
+                     diff[0] / scale[0],
+                     u_residual / diff[0],
+                     scale[1] / s.L,
+                     dt / ts,
+                     dd / ds,
+                     ddl / ds};
   std::printf(
       "n = %d, E x %g: |v| / L = %.3g; corotational - prescribed frame: v %.3g, psi %.3g, u %.3g (of their "
-      "largest); u minus the chords' foreshortening: %.3g of the u difference; crank torque %.3g of %.4g N m\n",
-      n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening, c.torque, ts);
+      "largest); u minus the chords' foreshortening: %.3g of the u difference; crank torque %.3g of %.4g N m; "
+      "slider displacement %.3g (second order), %.3g (linear part) of %.3g m\n",
+      n, E_factor, c.v_over_L, c.v, c.psi, c.u, c.u_vs_shortening, c.torque, ts, c.D_B_total, c.D_B_linear, ds);
   return c;
 }
 
@@ -142,7 +159,15 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
   //   and the prescribed motion's torque here) agree to 2.5e-4 of the
   //   largest, 3e-6 with E x 10.
   // The element count does not change this (not a discretisation effect).
-  Comparison a{};
+  // - The slider's displacement: the linear part u_B / cos(phi) misses the
+  //   end shortening f = int v'^2 / 2 (off by more than the whole
+  //   displacement: measured 1.05 of it), the second-order D_B_total =
+  //   (u_B - f) / cos(phi) agrees to the element's error, which falls like
+  //   1 / n^2: the 2-node corotational element's chords shorten by
+  //   sum (dv)^2 / 2l and miss the bending inside each element that the
+  //   Timoshenko interpolation's f carries (measured 5.4e-2 at n = 4, 1.4e-2
+  //   at n = 8, ratio 3.9).
+  Comparison a{}, a8{};
   for (int n : {4, 8}) {
     const Comparison c = compare_with_prescribed_frame(n, 1);
     EXPECT_LT(c.v, 1.0 * c.v_over_L) << n;
@@ -150,8 +175,11 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
     EXPECT_GT(c.u, 1.0) << n;  // the foreshortening dominates the axial difference
     EXPECT_LT(c.u_vs_shortening, 0.1) << n;
     EXPECT_LT(c.torque, 1.0 * c.v_over_L) << n;  // the physical crank torque of both
-    if (n == 4) a = c;
+    EXPECT_GT(c.D_B_linear, 0.9) << n;
+    EXPECT_LT(c.D_B_total, 2.0 / (n * n)) << n;  // about 2.3x the measured element error
+    (n == 4 ? a : a8) = c;
   }
+  EXPECT_GT(a.D_B_total / a8.D_B_total, 3.0);  // second order in the element length
   const Comparison b = compare_with_prescribed_frame(4, 10);
   EXPECT_NEAR(a.v_over_L / b.v_over_L, 10, 0.5);  // quasi-static: deformation ~ 1 / E
   EXPECT_GT(a.v / b.v, 5);                        // the relative difference falls with the deformation

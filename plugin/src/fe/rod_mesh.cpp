@@ -1,5 +1,7 @@
 #include "flexcrank/fe/rod_mesh.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +16,12 @@ const char* to_string(BoundaryCondition bc) {
 }
 
 namespace {
+// Gauss-Legendre on [0, 1] (nodes 1/2 -+ sqrt(15)/10 and 1/2, weights 5/18,
+// 8/18, 5/18), then the element's two ends.
+const double kGauss = std::sqrt(15.0) / 10.0;
+const std::array<double, 5> kSlopePoints = {0.5 - kGauss, 0.5, 0.5 + kGauss, 0.0, 1.0};
+constexpr std::array<double, 3> kGaussWeights = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
 TimoshenkoElement make_element(const BeamSection& section, double L, int n) {
   if (!(std::isfinite(L) && L > 0)) {
     std::ostringstream os;
@@ -29,7 +37,9 @@ TimoshenkoElement make_element(const BeamSection& section, double L, int n) {
 }  // namespace
 
 RodMesh::RodMesh(const BeamSection& section, double L, int elements)
-    : L_(L), n_(elements), element_(make_element(section, L, elements)) {}
+    : L_(L), n_(elements), element_(make_element(section, L, elements)) {
+  for (double xi : kSlopePoints) slope_rows_.push_back(element_.shape(xi).dNv);
+}
 
 RodMatrices RodMesh::assemble(MassModel mass, double tip_mass) const {
   if (!(std::isfinite(tip_mass) && tip_mass >= 0)) {
@@ -84,6 +94,20 @@ int DofMap::find(const std::string& name) const {
     if (names[static_cast<size_t>(i)] == name) return i;
   }
   return -1;
+}
+
+RodMesh::Shortening RodMesh::foreshortening(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Shortening s;
+  const double l = element_.length();
+  for (int e = 0; e < n_; ++e) {
+    const auto qe = q.segment<6>(u(e));
+    for (size_t k = 0; k < slope_rows_.size(); ++k) {
+      const double slope = slope_rows_[k].dot(qe);
+      if (k < kGaussWeights.size()) s.f += 0.5 * kGaussWeights[k] * l * slope * slope;
+      s.max_slope = std::max(s.max_slope, std::abs(slope));
+    }
+  }
+  return s;
 }
 
 Eigen::VectorXd DofMap::expand(const Eigen::VectorXd& x, int nodal_dofs, double tan_phi) const {

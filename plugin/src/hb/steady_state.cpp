@@ -8,24 +8,40 @@
 
 namespace flexcrank::hb {
 
-PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x) {
+DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta) {
+  const fe::RodMesh& mesh = model.mesh();
+  const fe::DofMap& dofs = model.dofs();
+  const mechanism::RigidMotion m = model.kinematics().exact(theta);
+  thread_local Eigen::VectorXd q;  // the nodal vector, reused from call to call
+  q.setZero(mesh.dofs());
+  for (int j = 0; j < dofs.size(); ++j) q(dofs.full_index[static_cast<size_t>(j)]) = x(j);
+  const double u = dofs.tip_u >= 0 ? x(dofs.tip_u) : 0.0;
+  if (dofs.tip_u >= 0) q(dofs.tip_v_full) = m.tau * u;
+  const fe::RodMesh::Shortening s = mesh.foreshortening(q);
+  DerivedAt d;
+  d.max_slope = s.max_slope;
+  if (dofs.tip_u < 0) return d;  // pinned: B stays at its rigid place
+  d.v_B = m.tau * u;
+  d.D_B = u / std::cos(m.phi);
+  d.D_B_total = (u - s.f) / std::cos(m.phi);
+  return d;
+}
+
+PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x, double* max_slope) {
   const int H = x.harmonics;
-  const int n_nodes = model.mesh().nodes();
-  std::vector<std::string> names = {"v_" + std::to_string(n_nodes), "D_B"};
-  const int tip = model.dofs().tip_u;
-  // The products tan(phi) u and u / cos(phi) have the kinematics' series
-  // shifted by up to H: alias-free onto harmonics <= H needs n >= 2H + margin,
-  // i.e. J = 2H.
-  const int n = alias_free_samples(model.kinematics().lambda(), 2 * H, 64);
-  Eigen::MatrixXd samples = Eigen::MatrixXd::Zero(n, 2);
-  if (tip >= 0) {
-    const Eigen::VectorXd u = x.at_samples(n).col(tip);
-    for (int i = 0; i < n; ++i) {
-      const mechanism::RigidMotion m = model.kinematics().exact(2.0 * M_PI * i / n);
-      samples(i, 0) = m.tau * u(i);
-      samples(i, 1) = u(i) / std::cos(m.phi);
-    }
+  std::vector<std::string> names = {"v_" + std::to_string(model.mesh().nodes()), "D_B", "D_B_total"};
+  // u / cos(phi) has the kinematics' series shifted by up to H, f / cos(phi)
+  // by up to 2H: alias-free onto harmonics <= H needs J = 3H.
+  const int n = alias_free_samples(model.kinematics().lambda(), 3 * H, 64);
+  const Eigen::MatrixXd xs = x.at_samples(n).transpose();  // a sample per column
+  Eigen::MatrixXd samples(n, 3);
+  double slope = 0;
+  for (int i = 0; i < n; ++i) {
+    const DerivedAt d = derived_at(model, xs.col(i), 2.0 * M_PI * i / n);
+    samples.row(i) << d.v_B, d.D_B, d.D_B_total;
+    slope = std::max(slope, d.max_slope);
   }
+  if (max_slope != nullptr) *max_slope = slope;
   return fit_periodic(samples, H, std::move(names));
 }
 
@@ -57,7 +73,7 @@ SteadyState solve_steady_state(const HarmonicBalance& hb, double Omega, const St
   s.Omega = Omega;
   s.hb = hb.solve(Omega);
   if (s.hb.status != HbStatus::ok) return s;
-  s.derived = derived_outputs(hb.model(), s.hb.solution);
+  s.derived = derived_outputs(hb.model(), s.hb.solution, &s.max_slope);
   if (o.stability) {
     const mechanism::PeriodicModelAtSpeed sys(hb.model(), Omega, o.kinematics);
     const int steps = o.floquet_steps > 0 ? o.floquet_steps : default_floquet_steps(hb.model(), Omega);

@@ -67,10 +67,23 @@ class RodMesh {
   /// node n+1 [kg], >= 0.
   RodMatrices assemble(MassModel mass, double tip_mass) const;
 
+  /// The shortening of the bent rod's end and the slope behind it, for the
+  /// full nodal vector q (dofs() entries; docs/model.md "Slider displacement
+  /// to second order").
+  struct Shortening {
+    double f = 0;          ///< int_0^L v'^2 / 2 ds [m], v' the centre line's slope (shear included)
+    double max_slope = 0;  ///< largest |v'| at the element ends and Gauss points [rad]
+  };
+  /// 3-point Gauss per element with the element's own interpolation: v' is
+  /// quadratic in an element, so the integral is exact.
+  Shortening foreshortening(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
  private:
   double L_;
   int n_;
   TimoshenkoElement element_;
+  /// v' rows at the 3 Gauss points (first) and the two element ends.
+  std::vector<Row6> slope_rows_;
 };
 
 /// The independent dofs of a boundary condition and their names

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The engine's answer at one crank speed: harmonic balance, the derived
-/// outputs (v_{n+1}, D_B) and the Floquet check.
+/// outputs (v_{n+1}, D_B, D_B_total) and the Floquet check.
 
 #include <string>
 #include <vector>
@@ -13,11 +13,35 @@
 
 namespace flexcrank::hb {
 
-/// v_{n+1} = tan(phi) u_{n+1} and the slider displacement from its rigid
-/// position D_B = u_{n+1} / cos(phi), with the exact kinematics for either
-/// variant (the slider condition itself is exact geometry), truncated to the
-/// solution's H harmonics. Pinned: both are zero. Columns "v_<n+1>", "D_B".
-PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x);
+/// The derived outputs of a steady state, with the exact kinematics for
+/// either variant (the slider condition itself is exact geometry), fitted to
+/// the solution's H harmonics (columns "v_<n+1>", "D_B", "D_B_total"):
+/// - v_{n+1} = tan(phi) u_{n+1};
+/// - D_B = u_{n+1} / cos(phi), the linear part of the slider's displacement
+///   from its rigid position (the rod's axial stretch only);
+/// - D_B_total = (u_{n+1} - f) / cos(phi), the displacement to second order,
+///   with the end shortening f = int v'^2 / 2 ds of the bent rod
+///   (fe::RodMesh::foreshortening; docs/model.md "Slider displacement to
+///   second order").
+/// Pinned: all three are zero (B does not move).
+/// @param max_slope if not null, receives the largest |v'| over the sampled
+///   period [rad]: the expansion behind D_B_total needs |v'| << 1.
+PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x,
+                                 double* max_slope = nullptr);
+
+/// The derived outputs of one state: independent dofs x at crank angle
+/// theta (definitions as in derived_outputs).
+struct DerivedAt {
+  double v_B = 0, D_B = 0, D_B_total = 0;  ///< [m]
+  double max_slope = 0;                    ///< largest |v'| along the rod [rad]
+};
+DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta);
+
+/// Above this centre-line slope [rad] the second-order slider displacement
+/// is outside its range: the next term of the end shortening is v'^2 / 12
+/// relative to f (1e-3 at 0.1 rad), and the linear strains themselves lose
+/// accuracy at the same order.
+inline constexpr double kMaxSlopeForSecondOrder = 0.1;
 
 struct SteadyStateOptions {
   mechanism::Kinematics kinematics = mechanism::Kinematics::exact;
@@ -32,6 +56,7 @@ struct SteadyState {
   double Omega = 0;
   HbResult hb;
   PeriodicSolution derived;
+  double max_slope = 0;  ///< largest |v'| over the period [rad] (derived_outputs)
   bool has_floquet = false;
   FloquetResult floquet;
 };
