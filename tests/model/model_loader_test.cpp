@@ -268,5 +268,172 @@ TEST(ModelLoader, RefusesMissingFilesAndDirectories) {
   }
 }
 
+// The honour-or-refuse table of README "Model file", a case per row. Each
+// edit is one a URDF user makes; what the slider-crank cannot honour is
+// refused with the element's line, the attribute and the value.
+TEST(ModelFileTable, RefusesWhatTheSliderCrankCannotHonour) {
+  const std::vector<Bad> cases = {
+      {"pin rpy", with("<origin xyz=\"0.0508 0 0\"/>", "<origin xyz=\"0.0508 0 0\" rpy=\"0 0 0.3\"/>"),
+       "t.urdf: line 13: <origin>: rpy: expected 0 0 0 for joint 'pin' (the slider-crank's frames are not rotated), "
+       "got (0 0 0.3)"},
+      {"guide rpy", with("<child link=\"slider\"/>", "<child link=\"slider\"/><origin rpy=\"0 0 0.3\"/>"),
+       "t.urdf: line 17: <origin>: rpy: expected 0 0 0 for joint 'guide' (the slider-crank's frames are not "
+       "rotated), got (0 0 0.3)"},
+      {"crank pivot off O", with("<child link=\"crank\"/>", "<child link=\"crank\"/><origin xyz=\"0.1 0.05 0\"/>"),
+       "t.urdf: line 6: <origin>: xyz: expected 0 0 0 for the crank joint 'drive_joint' (its pivot is the origin O, "
+       "on the slider axis), got (0.1 0.05 0)"},
+      {"rod mass", with("<link name=\"rod\">", "<link name=\"rod\"><inertial><mass value=\"5\"/></inertial>"),
+       "t.urdf: line 9: <mass>: value: expected rho A L = 0.317415... from <flexible> (the rod's inertia comes from "
+       "its density and section), got 5"},
+      {"rod centre", with("<link name=\"rod\">", "<link name=\"rod\"><inertial><origin xyz=\"0 0 0\"/></inertial>"),
+       "t.urdf: line 9: <origin>: xyz: expected the rod's centre L / 2 = 0.127 from <flexible> (the rod's inertia "
+       "comes from its density and section), got 0"},
+      {"rod izz",
+       with("<link name=\"rod\">",
+            "<link name=\"rod\"><inertial><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" "
+            "izz=\"1\"/></inertial>"),
+       "t.urdf: line 9: <inertia>: izz: expected rho A L^3 / 12 + rho I L = 0.00170679... from <flexible> (the rod's "
+       "inertia comes from its density and section), got 1"},
+      {"crank centre of mass",
+       with("<link name=\"crank\"/>",
+            "<link name=\"crank\"><inertial><origin xyz=\"0.01 0 0\"/><mass "
+            "value=\"1\"/></inertial></link>"),
+       "t.urdf: line 4: <origin>: xyz: expected 0 0 0 for the crank's centre of mass (on its axis: a balanced "
+       "crank), got (0.01 0 0)"},
+      {"joint damping",
+       with("<child link=\"rod\"/>", "<child link=\"rod\"/><dynamics damping=\"0.5\" friction=\"0.1\"/>"),
+       "t.urdf: line 13: <dynamics>: damping: expected 0 for joint 'pin' (joint damping and friction are not in the "
+       "slider-crank model; the slider's friction is <piston_load friction>), got 0.5"},
+      {"joint friction", with("<child link=\"slider\"/>", "<child link=\"slider\"/><dynamics friction=\"0.1\"/>"),
+       "t.urdf: line 17: <dynamics>: friction: expected 0 for joint 'guide' (joint damping and friction are not in "
+       "the slider-crank model; the slider's friction is <piston_load friction>), got 0.1"},
+      {"mimic", with("<child link=\"rod\"/>", "<child link=\"rod\"/><mimic joint=\"drive_joint\"/>"),
+       "t.urdf: line 13: <mimic>: refused for joint 'pin' (the slider-crank has one degree of freedom, set by its "
+       "drive)"},
+      {"revolute crank that cannot turn",
+       with("<joint name=\"drive_joint\" type=\"continuous\">\n    <parent link=\"world\"/>",
+            "<joint name=\"drive_joint\" type=\"revolute\">\n    <limit lower=\"0\" upper=\"3\" effort=\"1\" "
+            "velocity=\"0\"/><parent link=\"world\"/>"),
+       "t.urdf: line 6: <limit>: lower, upper: joint 'drive_joint' turns fully every revolution, so it needs upper - "
+       "lower >= 2 pi (or type continuous), got [0, 3]"},
+      {"crank velocity limit",
+       with("<joint name=\"drive_joint\" type=\"continuous\">",
+            "<joint name=\"drive_joint\" type=\"continuous\"><limit effort=\"0\" velocity=\"50\"/>"),
+       "t.urdf: line 5: <limit>: velocity: joint 'drive_joint''s limit 50 rad/s is below the drive's speed 100 rad/s"},
+      {"guide too short", with("lower=\"0\" upper=\"1\"", "lower=\"0\" upper=\"0.3\""),
+       "t.urdf: line 18: <limit>: lower, upper: the slider travels over [0.2032, 0.3048] m on joint 'guide' (L -+ "
+       "r), outside its limits [0, 0.3]"},
+      {"extra body",
+       with("<loop_joint",
+            "<link name=\"weight\"/><joint name=\"w\" type=\"fixed\"><parent link=\"crank\"/><child "
+            "link=\"weight\"/></joint>\n  <loop_joint"),
+       "t.urdf: line 20: <link>: link 'weight' is not part of the slider-crank (its links are world, crank, rod, "
+       "slider): extra bodies are refused"},
+      {"unknown element", with("<link name=\"crank\"/>", "<link name=\"crank\"><inertia izz=\"1\"/></link>"),
+       "t.urdf: line 4: <inertia>: unknown element in <link> (expected one of collision, flexible, inertial, "
+       "piston_load, visual)"},
+  };
+  for (const Bad& b : cases) {
+    try {
+      parse_model(b.text, "t.urdf");
+      ADD_FAILURE() << b.name << ": accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what(), expected = b.message;
+      // "..." in an expected message stands for the digits of a computed value.
+      const size_t dots = expected.find("...");
+      if (dots == std::string::npos) {
+        EXPECT_EQ(what, expected) << b.name;
+      } else {
+        EXPECT_EQ(what.substr(0, dots), expected.substr(0, dots)) << b.name;
+        const std::string tail = expected.substr(dots + 3);
+        EXPECT_EQ(what.substr(what.size() - std::min(what.size(), tail.size())), tail) << b.name;
+      }
+    }
+  }
+}
+
+// The physics a spec carries, to compare two loads of edited files.
+void expect_same_physics(const MechanismSpec& a, const MechanismSpec& b, const std::string& name) {
+  EXPECT_EQ(a.L, b.L) << name;
+  EXPECT_EQ(a.r, b.r) << name;
+  EXPECT_EQ(a.E, b.E) << name;
+  EXPECT_EQ(a.rho, b.rho) << name;
+  EXPECT_EQ(a.A, b.A) << name;
+  EXPECT_EQ(a.I, b.I) << name;
+  EXPECT_EQ(a.Omega, b.Omega) << name;
+  EXPECT_EQ(a.slider_mass, b.slider_mass) << name;
+  EXPECT_EQ(a.motor.torque_driven, b.motor.torque_driven) << name;
+  EXPECT_EQ(a.motor.flywheel_inertia, b.motor.flywheel_inertia) << name;
+  EXPECT_EQ(a.piston.friction, b.piston.friction) << name;
+  EXPECT_EQ(a.gravity, b.gravity) << name;
+  EXPECT_EQ(a.bc, b.bc) << name;
+}
+
+// Rows that are honoured as the same physics or have no effect on the
+// dynamics: accepted, and the spec is the unedited file's.
+TEST(ModelFileTable, AcceptsWhatHasNoEffectOnTheDynamics) {
+  const double m = 7747.96 * 1.6129e-4 * 0.254, izz = m * 0.254 * 0.254 / 12 + 7747.96 * 1.35492e-10 * 0.254;
+  const std::string rod_inertial = "<link name=\"rod\"><inertial><origin xyz=\"0.127 0 0\"/><mass value=\"" +
+                                   format_number(m) +
+                                   "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+                                   "izz=\"" +
+                                   format_number(izz) + "\"/></inertial>";
+  const std::vector<std::pair<const char*, std::string>> cases = {
+      {"visual, collision, material",
+       with("<link name=\"crank\"/>",
+            "<material name=\"steel\"><color rgba=\"0.5 0.5 0.5 1\"/></material><link name=\"crank\"><visual><geometry>"
+            "<box size=\"0.05 0.01 0.01\"/></geometry><material name=\"steel\"/></visual><collision><geometry><box "
+            "size=\"0.05 0.01 0.01\"/></geometry></collision></link>")},
+      {"rod inertial that agrees with <flexible>", with("<link name=\"rod\">", rod_inertial)},
+      {"crank inertia at prescribed speed",
+       with("<link name=\"crank\"/>",
+            "<link name=\"crank\"><inertial><mass value=\"2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+            "iyz=\"0\" izz=\"10\"/></inertial></link>")},
+      {"root inertial", with("<link name=\"world\"/>",
+                             "<link name=\"world\"><inertial><mass value=\"100\"/><inertia ixx=\"1\" ixy=\"0\" "
+                             "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>")},
+      {"slider inertia and centre of mass",
+       with("<mass value=\"0.5\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>",
+            "<origin xyz=\"0.02 0.01 0\"/><mass value=\"0.5\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+            "iyz=\"0\" izz=\"3\"/>")},
+      {"zero dynamics, calibration, safety controller, effort",
+       with("<limit lower=\"0\" upper=\"1\" effort=\"0\" velocity=\"0\"/>",
+            "<limit lower=\"0\" upper=\"1\" effort=\"50\" velocity=\"0\"/><dynamics damping=\"0\" "
+            "friction=\"0\"/><calibration rising=\"0.1\"/><safety_controller k_velocity=\"1\" soft_lower_limit=\"0\" "
+            "soft_upper_limit=\"1\"/>")},
+      {"revolute crank with a full turn",
+       with("<joint name=\"drive_joint\" type=\"continuous\">",
+            "<joint name=\"drive_joint\" type=\"revolute\"><limit lower=\"-4\" upper=\"4\" effort=\"0\" "
+            "velocity=\"200\"/>")},
+      {"transmission", with("<loop_joint", "<transmission name=\"t1\"/>\n  <loop_joint")},
+  };
+  const MechanismSpec reference = parse_model(kTemplate, "t.urdf");
+  for (const auto& [name, text] : cases) {
+    try {
+      expect_same_physics(parse_model(text, "t.urdf"), reference, name);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << name << ": " << e.what();
+    }
+  }
+}
+
+// A motor drives the crank and its flywheel on one shaft: the crank's own
+// inertia about its axis adds to flywheel_inertia (the decision of the
+// table: sum, not refuse).
+TEST(ModelFileTable, CrankInertiaJoinsAMotorsFlywheel) {
+  const std::string motor = with("<drive speed=\"100\"/>",
+                                 "<drive speed=\"100\" stall_torque=\"20\" free_speed=\"200\" "
+                                 "flywheel_inertia=\"0.05\"/>");
+  const MechanismSpec bare = parse_model(motor, "t.urdf");
+  std::string heavy = motor;
+  heavy.replace(heavy.find("<link name=\"crank\"/>"), 20,
+                "<link name=\"crank\"><inertial><mass value=\"2\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" "
+                "iyz=\"0\" izz=\"0.01\"/></inertial></link>");
+  const MechanismSpec s = parse_model(heavy, "t.urdf");
+  EXPECT_TRUE(s.motor.torque_driven);
+  EXPECT_EQ(bare.motor.flywheel_inertia, 0.05);
+  EXPECT_DOUBLE_EQ(s.motor.flywheel_inertia, 0.06);
+}
+
 }  // namespace
 }  // namespace flexcrank::model
