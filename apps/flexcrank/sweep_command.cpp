@@ -37,10 +37,36 @@ struct SweepRequest {
   std::string out;
 };
 
+// What the CSV and the charts need of a swept point (a whole SteadyState
+// is ~30 times larger: memory and page faults, not arithmetic, were a fifth
+// of a point's cost).
+struct SweptPoint {
+  double Omega = 0;
+  Eigen::VectorXd amplitude;  // the dofs', then the derived outputs'
+  double max_slope = 0;
+  bool has_floquet = false, stable = true;
+  double max_multiplier = 0;
+};
+
+SweptPoint compact(const hb::SteadyState& s) {
+  SweptPoint p;
+  p.Omega = s.Omega;
+  const Eigen::VectorXd a = s.hb.solution.amplitude(), d = s.derived.amplitude();
+  p.amplitude.resize(a.size() + d.size());
+  p.amplitude << a, d;
+  p.max_slope = s.max_slope;
+  p.has_floquet = s.has_floquet;
+  if (s.has_floquet) {
+    p.stable = s.floquet.stable;
+    p.max_multiplier = s.floquet.max_multiplier;
+  }
+  return p;
+}
+
 struct SweepCase {
   fe::BoundaryCondition bc;
   double lambda;
-  std::vector<hb::SteadyState> points;
+  std::vector<SweptPoint> points;
   std::vector<std::string> dofs, derived;
 };
 
@@ -112,14 +138,14 @@ std::vector<SweepCase> compute_sweep(const SweepRequest& q) {
       spec.r = l * spec.L;
       const mechanism::PeriodicModel m = model::make_periodic_model(spec);
       const hb::HarmonicBalance solver(m, q.steady.kinematics, hb::resolved_harmonics(m, q.steady));
-      SweepCase c{bc, l, std::vector<hb::SteadyState>(omegas.size()), m.dofs().names, {}};
+      SweepCase c{bc, l, std::vector<SweptPoint>(omegas.size()), m.dofs().names, {}};
       parallel_for(q.grid.points, [&](int i) {
-        hb::SteadyState& p = c.points[static_cast<size_t>(i)];
-        p = hb::solve_steady_state(solver, omegas[static_cast<size_t>(i)], q.steady);
+        const hb::SteadyState p = hb::solve_steady_state(solver, omegas[static_cast<size_t>(i)], q.steady);
         require_ok(p);
+        if (i == 0) c.derived = p.derived.names;
+        c.points[static_cast<size_t>(i)] = compact(p);
         progress.step();
       });
-      c.derived = c.points.front().derived.names;
       cases.push_back(std::move(c));
     }
   }
@@ -140,15 +166,13 @@ std::string sweep_csv(const SweepCase& c) {
   for (const std::string& d : c.dofs) csv += ",A_" + d;
   for (const std::string& d : c.derived) csv += ",A_" + d;
   csv += ",max_slope_rad,floquet_max_multiplier,stable\n";
-  for (const hb::SteadyState& s : c.points) {
+  for (const SweptPoint& s : c.points) {
     append_number(csv, s.Omega);
-    const Eigen::VectorXd a = s.hb.solution.amplitude(), ad = s.derived.amplitude();
-    for (int i = 0; i < a.size(); ++i) append_number(csv += ",", a(i));
-    for (int i = 0; i < ad.size(); ++i) append_number(csv += ",", ad(i));
+    for (Eigen::Index i = 0; i < s.amplitude.size(); ++i) append_number(csv += ",", s.amplitude(i));
     append_number(csv += ",", s.max_slope);
     if (s.has_floquet) {
-      append_number(csv += ",", s.floquet.max_multiplier);
-      csv += s.floquet.stable ? ",true" : ",false";
+      append_number(csv += ",", s.max_multiplier);
+      csv += s.stable ? ",true" : ",false";
     }
     csv += s.has_floquet ? "\n" : ",,\n";
   }
@@ -164,8 +188,8 @@ struct PointCounts {
 PointCounts count_points(const std::vector<SweepCase>& cases) {
   PointCounts n;
   for (const SweepCase& c : cases) {
-    for (const hb::SteadyState& s : c.points) {
-      n.unstable += s.has_floquet && !s.floquet.stable ? 1 : 0;
+    for (const SweptPoint& s : c.points) {
+      n.unstable += s.has_floquet && !s.stable ? 1 : 0;
       n.steep += s.max_slope > hb::kMaxSlopeForSecondOrder ? 1 : 0;
     }
   }
@@ -202,10 +226,10 @@ std::string sweep_chart(const SweepRequest& q, const std::vector<const SweepCase
       if (col < 0) continue;  // e.g. u_B under the pinned condition (zero)
       chart::Series s;
       s.label = label_by_bc ? fe::to_string(c->bc) : "lambda " + lambda_tag(c->lambda);
-      for (const hb::SteadyState& pt : c->points) {
+      for (const SweptPoint& pt : c->points) {
         s.x.push_back(pt.Omega);
-        s.y.push_back(pt.hb.solution.amplitude()(col));
-        if (pt.has_floquet && !pt.floquet.stable) p.shaded.push_back({pt.Omega / half_cell, pt.Omega * half_cell});
+        s.y.push_back(pt.amplitude(col));
+        if (pt.has_floquet && !pt.stable) p.shaded.push_back({pt.Omega / half_cell, pt.Omega * half_cell});
       }
       p.series.push_back(std::move(s));
     }

@@ -67,12 +67,93 @@ double lu_singularity(const LU& lu) {
   return singularity_indicator(std::isfinite(lo) && hi > 0 ? lo / hi : 0.0, [&] { return lu.rcond(); });
 }
 
+// LU with partial pivoting of the small complex blocks S_k (N = 3n or 3n - 1
+// dofs: 12 on the default rod), in plain loops. At these sizes Eigen's
+// blocked LU, its triangular solves and its pivot search (|z| by hypot) cost
+// more in overhead than in arithmetic; the pivot here is the largest
+// |Re| + |Im| (LAPACK's cabs1), which bounds growth the same way. The
+// reciprocal condition estimate, needed only when the pivot ratio is below
+// the gate, comes from Eigen's LU of the kept original.
+class SmallComplexLU {
+ public:
+  void compute(const MatrixXcd& A) {
+    original_ = A;
+    lu_ = A;
+    const Eigen::Index n = A.rows();
+    perm_.resize(n);
+    inverse_diagonal_.resize(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::Index p = k;
+      double best = -1;
+      for (Eigen::Index i = k; i < n; ++i) {
+        const double a = std::abs(lu_(i, k).real()) + std::abs(lu_(i, k).imag());
+        if (a > best) {
+          best = a;
+          p = i;
+        }
+      }
+      perm_(k) = static_cast<int>(p);
+      if (p != k) lu_.row(k).swap(lu_.row(p));
+      const cd pivot = lu_(k, k);
+      const double size = std::norm(pivot);  // 1 / p = conj(p) / |p|^2 (no library division)
+      inverse_diagonal_(k) = size > 0 ? std::conj(pivot) / size : cd(0);  // singular: the pivot ratio says so
+      for (Eigen::Index i = k + 1; i < n; ++i) lu_(i, k) = times(lu_(i, k), inverse_diagonal_(k));
+      for (Eigen::Index j = k + 1; j < n; ++j) axpy(n - k - 1, -lu_(k, j), &lu_(k + 1, k), &lu_(k + 1, j));
+    }
+  }
+
+  // B <- A^{-1} B, in place, for any number of columns.
+  template <class Matrix>
+  void solve_in_place(Matrix& B) const {
+    const Eigen::Index n = lu_.rows();
+    for (Eigen::Index k = 0; k < n; ++k) {
+      if (perm_(k) != k) B.row(k).swap(B.row(perm_(k)));
+    }
+    for (Eigen::Index c = 0; c < B.cols(); ++c) {
+      cd* x = &B(0, c);
+      for (Eigen::Index k = 0; k < n; ++k) axpy(n - k - 1, -x[k], &lu_(k + 1, k), x + k + 1);  // unit lower
+      for (Eigen::Index k = n - 1; k >= 0; --k) {                                              // upper
+        x[k] = times(x[k], inverse_diagonal_(k));
+        axpy(k, -x[k], &lu_(0, k), x);
+      }
+    }
+  }
+
+  double singularity() const {
+    const auto d = lu_.diagonal().cwiseAbs2();  // the ratio of |u_kk| from their squares: one root
+    const double hi = d.maxCoeff(), lo = d.minCoeff();
+    return singularity_indicator(std::isfinite(lo) && hi > 0 ? std::sqrt(lo / hi) : 0.0,
+                                 [&] { return Eigen::PartialPivLU<MatrixXcd>(original_).rcond(); });
+  }
+
+ private:
+  // Complex products written out: the library's operator* checks for
+  // infinities on every product, which here only costs (a non-finite
+  // entry propagates as NaN, and the caller checks the answer).
+  static cd times(cd a, cd b) {
+    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+  }
+  // y += a x over m entries.
+  static void axpy(Eigen::Index m, cd a, const cd* x, cd* y) {
+    if (a == cd(0)) return;
+    const double ar = a.real(), ai = a.imag();
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double xr = x[i].real(), xi = x[i].imag();
+      y[i] = cd(y[i].real() + ar * xr - ai * xi, y[i].imag() + ar * xi + ai * xr);
+    }
+  }
+
+  MatrixXcd original_, lu_;
+  VectorXcd inverse_diagonal_;
+  Eigen::VectorXi perm_;
+};
+
 // Block elimination of the block-tridiagonal part of the system (see header).
 struct TridiagonalFactor {
   int H = 0;
-  std::vector<Eigen::PartialPivLU<MatrixXcd>> S;  // S_k, k = 1..H
-  std::vector<MatrixXcd> Z;                       // S_k^{-1} L_k, k = 1..H
-  std::vector<MatrixXcd> U;                       // U_k = A_{k,k+1}, k = 0..H-1
+  std::vector<SmallComplexLU> S;  // S_k, k = 1..H
+  std::vector<MatrixXcd> Z;       // S_k^{-1} L_k, k = 1..H
+  std::vector<MatrixXcd> U;       // U_k = A_{k,k+1}, k = 0..H-1
   Eigen::PartialPivLU<MatrixXd> R0;
   double rcond = 1;          // smallest singularity indicator over the factorisations
   std::vector<VectorXcd> y;  // scratch of solve()
@@ -98,12 +179,13 @@ struct TridiagonalFactor {
     for (int k = H; k >= 1; --k) {
       const size_t u = static_cast<size_t>(k);
       S[u].compute(Sk);
-      rcond = std::min(rcond, lu_singularity(S[u]));
-      b.A(k, k - 1, Lk);
-      Z[u].noalias() = S[u].solve(Lk);
+      rcond = std::min(rcond, S[u].singularity());
+      Z[u].resize(N, N);
+      b.A(k, k - 1, Z[u]);
+      S[u].solve_in_place(Z[u]);
       if (k > 1) {
         b.A(k - 1, k - 1, Sk);
-        Sk.noalias() -= U[u - 1] * Z[u];
+        Sk.noalias() -= U[u - 1].lazyProduct(Z[u]);
       }
     }
     // Row 0 is real: D_0 X_0 + 2 Re(U_0 X_1) = F_0 with X_1 = y_1 - Z_1 X_0.
@@ -119,7 +201,8 @@ struct TridiagonalFactor {
     g = F[static_cast<size_t>(H)];
     for (int k = H; k >= 1; --k) {
       const size_t u = static_cast<size_t>(k);
-      y[u] = S[u].solve(g);
+      y[u] = g;
+      S[u].solve_in_place(y[u]);
       if (k > 1) {
         g = F[u - 1];
         g.noalias() -= U[u - 1] * y[u];

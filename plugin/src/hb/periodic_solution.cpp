@@ -8,19 +8,32 @@ namespace flexcrank::hb {
 
 namespace {
 
-// cos and sin of the n angles 2 pi j / n: harmonic k at sample s is entry
-// (k s) mod n.
-struct SampleTable {
-  Eigen::VectorXd c, s;
-  int n;
-  explicit SampleTable(int samples) : c(samples), s(samples), n(samples) {
-    for (int j = 0; j < n; ++j) {
-      c(j) = std::cos(2.0 * M_PI * j / n);
-      s(j) = std::sin(2.0 * M_PI * j / n);
+// The n x (2H + 1) basis [1, sin(k t_i), cos(k t_i)] at t_i = 2 pi i / n,
+// columns in the order of the coefficient rows (c0, a_1, b_1, ...): samples
+// are B c and the least-squares fit is a scaled B^T. Cached per thread for
+// the last (n, H) asked for: a sweep asks for the same one at every point.
+const Eigen::MatrixXd& sample_basis(int n, int H) {
+  thread_local Eigen::MatrixXd B;
+  thread_local int cached_n = -1, cached_H = -1;
+  if (n == cached_n && H == cached_H) return B;
+  Eigen::VectorXd c(n), s(n);
+  for (int j = 0; j < n; ++j) {
+    c(j) = std::cos(2.0 * M_PI * j / n);
+    s(j) = std::sin(2.0 * M_PI * j / n);
+  }
+  B.resize(n, 2 * H + 1);
+  for (int i = 0; i < n; ++i) {
+    B(i, 0) = 1.0;
+    for (int k = 1; k <= H; ++k) {
+      const int j = static_cast<int>((static_cast<long>(k) * i) % n);  // k t_i mod 2 pi
+      B(i, 2 * k - 1) = s(j);
+      B(i, 2 * k) = c(j);
     }
   }
-  int index(int k, int sample) const { return static_cast<int>((static_cast<long>(k) * sample) % n); }
-};
+  cached_n = n;
+  cached_H = H;
+  return B;
+}
 
 }  // namespace
 
@@ -47,15 +60,7 @@ Eigen::VectorXd PeriodicSolution::at(double theta) const {
 }
 
 Eigen::MatrixXd PeriodicSolution::at_samples(int n) const {
-  const SampleTable t(n);
-  Eigen::MatrixXd x = coefficients.row(0).replicate(n, 1);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 1; k <= harmonics; ++k) {
-      const int j = t.index(k, i);
-      x.row(i) += t.s(j) * coefficients.row(2 * k - 1) + t.c(j) * coefficients.row(2 * k);
-    }
-  }
-  return x;
+  return sample_basis(n, harmonics) * coefficients;
 }
 
 int PeriodicSolution::find(const std::string& name) const {
@@ -68,19 +73,11 @@ int PeriodicSolution::find(const std::string& name) const {
 PeriodicSolution fit_periodic(const Eigen::MatrixXd& samples, int H, std::vector<std::string> names) {
   const int n = static_cast<int>(samples.rows());
   if (n <= 2 * H) throw std::invalid_argument("fit_periodic: need more than 2 H samples");
-  const SampleTable t(n);
   PeriodicSolution s;
   s.harmonics = H;
   s.names = std::move(names);
-  s.coefficients.setZero(2 * H + 1, samples.cols());
-  s.coefficients.row(0) = samples.colwise().mean();
-  for (int k = 1; k <= H; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const int j = t.index(k, i);
-      s.coefficients.row(2 * k - 1) += (2.0 / n) * t.s(j) * samples.row(i);
-      s.coefficients.row(2 * k) += (2.0 / n) * t.c(j) * samples.row(i);
-    }
-  }
+  s.coefficients.noalias() = (2.0 / n) * sample_basis(n, H).transpose() * samples;
+  s.coefficients.row(0) *= 0.5;  // c0 is the mean
   return s;
 }
 

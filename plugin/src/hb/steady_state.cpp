@@ -8,10 +8,13 @@
 
 namespace flexcrank::hb {
 
-DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta) {
+namespace {
+
+// derived_at with the rigid motion already evaluated.
+DerivedAt derived_with(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
+                       const mechanism::RigidMotion& m) {
   const fe::RodMesh& mesh = model.mesh();
   const fe::DofMap& dofs = model.dofs();
-  const mechanism::RigidMotion m = model.kinematics().exact(theta);
   thread_local Eigen::VectorXd q;  // the nodal vector, reused from call to call
   q.setZero(mesh.dofs());
   for (int j = 0; j < dofs.size(); ++j) q(dofs.full_index[static_cast<size_t>(j)]) = x(j);
@@ -27,6 +30,25 @@ DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<con
   return d;
 }
 
+// The exact rigid motion at the n sample angles 2 pi i / n, cached per
+// thread for the last (n, r, L): a sweep asks for the same at every point.
+const std::vector<mechanism::RigidMotion>& sample_motions(const mechanism::SliderCrankKinematics& k, int n) {
+  thread_local std::vector<mechanism::RigidMotion> table;
+  thread_local double r = -1, L = -1;
+  if (static_cast<int>(table.size()) == n && r == k.r() && L == k.L()) return table;
+  table.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) table[static_cast<size_t>(i)] = k.exact(2.0 * M_PI * i / n);
+  r = k.r();
+  L = k.L();
+  return table;
+}
+
+}  // namespace
+
+DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta) {
+  return derived_with(model, x, model.kinematics().exact(theta));
+}
+
 PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x, double* max_slope) {
   const int H = x.harmonics;
   std::vector<std::string> names = {"v_" + std::to_string(model.mesh().nodes()), "D_B", "D_B_total"};
@@ -35,9 +57,10 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   const int n = alias_free_samples(model.kinematics().lambda(), 3 * H, 64);
   const Eigen::MatrixXd xs = x.at_samples(n).transpose();  // a sample per column
   Eigen::MatrixXd samples(n, 3);
+  const std::vector<mechanism::RigidMotion>& motion = sample_motions(model.kinematics(), n);
   double slope = 0;
   for (int i = 0; i < n; ++i) {
-    const DerivedAt d = derived_at(model, xs.col(i), 2.0 * M_PI * i / n);
+    const DerivedAt d = derived_with(model, xs.col(i), motion[static_cast<size_t>(i)]);
     samples.row(i) << d.v_B, d.D_B, d.D_B_total;
     slope = std::max(slope, d.max_slope);
   }
