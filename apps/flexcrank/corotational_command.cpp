@@ -22,7 +22,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaCorotational = "flexcrank.corotational/3";
+const char* kSchemaCorotational = "flexcrank.corotational/4";
 
 // Energy-balance residual, relative to the gross work, above which an
 // answer is flagged outside the model (its integration is not to be
@@ -276,13 +276,29 @@ Json number_or_null(double v) {
   return std::isfinite(v) ? Json(v) : Json(nullptr);
 }
 
-Json stats_json(const simbody::CorotationalStats& st) {
-  return Json{{"steps", st.steps},
-              {"attempts", st.attempts},
-              {"realizations", st.realizations},
-              {"error_test_failures", st.error_test_failures},
-              {"projections", st.projections},
-              {"warnings_captured", st.warnings}};
+// The integrator's totals, and per integrated revolution (a transient: per
+// revolution of the crank angle it covered, when it covered one).
+Json stats_json(const simbody::CorotationalStats& st, double revolutions) {
+  Json j{{"steps", st.steps},
+         {"attempts", st.attempts},
+         {"realizations", st.realizations},
+         {"error_test_failures", st.error_test_failures},
+         {"convergence_test_failures", st.convergence_failures},
+         {"corrector_iterations", st.iterations},
+         {"projections", st.projections},
+         {"warnings_captured", st.warnings}};
+  if (revolutions > 0) {
+    auto per = [revolutions](long n) { return static_cast<double>(n) / revolutions; };
+    j["per_revolution"] = Json{{"steps", per(st.steps)},
+                               {"rejected_steps", per(st.attempts - st.steps)},
+                               {"realizations", per(st.realizations)},
+                               {"error_test_failures", per(st.error_test_failures)},
+                               {"convergence_test_failures", per(st.convergence_failures)},
+                               {"corrector_iterations", per(st.iterations)}};
+  } else {
+    j["per_revolution"] = nullptr;
+  }
+  return j;
 }
 
 // The validity flags: peak strain, energy balance, why not valid.
@@ -314,7 +330,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["revolutions"] = run.revolutions;
   j["steady"] = steady_json(run, o);
   j["cpu_s"] = run.cpu_s;
-  j["integrator"] = stats_json(run.stats);
+  j["integrator"] = stats_json(run.stats, run.revolutions);
   j["mean_speed_rad_s"] = run.mean_speed;
   j["speed_min_rad_s"] = sum.speed_min;
   j["speed_max_rad_s"] = sum.speed_max;
@@ -439,7 +455,8 @@ void write_transient_json(const model::MechanismSpec& spec, const simbody::Corot
   j["speed_max_rad_s"] = sum.speed_max;
   add_shape_outputs(j, sum);
   j["peak_stress_Pa"] = sum.peak_stress;
-  j["integrator"] = stats_json(run.stats);
+  const double turned = std::abs(run.history.back().theta - run.history.front().theta) / (2 * M_PI);
+  j["integrator"] = stats_json(run.stats, turned >= 1 ? turned : 0.0);
   add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
                validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   std::cout << j.dump(2) << "\n";

@@ -101,7 +101,7 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["schema"], "flexcrank.corotational/3");
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/4");
     EXPECT_EQ(j["steady"]["method"], method);
     EXPECT_EQ(j["steady"]["multiplier_source"], k == 0 ? "observed contraction" : "monodromy");
     EXPECT_LE(j["steady"]["steady_error_estimate"].get<double>(), 1e-6);
@@ -111,6 +111,13 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
     EXPECT_GT(j["peak_strain"].get<double>(), 1e-5);
     EXPECT_EQ(j["model"]["strain_limit"], 1e-2);
     EXPECT_GT(j["integrator"]["steps"].get<long>(), 0);
+    // The counts per integrated revolution are the totals over the revolutions.
+    const auto& in = j["integrator"];
+    const double revolutions = j["revolutions"].get<double>();
+    EXPECT_DOUBLE_EQ(in["per_revolution"]["steps"].get<double>() * revolutions, in["steps"].get<double>());
+    EXPECT_DOUBLE_EQ(in["per_revolution"]["rejected_steps"].get<double>() * revolutions,
+                     in["attempts"].get<double>() - in["steps"].get<double>());
+    EXPECT_GT(in["corrector_iterations"].get<long>(), in["steps"].get<long>() / 2);  // CPodes' Newton iterations
     peak[k++] = j["peak_stress_Pa"];
   }
   EXPECT_NEAR(peak[1], peak[0], 1e-6 * peak[0]);

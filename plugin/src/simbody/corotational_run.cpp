@@ -86,6 +86,8 @@ class Stepper {
     st.realizations += integ_->getNumRealizations();
     st.error_test_failures += integ_->getNumErrorTestFailures();
     st.projections += integ_->getNumProjections();
+    st.iterations += integ_->getNumIterations();
+    st.convergence_failures += integ_->getNumConvergenceTestFailures();
     st.warnings = log_.capture.lines();
     st.first_warning = log_.capture.first_line();
   }

@@ -76,6 +76,10 @@ struct CorotationalRunOptions {
 /// Integrator work over a run (all its integrations).
 struct CorotationalStats {
   long steps = 0, attempts = 0, realizations = 0, error_test_failures = 0, projections = 0;
+  /// The integrator's corrector (Newton) iterations and the steps its
+  /// corrector failed to converge on (Simbody does not expose CPodes'
+  /// Jacobian evaluations; rejected steps are attempts - steps).
+  long iterations = 0, convergence_failures = 0;
   int warnings = 0;           ///< lines CPodes printed (captured)
   std::string first_warning;  ///< the first of them, if any
 };
