@@ -28,13 +28,6 @@ struct Comparison {
   std::vector<std::string> derived;
 };
 
-Eigen::VectorXd amplitudes(const mechanism::PeriodicModel& m, const hb::PeriodicSolution& x) {
-  const Eigen::VectorXd a = x.amplitude(), d = hb::derived_outputs(m, x).amplitude();
-  Eigen::VectorXd all(a.size() + d.size());
-  all << a, d;
-  return all;
-}
-
 Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism::PeriodicModel& m) {
   Comparison c;
   c.harmonics = hb::default_harmonics(spec.lambda());
@@ -45,7 +38,9 @@ Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism:
   if (c.simulated.status != simbody::TimeDomainResult::Status::ok) {
     throw NumericalFailure("compare: " + c.simulated.message);
   }
-  c.columns = {{"simulate", amplitudes(m, c.simulated.steady), c.simulated.cpu_s}};
+  const hb::PeriodicSolution derived = hb::derived_outputs(m, c.simulated.steady);
+  c.derived = derived.names;
+  c.columns = {{"simulate", hb::amplitudes(c.simulated.steady, derived), c.simulated.cpu_s}};
   for (mechanism::Kinematics k : {mechanism::Kinematics::exact, mechanism::Kinematics::linear}) {
     const double c0 = cpu_now();
     const hb::HarmonicBalance solver(m, k, c.harmonics);
@@ -55,9 +50,9 @@ Comparison compute_comparison(const model::MechanismSpec& spec, const mechanism:
     s.Omega = spec.Omega;
     s.hb = r;
     require_ok(s);
-    c.columns.push_back({std::string("hb ") + mechanism::to_string(k), amplitudes(m, r.solution), cpu});
+    c.columns.push_back({std::string("hb ") + mechanism::to_string(k),
+                         hb::amplitudes(r.solution, hb::derived_outputs(m, r.solution)), cpu});
   }
-  c.derived = hb::derived_outputs(m, c.simulated.steady).names;
   c.names = m.dofs().names;
   c.names.insert(c.names.end(), c.derived.begin(), c.derived.end());
   return c;

@@ -40,10 +40,10 @@ void warn_if_unstable(const hb::SteadyState& s) {
   }
 }
 
-void warn_if_large_slope(double max_slope, const std::string& where) {
+void warn_if_large_slope(double max_slope, double Omega) {
   if (max_slope > hb::kMaxSlopeForSecondOrder) {
-    std::cerr << "flexcrank: warning: the rod's slope reaches " << model::format_number(max_slope) << " rad " << where
-              << ": above " << hb::kMaxSlopeForSecondOrder
+    std::cerr << "flexcrank: warning: the rod's slope reaches " << model::format_number(max_slope)
+              << " rad at Omega = " << model::format_number(Omega) << " rad/s: above " << hb::kMaxSlopeForSecondOrder
               << " rad the small-slope expansion behind D_B_total and the linear strains lose accuracy\n";
   }
 }

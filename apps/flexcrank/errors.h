@@ -22,10 +22,10 @@ class NumericalFailure : public std::runtime_error {
 void require_ok(const hb::SteadyState& s);
 /// One-line warning on stderr for an unstable steady state.
 void warn_if_unstable(const hb::SteadyState& s);
-/// A warning line when the rod's largest slope (derived_outputs) is above
-/// hb::kMaxSlopeForSecondOrder: D_B_total is then outside its range.
-/// `where` says at what, e.g. "at Omega = 100 rad/s".
-void warn_if_large_slope(double max_slope, const std::string& where);
+/// A warning line when the rod's largest slope (derived_outputs) at crank
+/// speed Omega is above hb::kMaxSlopeForSecondOrder: D_B_total is then
+/// outside its range.
+void warn_if_large_slope(double max_slope, double Omega);
 /// Harmonic balance with H harmonics at Omega; NumericalFailure naming the
 /// subcommand and H when it fails.
 hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,

@@ -115,7 +115,7 @@ void run_hb(const CommonOptions& common, const HbOptions& options) {
   const hb::SteadyState s = hb::solve_steady_state(solver, q.spec.Omega, q.steady);
   require_ok(s);
   warn_if_unstable(s);
-  warn_if_large_slope(s.max_slope, "at Omega = " + model::format_number(q.spec.Omega) + " rad/s");
+  warn_if_large_slope(s.max_slope, q.spec.Omega);
   if (common.json) {
     std::cout << steady_json(q, solver, s).dump(2) << "\n";
   } else {

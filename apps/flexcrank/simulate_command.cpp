@@ -322,7 +322,7 @@ void run_simulate(const CommonOptions& common, const SimulateOptions& options) {
     std::cerr << "flexcrank: warning: the periodic steady state is unstable (largest Floquet multiplier "
               << r.floquet_multiplier << " from Simbody's monodromy)\n";
   }
-  warn_if_large_slope(max_slope, "at Omega = " + model::format_number(q.spec.Omega) + " rad/s");
+  warn_if_large_slope(max_slope, q.spec.Omega);
   if (common.json) {
     std::cout << simulate_json(q, r, derived, max_slope).dump(2) << "\n";
   } else {

@@ -51,9 +51,7 @@ struct SweptPoint {
 SweptPoint compact(const hb::SteadyState& s) {
   SweptPoint p;
   p.Omega = s.Omega;
-  const Eigen::VectorXd a = s.hb.solution.amplitude(), d = s.derived.amplitude();
-  p.amplitude.resize(a.size() + d.size());
-  p.amplitude << a, d;
+  p.amplitude = hb::amplitudes(s.hb.solution, s.derived);
   p.max_slope = s.max_slope;
   p.has_floquet = s.has_floquet;
   if (s.has_floquet) {

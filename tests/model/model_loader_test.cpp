@@ -117,6 +117,29 @@ struct Bad {
   std::string message;
 };
 
+// Each case refused with its one-line message. "{digits}" in an expected
+// message stands for the digits of a computed value: the text before and
+// after it must match.
+void expect_each_refused(const std::vector<Bad>& cases) {
+  for (const Bad& b : cases) {
+    try {
+      parse_model(b.text, "t.urdf");
+      ADD_FAILURE() << b.name << ": accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what(), expected = b.message;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << b.name;
+      const size_t mark = expected.find("{digits}");
+      if (mark == std::string::npos) {
+        EXPECT_EQ(what, expected) << b.name;
+      } else {
+        EXPECT_EQ(what.substr(0, mark), expected.substr(0, mark)) << b.name;
+        const std::string tail = expected.substr(mark + 8);
+        EXPECT_EQ(what.substr(what.size() - std::min(what.size(), tail.size())), tail) << b.name;
+      }
+    }
+  }
+}
+
 TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
   const std::string F = "t.urdf: line 10: <flexible>: ";
   const std::vector<Bad> cases = {
@@ -242,15 +265,7 @@ TEST(ModelLoader, RefusesEachBadInputWithItsMessage) {
       {"percent in text", with("<link name=\"crank\"/>", "<link name=\"crank\">%s</link>"),
        "t.urdf: line 4: <link>: text '%s': '%' is refused in model files (urdfdom would read it as a printf format)"},
   };
-  for (const Bad& b : cases) {
-    try {
-      parse_model(b.text, "t.urdf");
-      ADD_FAILURE() << b.name << ": accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), b.message) << b.name;
-      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << b.name;
-    }
-  }
+  expect_each_refused(cases);
 }
 
 TEST(ModelLoader, RefusesMissingFilesAndDirectories) {
@@ -283,7 +298,8 @@ TEST(ModelFileTable, RefusesWhatTheSliderCrankCannotHonour) {
        "t.urdf: line 6: <origin>: xyz: expected 0 0 0 for the crank joint 'drive_joint' (its pivot is the origin O, "
        "on the slider axis), got (0.1 0.05 0)"},
       {"rod mass", with("<link name=\"rod\">", "<link name=\"rod\"><inertial><mass value=\"5\"/></inertial>"),
-       "t.urdf: line 9: <mass>: value: expected rho A L = 0.317415... from <flexible> (the rod's inertia comes from "
+       "t.urdf: line 9: <mass>: value: expected rho A L = 0.317415{digits} from <flexible> (the rod's inertia comes "
+       "from "
        "its density and section), got 5"},
       {"rod centre", with("<link name=\"rod\">", "<link name=\"rod\"><inertial><origin xyz=\"0 0 0\"/></inertial>"),
        "t.urdf: line 9: <origin>: xyz: expected the rod's centre L / 2 = 0.127 from <flexible> (the rod's inertia "
@@ -292,7 +308,8 @@ TEST(ModelFileTable, RefusesWhatTheSliderCrankCannotHonour) {
        with("<link name=\"rod\">",
             "<link name=\"rod\"><inertial><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" "
             "izz=\"1\"/></inertial>"),
-       "t.urdf: line 9: <inertia>: izz: expected rho A L^3 / 12 + rho I L = 0.00170679... from <flexible> (the rod's "
+       "t.urdf: line 9: <inertia>: izz: expected rho A L^3 / 12 + rho I L = 0.00170679{digits} from <flexible> (the "
+       "rod's "
        "inertia comes from its density and section), got 1"},
       {"crank centre of mass",
        with("<link name=\"crank\"/>",
@@ -333,23 +350,7 @@ TEST(ModelFileTable, RefusesWhatTheSliderCrankCannotHonour) {
        "t.urdf: line 4: <inertia>: unknown element in <link> (expected one of collision, flexible, inertial, "
        "piston_load, visual)"},
   };
-  for (const Bad& b : cases) {
-    try {
-      parse_model(b.text, "t.urdf");
-      ADD_FAILURE() << b.name << ": accepted";
-    } catch (const InputError& e) {
-      const std::string what = e.what(), expected = b.message;
-      // "..." in an expected message stands for the digits of a computed value.
-      const size_t dots = expected.find("...");
-      if (dots == std::string::npos) {
-        EXPECT_EQ(what, expected) << b.name;
-      } else {
-        EXPECT_EQ(what.substr(0, dots), expected.substr(0, dots)) << b.name;
-        const std::string tail = expected.substr(dots + 3);
-        EXPECT_EQ(what.substr(what.size() - std::min(what.size(), tail.size())), tail) << b.name;
-      }
-    }
-  }
+  expect_each_refused(cases);
 }
 
 // The physics a spec carries, to compare two loads of edited files.

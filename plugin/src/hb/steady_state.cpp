@@ -68,6 +68,13 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   return fit_periodic(samples, H, std::move(names));
 }
 
+Eigen::VectorXd amplitudes(const PeriodicSolution& x, const PeriodicSolution& derived) {
+  const Eigen::VectorXd a = x.amplitude(), d = derived.amplitude();
+  Eigen::VectorXd all(a.size() + d.size());
+  all << a, d;
+  return all;
+}
+
 int default_floquet_steps(const mechanism::PeriodicModel& model, double Omega) {
   const double T = 2.0 * M_PI / Omega;
   const double a = model.options().rayleigh_alpha, b = model.options().rayleigh_beta;

@@ -274,9 +274,7 @@ class Loader : public XmlReader {
     t_.pin = joint_to(t_.rod);
     if (!t_.pin) fail("no joint has the rod link '" + t_.rod + "' as its child (the crank pin at A)");
     const urdf::Joint& pin = *t_.pin;
-    if (pin.type != urdf::Joint::REVOLUTE && pin.type != urdf::Joint::CONTINUOUS) {
-      fail("joint '" + pin.name + "' (crank pin at A): expected type revolute or continuous");
-    }
+    require_turning(pin, "crank pin at A");
     const urdf::Vector3& pa = pin.parent_to_joint_origin_transform.position;
     if (pa.y != 0 || pa.z != 0) {
       fail("joint '" + pin.name + "' origin xyz: expected (r 0 0) along the crank, got (" + format_number(pa.x) + " " +
@@ -294,9 +292,7 @@ class Loader : public XmlReader {
     t_.crank_joint = joint_to(t_.crank);
     if (!t_.crank_joint) fail("no joint drives the crank link '" + t_.crank + "'");
     const urdf::Joint& cj = *t_.crank_joint;
-    if (cj.type != urdf::Joint::REVOLUTE && cj.type != urdf::Joint::CONTINUOUS) {
-      fail("joint '" + cj.name + "' (crank): expected type revolute or continuous");
-    }
+    require_turning(cj, "crank");
     if (cj.parent_link_name != t_.root) {
       fail("joint '" + cj.name + "' (crank): its parent must be the root link '" + t_.root + "'");
     }
@@ -405,6 +401,12 @@ class Loader : public XmlReader {
     if (attr(p, "friction")) s_.piston.friction = bounded(p, "friction", 0, 10, "in [0, 10]");
     if (attr(p, "friction_speed"))
       s_.piston.friction_speed = bounded(p, "friction_speed", 1e-9, 1e3, "in (0, 1e3] m/s");
+  }
+
+  void require_turning(const urdf::Joint& j, const char* role) const {
+    if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS) {
+      fail("joint '" + j.name + "' (" + role + "): expected type revolute or continuous");
+    }
   }
 
   void require_axis(const urdf::Joint& j, double x, double y, double z, const char* what) const {

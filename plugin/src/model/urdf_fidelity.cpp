@@ -56,15 +56,17 @@ class Fidelity {
     }
   }
 
+  // An attribute of e that must be all zeros ("expected 0 0 0 for what").
+  void require_zeros(const TiXmlElement* e, const char* attribute, const std::string& what) const {
+    const std::vector<double> v = in_.numbers(e, attribute);
+    for (double x : v) {
+      if (x != 0) in_.fail(e, std::string(attribute) + ": expected 0 0 0 for " + what + ", got " + vector_text(v));
+    }
+  }
+
   // Every <origin rpy> must be zero: the mechanism's frames are its plane's.
   void zero_rpy(const TiXmlElement* origin, const std::string& whose) const {
-    const std::vector<double> rpy = in_.numbers(origin, "rpy");
-    for (double a : rpy) {
-      if (a != 0) {
-        in_.fail(origin, "rpy: expected 0 0 0 for " + whose + " (the slider-crank's frames are not rotated), got " +
-                             vector_text(rpy));
-      }
-    }
+    require_zeros(origin, "rpy", whose + " (the slider-crank's frames are not rotated)");
   }
 
   void link(const TiXmlElement* e, const std::string& name) const {
@@ -89,13 +91,7 @@ class Fidelity {
   void crank_inertial(const TiXmlElement* inertial) const {
     if (const TiXmlElement* o = inertial->FirstChildElement("origin")) {
       zero_rpy(o, "the crank's inertial");
-      const std::vector<double> xyz = in_.numbers(o, "xyz");
-      for (double x : xyz) {
-        if (x != 0) {
-          in_.fail(o, "xyz: expected 0 0 0 for the crank's centre of mass (on its axis: a balanced crank), got " +
-                          vector_text(xyz));
-        }
-      }
+      require_zeros(o, "xyz", "the crank's centre of mass (on its axis: a balanced crank)");
     }
     if (const TiXmlElement* i = inertial->FirstChildElement("inertia")) {
       const double izz = in_.number(i, "izz", false, 0);
@@ -144,7 +140,10 @@ class Fidelity {
     const std::string whose = "joint '" + name + "'";
     if (const TiXmlElement* o = e->FirstChildElement("origin")) {
       zero_rpy(o, whose);
-      if (name == n_.crank_joint) crank_origin(o);
+      if (name == n_.crank_joint) {
+        require_zeros(o, "xyz",
+                      "the crank joint '" + n_.crank_joint + "' (its pivot is the origin O, on the slider axis)");
+      }
     }
     if (const TiXmlElement* d = e->FirstChildElement("dynamics")) {
       for (const char* a : {"damping", "friction"}) {
@@ -161,16 +160,6 @@ class Fidelity {
       in_.fail(m, "refused for " + whose + " (the slider-crank has one degree of freedom, set by its drive)");
     }
     if (const TiXmlElement* l = e->FirstChildElement("limit")) limit(l, name, whose);
-  }
-
-  void crank_origin(const TiXmlElement* o) const {
-    const std::vector<double> xyz = in_.numbers(o, "xyz");
-    for (double x : xyz) {
-      if (x != 0) {
-        in_.fail(o, "xyz: expected 0 0 0 for the crank joint '" + n_.crank_joint +
-                        "' (its pivot is the origin O, on the slider axis), got " + vector_text(xyz));
-      }
-    }
   }
 
   // Limits are checked against the motion: the crank and the pin at A turn

@@ -37,6 +37,10 @@ struct DerivedAt {
 };
 DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta);
 
+/// The amplitudes A_p of x's columns, then of derived's: one row per dof and
+/// derived output, as the CLI's tables list them.
+Eigen::VectorXd amplitudes(const PeriodicSolution& x, const PeriodicSolution& derived);
+
 /// Above this centre-line slope [rad] the second-order slider displacement
 /// is outside its range: the next term of the end shortening is v'^2 / 12
 /// relative to f (1e-3 at 0.1 rad), and the linear strains themselves lose
