@@ -33,7 +33,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
 flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   simbody/stability_limits_test.cpp simbody/corotational_beam_test.cpp simbody/corotational_slider_crank_test.cpp
-  simbody/corotational_run_test.cpp simbody/lifetime_test.cpp
+  simbody/corotational_run_test.cpp simbody/lifetime_test.cpp simbody/generalized_alpha_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.

@@ -22,7 +22,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaCorotational = "flexcrank.corotational/4";
+const char* kSchemaCorotational = "flexcrank.corotational/5";
 
 // Energy-balance residual, relative to the gross work, above which an
 // answer is flagged outside the model (its integration is not to be
@@ -31,7 +31,8 @@ constexpr double kEnergyTolerance = 1e-6;
 
 struct CorotationalOptions {
   std::string periods, max_periods, tolerance, accuracy, samples, gravity, out, chart, max_cpu, element, steady;
-  std::string t_end, start, save_state;  // a transient instead of revolutions
+  std::string integrator, steps, rho_inf;  // the time integrator
+  std::string t_end, start, save_state;    // a transient instead of revolutions
 };
 
 // Its beam is node bodies, never reduced, its masses come with its element:
@@ -71,6 +72,37 @@ double peak_stress_degrees(const simbody::RevolutionSummary& sum) {
   return std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
 }
 
+// CPodes with its --accuracy, or generalized-alpha with its steps a
+// revolution and spectral radius; each refuses the other's options.
+simbody::CorotationalIntegration integration_options(const CorotationalOptions& options) {
+  simbody::CorotationalIntegration in;
+  if (options.integrator == "generalized-alpha") {
+    in.method = simbody::CorotationalIntegrator::generalized_alpha;
+    if (!options.accuracy.empty()) {
+      throw model::InputError("option --accuracy: CPodes' (generalized-alpha takes fixed steps: --steps), got " +
+                              options.accuracy);
+    }
+  } else if (!options.integrator.empty() && options.integrator != "cpodes") {
+    throw model::InputError("option --integrator: expected cpodes or generalized-alpha, got " + options.integrator);
+  } else {
+    for (const auto& [name, text] :
+         {std::pair<const char*, const std::string&>{"--steps", options.steps}, {"--rho-inf", options.rho_inf}}) {
+      if (!text.empty()) {
+        throw model::InputError(std::string("option ") + name +
+                                ": generalized-alpha's (--integrator generalized-alpha), got " + text);
+      }
+    }
+  }
+  in.steps_per_revolution = parse_int_in("--steps", options.steps, 16, 10000000, in.steps_per_revolution);
+  if (!options.rho_inf.empty()) {
+    in.rho_infinity = parse_double("--rho-inf", options.rho_inf);
+    if (!(in.rho_infinity >= 0 && in.rho_infinity <= 1)) {
+      throw model::InputError("option --rho-inf: expected a number in [0, 1], got " + options.rho_inf);
+    }
+  }
+  return in;
+}
+
 // Until the steady-state error estimate meets the tolerance, or a count.
 simbody::CorotationalRunOptions run_options(const CorotationalOptions& options) {
   if (!options.periods.empty() && (!options.tolerance.empty() || !options.max_periods.empty())) {
@@ -91,6 +123,7 @@ simbody::CorotationalRunOptions run_options(const CorotationalOptions& options) 
   o.samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
   if (!options.tolerance.empty()) o.tolerance = parse_positive("--tolerance", options.tolerance, 0.1);
   if (!options.accuracy.empty()) o.accuracy = parse_positive("--accuracy", options.accuracy, 0.1);
+  o.integration = integration_options(options);
   o.max_cpu_s = parse_limit("--max-cpu", options.max_cpu, 600, 1e6);
   refuse_directory("--out", options.out);
   refuse_directory("--chart", options.chart);
@@ -108,7 +141,10 @@ void require_ok(const Run& run) {
 // What makes an answer outside the model: its peak strain above the
 // model's strain_limit, its energy balance off by more than
 // kEnergyTolerance of the gross work. Empty: valid.
-std::string validity(const model::MechanismSpec& spec, double peak_strain, double residual, double gross) {
+std::string validity(const model::MechanismSpec& spec, const simbody::CorotationalIntegration& in, double peak_strain,
+                     double residual, double gross) {
+  const char* finer =
+      in.method == simbody::CorotationalIntegrator::generalized_alpha ? "more --steps" : "lower --accuracy";
   std::ostringstream why;
   why.precision(3);
   if (peak_strain > spec.strain_limit) {
@@ -117,7 +153,7 @@ std::string validity(const model::MechanismSpec& spec, double peak_strain, doubl
   }
   if (!(residual <= kEnergyTolerance * gross)) {
     why << (why.tellp() > 0 ? "; " : "") << "energy balance off by " << residual / gross << " of the gross work (> "
-        << kEnergyTolerance << ": lower --accuracy)";
+        << kEnergyTolerance << ": " << finer << ")";
   }
   return why.str();
 }
@@ -278,8 +314,18 @@ Json number_or_null(double v) {
 
 // The integrator's totals, and per integrated revolution (a transient: per
 // revolution of the crank angle it covered, when it covered one).
-Json stats_json(const simbody::CorotationalStats& st, double revolutions) {
-  Json j{{"steps", st.steps},
+Json stats_json(const simbody::CorotationalStats& st, const simbody::CorotationalIntegration& in, double accuracy,
+                double revolutions) {
+  const bool alpha = in.method == simbody::CorotationalIntegrator::generalized_alpha;
+  auto count = [alpha](long n) { return alpha ? Json(n) : Json(nullptr); };
+  Json j{{"method", simbody::to_string(in.method)},
+         {"accuracy", alpha ? Json(nullptr) : Json(accuracy)},
+         {"steps_per_revolution", alpha ? Json(in.steps_per_revolution) : Json(nullptr)},
+         {"rho_infinity", alpha ? Json(in.rho_infinity) : Json(nullptr)},
+         {"jacobians", count(st.jacobians)},
+         {"factorizations", count(st.factorizations)},
+         {"halved_steps", count(st.halvings)},
+         {"steps", st.steps},
          {"attempts", st.attempts},
          {"realizations", st.realizations},
          {"error_test_failures", st.error_test_failures},
@@ -294,7 +340,8 @@ Json stats_json(const simbody::CorotationalStats& st, double revolutions) {
                                {"realizations", per(st.realizations)},
                                {"error_test_failures", per(st.error_test_failures)},
                                {"convergence_test_failures", per(st.convergence_failures)},
-                               {"corrector_iterations", per(st.iterations)}};
+                               {"corrector_iterations", per(st.iterations)},
+                               {"jacobians", alpha ? Json(per(st.jacobians)) : Json(nullptr)}};
   } else {
     j["per_revolution"] = nullptr;
   }
@@ -330,7 +377,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["revolutions"] = run.revolutions;
   j["steady"] = steady_json(run, o);
   j["cpu_s"] = run.cpu_s;
-  j["integrator"] = stats_json(run.stats, run.revolutions);
+  j["integrator"] = stats_json(run.stats, o.integration, o.accuracy, run.revolutions);
   j["mean_speed_rad_s"] = run.mean_speed;
   j["speed_min_rad_s"] = sum.speed_min;
   j["speed_max_rad_s"] = sum.speed_max;
@@ -347,7 +394,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["peak_stress_element"] = sum.peak_stress_element;
   j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
   add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
-               validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+               validity(spec, o.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   const std::string ignored = ignored_parameters(spec);
   if (!ignored.empty()) j["ignored"] = ignored;
   std::cout << j.dump(2) << "\n";
@@ -419,6 +466,7 @@ Transient transient_options(const CorotationalOptions& options, const model::Mec
   const int samples = parse_int_in("--samples", options.samples, 16, 100000, 200);
   t.options.dt = 2 * M_PI / spec.Omega / samples;
   if (!options.accuracy.empty()) t.options.accuracy = parse_positive("--accuracy", options.accuracy, 0.1);
+  t.options.integration = integration_options(options);
   t.options.max_cpu_s = parse_limit("--max-cpu", options.max_cpu, 600, 1e6);
   refuse_directory("--out", options.out);
   refuse_directory("--save-state", options.save_state);
@@ -456,9 +504,9 @@ void write_transient_json(const model::MechanismSpec& spec, const simbody::Corot
   add_shape_outputs(j, sum);
   j["peak_stress_Pa"] = sum.peak_stress;
   const double turned = std::abs(run.history.back().theta - run.history.front().theta) / (2 * M_PI);
-  j["integrator"] = stats_json(run.stats, turned >= 1 ? turned : 0.0);
+  j["integrator"] = stats_json(run.stats, t.options.integration, t.options.accuracy, turned >= 1 ? turned : 0.0);
   add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
-               validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+               validity(spec, t.options.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   std::cout << j.dump(2) << "\n";
 }
 
@@ -470,7 +518,7 @@ void run_transient(const CommonOptions& common, const CorotationalOptions& optio
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.history));
   {
     const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
-    warn_invalid(validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+    warn_invalid(validity(spec, t.options.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   }
   if (!options.save_state.empty()) {
     write_file_atomic(options.save_state, model::format_start(simbody::start_of(m, run.final_state)));
@@ -508,7 +556,7 @@ void run_corotational(const CommonOptions& common, const CorotationalOptions& op
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.last_revolution);
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.last_revolution));
   if (!options.chart.empty()) write_file_atomic(options.chart, corotational_chart(spec, m, run, sum));
-  warn_invalid(validity(spec, sum.peak_strain, run.energy_balance_residual, run.gross_work));
+  warn_invalid(validity(spec, ro.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
   if (ro.periods > 0 && !(run.steady_error_estimate <= ro.tolerance)) {
     std::cerr << "warning: after " << run.revolutions << " revolutions (--periods) the steady-state error estimate is "
               << run.steady_error_estimate << " (> " << ro.tolerance << "): not yet the steady state\n";
@@ -548,6 +596,13 @@ void register_corotational(CLI::App& app) {
   c->add_option(
       "--accuracy", options->accuracy,
       "CPodes accuracy (default 1e-10: its noise in the steady state stays 100 times below the default tolerance)");
+  c->add_option("--integrator", options->integrator,
+                "cpodes (default: BDF, error-controlled by --accuracy) or generalized-alpha (fixed steps, reused "
+                "Newton matrix)");
+  c->add_option("--steps", options->steps,
+                "generalized-alpha: steps per revolution (default 800; rounded up to a whole number per sample)");
+  c->add_option("--rho-inf", options->rho_inf,
+                "generalized-alpha: spectral radius at high frequency, [0, 1] (default 0.8; 1: no numerical damping)");
   c->add_option("--samples", options->samples,
                 "samples per revolution, at crank angles 2 pi j / S (default 200; transient: per revolution at the "
                 "initial speed)");

@@ -736,7 +736,7 @@ TEST(Cli, CorotationalSaysWhichElementRuns) {
                           (std::string(element) == "3-node" ? "" : " --element 2-node"));
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["schema"], "flexcrank.corotational/4");
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/5");
     const bool three = std::string(element) == "3-node";
     const int n = j["model"]["elements"];
     EXPECT_EQ(j["model"]["element"], element);

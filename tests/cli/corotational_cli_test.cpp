@@ -101,7 +101,7 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["schema"], "flexcrank.corotational/4");
+    EXPECT_EQ(j["schema"], "flexcrank.corotational/5");
     EXPECT_EQ(j["steady"]["method"], method);
     EXPECT_EQ(j["steady"]["multiplier_source"], k == 0 ? "observed contraction" : "monodromy");
     EXPECT_LE(j["steady"]["steady_error_estimate"].get<double>(), 1e-6);
@@ -128,6 +128,43 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
   EXPECT_EQ(c.err.rfind("warning: after 3 revolutions (--periods) the steady-state error estimate is ", 0), 0u)
       << c.err;
   EXPECT_GT(nlohmann::json::parse(c.out)["steady"]["steady_error_estimate"].get<double>(), 1e-6);
+}
+
+TEST(CorotationalCli, OffersGeneralizedAlphaWithItsOwnOptions) {
+  // Fixed steps: 320 a revolution over 32 samples, 10 a sample; the JSON
+  // says which integrator ran and counts its Jacobians. Light damping:
+  // the seed's beta = 2e-3 s makes Newton contract slowly at this step.
+  const Outcome r = run("corotational " + kModel +
+                        " --element 2-node --elements 2 --samples 32 --periods 2 --json --damping 0,2e-5 --integrator "
+                        "generalized-alpha --steps 320 --rho-inf 0.5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto& in = j["integrator"];
+  EXPECT_EQ(in["method"], "generalized-alpha");
+  EXPECT_EQ(in["steps_per_revolution"], 320);
+  EXPECT_EQ(in["rho_infinity"], 0.5);
+  EXPECT_TRUE(in["accuracy"].is_null());
+  EXPECT_EQ(in["steps"].get<long>(), 2 * 320 + in["halved_steps"].get<long>());
+  EXPECT_GT(in["jacobians"].get<long>(), 0);
+  EXPECT_GE(in["corrector_iterations"].get<long>(), 2 * in["attempts"].get<long>());  // two a step, and redone ones
+  // CPodes' JSON has no such counts.
+  const nlohmann::json c =
+      nlohmann::json::parse(run("corotational " + kModel + " --element 2-node --elements 2 --periods 1 --json").out);
+  EXPECT_EQ(c["integrator"]["method"], "cpodes");
+  EXPECT_TRUE(c["integrator"]["jacobians"].is_null());
+  // Each integrator refuses the other's options, one line, exit 2.
+  const std::pair<const char*, const char*> refused[] = {
+      {" --integrator generalized-alpha --accuracy 1e-6",
+       "option --accuracy: CPodes' (generalized-alpha takes fixed steps: --steps), got 1e-6"},
+      {" --steps 800", "option --steps: generalized-alpha's (--integrator generalized-alpha), got 800"},
+      {" --integrator ga", "option --integrator: expected cpodes or generalized-alpha, got ga"},
+      {" --integrator generalized-alpha --rho-inf 1.5", "option --rho-inf: expected a number in [0, 1], got 1.5"},
+      {" --integrator generalized-alpha --steps 8", "option --steps: expected an integer in 16..10000000, got 8"}};
+  for (const auto& [args, message] : refused) {
+    const Outcome b = run("corotational " + kModel + args);
+    EXPECT_EQ(b.status, 2) << args;
+    EXPECT_EQ(b.err, std::string("flexcrank: ") + message + "\n") << args;
+  }
 }
 
 TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {

@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 
 #include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 
 namespace flexcrank::simbody {
@@ -65,22 +66,72 @@ bool finite(const SimTK::Vector& y) {
   return true;
 }
 
+// Newton's weights: a node's angle counts as the displacement it makes
+// over a sub-element, the crank's over the crank; lengths as they are.
+std::vector<double> angle_weights(const CorotationalSliderCrank& m, const SimTK::State& s) {
+  std::vector<double> w(s.getNQ(), 1.0);
+  const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
+  const CorotationalBeam& rod = m.rod();
+  for (int i = 0; i < rod.nodes(); ++i) w[q0 + rod.node(i).getFirstQIndex(s)] = rod.layout().sub_length;
+  w[q0 + m.crank().getFirstQIndex(s)] = m.options().r;
+  return w;
+}
+
 // One integration from a start state: to a time, or to a crank angle
 // (the file comment of the header).
 class Stepper {
  public:
-  Stepper(const CorotationalSliderCrank& m, double accuracy, const SimTK::State& start, RunLog& log)
-      : m_(m), log_(log), integ_(make_cpodes(m.system(), accuracy)) {
-    integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
-    log_.capture.start();
-    integ_->initialize(start);
-    log_.capture.stop();
-    now_ = integ_->getState();
+  Stepper(const CorotationalSliderCrank& m, double accuracy, const CorotationalIntegration& integration, int samples,
+          const SimTK::State& start, RunLog& log)
+      : m_(m), log_(log) {
+    if (integration.method == CorotationalIntegrator::generalized_alpha) {
+      const CorotationalSliderCrankOptions& mo = m.options();
+      GeneralizedAlphaOptions go;
+      go.rho_infinity = integration.rho_infinity;
+      go.position_tolerance = integration.newton_tolerance * mo.L;
+      go.constraint_tolerance = kConstraintToleranceFactor * integration.newton_tolerance * mo.L;
+      go.weights = angle_weights(m, start);
+      // Whole steps per sample interval; Jacobians at every d-th sample, d
+      // the divisor of the samples nearest samples / jacobians_per_revolution.
+      const int per_sample = (integration.steps_per_revolution + samples - 1) / samples;
+      h_max_ = 2 * M_PI / mo.Omega / (per_sample * samples);
+      go.fixed_iterations = integration.iterations;
+      if (integration.jacobians_per_revolution > 0) {
+        const double want = static_cast<double>(samples) / integration.jacobians_per_revolution;
+        int d = 1;
+        for (int k = 1; k <= samples; ++k) {
+          if (samples % k == 0 && std::abs(k - want) < std::abs(d - want)) d = k;
+        }
+        go.jacobian_interval = d * per_sample;
+      }
+      alpha_ = std::make_unique<GeneralizedAlpha>(m.system(), go);
+      alpha_->initialize(start);
+      now_ = alpha_->realized_state();
+    } else {
+      integ_ = make_cpodes(m.system(), accuracy);
+      integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
+      log_.capture.start();
+      integ_->initialize(start);
+      log_.capture.stop();
+      now_ = integ_->getState();
+    }
     m_.system().realize(now_, SimTK::Stage::Acceleration);
     keep_before();
   }
   ~Stepper() {
     CorotationalStats& st = log_.stats;
+    if (alpha_) {
+      const GeneralizedAlpha::Stats& a = alpha_->stats();
+      st.steps += a.steps;
+      st.attempts += a.steps + a.halvings;
+      st.realizations += a.realizations;
+      st.projections += a.projections;
+      st.iterations += a.iterations;
+      st.jacobians = std::max(st.jacobians, 0L) + a.jacobians;
+      st.factorizations = std::max(st.factorizations, 0L) + a.factorizations;
+      st.halvings = std::max(st.halvings, 0L) + a.halvings;
+      return;
+    }
     st.steps += integ_->getNumStepsTaken();
     st.attempts += integ_->getNumStepsAttempted();
     st.realizations += integ_->getNumRealizations();
@@ -98,28 +149,10 @@ class Stepper {
   const SimTK::State& state() const { return interpolated_ ? between_ : now_; }
 
   bool to_time(double t) {
-    while (integ_->getTime() < t) {
-      if (log_.cpu() > log_.max_cpu_s) {
-        return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", integ_->getTime());
-      }
-      SimTK::Integrator::SuccessfulStepStatus st{};
-      log_.capture.start();
-      try {
-        st = integ_->stepTo(t);
-      } catch (const std::exception& e) {
-        log_.capture.stop();
-        std::string w = e.what();
-        for (char& c : w) c = c == '\n' ? ' ' : c;
-        return log_.fail(Status::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")", integ_->getTime());
-      }
-      log_.capture.stop();
-      if (st == SimTK::Integrator::EndOfSimulation) {
-        return log_.fail(Status::integrator_failed, "CPodes ended the simulation", integ_->getTime());
-      }
-    }
+    if (!(alpha_ ? alpha_step_to(t) : cpodes_step_to(t))) return false;
     keep_before();
     interpolated_ = false;
-    now_ = integ_->getState();
+    now_ = alpha_ ? alpha_->realized_state() : integ_->getState();
     if (!finite(now_.getY())) return log_.fail(Status::non_finite, "NaN or Inf in the state", now_.getTime());
     m_.system().realize(now_, SimTK::Stage::Acceleration);
     return true;
@@ -147,6 +180,39 @@ class Stepper {
   }
 
  private:
+  bool cpodes_step_to(double t) {
+    while (integ_->getTime() < t) {
+      if (log_.cpu() > log_.max_cpu_s) {
+        return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", integ_->getTime());
+      }
+      SimTK::Integrator::SuccessfulStepStatus st{};
+      log_.capture.start();
+      try {
+        st = integ_->stepTo(t);
+      } catch (const std::exception& e) {
+        log_.capture.stop();
+        std::string w = e.what();
+        for (char& c : w) c = c == '\n' ? ' ' : c;
+        return log_.fail(Status::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")", integ_->getTime());
+      }
+      log_.capture.stop();
+      if (st == SimTK::Integrator::EndOfSimulation) {
+        return log_.fail(Status::integrator_failed, "CPodes ended the simulation", integ_->getTime());
+      }
+    }
+    return true;
+  }
+
+  bool alpha_step_to(double t) {
+    if (log_.cpu() > log_.max_cpu_s) {
+      return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", alpha_->time());
+    }
+    if (!alpha_->step_to(t, h_max_)) {
+      return log_.fail(Status::integrator_failed, alpha_->message(), alpha_->time());
+    }
+    return true;
+  }
+
   // The state where theta = target between the last two integrator
   // reports, by cubic Hermite interpolation of every state variable.
   bool interpolate(double target) {
@@ -168,7 +234,7 @@ class Stepper {
       (at(iq, mid) < target ? lo : hi) = mid;
     }
     const double x = 0.5 * (lo + hi);
-    between_ = integ_->getState();  // a fresh copy (a copy of a copy has untrusted caches)
+    between_ = alpha_ ? alpha_->state() : integ_->getState();  // a fresh copy (a copy of a copy has untrusted caches)
     SimTK::Vector y(y0.size());
     for (int i = 0; i < y.size(); ++i) y[i] = at(i, x);
     between_.updY() = y;
@@ -188,7 +254,9 @@ class Stepper {
 
   const CorotationalSliderCrank& m_;
   RunLog& log_;
-  std::unique_ptr<SimTK::CPodesIntegrator> integ_;
+  std::unique_ptr<SimTK::CPodesIntegrator> integ_;  // one of the two
+  std::unique_ptr<GeneralizedAlpha> alpha_;
+  double h_max_ = 0;      // generalized-alpha's step
   SimTK::State now_;      // the integrator's last report, realized through Acceleration
   SimTK::State between_;  // interpolated at the caller's target, when interpolated_
   bool interpolated_ = false;
@@ -357,7 +425,7 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
   const bool torque = m.options().torque_driven, observe = !std::isfinite(known_mu);
   if (observe) run.multiplier_source = "observed contraction";
   const int most = o.periods > 0 ? o.periods : o.max_periods;
-  Stepper st(m, o.accuracy, start, log);
+  Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
   Revolution rev;
   Coefficients previous;
   std::vector<double> d;
@@ -414,7 +482,7 @@ struct Groups {
 // kept in rev.
 bool propagate(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z, Revolution& rev, Eigen::VectorXd& zT) {
-  Stepper st(m, o.accuracy, m.state_at(0, z), log);
+  Stepper st(m, o.accuracy, o.integration, o.samples, m.state_at(0, z), log);
   if (!revolution(m, st, 0, o.samples, log, rev)) return false;
   zT = m.independent_state(rev.end);
   ++run.revolutions;
@@ -506,6 +574,10 @@ double revolution_difference(const std::vector<Sample>& a, const std::vector<Sam
   return difference(coefficients(a), coefficients(b), with_speed);
 }
 
+const char* to_string(CorotationalIntegrator m) {
+  return m == CorotationalIntegrator::generalized_alpha ? "generalized-alpha" : "cpodes";
+}
+
 const char* to_string(CorotationalSteady m) {
   return m == CorotationalSteady::shooting ? "shooting" : "revolutions";
 }
@@ -536,7 +608,8 @@ TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State&
   RunLog log;
   log.max_cpu_s = o.max_cpu_s;
   {
-    Stepper st(m, o.accuracy, start, log);
+    const int samples = std::max(1, static_cast<int>(std::lround(2 * M_PI / m.options().Omega / o.dt)));
+    Stepper st(m, o.accuracy, o.integration, samples, start, log);
     const double t0 = start.getTime();
     EnergyAccount energy(m, st.state());
     const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));

@@ -52,6 +52,27 @@ namespace flexcrank::simbody {
 enum class CorotationalSteady { revolutions, shooting };
 const char* to_string(CorotationalSteady m);
 
+/// The time integrator: Simbody's CPodes (BDF, Newton, error-controlled by
+/// `accuracy`) or generalized-alpha (generalized_alpha.h: fixed equal
+/// steps, a Newton matrix reused across steps).
+enum class CorotationalIntegrator { cpodes, generalized_alpha };
+const char* to_string(CorotationalIntegrator m);
+struct CorotationalIntegration {
+  CorotationalIntegrator method = CorotationalIntegrator::cpodes;
+  /// generalized-alpha: at least this many equal steps a revolution (at
+  /// the speed Omega; torque-driven, at the initial speed), rounded up to a
+  /// whole number per sample interval.
+  int steps_per_revolution = 800;
+  double rho_infinity = 0.8;  ///< its high-frequency spectral radius, [0, 1]
+  /// Newton iterations a step (GeneralizedAlphaOptions::fixed_iterations;
+  /// 0: to the tolerance) and fresh Jacobians a revolution (at sample
+  /// angles, the same ones every revolution; 0: only when Newton is slow).
+  int iterations = 2, jacobians_per_revolution = 8;
+  /// Newton's position tolerance relative to the rod length L
+  /// (GeneralizedAlphaOptions::position_tolerance).
+  double newton_tolerance = 1e-8;
+};
+
 struct CorotationalRunOptions {
   CorotationalSteady steady = CorotationalSteady::revolutions;
   /// revolutions: > 0 exactly this many (the estimate is reported, not
@@ -66,8 +87,9 @@ struct CorotationalRunOptions {
   /// stops falling at ~1e-6 (1e-8), ~7e-8 (1e-9), ~8e-9 (1e-10), measured
   /// on the compressor; 1e-10 costs 1.3 times 1e-8.
   double accuracy = 1e-10;
-  int samples = 200;       ///< S samples per revolution, >= 4
-  double max_cpu_s = 600;  ///< CPU-time cap [s] (process CPU time)
+  CorotationalIntegration integration;  ///< CPodes (default) or generalized-alpha
+  int samples = 200;                    ///< S samples per revolution, >= 4
+  double max_cpu_s = 600;               ///< CPU-time cap [s] (process CPU time)
   /// Called after every integrated revolution with the revolutions so far
   /// and the most the run will make, e.g. for a progress bar. May be empty.
   std::function<void(int done, int most)> on_revolution;
@@ -80,6 +102,9 @@ struct CorotationalStats {
   /// corrector failed to converge on (Simbody does not expose CPodes'
   /// Jacobian evaluations; rejected steps are attempts - steps).
   long iterations = 0, convergence_failures = 0;
+  /// generalized-alpha only: its finite-difference Jacobians, Newton-matrix
+  /// factorizations and halved steps (-1 for CPodes, which does not say).
+  long jacobians = -1, factorizations = -1, halvings = -1;
   int warnings = 0;           ///< lines CPodes printed (captured)
   std::string first_warning;  ///< the first of them, if any
 };
@@ -136,10 +161,11 @@ double revolution_difference(const std::vector<CorotationalSliderCrank::Sample>&
 /// A transient: from `start` (any state of m, e.g. state_from() of a state
 /// file, or m.rest_state(t)) to t_end, a sample every `dt`.
 struct TransientOptions {
-  double t_end = 0;         ///< > the start's time [s]
-  double dt = 0;            ///< sample spacing [s], > 0
-  double accuracy = 1e-10;  ///< CPodes accuracy (as CorotationalRunOptions)
-  double max_cpu_s = 600;   ///< CPU-time cap [s]
+  double t_end = 0;                     ///< > the start's time [s]
+  double dt = 0;                        ///< sample spacing [s], > 0
+  double accuracy = 1e-10;              ///< CPodes accuracy (as CorotationalRunOptions)
+  CorotationalIntegration integration;  ///< as CorotationalRunOptions
+  double max_cpu_s = 600;               ///< CPU-time cap [s]
 };
 struct TransientRun {
   CorotationalRun::Status status = CorotationalRun::Status::ok;  ///< ok, or a failure as for revolutions

@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// A fixed-step implicit integrator for Simbody multibody systems: the
+/// generalized-alpha method (Chung and Hulbert; in the first-order form of
+/// Arnold and Bruels for u' = udot(t, q, u)) with a modified Newton
+/// iteration whose matrix is reused across steps.
+///
+/// Simbody computes everything mechanical: every iterate is a state whose
+/// accelerations come from realize(Acceleration) (forces, constraint
+/// multipliers, prescribed motion). The integrator only chooses q and u.
+/// Per step, with a_n the method's acceleration-like variable and x the
+/// unknown udot_(n+1) of the free (non-prescribed) speeds:
+///
+///     (1 - alpha_m) a_(n+1) + alpha_m a_n = (1 - alpha_f) x + alpha_f udot_n
+///     q_(n+1) = q_n + h u_n + h^2 ((1/2 - beta) a_n + beta a_(n+1))
+///     u_(n+1) = u_n + h ((1 - gamma) a_n + gamma a_(n+1))
+///     R(x) = x - udot(t_(n+1), q_(n+1)(x), u_(n+1)(x)) = 0
+///
+/// with alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1),
+/// gamma = 1/2 + alpha_f - alpha_m, beta = (gamma + 1/2)^2 / 4 from the
+/// spectral radius rho = rho_infinity in [0, 1] at h omega -> infinity:
+/// second order, unconditionally stable on linear problems, the high modes
+/// damped to rho per step (rho = 1: no numerical damping). The Newton matrix
+/// I - beta' h^2 J_q - gamma' h J_u (beta' = beta (1 - alpha_f) /
+/// (1 - alpha_m), gamma' likewise) is built from a finite-difference
+/// Jacobian of udot (two realizations per free speed) and kept until the
+/// iteration contracts too slowly: then the Jacobian is refreshed at the
+/// step's start, and if that does not help the step is halved. z states
+/// (work ledgers, say) follow the trapezoidal rule. After each step the
+/// prescribed q and u are set and the position and velocity constraints
+/// projected (Simbody's project, only where they exceed the tolerance).
+///
+/// Needs qdot = u (every mobilizer with as many q as u and N = I: Pin,
+/// Slider, Planar, Translation, ...); initialize() refuses other systems.
+
+#include <string>
+#include <vector>
+
+#include <Simbody.h>
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+namespace flexcrank::simbody {
+
+struct GeneralizedAlphaOptions {
+  double rho_infinity = 0.8;  ///< high-frequency spectral radius, [0, 1]
+  /// Newton converged when its last correction (times the contraction
+  /// theta / (1 - theta) it shows) moves every q by at most
+  /// position_tolerance (absolute, in the state's units) and every u by at
+  /// most position_tolerance / h (what a speed error adds to the next
+  /// step's positions).
+  double position_tolerance = 1e-11;
+  /// Per coordinate (the state's q order; empty: all 1): what a unit of it
+  /// weighs in those tests, e.g. a length for an angle, so that an angle's
+  /// correction counts as the displacement it makes.
+  std::vector<double> weights;
+  /// A correction at most this fraction of the previous one counts as
+  /// contracting; a slower iteration refreshes the Jacobian.
+  double max_contraction = 0.8;
+  int max_iterations = 6;  ///< per attempt
+  /// > 0: exactly this many iterations a step (redone with a fresh
+  /// Jacobian only when a correction is not max_contraction of the one
+  /// before, or the estimated error is 100 times the tolerance), and
+  /// jacobian_interval > 0: a fresh Jacobian every that many steps. Both
+  /// make a step a smooth function of the state it starts from, the same
+  /// each time: what a periodic steady state (revolution differences,
+  /// shooting's monodromy by differences) needs. 0: iterate to the
+  /// tolerance, refresh when slow.
+  int fixed_iterations = 0, jacobian_interval = 0;
+  int max_halvings = 8;                 ///< of a step before giving up
+  double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
+};
+
+class GeneralizedAlpha {
+ public:
+  struct Stats {
+    long steps = 0;           ///< accepted steps (halved ones count their halves)
+    long iterations = 0;      ///< Newton iterations (one realization each)
+    long realizations = 0;    ///< realize(Acceleration) calls, Jacobians included
+    long jacobians = 0;       ///< finite-difference Jacobians
+    long factorizations = 0;  ///< of the Newton matrix
+    long halvings = 0;        ///< steps halved (no convergence)
+    long projections = 0;     ///< steps after which Simbody projected q or u
+  };
+
+  /// @throws std::invalid_argument for options out of range.
+  GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options = {});
+
+  /// Starts from `start` (prescribed motion applied, constraints
+  /// projected, realized through Acceleration: a_0 = udot_0).
+  /// @throws std::invalid_argument when qdot != u for some mobilizer.
+  void initialize(const SimTK::State& start);
+
+  /// One step of length h > 0 (halved internally if Newton does not
+  /// converge). False on failure (no convergence after max_halvings, a
+  /// non-finite state, or Simbody throwing): message() says why, and the
+  /// state stays at the last accepted step.
+  bool step(double h);
+  /// Steps of equal length, at most h_max, to time t exactly.
+  bool step_to(double t, double h_max);
+
+  /// The last accepted state (time, q, u, z), realized through Velocity.
+  const SimTK::State& state() const { return s_; }
+  /// The same, realized through Acceleration (one more realization when
+  /// the last Newton iterate was not exactly this state).
+  const SimTK::State& realized_state();
+  const std::string& message() const { return message_; }
+  const Stats& stats() const { return stats_; }
+  double time() const { return s_.getTime(); }
+
+ private:
+  struct Coefficients {
+    double alpha_m, alpha_f, beta, gamma;
+  };
+  bool attempt(double h);      // one step of h from the accepted state
+  bool iterate(double h);      // Newton from the predictor; xall_ on success
+  void set_iterate(double h);  // s_ at the xall_ iterate (q, u, prescribed), realized to Acceleration
+  void refresh_jacobian();     // at the accepted state
+  void factor(double h);
+  void accept(double h);  // the step to xall_: projected, the new step n
+  void restore();         // s_ back at the accepted state
+  double udot_free(int k) const;
+
+  const SimTK::MultibodySystem& system_;
+  GeneralizedAlphaOptions o_;
+  Coefficients c_{};
+  SimTK::State s_;                               // the working state: the accepted one between steps
+  bool realized_ = false;                        // s_ realized through Acceleration at the accepted q, u
+  SimTK::Vector q0_, u0_, z0_, a0_, ud0_, zd0_;  // accepted step n
+  double t0_ = 0;
+  SimTK::Vector ud_previous_;  // udot at step n - 1, h_previous_ before n (0: none)
+  double h_previous_ = 0;
+  long index_ = 0;              // accepted steps since initialize()
+  Eigen::VectorXi free_;        // free u indices (q index = u index)
+  std::vector<bool> is_free_;   // per u
+  std::vector<double> weight_;  // per free speed
+  SimTK::Vector xall_;          // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
+  Eigen::MatrixXd Jq_, Ju_;     // d udot_free / d q_free, d u_free
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  double factored_h_ = 0;
+  bool jacobian_fresh_ = false, have_jacobian_ = false;
+  Stats stats_;
+  std::string message_;
+};
+
+}  // namespace flexcrank::simbody

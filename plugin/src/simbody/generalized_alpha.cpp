@@ -1,0 +1,325 @@
+#include "flexcrank/simbody/generalized_alpha.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexcrank::simbody {
+
+namespace {
+
+bool finite(const SimTK::Vector& v) {
+  for (int i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+// With fixed iterations, how far above the tolerance the estimated error
+// after the last iteration may be before the step is redone.
+constexpr double kFixedSlack = 100;
+
+// Finite-difference step for a coordinate or speed of size v.
+double difference_step(double v) {
+  return 1e-7 * (1 + std::abs(v));
+}
+
+}  // namespace
+
+GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options)
+    : system_(system), o_(options) {
+  const double rho = o_.rho_infinity;
+  if (!(rho >= 0 && rho <= 1) || !(o_.position_tolerance > 0) || !(o_.max_contraction > 0 && o_.max_contraction < 1) ||
+      o_.max_iterations < 1 || o_.max_halvings < 0 || o_.fixed_iterations < 0 || o_.jacobian_interval < 0 ||
+      !(o_.constraint_tolerance > 0)) {
+    throw std::invalid_argument(
+        "GeneralizedAlpha: expected rho_infinity in [0, 1], positive tolerances, a contraction in (0, 1), at least "
+        "one iteration and no negative halvings");
+  }
+  c_.alpha_m = (2 * rho - 1) / (rho + 1);
+  c_.alpha_f = rho / (rho + 1);
+  c_.gamma = 0.5 + c_.alpha_f - c_.alpha_m;
+  c_.beta = 0.25 * (c_.gamma + 0.5) * (c_.gamma + 0.5);
+}
+
+void GeneralizedAlpha::initialize(const SimTK::State& start) {
+  s_ = start;
+  system_.realize(s_, SimTK::Stage::Instance);
+  const int nu = s_.getNU();
+  if (s_.getNQ() != nu) {
+    throw std::invalid_argument("GeneralizedAlpha: needs qdot = u, but the system has " + std::to_string(s_.getNQ()) +
+                                " q and " + std::to_string(nu) + " u");
+  }
+  system_.prescribe(s_);
+  system_.project(s_, o_.constraint_tolerance);
+  SimTK::Vector e(nu, 0.0), qdot;
+  for (int i = 0; i < nu; ++i) {
+    e[i] = 1;
+    system_.getMatterSubsystem().multiplyByN(s_, false, e, qdot);
+    for (int k = 0; k < nu; ++k) {
+      if (qdot[k] != e[k]) {
+        throw std::invalid_argument("GeneralizedAlpha: needs qdot = u, but speed " + std::to_string(i) +
+                                    " is not the rate of coordinate " + std::to_string(i));
+      }
+    }
+    e[i] = 0;
+  }
+  SimTK::Array_<SimTK::SystemUIndex> free;
+  system_.getFreeUIndex(s_, free);
+  free_.resize(static_cast<int>(free.size()));
+  if (!o_.weights.empty() && static_cast<int>(o_.weights.size()) != nu) {
+    throw std::invalid_argument("GeneralizedAlpha: expected " + std::to_string(nu) + " weights, got " +
+                                std::to_string(o_.weights.size()));
+  }
+  is_free_.assign(nu, false);
+  weight_.assign(free_.size(), 1.0);
+  for (int k = 0; k < free_.size(); ++k) {
+    free_[k] = free[k];
+    is_free_[free[k]] = true;
+    if (!o_.weights.empty()) weight_[k] = o_.weights[free[k]];
+  }
+  system_.realize(s_, SimTK::Stage::Acceleration);
+  t0_ = s_.getTime();
+  q0_ = s_.getQ();
+  u0_ = s_.getU();
+  z0_ = s_.getZ();
+  ud0_ = s_.getUDot();
+  zd0_ = s_.getZDot();
+  a0_ = ud0_;
+  h_previous_ = 0;
+  index_ = 0;
+  realized_ = true;
+  have_jacobian_ = jacobian_fresh_ = false;
+  factored_h_ = 0;
+  message_.clear();
+}
+
+double GeneralizedAlpha::udot_free(int k) const {
+  return s_.getUDot()[free_[k]];
+}
+
+void GeneralizedAlpha::set_iterate(double h) {
+  const double am = c_.alpha_m, af = c_.alpha_f, b = c_.beta, g = c_.gamma;
+  const int nu = q0_.size();
+  SimTK::Vector& q = s_.updQ();
+  SimTK::Vector& u = s_.updU();
+  for (int i = 0; i < nu; ++i) {
+    const double a1 = ((1 - af) * xall_[i] + af * ud0_[i] - am * a0_[i]) / (1 - am);
+    q[i] = q0_[i] + h * u0_[i] + h * h * ((0.5 - b) * a0_[i] + b * a1);
+    u[i] = u0_[i] + h * ((1 - g) * a0_[i] + g * a1);
+  }
+  s_.updTime() = t0_ + h;
+  system_.prescribe(s_);
+  system_.realize(s_, SimTK::Stage::Acceleration);
+  ++stats_.realizations;
+  realized_ = false;
+}
+
+void GeneralizedAlpha::refresh_jacobian() {
+  const int nf = static_cast<int>(free_.size());
+  Jq_.resize(nf, nf);
+  Ju_.resize(nf, nf);
+  auto at_start = [&] {
+    s_.updTime() = t0_;
+    s_.updQ() = q0_;
+    s_.updU() = u0_;
+    system_.prescribe(s_);
+  };
+  at_start();
+  system_.realize(s_, SimTK::Stage::Acceleration);
+  Eigen::VectorXd base(nf);
+  for (int k = 0; k < nf; ++k) base[k] = udot_free(k);
+  for (int j = 0; j < nf; ++j) {
+    const int i = free_[j];
+    for (int which = 0; which < 2; ++which) {
+      at_start();
+      const double d = difference_step(which == 0 ? q0_[i] : u0_[i]);
+      (which == 0 ? s_.updQ() : s_.updU())[i] += d;
+      system_.realize(s_, SimTK::Stage::Acceleration);
+      Eigen::MatrixXd& J = which == 0 ? Jq_ : Ju_;
+      for (int k = 0; k < nf; ++k) J(k, j) = (udot_free(k) - base[k]) / d;
+    }
+  }
+  stats_.realizations += 2 * nf + 1;
+  ++stats_.jacobians;
+  have_jacobian_ = jacobian_fresh_ = true;
+  factored_h_ = 0;
+  at_start();
+  realized_ = false;
+}
+
+void GeneralizedAlpha::factor(double h) {
+  const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
+  const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
+  const int nf = static_cast<int>(free_.size());
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(nf, nf) - bq * Jq_ - gu * Ju_;
+  lu_.compute(M);
+  factored_h_ = h;
+  ++stats_.factorizations;
+}
+
+bool GeneralizedAlpha::iterate(double h) {
+  if (!have_jacobian_) refresh_jacobian();
+  if (factored_h_ != h) factor(h);
+  const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
+  const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
+  const int nf = static_cast<int>(free_.size());
+  // Predictor: the accelerations extrapolated linearly from the last two
+  // steps (the last ones after a start).
+  xall_ = ud0_;
+  if (h_previous_ > 0) {
+    const double ratio = h / h_previous_;
+    for (int i = 0; i < xall_.size(); ++i) xall_[i] += ratio * (ud0_[i] - ud_previous_[i]);
+  }
+  Eigen::VectorXd r(nf);
+  double previous = 0;
+  const bool fixed = o_.fixed_iterations > 0;
+  const int most = fixed ? o_.fixed_iterations : o_.max_iterations;
+  for (int it = 1; it <= most; ++it) {
+    set_iterate(h);
+    ++stats_.iterations;
+    const SimTK::Vector& ud = s_.getUDot();
+    if (!finite(ud)) return false;
+    for (int k = 0; k < nf; ++k) r[k] = udot_free(k) - xall_[free_[k]];
+    const Eigen::VectorXd dx = lu_.solve(r);
+    for (int i = 0; i < ud.size(); ++i) {
+      if (!is_free_[i]) xall_[i] = ud[i];  // prescribed speeds: their known udot
+    }
+    double dmax = 0;
+    for (int k = 0; k < nf; ++k) {
+      xall_[free_[k]] += dx[k];
+      dmax = std::max(dmax, std::abs(dx[k]) * weight_[k]);
+    }
+    // A speed error e adds h e to the next step's positions: it is held to
+    // position_tolerance / h.
+    const double norm = std::max(bq, gu * h) * dmax / o_.position_tolerance;
+    if (!std::isfinite(norm)) return false;
+    const double theta = it == 1 ? 0 : norm / previous;
+    const bool converged = it == 1 ? norm <= 1 : theta < 1 && theta / (1 - theta) * norm <= 1;
+    if (fixed) {
+      // The step is the method's: redone only when the iteration stops
+      // contracting or is far (kFixedSlack) from the tolerance, never for
+      // the tolerance itself (which would make the step depend on the
+      // iterate's noise).
+      if (it > 1 && !(theta < o_.max_contraction)) return false;
+      if (it == most) return it == 1 ? norm <= kFixedSlack : theta / (1 - theta) * norm <= kFixedSlack;
+    } else {
+      if (converged) return true;
+      if (it > 1 && theta > o_.max_contraction) return false;
+    }
+    previous = norm;
+  }
+  return false;
+}
+
+void GeneralizedAlpha::accept(double h) {
+  const double am = c_.alpha_m, af = c_.alpha_f, b = c_.beta, g = c_.gamma;
+  const int nu = q0_.size();
+  SimTK::Vector zd = s_.getZDot();  // at the last iterate
+  SimTK::Vector& q = s_.updQ();
+  SimTK::Vector& u = s_.updU();
+  for (int i = 0; i < nu; ++i) {
+    const double a1 = ((1 - af) * xall_[i] + af * ud0_[i] - am * a0_[i]) / (1 - am);
+    q[i] = q0_[i] + h * u0_[i] + h * h * ((0.5 - b) * a0_[i] + b * a1);
+    u[i] = u0_[i] + h * ((1 - g) * a0_[i] + g * a1);
+    a0_[i] = a1;
+  }
+  SimTK::Vector& z = s_.updZ();
+  for (int i = 0; i < z.size(); ++i) z[i] = z0_[i] + 0.5 * h * (zd0_[i] + zd[i]);
+  s_.updTime() = t0_ + h;
+  system_.prescribe(s_);
+  SimTK::ProjectOptions options(o_.constraint_tolerance);
+  options.setOption(SimTK::ProjectOptions::LocalOnly);
+  SimTK::ProjectResults rq, ru;
+  SimTK::Vector no_estimate;
+  system_.projectQ(s_, no_estimate, options, rq);
+  system_.realize(s_, SimTK::Stage::Velocity);
+  system_.projectU(s_, no_estimate, options, ru);
+  if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
+  t0_ = s_.getTime();
+  q0_ = s_.getQ();
+  u0_ = s_.getU();
+  z0_ = s_.getZ();
+  ud_previous_ = ud0_;
+  h_previous_ = h;
+  for (int i = 0; i < nu; ++i) ud0_[i] = xall_[i];
+  zd0_ = zd;
+  jacobian_fresh_ = false;
+  ++stats_.steps;
+  ++index_;
+}
+
+bool GeneralizedAlpha::attempt(double h) {
+  if (o_.jacobian_interval > 0 && index_ % o_.jacobian_interval == 0 && !jacobian_fresh_) refresh_jacobian();
+  if (iterate(h)) return true;
+  if (jacobian_fresh_) return false;
+  refresh_jacobian();
+  return iterate(h);
+}
+
+bool GeneralizedAlpha::step(double h) {
+  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("GeneralizedAlpha::step: expected h > 0");
+  // Halving: a stack of the pieces still to take, each with its depth.
+  std::vector<std::pair<double, int>> todo{{h, 0}};
+  try {
+    while (!todo.empty()) {
+      const auto [piece, depth] = todo.back();
+      todo.pop_back();
+      if (attempt(piece)) {
+        accept(piece);
+        continue;
+      }
+      if (depth >= o_.max_halvings) {
+        restore();
+        message_ = "generalized-alpha: Newton did not converge with the step halved " + std::to_string(depth) +
+                   " times (h = " + std::to_string(piece) + " s)";
+        return false;
+      }
+      ++stats_.halvings;
+      todo.push_back({0.5 * piece, depth + 1});
+      todo.push_back({0.5 * piece, depth + 1});
+    }
+  } catch (const std::exception& e) {
+    restore();
+    message_ = std::string("generalized-alpha: Simbody failed (") + e.what() + ")";
+    for (char& c : message_) c = c == '\n' ? ' ' : c;
+    return false;
+  }
+  if (!finite(s_.getY())) {
+    message_ = "generalized-alpha: NaN or Inf in the state";
+    return false;
+  }
+  return true;
+}
+
+bool GeneralizedAlpha::step_to(double t, double h_max) {
+  const double span = t - t0_;
+  if (!(span > 0)) return true;
+  const int n = std::max(1, static_cast<int>(std::ceil(span / h_max * (1 - 1e-12))));
+  for (int k = 0; k < n; ++k) {
+    const double h = k + 1 == n ? t - t0_ : span / n;
+    if (!step(h)) return false;
+  }
+  return true;
+}
+
+void GeneralizedAlpha::restore() {
+  s_.updTime() = t0_;
+  s_.updQ() = q0_;
+  s_.updU() = u0_;
+  s_.updZ() = z0_;
+  system_.prescribe(s_);
+  system_.realize(s_, SimTK::Stage::Velocity);
+  realized_ = false;
+}
+
+const SimTK::State& GeneralizedAlpha::realized_state() {
+  if (!realized_) {
+    system_.realize(s_, SimTK::Stage::Acceleration);
+    ++stats_.realizations;
+    realized_ = true;
+  }
+  return s_;
+}
+
+}  // namespace flexcrank::simbody

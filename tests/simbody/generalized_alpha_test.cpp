@@ -1,0 +1,161 @@
+// simbody::GeneralizedAlpha: second order and the trapezoidal rule's energy
+// on an oscillator whose solution is known, the systems it refuses, and on
+// the corotational slider-crank: the same steady state as CPodes at second
+// order in the step, and a revolution map smooth enough for shooting.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/generalized_alpha.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+// A mass m on a slider with a spring k, x(0) = 1, v(0) = 0: x = cos(w t).
+struct Oscillator {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::MobilizedBody::Slider body;
+  static constexpr double m = 2, k = 800;  // w = 20 rad/s
+  Oscillator()
+      : body(matter.Ground(), SimTK::Transform(),
+             SimTK::Body::Rigid(SimTK::MassProperties(m, SimTK::Vec3(0), SimTK::Inertia(1))), SimTK::Transform()) {
+    SimTK::Force::MobilityLinearSpring(forces, body, SimTK::MobilizerQIndex(0), k, 0);
+    system.realizeTopology();
+  }
+  SimTK::State start() const {
+    SimTK::State s = system.getDefaultState();
+    body.setOneQ(s, 0, 1);
+    return s;
+  }
+  // The state's error at t = 5 T / 4 (x = 0: the phase error shows), n
+  // steps a period: |(x, v / w) - (cos w t, -sin w t)|.
+  double error_after_a_period(int n, double rho) const {
+    GeneralizedAlphaOptions o;
+    o.rho_infinity = rho;
+    o.position_tolerance = 1e-14;
+    GeneralizedAlpha ga(system, o);
+    ga.initialize(start());
+    const double w = std::sqrt(k / m), T = 2 * M_PI / w;
+    EXPECT_TRUE(ga.step_to(1.25 * T, T / n)) << ga.message();
+    EXPECT_EQ(ga.stats().steps, 5 * n / 4);
+    const double x = body.getOneQ(ga.state(), 0), v = body.getOneU(ga.state(), 0);
+    return std::hypot(x - 0, v / w + 1);
+  }
+};
+
+TEST(GeneralizedAlpha, IsSecondOrderOnAnOscillator) {
+  // Halving the step quarters the error: the ratio is 4 up to the next
+  // term, (w h)^2 ~ 1.6e-3 relative at 200 steps; asserted 3.8 .. 4.2.
+  const Oscillator osc;
+  for (const double rho : {0.0, 0.5, 0.8}) {
+    const double e1 = osc.error_after_a_period(200, rho), e2 = osc.error_after_a_period(400, rho);
+    EXPECT_GT(e1 / e2, 3.8) << rho;
+    EXPECT_LT(e1 / e2, 4.2) << rho;
+    EXPECT_LT(e1, 0.05) << rho;
+  }
+}
+
+TEST(GeneralizedAlpha, WithoutNumericalDampingKeepsTheOscillatorsEnergy) {
+  // rho_infinity = 1 is the trapezoidal rule, which conserves a linear
+  // oscillator's energy exactly: what is left is Newton's tolerance and
+  // rounding over 20 periods of 50 steps (asserted 1e-10 of the energy).
+  const Oscillator osc;
+  GeneralizedAlphaOptions o;
+  o.rho_infinity = 1;
+  o.position_tolerance = 1e-14;
+  GeneralizedAlpha ga(osc.system, o);
+  ga.initialize(osc.start());
+  const double w = std::sqrt(Oscillator::k / Oscillator::m), T = 2 * M_PI / w;
+  ASSERT_TRUE(ga.step_to(20 * T, T / 50)) << ga.message();
+  const SimTK::State& s = ga.state();
+  const double x = osc.body.getOneQ(s, 0), v = osc.body.getOneU(s, 0);
+  const double energy = 0.5 * Oscillator::k * x * x + 0.5 * Oscillator::m * v * v;
+  EXPECT_NEAR(energy, 0.5 * Oscillator::k, 1e-10 * 0.5 * Oscillator::k);
+  // With rho < 1 the same run loses energy (the numerical damping).
+  o.rho_infinity = 0.5;
+  GeneralizedAlpha damped(osc.system, o);
+  damped.initialize(osc.start());
+  ASSERT_TRUE(damped.step_to(20 * T, T / 50)) << damped.message();
+  const double xd = osc.body.getOneQ(damped.state(), 0), vd = osc.body.getOneU(damped.state(), 0);
+  EXPECT_LT(0.5 * Oscillator::k * xd * xd + 0.5 * Oscillator::m * vd * vd, 0.999 * 0.5 * Oscillator::k);
+}
+
+TEST(GeneralizedAlpha, RefusesWhatItCannotIntegrate) {
+  // A ball joint's quaternion: 4 q for 3 u.
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::MobilizedBody::Ball ball(
+      matter.Ground(), SimTK::Transform(),
+      SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0, -1, 0), SimTK::Inertia(2))), SimTK::Transform());
+  system.realizeTopology();
+  GeneralizedAlpha ga(system);
+  EXPECT_THROW(ga.initialize(system.getDefaultState()), std::invalid_argument);
+  GeneralizedAlphaOptions bad;
+  bad.rho_infinity = 1.5;
+  EXPECT_THROW(GeneralizedAlpha(system, bad), std::invalid_argument);
+  GeneralizedAlpha good(system);
+  EXPECT_THROW(good.step(0), std::invalid_argument);
+}
+
+model::MechanismSpec seed_model() {
+  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+}
+
+// The seed's rod, lightly damped (beta 2e-5 s: the seed's 2e-3 s makes
+// Newton contract slowly at these steps), 2 two-node elements.
+CorotationalSliderCrankOptions light_rod() {
+  model::MechanismSpec spec = seed_model();
+  spec.rayleigh_alpha = 0;
+  spec.rayleigh_beta = 2e-5;
+  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  mo.element = fe::CorotationalElementKind::two_node_lumped;
+  mo.elements = 2;
+  return mo;
+}
+
+// Its steady state by shooting: CPodes at 1e-10 (steps = 0) to 1e-7 (its
+// restarts' noise is above 1e-8 here), generalized-alpha to 1e-9.
+CorotationalRun shoot(const CorotationalSliderCrank& m, int steps) {
+  CorotationalRunOptions o;
+  o.steady = CorotationalSteady::shooting;
+  o.samples = 50;
+  o.tolerance = steps > 0 ? 1e-9 : 1e-7;
+  if (steps > 0) {
+    o.integration.method = CorotationalIntegrator::generalized_alpha;
+    o.integration.steps_per_revolution = steps;
+  }
+  return run_corotational(m, o);
+}
+
+TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
+  // The steady state at 400 and 800 steps a revolution against CPodes
+  // (its error ~1e-7 of the deformation, far below): at least second
+  // order means the 800-step error is at most a third of the 400-to-800
+  // change (e_400 >= 4 e_800); asserted below 0.45 of it. Measured: 1e-5
+  // against a change of 7.8e-5 (e_400 / e_800 ~ 9: the steady state's
+  // error falls faster than the method's order here).
+  const CorotationalSliderCrank m(model::make_section(seed_model()), light_rod());
+  const CorotationalRun ref = shoot(m, 0), a = shoot(m, 400), b = shoot(m, 800);
+  for (const CorotationalRun* r : {&ref, &a, &b}) ASSERT_EQ(r->status, CorotationalRun::Status::ok) << r->message;
+  const double change = revolution_difference(a.last_revolution, b.last_revolution, false);
+  const double error = revolution_difference(ref.last_revolution, b.last_revolution, false);
+  std::printf("generalized-alpha, 800 steps: error %.3g, 400-to-800 change %.3g\n", error, change);
+  EXPECT_LT(error, 0.45 * change);
+  EXPECT_LT(error, 1e-4);
+  // Shooting's monodromy by differences needs a revolution map that is a
+  // smooth function of its start: fixed Newton iterations and Jacobians
+  // at fixed steps give one, and the tolerance 1e-9 is met (an iteration
+  // to a tolerance left noise near 1e-5, measured).
+  for (const CorotationalRun* r : {&a, &b}) {
+    EXPECT_LE(r->steady_error_estimate, 1e-9);
+    EXPECT_GT(r->stats.jacobians, 0);
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
