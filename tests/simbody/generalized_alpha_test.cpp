@@ -137,7 +137,7 @@ TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
   // (its error ~1e-7 of the deformation, far below): at least second
   // order means the 800-step error is at most a third of the 400-to-800
   // change (e_400 >= 4 e_800); asserted below 0.45 of it. Measured: 1e-5
-  // against a change of 7.8e-5 (e_400 / e_800 ~ 9: the steady state's
+  // against a change of 5.6e-5 (e_400 / e_800 ~ 7: the steady state's
   // error falls faster than the method's order here).
   const CorotationalSliderCrank m(model::make_section(seed_model()), light_rod());
   const CorotationalRun ref = shoot(m, 0), a = shoot(m, 400), b = shoot(m, 800);

@@ -98,7 +98,7 @@ double GeneralizedAlpha::udot_free(int k) const {
   return s_.getUDot()[free_[k]];
 }
 
-void GeneralizedAlpha::set_iterate(double h) {
+void GeneralizedAlpha::place(double h) {
   const double am = c_.alpha_m, af = c_.alpha_f, b = c_.beta, g = c_.gamma;
   const int nu = q0_.size();
   SimTK::Vector& q = s_.updQ();
@@ -110,41 +110,52 @@ void GeneralizedAlpha::set_iterate(double h) {
   }
   s_.updTime() = t0_ + h;
   system_.prescribe(s_);
+}
+
+void GeneralizedAlpha::set_iterate(double h) {
+  place(h);
   system_.realize(s_, SimTK::Stage::Acceleration);
   ++stats_.realizations;
   realized_ = false;
 }
 
-void GeneralizedAlpha::refresh_jacobian() {
+void GeneralizedAlpha::predict(double h) {
+  xall_ = ud0_;
+  if (h_previous_ > 0) {
+    const double ratio = h / h_previous_;
+    for (int i = 0; i < xall_.size(); ++i) xall_[i] += ratio * (ud0_[i] - ud_previous_[i]);
+  }
+}
+
+void GeneralizedAlpha::refresh_jacobian(double h) {
   const int nf = static_cast<int>(free_.size());
   Jq_.resize(nf, nf);
   Ju_.resize(nf, nf);
-  auto at_start = [&] {
-    s_.updTime() = t0_;
-    s_.updQ() = q0_;
-    s_.updU() = u0_;
-    system_.prescribe(s_);
-  };
-  at_start();
+  // At the step's predicted end: the chords there are turned by the
+  // predictor's error only, not by a whole step (in Ground, the stiff
+  // directions turn with them).
+  predict(h);
+  place(h);
+  const SimTK::Vector q = s_.getQ(), u = s_.getU();
   system_.realize(s_, SimTK::Stage::Acceleration);
   Eigen::VectorXd base(nf);
   for (int k = 0; k < nf; ++k) base[k] = udot_free(k);
   for (int j = 0; j < nf; ++j) {
     const int i = free_[j];
     for (int which = 0; which < 2; ++which) {
-      at_start();
-      const double d = difference_step(which == 0 ? q0_[i] : u0_[i]);
+      const double d = difference_step(which == 0 ? q[i] : u[i]);
       (which == 0 ? s_.updQ() : s_.updU())[i] += d;
       system_.realize(s_, SimTK::Stage::Acceleration);
       Eigen::MatrixXd& J = which == 0 ? Jq_ : Ju_;
       for (int k = 0; k < nf; ++k) J(k, j) = (udot_free(k) - base[k]) / d;
+      (which == 0 ? s_.updQ() : s_.updU())[i] = (which == 0 ? q : u)[i];
     }
   }
   stats_.realizations += 2 * nf + 1;
   ++stats_.jacobians;
   have_jacobian_ = jacobian_fresh_ = true;
+  jacobian_h_ = h;
   factored_h_ = 0;
-  at_start();
   realized_ = false;
 }
 
@@ -159,18 +170,12 @@ void GeneralizedAlpha::factor(double h) {
 }
 
 bool GeneralizedAlpha::iterate(double h) {
-  if (!have_jacobian_) refresh_jacobian();
+  if (!have_jacobian_) refresh_jacobian(h);
   if (factored_h_ != h) factor(h);
   const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
   const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
   const int nf = static_cast<int>(free_.size());
-  // Predictor: the accelerations extrapolated linearly from the last two
-  // steps (the last ones after a start).
-  xall_ = ud0_;
-  if (h_previous_ > 0) {
-    const double ratio = h / h_previous_;
-    for (int i = 0; i < xall_.size(); ++i) xall_[i] += ratio * (ud0_[i] - ud_previous_[i]);
-  }
+  predict(h);
   Eigen::VectorXd r(nf);
   double previous = 0;
   const bool fixed = o_.fixed_iterations > 0;
@@ -196,17 +201,15 @@ bool GeneralizedAlpha::iterate(double h) {
     if (!std::isfinite(norm)) return false;
     const double theta = it == 1 ? 0 : norm / previous;
     const bool converged = it == 1 ? norm <= 1 : theta < 1 && theta / (1 - theta) * norm <= 1;
-    if (fixed) {
-      // The step is the method's: redone only when the iteration stops
-      // contracting or is far (kFixedSlack) from the tolerance, never for
-      // the tolerance itself (which would make the step depend on the
-      // iterate's noise).
-      if (it > 1 && !(theta < o_.max_contraction)) return false;
-      if (it == most) return it == 1 ? norm <= kFixedSlack : theta / (1 - theta) * norm <= kFixedSlack;
-    } else {
-      if (converged) return true;
-      if (it > 1 && theta > o_.max_contraction) return false;
+    if (it > 1 && !(theta < o_.max_contraction)) return false;
+    if (fixed && it == o_.fixed_iterations) {
+      // The step is the method's: done after exactly these iterations
+      // unless far (kFixedSlack) from the tolerance (then redone), never
+      // cut by the tolerance itself (which would make the step depend on
+      // the iterate's noise).
+      return (it == 1 ? norm : theta / (1 - theta) * norm) <= kFixedSlack;
     }
+    if (!fixed && converged) return true;
     previous = norm;
   }
   return false;
@@ -250,10 +253,10 @@ void GeneralizedAlpha::accept(double h) {
 }
 
 bool GeneralizedAlpha::attempt(double h) {
-  if (o_.jacobian_interval > 0 && index_ % o_.jacobian_interval == 0 && !jacobian_fresh_) refresh_jacobian();
+  if (o_.jacobian_interval > 0 && index_ % o_.jacobian_interval == 0 && !jacobian_fresh_) refresh_jacobian(h);
   if (iterate(h)) return true;
-  if (jacobian_fresh_) return false;
-  refresh_jacobian();
+  if (jacobian_fresh_ && jacobian_h_ == h) return false;  // fresh for this very step
+  refresh_jacobian(h);
   return iterate(h);
 }
 

@@ -23,9 +23,12 @@
 /// damped to rho per step (rho = 1: no numerical damping). The Newton matrix
 /// I - beta' h^2 J_q - gamma' h J_u (beta' = beta (1 - alpha_f) /
 /// (1 - alpha_m), gamma' likewise) is built from a finite-difference
-/// Jacobian of udot (two realizations per free speed) and kept until the
-/// iteration contracts too slowly: then the Jacobian is refreshed at the
-/// step's start, and if that does not help the step is halved. z states
+/// Jacobian of udot (two realizations per free speed), taken at the
+/// predicted end of the step (in Ground a beam's stiff directions turn with
+/// its chords: a Jacobian from the step's start is off by a whole step's
+/// turn, which the stiff-to-soft ratio magnifies), and kept until the
+/// iteration contracts too slowly: then it is refreshed, and if that does
+/// not help the step is halved. z states
 /// (work ledgers, say) follow the trapezoidal rule. After each step the
 /// prescribed q and u are set and the position and velocity constraints
 /// projected (Simbody's project, only where they exceed the tolerance).
@@ -112,10 +115,12 @@ class GeneralizedAlpha {
   struct Coefficients {
     double alpha_m, alpha_f, beta, gamma;
   };
-  bool attempt(double h);      // one step of h from the accepted state
-  bool iterate(double h);      // Newton from the predictor; xall_ on success
-  void set_iterate(double h);  // s_ at the xall_ iterate (q, u, prescribed), realized to Acceleration
-  void refresh_jacobian();     // at the accepted state
+  bool attempt(double h);           // one step of h from the accepted state
+  bool iterate(double h);           // Newton from the predictor; xall_ on success
+  void place(double h);             // s_ at the xall_ iterate: time, q, u, prescribed motion
+  void set_iterate(double h);       // the same, realized through Acceleration
+  void predict(double h);           // xall_: udot extrapolated from the last two steps
+  void refresh_jacobian(double h);  // at the predicted end of a step of h
   void factor(double h);
   void accept(double h);  // the step to xall_: projected, the new step n
   void restore();         // s_ back at the accepted state
@@ -137,7 +142,7 @@ class GeneralizedAlpha {
   SimTK::Vector xall_;          // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
   Eigen::MatrixXd Jq_, Ju_;     // d udot_free / d q_free, d u_free
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
-  double factored_h_ = 0;
+  double factored_h_ = 0, jacobian_h_ = 0;  // the step the matrix, the Jacobian were made for
   bool jacobian_fresh_ = false, have_jacobian_ = false;
   Stats stats_;
   std::string message_;
