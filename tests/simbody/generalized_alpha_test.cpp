@@ -157,5 +157,44 @@ TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
   }
 }
 
+TEST(GeneralizedAlpha, BandedJacobianIsTheDenseOnesAtFewerRealizations) {
+  // The corotational rod's nodes as blocks, bandwidth 1 (2-node elements):
+  // 2 x 9 + 1 realizations a Jacobian instead of 2 x 25 + 1 at n = 8, and
+  // the same steps: the entries it leaves out are zero, so the two runs
+  // differ by rounding in the Jacobian only (asserted 1e-9 of the rod's
+  // length over 200 steps, Newton's tolerance 1e-13 L).
+  CorotationalSliderCrankOptions mo = light_rod();
+  mo.elements = 8;
+  const CorotationalSliderCrank m(model::make_section(seed_model()), mo);
+  const SimTK::State start = m.rest_state(0);
+  GeneralizedAlphaOptions dense;
+  dense.position_tolerance = 1e-13 * mo.L;
+  dense.fixed_iterations = 2;
+  dense.jacobian_interval = 50;
+  GeneralizedAlphaOptions banded = dense;
+  banded.blocks.assign(start.getNQ(), -1);
+  for (int i = 0; i < m.rod().nodes(); ++i) {
+    const SimTK::MobilizedBody& b = m.rod().node(i);
+    for (int k = 0; k < b.getNumQ(start); ++k) banded.blocks[b.getFirstQIndex(start) + k] = i;
+  }
+  banded.bandwidth = 1;
+  GeneralizedAlpha a(m.system(), dense), b(m.system(), banded);
+  a.initialize(start);
+  b.initialize(start);
+  const double h = 2 * M_PI / mo.Omega / 800;
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(a.step(h)) << a.message();
+    ASSERT_TRUE(b.step(h)) << b.message();
+  }
+  const SimTK::Vector& qa = a.state().getQ();
+  const SimTK::Vector& qb = b.state().getQ();
+  for (int i = 0; i < qa.size(); ++i) EXPECT_NEAR(qa[i], qb[i], 1e-9 * mo.L) << i;
+  EXPECT_EQ(a.stats().jacobians, b.stats().jacobians);
+  const long per_a = (a.stats().realizations - a.stats().iterations) / a.stats().jacobians;
+  const long per_b = (b.stats().realizations - b.stats().iterations) / b.stats().jacobians;
+  EXPECT_EQ(per_b, 2 * 9 + 1);
+  EXPECT_EQ(per_a, 2 * 25 + 1);
+}
+
 }  // namespace
 }  // namespace flexcrank::simbody

@@ -77,6 +77,22 @@ std::vector<double> angle_weights(const CorotationalSliderCrank& m, const SimTK:
   return w;
 }
 
+// The Jacobian's sparsity: each coordinate in its node's block (the
+// crank's before node 0, the slider's after node B), the beam's element
+// reaching its nodes. Only with a prescribed crank: a torque-driven one
+// moves the gas force on the far end.
+void node_blocks(const CorotationalSliderCrank& m, const SimTK::State& s, GeneralizedAlphaOptions& go) {
+  const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
+  const CorotationalBeam& rod = m.rod();
+  go.blocks.assign(s.getNQ(), -1);
+  auto assign = [&](const SimTK::MobilizedBody& b, int block) {
+    for (int k = 0; k < b.getNumQ(s); ++k) go.blocks[q0 + b.getFirstQIndex(s) + k] = block;
+  };
+  for (int i = 0; i < rod.nodes(); ++i) assign(rod.node(i), i);
+  if (m.has_slider_body()) assign(m.slider_body(), rod.nodes());
+  go.bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
+}
+
 // One integration from a start state: to a time, or to a crank angle
 // (the file comment of the header).
 class Stepper {
@@ -91,6 +107,7 @@ class Stepper {
       go.position_tolerance = integration.newton_tolerance * mo.L;
       go.constraint_tolerance = kConstraintToleranceFactor * integration.newton_tolerance * mo.L;
       go.weights = angle_weights(m, start);
+      if (!mo.torque_driven) node_blocks(m, start, go);
       // Whole steps per sample interval; Jacobians at every d-th sample, d
       // the divisor of the samples nearest samples / jacobians_per_revolution.
       const int per_sample = (integration.steps_per_revolution + samples - 1) / samples;
@@ -457,12 +474,14 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
     }
   }
   if (o.periods == 0) {
+    const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
     log.fail(Status::not_converged,
              "steady state not reached in " + std::to_string(run.revolutions) + " revolutions (estimated error " +
                  fmt(run.steady_error_estimate) + " > tolerance " + fmt(o.tolerance) +
-                 (stalled ? "; the change between revolutions stopped falling, at the integrator's error: lower "
-                            "--accuracy)"
-                          : ")"),
+                 (stalled ? std::string("; the change between revolutions stopped falling, at the integrator's "
+                                        "error: ") +
+                                (alpha ? "more --steps)" : "lower --accuracy)")
+                          : std::string(")")),
              rev.end.getTime());
   }
 }

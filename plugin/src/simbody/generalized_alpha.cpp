@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace flexcrank::simbody {
 
@@ -78,6 +80,7 @@ void GeneralizedAlpha::initialize(const SimTK::State& start) {
     is_free_[free[k]] = true;
     if (!o_.weights.empty()) weight_[k] = o_.weights[free[k]];
   }
+  make_groups(nu);
   system_.realize(s_, SimTK::Stage::Acceleration);
   t0_ = s_.getTime();
   q0_ = s_.getQ();
@@ -92,6 +95,39 @@ void GeneralizedAlpha::initialize(const SimTK::State& start) {
   have_jacobian_ = jacobian_fresh_ = false;
   factored_h_ = 0;
   message_.clear();
+}
+
+void GeneralizedAlpha::make_groups(int nu) {
+  const int nf = static_cast<int>(free_.size());
+  groups_.clear();
+  if (o_.blocks.empty()) {
+    for (int j = 0; j < nf; ++j) groups_.push_back({j});
+    return;
+  }
+  if (static_cast<int>(o_.blocks.size()) != nu || o_.bandwidth < 0) {
+    throw std::invalid_argument("GeneralizedAlpha: expected a block per coordinate (" + std::to_string(nu) +
+                                ") and a bandwidth >= 0");
+  }
+  // Columns of blocks 2 bandwidth + 1 apart reach disjoint rows: colour a
+  // column by its block modulo that and its place among its block's.
+  const int period = 2 * o_.bandwidth + 1;
+  std::map<int, int> seen;                    // block -> free columns so far
+  std::map<std::pair<int, int>, int> colour;  // (block mod period, place) -> group
+  for (int j = 0; j < nf; ++j) {
+    const int b = o_.blocks[free_[j]];
+    const std::pair<int, int> key{((b % period) + period) % period, seen[b]++};
+    auto it = colour.find(key);
+    if (it == colour.end()) {
+      it = colour.emplace(key, static_cast<int>(groups_.size())).first;
+      groups_.emplace_back();
+    }
+    groups_[it->second].push_back(j);
+  }
+}
+
+bool GeneralizedAlpha::reaches(int j, int k) const {
+  if (o_.blocks.empty()) return true;
+  return std::abs(o_.blocks[free_[j]] - o_.blocks[free_[k]]) <= o_.bandwidth;
 }
 
 double GeneralizedAlpha::udot_free(int k) const {
@@ -140,18 +176,24 @@ void GeneralizedAlpha::refresh_jacobian(double h) {
   system_.realize(s_, SimTK::Stage::Acceleration);
   Eigen::VectorXd base(nf);
   for (int k = 0; k < nf; ++k) base[k] = udot_free(k);
-  for (int j = 0; j < nf; ++j) {
-    const int i = free_[j];
+  // Every group's columns perturbed together (one realization per group
+  // and kind), each column read from the rows its block reaches.
+  for (const std::vector<int>& group : groups_) {
     for (int which = 0; which < 2; ++which) {
-      const double d = difference_step(which == 0 ? q[i] : u[i]);
-      (which == 0 ? s_.updQ() : s_.updU())[i] += d;
+      SimTK::Vector& y = which == 0 ? s_.updQ() : s_.updU();
+      const SimTK::Vector& y0 = which == 0 ? q : u;
+      for (int j : group) y[free_[j]] += difference_step(y0[free_[j]]);
       system_.realize(s_, SimTK::Stage::Acceleration);
       Eigen::MatrixXd& J = which == 0 ? Jq_ : Ju_;
-      for (int k = 0; k < nf; ++k) J(k, j) = (udot_free(k) - base[k]) / d;
-      (which == 0 ? s_.updQ() : s_.updU())[i] = (which == 0 ? q : u)[i];
+      for (int j : group) {
+        const double d = difference_step(y0[free_[j]]);
+        for (int k = 0; k < nf; ++k) J(k, j) = reaches(j, k) ? (udot_free(k) - base[k]) / d : 0.0;
+      }
+      SimTK::Vector& back = which == 0 ? s_.updQ() : s_.updU();
+      for (int j : group) back[free_[j]] = y0[free_[j]];
     }
   }
-  stats_.realizations += 2 * nf + 1;
+  stats_.realizations += 2 * static_cast<long>(groups_.size()) + 1;
   ++stats_.jacobians;
   have_jacobian_ = jacobian_fresh_ = true;
   jacobian_h_ = h;

@@ -57,6 +57,14 @@ struct GeneralizedAlphaOptions {
   /// weighs in those tests, e.g. a length for an angle, so that an angle's
   /// correction counts as the displacement it makes.
   std::vector<double> weights;
+  /// Optional sparsity (empty: dense): per coordinate (q order) its block,
+  /// e.g. the body it moves, with udot of a block depending only on the
+  /// blocks at most `bandwidth` away (a beam's nodes: 1 for 2-node
+  /// elements, 2 for 3-node ones). A Jacobian then costs
+  /// 2 (2 bandwidth + 1) (largest block) + 1 realizations whatever the
+  /// size, its columns perturbed in groups whose rows do not overlap.
+  std::vector<int> blocks;
+  int bandwidth = 0;
   /// A correction at most this fraction of the previous one counts as
   /// contracting; a slower iteration refreshes the Jacobian.
   double max_contraction = 0.8;
@@ -115,12 +123,14 @@ class GeneralizedAlpha {
   struct Coefficients {
     double alpha_m, alpha_f, beta, gamma;
   };
-  bool attempt(double h);           // one step of h from the accepted state
-  bool iterate(double h);           // Newton from the predictor; xall_ on success
-  void place(double h);             // s_ at the xall_ iterate: time, q, u, prescribed motion
-  void set_iterate(double h);       // the same, realized through Acceleration
-  void predict(double h);           // xall_: udot extrapolated from the last two steps
-  void refresh_jacobian(double h);  // at the predicted end of a step of h
+  bool attempt(double h);            // one step of h from the accepted state
+  bool iterate(double h);            // Newton from the predictor; xall_ on success
+  void place(double h);              // s_ at the xall_ iterate: time, q, u, prescribed motion
+  void set_iterate(double h);        // the same, realized through Acceleration
+  void predict(double h);            // xall_: udot extrapolated from the last two steps
+  void refresh_jacobian(double h);   // at the predicted end of a step of h
+  void make_groups(int nu);          // groups_ from the options' blocks
+  bool reaches(int j, int k) const;  // column j can change row k
   void factor(double h);
   void accept(double h);  // the step to xall_: projected, the new step n
   void restore();         // s_ back at the accepted state
@@ -135,12 +145,13 @@ class GeneralizedAlpha {
   double t0_ = 0;
   SimTK::Vector ud_previous_;  // udot at step n - 1, h_previous_ before n (0: none)
   double h_previous_ = 0;
-  long index_ = 0;              // accepted steps since initialize()
-  Eigen::VectorXi free_;        // free u indices (q index = u index)
-  std::vector<bool> is_free_;   // per u
-  std::vector<double> weight_;  // per free speed
-  SimTK::Vector xall_;          // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
-  Eigen::MatrixXd Jq_, Ju_;     // d udot_free / d q_free, d u_free
+  long index_ = 0;                        // accepted steps since initialize()
+  Eigen::VectorXi free_;                  // free u indices (q index = u index)
+  std::vector<bool> is_free_;             // per u
+  std::vector<double> weight_;            // per free speed
+  std::vector<std::vector<int>> groups_;  // free columns perturbed together
+  SimTK::Vector xall_;                    // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
+  Eigen::MatrixXd Jq_, Ju_;               // d udot_free / d q_free, d u_free
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   double factored_h_ = 0, jacobian_h_ = 0;  // the step the matrix, the Jacobian were made for
   bool jacobian_fresh_ = false, have_jacobian_ = false;
