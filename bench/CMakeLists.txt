@@ -20,3 +20,14 @@ add_executable(bench_corotational_convergence corotational_convergence.cpp)
 target_link_libraries(bench_corotational_convergence PRIVATE flexcrank::flexcrank flexcrank_svg_chart Threads::Threads)
 target_compile_definitions(bench_corotational_convergence PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 flexcrank_warnings(bench_corotational_convergence)
+
+# Work against precision of the corotational integrators (docs/benchmarks.md; writes the chart).
+add_executable(bench_corotational_workprecision corotational_workprecision.cpp)
+target_link_libraries(bench_corotational_workprecision PRIVATE flexcrank::flexcrank flexcrank_svg_chart Threads::Threads)
+target_compile_definitions(bench_corotational_workprecision PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_corotational_workprecision)
+
+add_executable(bench_corotational_period corotational_period_bench.cpp)
+target_link_libraries(bench_corotational_period PRIVATE flexcrank::flexcrank benchmark::benchmark)
+target_compile_definitions(bench_corotational_period PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_corotational_period)

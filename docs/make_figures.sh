@@ -33,3 +33,5 @@ rm -rf "$wp"
 # Accuracy per node of the corotational beam's two elements (25 min on 2 cores; the CSV keeps the numbers,
 # `bench_corotational_convergence docs/figures --chart-only` redraws the chart from it).
 ./build/bin/bench_corotational_convergence docs/figures >/dev/null
+# Work against precision of the corotational integrators (3.5 min on 2 cores; `--chart-only` redraws from the CSV).
+./build/bin/bench_corotational_workprecision docs/figures >/dev/null

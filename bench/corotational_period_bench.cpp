@@ -1,0 +1,125 @@
+// CPU per simulated period of the corotational slider-crank, the case the
+// peer's figures are for (docs/benchmarks.md, "Corotational
+// work-precision"): the default model with beta_R = 2e-5 s and no alpha,
+// 100 rad/s, lambda 0.2, a prescribed crank. Each iteration integrates one
+// revolution (200 samples) from the state 3 revolutions after the rigid
+// start; the counters are per revolution. The settings are those that
+// reach the peer's error class, 7.5e-6 (CPodes 1e-7 or 1e-8 and
+// generalized-alpha at 3200 steps; 800 is the peer's step): the errors are
+// bench_corotational_workprecision's.
+//   ./build/bin/bench_corotational_period
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/corotational_run.h"
+
+namespace {
+
+using namespace flexcrank;
+using Kind = fe::CorotationalElementKind;
+using Method = simbody::CorotationalIntegrator;
+
+constexpr double kOmega = 100, kSamples = 200;
+
+struct Scene {
+  std::unique_ptr<simbody::CorotationalSliderCrank> mechanism;
+  SimTK::State start;  // 3 revolutions from the rigid start
+};
+
+simbody::TransientOptions options(Method method, double setting, double t0, double revolutions) {
+  simbody::TransientOptions o;
+  const double T = 2 * M_PI / kOmega;
+  o.t_end = t0 + revolutions * T;
+  o.dt = T / kSamples;
+  o.integration.method = method;
+  if (method == Method::cpodes) {
+    o.accuracy = setting;
+  } else {
+    o.integration.steps_per_revolution = static_cast<int>(setting);
+  }
+  return o;
+}
+
+// The scene of a mesh and integrator setting, made once.
+const Scene& scene(Kind kind, int n, Method method, double setting) {
+  static std::map<std::tuple<int, int, int, double>, Scene> scenes;
+  const auto key = std::make_tuple(static_cast<int>(kind), n, static_cast<int>(method), setting);
+  auto it = scenes.find(key);
+  if (it != scenes.end()) return it->second;
+  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.elements = n;
+  s.Omega = kOmega;
+  s.r = 0.2 * s.L;
+  s.rayleigh_alpha = 0;
+  s.rayleigh_beta = 2e-5;
+  simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
+  o.element = kind;
+  Scene sc;
+  sc.mechanism = std::make_unique<simbody::CorotationalSliderCrank>(model::make_section(s), o);
+  const SimTK::State rigid = sc.mechanism->rest_state(0);
+  const simbody::TransientRun warm = simbody::run_transient(*sc.mechanism, rigid, options(method, setting, 0, 3));
+  if (warm.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error(warm.message);
+  sc.start = warm.final_state;
+  return scenes.emplace(key, std::move(sc)).first->second;
+}
+
+void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
+  const Scene& sc = scene(kind, n, method, setting);
+  const simbody::TransientOptions o = options(method, setting, sc.start.getTime(), 1);
+  long steps = 0, realizations = 0, jacobians = 0;
+  for (auto _ : state) {
+    const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);
+    if (run.status != simbody::CorotationalRun::Status::ok) {
+      state.SkipWithError(run.message.c_str());
+      return;
+    }
+    steps += run.stats.steps;
+    realizations += run.stats.realizations;
+    jacobians += run.stats.jacobians;
+  }
+  const auto per = benchmark::Counter::kAvgIterations;
+  state.counters["steps"] = benchmark::Counter(static_cast<double>(steps), per);
+  state.counters["realizations"] = benchmark::Counter(static_cast<double>(realizations), per);
+  if (method == Method::generalized_alpha) {
+    state.counters["jacobians"] = benchmark::Counter(static_cast<double>(jacobians), per);
+  }
+}
+
+void register_all() {
+  const std::pair<Kind, int> meshes[] = {{Kind::two_node_lumped, 4},
+                                         {Kind::two_node_lumped, 16},
+                                         {Kind::three_node_lobatto, 2},
+                                         {Kind::three_node_lobatto, 8}};
+  for (const auto& [kind, n] : meshes) {
+    const std::string mesh = fe::element_name(kind) + "/n:" + std::to_string(n);
+    for (double a : {1e-7, 1e-8}) {
+      benchmark::RegisterBenchmark(("corotational_period/" + mesh + "/cpodes:" + (a == 1e-7 ? "1e-7" : "1e-8")).c_str(),
+                                   BM_CorotationalPeriod, kind, n, Method::cpodes, a)
+          ->Unit(benchmark::kMillisecond);
+    }
+    for (int steps : {800, 3200}) {
+      benchmark::RegisterBenchmark(
+          ("corotational_period/" + mesh + "/generalized_alpha:" + std::to_string(steps)).c_str(),
+          BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps)
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
