@@ -12,36 +12,24 @@
 // corotational_convergence.csv and .svg to the directory given (default .);
 // with --chart-only, redraws them from that directory's CSV.
 //   ./build/bin/bench_corotational_convergence [dir [--chart-only]]   (25 min on 2 cores)
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "flexcrank/hb/harmonic_balance.h"
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "light_case.h"
 #include "svg_chart.h"
 
 namespace {
 
 using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
-
-model::MechanismSpec spec(double E_factor, int elements) {
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.E *= E_factor;
-  s.elements = elements;
-  s.Omega = 100;
-  s.r = 0.2 * s.L;
-  s.rayleigh_alpha = 0;
-  s.rayleigh_beta = 2e-5;
-  return s;
-}
 
 struct Case {
   Kind kind;
@@ -52,7 +40,7 @@ struct Case {
 };
 
 void run_case(Case& c) {
-  const model::MechanismSpec s = spec(c.E_factor, c.elements);
+  const model::MechanismSpec s = bench::light_case(c.elements, c.E_factor);
   simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
   o.element = c.kind;
   const simbody::CorotationalSliderCrank m(model::make_section(s), o);
@@ -72,7 +60,7 @@ void run_case(Case& c) {
 // frame A = 0, B = (L + u_B, v_B) with v_B = u_B tan(phi), the midspan
 // point (L / 2 + u_m, v_m); its distance from the chord, on 20000 angles.
 double hb_swing(double E_factor) {
-  model::MechanismSpec s = spec(E_factor, 64);
+  model::MechanismSpec s = bench::light_case(64, E_factor);
   s.geometric_stiffness = true;
   const mechanism::PeriodicModel pm = model::make_periodic_model(s);
   const hb::HarmonicBalance hb(pm, mechanism::Kinematics::exact, 16);
@@ -101,16 +89,6 @@ Extrapolation richardson(const std::vector<const Case*>& cases) {
   const double a = cases[k - 3]->swing, b = cases[k - 2]->swing, c = cases[k - 1]->swing;
   const double p = std::log2((a - b) / (b - c));
   return {c + (c - b) / (std::pow(2.0, p) - 1), p};
-}
-
-void run_all(std::vector<Case>& cases) {
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < cases.size(); i = next++) run_case(cases[i]);
-  };
-  std::thread t(worker);
-  worker();
-  t.join();
 }
 
 // The cases and the prescribed-frame swings (E factor, swing) of an
@@ -217,7 +195,7 @@ int main(int argc, char** argv) {
   if (chart_only) {
     read_csv(dir + "/corotational_convergence.csv", cases, hb);
   } else {
-    run_all(cases);
+    bench::run_on_two_threads(cases, run_case);
     for (double E : {1.0, 10.0}) hb.emplace_back(E, hb_swing(E));
   }
   report(dir, cases, hb, !chart_only);

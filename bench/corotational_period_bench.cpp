@@ -19,6 +19,7 @@
 
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "light_case.h"
 
 namespace {
 
@@ -26,16 +27,16 @@ using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
 using Method = simbody::CorotationalIntegrator;
 
-constexpr double kOmega = 100, kSamples = 200;
+constexpr double kSamples = 200;
 
 struct Scene {
   std::unique_ptr<simbody::CorotationalSliderCrank> mechanism;
   SimTK::State start;  // 3 revolutions from the rigid start
 };
 
-simbody::TransientOptions options(Method method, double setting, double t0, double revolutions) {
+simbody::TransientOptions options(Method method, double setting, double Omega, double t0, double revolutions) {
   simbody::TransientOptions o;
-  const double T = 2 * M_PI / kOmega;
+  const double T = 2 * M_PI / Omega;
   o.t_end = t0 + revolutions * T;
   o.dt = T / kSamples;
   o.integration.method = method;
@@ -53,18 +54,14 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
   const auto key = std::make_tuple(static_cast<int>(kind), n, static_cast<int>(method), setting);
   auto it = scenes.find(key);
   if (it != scenes.end()) return it->second;
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.elements = n;
-  s.Omega = kOmega;
-  s.r = 0.2 * s.L;
-  s.rayleigh_alpha = 0;
-  s.rayleigh_beta = 2e-5;
+  const model::MechanismSpec s = bench::light_case(n);
   simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
   o.element = kind;
   Scene sc;
   sc.mechanism = std::make_unique<simbody::CorotationalSliderCrank>(model::make_section(s), o);
   const SimTK::State rigid = sc.mechanism->rest_state(0);
-  const simbody::TransientRun warm = simbody::run_transient(*sc.mechanism, rigid, options(method, setting, 0, 3));
+  const simbody::TransientRun warm =
+      simbody::run_transient(*sc.mechanism, rigid, options(method, setting, s.Omega, 0, 3));
   if (warm.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error(warm.message);
   sc.start = warm.final_state;
   return scenes.emplace(key, std::move(sc)).first->second;
@@ -72,7 +69,7 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
 
 void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
   const Scene& sc = scene(kind, n, method, setting);
-  const simbody::TransientOptions o = options(method, setting, sc.start.getTime(), 1);
+  const simbody::TransientOptions o = options(method, setting, sc.mechanism->options().Omega, sc.start.getTime(), 1);
   long steps = 0, realizations = 0, jacobians = 0;
   for (auto _ : state) {
     const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);

@@ -15,18 +15,17 @@
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "light_case.h"
 #include "svg_chart.h"
 
 namespace {
@@ -58,12 +57,7 @@ double thread_cpu_seconds() {
 }
 
 void run_case(Case& c) {
-  model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  s.elements = c.elements;
-  s.Omega = 100;
-  s.r = 0.2 * s.L;
-  s.rayleigh_alpha = 0;
-  s.rayleigh_beta = 2e-5;
+  const model::MechanismSpec s = bench::light_case(c.elements);
   simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
   o.element = c.kind;
   const simbody::CorotationalSliderCrank m(model::make_section(s), o);
@@ -85,16 +79,6 @@ void run_case(Case& c) {
     return;
   }
   c.last = run.last_revolution;
-}
-
-void run_all(std::vector<Case>& cases) {
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < cases.size(); i = next++) run_case(cases[i]);
-  };
-  std::thread t(worker);
-  worker();
-  t.join();
 }
 
 bool is_reference(const Case& c) {
@@ -222,7 +206,7 @@ int main(int argc, char** argv) {
     read_csv(dir + "/corotational_workprecision.csv", cases);
   } else {
     cases = grid();
-    run_all(cases);
+    bench::run_on_two_threads(cases, run_case);
     measure_errors(cases);
     write_csv(dir + "/corotational_workprecision.csv", cases);
   }
