@@ -11,7 +11,7 @@ add_library(flexcrank_cli STATIC
   flexcrank/target_error_options.cpp
   flexcrank/modes_command.cpp flexcrank/hb_command.cpp flexcrank/sweep_command.cpp flexcrank/simulate_command.cpp
   flexcrank/compare_command.cpp flexcrank/stability_command.cpp flexcrank/workprecision_command.cpp
-  flexcrank/linearization_command.cpp flexcrank/corotational_command.cpp)
+  flexcrank/linearization_command.cpp flexcrank/corotational_command.cpp flexcrank/mechanism_command.cpp)
 target_include_directories(flexcrank_cli PUBLIC flexcrank)
 find_package(Threads REQUIRED)
 target_link_libraries(flexcrank_cli PUBLIC flexcrank::flexcrank flexcrank_svg_chart nlohmann_json::nlohmann_json

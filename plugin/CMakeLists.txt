@@ -37,7 +37,7 @@ endforeach()
 
 flexcrank_library(model
   SOURCES src/model/mechanism_spec.cpp src/model/model_loader.cpp src/model/state_file.cpp
-          src/model/urdf_fidelity.cpp src/model/xml_reader.cpp src/model/urdf_document.cpp
+          src/model/urdf_fidelity.cpp src/model/xml_reader.cpp src/model/urdf_document.cpp src/model/planar_loader.cpp
   PUBLIC flexcrank::mechanism
   PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
 
@@ -47,6 +47,7 @@ flexcrank_library(simbody
           src/simbody/corotational_beam.cpp src/simbody/corotational_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
           src/simbody/time_domain.cpp src/simbody/integrators.cpp src/simbody/corotational_run.cpp
           src/simbody/corotational_start.cpp src/simbody/generalized_alpha.cpp
+          src/simbody/planar_mechanism.cpp
   PUBLIC flexcrank::hb flexcrank::model SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Debian's Simbody is built without NDEBUG and SimTKcommon's layout depends

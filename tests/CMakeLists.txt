@@ -21,8 +21,9 @@ flexcrank_test(mechanism_test SOURCES mechanism/kinematics_test.cpp
 flexcrank_test(hb_test SOURCES hb/harmonic_balance_test.cpp hb/floquet_test.cpp hb/modal_reduction_test.cpp
   hb/target_error_test.cpp hb/periodic_solution_test.cpp hb/lifetime_test.cpp hb/fourier_test.cpp hb/radau_test.cpp hb/block_tridiagonal_test.cpp
   LIBS flexcrank::hb flexcrank::model)
-flexcrank_test(model_test SOURCES model/model_loader_test.cpp model/mechanism_spec_test.cpp LIBS flexcrank::model)
-flexcrank_test(cli_test SOURCES cli/cli_test.cpp cli/chart_layout_test.cpp cli/corotational_cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
+flexcrank_test(model_test SOURCES model/model_loader_test.cpp model/mechanism_spec_test.cpp model/planar_loader_test.cpp
+  LIBS flexcrank::model)
+flexcrank_test(cli_test SOURCES cli/cli_test.cpp cli/chart_layout_test.cpp cli/corotational_cli_test.cpp cli/mechanism_cli_test.cpp LIBS nlohmann_json::nlohmann_json flexcrank::hb flexcrank::model)
 add_dependencies(cli_test flexcrank)
 
 # The exported CMake package, used from a downstream project.
@@ -34,6 +35,7 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   simbody/stability_limits_test.cpp simbody/corotational_beam_test.cpp simbody/corotational_slider_crank_test.cpp
   simbody/corotational_run_test.cpp simbody/lifetime_test.cpp simbody/generalized_alpha_test.cpp
+  simbody/planar_mechanism_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.

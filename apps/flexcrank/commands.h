@@ -15,5 +15,6 @@ void register_stability(CLI::App& app);      // stability_command.cpp (and stabi
 void register_workprecision(CLI::App& app);  // workprecision_command.cpp
 void register_linearization(CLI::App& app);  // linearization_command.cpp
 void register_corotational(CLI::App& app);   // corotational_command.cpp
+void register_mechanism(CLI::App& app);      // mechanism_command.cpp
 
 }  // namespace flexcrank::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   register_workprecision(app);
   register_linearization(app);
   register_corotational(app);
+  register_mechanism(app);
   // A missing or unknown subcommand, named with the real ones (CLI11 would
   // say only that one is required).
   std::string names;

@@ -270,10 +270,10 @@ TEST(Cli, BadInputsGetOneLineAndStatus2) {
       {"hb " + M + " --modes two", "flexcrank: option --modes: expected an integer, got 'two'"},
       {"frobnicate " + M,
        "flexcrank: unknown subcommand 'frobnicate', expected one of: modes, hb, sweep, simulate, compare, stability, "
-       "stability-merge, workprecision, linearization, corotational (see flexcrank --help)"},
+       "stability-merge, workprecision, linearization, corotational, mechanism (see flexcrank --help)"},
       {"",
        "flexcrank: a subcommand is required, one of: modes, hb, sweep, simulate, compare, stability, "
-       "stability-merge, workprecision, linearization, corotational (see flexcrank --help)"},
+       "stability-merge, workprecision, linearization, corotational, mechanism (see flexcrank --help)"},
       {"hb " + M + " --quasi-static 3e4",
        "flexcrank: " + M +
            " (with options): quasi_static_above: needs modal reduction (modes > 0), got 30000 with modes 0"},

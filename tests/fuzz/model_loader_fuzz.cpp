@@ -1,13 +1,38 @@
-// libFuzzer target for the model loader: any byte string is either a model
-// or a one-line InputError; nothing else may escape (no crash, no other
+// libFuzzer target for the model loaders (the slider-crank's and any planar
+// mechanism's, both on every input): any byte string is either a model or a
+// one-line InputError; nothing else may escape (no crash, no other
 // exception, no sanitizer report, no hang).
 //   build: cmake -DFLEXCRANK_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 ...
 //   run:   see tests/fuzz/README.md (CI: regressions/, then a seeded run)
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
+
+namespace {
+
+void one_line(const flexcrank::model::InputError& e) {
+  const std::string m = e.what();
+  if (m.empty() || m.find('\n') != std::string::npos) __builtin_trap();
+}
+
+// A planar mechanism that loads names only links it has, with finite values.
+void check_planar(const flexcrank::model::PlanarMechanismSpec& s) {
+  if (!(s.size > 0) || !std::isfinite(s.size) || !s.find_link(s.root)) __builtin_trap();
+  for (const auto& j : s.joints) {
+    if (!s.find_link(j.parent) || !s.find_link(j.child) || !std::isfinite(j.x + j.y + j.yaw)) __builtin_trap();
+    if (std::abs(std::hypot(j.axis_x, j.axis_y) - 1) > 1e-12) __builtin_trap();
+  }
+  for (const auto& l : s.loops) {
+    if (!s.find_link(l.link1) || !s.find_link(l.link2) || !std::isfinite(l.x1 + l.y1 + l.x2 + l.y2)) __builtin_trap();
+  }
+  if (s.driven && (!s.find_joint(s.drive.joint) || !(s.drive.speed != 0))) __builtin_trap();
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -16,8 +41,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // A model that loads must be a valid engine input.
     if (!(s.r > 0 && s.r < s.L && s.elements >= 1)) __builtin_trap();
   } catch (const flexcrank::model::InputError& e) {
-    const std::string m = e.what();
-    if (m.empty() || m.find('\n') != std::string::npos) __builtin_trap();  // one line
+    one_line(e);
+  }
+  try {
+    check_planar(flexcrank::model::parse_planar_mechanism(text, "fuzz.urdf"));
+  } catch (const flexcrank::model::InputError& e) {
+    one_line(e);
   }
   return 0;
 }

@@ -1,0 +1,247 @@
+// flexcrank mechanism: any planar mechanism of rigid links from its model
+// file (docs/mechanism_file.md), integrated in Simbody.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "errors.h"
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+#include "json_writer.h"
+#include "options.h"
+#include "output_files.h"
+
+namespace flexcrank::cli {
+namespace {
+
+const char* kSchemaMechanism = "flexcrank.mechanism/1";
+
+struct MechanismOptions {
+  std::string model, periods, t_end, samples, accuracy, max_cpu, out;
+  bool json = false;
+};
+
+struct MechanismRequest {
+  model::PlanarMechanismSpec spec;
+  simbody::PlanarRunOptions run;
+  double periods = 0;  // > 0: the run is this many turns of a pin drive
+};
+
+const char* kind_name(model::PlanarJointKind k) {
+  return k == model::PlanarJointKind::pin ? "pin" : k == model::PlanarJointKind::slider ? "slider" : "weld";
+}
+
+// --periods needs a turning drive; --t-end works for any mechanism.
+void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
+  if (!o.periods.empty() && !o.t_end.empty()) {
+    throw model::InputError("options --periods and --t-end conflict: give one");
+  }
+  const model::PlanarJoint* drive = q.spec.driven ? q.spec.find_joint(q.spec.drive.joint) : nullptr;
+  const bool turning = drive && drive->kind == model::PlanarJointKind::pin;
+  if (!o.t_end.empty()) {
+    q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
+    return;
+  }
+  if (!turning) {
+    throw model::InputError(q.spec.source + ": " +
+                            (drive ? "the drive on joint '" + drive->name + "' is a slider, it does not turn"
+                                   : std::string("the mechanism has no drive")) +
+                            ": give the run's length with --t-end");
+  }
+  q.periods = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
+  q.run.t_end = q.periods * 2 * M_PI / std::abs(q.spec.drive.speed);
+}
+
+MechanismRequest parse_mechanism(const MechanismOptions& o) {
+  MechanismRequest q;
+  q.spec = model::load_planar_mechanism(o.model);
+  parse_duration(o, q);
+  const int per = q.periods > 0 ? 360 : 1000;
+  q.run.samples =
+      parse_int_in("--samples", o.samples, 1, 10000000, q.periods > 0 ? static_cast<int>(per * q.periods) : per);
+  if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
+  q.run.max_cpu_s = parse_limit("--max-cpu", o.max_cpu, 600, 1e6);
+  refuse_directory("--out", o.out);
+  return q;
+}
+
+Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
+  Json m;
+  m["source"] = s.source;
+  m["name"] = s.name;
+  m["root"] = s.root;
+  Json links = Json::array(), joints = Json::array(), loops = Json::array();
+  for (const model::PlanarLink& l : s.links) {
+    if (l.name == s.root) continue;  // Ground: its inertial has no effect
+    links.push_back({{"name", l.name},
+                     {"mass_kg", l.mass},
+                     {"com_m", {l.com_x, l.com_y}},
+                     {"izz_kg_m2", l.izz},
+                     {"massless", l.massless}});
+  }
+  for (const model::PlanarJoint& j : s.joints) {
+    Json jj = {{"name", j.name},   {"kind", kind_name(j.kind)}, {"parent", j.parent},
+               {"child", j.child}, {"origin_m", {j.x, j.y}},    {"yaw_rad", j.yaw}};
+    if (j.kind == model::PlanarJointKind::pin) jj["axis_sign"] = j.sign;
+    if (j.kind == model::PlanarJointKind::slider) jj["axis"] = {j.axis_x, j.axis_y};
+    if (j.has_range) jj["range"] = {j.lower, j.upper};
+    joints.push_back(jj);
+  }
+  for (const model::PlanarLoop& l : s.loops) {
+    Json jl = {{"name", l.name},   {"kind", l.kind == model::PlanarLoopKind::pin ? "pin" : "slider"},
+               {"link1", l.link1}, {"point1_m", {l.x1, l.y1}},
+               {"link2", l.link2}, {"point2_m", {l.x2, l.y2}}};
+    if (l.kind == model::PlanarLoopKind::slider) jl["axis"] = {l.axis_x, l.axis_y};
+    loops.push_back(jl);
+  }
+  m["links"] = links;
+  m["joints"] = joints;
+  m["loops"] = loops;
+  m["drive"] = s.driven ? Json{{"joint", s.drive.joint}, {"speed", s.drive.speed}} : Json();
+  m["gravity"] = s.gravity ? Json{{"g_m_s2", s.g}, {"direction", {s.gx, s.gy}}} : Json();
+  m["degrees_of_freedom"] = dof;
+  return m;
+}
+
+std::string count(size_t n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+std::string crossing_text(const simbody::LimitCrossing& c) {
+  std::ostringstream os;
+  os << "joint '" << c.joint << "' crosses its " << c.what << " limit " << c.limit << " at t = " << c.t << " s (value "
+     << c.value << ")";
+  return os.str();
+}
+
+Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
+  Json j;
+  j["t_end_s"] = q.run.t_end;
+  if (q.periods > 0) j["periods"] = q.periods;
+  j["samples"] = q.run.samples;
+  j["accuracy"] = q.run.accuracy;
+  j["steps"] = r.steps;
+  j["cpu_s"] = r.cpu_s;
+  j["assembly_residual_m"] = r.assembly_residual;
+  j["max_loop_residual_m"] = r.max_loop_residual;
+  return j;
+}
+
+Json joints_json(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& r) {
+  Json out = Json::array();
+  for (size_t k = 0; k < s.joints.size(); ++k) {
+    if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
+    const Eigen::Index c = static_cast<Eigen::Index>(k);
+    out.push_back({{"name", s.joints[k].name},
+                   {"q_min", r.q.col(c).minCoeff()},
+                   {"q_max", r.q.col(c).maxCoeff()},
+                   {"u_min", r.u.col(c).minCoeff()},
+                   {"u_max", r.u.col(c).maxCoeff()}});
+  }
+  return out;
+}
+
+void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
+  Json j;
+  j["schema"] = kSchemaMechanism;
+  j["model"] = spec_json(q.spec, m.degrees_of_freedom());
+  j["run"] = run_json(q, r);
+  j["joints"] = joints_json(q.spec, r);
+  if (q.spec.driven) {
+    const Eigen::VectorXd& f = r.drive_force;
+    j["drive_force"] = {{"min", f.minCoeff()}, {"max", f.maxCoeff()}, {"rms", std::sqrt(f.squaredNorm() / f.size())}};
+  }
+  Json crossings = Json::array();
+  for (const simbody::LimitCrossing& c : r.crossings) {
+    crossings.push_back({{"joint", c.joint}, {"limit", c.what}, {"t_s", c.t}, {"value", c.value}, {"bound", c.limit}});
+  }
+  j["limit_crossings"] = crossings;
+  j["valid"] = r.crossings.empty();
+  std::cout << j.dump(2) << "\n";
+}
+
+void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
+  const model::PlanarMechanismSpec& s = q.spec;
+  std::cout << "Mechanism " << s.name << " (" << s.source << "): " << count(s.links.size(), "link") << ", "
+            << count(s.joints.size(), "joint") << ", " << count(s.loops.size(), "loop") << "; "
+            << count(static_cast<size_t>(m.degrees_of_freedom()), "degree") << " of freedom"
+            << (s.driven ? " besides the drive\n" : "\n");
+  std::cout << std::setprecision(6);
+  if (s.driven) std::cout << "  drive: joint " << s.drive.joint << " at " << s.drive.speed << "\n";
+  std::cout << "  run: t = 0 .. " << q.run.t_end << " s";
+  if (q.periods > 0) std::cout << " (" << count(static_cast<size_t>(q.periods), "turn") << " of the drive)";
+  std::cout << ", " << r.steps << " steps, " << r.cpu_s << " s CPU; loop residual " << r.max_loop_residual << " m\n";
+  for (size_t k = 0; k < s.joints.size(); ++k) {
+    if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
+    const Eigen::Index c = static_cast<Eigen::Index>(k);
+    std::cout << "  joint " << s.joints[k].name << ": q " << r.q.col(c).minCoeff() << " .. " << r.q.col(c).maxCoeff()
+              << ", speed " << r.u.col(c).minCoeff() << " .. " << r.u.col(c).maxCoeff() << "\n";
+  }
+  if (s.driven) {
+    std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "\n";
+  }
+  for (const simbody::LimitCrossing& c : r.crossings) std::cout << "  valid: false: " << crossing_text(c) << "\n";
+}
+
+std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& r) {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t_s";
+  for (const model::PlanarJoint& j : s.joints) {
+    if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
+  }
+  csv << ",drive_force,energy_J\n";
+  for (Eigen::Index i = 0; i < r.t.size(); ++i) {
+    csv << r.t(i);
+    for (size_t k = 0; k < s.joints.size(); ++k) {
+      if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
+      csv << "," << r.q(i, static_cast<Eigen::Index>(k)) << "," << r.u(i, static_cast<Eigen::Index>(k));
+    }
+    csv << "," << r.drive_force(i) << "," << r.energy(i) << "\n";
+  }
+  return csv.str();
+}
+
+void run_mechanism(const MechanismOptions& o) {
+  const MechanismRequest q = parse_mechanism(o);
+  const simbody::PlanarMechanism m(q.spec);
+  simbody::PlanarRun r;
+  try {
+    r = simbody::run_planar_mechanism(m, q.run);
+  } catch (const model::InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw NumericalFailure(e.what());
+  }
+  if (!o.out.empty()) write_file_atomic(o.out, samples_csv(q.spec, r));
+  if (o.json) {
+    write_json(q, m, r);
+  } else {
+    write_text(q, m, r);
+    if (!o.out.empty()) std::cout << "wrote " << o.out << "\n";
+  }
+  for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
+}
+
+}  // namespace
+
+void register_mechanism(CLI::App& app) {
+  auto o = std::make_shared<MechanismOptions>();
+  CLI::App* c = app.add_subcommand(
+      "mechanism", "any planar mechanism of rigid links from its model file (docs/mechanism_file.md), in Simbody");
+  c->add_option("MODEL", o->model, "model file (URDF with flexcrank's extensions)")->required();
+  c->add_option("--periods", o->periods, "turns of the drive (a turning drive; default 1)");
+  c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
+  c->add_option("--samples", o->samples, "samples after t = 0 (default 360 a turn, or 1000)");
+  c->add_option("--accuracy", o->accuracy, "RK-Merson's relative accuracy (default 1e-10)");
+  c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
+  c->add_option("--out", o->out, "CSV of every sample: t, each joint's q and speed, drive force, energy");
+  c->add_flag("--json", o->json, "machine-readable JSON on stdout");
+  c->callback([o] { run_mechanism(*o); });
+}
+
+}  // namespace flexcrank::cli

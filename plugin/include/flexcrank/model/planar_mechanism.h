@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// Any planar mechanism of rigid links as a plain struct: what a model file
+/// for `flexcrank mechanism` says (docs/mechanism_file.md), after defaults.
+/// Nothing here depends on urdfdom or TinyXML.
+
+#include <string>
+#include <vector>
+
+namespace flexcrank::model {
+
+/// A rigid link. Positions are in the link's own frame, in the plane.
+struct PlanarLink {
+  std::string name;
+  double mass = 0;              ///< [kg]
+  double com_x = 0, com_y = 0;  ///< centre of mass [m]
+  double izz = 0;               ///< about the centre of mass, normal to the plane [kg m^2]
+  bool massless = true;         ///< no <inertial>, or mass and izz both zero
+};
+
+enum class PlanarJointKind { pin, slider, weld };
+
+/// A joint of the tree (a URDF <joint>): the child's frame is the parent's
+/// frame moved by the origin, then by the joint coordinate.
+struct PlanarJoint {
+  std::string name;
+  PlanarJointKind kind = PlanarJointKind::pin;
+  std::string parent, child;
+  double x = 0, y = 0, yaw = 0;  ///< origin in the parent's frame [m, m, rad]
+  /// pin: +1 about +z, -1 about -z. slider: the unit axis (axis_x, axis_y)
+  /// in the joint frame.
+  double sign = 1, axis_x = 1, axis_y = 0;
+  bool has_range = false;  ///< revolute or prismatic <limit lower upper>
+  double lower = 0, upper = 0;
+  double max_speed = 0;   ///< <limit velocity>; 0: none
+  double max_effort = 0;  ///< <limit effort>; 0: none
+};
+
+enum class PlanarLoopKind { pin, slider };
+
+/// A loop closure (<loop_joint>): point 2 of link 2 coincides with point 1
+/// of link 1 (pin), or stays on the line through point 1 along the axis,
+/// both in link 1's frame (slider).
+struct PlanarLoop {
+  std::string name;
+  PlanarLoopKind kind = PlanarLoopKind::pin;
+  std::string link1, link2;
+  double x1 = 0, y1 = 0, x2 = 0, y2 = 0;
+  double axis_x = 1, axis_y = 0;
+};
+
+/// The prescribed constant speed of one tree joint (rad/s or m/s).
+struct PlanarDrive {
+  std::string joint;
+  double speed = 0;
+};
+
+struct PlanarMechanismSpec {
+  std::string source;               ///< the file, for messages
+  std::string name;                 ///< <robot name>
+  std::string root;                 ///< the link fixed to Ground
+  std::vector<PlanarLink> links;    ///< in file order
+  std::vector<PlanarJoint> joints;  ///< every parent before its children
+  std::vector<PlanarLoop> loops;
+  bool driven = false;  ///< whether drive holds one
+  PlanarDrive drive;
+  bool gravity = false;
+  double g = 9.80665;      ///< [m/s^2], standard gravity by default
+  double gx = 0, gy = -1;  ///< unit direction in the plane
+  double size = 0;         ///< largest distance in the file [m] (tolerances)
+
+  /// The link or joint called name; nullptr if there is none.
+  const PlanarLink* find_link(const std::string& name) const;
+  const PlanarJoint* find_joint(const std::string& name) const;
+};
+
+/// Loads and validates a model file for `flexcrank mechanism`.
+/// @throws InputError with one line naming the file, element and value.
+PlanarMechanismSpec load_planar_mechanism(const std::string& path);
+/// The same for model text in memory; `source` names it in messages.
+PlanarMechanismSpec parse_planar_mechanism(const std::string& xml, const std::string& source);
+
+}  // namespace flexcrank::model

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// Any planar mechanism of rigid links (model::PlanarMechanismSpec) as a
+/// Simbody system: a mobilized body per link of the tree (Pin about z,
+/// Slider in the plane, Weld), the loops as point-in-plane constraints
+/// (two for a pin, one for a slider), the drive as Motion::Steady, gravity
+/// as Force::Gravity. Assembly and the checks before a run are
+/// docs/mechanism_file.md's "Checks before anything runs".
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Simbody.h>
+#include <Eigen/Dense>
+
+#include "flexcrank/model/planar_mechanism.h"
+
+namespace flexcrank::simbody {
+
+class PlanarMechanism {
+ public:
+  /// Builds the system. @throws model::InputError for a spec Simbody
+  /// cannot take (it names the link or joint).
+  explicit PlanarMechanism(model::PlanarMechanismSpec spec);
+  ~PlanarMechanism();
+  PlanarMechanism(const PlanarMechanism&) = delete;
+  PlanarMechanism& operator=(const PlanarMechanism&) = delete;
+
+  const model::PlanarMechanismSpec& spec() const { return spec_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+
+  /// The link's body (the root link is Ground).
+  const SimTK::MobilizedBody& body(const std::string& link) const;
+  /// The coordinate and speed of tree joint j (spec().joints[j]; 0 for a
+  /// weld): the pin's angle about its axis [rad], the slider's travel [m].
+  double q(const SimTK::State& s, size_t j) const;
+  double u(const SimTK::State& s, size_t j) const;
+  /// The generalized force the drive applies to its joint [N m or N];
+  /// realized through Acceleration. 0 without a drive.
+  double drive_force(const SimTK::State& s) const;
+  /// Each loop's closure error [m] (Position stage): the norm of its
+  /// point-in-plane errors, in spec().loops order.
+  std::vector<double> loop_residuals(const SimTK::State& s) const;
+  /// The loops' velocity Jacobian on the joints the drive leaves free
+  /// (rows: closure equations, columns: free mobilities in Simbody's order),
+  /// pin columns divided by spec().size so that every entry is
+  /// dimensionless; Position stage.
+  Eigen::MatrixXd free_jacobian(const SimTK::State& s) const;
+
+  /// The state at t = 0: the drive's coordinate at 0, the other joints from
+  /// the file's pose, the loops closed to 1e-10 of spec().size, the speeds
+  /// consistent with the drive. Realized through Acceleration.
+  /// @throws model::InputError naming the loop that does not close (and its
+  /// residual), a loop that repeats another, a drive the loops lock, or a
+  /// massless link the mass matrix cannot do without.
+  SimTK::State assembled_state() const;
+  /// Degrees of freedom the drive and the loops leave (after assembly).
+  int degrees_of_freedom() const { return dof_; }
+
+ private:
+  size_t link_index(const std::string& link) const;
+  void add_bodies();
+  void add_loops();
+  void check_ranks(const SimTK::State& s) const;
+  void check_mass_matrix(const SimTK::State& s) const;
+
+  model::PlanarMechanismSpec spec_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  std::vector<SimTK::MobilizedBody> bodies_;           // per spec_.links; Ground for the root
+  std::vector<SimTK::MobilizedBody> joint_bodies_;     // per spec_.joints: the child's
+  std::vector<std::vector<SimTK::Constraint>> loops_;  // per spec_.loops
+  int drive_joint_ = -1;
+  mutable int dof_ = 0;
+};
+
+struct PlanarRunOptions {
+  double t_end = 0;         ///< [s], > 0
+  int samples = 360;        ///< reported samples after t = 0, equally spaced
+  double accuracy = 1e-10;  ///< RK-Merson's relative accuracy
+  double max_cpu_s = 600;
+};
+
+/// A joint limit the run crossed (the first time, per joint and kind).
+struct LimitCrossing {
+  std::string joint, what;  ///< what: "range", "velocity" or "effort"
+  double t = 0, value = 0, limit = 0;
+};
+
+struct PlanarRun {
+  Eigen::VectorXd t;             ///< sample times, t(0) = 0
+  Eigen::MatrixXd q, u;          ///< per sample (rows) and tree joint (columns)
+  Eigen::VectorXd drive_force;   ///< per sample
+  Eigen::VectorXd energy;        ///< kinetic + gravity's potential energy [J]
+  double assembly_residual = 0;  ///< largest loop residual after assembly [m]
+  double max_loop_residual = 0;  ///< largest over the samples [m]
+  int steps = 0;
+  double cpu_s = 0;
+  std::vector<LimitCrossing> crossings;
+};
+
+/// Integrates the assembled mechanism (RK-Merson, every internal step
+/// checked) to o.t_end. @throws std::runtime_error naming the time reached
+/// when the mechanism loses a degree of freedom (the loops' Jacobian
+/// becomes singular: a change point or a toggle driven through), the
+/// integrator fails, a value is not finite, or the CPU cap is reached.
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o);
+
+}  // namespace flexcrank::simbody

@@ -1,0 +1,334 @@
+// The model file of any planar mechanism of rigid links: the decisions of
+// docs/mechanism_file.md, one reader per element.
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/model/planar_mechanism.h"
+#include "urdf_document.h"
+#include "xml_reader.h"
+
+namespace flexcrank::model {
+
+const PlanarLink* PlanarMechanismSpec::find_link(const std::string& n) const {
+  for (const PlanarLink& l : links)
+    if (l.name == n) return &l;
+  return nullptr;
+}
+
+const PlanarJoint* PlanarMechanismSpec::find_joint(const std::string& n) const {
+  for (const PlanarJoint& j : joints)
+    if (j.name == n) return &j;
+  return nullptr;
+}
+
+namespace {
+
+// Out-of-plane components below this are rounding (urdfdom stores rpy as a
+// quaternion and gives it back through trigonometry).
+constexpr double kPlaneTolerance = 1e-12;
+
+std::string fmt(double v) {
+  return format_number(v);
+}
+
+std::string triple(double x, double y, double z) {
+  return "(" + fmt(x) + " " + fmt(y) + " " + fmt(z) + ")";
+}
+
+// Children each element may have; anything else is refused with its line
+// (urdfdom would drop it). The contents of these are not read: no effect.
+const std::set<std::string> kNoEffect = {"visual", "collision",   "material",         "transmission",
+                                         "gazebo", "calibration", "safety_controller"};
+const std::map<std::string, std::set<std::string>> kChildren = {
+    {"robot", {"link", "joint", "gravity", "loop_joint", "material", "transmission", "gazebo"}},
+    {"link", {"inertial", "visual", "collision"}},
+    {"inertial", {"origin", "mass", "inertia"}},
+    {"joint",
+     {"origin", "parent", "child", "axis", "limit", "dynamics", "mimic", "calibration", "safety_controller", "drive"}},
+};
+// Extensions of the slider-crank file that come to this loader later.
+const std::map<std::string, std::string> kLater = {
+    {"flexible", "flexible links are not read by 'mechanism' yet (use 'corotational' for the slider-crank)"},
+    {"piston_load", "loads are not read by 'mechanism' yet (use 'corotational' for the slider-crank)"},
+};
+
+class PlanarLoader : public XmlReader {
+ public:
+  explicit PlanarLoader(std::string source) : XmlReader(std::move(source)) {}
+
+  PlanarMechanismSpec parse(const std::string& xml) {
+    read_urdf_document(*this, xml, doc_);
+    s_.source = source();
+    if (const char* n = doc_.robot->Attribute("name")) s_.name = n;
+    check_elements(doc_.robot);
+    s_.root = doc_.urdf->getRoot()->name;
+    read_links();
+    read_joints(doc_.urdf->getRoot());
+    read_drive();
+    read_gravity();
+    read_loops();
+    s_.size = std::max(s_.size, 1e-9);
+    return s_;
+  }
+
+ private:
+  void check_elements(const TiXmlElement* e) const {
+    const std::string tag = e->Value();
+    const auto allowed = kChildren.find(tag);
+    for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string ct = c->Value();
+      if (const auto later = kLater.find(ct); later != kLater.end()) fail(c, later->second);
+      if (allowed == kChildren.end() || !allowed->second.count(ct)) {
+        fail(c, "unknown element inside <" + tag + "> (docs/mechanism_file.md lists what a mechanism file holds)");
+      }
+      if (!kNoEffect.count(ct)) check_elements(c);
+    }
+  }
+
+  // The <tag name="name"> element, for its line in messages.
+  const TiXmlElement* element(const char* tag, const std::string& name) const {
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement(tag); e; e = e->NextSiblingElement(tag)) {
+      if (name == e->Attribute("name")) return e;
+    }
+    return doc_.robot;
+  }
+
+  void grow(double x, double y) { s_.size = std::max(s_.size, std::hypot(x, y)); }
+
+  // A planar origin: z and roll, pitch zero. Returns yaw.
+  double planar_origin(const urdf::Pose& p, const TiXmlElement* e, const std::string& what) const {
+    double roll = 0, pitch = 0, yaw = 0;
+    p.rotation.getRPY(roll, pitch, yaw);
+    if (std::abs(p.position.z) > kPlaneTolerance) {
+      fail(e, what + " origin xyz: z must be 0 (the mechanism moves in the X-Y plane), got " + fmt(p.position.z));
+    }
+    if (std::abs(roll) > kPlaneTolerance || std::abs(pitch) > kPlaneTolerance) {
+      fail(e, what + " origin rpy: roll and pitch must be 0 (only a yaw keeps the plane), got " +
+                  triple(roll, pitch, yaw));
+    }
+    return yaw;
+  }
+
+  void read_links() {
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+      const urdf::LinkConstSharedPtr u = doc_.urdf->getLink(e->Attribute("name"));
+      PlanarLink l;
+      l.name = u->name;
+      if (const urdf::InertialSharedPtr& in = u->inertial) {
+        const std::string what = "link '" + l.name + "' <inertial>";
+        planar_origin(in->origin, e, what);
+        if (!(in->mass >= 0 && in->mass <= 1e15)) fail(e, what + " mass: expected [0, 1e15] kg, got " + fmt(in->mass));
+        if (!(in->izz >= 0 && in->izz <= 1e15)) fail(e, what + " izz: expected [0, 1e15] kg m^2, got " + fmt(in->izz));
+        l.mass = in->mass;
+        l.izz = in->izz;
+        l.com_x = in->origin.position.x;
+        l.com_y = in->origin.position.y;
+        l.massless = l.mass == 0 && l.izz == 0;
+        grow(l.com_x, l.com_y);
+      }
+      s_.links.push_back(l);
+    }
+  }
+
+  // The tree from the root, parents first (breadth first: no recursion as
+  // deep as the file's chain of links).
+  void read_joints(const urdf::LinkConstSharedPtr& root) {
+    std::vector<urdf::LinkConstSharedPtr> level = {root};
+    for (size_t i = 0; i < level.size(); ++i) {
+      for (const urdf::JointSharedPtr& j : level[i]->child_joints) {
+        s_.joints.push_back(read_joint(*j));
+        grow(s_.joints.back().x, s_.joints.back().y);
+        level.push_back(doc_.urdf->getLink(j->child_link_name));
+      }
+    }
+  }
+
+  PlanarJoint read_joint(const urdf::Joint& u) const {
+    const TiXmlElement* e = element("joint", u.name);
+    const std::string what = "joint '" + u.name + "'";
+    PlanarJoint j;
+    j.name = u.name;
+    j.parent = u.parent_link_name;
+    j.child = u.child_link_name;
+    j.yaw = planar_origin(u.parent_to_joint_origin_transform, e, what);
+    j.x = u.parent_to_joint_origin_transform.position.x;
+    j.y = u.parent_to_joint_origin_transform.position.y;
+    const urdf::Vector3& a = u.axis;
+    switch (u.type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        j.kind = PlanarJointKind::pin;
+        if (std::abs(a.x) > kPlaneTolerance || std::abs(a.y) > kPlaneTolerance) {
+          fail(e, what + " axis: a pin turns about the plane's normal, expected (0 0 1) or (0 0 -1), got " +
+                      triple(a.x, a.y, a.z));
+        }
+        j.sign = a.z > 0 ? 1 : -1;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.kind = PlanarJointKind::slider;
+        if (std::abs(a.z) > kPlaneTolerance) {
+          fail(e, what + " axis: a slider moves in the plane, expected z = 0, got " + triple(a.x, a.y, a.z));
+        }
+        j.axis_x = a.x / std::hypot(a.x, a.y);
+        j.axis_y = a.y / std::hypot(a.x, a.y);
+        break;
+      case urdf::Joint::FIXED:
+        j.kind = PlanarJointKind::weld;
+        break;
+      default:
+        fail(e, what + " type: expected revolute, continuous, prismatic or fixed (a planar mechanism), got " +
+                    (e->Attribute("type") ? truncate(e->Attribute("type")) : std::string("?")));
+    }
+    read_joint_extras(u, e, what, j);
+    return j;
+  }
+
+  // <limit>, <dynamics>, <mimic>.
+  void read_joint_extras(const urdf::Joint& u, const TiXmlElement* e, const std::string& what, PlanarJoint& j) const {
+    if (u.limits && j.kind != PlanarJointKind::weld) {
+      j.has_range = u.type == urdf::Joint::REVOLUTE || u.type == urdf::Joint::PRISMATIC;
+      j.lower = u.limits->lower;
+      j.upper = u.limits->upper;
+      if (j.has_range && !(j.upper >= j.lower)) {
+        fail(e, what + " <limit>: expected lower <= upper, got " + fmt(j.lower) + " > " + fmt(j.upper));
+      }
+      if (!(u.limits->velocity >= 0) || !(u.limits->effort >= 0)) {
+        fail(e, what + " <limit>: velocity and effort must be >= 0 (0: no limit), got " + fmt(u.limits->velocity) +
+                    " and " + fmt(u.limits->effort));
+      }
+      j.max_speed = u.limits->velocity;
+      j.max_effort = u.limits->effort;
+    }
+    if (u.dynamics && (u.dynamics->damping != 0 || u.dynamics->friction != 0)) {
+      fail(e, what + " <dynamics>: damping and friction are not modelled by 'mechanism' yet, expected 0, got " +
+                  fmt(u.dynamics->damping) + " and " + fmt(u.dynamics->friction));
+    }
+    if (u.mimic) fail(e, what + " <mimic>: coupled joints are not modelled (refused rather than dropped)");
+  }
+
+  // <drive speed> inside one joint of the tree.
+  void read_drive() {
+    const TiXmlElement* d = nullptr;
+    PlanarJoint* j = nullptr;
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      for (const TiXmlElement* c = e->FirstChildElement("drive"); c; c = c->NextSiblingElement("drive")) {
+        if (d) fail(c, "at most one drive per mechanism");
+        d = c;
+        for (PlanarJoint& k : s_.joints)
+          if (k.name == e->Attribute("name")) j = &k;
+      }
+    }
+    if (!d) return;
+    if (!j) fail(d, "its joint is not part of the tree");
+    only_attributes(d, {"speed"});
+    if (j->kind == PlanarJointKind::weld) fail(d, "joint '" + j->name + "' is fixed: there is nothing to drive");
+    s_.driven = true;
+    s_.drive.joint = j->name;
+    s_.drive.speed = number(d, "speed", true, 0);
+    if (s_.drive.speed == 0 || std::abs(s_.drive.speed) > 1e6) {
+      fail(d, "speed: expected a nonzero speed of magnitude at most 1e6 (rad/s or m/s), got " + fmt(s_.drive.speed));
+    }
+    if (j->kind == PlanarJointKind::pin && j->has_range && j->upper - j->lower < 2 * M_PI) {
+      fail(d, "joint '" + j->name + "' is a revolute joint with a range of " + fmt(j->upper - j->lower) +
+                  " rad: a driven crank turns fully (make it continuous)");
+    }
+    if (j->max_speed > 0 && std::abs(s_.drive.speed) > j->max_speed) {
+      fail(d,
+           "speed " + fmt(s_.drive.speed) + " exceeds joint '" + j->name + "' <limit velocity> " + fmt(j->max_speed));
+    }
+  }
+
+  // <gravity g direction> (optional).
+  void read_gravity() {
+    const TiXmlElement* g = optional(doc_.robot, "gravity");
+    if (!g) return;
+    only_attributes(g, {"g", "direction"});
+    s_.gravity = true;
+    if (attr(g, "g")) s_.g = bounded(g, "g", 1e-12, 1e3, "in (0, 1e3] m/s^2");
+    if (!attr(g, "direction")) return;
+    const std::vector<double> d = numbers(g, "direction");
+    if (d.size() != 3 || std::abs(d[2]) > kPlaneTolerance || std::hypot(d[0], d[1]) == 0) {
+      fail(g, "direction: expected three numbers with z = 0 and x, y not both 0, got '" +
+                  truncate(attr(g, "direction")) + "'");
+    }
+    s_.gx = d[0] / std::hypot(d[0], d[1]);
+    s_.gy = d[1] / std::hypot(d[0], d[1]);
+  }
+
+  // A point "x y" or "x y 0" in the plane.
+  void point(const TiXmlElement* e, const char* name, double& x, double& y, bool is_point = true) {
+    if (!attr(e, name)) fail(e, std::string("missing required attribute ") + name);
+    const std::vector<double> p = numbers(e, name);
+    if ((p.size() != 2 && p.size() != 3) || (p.size() == 3 && std::abs(p[2]) > kPlaneTolerance)) {
+      fail(e, std::string(name) + ": expected 'x y' or 'x y 0' in the link's frame, got '" + truncate(attr(e, name)) +
+                  "'");
+    }
+    x = p[0];
+    y = p[1];
+    if (is_point) grow(x, y);
+  }
+
+  void read_loops() {
+    std::set<std::string> names;
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement("loop_joint"); e;
+         e = e->NextSiblingElement("loop_joint")) {
+      s_.loops.push_back(read_loop(e));
+      if (!names.insert(s_.loops.back().name).second)
+        fail(e, "name: a second loop called '" + s_.loops.back().name + "'");
+    }
+  }
+
+  PlanarLoop read_loop(const TiXmlElement* e) {
+    only_attributes(e, {"name", "type", "link1", "point1", "link2", "point2", "axis"});
+    PlanarLoop l;
+    if (!attr(e, "name")) fail(e, "missing required attribute name");
+    l.name = attr(e, "name");
+    const std::string type = attr(e, "type") ? attr(e, "type") : "";
+    if (type == "pin") {
+      l.kind = PlanarLoopKind::pin;
+    } else if (type == "slider") {
+      l.kind = PlanarLoopKind::slider;
+    } else if (type == "slider_end") {
+      fail(e, "type slider_end closes a flexible rod, which 'mechanism' does not read yet (use 'corotational')");
+    } else {
+      fail(e, "type: expected pin or slider, got '" + truncate(type) + "'");
+    }
+    for (const char* k : {"link1", "link2"}) {
+      if (!attr(e, k)) fail(e, std::string("missing required attribute ") + k);
+      if (!s_.find_link(attr(e, k))) fail(e, std::string(k) + ": no link named '" + truncate(attr(e, k)) + "'");
+    }
+    l.link1 = attr(e, "link1");
+    l.link2 = attr(e, "link2");
+    if (l.link1 == l.link2) fail(e, "link1 and link2 are the same link '" + l.link1 + "': nothing to close");
+    point(e, "point1", l.x1, l.y1);
+    point(e, "point2", l.x2, l.y2);
+    if (l.kind == PlanarLoopKind::slider) {
+      double ax = 0, ay = 0;
+      point(e, "axis", ax, ay, false);
+      if (std::hypot(ax, ay) == 0) fail(e, "axis: expected a nonzero direction in link1's frame");
+      l.axis_x = ax / std::hypot(ax, ay);
+      l.axis_y = ay / std::hypot(ax, ay);
+    } else if (attr(e, "axis")) {
+      fail(e, "axis: only a slider loop has an axis");
+    }
+    return l;
+  }
+
+  UrdfDocument doc_;
+  PlanarMechanismSpec s_;
+};
+
+}  // namespace
+
+PlanarMechanismSpec parse_planar_mechanism(const std::string& xml, const std::string& source) {
+  return PlanarLoader(source).parse(xml);
+}
+
+PlanarMechanismSpec load_planar_mechanism(const std::string& path) {
+  return parse_planar_mechanism(read_model_text(path), path);
+}
+
+}  // namespace flexcrank::model

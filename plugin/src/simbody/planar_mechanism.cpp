@@ -1,0 +1,450 @@
+#include "flexcrank/simbody/planar_mechanism.h"
+
+#include <cmath>
+#include <ctime>
+#include <sstream>
+#include <stdexcept>
+
+#include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/simbody/integrators.h"
+
+namespace flexcrank::simbody {
+
+using model::InputError;
+using model::PlanarJointKind;
+using SimTK::MobilizedBody;
+using SimTK::Rotation;
+using SimTK::State;
+using SimTK::Transform;
+using SimTK::Vec3;
+
+namespace {
+
+// Loops close to this fraction of the mechanism's size (docs/mechanism_file.md).
+constexpr double kAssemblyTolerance = 1e-10;
+// Singular values below this fraction of the largest count as zero in the
+// rank checks at the assembled pose.
+constexpr double kRankTolerance = 1e-9;
+// A mass matrix whose reciprocal condition number is below this is
+// singular (masses may differ by many orders, rounding may not).
+constexpr double kSingularMass = 1e-14;
+// The free Jacobian's reciprocal condition number below this is a lost
+// degree of freedom.
+constexpr double kSingularDet = 1e-9;
+// An integrator that fails after a step with a reciprocal condition number
+// below this failed on the singular pose (it falls like the distance).
+constexpr double kNearSingularDet = 1e-2;
+
+std::string fmt(double v) {
+  return model::format_number(v);
+}
+
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
+Transform planar(double x, double y, double yaw) {
+  return Transform(Rotation(yaw, SimTK::ZAxis), Vec3(x, y, 0));
+}
+
+SimTK::Body::Rigid rigid_body(const model::PlanarLink& l) {
+  if (l.massless) return SimTK::Body::Rigid(SimTK::MassProperties(0, Vec3(0), SimTK::Inertia(0)));
+  // Out-of-plane moments do not act on planar motion: izz about each axis
+  // keeps the inertia physical.
+  const Vec3 com(l.com_x, l.com_y, 0);
+  const SimTK::Inertia about_com(l.izz, l.izz, l.izz);
+  return SimTK::Body::Rigid(SimTK::MassProperties(l.mass, com, about_com.shiftFromMassCenter(-com, l.mass)));
+}
+
+int rank(const Eigen::MatrixXd& a, double tolerance = kRankTolerance) {
+  if (a.rows() == 0 || a.cols() == 0) return 0;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
+  const Eigen::VectorXd& s = svd.singularValues();
+  int r = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (s(i) > tolerance * s(0)) ++r;
+  return r;
+}
+
+}  // namespace
+
+PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
+    : spec_(std::move(spec)), matter_(system_), forces_(system_) {
+  add_bodies();
+  add_loops();
+  if (spec_.gravity) {
+    SimTK::Force::Gravity(forces_, matter_, SimTK::UnitVec3(spec_.gx, spec_.gy, 0), spec_.g);
+  }
+  system_.realizeTopology();
+}
+
+PlanarMechanism::~PlanarMechanism() = default;
+
+size_t PlanarMechanism::link_index(const std::string& link) const {
+  for (size_t i = 0; i < spec_.links.size(); ++i)
+    if (spec_.links[i].name == link) return i;
+  throw InputError(spec_.source + ": no link named '" + link + "'");
+}
+
+void PlanarMechanism::add_bodies() {
+  bodies_.resize(spec_.links.size());
+  auto index = [this](const std::string& link) { return link_index(link); };
+  bodies_[index(spec_.root)] = matter_.Ground();
+  for (size_t k = 0; k < spec_.joints.size(); ++k) {
+    const model::PlanarJoint& j = spec_.joints[k];
+    MobilizedBody& parent = bodies_[index(j.parent)];
+    const SimTK::Body::Rigid body = rigid_body(spec_.links[index(j.child)]);
+    const Transform X_PJ = planar(j.x, j.y, j.yaw);
+    MobilizedBody child;
+    if (j.kind == PlanarJointKind::pin) {
+      // About -z: both frames turned half a turn about x, so that the
+      // coordinate turns the child about -z.
+      const Transform flip(Rotation(j.sign > 0 ? 0.0 : M_PI, SimTK::XAxis), Vec3(0));
+      child = MobilizedBody::Pin(parent, X_PJ * flip, body, flip);
+    } else if (j.kind == PlanarJointKind::slider) {
+      // Simbody's slider moves along x of its frames: turn them onto the axis.
+      const Transform onto(Rotation(std::atan2(j.axis_y, j.axis_x), SimTK::ZAxis), Vec3(0));
+      child = MobilizedBody::Slider(parent, X_PJ * onto, body, onto);
+    } else {
+      child = MobilizedBody::Weld(parent, X_PJ, body, planar(0, 0, 0));
+    }
+    bodies_[index(j.child)] = child;
+    joint_bodies_.push_back(child);
+    if (spec_.driven && spec_.drive.joint == j.name) {
+      drive_joint_ = static_cast<int>(k);
+      SimTK::Motion::Steady(child, spec_.drive.speed);
+    }
+  }
+}
+
+void PlanarMechanism::add_loops() {
+  for (const model::PlanarLoop& l : spec_.loops) {
+    MobilizedBody& b1 = bodies_[link_index(l.link1)];
+    MobilizedBody& b2 = bodies_[link_index(l.link2)];
+    const Vec3 p2(l.x2, l.y2, 0);
+    std::vector<SimTK::Constraint> c;
+    if (l.kind == model::PlanarLoopKind::pin) {
+      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(1, 0, 0), l.x1, b2, p2));
+      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(0, 1, 0), l.y1, b2, p2));
+    } else {
+      const SimTK::UnitVec3 n(-l.axis_y, l.axis_x, 0);
+      c.push_back(SimTK::Constraint::PointInPlane(b1, n, -l.axis_y * l.x1 + l.axis_x * l.y1, b2, p2));
+    }
+    loops_.push_back(c);
+  }
+}
+
+const MobilizedBody& PlanarMechanism::body(const std::string& link) const {
+  return bodies_[link_index(link)];
+}
+
+double PlanarMechanism::q(const State& s, size_t j) const {
+  return spec_.joints[j].kind == PlanarJointKind::weld ? 0.0 : joint_bodies_[j].getOneQ(s, 0);
+}
+
+double PlanarMechanism::u(const State& s, size_t j) const {
+  return spec_.joints[j].kind == PlanarJointKind::weld ? 0.0 : joint_bodies_[j].getOneU(s, 0);
+}
+
+double PlanarMechanism::drive_force(const State& s) const {
+  if (drive_joint_ < 0) return 0;
+  // The motion's multipliers carry a reaction's sign: the force the drive
+  // applies is their negative.
+  SimTK::Vector f;
+  matter_.findMotionForces(s, f);
+  return -joint_bodies_[static_cast<size_t>(drive_joint_)].getOneFromUPartition(s, 0, f);
+}
+
+std::vector<double> PlanarMechanism::loop_residuals(const State& s) const {
+  std::vector<double> r;
+  for (const std::vector<SimTK::Constraint>& loop : loops_) {
+    double sum = 0;
+    for (const SimTK::Constraint& c : loop) sum += c.getPositionErrorsAsVector(s).normSqr();
+    r.push_back(std::sqrt(sum));
+  }
+  return r;
+}
+
+Eigen::MatrixXd PlanarMechanism::free_jacobian(const State& s) const {
+  SimTK::Matrix G;
+  matter_.calcG(s, G);
+  // Pin columns are metres per radian: per unit of the mechanism's size
+  // they are dimensionless, like the slider columns.
+  std::vector<double> scale(static_cast<size_t>(G.ncol()), 1.0);
+  int skip = -1;
+  for (size_t j = 0; j < joint_bodies_.size(); ++j) {
+    if (spec_.joints[j].kind == PlanarJointKind::weld) continue;
+    const int k = joint_bodies_[j].getFirstUIndex(s);
+    if (static_cast<int>(j) == drive_joint_) skip = k;
+    if (spec_.joints[j].kind == PlanarJointKind::pin) scale[static_cast<size_t>(k)] = 1 / spec_.size;
+  }
+  Eigen::MatrixXd out(G.nrow(), G.ncol() - (skip < 0 ? 0 : 1));
+  for (int i = 0; i < G.nrow(); ++i) {
+    int c = 0;
+    for (int k = 0; k < G.ncol(); ++k)
+      if (k != skip) out(i, c++) = G(i, k) * scale[static_cast<size_t>(k)];
+  }
+  return out;
+}
+
+State PlanarMechanism::assembled_state() const {
+  State s = system_.getDefaultState();
+  const double tolerance = kAssemblyTolerance * spec_.size;
+  if (!loops_.empty()) {
+    SimTK::Assembler assembler(system_);
+    assembler.setAccuracy(1e-14).setErrorTolerance(tolerance / 10);
+    if (drive_joint_ >= 0) {
+      assembler.lockMobilizer(joint_bodies_[static_cast<size_t>(drive_joint_)].getMobilizedBodyIndex());
+    }
+    try {
+      assembler.assemble(s);
+    } catch (const std::exception&) {
+      // Reported below, naming the loop that stays open.
+    }
+  }
+  system_.realize(s, SimTK::Stage::Position);
+  const std::vector<double> r = loop_residuals(s);
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (!(r[i] <= tolerance)) {
+      throw InputError(spec_.source + ": loop_joint '" + spec_.loops[i].name +
+                       "': the mechanism cannot be assembled, the loop stays open by " + fmt(r[i]) +
+                       " m at the drive's start (the links' lengths do not close it, or the file's pose is too far "
+                       "from a closed one)");
+    }
+  }
+  check_ranks(s);
+  check_mass_matrix(s);
+  system_.prescribeU(s);
+  system_.projectU(s, 1e-12);
+  system_.realize(s, SimTK::Stage::Acceleration);
+  return s;
+}
+
+void PlanarMechanism::check_ranks(const State& s) const {
+  SimTK::Matrix G;
+  matter_.calcG(s, G);
+  Eigen::MatrixXd g(G.nrow(), G.ncol());
+  for (int i = 0; i < G.nrow(); ++i)
+    for (int k = 0; k < G.ncol(); ++k) g(i, k) = G(i, k);
+  // Rows in loop order (each loop's constraints were added together).
+  int row = 0, reached = 0;
+  for (size_t i = 0; i < loops_.size(); ++i) {
+    row += static_cast<int>(loops_[i].size());
+    const int now = rank(g.topRows(row));
+    if (now < row) {
+      throw InputError(spec_.source + ": loop_joint '" + spec_.loops[i].name + "': " + std::to_string(row - now) +
+                       " of its closure equations repeat what the tree and the loops before it fix already "
+                       "(redundant loops are refused)");
+    }
+    reached = now;
+  }
+  const Eigen::MatrixXd free = free_jacobian(s);
+  if (drive_joint_ >= 0 && rank(free) < reached) {
+    throw InputError(spec_.source + ": joint '" + spec_.drive.joint +
+                     "': the loops lock the driven joint (it cannot move at the assembled pose)");
+  }
+  dof_ = static_cast<int>(free.cols()) - reached;
+}
+
+void PlanarMechanism::check_mass_matrix(const State& s) const {
+  SimTK::Matrix M;
+  matter_.calcM(s, M);
+  const int skip = drive_joint_ < 0 ? -1 : joint_bodies_[static_cast<size_t>(drive_joint_)].getFirstUIndex(s);
+  double largest = 0;
+  for (int i = 0; i < M.nrow(); ++i) largest = std::max(largest, M(i, i));
+  for (size_t j = 0; j < joint_bodies_.size(); ++j) {
+    if (spec_.joints[j].kind == PlanarJointKind::weld) continue;
+    const int k = joint_bodies_[j].getFirstUIndex(s);
+    if (k == skip) continue;
+    if (!(M(k, k) > kSingularMass * largest) || largest == 0) {
+      throw InputError(spec_.source + ": joint '" + spec_.joints[j].name +
+                       "': nothing with mass moves with it (link '" + spec_.joints[j].child +
+                       "' and what it carries are massless), so the mass matrix is singular: give the link an "
+                       "<inertial>");
+    }
+  }
+  // A combination of free joints that moves no mass, though each one does.
+  std::vector<int> free;
+  for (int i = 0; i < M.nrow(); ++i)
+    if (i != skip) free.push_back(i);
+  const Eigen::Index nf = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd mf(nf, nf);
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index b = 0; b < nf; ++b) mf(a, b) = M(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+  if (nf > 0 && rank(mf, kSingularMass) < nf) {
+    throw InputError(spec_.source +
+                     ": the mass matrix of the free joints is singular (massless links whose motion moves no "
+                     "mass): give them an <inertial>");
+  }
+}
+
+namespace {
+
+// Watches every step for a lost degree of freedom: while the loops keep
+// their rank, the free Jacobian's reciprocal condition number stays away
+// from zero and the determinant of the Jacobian completed by an orthonormal
+// basis of the free directions (carried along from the step before) keeps
+// its sign.
+class RankWatch {
+ public:
+  RankWatch(const PlanarMechanism& m, const State& s) : m_(m) {
+    const Eigen::MatrixXd g = m.free_jacobian(s);
+    if (g.rows() == 0) return;
+    active_ = true;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeFullV);
+    z_ = svd.matrixV().rightCols(g.cols() - g.rows());
+    sign_ = det(g) > 0 ? 1 : -1;
+  }
+
+  // Throws when the step to s lost a degree of freedom.
+  void check(const State& s) {
+    if (!active_) return;
+    const Eigen::MatrixXd g = m_.free_jacobian(s);
+    const double d = det(g);
+    last_ = std::abs(d);
+    if (!(std::abs(d) > kSingularDet) || (d > 0 ? 1 : -1) != sign_) {
+      fail(s.getTime(), std::abs(d) > kSingularDet ? " after a change of sign" : "");
+    }
+    // Carry the free directions along: project onto the new null space and
+    // orthonormalise in order (small steps keep their orientation).
+    const Eigen::MatrixXd p =
+        Eigen::MatrixXd::Identity(g.cols(), g.cols()) - g.transpose() * (g * g.transpose()).ldlt().solve(g);
+    Eigen::MatrixXd z = p * z_;
+    for (Eigen::Index c = 0; c < z.cols(); ++c) {
+      for (Eigen::Index k = 0; k < c; ++k) z.col(c) -= z.col(k).dot(z.col(c)) * z.col(k);
+      z.col(c).normalize();
+    }
+    z_ = z;
+  }
+
+  // An integrator failure at t: a lost degree of freedom when the last step
+  // came close to one (the step onto the singular pose is what fails).
+  [[noreturn]] void integrator_failed(double t, const std::string& what) const {
+    if (active_ && last_ < kNearSingularDet) fail(t, ", where the integrator failed");
+    std::string line = "mechanism: the integrator failed at t = " + std::to_string(t) + " s: " + what;
+    for (char& c : line)
+      if (c == '\n') c = ' ';
+    throw std::runtime_error(line);
+  }
+
+ private:
+  [[noreturn]] void fail(double t, const char* how) const {
+    std::ostringstream os;
+    os << "mechanism: loses a degree of freedom at t = " << t << " s";
+    const model::PlanarMechanismSpec& spec = m_.spec();
+    if (spec.driven) os << " (joint '" << spec.drive.joint << "' driven to " << spec.drive.speed * t << ")";
+    os << ": the loops' Jacobian became singular (a change point or a toggle position driven through), "
+          "reciprocal condition number "
+       << last_ << how;
+    throw std::runtime_error(os.str());
+  }
+
+  // The free Jacobian's reciprocal condition number, with the sign of the
+  // determinant of [g; z^T] (the orientation of its rows).
+  double det(const Eigen::MatrixXd& g) const {
+    Eigen::MatrixXd a(g.cols(), g.cols());
+    a.topRows(g.rows()) = g;
+    a.bottomRows(z_.cols()) = z_.transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(g);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    const double rcond = sv(0) > 0 ? sv(sv.size() - 1) / sv(0) : 0;
+    return a.determinant() < 0 ? -rcond : rcond;
+  }
+
+  const PlanarMechanism& m_;
+  bool active_ = false;
+  Eigen::MatrixXd z_;
+  int sign_ = 1;
+  double last_ = 1;  // the reciprocal condition number at the last step checked
+};
+
+// The first crossing of each joint limit.
+void check_limits(const PlanarMechanism& m, const State& s, double force, PlanarRun& r) {
+  const model::PlanarMechanismSpec& spec = m.spec();
+  auto cross = [&r, &s](const std::string& joint, const char* what, double value, double limit) {
+    for (const LimitCrossing& c : r.crossings)
+      if (c.joint == joint && c.what == what) return;
+    r.crossings.push_back({joint, what, s.getTime(), value, limit});
+  };
+  for (size_t j = 0; j < spec.joints.size(); ++j) {
+    const model::PlanarJoint& J = spec.joints[j];
+    const double q = m.q(s, j), u = m.u(s, j);
+    if (J.has_range && q < J.lower) cross(J.name, "range", q, J.lower);
+    if (J.has_range && q > J.upper) cross(J.name, "range", q, J.upper);
+    if (J.max_speed > 0 && std::abs(u) > J.max_speed) cross(J.name, "velocity", u, J.max_speed);
+    if (J.max_effort > 0 && spec.driven && spec.drive.joint == J.name && std::abs(force) > J.max_effort) {
+      cross(J.name, "effort", force, J.max_effort);
+    }
+  }
+}
+
+void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
+  r.t(i) = s.getTime();
+  for (size_t j = 0; j < m.spec().joints.size(); ++j) {
+    r.q(i, static_cast<Eigen::Index>(j)) = m.q(s, j);
+    r.u(i, static_cast<Eigen::Index>(j)) = m.u(s, j);
+  }
+  r.drive_force(i) = m.drive_force(s);
+  r.energy(i) = m.system().calcKineticEnergy(s) + m.system().calcPotentialEnergy(s);
+  for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
+  if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
+      !std::isfinite(r.energy(i))) {
+    std::ostringstream os;
+    os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
+    throw std::runtime_error(os.str());
+  }
+  check_limits(m, s, r.drive_force(i), r);
+}
+
+}  // namespace
+
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
+  if (!(o.t_end > 0) || o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
+    throw std::invalid_argument("run_planar_mechanism: t_end, samples, accuracy and max_cpu_s must be positive");
+  }
+  const double cpu0 = cpu_seconds();
+  const State s0 = m.assembled_state();
+  const Eigen::Index n = o.samples + 1, nj = static_cast<Eigen::Index>(m.spec().joints.size());
+  PlanarRun r;
+  r.t.resize(n);
+  r.q.resize(n, nj);
+  r.u.resize(n, nj);
+  r.drive_force.resize(n);
+  r.energy.resize(n);
+  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  record(m, s0, 0, r);
+  SimTK::RungeKuttaMersonIntegrator integ(m.system());
+  set_accuracy(integ, o.accuracy);
+  integ.setReturnEveryInternalStep(true);
+  integ.initialize(s0);
+  RankWatch watch(m, s0);
+  for (Eigen::Index i = 1; i < n;) {
+    const double target = o.t_end * static_cast<double>(i) / static_cast<double>(o.samples);
+    SimTK::Integrator::SuccessfulStepStatus status;
+    try {
+      status = integ.stepTo(target);
+    } catch (const std::exception& e) {
+      watch.integrator_failed(integ.getTime(), e.what());
+    }
+    if (status == SimTK::Integrator::EndOfSimulation) {
+      std::ostringstream os;
+      os << "mechanism: the integrator stopped at t = " << integ.getTime()
+         << " s: " << SimTK::Integrator::getTerminationReasonString(integ.getTerminationReason());
+      throw std::runtime_error(os.str());
+    }
+    const State& s = integ.getState();
+    m.system().realize(s, SimTK::Stage::Acceleration);
+    watch.check(s);
+    if (status == SimTK::Integrator::ReachedReportTime) record(m, s, i++, r);
+    if (cpu_seconds() - cpu0 > o.max_cpu_s) {
+      std::ostringstream os;
+      os << "mechanism: CPU limit of " << o.max_cpu_s << " s reached at t = " << integ.getTime() << " s";
+      throw std::runtime_error(os.str());
+    }
+  }
+  r.steps = integ.getNumStepsTaken();
+  r.cpu_s = cpu_seconds() - cpu0;
+  return r;
+}
+
+}  // namespace flexcrank::simbody

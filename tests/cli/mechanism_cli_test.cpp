@@ -1,0 +1,108 @@
+// flexcrank mechanism as a user drives it: every bundled mechanism runs and
+// reports its model, run and joints; a limit crossed is valid: false with a
+// warning; a mechanism that cannot be assembled or a wrong option is bad
+// input (exit 2); a change point driven through is a numerical failure
+// (exit 3) with the time reached; neither leaves an output file.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+#include "support/four_bar.h"
+
+namespace flexcrank::testing {
+namespace {
+
+std::string model(const std::string& name) {
+  return std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf";
+}
+
+std::string write_model(const std::string& name, const std::string& text) {
+  const std::string path = temp_dir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(MechanismCli, RunsEveryBundledMechanism) {
+  for (const char* name : {"rigid_slider_crank", "offset_slider_crank", "four_bar", "two_link_arm"}) {
+    const std::string csv = temp_dir() + "/samples.csv";
+    const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
+    ASSERT_EQ(o.status, 0) << name << ": " << o.err;
+    const nlohmann::json j = nlohmann::json::parse(o.out);
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/1");
+    EXPECT_EQ(j["model"]["name"], name);
+    EXPECT_TRUE(j["valid"].get<bool>()) << name;
+    EXPECT_EQ(j["run"]["periods"], 1);
+    // Closed to the assembly tolerance (1e-10 of the mechanism's size).
+    EXPECT_LT(j["run"]["assembly_residual_m"].get<double>(), 1e-10) << name;
+    EXPECT_EQ(j["model"]["degrees_of_freedom"], std::string(name) == "two_link_arm" ? 1 : 0);
+    EXPECT_EQ(count_lines(slurp(csv)), 1 + 91) << name;  // header and t = 0 .. t_end
+  }
+}
+
+TEST(MechanismCli, TextReportNamesTheJointsAndTheDrive) {
+  const Outcome o = run("mechanism " + model("four_bar"));
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("Mechanism four_bar"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("joint rocker_pivot: q "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("drive force: "), std::string::npos) << o.out;
+}
+
+TEST(MechanismCli, ALimitCrossedIsValidFalseWithAWarning) {
+  // The rocker swings -0.126 .. 0.572 rad about its drawn pose.
+  std::string text = slurp(model("four_bar"));
+  const std::string range = "lower=\"-1.5\" upper=\"1.5\"";
+  text.replace(text.find(range), range.size(), "lower=\"-1.5\" upper=\"0.5\"");
+  const Outcome o = run("mechanism " + write_model("narrow.urdf", text) + " --json");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_FALSE(j["valid"].get<bool>());
+  ASSERT_EQ(j["limit_crossings"].size(), 1u);
+  EXPECT_EQ(j["limit_crossings"][0]["joint"], "rocker_pivot");
+  EXPECT_EQ(j["limit_crossings"][0]["limit"], "range");
+  EXPECT_NE(o.err.find("warning: joint 'rocker_pivot' crosses its range limit 0.5 at t = "), std::string::npos)
+      << o.err;
+}
+
+TEST(MechanismCli, ChangePointIsANumericalFailureWithTheTime) {
+  const std::string path = write_model("change_point.urdf", four_bar_xml(0.1, 0.25, 0.2, 0.35));
+  const std::string csv = temp_dir() + "/never.csv";
+  const Outcome o = run("mechanism " + path + " --out " + csv);
+  EXPECT_EQ(o.status, 3) << o.err;
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("numerical failure: mechanism: loses a degree of freedom at t = 0.31415"), std::string::npos)
+      << o.err;
+  EXPECT_TRUE(o.out.empty()) << o.out;
+  EXPECT_FALSE(std::ifstream(csv).good());
+}
+
+TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
+  const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"mechanism " + open, "open.urdf: loop_joint 'close': the mechanism cannot be assembled, the loop stays open by"},
+      {"mechanism " + model("four_bar") + " --periods 2 --t-end 1", "options --periods and --t-end conflict"},
+      {"mechanism " + model("four_bar") + " --periods 0", "option --periods: expected an integer in 1..1000000"},
+      {"mechanism " + model("four_bar") + " --samples x", "option --samples"},
+      {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
+       "<flexible>: flexible links are not read by 'mechanism' yet"},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = run(c.args);
+    EXPECT_EQ(o.status, 2) << c.args << ": " << o.err;
+    EXPECT_EQ(count_lines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(c.message), std::string::npos) << o.err;
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::testing
