@@ -86,6 +86,42 @@ TEST(PlanarLoader, BaseModelLoads) {
   EXPECT_EQ(s.loops[0].x2, 1);
 }
 
+// Elements and attributes that cannot act on planar motion: accepted, and
+// the mechanism read is the same.
+TEST(PlanarLoader, ElementsWithoutEffectChangeNothing) {
+  const PlanarMechanismSpec plain = parse_planar_mechanism(model_text("", ""), "t.urdf");
+  std::string text = model_text("<origin xyz=\"0.5 0 0\"/>", "<origin xyz=\"0.5 0 0\" rpy=\"0 0 0.7\"/>");
+  const std::string drawing =
+      "<visual><geometry><box size=\"1 0.1 0.1\"/></geometry><material name=\"red\"/></visual>"
+      "<collision><geometry><cylinder radius=\"0.1\" length=\"1\"/></geometry></collision>";
+  auto replace = [&text](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("</inertial></link>", "</inertial>" + drawing + "</link>");
+  replace("ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\"", "ixx=\"3\" ixy=\"0.1\" ixz=\"0.2\" iyy=\"4\"");
+  replace("<axis xyz=\"0 1 0\"/>",
+          "<axis xyz=\"0 1 0\"/><calibration rising=\"0.1\"/><safety_controller k_velocity=\"1\"/>");
+  replace("</robot>",
+          "<material name=\"blue\"><color rgba=\"0 0 1 1\"/></material><transmission name=\"x\"/>"
+          "<gazebo reference=\"arm\"/></robot>");
+  const PlanarMechanismSpec s = parse_planar_mechanism(text, "t.urdf");
+  ASSERT_EQ(s.links.size(), plain.links.size());
+  for (size_t i = 0; i < s.links.size(); ++i) {
+    EXPECT_EQ(s.links[i].mass, plain.links[i].mass);
+    EXPECT_EQ(s.links[i].izz, plain.links[i].izz);
+    EXPECT_EQ(s.links[i].com_x, plain.links[i].com_x);
+    EXPECT_EQ(s.links[i].com_y, plain.links[i].com_y);
+  }
+  ASSERT_EQ(s.joints.size(), plain.joints.size());
+  for (size_t i = 0; i < s.joints.size(); ++i) {
+    EXPECT_EQ(s.joints[i].x, plain.joints[i].x);
+    EXPECT_EQ(s.joints[i].yaw, plain.joints[i].yaw);
+    EXPECT_EQ(s.joints[i].axis_y, plain.joints[i].axis_y);
+  }
+  EXPECT_EQ(s.size, plain.size);
+}
+
 struct Bad {
   const char* from;
   const char* to;
@@ -123,6 +159,25 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"velocity=\"0\"", "velocity=\"0\"/><dynamics damping=\"0.1\"", "joint 'guide' <dynamics>: damping and friction"},
       {"direction=\"1 -1 0\"", "direction=\"0 0 -1\"", "direction: expected three numbers with z = 0"},
       {"<mass value=\"2\"/>", "<mass value=\"-2\"/>", "link 'block' <inertial> mass: expected [0, 1e15] kg, got -2"},
+      {"izz=\"0.1\"", "izz=\"-0.1\"", "link 'arm' <inertial> izz: expected [0, 1e15] kg m^2, got -0.1"},
+      {"DRIVE", "<drive speed=\"3\"/><limit effort=\"0\" velocity=\"2\"/>",
+       "speed 3 exceeds joint 'pivot' <limit velocity> 2"},
+      {"lower=\"-1\" upper=\"1\"", "lower=\"1\" upper=\"-1\"", "joint 'guide' <limit>: expected lower <= upper"},
+      {"velocity=\"0\"", "velocity=\"-1\"", "velocity and effort must be >= 0"},
+      {"velocity=\"0\"", "velocity=\"0\"/><mimic joint=\"pivot\"", "joint 'guide' <mimic>: coupled joints are not"},
+      {"type=\"prismatic\"", "type=\"planar\"", "joint 'guide' type: expected revolute, continuous, prismatic"},
+      {"EXTRA",
+       "<link name=\"tip\"/><joint name=\"tip\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip\"/>"
+       "<drive speed=\"1\"/></joint>",
+       "at most one drive per mechanism"},
+      {"DRIVE</joint>",
+       "</joint><link name=\"tip\"/><joint name=\"tip\" type=\"fixed\"><parent link=\"arm\"/>"
+       "<child link=\"tip\"/><drive speed=\"1\"/></joint>",
+       "joint 'tip' is fixed: there is nothing to drive"},
+      {"EXTRA", "<loop_joint name=\"pin\" type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
+       "name: a second loop called 'pin'"},
+      {"EXTRA", "<loop_joint type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
+       "missing required attribute name"},
   };
   for (const Bad& c : cases) {
     try {

@@ -2,7 +2,10 @@
 // closed-form kinematics and an inverse-dynamics torque computed without
 // Simbody, and the checks before and during a run.
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -245,6 +248,91 @@ TEST(PlanarMechanism, TwoLinkArmElbowMatchesTheDrivenPendulum) {
   }
   EXPECT_LT(worst_angle, 1e-7);
   EXPECT_LT(worst_torque, 1e-7 * (run.drive_force.maxCoeff() - run.drive_force.minCoeff()));
+}
+
+// The coupler cut in two halves welded together, the second half's frame
+// turned by 0.3 rad: the same mechanism as the bundled four-bar, so the
+// same rocker angle and drive torque to the integrator's accuracy.
+TEST(PlanarMechanism, WeldedHalvesActAsOneLink) {
+  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar.urdf");
+  std::string xml((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const double yaw = 0.3, half = 0.175, m = 0.6, izz = m * half * half / 12;
+  auto turned = [yaw](double x) {  // (x, 0) of the first half in the turned frame
+    std::ostringstream os;
+    os.precision(17);
+    os << std::cos(yaw) * x << " " << -std::sin(yaw) * x;
+    return os.str();
+  };
+  std::ostringstream halves;
+  halves.precision(17);
+  halves << "<link name='coupler'><inertial><origin xyz='" << half / 2 << " 0 0'/><mass value='" << m << "'/>"
+         << "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='" << izz << "'/></inertial></link>"
+         << "<link name='coupler_b'><inertial><origin xyz='" << turned(half / 2) << " 0'/><mass value='" << m << "'/>"
+         << "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='" << izz << "'/></inertial></link>"
+         << "<joint name='weld' type='fixed'><parent link='coupler'/><child link='coupler_b'/>"
+         << "<origin xyz='" << half << " 0 0' rpy='0 0 " << yaw << "'/></joint>";
+  const size_t from = xml.find("<link name=\"coupler\">"), to = xml.find("</link>", from) + 7;
+  xml.replace(from, to - from, halves.str());
+  const std::string loop = "link2=\"coupler\" point2=\"0.35 0\"";
+  xml.replace(xml.find(loop), loop.size(), "link2=\"coupler_b\" point2=\"" + turned(half) + "\"");
+  const PlanarMechanism one(bundled("four_bar")), two(model::parse_planar_mechanism(xml, "halves.urdf"));
+  const PlanarRun a = run_turns(one, 1, 36), b = run_turns(two, 1, 36);
+  const Eigen::Index rocker = static_cast<Eigen::Index>(joint_index(one.spec(), "rocker_pivot"));
+  const Eigen::Index rocker_b = static_cast<Eigen::Index>(joint_index(two.spec(), "rocker_pivot"));
+  EXPECT_LT((a.q.col(rocker) - b.q.col(rocker_b)).cwiseAbs().maxCoeff(), kKinematicTolerance);
+  EXPECT_LT((a.drive_force - b.drive_force).cwiseAbs().maxCoeff(),
+            kTorqueTolerance * (a.drive_force.maxCoeff() - a.drive_force.minCoeff()));
+}
+
+// A pin about -z is a pin about +z counted the other way: a pendulum
+// released horizontally under gravity falls clockwise, through negative
+// angles about +z and the opposite ones about -z.
+TEST(PlanarMechanism, PinAboutMinusZTurnsTheOtherWay) {
+  auto pendulum = [](const char* axis, const char* gravity) {
+    return std::string("<robot name='p'><link name='world'/><gravity direction='") + gravity +
+           "'/><link name='bob'><inertial><origin xyz='1 0 0'/><mass value='1'/>"
+           "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
+           "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='" +
+           axis + "'/></joint></robot>";
+  };
+  const PlanarMechanism plus(model::parse_planar_mechanism(pendulum("0 0 1", "0 -1 0"), "plus.urdf"));
+  const PlanarMechanism minus(model::parse_planar_mechanism(pendulum("0 0 -1", "0 -1 0"), "minus.urdf"));
+  PlanarRunOptions o;
+  o.t_end = 2;
+  o.samples = 20;
+  const PlanarRun a = run_planar_mechanism(plus, o), b = run_planar_mechanism(minus, o);
+  EXPECT_LT(a.q.col(0).minCoeff(), -1);  // clockwise about +z
+  // Two runs, each within ~100 times RK-Merson's accuracy of the motion.
+  EXPECT_LT((a.q.col(0) + b.q.col(0)).cwiseAbs().maxCoeff(), kKinematicTolerance);
+}
+
+// The assembled state's refusals, each naming what it refuses.
+void expect_refused(const std::string& xml, const std::string& message) {
+  try {
+    const PlanarMechanism m(model::parse_planar_mechanism(xml, "t.urdf"));
+    (void)m.assembled_state();
+    ADD_FAILURE() << "assembled: " << message;
+  } catch (const model::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanarMechanism, RedundantLoopsAndALockedDriveAreRefused) {
+  std::string twice = four_bar_xml(0.1, 0.35, 0.3, 0.4);
+  const std::string loop = twice.substr(twice.find("<loop_joint"), twice.find("</robot>") - twice.find("<loop_joint"));
+  std::string again = loop;
+  again.replace(again.find("'close'"), 7, "'again'");
+  twice.replace(twice.find("</robot>"), 8, again + "</robot>");
+  expect_refused(twice, "t.urdf: loop_joint 'again': 2 of its closure equations repeat what the tree and the loops");
+  // The crank's tip held on the line through it along the crank: the crank
+  // cannot turn.
+  const std::string locked =
+      "<robot name='l'><link name='world'/><link name='crank'><inertial><mass value='1'/>"
+      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link>"
+      "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
+      "<drive speed='1'/></joint><loop_joint name='hold' type='slider' link1='world' point1='0.1 0' axis='1 0' "
+      "link2='crank' point2='0.1 0'/></robot>";
+  expect_refused(locked, "t.urdf: joint 'drive': the loops lock the driven joint");
 }
 
 TEST(PlanarMechanism, LoopThatCannotCloseIsRefusedNamingIt) {
