@@ -86,6 +86,11 @@ TEST(MechanismCli, ChangePointIsANumericalFailureWithTheTime) {
 
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
+  const std::string free =
+      write_model("pendulum.urdf",
+                  "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
+                  "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pivot' "
+                  "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
   const struct {
     std::string args, message;
   } cases[] = {
@@ -93,6 +98,7 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + model("four_bar") + " --periods 2 --t-end 1", "options --periods and --t-end conflict"},
       {"mechanism " + model("four_bar") + " --periods 0", "option --periods: expected an integer in 1..1000000"},
       {"mechanism " + model("four_bar") + " --samples x", "option --samples"},
+      {"mechanism " + free, "pendulum.urdf: the mechanism has no drive: give the run's length with --t-end"},
       {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
        "<flexible>: flexible links are not read by 'mechanism' yet"},
   };

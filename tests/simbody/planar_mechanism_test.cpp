@@ -335,6 +335,35 @@ TEST(PlanarMechanism, RedundantLoopsAndALockedDriveAreRefused) {
   expect_refused(locked, "t.urdf: joint 'drive': the loops lock the driven joint");
 }
 
+// The offset slider-crank driven by its piston towards the crank at 1 m/s:
+// the toggle at the inner dead centre, where the rod and crank line up at
+// x_B = sqrt((l - r)^2 - e^2), is a lost degree of freedom at the time the
+// piston gets there.
+TEST(PlanarMechanism, PistonDrivenSliderCrankFailsAtItsDeadCentre) {
+  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/offset_slider_crank.urdf");
+  std::string xml((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::string crank_drive = "<drive speed=\"50\"/>", guide = "<axis xyz=\"1 0 0\"/>\n    <limit";
+  xml.erase(xml.find(crank_drive), crank_drive.size());
+  ASSERT_NE(xml.find(guide), std::string::npos);
+  xml.insert(xml.find(guide), "<drive speed=\"-1\"/>");
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "piston.urdf"));
+  const double r = 0.05, l = 0.2, e = 0.02;
+  const double t_dead = (r + std::sqrt(l * l - e * e) - std::sqrt((l - r) * (l - r) - e * e));  // at 1 m/s
+  PlanarRunOptions o;
+  o.t_end = 0.2;
+  o.samples = 20;
+  try {
+    (void)run_planar_mechanism(m, o);
+    FAIL() << "ran through the dead centre";
+  } catch (const std::runtime_error& failure) {
+    const std::string what = failure.what();
+    ASSERT_NE(what.find("loses a degree of freedom at t = "), std::string::npos) << what;
+    // The watch stops on the step that fails next to it: the crank's speed
+    // grows like 1 / sqrt of the distance, so steps shrink to ~1e-5 s there.
+    EXPECT_NEAR(std::stod(what.substr(what.find("t = ") + 4)), t_dead, 1e-4) << what;
+  }
+}
+
 TEST(PlanarMechanism, LoopThatCannotCloseIsRefusedNamingIt) {
   // The coupler's pin at 2 b = 0.7 m: longer than the rocker (0.3) and the
   // crank pin's distance to the rocker's pivot (0.3) together.
