@@ -10,3 +10,7 @@ flexcrank_warnings(flexible_rod_in_your_system)
 add_executable(flexible_pendulum flexible_pendulum.cpp)
 target_link_libraries(flexible_pendulum PRIVATE flexcrank::simbody flexcrank_svg_chart)
 flexcrank_warnings(flexible_pendulum)
+
+add_executable(four_bar_coupler_curve four_bar_coupler_curve.cpp)
+target_link_libraries(four_bar_coupler_curve PRIVATE flexcrank::simbody)
+flexcrank_warnings(four_bar_coupler_curve)

@@ -43,3 +43,5 @@ add_test(NAME example_flexible_rod_in_your_system
   COMMAND flexible_rod_in_your_system ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)
 add_test(NAME example_seed_mechanism COMMAND seed_mechanism ${PROJECT_SOURCE_DIR}/models/fung_chen_1997.urdf)
 add_test(NAME example_flexible_pendulum COMMAND flexible_pendulum)
+add_test(NAME example_four_bar_coupler_curve
+  COMMAND four_bar_coupler_curve ${PROJECT_SOURCE_DIR}/models/four_bar.urdf)
