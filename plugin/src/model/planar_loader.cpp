@@ -29,6 +29,9 @@ namespace {
 // Out-of-plane components below this are rounding (urdfdom stores rpy as a
 // quaternion and gives it back through trigonometry).
 constexpr double kPlaneTolerance = 1e-12;
+// Positions beyond this are refused: no mechanism is this large, and sizes
+// built from them must stay finite.
+constexpr double kMaxCoordinate = 1e9;
 
 std::string fmt(double v) {
   return format_number(v);
@@ -102,6 +105,13 @@ class PlanarLoader : public XmlReader {
   double planar_origin(const urdf::Pose& p, const TiXmlElement* e, const std::string& what) const {
     double roll = 0, pitch = 0, yaw = 0;
     p.rotation.getRPY(roll, pitch, yaw);
+    const urdf::Vector3& x = p.position;
+    if (!(std::abs(x.x) <= kMaxCoordinate && std::abs(x.y) <= kMaxCoordinate && std::isfinite(x.z))) {
+      fail(e, what + " origin xyz: expected finite coordinates of at most 1e9 m, got " + triple(x.x, x.y, x.z));
+    }
+    if (!std::isfinite(roll) || !std::isfinite(pitch) || !std::isfinite(yaw)) {
+      fail(e, what + " origin rpy: expected finite angles, got " + triple(roll, pitch, yaw));
+    }
     if (std::abs(p.position.z) > kPlaneTolerance) {
       fail(e, what + " origin xyz: z must be 0 (the mechanism moves in the X-Y plane), got " + fmt(p.position.z));
     }
@@ -161,7 +171,7 @@ class PlanarLoader : public XmlReader {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
         j.kind = PlanarJointKind::pin;
-        if (std::abs(a.x) > kPlaneTolerance || std::abs(a.y) > kPlaneTolerance) {
+        if (!(std::abs(a.x) <= kPlaneTolerance && std::abs(a.y) <= kPlaneTolerance && std::abs(a.z) > 0.5)) {
           fail(e, what + " axis: a pin turns about the plane's normal, expected (0 0 1) or (0 0 -1), got " +
                       triple(a.x, a.y, a.z));
         }
@@ -169,8 +179,9 @@ class PlanarLoader : public XmlReader {
         break;
       case urdf::Joint::PRISMATIC:
         j.kind = PlanarJointKind::slider;
-        if (std::abs(a.z) > kPlaneTolerance) {
-          fail(e, what + " axis: a slider moves in the plane, expected z = 0, got " + triple(a.x, a.y, a.z));
+        if (!(std::abs(a.z) <= kPlaneTolerance && std::hypot(a.x, a.y) > 0.5)) {
+          fail(e, what + " axis: a slider moves in the plane, expected a unit axis with z = 0, got " +
+                      triple(a.x, a.y, a.z));
         }
         j.axis_x = a.x / std::hypot(a.x, a.y);
         j.axis_y = a.y / std::hypot(a.x, a.y);
@@ -268,6 +279,9 @@ class PlanarLoader : public XmlReader {
     }
     x = p[0];
     y = p[1];
+    if (std::abs(x) > kMaxCoordinate || std::abs(y) > kMaxCoordinate) {
+      fail(e, std::string(name) + ": expected coordinates of at most 1e9 m, got '" + truncate(attr(e, name)) + "'");
+    }
     if (is_point) grow(x, y);
   }
 

@@ -13,7 +13,6 @@ namespace flexcrank::simbody {
 using model::InputError;
 using model::PlanarJointKind;
 using SimTK::MobilizedBody;
-using SimTK::Rotation;
 using SimTK::State;
 using SimTK::Transform;
 using SimTK::Vec3;
@@ -43,8 +42,19 @@ double cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }
 
+// Built in place: Transform(Rotation(angle, axis), p) trips GCC's
+// -Warray-bounds inside SimTK's Row.h in sanitizer builds.
 Transform planar(double x, double y, double yaw) {
-  return Transform(Rotation(yaw, SimTK::ZAxis), Vec3(x, y, 0));
+  Transform X;
+  X.updR().setRotationFromAngleAboutZ(yaw);
+  X.updP() = Vec3(x, y, 0);
+  return X;
+}
+
+Transform turned_about_x(double angle) {
+  Transform X;
+  X.updR().setRotationFromAngleAboutX(angle);
+  return X;
 }
 
 SimTK::Body::Rigid rigid_body(const model::PlanarLink& l) {
@@ -99,11 +109,11 @@ void PlanarMechanism::add_bodies() {
     if (j.kind == PlanarJointKind::pin) {
       // About -z: both frames turned half a turn about x, so that the
       // coordinate turns the child about -z.
-      const Transform flip(Rotation(j.sign > 0 ? 0.0 : M_PI, SimTK::XAxis), Vec3(0));
+      const Transform flip = turned_about_x(j.sign > 0 ? 0.0 : M_PI);
       child = MobilizedBody::Pin(parent, X_PJ * flip, body, flip);
     } else if (j.kind == PlanarJointKind::slider) {
       // Simbody's slider moves along x of its frames: turn them onto the axis.
-      const Transform onto(Rotation(std::atan2(j.axis_y, j.axis_x), SimTK::ZAxis), Vec3(0));
+      const Transform onto = planar(0, 0, std::atan2(j.axis_y, j.axis_x));
       child = MobilizedBody::Slider(parent, X_PJ * onto, body, onto);
     } else {
       child = MobilizedBody::Weld(parent, X_PJ, body, planar(0, 0, 0));
