@@ -335,6 +335,20 @@ TEST(PlanarMechanism, RedundantLoopsAndALockedDriveAreRefused) {
   expect_refused(locked, "t.urdf: joint 'drive': the loops lock the driven joint");
 }
 
+// Runs m and expects the rank watch to stop it, reporting a lost degree of
+// freedom at a time within tolerance of t.
+void expect_lost_dof_near(const PlanarMechanism& m, const PlanarRunOptions& o, double t, double tolerance) {
+  try {
+    (void)run_planar_mechanism(m, o);
+    ADD_FAILURE() << "ran through the position where a degree of freedom is lost";
+  } catch (const std::runtime_error& failure) {
+    const std::string what = failure.what();
+    const size_t at = what.find("loses a degree of freedom at t = ");
+    ASSERT_NE(at, std::string::npos) << what;
+    EXPECT_NEAR(std::stod(what.substr(what.find("t = ", at) + 4)), t, tolerance) << what;
+  }
+}
+
 // The offset slider-crank driven by its piston towards the crank at 1 m/s:
 // the toggle at the inner dead centre, where the rod and crank line up at
 // x_B = sqrt((l - r)^2 - e^2), is a lost degree of freedom at the time the
@@ -352,16 +366,9 @@ TEST(PlanarMechanism, PistonDrivenSliderCrankFailsAtItsDeadCentre) {
   PlanarRunOptions o;
   o.t_end = 0.2;
   o.samples = 20;
-  try {
-    (void)run_planar_mechanism(m, o);
-    FAIL() << "ran through the dead centre";
-  } catch (const std::runtime_error& failure) {
-    const std::string what = failure.what();
-    ASSERT_NE(what.find("loses a degree of freedom at t = "), std::string::npos) << what;
-    // The watch stops on the step that fails next to it: the crank's speed
-    // grows like 1 / sqrt of the distance, so steps shrink to ~1e-5 s there.
-    EXPECT_NEAR(std::stod(what.substr(what.find("t = ") + 4)), t_dead, 1e-4) << what;
-  }
+  // The watch stops on the step that fails next to it: the crank's speed
+  // grows like 1 / sqrt of the distance, so steps shrink to ~1e-5 s there.
+  expect_lost_dof_near(m, o, t_dead, 1e-4);
 }
 
 TEST(PlanarMechanism, LoopThatCannotCloseIsRefusedNamingIt) {
@@ -386,16 +393,8 @@ TEST(PlanarMechanism, ChangePointFourBarFailsAtItsFlatPosition) {
   PlanarRunOptions o;
   o.t_end = 2 * M_PI / 10;
   o.samples = 36;
-  try {
-    (void)run_planar_mechanism(m, o);
-    FAIL() << "ran through the flat position";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("loses a degree of freedom at t = "), std::string::npos) << what;
-    // The flat position is at t = pi / 10 s; the watch stops within a step of it.
-    const double t = std::stod(what.substr(what.find("t = ") + 4));
-    EXPECT_NEAR(t, M_PI / 10, 0.01) << what;
-  }
+  // The flat position is at t = pi / 10 s; the watch stops within a step of it.
+  expect_lost_dof_near(m, o, M_PI / 10, 0.01);
 }
 
 TEST(PlanarMechanism, MasslessLinkWithNothingToMoveIsRefused) {

@@ -32,9 +32,7 @@ class Loader : public XmlReader {
 
   MechanismSpec parse(const std::string& xml) {
     read_urdf_document(*this, xml, doc_);
-    robot_ = doc_.robot;
-    urdf_ = doc_.urdf;
-    t_.root = urdf_->getRoot()->name;
+    t_.root = doc_.urdf->getRoot()->name;
     s_.source = source();
     read_flexible();
     read_pin();
@@ -43,7 +41,7 @@ class Loader : public XmlReader {
     read_loop_joint();
     read_piston_load();
     validate(s_, source());
-    check_standard_elements(*this, robot_, names(), s_);
+    check_standard_elements(*this, doc_.robot, names(), s_);
     return s_;
   }
 
@@ -54,7 +52,7 @@ class Loader : public XmlReader {
 
   // The joint whose child is `link`, or null.
   urdf::JointConstSharedPtr joint_to(const std::string& link) const {
-    for (const auto& j : urdf_->joints_) {
+    for (const auto& j : doc_.urdf->joints_) {
       if (j.second->child_link_name == link) return j.second;
     }
     return nullptr;
@@ -62,7 +60,7 @@ class Loader : public XmlReader {
 
   // <flexible> in the rod's <link>: the beam.
   void read_flexible() {
-    const TiXmlElement* flex = unique(robot_, "flexible");
+    const TiXmlElement* flex = unique(doc_.robot, "flexible");
     const TiXmlElement* rod_link = flex->Parent() ? flex->Parent()->ToElement() : nullptr;
     if (!rod_link || std::strcmp(rod_link->Value(), "link") != 0 || !rod_link->Attribute("name")) {
       fail(flex, "must be a direct child of the rod's <link>");
@@ -128,7 +126,7 @@ class Loader : public XmlReader {
     }
     require_axis(cj, 0, 0, 1, "crank (counter-clockwise about +Z)");
     require_axis(*t_.pin, 0, 0, 1, "crank pin (about +Z)");
-    const TiXmlElement* drive = unique(robot_, "drive");
+    const TiXmlElement* drive = unique(doc_.robot, "drive");
     const TiXmlElement* drive_joint = drive->Parent() ? drive->Parent()->ToElement() : nullptr;
     if (!drive_joint || std::strcmp(drive_joint->Value(), "joint") != 0 || !drive_joint->Attribute("name") ||
         cj.name != drive_joint->Attribute("name")) {
@@ -150,7 +148,7 @@ class Loader : public XmlReader {
 
   // <gravity g> (optional): along -Y.
   void read_gravity() {
-    if (const TiXmlElement* g = optional(robot_, "gravity")) {
+    if (const TiXmlElement* g = optional(doc_.robot, "gravity")) {
       only_attributes(g, {"g"});
       s_.gravity = true;
       if (attr(g, "g")) s_.g = bounded(g, "g", 1e-12, 1e3, "in (0, 1e3] m/s^2");
@@ -160,7 +158,7 @@ class Loader : public XmlReader {
   // <loop_joint type="slider_end">: the closure at B, the slider link, its
   // prismatic guide from the root and the slider's mass.
   void read_loop_joint() {
-    const TiXmlElement* loop = unique(robot_, "loop_joint");
+    const TiXmlElement* loop = unique(doc_.robot, "loop_joint");
     only_attributes(loop, {"name", "type", "boundary", "link", "slider"});
     const char* type = attr(loop, "type");
     if (!type || std::string(type) != "slider_end") {
@@ -183,7 +181,7 @@ class Loader : public XmlReader {
     const char* slider = attr(loop, "slider");
     if (!slider) fail(loop, "missing required attribute slider");
     t_.slider = slider;
-    const urdf::LinkConstSharedPtr slider_link = urdf_->getLink(slider);
+    const urdf::LinkConstSharedPtr slider_link = doc_.urdf->getLink(slider);
     if (!slider_link) fail(loop, "slider: no link named '" + truncate(slider) + "'");
     t_.guide = joint_to(t_.slider);
     if (!t_.guide || t_.guide->type != urdf::Joint::PRISMATIC || t_.guide->parent_link_name != t_.root) {
@@ -203,7 +201,7 @@ class Loader : public XmlReader {
 
   // <piston_load> (optional) in the slider's link: gas table and friction.
   void read_piston_load() {
-    const TiXmlElement* p = optional(robot_, "piston_load");
+    const TiXmlElement* p = optional(doc_.robot, "piston_load");
     if (!p) return;
     const TiXmlElement* holder = p->Parent() ? p->Parent()->ToElement() : nullptr;
     if (!holder || std::strcmp(holder->Value(), "link") != 0 || !holder->Attribute("name") ||
@@ -249,8 +247,6 @@ class Loader : public XmlReader {
   }
 
   UrdfDocument doc_;
-  const TiXmlElement* robot_ = nullptr;
-  urdf::ModelInterfaceSharedPtr urdf_;
   Topology t_;
   MechanismSpec s_;  // its members hold the defaults of every optional attribute
 };

@@ -66,6 +66,13 @@ SimTK::Body::Rigid rigid_body(const model::PlanarLink& l) {
   return SimTK::Body::Rigid(SimTK::MassProperties(l.mass, com, about_com.shiftFromMassCenter(-com, l.mass)));
 }
 
+Eigen::MatrixXd to_eigen(const SimTK::Matrix& m) {
+  Eigen::MatrixXd out(m.nrow(), m.ncol());
+  for (int i = 0; i < m.nrow(); ++i)
+    for (int k = 0; k < m.ncol(); ++k) out(i, k) = m(i, k);
+  return out;
+}
+
 int rank(const Eigen::MatrixXd& a, double tolerance = kRankTolerance) {
   if (a.rows() == 0 || a.cols() == 0) return 0;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
@@ -175,18 +182,20 @@ std::vector<double> PlanarMechanism::loop_residuals(const State& s) const {
   return r;
 }
 
+int PlanarMechanism::drive_u_index(const State& s) const {
+  return drive_joint_ < 0 ? -1 : joint_bodies_[static_cast<size_t>(drive_joint_)].getFirstUIndex(s);
+}
+
 Eigen::MatrixXd PlanarMechanism::free_jacobian(const State& s) const {
   SimTK::Matrix G;
   matter_.calcG(s, G);
   // Pin columns are metres per radian: per unit of the mechanism's size
   // they are dimensionless, like the slider columns.
   std::vector<double> scale(static_cast<size_t>(G.ncol()), 1.0);
-  int skip = -1;
+  const int skip = drive_u_index(s);
   for (size_t j = 0; j < joint_bodies_.size(); ++j) {
-    if (spec_.joints[j].kind == PlanarJointKind::weld) continue;
-    const int k = joint_bodies_[j].getFirstUIndex(s);
-    if (static_cast<int>(j) == drive_joint_) skip = k;
-    if (spec_.joints[j].kind == PlanarJointKind::pin) scale[static_cast<size_t>(k)] = 1 / spec_.size;
+    if (spec_.joints[j].kind != PlanarJointKind::pin) continue;
+    scale[static_cast<size_t>(joint_bodies_[j].getFirstUIndex(s))] = 1 / spec_.size;
   }
   Eigen::MatrixXd out(G.nrow(), G.ncol() - (skip < 0 ? 0 : 1));
   for (int i = 0; i < G.nrow(); ++i) {
@@ -233,9 +242,7 @@ State PlanarMechanism::assembled_state() const {
 void PlanarMechanism::check_ranks(const State& s) const {
   SimTK::Matrix G;
   matter_.calcG(s, G);
-  Eigen::MatrixXd g(G.nrow(), G.ncol());
-  for (int i = 0; i < G.nrow(); ++i)
-    for (int k = 0; k < G.ncol(); ++k) g(i, k) = G(i, k);
+  const Eigen::MatrixXd g = to_eigen(G);
   // Rows in loop order (each loop's constraints were added together).
   int row = 0, reached = 0;
   for (size_t i = 0; i < loops_.size(); ++i) {
@@ -259,7 +266,7 @@ void PlanarMechanism::check_ranks(const State& s) const {
 void PlanarMechanism::check_mass_matrix(const State& s) const {
   SimTK::Matrix M;
   matter_.calcM(s, M);
-  const int skip = drive_joint_ < 0 ? -1 : joint_bodies_[static_cast<size_t>(drive_joint_)].getFirstUIndex(s);
+  const int skip = drive_u_index(s);
   double largest = 0;
   for (int i = 0; i < M.nrow(); ++i) largest = std::max(largest, M(i, i));
   for (size_t j = 0; j < joint_bodies_.size(); ++j) {
@@ -278,9 +285,10 @@ void PlanarMechanism::check_mass_matrix(const State& s) const {
   for (int i = 0; i < M.nrow(); ++i)
     if (i != skip) free.push_back(i);
   const Eigen::Index nf = static_cast<Eigen::Index>(free.size());
+  const Eigen::MatrixXd all = to_eigen(M);
   Eigen::MatrixXd mf(nf, nf);
   for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index b = 0; b < nf; ++b) mf(a, b) = M(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
+    for (Eigen::Index b = 0; b < nf; ++b) mf(a, b) = all(free[static_cast<size_t>(a)], free[static_cast<size_t>(b)]);
   if (nf > 0 && rank(mf, kSingularMass) < nf) {
     throw InputError(spec_.source +
                      ": the mass matrix of the free joints is singular (massless links whose motion moves no "

@@ -63,6 +63,7 @@ class PlanarMechanism {
   size_t link_index(const std::string& link) const;
   void add_bodies();
   void add_loops();
+  int drive_u_index(const SimTK::State& s) const;  // -1 without a drive
   void check_ranks(const SimTK::State& s) const;
   void check_mass_matrix(const SimTK::State& s) const;
 
