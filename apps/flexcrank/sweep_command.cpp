@@ -164,6 +164,9 @@ std::string sweep_csv(const SweepCase& c) {
   for (const std::string& d : c.dofs) csv += ",A_" + d;
   for (const std::string& d : c.derived) csv += ",A_" + d;
   csv += ",max_slope_rad,floquet_max_multiplier,stable\n";
+  // At most 25 characters a number: no reallocation while the rows go in.
+  const size_t columns = c.dofs.size() + c.derived.size() + 4;
+  csv.reserve(csv.size() + c.points.size() * columns * 25);
   for (const SweptPoint& s : c.points) {
     append_number(csv, s.Omega);
     for (Eigen::Index i = 0; i < s.amplitude.size(); ++i) append_number(csv += ",", s.amplitude(i));

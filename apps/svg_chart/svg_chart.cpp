@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -87,10 +88,19 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-std::string num(double v) {
+// Appends v as printf's "%.4g" would (std::to_chars with a precision is
+// specified so), several times faster: a chart of 10,000 points spent more
+// time in snprintf than a harmonic-balance point takes.
+void append_num(std::string& out, double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
+  const std::to_chars_result r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 4);
+  out.append(b, r.ptr);
+}
+
+std::string num(double v) {
+  std::string out;
+  append_num(out, v);
+  return out;
 }
 
 struct Axis {
@@ -245,7 +255,10 @@ void draw_series(std::ostringstream& s, const Series& se, size_t place, const Pa
       continue;
     }
     const double X = ax.map(se.x[i], f.x0, f.x1), Y = ay.map(se.y[i], f.y0, f.y1);
-    path += (pen ? " L" : " M") + num(X) + " " + num(Y);
+    path += pen ? " L" : " M";
+    append_num(path, X);
+    path += ' ';
+    append_num(path, Y);
     if (i % every == 0) marks += marker(marker_of(k), X, Y, color);
     pen = true;
   }

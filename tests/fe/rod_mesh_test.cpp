@@ -55,6 +55,23 @@ TEST(RodMesh, ForeshorteningIsExactForTheTimoshenkoCantilever) {
   EXPECT_EQ(mesh.foreshortening(q).f, 0.0);
 }
 
+// The batched form (what a sampled period uses) gives each column's
+// shortening and largest slope: the same sums in another order, so equal
+// to rounding (1e-14 relative; the terms are all of one sign).
+TEST(RodMesh, ForeshorteningOfColumnsMatchesEachColumn) {
+  const RodMesh mesh(kSection, 0.254, 5);
+  const Eigen::MatrixXd q = 1e-3 * Eigen::MatrixXd::Random(mesh.dofs(), 7);
+  Eigen::VectorXd f, slope;
+  mesh.foreshortening_of_columns(q, f, slope);
+  ASSERT_EQ(f.size(), 7);
+  ASSERT_EQ(slope.size(), 7);
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    const RodMesh::Shortening one = mesh.foreshortening(q.col(i));
+    EXPECT_NEAR(f(i), one.f, 1e-14 * one.f) << i;
+    EXPECT_DOUBLE_EQ(slope(i), one.max_slope) << i;
+  }
+}
+
 TEST(DofMap, IndependentDofsOfEachEnd) {
   const RodMesh mesh(kSection, 0.254, 2);
   // Slider: u_1 = v_1 = 0 and v_3 = tan(phi) u_3 dependent.

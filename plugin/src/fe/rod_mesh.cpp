@@ -110,6 +110,24 @@ RodMesh::Shortening RodMesh::foreshortening(const Eigen::Ref<const Eigen::Vector
   return s;
 }
 
+void RodMesh::foreshortening_of_columns(const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::VectorXd& f,
+                                        Eigen::VectorXd& max_slope) const {
+  Eigen::Matrix<double, kSlopePoints.size(), 6> rows;
+  for (size_t k = 0; k < kSlopePoints.size(); ++k) rows.row(static_cast<Eigen::Index>(k)) = slope_rows_[k];
+  Eigen::Matrix<double, 1, kGaussWeights.size()> weights;
+  for (size_t k = 0; k < kGaussWeights.size(); ++k) {
+    weights(static_cast<Eigen::Index>(k)) = 0.5 * kGaussWeights[k] * element_.length();
+  }
+  f.setZero(q.cols());
+  max_slope.setZero(q.cols());
+  thread_local Eigen::Matrix<double, kSlopePoints.size(), Eigen::Dynamic> slope;
+  for (int e = 0; e < n_; ++e) {
+    slope.noalias() = rows * q.middleRows<6>(u(e));
+    f.noalias() += (weights * slope.topRows<kGaussWeights.size()>().array().square().matrix()).transpose();
+    max_slope = max_slope.cwiseMax(slope.cwiseAbs().colwise().maxCoeff().transpose());
+  }
+}
+
 Eigen::VectorXd DofMap::expand(const Eigen::VectorXd& x, int nodal_dofs, double tan_phi) const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nodal_dofs);
   for (int i = 0; i < size(); ++i) q(full_index[static_cast<size_t>(i)]) = x(i);

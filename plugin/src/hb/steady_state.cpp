@@ -10,23 +10,27 @@ namespace flexcrank::hb {
 
 namespace {
 
-// derived_at with the rigid motion already evaluated.
-DerivedAt derived_with(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x,
-                       const mechanism::RigidMotion& m) {
-  const fe::RodMesh& mesh = model.mesh();
+// Fills the nodal vector of every column of x (independent dofs; the
+// slider end's v from the rigid motion's tan(phi) of that column).
+void expand_columns(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::MatrixXd>& x,
+                    const mechanism::RigidMotion* motion, Eigen::MatrixXd& q) {
   const fe::DofMap& dofs = model.dofs();
-  thread_local Eigen::VectorXd q;  // the nodal vector, reused from call to call
-  q.setZero(mesh.dofs());
-  for (int j = 0; j < dofs.size(); ++j) q(dofs.full_index[static_cast<size_t>(j)]) = x(j);
-  const double u = dofs.tip_u >= 0 ? x(dofs.tip_u) : 0.0;
-  if (dofs.tip_u >= 0) q(dofs.tip_v_full) = m.tau * u;
-  const fe::RodMesh::Shortening s = mesh.foreshortening(q);
+  q.setZero(model.mesh().dofs(), x.cols());
+  for (int j = 0; j < dofs.size(); ++j) q.row(dofs.full_index[static_cast<size_t>(j)]) = x.row(j);
+  if (dofs.tip_u < 0) return;
+  for (Eigen::Index i = 0; i < x.cols(); ++i) q(dofs.tip_v_full, i) = motion[i].tau * x(dofs.tip_u, i);
+}
+
+// The derived outputs from a sample's independent dofs, its shortening f
+// and largest slope.
+DerivedAt derived_from(const mechanism::PeriodicModel& model, double u, const mechanism::RigidMotion& m, double f,
+                       double max_slope) {
   DerivedAt d;
-  d.max_slope = s.max_slope;
-  if (dofs.tip_u < 0) return d;  // pinned: B stays at its rigid place
+  d.max_slope = max_slope;
+  if (model.dofs().tip_u < 0) return d;  // pinned: B stays at its rigid place
   d.v_B = m.tau * u;
   d.D_B = u / std::cos(m.phi);
-  d.D_B_total = (u - s.f) / std::cos(m.phi);
+  d.D_B_total = (u - f) / std::cos(m.phi);
   return d;
 }
 
@@ -46,7 +50,11 @@ const std::vector<mechanism::RigidMotion>& sample_motions(const mechanism::Slide
 }  // namespace
 
 DerivedAt derived_at(const mechanism::PeriodicModel& model, const Eigen::Ref<const Eigen::VectorXd>& x, double theta) {
-  return derived_with(model, x, model.kinematics().exact(theta));
+  const mechanism::RigidMotion m = model.kinematics().exact(theta);
+  Eigen::MatrixXd q;
+  expand_columns(model, x, &m, q);
+  const fe::RodMesh::Shortening s = model.mesh().foreshortening(q.col(0));
+  return derived_from(model, model.dofs().tip_u < 0 ? 0.0 : x(model.dofs().tip_u), m, s.f, s.max_slope);
 }
 
 PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const PeriodicSolution& x, double* max_slope) {
@@ -56,15 +64,19 @@ PeriodicSolution derived_outputs(const mechanism::PeriodicModel& model, const Pe
   // by up to 2H: alias-free onto harmonics <= H needs J = 3H.
   const int n = alias_free_samples(model.kinematics().lambda(), 3 * H, 64);
   const Eigen::MatrixXd xs = x.at_samples(n).transpose();  // a sample per column
-  Eigen::MatrixXd samples(n, 3);
   const std::vector<mechanism::RigidMotion>& motion = sample_motions(model.kinematics(), n);
-  double slope = 0;
+  thread_local Eigen::MatrixXd q;  // nodal vectors, reused from call to call
+  thread_local Eigen::VectorXd f, slopes;
+  expand_columns(model, xs, motion.data(), q);
+  model.mesh().foreshortening_of_columns(q, f, slopes);
+  const int tip_u = model.dofs().tip_u;
+  Eigen::MatrixXd samples(n, 3);
   for (int i = 0; i < n; ++i) {
-    const DerivedAt d = derived_with(model, xs.col(i), motion[static_cast<size_t>(i)]);
+    const DerivedAt d =
+        derived_from(model, tip_u < 0 ? 0.0 : xs(tip_u, i), motion[static_cast<size_t>(i)], f(i), slopes(i));
     samples.row(i) << d.v_B, d.D_B, d.D_B_total;
-    slope = std::max(slope, d.max_slope);
   }
-  if (max_slope != nullptr) *max_slope = slope;
+  if (max_slope != nullptr) *max_slope = n > 0 ? slopes.maxCoeff() : 0.0;
   return fit_periodic(samples, H, std::move(names));
 }
 

@@ -77,6 +77,10 @@ class RodMesh {
   /// 3-point Gauss per element with the element's own interpolation: v' is
   /// quadratic in an element, so the integral is exact.
   Shortening foreshortening(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// The same for every column of q (a nodal vector per column), one
+  /// product per element: f(i) and max_slope(i) are column i's.
+  void foreshortening_of_columns(const Eigen::Ref<const Eigen::MatrixXd>& q, Eigen::VectorXd& f,
+                                 Eigen::VectorXd& max_slope) const;
 
  private:
   double L_;
