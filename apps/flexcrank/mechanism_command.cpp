@@ -18,7 +18,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/1";
+const char* kSchemaMechanism = "flexcrank.mechanism/2";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out;
@@ -28,32 +28,54 @@ struct MechanismOptions {
 struct MechanismRequest {
   model::PlanarMechanismSpec spec;
   simbody::PlanarRunOptions run;
-  double periods = 0;  // > 0: the run is this many turns of a pin drive
+  double periods = 0;  // > 0: the run is this many periods (turns of a speed drive, or of the time tables)
 };
 
 const char* kind_name(model::PlanarJointKind k) {
   return k == model::PlanarJointKind::pin ? "pin" : k == model::PlanarJointKind::slider ? "slider" : "weld";
 }
 
-// --periods needs a turning drive; --t-end works for any mechanism.
+// The period of a mechanism periodic in time: a speed drive's turn, or
+// without a drive the common period of its effort tables by time. 0 when
+// it has none (a motor, a slider drive, tables of different periods).
+double period_of(const model::PlanarMechanismSpec& s, std::string& why) {
+  const model::PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
+  if (drive) {
+    if (drive->kind != model::PlanarJointKind::pin) {
+      why = "the drive on joint '" + drive->name + "' is a slider, it does not turn";
+    } else if (s.drive.kind == model::PlanarDriveKind::motor) {
+      why = "the motor on joint '" + drive->name + "' turns at no fixed speed";
+    } else {
+      return 2 * M_PI / std::abs(s.drive.speed);
+    }
+    return 0;
+  }
+  double period = 0;
+  for (const model::PlanarEffortTable& t : s.efforts) {
+    if (period > 0 && t.period != period) {
+      why = "its effort tables' periods differ";
+      return 0;
+    }
+    period = t.period;
+  }
+  if (period == 0) why = "the mechanism has no drive and no effort table by time";
+  return period;
+}
+
+// --periods needs a period (period_of); --t-end works for any mechanism.
 void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   if (!o.periods.empty() && !o.t_end.empty()) {
     throw model::InputError("options --periods and --t-end conflict: give one");
   }
-  const model::PlanarJoint* drive = q.spec.driven ? q.spec.find_joint(q.spec.drive.joint) : nullptr;
-  const bool turning = drive && drive->kind == model::PlanarJointKind::pin;
   if (!o.t_end.empty()) {
     q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
     return;
   }
-  if (!turning) {
-    throw model::InputError(q.spec.source + ": " +
-                            (drive ? "the drive on joint '" + drive->name + "' is a slider, it does not turn"
-                                   : std::string("the mechanism has no drive")) +
-                            ": give the run's length with --t-end");
-  }
+  std::string why;
+  const double period = period_of(q.spec, why);
+  if (period == 0) throw model::InputError(q.spec.source + ": " + why + ": give the run's length with --t-end");
   q.periods = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
-  q.run.t_end = q.periods * 2 * M_PI / std::abs(q.spec.drive.speed);
+  q.run.t_end = q.periods * period;
 }
 
 MechanismRequest parse_mechanism(const MechanismOptions& o) {
@@ -67,6 +89,15 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   q.run.max_cpu_s = parse_limit("--max-cpu", o.max_cpu, 600, 1e6);
   refuse_directory("--out", o.out);
   return q;
+}
+
+Json drive_json(const model::PlanarDrive& d) {
+  if (d.kind == model::PlanarDriveKind::speed) return {{"joint", d.joint}, {"kind", "speed"}, {"speed", d.speed}};
+  return {{"joint", d.joint},
+          {"kind", "motor"},
+          {"initial_speed", d.speed},
+          {"stall_effort", d.stall_effort},
+          {"free_speed", d.free_speed}};
 }
 
 Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
@@ -89,6 +120,8 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
     if (j.kind == model::PlanarJointKind::pin) jj["axis_sign"] = j.sign;
     if (j.kind == model::PlanarJointKind::slider) jj["axis"] = {j.axis_x, j.axis_y};
     if (j.has_range) jj["range"] = {j.lower, j.upper};
+    if (j.damping > 0) jj["damping"] = j.damping;
+    if (j.friction > 0) jj["friction"] = {{"value", j.friction}, {"friction_speed", j.friction_speed}};
     joints.push_back(jj);
   }
   for (const model::PlanarLoop& l : s.loops) {
@@ -101,7 +134,17 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   m["links"] = links;
   m["joints"] = joints;
   m["loops"] = loops;
-  m["drive"] = s.driven ? Json{{"joint", s.drive.joint}, {"speed", s.drive.speed}} : Json();
+  m["drive"] = s.driven ? drive_json(s.drive) : Json();
+  Json efforts = Json::array();
+  for (const model::PlanarEffortTable& t : s.efforts) {
+    const bool angle = t.by == model::EffortIndex::angle;
+    efforts.push_back({{"joint", t.joint},
+                       {"by", angle ? "angle" : "time"},
+                       {angle ? "period_rad" : "period_s", t.period},
+                       {angle ? "at_rad" : "at_s", t.at},
+                       {"effort", t.effort}});
+  }
+  m["effort_tables"] = efforts;
   m["gravity"] = s.gravity ? Json{{"g_m_s2", s.g}, {"direction", {s.gx, s.gy}}} : Json();
   m["degrees_of_freedom"] = dof;
   return m;
@@ -128,6 +171,14 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   j["cpu_s"] = r.cpu_s;
   j["assembly_residual_m"] = r.assembly_residual;
   j["max_loop_residual_m"] = r.max_loop_residual;
+  const Eigen::Index last = r.t.size() - 1;
+  j["energy"] = {{"drive_work_J", r.ledger(last, 0)},
+                 {"effort_work_J", r.ledger(last, 1)},
+                 {"damping_dissipation_J", r.ledger(last, 2)},
+                 {"friction_dissipation_J", r.ledger(last, 3)},
+                 {"mechanical_energy_change_J", r.energy(last) - r.energy(0)},
+                 {"balance_residual_J", r.energy_balance_residual},
+                 {"gross_work_J", r.gross_work}};
   return j;
 }
 
@@ -171,9 +222,17 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
             << count(static_cast<size_t>(m.degrees_of_freedom()), "degree") << " of freedom"
             << (s.driven ? " besides the drive\n" : "\n");
   std::cout << std::setprecision(6);
-  if (s.driven) std::cout << "  drive: joint " << s.drive.joint << " at " << s.drive.speed << "\n";
+  if (s.driven && s.drive.kind == model::PlanarDriveKind::speed) {
+    std::cout << "  drive: joint " << s.drive.joint << " at " << s.drive.speed << "\n";
+  } else if (s.driven) {
+    std::cout << "  drive: joint " << s.drive.joint << ", a motor: stall " << s.drive.stall_effort << ", free speed "
+              << s.drive.free_speed << ", from " << s.drive.speed << "\n";
+  }
   std::cout << "  run: t = 0 .. " << q.run.t_end << " s";
-  if (q.periods > 0) std::cout << " (" << count(static_cast<size_t>(q.periods), "turn") << " of the drive)";
+  if (q.periods > 0) {
+    std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
+              << (q.spec.driven ? " of the drive)" : " of the effort tables)");
+  }
   std::cout << ", " << r.steps << " steps, " << r.cpu_s << " s CPU; loop residual " << r.max_loop_residual << " m\n";
   for (size_t k = 0; k < s.joints.size(); ++k) {
     if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
@@ -184,6 +243,11 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   if (s.driven) {
     std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "\n";
   }
+  const Eigen::Index last = r.t.size() - 1;
+  std::cout << "  energy: drive " << r.ledger(last, 0) << " J, efforts " << r.ledger(last, 1) << " J, damping -"
+            << r.ledger(last, 2) << " J, friction -" << r.ledger(last, 3) << " J; mechanical energy change "
+            << r.energy(last) - r.energy(0) << " J, balance residual " << r.energy_balance_residual << " J of "
+            << r.gross_work << " J gross\n";
   for (const simbody::LimitCrossing& c : r.crossings) std::cout << "  valid: false: " << crossing_text(c) << "\n";
 }
 
@@ -194,14 +258,16 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
   for (const model::PlanarJoint& j : s.joints) {
     if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
   }
-  csv << ",drive_force,energy_J\n";
+  csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J\n";
   for (Eigen::Index i = 0; i < r.t.size(); ++i) {
     csv << r.t(i);
     for (size_t k = 0; k < s.joints.size(); ++k) {
       if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
       csv << "," << r.q(i, static_cast<Eigen::Index>(k)) << "," << r.u(i, static_cast<Eigen::Index>(k));
     }
-    csv << "," << r.drive_force(i) << "," << r.energy(i) << "\n";
+    csv << "," << r.drive_force(i) << "," << r.energy(i);
+    for (Eigen::Index k = 0; k < r.ledger.cols(); ++k) csv << "," << r.ledger(i, k);
+    csv << "\n";
   }
   return csv.str();
 }
@@ -234,12 +300,14 @@ void register_mechanism(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "mechanism", "any planar mechanism of rigid links from its model file (docs/mechanism_file.md), in Simbody");
   c->add_option("MODEL", o->model, "model file (URDF with flexcrank's extensions)")->required();
-  c->add_option("--periods", o->periods, "turns of the drive (a turning drive; default 1)");
+  c->add_option("--periods", o->periods,
+                "periods: turns of a speed drive, or of the effort tables by time (default 1)");
   c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
   c->add_option("--samples", o->samples, "samples after t = 0 (default 360 a turn, or 1000)");
   c->add_option("--accuracy", o->accuracy, "RK-Merson's relative accuracy (default 1e-10)");
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
-  c->add_option("--out", o->out, "CSV of every sample: t, each joint's q and speed, drive force, energy");
+  c->add_option("--out", o->out,
+                "CSV of every sample: t, each joint's q and speed, drive force, energy and its ledger");
   c->add_flag("--json", o->json, "machine-readable JSON on stdout");
   c->callback([o] { run_mechanism(*o); });
 }

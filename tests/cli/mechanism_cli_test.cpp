@@ -37,7 +37,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/1");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/2");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -84,6 +84,47 @@ TEST(MechanismCli, ChangePointIsANumericalFailureWithTheTime) {
   EXPECT_FALSE(std::ifstream(csv).good());
 }
 
+// A pendulum under a torque table by time runs for --periods of the table;
+// the JSON's ledger closes the balance and the CSV carries it.
+TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
+  const std::string path =
+      write_model("torqued.urdf",
+                  "<robot name='p'><link name='world'/><gravity/><link name='bob'><inertial><origin xyz='0.3 0 0'/>"
+                  "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
+                  "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/>"
+                  "<effort_table by='time' period='0.5' time='0 0.25' effort='1 -1'/><dynamics damping='0.01' "
+                  "friction='0.02' friction_speed='0.01'/></joint></robot>");
+  const std::string csv = temp_dir() + "/torqued.csv";
+  const Outcome o = run("mechanism " + path + " --periods 2 --samples 20 --json --out " + csv);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_DOUBLE_EQ(j["run"]["t_end_s"].get<double>(), 1.0);
+  EXPECT_EQ(j["model"]["effort_tables"][0]["by"], "time");
+  EXPECT_EQ(j["model"]["joints"][0]["damping"], 0.01);
+  const nlohmann::json& e = j["run"]["energy"];
+  EXPECT_GT(e["damping_dissipation_J"].get<double>(), 0);
+  EXPECT_GT(e["friction_dissipation_J"].get<double>(), 0);
+  // The balance at the last sample from the reported parts, to the ledger's
+  // 1e-6 of the gross work.
+  const double in = e["drive_work_J"].get<double>() + e["effort_work_J"].get<double>() -
+                    e["damping_dissipation_J"].get<double>() - e["friction_dissipation_J"].get<double>();
+  EXPECT_NEAR(e["mechanical_energy_change_J"].get<double>(), in, 1e-6 * e["gross_work_J"].get<double>());
+  EXPECT_LE(e["balance_residual_J"].get<double>(), 1e-6 * e["gross_work_J"].get<double>());
+  const std::string text = slurp(csv);
+  EXPECT_NE(text.find(",drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J\n"), std::string::npos);
+  // A motor turns at no fixed speed: its run's length is --t-end.
+  std::string motor = slurp(model("four_bar"));
+  const std::string drive = "<drive speed=\"20\"/>";
+  ASSERT_NE(motor.find(drive), std::string::npos);
+  motor.replace(motor.find(drive), drive.size(), "<drive stall_torque=\"2\" free_speed=\"30\"/>");
+  const Outcome m = run("mechanism " + write_model("motor.urdf", motor));
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.err.find("the motor on joint 'crank_drive' turns at no fixed speed: give the run's length with --t-end"),
+            std::string::npos)
+      << m.err;
+  EXPECT_EQ(run("mechanism " + write_model("motor.urdf", motor) + " --t-end 0.2").status, 0);
+}
+
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
   const std::string free =
@@ -98,7 +139,8 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + model("four_bar") + " --periods 2 --t-end 1", "options --periods and --t-end conflict"},
       {"mechanism " + model("four_bar") + " --periods 0", "option --periods: expected an integer in 1..1000000"},
       {"mechanism " + model("four_bar") + " --samples x", "option --samples"},
-      {"mechanism " + free, "pendulum.urdf: the mechanism has no drive: give the run's length with --t-end"},
+      {"mechanism " + free,
+       "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
       {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
        "<flexible>: flexible links are not read by 'mechanism' yet"},
   };

@@ -29,7 +29,24 @@ void check_planar(const flexcrank::model::PlanarMechanismSpec& s) {
   for (const auto& l : s.loops) {
     if (!s.find_link(l.link1) || !s.find_link(l.link2) || !std::isfinite(l.x1 + l.y1 + l.x2 + l.y2)) __builtin_trap();
   }
-  if (s.driven && (!s.find_joint(s.drive.joint) || !(s.drive.speed != 0))) __builtin_trap();
+  for (const auto& j : s.joints) {
+    if (!(j.damping >= 0 && j.friction >= 0 && j.friction_speed > 0) || !std::isfinite(j.damping + j.friction)) {
+      __builtin_trap();
+    }
+  }
+  if (s.driven) {
+    if (!s.find_joint(s.drive.joint) || !std::isfinite(s.drive.speed)) __builtin_trap();
+    const bool motor = s.drive.kind == flexcrank::model::PlanarDriveKind::motor;
+    if (!motor && !(s.drive.speed != 0)) __builtin_trap();
+    if (motor && !(s.drive.stall_effort > 0 && s.drive.free_speed > 0)) __builtin_trap();
+  }
+  for (const auto& t : s.efforts) {
+    if (!s.find_joint(t.joint) || t.at.empty() || t.at.size() != t.effort.size() || !(t.period > 0)) __builtin_trap();
+    for (size_t i = 0; i < t.at.size(); ++i) {
+      if (!(t.at[i] >= 0 && t.at[i] < t.period) || !std::isfinite(t.effort[i])) __builtin_trap();
+    }
+    if (!std::isfinite(t.value(0.3 * t.period))) __builtin_trap();
+  }
 }
 
 }  // namespace

@@ -122,6 +122,45 @@ TEST(PlanarLoader, ElementsWithoutEffectChangeNothing) {
   EXPECT_EQ(s.size, plain.size);
 }
 
+// A motor, joint damping and friction and effort tables by angle and by
+// time: read with their units (degrees to radians), and the tables
+// periodic and linear in between, wrapping from the last point to the first.
+TEST(PlanarLoader, DrivesAndLoadsAreRead) {
+  std::string text = model_text("DRIVE",
+                                "<drive stall_torque=\"4\" free_speed=\"8\" speed=\"2\"/>"
+                                "<dynamics damping=\"0.5\" friction=\"0.25\" friction_speed=\"0.01\"/>"
+                                "<effort_table by=\"time\" period=\"2\" time=\"0 1\" effort=\"1 3\"/>");
+  const std::string guide_limit = "velocity=\"0\"/>";
+  ASSERT_NE(text.find(guide_limit), std::string::npos);
+  text.insert(text.find(guide_limit) + guide_limit.size(),
+              "<effort_table by=\"angle\" angle_deg=\"90 270\" effort=\"-1 1\"/><dynamics damping=\"3\"/>");
+  const PlanarMechanismSpec s = parse_planar_mechanism(text, "t.urdf");
+  EXPECT_EQ(s.drive.kind, PlanarDriveKind::motor);
+  EXPECT_EQ(s.drive.stall_effort, 4);
+  EXPECT_EQ(s.drive.free_speed, 8);
+  EXPECT_EQ(s.drive.speed, 2);
+  const PlanarJoint& pivot = *s.find_joint("pivot");
+  EXPECT_EQ(pivot.damping, 0.5);
+  EXPECT_EQ(pivot.friction, 0.25);
+  EXPECT_EQ(pivot.friction_speed, 0.01);
+  EXPECT_EQ(s.find_joint("guide")->damping, 3);
+  EXPECT_EQ(s.find_joint("guide")->friction_speed, 1e-3);  // the default
+  ASSERT_EQ(s.efforts.size(), 2u);
+  const PlanarEffortTable& time = s.efforts[0].joint == "pivot" ? s.efforts[0] : s.efforts[1];
+  const PlanarEffortTable& angle = s.efforts[0].joint == "pivot" ? s.efforts[1] : s.efforts[0];
+  EXPECT_EQ(time.by, EffortIndex::time);
+  EXPECT_EQ(time.period, 2);
+  EXPECT_DOUBLE_EQ(time.value(0.5), 2);
+  EXPECT_DOUBLE_EQ(time.value(1.5), 2);   // back from 3 to 1 over [1, 2)
+  EXPECT_DOUBLE_EQ(time.value(-0.5), 2);  // periodic
+  EXPECT_DOUBLE_EQ(time.value(4.25), 1.5);
+  EXPECT_EQ(angle.by, EffortIndex::angle);
+  EXPECT_DOUBLE_EQ(angle.at[0], M_PI / 2);
+  EXPECT_DOUBLE_EQ(angle.value(M_PI), 0);
+  EXPECT_DOUBLE_EQ(angle.value(0), 0);  // the wrap segment from 270 to 450 degrees
+  EXPECT_DOUBLE_EQ(angle.value(2 * M_PI + M_PI / 2), -1);
+}
+
 struct Bad {
   const char* from;
   const char* to;
@@ -152,14 +191,47 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"type=\"pin\"", "type=\"slider\"", "<loop_joint>: missing required attribute axis"},
       {"point1=\"0 0\"", "point1=\"0 0\" axis=\"1 0\"", "axis: only a slider loop has an axis"},
       {"DRIVE", "<drive speed=\"0\"/>", "speed: expected a nonzero speed"},
-      {"DRIVE", "<drive speed=\"3\" stall_torque=\"1\"/>", "unknown attribute"},
+      {"DRIVE", "<drive speed=\"3\" stall_torque=\"1\"/>", "<drive>: missing required attribute free_speed"},
+      {"DRIVE", "<drive stall_torque=\"0\" free_speed=\"2\"/>", "stall_torque: expected in (0, 1e9]"},
+      {"DRIVE", "<drive stall_torque=\"1\" free_speed=\"-2\"/>", "free_speed: expected in (0, 1e6]"},
+      {"DRIVE", "<drive speed=\"3\" torque=\"1\"/>", "unknown attribute"},
+      {"velocity=\"0\"", "velocity=\"0\"/><dynamics damping=\"-0.1\"",
+       "joint 'guide' <dynamics>: damping and friction must be in [0, 1e9], got -0.1 and 0"},
+      {"velocity=\"0\"", "velocity=\"0\"/><dynamics friction=\"1\" friction_speed=\"0\"",
+       "friction_speed: expected in (0, 1e3], got 0"},
+      {"velocity=\"0\"", "velocity=\"0\"/><dynamics friction=\"1\" stiction=\"2\"", "unknown attribute"},
+      {"EXTRA",
+       "<link name=\"tip\"/><joint name=\"tip\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip\"/>"
+       "<dynamics damping=\"1\"/></joint>",
+       "joint 'tip' <dynamics>: a fixed joint does not move"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table time=\"0\" effort=\"1\" period=\"1\"",
+       "by: expected angle (the driving joint's) or time, got ''"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table by=\"time\" time=\"0 0.5\" effort=\"1\" period=\"1\"",
+       "time and effort: expected lists of equal, nonzero length, got 2 and 1"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table by=\"time\" time=\"0 1\" effort=\"1 2\" period=\"1\"",
+       "time: expected ascending values in [0, period), got '0 1'"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table by=\"time\" time=\"0\" effort=\"1\"",
+       "missing required attribute period"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table by=\"angle\" angle_deg=\"90 30\" effort=\"1 2\"",
+       "angle_deg: expected ascending values in [0, 360), got '90 30'"},
+      {"velocity=\"0\"", "velocity=\"0\"/><effort_table by=\"angle\" angle_deg=\"0\" effort=\"2e9\"",
+       "effort: expected values in [-1e9, 1e9], got 2000000000"},
+      {"velocity=\"0\"",
+       "velocity=\"0\"/><effort_table by=\"angle\" angle_deg=\"0\" effort=\"1\"/>"
+       "<effort_table by=\"angle\" angle_deg=\"0\" effort=\"1\"",
+       "one effort_table per joint"},
+      {"DRIVE", "<effort_table by=\"angle\" angle_deg=\"0\" effort=\"1\"/>",
+       "by angle: indexed by the driving joint's angle, but no revolute joint has a <drive>"},
+      {"EXTRA",
+       "<link name=\"tip\"/><joint name=\"tip\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip\"/>"
+       "<effort_table by=\"time\" period=\"1\" time=\"0\" effort=\"1\"/></joint>",
+       "joint 'tip' is fixed: an effort there does nothing"},
       {"<limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"0\"/></joint>",
        "<limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"0\"/><drive speed=\"1\"/></joint>",
        "at most one drive per mechanism"},
       {"type=\"continuous\"><parent link=\"world\"/>",
        "type=\"revolute\"><limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"0\"/><parent link=\"world\"/>",
        "joint 'pivot' is a revolute joint with a range of 2 rad: a driven crank turns fully"},
-      {"velocity=\"0\"", "velocity=\"0\"/><dynamics damping=\"0.1\"", "joint 'guide' <dynamics>: damping and friction"},
       {"direction=\"1 -1 0\"", "direction=\"0 0 -1\"", "direction: expected three numbers with z = 0"},
       {"<mass value=\"2\"/>", "<mass value=\"-2\"/>", "link 'block' <inertial> mass: expected [0, 1e15] kg, got -2"},
       {"izz=\"0.1\"", "izz=\"-0.1\"", "link 'arm' <inertial> izz: expected [0, 1e15] kg m^2, got -0.1"},

@@ -1,5 +1,6 @@
 // The model file of any planar mechanism of rigid links: the decisions of
 // docs/mechanism_file.md, one reader per element.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -16,6 +17,20 @@ const PlanarLink* PlanarMechanismSpec::find_link(const std::string& n) const {
   for (const PlanarLink& l : links)
     if (l.name == n) return &l;
   return nullptr;
+}
+
+double PlanarEffortTable::value(double x) const {
+  if (at.empty()) return 0;
+  if (at.size() == 1) return effort[0];
+  const double p = period;
+  const double y = x - p * std::floor(x / p);  // [0, period)
+  // Segment [at[i], at[i+1]], the last one wrapping to at[0] + period.
+  const size_t n = at.size();
+  size_t i = static_cast<size_t>(std::upper_bound(at.begin(), at.end(), y) - at.begin());
+  i = (i + n - 1) % n;  // at[i] <= y (or y < at[0]: the wrap segment)
+  const double a = at[i], b = i + 1 < n ? at[i + 1] : at[0] + p;
+  const double yy = y < a ? y + p : y;
+  return effort[i] + (effort[(i + 1) % n] - effort[i]) * (yy - a) / (b - a);
 }
 
 const PlanarJoint* PlanarMechanismSpec::find_joint(const std::string& n) const {
@@ -50,7 +65,8 @@ const std::map<std::string, std::set<std::string>> kChildren = {
     {"link", {"inertial", "visual", "collision"}},
     {"inertial", {"origin", "mass", "inertia"}},
     {"joint",
-     {"origin", "parent", "child", "axis", "limit", "dynamics", "mimic", "calibration", "safety_controller", "drive"}},
+     {"origin", "parent", "child", "axis", "limit", "dynamics", "mimic", "calibration", "safety_controller", "drive",
+      "effort_table"}},
 };
 // Extensions of the slider-crank file that come to this loader later.
 const std::map<std::string, std::string> kLater = {
@@ -71,6 +87,7 @@ class PlanarLoader : public XmlReader {
     read_links();
     read_joints(doc_.urdf->getRoot());
     read_drive();
+    read_efforts();
     read_gravity();
     read_loops();
     s_.size = std::max(s_.size, 1e-9);
@@ -213,11 +230,29 @@ class PlanarLoader : public XmlReader {
       j.max_speed = u.limits->velocity;
       j.max_effort = u.limits->effort;
     }
-    if (u.dynamics && (u.dynamics->damping != 0 || u.dynamics->friction != 0)) {
-      fail(e, what + " <dynamics>: damping and friction are not modelled by 'mechanism' yet, expected 0, got " +
-                  fmt(u.dynamics->damping) + " and " + fmt(u.dynamics->friction));
-    }
+    if (u.dynamics) read_dynamics(*u.dynamics, e, what, j);
     if (u.mimic) fail(e, what + " <mimic>: coupled joints are not modelled (refused rather than dropped)");
+  }
+
+  // <dynamics damping friction friction_speed>: viscous and regularised
+  // Coulomb friction of the joint.
+  void read_dynamics(const urdf::JointDynamics& d, const TiXmlElement* e, const std::string& what,
+                     PlanarJoint& j) const {
+    const TiXmlElement* x = e->FirstChildElement("dynamics");
+    only_attributes(x, {"damping", "friction", "friction_speed"});
+    if (!(d.damping >= 0 && d.damping <= 1e9) || !(d.friction >= 0 && d.friction <= 1e9)) {
+      fail(x, what + " <dynamics>: damping and friction must be in [0, 1e9], got " + fmt(d.damping) + " and " +
+                  fmt(d.friction));
+    }
+    if (j.kind == PlanarJointKind::weld && (d.damping != 0 || d.friction != 0)) {
+      fail(x, what +
+                  " <dynamics>: a fixed joint does not move, so damping and friction there would do nothing; "
+                  "expected 0, got " +
+                  fmt(d.damping) + " and " + fmt(d.friction));
+    }
+    j.damping = d.damping;
+    j.friction = d.friction;
+    if (attr(x, "friction_speed")) j.friction_speed = bounded(x, "friction_speed", 1e-12, 1e3, "in (0, 1e3]");
   }
 
   // <drive speed> inside one joint of the tree.
@@ -234,22 +269,84 @@ class PlanarLoader : public XmlReader {
     }
     if (!d) return;
     if (!j) fail(d, "its joint is not part of the tree");
-    only_attributes(d, {"speed"});
+    only_attributes(d, {"speed", "stall_torque", "free_speed"});
     if (j->kind == PlanarJointKind::weld) fail(d, "joint '" + j->name + "' is fixed: there is nothing to drive");
     s_.driven = true;
     s_.drive.joint = j->name;
-    s_.drive.speed = number(d, "speed", true, 0);
-    if (s_.drive.speed == 0 || std::abs(s_.drive.speed) > 1e6) {
-      fail(d, "speed: expected a nonzero speed of magnitude at most 1e6 (rad/s or m/s), got " + fmt(s_.drive.speed));
+    const bool motor = attr(d, "stall_torque") || attr(d, "free_speed");
+    if (motor) {
+      s_.drive.kind = PlanarDriveKind::motor;
+      s_.drive.stall_effort = bounded(d, "stall_torque", 1e-12, 1e9, "in (0, 1e9] (N m, or N on a slider)");
+      s_.drive.free_speed = bounded(d, "free_speed", 1e-12, 1e6, "in (0, 1e6] (rad/s or m/s)");
+    }
+    s_.drive.speed = number(d, "speed", !motor, 0);
+    if ((!motor && s_.drive.speed == 0) || !(std::abs(s_.drive.speed) <= 1e6)) {
+      fail(d, std::string("speed: expected a ") + (motor ? "" : "nonzero ") +
+                  "speed of magnitude at most 1e6 (rad/s or m/s), got " + fmt(s_.drive.speed));
     }
     if (j->kind == PlanarJointKind::pin && j->has_range && j->upper - j->lower < 2 * M_PI) {
       fail(d, "joint '" + j->name + "' is a revolute joint with a range of " + fmt(j->upper - j->lower) +
                   " rad: a driven crank turns fully (make it continuous)");
     }
-    if (j->max_speed > 0 && std::abs(s_.drive.speed) > j->max_speed) {
+    if (!motor && j->max_speed > 0 && std::abs(s_.drive.speed) > j->max_speed) {
       fail(d,
            "speed " + fmt(s_.drive.speed) + " exceeds joint '" + j->name + "' <limit velocity> " + fmt(j->max_speed));
     }
+  }
+
+  // <effort_table by="angle" angle_deg effort> or <effort_table by="time"
+  // period time effort> inside a joint of the tree: at most one per joint.
+  void read_efforts() {
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      const TiXmlElement* t = e->FirstChildElement("effort_table");
+      if (!t) continue;
+      if (t->NextSiblingElement("effort_table"))
+        fail(t->NextSiblingElement("effort_table"), "one effort_table per joint");
+      const PlanarJoint* j = s_.find_joint(e->Attribute("name"));
+      if (!j) fail(t, "its joint is not part of the tree");
+      if (j->kind == PlanarJointKind::weld) fail(t, "joint '" + j->name + "' is fixed: an effort there does nothing");
+      s_.efforts.push_back(read_effort(t, *j));
+    }
+  }
+
+  PlanarEffortTable read_effort(const TiXmlElement* t, const PlanarJoint& j) const {
+    only_attributes(t, {"by", "period", "angle_deg", "time", "effort"});
+    PlanarEffortTable x;
+    x.joint = j.name;
+    const std::string by = attr(t, "by") ? attr(t, "by") : "";
+    const char* list = "time";
+    if (by == "angle") {
+      x.by = EffortIndex::angle;
+      list = "angle_deg";
+      x.period = 2 * M_PI;
+      if (!s_.driven || s_.find_joint(s_.drive.joint)->kind != PlanarJointKind::pin) {
+        fail(t, "by angle: indexed by the driving joint's angle, but no revolute joint has a <drive>");
+      }
+      if (attr(t, "period") || attr(t, "time")) fail(t, "by angle: period and time belong to a table by time");
+    } else if (by == "time") {
+      x.by = EffortIndex::time;
+      x.period = bounded(t, "period", 1e-9, 1e9, "in (0, 1e9] s");
+      if (attr(t, "angle_deg")) fail(t, "by time: angle_deg belongs to a table by angle");
+    } else {
+      fail(t, "by: expected angle (the driving joint's) or time, got '" + truncate(by) + "'");
+    }
+    if (!attr(t, list) || !attr(t, "effort")) fail(t, std::string("expected the lists ") + list + " and effort");
+    x.at = numbers(t, list);
+    x.effort = numbers(t, "effort");
+    if (x.at.size() != x.effort.size() || x.at.empty()) {
+      fail(t, std::string(list) + " and effort: expected lists of equal, nonzero length, got " +
+                  std::to_string(x.at.size()) + " and " + std::to_string(x.effort.size()));
+    }
+    const double unit = x.by == EffortIndex::angle ? M_PI / 180 : 1.0;
+    for (size_t i = 0; i < x.at.size(); ++i) {
+      x.at[i] *= unit;
+      if (!(x.at[i] >= 0 && x.at[i] < x.period) || (i > 0 && !(x.at[i] > x.at[i - 1]))) {
+        fail(t, std::string(list) + ": expected ascending values in [0, " +
+                    (x.by == EffortIndex::angle ? "360" : "period") + "), got '" + truncate(attr(t, list)) + "'");
+      }
+      if (!(std::abs(x.effort[i]) <= 1e9)) fail(t, "effort: expected values in [-1e9, 1e9], got " + fmt(x.effort[i]));
+    }
+    return x;
   }
 
   // <gravity g direction> (optional).

@@ -1,5 +1,6 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -85,6 +86,56 @@ int rank(const Eigen::MatrixXd& a, double tolerance = kRankTolerance) {
 
 }  // namespace
 
+namespace {
+
+// Every joint's motor, effort table, damping and friction as mobility
+// forces (PlanarMechanism::joint_load).
+class JointLoads : public SimTK::Force::Custom::Implementation {
+ public:
+  JointLoads(const PlanarMechanism& m, std::vector<MobilizedBody> bodies) : m_(m), bodies_(std::move(bodies)) {}
+  void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobility) const override {
+    for (size_t j = 0; j < bodies_.size(); ++j) {
+      if (m_.spec().joints[j].kind == PlanarJointKind::weld) continue;
+      const PlanarMechanism::JointLoad l = m_.joint_load(s, j);
+      bodies_[j].applyOneMobilityForce(s, 0, l.motor + l.table + l.damping + l.friction, mobility);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
+
+ private:
+  const PlanarMechanism& m_;
+  std::vector<MobilizedBody> bodies_;
+};
+
+// Integrates the powers into four z states with the integrator's own error
+// control (PlanarMechanism::work).
+class WorkLedger : public SimTK::Force::Custom::Implementation {
+ public:
+  WorkLedger(const PlanarMechanism& m, const SimTK::GeneralForceSubsystem& forces, SimTK::ZIndex& z)
+      : m_(m), forces_(forces), z_(z) {}
+  void calcForce(const State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector&) const override {}
+  SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
+  void realizeTopology(State& s) const override { z_ = forces_.allocateZ(s, SimTK::Vector(4, 0.0)); }
+  void realizeAcceleration(const State& s) const override {
+    const PlanarMechanism::Powers p = m_.powers(s);
+    SimTK::Vector& zdot = forces_.updZDot(s);
+    const int i = z_;
+    zdot[i] = p.drive;
+    zdot[i + 1] = p.effort;
+    zdot[i + 2] = p.damping;
+    zdot[i + 3] = p.friction;
+  }
+
+ private:
+  const PlanarMechanism& m_;
+  const SimTK::GeneralForceSubsystem& forces_;
+  SimTK::ZIndex& z_;
+};
+
+}  // namespace
+
 PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
     : spec_(std::move(spec)), matter_(system_), forces_(system_) {
   add_bodies();
@@ -92,6 +143,8 @@ PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
   if (spec_.gravity) {
     SimTK::Force::Gravity(forces_, matter_, SimTK::UnitVec3(spec_.gx, spec_.gy, 0), spec_.g);
   }
+  SimTK::Force::Custom(forces_, new JointLoads(*this, joint_bodies_));
+  SimTK::Force::Custom(forces_, new WorkLedger(*this, forces_, ledger_));
   system_.realizeTopology();
 }
 
@@ -129,7 +182,7 @@ void PlanarMechanism::add_bodies() {
     joint_bodies_.push_back(child);
     if (spec_.driven && spec_.drive.joint == j.name) {
       drive_joint_ = static_cast<int>(k);
-      SimTK::Motion::Steady(child, spec_.drive.speed);
+      if (prescribed()) SimTK::Motion::Steady(child, spec_.drive.speed);
     }
   }
 }
@@ -163,13 +216,60 @@ double PlanarMechanism::u(const State& s, size_t j) const {
   return spec_.joints[j].kind == PlanarJointKind::weld ? 0.0 : joint_bodies_[j].getOneU(s, 0);
 }
 
+bool PlanarMechanism::prescribed() const {
+  return spec_.driven && spec_.drive.kind == model::PlanarDriveKind::speed;
+}
+
 double PlanarMechanism::drive_force(const State& s) const {
   if (drive_joint_ < 0) return 0;
+  if (!prescribed()) return joint_load(s, static_cast<size_t>(drive_joint_)).motor;
   // The motion's multipliers carry a reaction's sign: the force the drive
   // applies is their negative.
   SimTK::Vector f;
   matter_.findMotionForces(s, f);
   return -joint_bodies_[static_cast<size_t>(drive_joint_)].getOneFromUPartition(s, 0, f);
+}
+
+PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j) const {
+  const model::PlanarJoint& J = spec_.joints[j];
+  JointLoad l;
+  if (J.kind == PlanarJointKind::weld) return l;
+  const double w = u(s, j);
+  if (static_cast<int>(j) == drive_joint_ && !prescribed()) {
+    l.motor = spec_.drive.stall_effort * (1 - w / spec_.drive.free_speed);
+  }
+  for (const model::PlanarEffortTable& t : spec_.efforts) {
+    if (t.joint != J.name) continue;
+    const bool by_angle = t.by == model::EffortIndex::angle;
+    l.table = t.value(by_angle ? q(s, static_cast<size_t>(drive_joint_)) : s.getTime());
+  }
+  l.damping = -J.damping * w;
+  l.friction = J.friction > 0 ? -J.friction * std::tanh(w / J.friction_speed) : 0.0;
+  return l;
+}
+
+PlanarMechanism::Powers PlanarMechanism::powers(const State& s) const {
+  Powers p;
+  for (size_t j = 0; j < joint_bodies_.size(); ++j) {
+    const JointLoad l = joint_load(s, j);
+    const double w = u(s, j);
+    p.drive += l.motor * w;
+    p.effort += l.table * w;
+    p.damping -= l.damping * w;
+    p.friction -= l.friction * w;
+  }
+  if (prescribed()) p.drive = drive_force(s) * u(s, static_cast<size_t>(drive_joint_));
+  return p;
+}
+
+PlanarMechanism::Powers PlanarMechanism::work(const State& s) const {
+  const SimTK::Vector& z = forces_.getZ(s);
+  const int i = ledger_;
+  return {z[i], z[i + 1], z[i + 2], z[i + 3]};
+}
+
+double PlanarMechanism::mechanical_energy(const State& s) const {
+  return system_.calcKineticEnergy(s) + system_.calcPotentialEnergy(s);
 }
 
 std::vector<double> PlanarMechanism::loop_residuals(const State& s) const {
@@ -186,13 +286,17 @@ int PlanarMechanism::drive_u_index(const State& s) const {
   return drive_joint_ < 0 ? -1 : joint_bodies_[static_cast<size_t>(drive_joint_)].getFirstUIndex(s);
 }
 
-Eigen::MatrixXd PlanarMechanism::free_jacobian(const State& s) const {
+int PlanarMechanism::prescribed_u_index(const State& s) const {
+  return prescribed() ? drive_u_index(s) : -1;
+}
+
+Eigen::MatrixXd PlanarMechanism::free_jacobian(const State& s, bool without_drive) const {
   SimTK::Matrix G;
   matter_.calcG(s, G);
   // Pin columns are metres per radian: per unit of the mechanism's size
   // they are dimensionless, like the slider columns.
   std::vector<double> scale(static_cast<size_t>(G.ncol()), 1.0);
-  const int skip = drive_u_index(s);
+  const int skip = without_drive ? drive_u_index(s) : prescribed_u_index(s);
   for (size_t j = 0; j < joint_bodies_.size(); ++j) {
     if (spec_.joints[j].kind != PlanarJointKind::pin) continue;
     scale[static_cast<size_t>(joint_bodies_[j].getFirstUIndex(s))] = 1 / spec_.size;
@@ -204,6 +308,29 @@ Eigen::MatrixXd PlanarMechanism::free_jacobian(const State& s) const {
       if (k != skip) out(i, c++) = G(i, k) * scale[static_cast<size_t>(k)];
   }
   return out;
+}
+
+// A motor's initial speed on its joint, the others the least-norm speeds
+// that keep the loops closed (G u = 0).
+void PlanarMechanism::set_motor_speeds(State& s) const {
+  if (drive_joint_ < 0 || prescribed() || spec_.drive.speed == 0) return;
+  joint_bodies_[static_cast<size_t>(drive_joint_)].setOneU(s, 0, spec_.drive.speed);
+  system_.realize(s, SimTK::Stage::Position);
+  if (!loops_.empty()) {
+    SimTK::Matrix G;
+    matter_.calcG(s, G);
+    const Eigen::MatrixXd g = to_eigen(G);
+    const int d = drive_u_index(s);
+    std::vector<int> rest;
+    for (int k = 0; k < g.cols(); ++k)
+      if (k != d) rest.push_back(k);
+    Eigen::MatrixXd gf(g.rows(), static_cast<Eigen::Index>(rest.size()));
+    for (size_t c = 0; c < rest.size(); ++c) gf.col(static_cast<Eigen::Index>(c)) = g.col(rest[c]);
+    const Eigen::VectorXd uf =
+        gf.completeOrthogonalDecomposition().solve(Eigen::VectorXd(-g.col(d) * spec_.drive.speed));
+    SimTK::Vector& uu = s.updU();
+    for (size_t c = 0; c < rest.size(); ++c) uu[rest[c]] = uf(static_cast<Eigen::Index>(c));
+  }
 }
 
 State PlanarMechanism::assembled_state() const {
@@ -233,6 +360,7 @@ State PlanarMechanism::assembled_state() const {
   }
   check_ranks(s);
   check_mass_matrix(s);
+  set_motor_speeds(s);
   system_.prescribeU(s);
   system_.projectU(s, 1e-12);
   system_.realize(s, SimTK::Stage::Acceleration);
@@ -256,7 +384,7 @@ void PlanarMechanism::check_ranks(const State& s) const {
     reached = now;
   }
   const Eigen::MatrixXd free = free_jacobian(s);
-  if (drive_joint_ >= 0 && rank(free) < reached) {
+  if (drive_joint_ >= 0 && rank(free_jacobian(s, true)) < reached) {
     throw InputError(spec_.source + ": joint '" + spec_.drive.joint +
                      "': the loops lock the driven joint (it cannot move at the assembled pose)");
   }
@@ -266,7 +394,7 @@ void PlanarMechanism::check_ranks(const State& s) const {
 void PlanarMechanism::check_mass_matrix(const State& s) const {
   SimTK::Matrix M;
   matter_.calcM(s, M);
-  const int skip = drive_u_index(s);
+  const int skip = prescribed_u_index(s);
   double largest = 0;
   for (int i = 0; i < M.nrow(); ++i) largest = std::max(largest, M(i, i));
   for (size_t j = 0; j < joint_bodies_.size(); ++j) {
@@ -320,6 +448,7 @@ class RankWatch {
     const Eigen::MatrixXd g = m_.free_jacobian(s);
     const double d = det(g);
     last_ = std::abs(d);
+    if (m_.drive_joint() >= 0) drive_q_ = m_.q(s, static_cast<size_t>(m_.drive_joint()));
     if (!(std::abs(d) > kSingularDet) || (d > 0 ? 1 : -1) != sign_) {
       fail(s.getTime(), std::abs(d) > kSingularDet ? " after a change of sign" : "");
     }
@@ -350,7 +479,7 @@ class RankWatch {
     std::ostringstream os;
     os << "mechanism: loses a degree of freedom at t = " << t << " s";
     const model::PlanarMechanismSpec& spec = m_.spec();
-    if (spec.driven) os << " (joint '" << spec.drive.joint << "' driven to " << spec.drive.speed * t << ")";
+    if (spec.driven) os << " (joint '" << spec.drive.joint << "' driven to " << drive_q_ << ")";
     os << ": the loops' Jacobian became singular (a change point or a toggle position driven through), "
           "reciprocal condition number "
        << last_ << how;
@@ -373,7 +502,35 @@ class RankWatch {
   bool active_ = false;
   Eigen::MatrixXd z_;
   int sign_ = 1;
-  double last_ = 1;  // the reciprocal condition number at the last step checked
+  double last_ = 1;     // the reciprocal condition number at the last step checked
+  double drive_q_ = 0;  // the driving joint's coordinate there
+};
+
+// The energy balance over every internal step (PlanarRun's
+// energy_balance_residual and gross_work).
+class EnergyAccount {
+ public:
+  EnergyAccount(const PlanarMechanism& m, const State& s0)
+      : m_(m), E0_(m.mechanical_energy(s0)), t_(s0.getTime()), p_(power(s0)) {}
+  void add(const State& s) {
+    const PlanarMechanism::Powers w = m_.work(s);
+    const double in = w.drive + w.effort - w.damping - w.friction;
+    residual_ = std::max(residual_, std::abs(m_.mechanical_energy(s) - E0_ - in));
+    const double p = power(s);
+    gross_ += 0.5 * (p + p_) * (s.getTime() - t_);
+    t_ = s.getTime();
+    p_ = p;
+  }
+  double residual() const { return residual_; }
+  double gross() const { return gross_; }
+
+ private:
+  double power(const State& s) const {
+    const PlanarMechanism::Powers p = m_.powers(s);
+    return std::abs(p.drive) + std::abs(p.effort) + p.damping + p.friction;
+  }
+  const PlanarMechanism& m_;
+  double E0_, t_, p_, residual_ = 0, gross_ = 0;
 };
 
 // The first crossing of each joint limit.
@@ -390,8 +547,13 @@ void check_limits(const PlanarMechanism& m, const State& s, double force, Planar
     if (J.has_range && q < J.lower) cross(J.name, "range", q, J.lower);
     if (J.has_range && q > J.upper) cross(J.name, "range", q, J.upper);
     if (J.max_speed > 0 && std::abs(u) > J.max_speed) cross(J.name, "velocity", u, J.max_speed);
-    if (J.max_effort > 0 && spec.driven && spec.drive.joint == J.name && std::abs(force) > J.max_effort) {
-      cross(J.name, "effort", force, J.max_effort);
+    // The actuator's effort: the drive's and the effort table's.
+    const bool driving = static_cast<int>(j) == m.drive_joint();
+    const bool tabled = std::any_of(spec.efforts.begin(), spec.efforts.end(),
+                                    [&J](const model::PlanarEffortTable& t) { return t.joint == J.name; });
+    const double effort = (driving ? force : 0.0) + m.joint_load(s, j).table;
+    if (J.max_effort > 0 && (driving || tabled) && std::abs(effort) > J.max_effort) {
+      cross(J.name, "effort", effort, J.max_effort);
     }
   }
 }
@@ -403,10 +565,12 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
     r.u(i, static_cast<Eigen::Index>(j)) = m.u(s, j);
   }
   r.drive_force(i) = m.drive_force(s);
-  r.energy(i) = m.system().calcKineticEnergy(s) + m.system().calcPotentialEnergy(s);
+  r.energy(i) = m.mechanical_energy(s);
+  const PlanarMechanism::Powers w = m.work(s);
+  r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction;
   for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
-      !std::isfinite(r.energy(i))) {
+      !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite()) {
     std::ostringstream os;
     os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
     throw std::runtime_error(os.str());
@@ -429,6 +593,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   r.u.resize(n, nj);
   r.drive_force.resize(n);
   r.energy.resize(n);
+  r.ledger.resize(n, 4);
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
   record(m, s0, 0, r);
   SimTK::RungeKuttaMersonIntegrator integ(m.system());
@@ -436,6 +601,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   integ.setReturnEveryInternalStep(true);
   integ.initialize(s0);
   RankWatch watch(m, s0);
+  EnergyAccount energy(m, s0);
   for (Eigen::Index i = 1; i < n;) {
     const double target = o.t_end * static_cast<double>(i) / static_cast<double>(o.samples);
     SimTK::Integrator::SuccessfulStepStatus status;
@@ -453,6 +619,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
     const State& s = integ.getState();
     m.system().realize(s, SimTK::Stage::Acceleration);
     watch.check(s);
+    energy.add(s);
     if (status == SimTK::Integrator::ReachedReportTime) record(m, s, i++, r);
     if (cpu_seconds() - cpu0 > o.max_cpu_s) {
       std::ostringstream os;
@@ -460,6 +627,8 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
       throw std::runtime_error(os.str());
     }
   }
+  r.energy_balance_residual = energy.residual();
+  r.gross_work = energy.gross();
   r.steps = integ.getNumStepsTaken();
   r.cpu_s = cpu_seconds() - cpu0;
   return r;

@@ -34,6 +34,10 @@ struct PlanarJoint {
   double lower = 0, upper = 0;
   double max_speed = 0;   ///< <limit velocity>; 0: none
   double max_effort = 0;  ///< <limit effort>; 0: none
+  /// <dynamics>: viscous damping [N m s/rad or N s/m] and Coulomb friction
+  /// [N m or N], regularised as friction tanh(u / friction_speed).
+  double damping = 0, friction = 0;
+  double friction_speed = 1e-3;  ///< [rad/s or m/s]
 };
 
 enum class PlanarLoopKind { pin, slider };
@@ -49,10 +53,33 @@ struct PlanarLoop {
   double axis_x = 1, axis_y = 0;
 };
 
-/// The prescribed constant speed of one tree joint (rad/s or m/s).
+enum class PlanarDriveKind {
+  speed,  ///< a prescribed constant speed
+  motor   ///< a motor's law: effort stall_effort (1 - u / free_speed)
+};
+
+/// The driving joint (a tree joint): what the steady state's period and an
+/// effort table by angle refer to.
 struct PlanarDrive {
   std::string joint;
+  PlanarDriveKind kind = PlanarDriveKind::speed;
+  /// speed: the prescribed speed; motor: the initial speed (rad/s or m/s).
   double speed = 0;
+  double stall_effort = 0;  ///< motor: at rest [N m or N], > 0
+  double free_speed = 0;    ///< motor: where its effort falls to zero, > 0
+};
+
+enum class EffortIndex { angle, time };
+
+/// A periodic effort on one tree joint (torque about a pin's axis, force
+/// along a slider's), linear between the table's points: by the driving
+/// joint's angle (period 2 pi) or by time (period `period`).
+struct PlanarEffortTable {
+  std::string joint;
+  EffortIndex by = EffortIndex::time;
+  double period = 0;               ///< [s] by time; 2 pi by angle
+  std::vector<double> at, effort;  ///< at: ascending in [0, period) [rad or s]
+  double value(double x) const;    ///< the effort at angle or time x
 };
 
 struct PlanarMechanismSpec {
@@ -64,6 +91,7 @@ struct PlanarMechanismSpec {
   std::vector<PlanarLoop> loops;
   bool driven = false;  ///< whether drive holds one
   PlanarDrive drive;
+  std::vector<PlanarEffortTable> efforts;  ///< at most one per joint
   bool gravity = false;
   double g = 9.80665;      ///< [m/s^2], standard gravity by default
   double gx = 0, gy = -1;  ///< unit direction in the plane

@@ -3,8 +3,9 @@
 /// Any planar mechanism of rigid links (model::PlanarMechanismSpec) as a
 /// Simbody system: a mobilized body per link of the tree (Pin about z,
 /// Slider in the plane, Weld), the loops as point-in-plane constraints
-/// (two for a pin, one for a slider), the drive as Motion::Steady, gravity
-/// as Force::Gravity. Assembly and the checks before a run are
+/// (two for a pin, one for a slider), a speed drive as Motion::Steady, a
+/// motor, effort tables, joint damping and friction as one custom force,
+/// gravity as Force::Gravity, and an energy ledger in four z states. Assembly and the checks before a run are
 /// docs/mechanism_file.md's "Checks before anything runs".
 
 #include <memory>
@@ -37,9 +38,34 @@ class PlanarMechanism {
   /// weld): the pin's angle about its axis [rad], the slider's travel [m].
   double q(const SimTK::State& s, size_t j) const;
   double u(const SimTK::State& s, size_t j) const;
-  /// The generalized force the drive applies to its joint [N m or N];
-  /// realized through Acceleration. 0 without a drive.
+  /// The generalized force the drive applies to its joint [N m or N]: a
+  /// speed drive's through Acceleration, a motor's through Velocity. 0
+  /// without a drive.
   double drive_force(const SimTK::State& s) const;
+
+  /// The generalized forces on tree joint j other than a speed drive's and
+  /// the loops' (Velocity stage) [N m or N].
+  struct JointLoad {
+    double motor = 0;     ///< the motor's law, on the driving joint
+    double table = 0;     ///< the joint's effort table
+    double damping = 0;   ///< -damping u
+    double friction = 0;  ///< -friction tanh(u / friction_speed)
+  };
+  JointLoad joint_load(const SimTK::State& s, size_t j) const;
+
+  /// The powers into the mechanism [W] (through Acceleration for a speed
+  /// drive): the drive's, the effort tables', and what damping and friction
+  /// dissipate (both >= 0).
+  struct Powers {
+    double drive = 0, effort = 0, damping = 0, friction = 0;
+  };
+  Powers powers(const SimTK::State& s) const;
+  /// The same integrated from t = 0 [J] (the ledger's z states).
+  Powers work(const SimTK::State& s) const;
+  /// Kinetic plus gravity's potential energy [J]. Energy balance:
+  /// mechanical_energy(t) - mechanical_energy(0) = drive + effort - damping
+  /// - friction of work(t).
+  double mechanical_energy(const SimTK::State& s) const;
   /// Each loop's closure error [m] (Position stage): the norm of its
   /// point-in-plane errors, in spec().loops order.
   std::vector<double> loop_residuals(const SimTK::State& s) const;
@@ -47,11 +73,16 @@ class PlanarMechanism {
   /// (rows: closure equations, columns: free mobilities in Simbody's order),
   /// pin columns divided by spec().size so that every entry is
   /// dimensionless; Position stage.
-  Eigen::MatrixXd free_jacobian(const SimTK::State& s) const;
+  /// A speed drive's column is left out; without_drive leaves out a
+  /// motor's too.
+  Eigen::MatrixXd free_jacobian(const SimTK::State& s, bool without_drive = false) const;
+  /// The driving joint's index in spec().joints, or -1.
+  int drive_joint() const { return drive_joint_; }
 
   /// The state at t = 0: the drive's coordinate at 0, the other joints from
   /// the file's pose, the loops closed to 1e-10 of spec().size, the speeds
-  /// consistent with the drive. Realized through Acceleration.
+  /// consistent with the drive (a motor's initial speed; at rest when it is
+  /// 0). Realized through Acceleration.
   /// @throws model::InputError naming the loop that does not close (and its
   /// residual), a loop that repeats another, a drive the loops lock, or a
   /// massless link the mass matrix cannot do without.
@@ -63,7 +94,10 @@ class PlanarMechanism {
   size_t link_index(const std::string& link) const;
   void add_bodies();
   void add_loops();
-  int drive_u_index(const SimTK::State& s) const;  // -1 without a drive
+  int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
+  int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
+  bool prescribed() const;
+  void set_motor_speeds(SimTK::State& s) const;
   void check_ranks(const SimTK::State& s) const;
   void check_mass_matrix(const SimTK::State& s) const;
 
@@ -75,6 +109,7 @@ class PlanarMechanism {
   std::vector<SimTK::MobilizedBody> joint_bodies_;     // per spec_.joints: the child's
   std::vector<std::vector<SimTK::Constraint>> loops_;  // per spec_.loops
   int drive_joint_ = -1;
+  SimTK::ZIndex ledger_;  // first of the four work z states
   mutable int dof_ = 0;
 };
 
@@ -92,10 +127,17 @@ struct LimitCrossing {
 };
 
 struct PlanarRun {
-  Eigen::VectorXd t;             ///< sample times, t(0) = 0
-  Eigen::MatrixXd q, u;          ///< per sample (rows) and tree joint (columns)
-  Eigen::VectorXd drive_force;   ///< per sample
-  Eigen::VectorXd energy;        ///< kinetic + gravity's potential energy [J]
+  Eigen::VectorXd t;            ///< sample times, t(0) = 0
+  Eigen::MatrixXd q, u;         ///< per sample (rows) and tree joint (columns)
+  Eigen::VectorXd drive_force;  ///< per sample
+  Eigen::VectorXd energy;       ///< kinetic + gravity's potential energy [J]
+  /// Per sample: drive work, effort tables' work, damping's and friction's
+  /// dissipation [J] from t = 0 (PlanarMechanism::work).
+  Eigen::MatrixXd ledger;
+  /// Largest |E(t) - E(0) - (W_drive + W_effort - D_damping - D_friction)|
+  /// over every internal step, and the gross work: the integral of the
+  /// powers' magnitudes (trapezoidal over the steps) [J].
+  double energy_balance_residual = 0, gross_work = 0;
   double assembly_residual = 0;  ///< largest loop residual after assembly [m]
   double max_loop_residual = 0;  ///< largest over the samples [m]
   int steps = 0;

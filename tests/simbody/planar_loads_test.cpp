@@ -1,0 +1,170 @@
+// Drives and loads of a planar mechanism: a motor, effort tables by time
+// and by angle, joint damping and Coulomb friction, each against a closed
+// form, and the energy ledger's balance with all of them and gravity.
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+#include "support/four_bar.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+// RK-Merson at 1e-10 keeps these smooth one-coordinate motions within
+// ~1e-9 of their closed forms over a few time constants.
+constexpr double kAccuracy = 1e-10;
+constexpr double kClosedFormTolerance = 1e-8;
+// The ledger's z states are integrated under the same error control as the
+// motion: at 1e-10 its balance holds to about 1e-10 of the gross work
+// (measured 4e-11 on the bundled four-bar, 7e-11 on the arm below over two
+// periods); 1e-6 is the goal.
+constexpr double kBalanceTolerance = 1e-6;
+
+// One link on a joint from the world: a pin (izz about the axis, the centre
+// of mass on it) or a slider along x; `extra` goes inside the joint.
+std::string one_link_xml(const char* type, double mass, double izz, const std::string& extra) {
+  return std::string("<robot name='one'><link name='world'/><link name='body'><inertial><mass value='") +
+         std::to_string(mass) + "'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='" + std::to_string(izz) +
+         "'/></inertial></link><joint name='j' type='" + type +
+         "'><parent link='world'/><child link='body'/><axis xyz='" +
+         (std::string(type) == "prismatic" ? "1 0 0'/><limit lower='-100' upper='100' effort='0' velocity='0"
+                                           : "0 0 1") +
+         "'/>" + extra + "</joint></robot>";
+}
+
+PlanarRun run(const PlanarMechanism& m, double t_end, int samples) {
+  PlanarRunOptions o;
+  o.t_end = t_end;
+  o.samples = samples;
+  o.accuracy = kAccuracy;
+  return run_planar_mechanism(m, o);
+}
+
+void replace(std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+// J u' = T (1 - u / w) - c u from u0: u = u_inf + (u0 - u_inf) e^(-t / tau)
+// with k = T / w + c, u_inf = T / k, tau = J / k.
+TEST(PlanarLoads, MotorWithDampingSpinsUpLikeItsClosedForm) {
+  const double J = 0.5, T = 2, w = 4, c = 0.25, u0 = 1;
+  const PlanarMechanism m(model::parse_planar_mechanism(
+      one_link_xml("continuous", 1, J, "<drive stall_torque='2' free_speed='4' speed='1'/><dynamics damping='0.25'/>"),
+      "motor.urdf"));
+  const double k = T / w + c, u_inf = T / k, tau = J / k;
+  const PlanarRun r = run(m, 2, 20);
+  EXPECT_EQ(m.degrees_of_freedom(), 1);  // the motor's joint is free
+  for (Eigen::Index i = 0; i < r.t.size(); ++i) {
+    const double t = r.t(i), e = std::exp(-t / tau);
+    EXPECT_NEAR(r.u(i, 0), u_inf + (u0 - u_inf) * e, kClosedFormTolerance) << t;
+    EXPECT_NEAR(r.q(i, 0), u_inf * t + (u0 - u_inf) * tau * (1 - e), kClosedFormTolerance) << t;
+    EXPECT_NEAR(r.drive_force(i), T * (1 - r.u(i, 0) / w), 1e-12) << t;
+  }
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+}
+
+// A slider pushed by a motor against Coulomb friction f settles where the
+// motor's law meets it: u = w (1 - f / T) (the tanh is 1 to rounding there).
+TEST(PlanarLoads, SliderAgainstCoulombFrictionSettlesAtTheMotorsBalance) {
+  const double T = 10, w = 1, f = 4;
+  const PlanarMechanism m(model::parse_planar_mechanism(
+      one_link_xml("prismatic", 2, 0, "<drive stall_torque='10' free_speed='1'/><dynamics friction='4'/>"),
+      "slider.urdf"));
+  // Time constant m w / T = 0.2 s: settled to e^-25 after 5 s.
+  const PlanarRun r = run(m, 5, 10);
+  EXPECT_EQ(r.u(0, 0), 0);  // from rest
+  EXPECT_NEAR(r.u(r.t.size() - 1, 0), w * (1 - f / T), kClosedFormTolerance);
+  EXPECT_GT(r.ledger(r.t.size() - 1, 3), 0);  // friction dissipates
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+}
+
+// A torque ramp 2 t N m (a table by time 0 -> 1 N m over [0, 0.5) s) on a
+// free wheel of inertia J: u = t^2 / J, q = t^3 / (3 J) until 0.5 s.
+TEST(PlanarLoads, TimeTableRampsAFreeWheel) {
+  const double J = 0.2;
+  const PlanarMechanism m(model::parse_planar_mechanism(
+      one_link_xml("continuous", 1, J, "<effort_table by='time' period='1' time='0 0.5' effort='0 1'/>"), "ramp.urdf"));
+  const PlanarRun r = run(m, 0.5, 5);
+  for (Eigen::Index i = 0; i < r.t.size(); ++i) {
+    const double t = r.t(i);
+    EXPECT_NEAR(r.u(i, 0), t * t / J, kClosedFormTolerance) << t;
+    EXPECT_NEAR(r.q(i, 0), t * t * t / (3 * J), kClosedFormTolerance) << t;
+  }
+  // All the work went into kinetic energy: J u^2 / 2 at 0.5 s.
+  const double u = 0.25 / J;
+  EXPECT_NEAR(r.ledger(r.t.size() - 1, 1), J * u * u / 2, 1e-9);
+}
+
+// The same ramp against a URDF effort limit of 0.5 N m: crossed at
+// t = 0.25 s, reported at the first sample after it (samples every 0.1 s).
+TEST(PlanarLoads, EffortTableAboveTheJointsEffortLimitIsACrossing) {
+  const PlanarMechanism m(
+      model::parse_planar_mechanism(one_link_xml("continuous", 1, 0.2,
+                                                 "<limit effort='0.5' velocity='0'/>"
+                                                 "<effort_table by='time' period='1' time='0 0.5' effort='0 1'/>"),
+                                    "limited.urdf"));
+  const PlanarRun r = run(m, 0.5, 5);
+  ASSERT_EQ(r.crossings.size(), 1u);
+  EXPECT_EQ(r.crossings[0].what, "effort");
+  EXPECT_NEAR(r.crossings[0].t, 0.3, 1e-12);
+  EXPECT_NEAR(r.crossings[0].value, 0.6, 1e-12);
+}
+
+// The four-bar under a motor, damping and friction on its passive joints,
+// an effort table by the crank's angle on the rocker, and gravity: the
+// ledger closes the energy balance, and each of its parts is at work.
+TEST(PlanarLoads, FourBarLedgerBalancesEveryLoad) {
+  std::string xml = flexcrank::testing::four_bar_xml(0.1, 0.35, 0.3, 0.4);
+  replace(xml, "<drive speed='10'/>", "<drive stall_torque='3' free_speed='20' speed='5'/>");
+  replace(xml, "<robot name='four_bar'>", "<robot name='four_bar'><gravity/>");
+  replace(xml, "<child link='coupler'/>",
+          "<child link='coupler'/><dynamics damping='0.002' friction='0.01' friction_speed='0.05'/>");
+  replace(xml, "<child link='rocker'/>",
+          "<child link='rocker'/><dynamics damping='0.001'/>"
+          "<effort_table by='angle' angle_deg='0 90 180 270' effort='0.1 -0.2 0.3 0'/>");
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "loaded.urdf"));
+  const PlanarRun r = run(m, 1, 50);
+  EXPECT_EQ(m.degrees_of_freedom(), 1);  // the motor's joint is free
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_GT(r.q(last, 0), 2 * M_PI);  // it turns
+  EXPECT_GT(r.ledger(last, 0), 0);
+  EXPECT_NE(r.ledger(last, 1), 0);
+  EXPECT_GT(r.ledger(last, 2), 0);
+  EXPECT_GT(r.ledger(last, 3), 0);
+  EXPECT_GT(r.gross_work, 0);
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+  // The ledger's last row is the balance at the end.
+  const double in = r.ledger(last, 0) + r.ledger(last, 1) - r.ledger(last, 2) - r.ledger(last, 3);
+  EXPECT_NEAR(r.energy(last) - r.energy(0), in, kBalanceTolerance * r.gross_work);
+}
+
+// The bundled arm with its drive replaced by torque tables by time on both
+// joints, joint damping and friction, under gravity.
+TEST(PlanarLoads, ArmUnderJointTorquesBalancesItsEnergy) {
+  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/two_link_arm.urdf");
+  std::string xml((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  replace(xml, "<drive speed=\"2\"/>",
+          "<effort_table by=\"time\" period=\"1\" time=\"0 0.25 0.5 0.75\" effort=\"20 5 -10 5\"/>"
+          "<dynamics damping=\"0.05\" friction=\"0.1\" friction_speed=\"0.01\"/>");
+  replace(xml, "<origin xyz=\"0.5 0 0\"/>",
+          "<origin xyz=\"0.5 0 0\"/><effort_table by=\"time\" period=\"1\" time=\"0 0.5\" effort=\"2 -2\"/>"
+          "<dynamics damping=\"0.02\"/>");
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "arm.urdf"));
+  const PlanarRun r = run(m, 2, 40);
+  EXPECT_EQ(m.degrees_of_freedom(), 2);
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_NE(r.ledger(last, 1), 0);
+  EXPECT_GT(r.ledger(last, 2), 0);
+  EXPECT_GT(r.ledger(last, 3), 0);
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
