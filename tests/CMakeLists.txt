@@ -37,6 +37,7 @@ flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque
   simbody/corotational_run_test.cpp simbody/lifetime_test.cpp simbody/generalized_alpha_test.cpp
   simbody/planar_mechanism_test.cpp
   simbody/planar_loads_test.cpp
+  simbody/planar_flexible_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.

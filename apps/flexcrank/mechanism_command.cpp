@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "errors.h"
 #include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "json_writer.h"
 #include "options.h"
@@ -21,7 +22,7 @@ namespace {
 const char* kSchemaMechanism = "flexcrank.mechanism/2";
 
 struct MechanismOptions {
-  std::string model, periods, t_end, samples, accuracy, max_cpu, out;
+  std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator;
   bool json = false;
 };
 
@@ -86,6 +87,11 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   q.run.samples =
       parse_int_in("--samples", o.samples, 1, 10000000, q.periods > 0 ? static_cast<int>(per * q.periods) : per);
   if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
+  if (!o.integrator.empty() && !simbody::is_integrator(o.integrator)) {
+    throw model::InputError("option --integrator: expected one of " + simbody::integrator_names(", ") + ", got '" +
+                            o.integrator + "'");
+  }
+  q.run.integrator = o.integrator;
   q.run.max_cpu_s = parse_limit("--max-cpu", o.max_cpu, 600, 1e6);
   refuse_directory("--out", o.out);
   return q;
@@ -100,6 +106,19 @@ Json drive_json(const model::PlanarDrive& d) {
           {"free_speed", d.free_speed}};
 }
 
+Json beam_json(const model::PlanarBeam& b) {
+  return {{"length_m", b.length},
+          {"elements", b.elements},
+          {"element", b.two_node ? "2-node" : "3-node"},
+          {"youngs_modulus_Pa", b.E},
+          {"poisson_ratio", b.nu},
+          {"shear_coefficient", b.kappa},
+          {"density_kg_m3", b.rho},
+          {"area_m2", b.A},
+          {"second_moment_m4", b.I},
+          {"rayleigh_beta_s", b.rayleigh_beta}};
+}
+
 Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   Json m;
   m["source"] = s.source;
@@ -108,11 +127,13 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   Json links = Json::array(), joints = Json::array(), loops = Json::array();
   for (const model::PlanarLink& l : s.links) {
     if (l.name == s.root) continue;  // Ground: its inertial has no effect
-    links.push_back({{"name", l.name},
-                     {"mass_kg", l.mass},
-                     {"com_m", {l.com_x, l.com_y}},
-                     {"izz_kg_m2", l.izz},
-                     {"massless", l.massless}});
+    Json jl = {{"name", l.name},
+               {"mass_kg", l.mass},
+               {"com_m", {l.com_x, l.com_y}},
+               {"izz_kg_m2", l.izz},
+               {"massless", l.massless}};
+    if (l.flexible) jl["flexible"] = beam_json(l.beam);
+    links.push_back(jl);
   }
   for (const model::PlanarJoint& j : s.joints) {
     Json jj = {{"name", j.name},   {"kind", kind_name(j.kind)}, {"parent", j.parent},
@@ -176,6 +197,7 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
                  {"effort_work_J", r.ledger(last, 1)},
                  {"damping_dissipation_J", r.ledger(last, 2)},
                  {"friction_dissipation_J", r.ledger(last, 3)},
+                 {"structural_dissipation_J", r.ledger(last, 4)},
                  {"mechanical_energy_change_J", r.energy(last) - r.energy(0)},
                  {"balance_residual_J", r.energy_balance_residual},
                  {"gross_work_J", r.gross_work}};
@@ -211,6 +233,19 @@ void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     crossings.push_back({{"joint", c.joint}, {"limit", c.what}, {"t_s", c.t}, {"value", c.value}, {"bound", c.limit}});
   }
   j["limit_crossings"] = crossings;
+  Json beams = Json::array();
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const simbody::PlanarRun::BeamPeaks& p = r.beams[k];
+    beams.push_back({{"link", q.spec.links[m.beam_links()[k]].name},
+                     {"peak_stress_Pa", p.stress},
+                     {"peak_stress_t_s", p.t_stress},
+                     {"peak_strain", p.strain},
+                     {"max_axial_force_N", p.N},
+                     {"max_shear_force_N", p.Q},
+                     {"max_bending_moment_N_m", p.M},
+                     {"max_midspan_deflection_m", p.deflection}});
+  }
+  j["flexible_links"] = beams;
   j["valid"] = r.crossings.empty();
   std::cout << j.dump(2) << "\n";
 }
@@ -245,9 +280,15 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   }
   const Eigen::Index last = r.t.size() - 1;
   std::cout << "  energy: drive " << r.ledger(last, 0) << " J, efforts " << r.ledger(last, 1) << " J, damping -"
-            << r.ledger(last, 2) << " J, friction -" << r.ledger(last, 3) << " J; mechanical energy change "
-            << r.energy(last) - r.energy(0) << " J, balance residual " << r.energy_balance_residual << " J of "
-            << r.gross_work << " J gross\n";
+            << r.ledger(last, 2) << " J, friction -" << r.ledger(last, 3) << " J, beams -" << r.ledger(last, 4)
+            << " J; mechanical energy change " << r.energy(last) - r.energy(0) << " J, balance residual "
+            << r.energy_balance_residual << " J of " << r.gross_work << " J gross\n";
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const simbody::PlanarRun::BeamPeaks& p = r.beams[k];
+    std::cout << "  flexible link " << s.links[m.beam_links()[k]].name << ": peak stress " << p.stress
+              << " Pa at t = " << p.t_stress << " s, peak strain " << p.strain << ", |N| <= " << p.N
+              << " N, |M| <= " << p.M << " N m, midspan deflection <= " << p.deflection << " m\n";
+  }
   for (const simbody::LimitCrossing& c : r.crossings) std::cout << "  valid: false: " << crossing_text(c) << "\n";
 }
 
@@ -258,7 +299,8 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
   for (const model::PlanarJoint& j : s.joints) {
     if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
   }
-  csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J\n";
+  csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,"
+         "structural_dissipation_J\n";
   for (Eigen::Index i = 0; i < r.t.size(); ++i) {
     csv << r.t(i);
     for (size_t k = 0; k < s.joints.size(); ++k) {
@@ -304,7 +346,9 @@ void register_mechanism(CLI::App& app) {
                 "periods: turns of a speed drive, or of the effort tables by time (default 1)");
   c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
   c->add_option("--samples", o->samples, "samples after t = 0 (default 360 a turn, or 1000)");
-  c->add_option("--accuracy", o->accuracy, "RK-Merson's relative accuracy (default 1e-10)");
+  c->add_option("--accuracy", o->accuracy, "the integrator's relative accuracy (default 1e-10)");
+  c->add_option("--integrator", o->integrator,
+                "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", "));
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option("--out", o->out,
                 "CSV of every sample: t, each joint's q and speed, drive force, energy and its ledger");

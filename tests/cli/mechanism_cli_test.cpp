@@ -32,7 +32,8 @@ int count_lines(const std::string& s) {
 }
 
 TEST(MechanismCli, RunsEveryBundledMechanism) {
-  for (const char* name : {"rigid_slider_crank", "offset_slider_crank", "four_bar", "two_link_arm"}) {
+  for (const char* name :
+       {"rigid_slider_crank", "offset_slider_crank", "four_bar", "two_link_arm", "two_link_arm_flexible"}) {
     const std::string csv = temp_dir() + "/samples.csv";
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
@@ -43,7 +44,10 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     EXPECT_EQ(j["run"]["periods"], 1);
     // Closed to the assembly tolerance (1e-10 of the mechanism's size).
     EXPECT_LT(j["run"]["assembly_residual_m"].get<double>(), 1e-10) << name;
-    EXPECT_EQ(j["model"]["degrees_of_freedom"], std::string(name) == "two_link_arm" ? 1 : 0);
+    // The flexible arm: 2 joints and 8 planar nodes of 3 coordinates each.
+    const int dof = std::string(name) == "two_link_arm" ? 1 : std::string(name) == "two_link_arm_flexible" ? 26 : 0;
+    EXPECT_EQ(j["model"]["degrees_of_freedom"], dof) << name;
+    EXPECT_EQ(j["flexible_links"].size(), std::string(name) == "two_link_arm_flexible" ? 1u : 0u) << name;
     EXPECT_EQ(count_lines(slurp(csv)), 1 + 91) << name;  // header and t = 0 .. t_end
   }
 }
@@ -111,7 +115,9 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_NEAR(e["mechanical_energy_change_J"].get<double>(), in, 1e-6 * e["gross_work_J"].get<double>());
   EXPECT_LE(e["balance_residual_J"].get<double>(), 1e-6 * e["gross_work_J"].get<double>());
   const std::string text = slurp(csv);
-  EXPECT_NE(text.find(",drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J\n"), std::string::npos);
+  EXPECT_NE(
+      text.find(",drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,structural_dissipation_J\n"),
+      std::string::npos);
   // A motor turns at no fixed speed: its run's length is --t-end.
   std::string motor = slurp(model("four_bar"));
   const std::string drive = "<drive speed=\"20\"/>";
@@ -142,7 +148,7 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + free,
        "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
       {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
-       "<flexible>: flexible links are not read by 'mechanism' yet"},
+       "<flexible>: unknown attribute 'rayleigh_alpha'"},
   };
   for (const auto& c : cases) {
     const Outcome o = run(c.args);

@@ -40,6 +40,13 @@ void check_planar(const flexcrank::model::PlanarMechanismSpec& s) {
     if (!motor && !(s.drive.speed != 0)) __builtin_trap();
     if (motor && !(s.drive.stall_effort > 0 && s.drive.free_speed > 0)) __builtin_trap();
   }
+  for (const auto& l : s.links) {
+    const auto& b = l.beam;
+    if (l.flexible && !(b.length > 0 && b.E > 0 && b.rho > 0 && b.A > 0 && b.I > 0 && b.elements >= 1 &&
+                        std::isfinite(b.length + b.E + b.rho + b.A + b.I + b.rayleigh_beta + l.mass + l.izz))) {
+      __builtin_trap();
+    }
+  }
   for (const auto& t : s.efforts) {
     if (!s.find_joint(t.joint) || t.at.empty() || t.at.size() != t.effort.size() || !(t.period > 0)) __builtin_trap();
     for (size_t i = 0; i < t.at.size(); ++i) {

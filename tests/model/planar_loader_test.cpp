@@ -161,11 +161,40 @@ TEST(PlanarLoader, DrivesAndLoadsAreRead) {
   EXPECT_DOUBLE_EQ(angle.value(2 * M_PI + M_PI / 2), -1);
 }
 
+// A flexible link: its beam's values, its mass and inertia those of a
+// uniform rod, its children at either end.
+TEST(PlanarLoader, FlexibleLinkIsRead) {
+  const std::string text =
+      model_text("EXTRA",
+                 "<link name='rod'><flexible length='0.5' elements='3' youngs_modulus='1e9' density='1000' area='1e-4' "
+                 "second_moment='1e-9' rayleigh_beta='1e-4' element='2-node'/></link><joint name='r' type='continuous'>"
+                 "<parent link='arm'/><child link='rod'/><axis xyz='0 0 1'/></joint><link name='tip'/><joint name='t' "
+                 "type='fixed'><parent link='rod'/><child link='tip'/><origin xyz='0.5 0 0'/></joint>");
+  // Loops with flexible links come later: drop the pendulum's loop.
+  std::string no_loop = text;
+  no_loop.erase(no_loop.find("<loop_joint"),
+                no_loop.find("/>", no_loop.find("<loop_joint")) + 2 - no_loop.find("<loop_joint"));
+  const PlanarMechanismSpec s = parse_planar_mechanism(no_loop, "t.urdf");
+  const PlanarLink& rod = *s.find_link("rod");
+  EXPECT_TRUE(rod.flexible);
+  EXPECT_FALSE(rod.massless);
+  EXPECT_EQ(rod.beam.elements, 3);
+  EXPECT_TRUE(rod.beam.two_node);
+  EXPECT_EQ(rod.beam.rayleigh_beta, 1e-4);
+  EXPECT_DOUBLE_EQ(rod.mass, 1000 * 1e-4 * 0.5);
+  EXPECT_DOUBLE_EQ(rod.com_x, 0.25);
+  EXPECT_DOUBLE_EQ(rod.izz, rod.mass * 0.25 / 12);
+}
+
 struct Bad {
-  const char* from;
-  const char* to;
-  const char* message;  // a part of the one-line error
+  std::string from;
+  std::string to;
+  std::string message;  // a part of the one-line error
 };
+
+// A flexible link's beam, 0.5 m long.
+const char* kBeam =
+    "<flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" area=\"1e-4\" second_moment=\"1e-9\"/>";
 
 TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
   const std::vector<Bad> cases = {
@@ -177,8 +206,44 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"<origin xyz=\"0.5 0 0\"/>", "<origin xyz=\"0.5 0 1\"/>", "link 'arm' <inertial> origin xyz: z must be 0"},
       {"type=\"continuous\"", "type=\"floating\"",
        "joint 'pivot' type: expected revolute, continuous, prismatic or fixed"},
-      {"<link name=\"block\">", "<link name=\"block\"><flexible/>", "flexible links are not read by 'mechanism' yet"},
+      {"<link name=\"arm\"><inertial>", "<link name=\"arm\"><flexible length=\"1\"/><inertial>",
+       "link 'arm' is flexible: its mass is its beam's (density, area), so its <inertial> must be absent or zero"},
       {"EXTRA", "<piston_load/>", "loads are not read by 'mechanism' yet"},
+      {"EXTRA",
+       std::string("<link name=\"rod\">") + kBeam +
+           "</link><joint name=\"r\" type=\"prismatic\">"
+           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"1\" "
+           "effort=\"0\" velocity=\"0\"/></joint>",
+       "joint 'r' carries flexible link 'rod': a flexible link hangs from a pin about +z or a weld"},
+      {"EXTRA",
+       std::string("<link name=\"rod\">") + kBeam +
+           "</link><joint name=\"r\" type=\"continuous\">"
+           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint><link name=\"tip\"/>"
+           "<joint name=\"t\" type=\"fixed\"><parent link=\"rod\"/><child link=\"tip\"/>"
+           "<origin xyz=\"0.25 0 0\"/></joint>",
+       "joint 't' sits at (0.25 0) on flexible link 'rod': a flexible link carries children at its ends, (0 0) or "
+       "(0.5 0)"},
+      {"EXTRA",
+       std::string("<link name=\"rod\">") + kBeam +
+           "</link><joint name=\"r\" type=\"continuous\">"
+           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
+       "loop_joint 'pin': the mechanism has flexible link 'rod', and 'mechanism' does not close loops with flexible "
+       "links yet"},
+      {"EXTRA",
+       "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
+       "area=\"1e-4\" second_moment=\"1e-9\" element=\"5-node\"/></link>"
+       "<joint name=\"r\" type=\"continuous\"><parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
+       "element: expected 3-node or 2-node, got '5-node'"},
+      {"EXTRA",
+       "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
+       "area=\"1e-4\" second_moment=\"1e-9\" rayleigh_alpha=\"1\"/></link>"
+       "<joint name=\"r\" type=\"continuous\"><parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
+       "<flexible>: unknown attribute 'rayleigh_alpha'"},
+      {"EXTRA",
+       "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
+       "area=\"1e-4\"/></link>"
+       "<joint name=\"r\" type=\"continuous\"><parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
+       "missing required attribute second_moment"},
       {"<link name=\"block\">", "<link name=\"block\"><colour/>", "<colour>: unknown element inside <link>"},
       {"link1=\"block\"", "link1=\"nowhere\"", "link1: no link named 'nowhere'"},
       {"link1=\"block\"", "link1=\"arm\"", "link1 and link2 are the same link 'arm'"},

@@ -62,7 +62,7 @@ const std::set<std::string> kNoEffect = {"visual", "collision",   "material",   
                                          "gazebo", "calibration", "safety_controller"};
 const std::map<std::string, std::set<std::string>> kChildren = {
     {"robot", {"link", "joint", "gravity", "loop_joint", "material", "transmission", "gazebo"}},
-    {"link", {"inertial", "visual", "collision"}},
+    {"link", {"inertial", "visual", "collision", "flexible"}},
     {"inertial", {"origin", "mass", "inertia"}},
     {"joint",
      {"origin", "parent", "child", "axis", "limit", "dynamics", "mimic", "calibration", "safety_controller", "drive",
@@ -70,7 +70,6 @@ const std::map<std::string, std::set<std::string>> kChildren = {
 };
 // Extensions of the slider-crank file that come to this loader later.
 const std::map<std::string, std::string> kLater = {
-    {"flexible", "flexible links are not read by 'mechanism' yet (use 'corotational' for the slider-crank)"},
     {"piston_load", "loads are not read by 'mechanism' yet (use 'corotational' for the slider-crank)"},
 };
 
@@ -90,6 +89,7 @@ class PlanarLoader : public XmlReader {
     read_efforts();
     read_gravity();
     read_loops();
+    check_flexible_links();
     s_.size = std::max(s_.size, 1e-9);
     return s_;
   }
@@ -156,8 +156,44 @@ class PlanarLoader : public XmlReader {
         l.massless = l.mass == 0 && l.izz == 0;
         grow(l.com_x, l.com_y);
       }
+      if (const TiXmlElement* f = e->FirstChildElement("flexible")) read_flexible(f, l);
       s_.links.push_back(l);
     }
+  }
+
+  // <flexible> in a link: its beam. The beam carries the link's mass.
+  void read_flexible(const TiXmlElement* f, PlanarLink& l) {
+    if (f->NextSiblingElement("flexible")) fail(f->NextSiblingElement("flexible"), "one <flexible> per link");
+    if (!l.massless) {
+      fail(f, "link '" + l.name +
+                  "' is flexible: its mass is its beam's (density, area), so its <inertial> must "
+                  "be absent or zero, got mass " +
+                  fmt(l.mass) + " and izz " + fmt(l.izz));
+    }
+    only_attributes(f, {"length", "elements", "youngs_modulus", "poisson_ratio", "shear_coefficient", "density", "area",
+                        "second_moment", "rayleigh_beta", "element"});
+    PlanarBeam& b = l.beam;
+    b.length = checked(f, "length", Param::L, true, 0);
+    b.elements = static_cast<int>(checked(f, "elements", Param::elements, false, b.elements));
+    b.E = checked(f, "youngs_modulus", Param::E, true, 0);
+    b.nu = checked(f, "poisson_ratio", Param::nu, false, b.nu);
+    b.kappa = checked(f, "shear_coefficient", Param::kappa, false, b.kappa);
+    b.rho = checked(f, "density", Param::rho, true, 0);
+    b.A = checked(f, "area", Param::A, true, 0);
+    b.I = checked(f, "second_moment", Param::I, true, 0);
+    b.rayleigh_beta = checked(f, "rayleigh_beta", Param::beta, false, b.rayleigh_beta);
+    const std::string element = attr(f, "element") ? attr(f, "element") : "3-node";
+    if (element != "3-node" && element != "2-node") {
+      fail(f, "element: expected 3-node or 2-node, got '" + truncate(element) + "'");
+    }
+    b.two_node = element == "2-node";
+    l.flexible = true;
+    l.massless = false;
+    l.mass = b.rho * b.A * b.length;
+    l.com_x = b.length / 2;
+    l.com_y = 0;
+    l.izz = l.mass * b.length * b.length / 12;
+    grow(b.length, 0);
   }
 
   // The tree from the root, parents first (breadth first: no recursion as
@@ -426,6 +462,36 @@ class PlanarLoader : public XmlReader {
       fail(e, "axis: only a slider loop has an axis");
     }
     return l;
+  }
+
+  // What a flexible link may be joined by, until loops through beams come:
+  // a pin about +z or a weld from its parent, children at its ends, no loop.
+  void check_flexible_links() const {
+    for (const PlanarJoint& j : s_.joints) {
+      const PlanarLink& child = *s_.find_link(j.child);
+      const PlanarLink& parent = *s_.find_link(j.parent);
+      const TiXmlElement* e = element("joint", j.name);
+      if (child.flexible && (j.kind == PlanarJointKind::slider || j.sign < 0)) {
+        fail(e, "joint '" + j.name + "' carries flexible link '" + child.name +
+                    "': a flexible link hangs from a pin about +z or a weld ('mechanism' does not read a slider or "
+                    "a pin about -z there yet)");
+      }
+      if (!parent.flexible) continue;
+      const double L = parent.beam.length, tol = 1e-9 * L;
+      const bool at_root = std::hypot(j.x, j.y) <= tol, at_tip = std::hypot(j.x - L, j.y) <= tol;
+      if (!at_root && !at_tip) {
+        fail(e, "joint '" + j.name + "' sits at (" + fmt(j.x) + " " + fmt(j.y) + ") on flexible link '" + parent.name +
+                    "': a flexible link carries children at its ends, (0 0) or (" + fmt(L) + " 0)");
+      }
+    }
+    for (const PlanarLoop& l : s_.loops) {
+      for (const PlanarLink& k : s_.links) {
+        if (!k.flexible) continue;
+        fail(element("loop_joint", l.name), "loop_joint '" + l.name + "': the mechanism has flexible link '" + k.name +
+                                                "', and 'mechanism' does not close loops with flexible "
+                                                "links yet");
+      }
+    }
   }
 
   UrdfDocument doc_;

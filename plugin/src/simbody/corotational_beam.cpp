@@ -227,4 +227,21 @@ double CorotationalBeam::dissipation_rate(const State& s) const {
   return P;
 }
 
+PeakStress peak_stress(const fe::BeamSection& section, const std::vector<CorotationalBeam::Resultants>& r) {
+  PeakStress p;
+  const double c = std::sqrt(12 * section.I() / section.A()) / 2;
+  for (size_t e = 0; e < r.size(); ++e) {
+    const CorotationalBeam::Resultants& x = r[e];
+    const double M = std::max(std::abs(x.M_a), std::abs(x.M_b));
+    const double sigma = std::abs(x.N) / section.A() + M * c / section.I();
+    const double strain = std::abs(x.N) / (section.E() * section.A()) + M * c / (section.E() * section.I());
+    p.strain = std::max(p.strain, strain);
+    if (sigma > p.stress) {
+      p.stress = sigma;
+      p.element = static_cast<int>(e) + 1;
+    }
+  }
+  return p;
+}
+
 }  // namespace flexcrank::simbody

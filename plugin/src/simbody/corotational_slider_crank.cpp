@@ -84,7 +84,6 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
                 std::isfinite(o.gas_force[i]),
             "gas force table: theta must ascend in [0, 2 pi), forces finite");
   }
-  height_ = std::sqrt(12 * section.I() / section.A());
 
   // Crank with the flywheel; a massless crank is fine when its motion is
   // prescribed (it carries the rod's pin). Simbody wants a mass with an
@@ -240,21 +239,10 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   r.resultants = rod_->resultants(s);
   r.midspan_deflection = rod_->deflection_from_chord(s, o_.L / 2);
   rigid_frame_outputs(s, r);
-  r.peak_stress = 0;
-  r.peak_element = 0;
-  r.peak_strain = 0;
-  const double c = height_ / 2;
-  for (size_t e = 0; e < r.resultants.size(); ++e) {
-    const CorotationalBeam::Resultants& x = r.resultants[e];
-    const double sigma = std::abs(x.N) / section_.A() + std::max(std::abs(x.M_a), std::abs(x.M_b)) * c / section_.I();
-    const double strain = std::abs(x.N) / (section_.E() * section_.A()) +
-                          std::max(std::abs(x.M_a), std::abs(x.M_b)) * c / (section_.E() * section_.I());
-    r.peak_strain = std::max(r.peak_strain, strain);
-    if (sigma > r.peak_stress) {
-      r.peak_stress = sigma;
-      r.peak_element = static_cast<int>(e) + 1;
-    }
-  }
+  const PeakStress peak = peak_stress(section_, r.resultants);
+  r.peak_stress = peak.stress;
+  r.peak_element = peak.element;
+  r.peak_strain = peak.strain;
   return r;
 }
 

@@ -117,7 +117,7 @@ class WorkLedger : public SimTK::Force::Custom::Implementation {
   void calcForce(const State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector&) const override {}
   SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
-  void realizeTopology(State& s) const override { z_ = forces_.allocateZ(s, SimTK::Vector(4, 0.0)); }
+  void realizeTopology(State& s) const override { z_ = forces_.allocateZ(s, SimTK::Vector(5, 0.0)); }
   void realizeAcceleration(const State& s) const override {
     const PlanarMechanism::Powers p = m_.powers(s);
     SimTK::Vector& zdot = forces_.updZDot(s);
@@ -126,6 +126,7 @@ class WorkLedger : public SimTK::Force::Custom::Implementation {
     zdot[i + 1] = p.effort;
     zdot[i + 2] = p.damping;
     zdot[i + 3] = p.friction;
+    zdot[i + 4] = p.structural;
   }
 
  private:
@@ -158,33 +159,64 @@ size_t PlanarMechanism::link_index(const std::string& link) const {
 
 void PlanarMechanism::add_bodies() {
   bodies_.resize(spec_.links.size());
-  auto index = [this](const std::string& link) { return link_index(link); };
-  bodies_[index(spec_.root)] = matter_.Ground();
+  bodies_[link_index(spec_.root)] = matter_.Ground();
   for (size_t k = 0; k < spec_.joints.size(); ++k) {
     const model::PlanarJoint& j = spec_.joints[k];
-    MobilizedBody& parent = bodies_[index(j.parent)];
-    const SimTK::Body::Rigid body = rigid_body(spec_.links[index(j.child)]);
-    const Transform X_PJ = planar(j.x, j.y, j.yaw);
+    const size_t link = link_index(j.child);
+    Transform X_PJ;
+    MobilizedBody& parent = parent_of(j, X_PJ);
     MobilizedBody child;
-    if (j.kind == PlanarJointKind::pin) {
-      // About -z: both frames turned half a turn about x, so that the
-      // coordinate turns the child about -z.
-      const Transform flip = turned_about_x(j.sign > 0 ? 0.0 : M_PI);
-      child = MobilizedBody::Pin(parent, X_PJ * flip, body, flip);
-    } else if (j.kind == PlanarJointKind::slider) {
-      // Simbody's slider moves along x of its frames: turn them onto the axis.
-      const Transform onto = planar(0, 0, std::atan2(j.axis_y, j.axis_x));
-      child = MobilizedBody::Slider(parent, X_PJ * onto, body, onto);
+    if (spec_.links[link].flexible) {
+      child = add_flexible(j, parent, link);
     } else {
-      child = MobilizedBody::Weld(parent, X_PJ, body, planar(0, 0, 0));
+      const SimTK::Body::Rigid body = rigid_body(spec_.links[link]);
+      if (j.kind == PlanarJointKind::pin) {
+        // About -z: both frames turned half a turn about x, so that the
+        // coordinate turns the child about -z.
+        const Transform flip = turned_about_x(j.sign > 0 ? 0.0 : M_PI);
+        child = MobilizedBody::Pin(parent, X_PJ * flip, body, flip);
+      } else if (j.kind == PlanarJointKind::slider) {
+        // Simbody's slider moves along x of its frames: turn them onto the axis.
+        const Transform onto = planar(0, 0, std::atan2(j.axis_y, j.axis_x));
+        child = MobilizedBody::Slider(parent, X_PJ * onto, body, onto);
+      } else {
+        child = MobilizedBody::Weld(parent, X_PJ, body, planar(0, 0, 0));
+      }
     }
-    bodies_[index(j.child)] = child;
+    bodies_[link] = child;
     joint_bodies_.push_back(child);
     if (spec_.driven && spec_.drive.joint == j.name) {
       drive_joint_ = static_cast<int>(k);
       if (prescribed()) SimTK::Motion::Steady(child, spec_.drive.speed);
     }
   }
+}
+
+MobilizedBody& PlanarMechanism::parent_of(const model::PlanarJoint& j, Transform& X_PJ) {
+  const size_t p = link_index(j.parent);
+  X_PJ = planar(j.x, j.y, j.yaw);
+  if (!spec_.links[p].flexible) return bodies_[p];
+  // At the beam's root (node 0, the link's frame) or its tip (the last
+  // node, whose frame is the link's frame moved to the tip while the beam
+  // is straight): the loader allows nothing else.
+  const CorotationalBeam& beam =
+      *beams_[static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), p) - beam_links_.begin())];
+  X_PJ = planar(0, 0, j.yaw);
+  const bool tip = std::hypot(j.x, j.y) > 0.5 * spec_.links[p].beam.length;
+  return matter_.updMobilizedBody((tip ? beam.last_node() : beam.node(0)).getMobilizedBodyIndex());
+}
+
+MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, MobilizedBody& parent, size_t link) {
+  const model::PlanarBeam& b = spec_.links[link].beam;
+  const fe::BeamSection section(b.E, b.nu, b.kappa, b.rho, b.A, b.I);
+  const Transform X_PJ = planar(j.x, j.y, j.yaw);
+  // Node 0 at the joint on the parent, the beam along the joint frame's x.
+  beams_.push_back(std::make_unique<CorotationalBeam>(
+      matter_, forces_, section, b.length, b.elements, parent, X_PJ.p(),
+      j.kind == PlanarJointKind::weld ? BeamAttachment::weld : BeamAttachment::pin, j.yaw, b.rayleigh_beta,
+      b.two_node ? fe::CorotationalElementKind::two_node_lumped : fe::CorotationalElementKind::three_node_lobatto));
+  beam_links_.push_back(link);
+  return beams_.back()->node(0);
 }
 
 void PlanarMechanism::add_loops() {
@@ -259,13 +291,14 @@ PlanarMechanism::Powers PlanarMechanism::powers(const State& s) const {
     p.friction -= l.friction * w;
   }
   if (prescribed()) p.drive = drive_force(s) * u(s, static_cast<size_t>(drive_joint_));
+  for (const std::unique_ptr<CorotationalBeam>& b : beams_) p.structural += b->dissipation_rate(s);
   return p;
 }
 
 PlanarMechanism::Powers PlanarMechanism::work(const State& s) const {
   const SimTK::Vector& z = forces_.getZ(s);
   const int i = ledger_;
-  return {z[i], z[i + 1], z[i + 2], z[i + 3]};
+  return {z[i], z[i + 1], z[i + 2], z[i + 3], z[i + 4]};
 }
 
 double PlanarMechanism::mechanical_energy(const State& s) const {
@@ -358,10 +391,14 @@ State PlanarMechanism::assembled_state() const {
                        "from a closed one)");
     }
   }
-  check_ranks(s);
-  check_mass_matrix(s);
   set_motor_speeds(s);
   system_.prescribeU(s);
+  // The beams straight and moving rigidly with their root nodes, parents'
+  // first (beams_ is in joint order).
+  for (const std::unique_ptr<CorotationalBeam>& b : beams_) b->set_rigid(s);
+  system_.realize(s, SimTK::Stage::Position);
+  check_ranks(s);
+  check_mass_matrix(s);
   system_.projectU(s, 1e-12);
   system_.realize(s, SimTK::Stage::Acceleration);
   return s;
@@ -514,7 +551,7 @@ class EnergyAccount {
       : m_(m), E0_(m.mechanical_energy(s0)), t_(s0.getTime()), p_(power(s0)) {}
   void add(const State& s) {
     const PlanarMechanism::Powers w = m_.work(s);
-    const double in = w.drive + w.effort - w.damping - w.friction;
+    const double in = w.drive + w.effort - w.damping - w.friction - w.structural;
     residual_ = std::max(residual_, std::abs(m_.mechanical_energy(s) - E0_ - in));
     const double p = power(s);
     gross_ += 0.5 * (p + p_) * (s.getTime() - t_);
@@ -527,7 +564,7 @@ class EnergyAccount {
  private:
   double power(const State& s) const {
     const PlanarMechanism::Powers p = m_.powers(s);
-    return std::abs(p.drive) + std::abs(p.effort) + p.damping + p.friction;
+    return std::abs(p.drive) + std::abs(p.effort) + p.damping + p.friction + p.structural;
   }
   const PlanarMechanism& m_;
   double E0_, t_, p_, residual_ = 0, gross_ = 0;
@@ -558,6 +595,28 @@ void check_limits(const PlanarMechanism& m, const State& s, double force, Planar
   }
 }
 
+// The beams' peaks so far, with the sample at s.
+void record_beams(const PlanarMechanism& m, const State& s, PlanarRun& r) {
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const CorotationalBeam& b = *m.beams()[k];
+    const model::PlanarBeam& spec = m.spec().links[m.beam_links()[k]].beam;
+    const std::vector<CorotationalBeam::Resultants> x = b.resultants(s);
+    const PeakStress peak = peak_stress(fe::BeamSection(spec.E, spec.nu, spec.kappa, spec.rho, spec.A, spec.I), x);
+    PlanarRun::BeamPeaks& p = r.beams[k];
+    if (peak.stress > p.stress) {
+      p.stress = peak.stress;
+      p.t_stress = s.getTime();
+    }
+    p.strain = std::max(p.strain, peak.strain);
+    for (const CorotationalBeam::Resultants& e : x) {
+      p.N = std::max(p.N, std::abs(e.N));
+      p.Q = std::max(p.Q, std::abs(e.Q));
+      p.M = std::max({p.M, std::abs(e.M_a), std::abs(e.M_b)});
+    }
+    p.deflection = std::max(p.deflection, std::abs(b.deflection_from_chord(s, b.length() / 2)));
+  }
+}
+
 void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
   r.t(i) = s.getTime();
   for (size_t j = 0; j < m.spec().joints.size(); ++j) {
@@ -567,7 +626,8 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
   r.drive_force(i) = m.drive_force(s);
   r.energy(i) = m.mechanical_energy(s);
   const PlanarMechanism::Powers w = m.work(s);
-  r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction;
+  r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
+  record_beams(m, s, r);
   for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
       !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite()) {
@@ -593,11 +653,15 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   r.u.resize(n, nj);
   r.drive_force.resize(n);
   r.energy.resize(n);
-  r.ledger.resize(n, 4);
+  r.ledger.resize(n, 5);
+  r.beams.resize(m.beams().size());
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
   record(m, s0, 0, r);
-  SimTK::RungeKuttaMersonIntegrator integ(m.system());
-  set_accuracy(integ, o.accuracy);
+  const std::string name = !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
+  std::unique_ptr<SimTK::Integrator> owned =
+      name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
+  SimTK::Integrator& integ = *owned;
+  if (name != "cpodes") set_accuracy(integ, o.accuracy);
   integ.setReturnEveryInternalStep(true);
   integ.initialize(s0);
   RankWatch watch(m, s0);
@@ -627,6 +691,8 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
       throw std::runtime_error(os.str());
     }
   }
+  r.final_state = integ.getState();
+  m.system().realize(r.final_state, SimTK::Stage::Acceleration);
   r.energy_balance_residual = energy.residual();
   r.gross_work = energy.gross();
   r.steps = integ.getNumStepsTaken();

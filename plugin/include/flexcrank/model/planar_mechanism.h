@@ -9,13 +9,26 @@
 
 namespace flexcrank::model {
 
-/// A rigid link. Positions are in the link's own frame, in the plane.
+/// A flexible link's beam (<flexible>): a corotational Timoshenko beam
+/// along the link's x axis from its origin (the parent joint) to (length, 0).
+struct PlanarBeam {
+  double length = 0;  ///< [m]
+  int elements = 4;
+  double E = 0, nu = 0.3, kappa = 0.85;  ///< [Pa], [-], [-]
+  double rho = 0, A = 0, I = 0;          ///< [kg/m^3], [m^2], [m^4]
+  double rayleigh_beta = 0;              ///< stiffness-proportional damping [s]
+  bool two_node = false;                 ///< the 2-node lumped element instead of the 3-node one
+};
+
+/// A link. Positions are in the link's own frame, in the plane.
 struct PlanarLink {
   std::string name;
-  double mass = 0;              ///< [kg]
+  double mass = 0;              ///< [kg] (a flexible link: its beam's)
   double com_x = 0, com_y = 0;  ///< centre of mass [m]
   double izz = 0;               ///< about the centre of mass, normal to the plane [kg m^2]
   bool massless = true;         ///< no <inertial>, or mass and izz both zero
+  bool flexible = false;        ///< a beam (below) instead of a rigid body
+  PlanarBeam beam;
 };
 
 enum class PlanarJointKind { pin, slider, weld };

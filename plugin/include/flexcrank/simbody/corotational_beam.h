@@ -130,4 +130,13 @@ class CorotationalBeam {
   SimTK::ForceIndex force_;
 };
 
+/// The largest stress and strain over a beam's elements from their
+/// resultants: |N| / A + max(|M_a|, |M_b|) c / I at the fibre c = h / 2 of
+/// the rectangle h = sqrt(12 I / A) (the same over E for the strain).
+struct PeakStress {
+  double stress = 0, strain = 0;
+  int element = 0;  ///< 1-based, of the largest stress
+};
+PeakStress peak_stress(const fe::BeamSection& section, const std::vector<CorotationalBeam::Resultants>& r);
+
 }  // namespace flexcrank::simbody

@@ -182,7 +182,6 @@ class CorotationalSliderCrank {
   RigidFrame rigid_frame(double theta, double w) const;
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
-  double height_;         ///< h = sqrt(12 I / A)
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
   friend class PistonForce;
 };

@@ -16,6 +16,7 @@
 #include <Eigen/Dense>
 
 #include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/corotational_beam.h"
 
 namespace flexcrank::simbody {
 
@@ -32,8 +33,13 @@ class PlanarMechanism {
   const SimTK::MultibodySystem& system() const { return system_; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
 
-  /// The link's body (the root link is Ground).
+  /// The link's body (the root link is Ground; a flexible link: its
+  /// beam's node 0, at the parent joint).
   const SimTK::MobilizedBody& body(const std::string& link) const;
+  /// The flexible links' beams, in spec().links order of the flexible
+  /// links, and each one's link index.
+  const std::vector<std::unique_ptr<CorotationalBeam>>& beams() const { return beams_; }
+  const std::vector<size_t>& beam_links() const { return beam_links_; }
   /// The coordinate and speed of tree joint j (spec().joints[j]; 0 for a
   /// weld): the pin's angle about its axis [rad], the slider's travel [m].
   double q(const SimTK::State& s, size_t j) const;
@@ -58,13 +64,14 @@ class PlanarMechanism {
   /// dissipate (both >= 0).
   struct Powers {
     double drive = 0, effort = 0, damping = 0, friction = 0;
+    double structural = 0;  ///< the beams' Rayleigh damping (>= 0)
   };
   Powers powers(const SimTK::State& s) const;
   /// The same integrated from t = 0 [J] (the ledger's z states).
   Powers work(const SimTK::State& s) const;
-  /// Kinetic plus gravity's potential energy [J]. Energy balance:
-  /// mechanical_energy(t) - mechanical_energy(0) = drive + effort - damping
-  /// - friction of work(t).
+  /// Kinetic plus gravity's potential plus the beams' strain energy [J].
+  /// Energy balance: mechanical_energy(t) - mechanical_energy(0) = drive +
+  /// effort - damping - friction - structural of work(t).
   double mechanical_energy(const SimTK::State& s) const;
   /// Each loop's closure error [m] (Position stage): the norm of its
   /// point-in-plane errors, in spec().loops order.
@@ -93,6 +100,9 @@ class PlanarMechanism {
  private:
   size_t link_index(const std::string& link) const;
   void add_bodies();
+  SimTK::MobilizedBody add_flexible(const model::PlanarJoint& j, SimTK::MobilizedBody& parent, size_t link);
+  // The body a child joint of `link` hangs from, and its frame there.
+  SimTK::MobilizedBody& parent_of(const model::PlanarJoint& j, SimTK::Transform& X_PJ);
   void add_loops();
   int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
   int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
@@ -109,14 +119,20 @@ class PlanarMechanism {
   std::vector<SimTK::MobilizedBody> joint_bodies_;     // per spec_.joints: the child's
   std::vector<std::vector<SimTK::Constraint>> loops_;  // per spec_.loops
   int drive_joint_ = -1;
-  SimTK::ZIndex ledger_;  // first of the four work z states
+  SimTK::ZIndex ledger_;  // first of the five work z states
+  std::vector<std::unique_ptr<CorotationalBeam>> beams_;
+  std::vector<size_t> beam_links_;
   mutable int dof_ = 0;
 };
 
 struct PlanarRunOptions {
   double t_end = 0;         ///< [s], > 0
   int samples = 360;        ///< reported samples after t = 0, equally spaced
-  double accuracy = 1e-10;  ///< RK-Merson's relative accuracy
+  double accuracy = 1e-10;  ///< the integrator's relative accuracy
+  /// An integrator name (integrators.h); empty: RK-Merson for rigid links,
+  /// CPodes (BDF, for the beams' stiff axial and high bending modes) when
+  /// a link is flexible.
+  std::string integrator;
   double max_cpu_s = 600;
 };
 
@@ -131,9 +147,17 @@ struct PlanarRun {
   Eigen::MatrixXd q, u;         ///< per sample (rows) and tree joint (columns)
   Eigen::VectorXd drive_force;  ///< per sample
   Eigen::VectorXd energy;       ///< kinetic + gravity's potential energy [J]
-  /// Per sample: drive work, effort tables' work, damping's and friction's
-  /// dissipation [J] from t = 0 (PlanarMechanism::work).
+  /// Per sample: drive work, effort tables' work, damping's, friction's and
+  /// the beams' dissipation [J] from t = 0 (PlanarMechanism::work).
   Eigen::MatrixXd ledger;
+  /// Per flexible link (PlanarMechanism::beam_links order), over the samples.
+  struct BeamPeaks {
+    double stress = 0, strain = 0, t_stress = 0;  ///< peak [Pa], [-], when [s]
+    double N = 0, Q = 0, M = 0;                   ///< largest |N|, |Q| [N], |M| [N m]
+    double deflection = 0;                        ///< largest |midspan deflection| from the chord [m]
+  };
+  std::vector<BeamPeaks> beams;
+  SimTK::State final_state;  ///< at t_end, realized through Acceleration
   /// Largest |E(t) - E(0) - (W_drive + W_effort - D_damping - D_friction)|
   /// over every internal step, and the gross work: the integral of the
   /// powers' magnitudes (trapezoidal over the steps) [J].

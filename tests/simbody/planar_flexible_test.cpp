@@ -1,0 +1,110 @@
+// Flexible links of a planar mechanism: a welded cantilever settling under
+// gravity to its static deflection, the rigid limit of the bundled arm with
+// a flexible forearm (its difference to the rigid arm falls like 1 / E),
+// and the energy balance with the beams' strain energy and damping.
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+std::string bundled_text(const std::string& name) {
+  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
+  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
+void replace(std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+PlanarRun run(const PlanarMechanism& m, double t_end, int samples, double accuracy) {
+  PlanarRunOptions o;
+  o.t_end = t_end;
+  o.samples = samples;
+  o.accuracy = accuracy;
+  return run_planar_mechanism(m, o);
+}
+
+// A cantilever welded to the world under its own weight w = rho A g, damped
+// near critically in its first mode (rayleigh_beta = 2 / omega_1): after
+// 1 s every mode has decayed below 1e-10 and the tip rests at the
+// Timoshenko deflection w L^4 / (8 EI) + w L^2 / (2 kappa G A).
+TEST(PlanarFlexible, CantileverSettlesToItsStaticDeflection) {
+  const double L = 0.4, E = 7e9, rho = 2500, A = 1e-3, I = 2e-9, g = 9.81, nu = 0.3, kappa = 0.85;
+  const std::string xml =
+      "<robot name='c'><link name='world'/><gravity g='9.81'/><link name='beam'><flexible length='0.4' "
+      "elements='4' youngs_modulus='7e9' density='2500' area='1e-3' second_moment='2e-9' rayleigh_beta='0.038'/>"
+      "</link><joint name='clamp' type='fixed'><parent link='world'/><child link='beam'/></joint></robot>";
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "cantilever.urdf"));
+  const PlanarRun r = run(m, 1, 10, 1e-10);
+  const CorotationalBeam& beam = *m.beams().at(0);
+  const double w = rho * A * g, G = E / (2 * (1 + nu));
+  const double static_tip = w * std::pow(L, 4) / (8 * E * I) + w * L * L / (2 * kappa * G * A);
+  const CorotationalBeam::NodeState tip = beam.node_state(r.final_state, beam.nodes() - 1);
+  // The deflection is 1.4% of the length: the corotational beam's
+  // large-rotation terms change it by a relative ~(deflection / L)^2 ~ 2e-4
+  // (measured -1.6e-4), which the linear formula does not have.
+  EXPECT_NEAR(-tip.position[1], static_tip, 5e-4 * static_tip);
+  EXPECT_NEAR(tip.velocity.norm(), 0, 1e-8);
+  EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+}
+
+// The bundled arm's forearm made 1, 4 and 16 times stiffer: its joint
+// angles after half a period approach the rigid arm's (same mass, centre
+// of mass and moment of inertia, the sections' rotary inertia rho I L
+// included) like 1 / E, so each fourfold stiffening divides the
+// difference by about 4.
+TEST(PlanarFlexible, ArmApproachesItsRigidLimitLikeOneOverE) {
+  const std::string flexible = bundled_text("two_link_arm_flexible");
+  std::string rigid = flexible;
+  const std::string beam =
+      "<flexible length=\"0.4\" elements=\"4\" youngs_modulus=\"7e9\" density=\"2500\" area=\"1e-3\"\n"
+      "              second_moment=\"2e-9\" rayleigh_beta=\"1e-4\"/>";
+  replace(rigid, beam,
+          "<inertial><origin xyz=\"0.2 0 0\"/><mass value=\"1\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" "
+          "iyz=\"0\" izz=\"0.013335333333333333\"/></inertial>");
+  const double t = 0.5;
+  const PlanarRun r0 = run(PlanarMechanism(model::parse_planar_mechanism(rigid, "rigid.urdf")), t, 1, 1e-10);
+  double previous = 0;
+  for (const char* E : {"7e9", "2.8e10", "1.12e11"}) {
+    std::string text = flexible;
+    replace(text, "youngs_modulus=\"7e9\"", std::string("youngs_modulus=\"") + E + "\"");
+    const PlanarRun r = run(PlanarMechanism(model::parse_planar_mechanism(text, "flexible.urdf")), t, 1, 1e-10);
+    const double d = std::abs(r.q(1, 0) - r0.q(1, 0)) + std::abs(r.q(1, 1) - r0.q(1, 1));
+    if (previous > 0) {
+      // 1 / E gives 4 (measured 3.97 and 3.99); the vibration excited at the
+      // start and its phase at t could move it, hence 3.5 .. 4.5.
+      EXPECT_GT(previous / d, 3.5) << E;
+      EXPECT_LT(previous / d, 4.5) << E;
+    }
+    previous = d;
+  }
+  // rad: 1.0e-2 at E, 6.3e-4 at 16 E (measured).
+  EXPECT_LT(previous, 1e-3);
+}
+
+// The bundled arm: joint torques, joint and beam damping, gravity and the
+// beam's strain energy close the balance (CPodes at 1e-10: ~1e-10 of the
+// gross work measured).
+TEST(PlanarFlexible, BundledArmBalancesItsEnergy) {
+  const PlanarMechanism m(
+      model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/two_link_arm_flexible.urdf"));
+  const PlanarRun r = run(m, 1, 20, 1e-10);
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_GT(r.ledger(last, 4), 0);  // the beam dissipates
+  EXPECT_GT(r.beams.at(0).stress, 0);
+  EXPECT_GT(r.beams.at(0).deflection, 0);
+  EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
