@@ -31,3 +31,9 @@ add_executable(bench_corotational_period corotational_period_bench.cpp)
 target_link_libraries(bench_corotational_period PRIVATE flexcrank::flexcrank benchmark::benchmark)
 target_compile_definitions(bench_corotational_period PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 flexcrank_warnings(bench_corotational_period)
+
+# Cost per simulated period of any planar mechanism, over node count and mechanism (docs/benchmarks.md).
+add_executable(bench_mechanism mechanism_bench.cpp)
+target_link_libraries(bench_mechanism PRIVATE flexcrank::flexcrank benchmark::benchmark)
+target_compile_definitions(bench_mechanism PRIVATE FLEXCRANK_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+flexcrank_warnings(bench_mechanism)

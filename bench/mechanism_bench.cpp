@@ -1,0 +1,79 @@
+// Cost per simulated period of `flexcrank mechanism`'s path
+// (simbody::run_planar_mechanism, assembly included): the bundled rigid
+// mechanisms (RK-Merson) and the arm with a flexible forearm over its
+// element count (CPodes), all at the CLI's default accuracy 1e-10 unless
+// the row says otherwise. docs/benchmarks.md reads these rows.
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+
+namespace {
+
+using flexcrank::model::PlanarMechanismSpec;
+
+std::string models(const std::string& name) {
+  return std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf";
+}
+
+void run_periods(benchmark::State& st, const PlanarMechanismSpec& spec, double period, double accuracy) {
+  const flexcrank::simbody::PlanarMechanism m(spec);
+  flexcrank::simbody::PlanarRunOptions o;
+  o.t_end = period;
+  o.samples = 36;
+  o.accuracy = accuracy;
+  long steps = 0;
+  for (auto _ : st) {
+    const flexcrank::simbody::PlanarRun r = flexcrank::simbody::run_planar_mechanism(m, o);
+    steps += r.steps;
+    benchmark::DoNotOptimize(r.energy_balance_residual);
+  }
+  st.counters["steps/period"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
+}
+
+// A rigid bundled mechanism driven at constant speed: one turn.
+void BM_RigidMechanismPeriod(benchmark::State& st, const char* name) {
+  const PlanarMechanismSpec spec = flexcrank::model::load_planar_mechanism(models(name));
+  run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
+}
+BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, four_bar, "four_bar")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, offset_slider_crank, "offset_slider_crank")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, two_link_arm, "two_link_arm")->Unit(benchmark::kMillisecond);
+
+// The arm under its torque tables (period 1 s), its forearm flexible with
+// range(0) elements, or rigid with the same mass and inertia (0); CPodes at
+// range(1) = -log10 of the accuracy.
+void BM_FlexibleArmPeriod(benchmark::State& st) {
+  PlanarMechanismSpec spec = flexcrank::model::load_planar_mechanism(models("two_link_arm_flexible"));
+  for (flexcrank::model::PlanarLink& l : spec.links) {
+    if (!l.flexible) continue;
+    if (st.range(0) == 0) {
+      l.flexible = false;  // the same mass and inertia as a rigid link
+      l.izz += l.beam.rho * l.beam.I * l.beam.length;
+    } else {
+      l.beam.elements = static_cast<int>(st.range(0));
+    }
+  }
+  run_periods(st, spec, 1.0, std::pow(10.0, -static_cast<double>(st.range(1))));
+}
+BENCHMARK(BM_FlexibleArmPeriod)
+    ->ArgNames({"elements", "digits"})
+    ->Args({0, 10})
+    ->Args({1, 10})
+    ->Args({2, 10})
+    ->Args({4, 10})
+    ->Args({8, 10})
+    ->Args({16, 10})
+    ->Args({4, 8})
+    ->Args({16, 8})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
