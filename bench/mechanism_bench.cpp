@@ -42,8 +42,7 @@ void BM_RigidMechanismPeriod(benchmark::State& st, const char* name) {
   run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
 }
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, four_bar, "four_bar")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, offset_slider_crank, "offset_slider_crank")
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, offset_slider_crank, "offset_slider_crank")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, two_link_arm, "two_link_arm")->Unit(benchmark::kMillisecond);
 
 // The arm under its torque tables (period 1 s), its forearm flexible with

@@ -1,4 +1,4 @@
-// flexcrank mechanism: any planar mechanism of rigid links from its model
+// flexcrank mechanism: any planar mechanism, rigid and flexible links, from its model
 // file (docs/mechanism_file.md), integrated in Simbody.
 #include <algorithm>
 #include <cmath>
@@ -340,7 +340,8 @@ void run_mechanism(const MechanismOptions& o) {
 void register_mechanism(CLI::App& app) {
   auto o = std::make_shared<MechanismOptions>();
   CLI::App* c = app.add_subcommand(
-      "mechanism", "any planar mechanism of rigid links from its model file (docs/mechanism_file.md), in Simbody");
+      "mechanism",
+      "any planar mechanism (rigid and flexible links) from its model file (docs/mechanism_file.md), in Simbody");
   c->add_option("MODEL", o->model, "model file (URDF with flexcrank's extensions)")->required();
   c->add_option("--periods", o->periods,
                 "periods: turns of a speed drive, or of the effort tables by time (default 1)");

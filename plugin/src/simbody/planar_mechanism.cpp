@@ -108,7 +108,7 @@ class JointLoads : public SimTK::Force::Custom::Implementation {
   std::vector<MobilizedBody> bodies_;
 };
 
-// Integrates the powers into four z states with the integrator's own error
+// Integrates the powers into five z states with the integrator's own error
 // control (PlanarMechanism::work).
 class WorkLedger : public SimTK::Force::Custom::Implementation {
  public:

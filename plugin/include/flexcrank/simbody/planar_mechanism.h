@@ -1,11 +1,13 @@
 #pragma once
 /// @file
-/// Any planar mechanism of rigid links (model::PlanarMechanismSpec) as a
+/// Any planar mechanism (model::PlanarMechanismSpec) as a
 /// Simbody system: a mobilized body per link of the tree (Pin about z,
 /// Slider in the plane, Weld), the loops as point-in-plane constraints
 /// (two for a pin, one for a slider), a speed drive as Motion::Steady, a
 /// motor, effort tables, joint damping and friction as one custom force,
-/// gravity as Force::Gravity, and an energy ledger in four z states. Assembly and the checks before a run are
+/// gravity as Force::Gravity, and an energy ledger in five z states.
+/// A flexible link is a CorotationalBeam whose node 0 hangs from the parent
+/// joint. Assembly and the checks before a run are
 /// docs/mechanism_file.md's "Checks before anything runs".
 
 #include <memory>
