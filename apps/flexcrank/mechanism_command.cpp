@@ -207,13 +207,17 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
 Json joints_json(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& r) {
   Json out = Json::array();
   for (size_t k = 0; k < s.joints.size(); ++k) {
-    if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
     const Eigen::Index c = static_cast<Eigen::Index>(k);
-    out.push_back({{"name", s.joints[k].name},
-                   {"q_min", r.q.col(c).minCoeff()},
-                   {"q_max", r.q.col(c).maxCoeff()},
-                   {"u_min", r.u.col(c).minCoeff()},
-                   {"u_max", r.u.col(c).maxCoeff()}});
+    const double reaction =
+        (r.reaction_x.col(c).array().square() + r.reaction_y.col(c).array().square()).sqrt().maxCoeff();
+    Json j = {{"name", s.joints[k].name}, {"reaction_max_N", reaction}};
+    if (s.joints[k].kind != model::PlanarJointKind::weld) {
+      j["q_min"] = r.q.col(c).minCoeff();
+      j["q_max"] = r.q.col(c).maxCoeff();
+      j["u_min"] = r.u.col(c).minCoeff();
+      j["u_max"] = r.u.col(c).maxCoeff();
+    }
+    out.push_back(j);
   }
   return out;
 }
@@ -299,6 +303,7 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
   for (const model::PlanarJoint& j : s.joints) {
     if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
   }
+  for (const model::PlanarJoint& j : s.joints) csv << ",Rx_" << j.name << ",Ry_" << j.name;
   csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,"
          "structural_dissipation_J\n";
   for (Eigen::Index i = 0; i < r.t.size(); ++i) {
@@ -307,6 +312,8 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
       if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
       csv << "," << r.q(i, static_cast<Eigen::Index>(k)) << "," << r.u(i, static_cast<Eigen::Index>(k));
     }
+    for (Eigen::Index k = 0; k < r.reaction_x.cols(); ++k)
+      csv << "," << r.reaction_x(i, k) << "," << r.reaction_y(i, k);
     csv << "," << r.drive_force(i) << "," << r.energy(i);
     for (Eigen::Index k = 0; k < r.ledger.cols(); ++k) csv << "," << r.ledger(i, k);
     csv << "\n";
@@ -352,7 +359,7 @@ void register_mechanism(CLI::App& app) {
                 "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", "));
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option("--out", o->out,
-                "CSV of every sample: t, each joint's q and speed, drive force, energy and its ledger");
+                "CSV of every sample: t, each joint's q, speed and reaction, drive force, energy and its ledger");
   c->add_flag("--json", o->json, "machine-readable JSON on stdout");
   c->callback([o] { run_mechanism(*o); });
 }

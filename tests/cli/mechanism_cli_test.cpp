@@ -105,6 +105,8 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_DOUBLE_EQ(j["run"]["t_end_s"].get<double>(), 1.0);
   EXPECT_EQ(j["model"]["effort_tables"][0]["by"], "time");
   EXPECT_EQ(j["model"]["joints"][0]["damping"], 0.01);
+  // The pendulum's pivot holds it (its weight 9.8 N, and more as it swings).
+  EXPECT_GT(j["joints"][0]["reaction_max_N"].get<double>(), 9);
   const nlohmann::json& e = j["run"]["energy"];
   EXPECT_GT(e["damping_dissipation_J"].get<double>(), 0);
   EXPECT_GT(e["friction_dissipation_J"].get<double>(), 0);
@@ -115,6 +117,7 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_NEAR(e["mechanical_energy_change_J"].get<double>(), in, 1e-6 * e["gross_work_J"].get<double>());
   EXPECT_LE(e["balance_residual_J"].get<double>(), 1e-6 * e["gross_work_J"].get<double>());
   const std::string text = slurp(csv);
+  EXPECT_NE(text.find(",q_pivot,u_pivot,Rx_pivot,Ry_pivot,"), std::string::npos) << text.substr(0, 200);
   EXPECT_NE(
       text.find(",drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,structural_dissipation_J\n"),
       std::string::npos);

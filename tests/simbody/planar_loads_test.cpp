@@ -117,6 +117,39 @@ TEST(PlanarLoads, EffortTableAboveTheJointsEffortLimitIsACrossing) {
   EXPECT_NEAR(r.crossings[0].value, 0.6, 1e-12);
 }
 
+// A link of mass m spun at a constant omega about a pin, its centre of
+// mass at c from it, no gravity: the pin pulls it towards the axis with
+// m omega^2 c, R(t) = -m omega^2 c (cos omega t, sin omega t). The state is
+// exact to rounding (the speed is prescribed), so is the reaction.
+TEST(PlanarLoads, SpunLinkIsPulledTowardsItsPin) {
+  const double m = 2, c = 0.3, w = 5;
+  const PlanarMechanism spun(model::parse_planar_mechanism(
+      "<robot name='s'><link name='world'/><link name='bar'><inertial><origin xyz='0.3 0 0'/><mass value='2'/>"
+      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link><joint name='pin' "
+      "type='continuous'><parent link='world'/><child link='bar'/><axis xyz='0 0 1'/><drive speed='5'/></joint>"
+      "</robot>",
+      "spun.urdf"));
+  const PlanarRun r = run(spun, 1, 10);
+  const double F = m * w * w * c;
+  for (Eigen::Index i = 0; i < r.t.size(); ++i) {
+    const double th = w * r.t(i);
+    EXPECT_NEAR(r.reaction_x(i, 0), -F * std::cos(th), 1e-9 * F) << r.t(i);
+    EXPECT_NEAR(r.reaction_y(i, 0), -F * std::sin(th), 1e-9 * F) << r.t(i);
+  }
+}
+
+// A bar welded to the world under gravity: the weld holds it up with m g.
+TEST(PlanarLoads, WeldHoldsItsBarUpAgainstGravity) {
+  const PlanarMechanism held(model::parse_planar_mechanism(
+      "<robot name='h'><link name='world'/><gravity g='9.81'/><link name='bar'><inertial><origin xyz='0.5 0 0'/>"
+      "<mass value='3'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.1'/></inertial></link>"
+      "<joint name='clamp' type='fixed'><parent link='world'/><child link='bar'/></joint></robot>",
+      "held.urdf"));
+  const PlanarRun r = run(held, 0.1, 2);
+  EXPECT_NEAR(r.reaction_x(2, 0), 0, 1e-12);
+  EXPECT_NEAR(r.reaction_y(2, 0), 3 * 9.81, 1e-12);
+}
+
 // The four-bar under a motor, damping and friction on its passive joints,
 // an effort table by the crank's angle on the rocker, and gravity: the
 // ledger closes the energy balance, and each of its parts is at work.

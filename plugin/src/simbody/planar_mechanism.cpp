@@ -262,6 +262,11 @@ double PlanarMechanism::drive_force(const State& s) const {
   return -joint_bodies_[static_cast<size_t>(drive_joint_)].getOneFromUPartition(s, 0, f);
 }
 
+SimTK::Vec2 PlanarMechanism::joint_reaction(const State& s, size_t j) const {
+  const SimTK::SpatialVec R = joint_bodies_[j].findMobilizerReactionOnBodyAtMInGround(s);
+  return SimTK::Vec2(R[1][0], R[1][1]);
+}
+
 PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j) const {
   const model::PlanarJoint& J = spec_.joints[j];
   JointLoad l;
@@ -624,13 +629,19 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
     r.u(i, static_cast<Eigen::Index>(j)) = m.u(s, j);
   }
   r.drive_force(i) = m.drive_force(s);
+  for (size_t j = 0; j < m.spec().joints.size(); ++j) {
+    const SimTK::Vec2 R = m.joint_reaction(s, j);
+    r.reaction_x(i, static_cast<Eigen::Index>(j)) = R[0];
+    r.reaction_y(i, static_cast<Eigen::Index>(j)) = R[1];
+  }
   r.energy(i) = m.mechanical_energy(s);
   const PlanarMechanism::Powers w = m.work(s);
   r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
   record_beams(m, s, r);
   for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
-      !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite()) {
+      !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
+      !r.reaction_y.row(i).allFinite()) {
     std::ostringstream os;
     os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
     throw std::runtime_error(os.str());
@@ -652,6 +663,8 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   r.q.resize(n, nj);
   r.u.resize(n, nj);
   r.drive_force.resize(n);
+  r.reaction_x.resize(n, nj);
+  r.reaction_y.resize(n, nj);
   r.energy.resize(n);
   r.ledger.resize(n, 5);
   r.beams.resize(m.beams().size());

@@ -50,6 +50,10 @@ class PlanarMechanism {
   /// speed drive's through Acceleration, a motor's through Velocity. 0
   /// without a drive.
   double drive_force(const SimTK::State& s) const;
+  /// The force tree joint j's parent applies to its child across the joint,
+  /// (x, y) in Ground [N] (the mobilizer's reaction; Acceleration stage).
+  /// For a flexible child, on its beam's node 0.
+  SimTK::Vec2 joint_reaction(const SimTK::State& s, size_t j) const;
 
   /// The generalized forces on tree joint j other than a speed drive's and
   /// the loops' (Velocity stage) [N m or N].
@@ -148,7 +152,9 @@ struct PlanarRun {
   Eigen::VectorXd t;            ///< sample times, t(0) = 0
   Eigen::MatrixXd q, u;         ///< per sample (rows) and tree joint (columns)
   Eigen::VectorXd drive_force;  ///< per sample
-  Eigen::VectorXd energy;       ///< kinetic + gravity's potential energy [J]
+  /// Per sample (rows) and tree joint (columns): joint_reaction's x and y [N].
+  Eigen::MatrixXd reaction_x, reaction_y;
+  Eigen::VectorXd energy;  ///< kinetic + gravity's potential energy [J]
   /// Per sample: drive work, effort tables' work, damping's, friction's and
   /// the beams' dissipation [J] from t = 0 (PlanarMechanism::work).
   Eigen::MatrixXd ledger;
