@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
@@ -309,23 +310,15 @@ struct Revolution {
   SimTK::State end;  // at theta = 2 pi (k + 1), realized through Acceleration
 };
 
-// The energy balance from a first state on: the largest residual of
-// E(t) - E(t0) = W(t) - W(t0) (W: drive + gas + friction - dissipation)
-// and the gross work, the integral of the powers' magnitudes
-// (trapezoidal over the states added).
+// The energy balance (internal::EnergyBalance) of the corotational
+// slider-crank: W is drive + gas + friction - dissipation.
 class EnergyAccount {
  public:
   EnergyAccount(const CorotationalSliderCrank& m, const SimTK::State& s0)
-      : m_(m), E0_(m.mechanical_energy(s0)), W0_(work(s0)), t_(s0.getTime()), p_(power(s0)) {}
-  void add(const SimTK::State& s) {
-    residual_ = std::max(residual_, std::abs(m_.mechanical_energy(s) - E0_ - (work(s) - W0_)));
-    const double p = power(s);
-    gross_ += 0.5 * (p + p_) * (s.getTime() - t_);
-    t_ = s.getTime();
-    p_ = p;
-  }
-  double residual() const { return residual_; }
-  double gross() const { return gross_; }
+      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), work(s0), power(s0)) {}
+  void add(const SimTK::State& s) { balance_.add(s.getTime(), m_.mechanical_energy(s), work(s), power(s)); }
+  double residual() const { return balance_.residual(); }
+  double gross() const { return balance_.gross(); }
 
  private:
   double work(const SimTK::State& s) const {
@@ -337,7 +330,7 @@ class EnergyAccount {
     return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
   }
   const CorotationalSliderCrank& m_;
-  double E0_, W0_, t_, p_, residual_ = 0, gross_ = 0;
+  internal::EnergyBalance balance_;
 };
 
 // Revolution k from where the stepper stands (theta = 2 pi k).

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 
@@ -548,31 +549,28 @@ class RankWatch {
   double drive_q_ = 0;  // the driving joint's coordinate there
 };
 
-// The energy balance over every internal step (PlanarRun's
-// energy_balance_residual and gross_work).
+// The energy balance (internal::EnergyBalance) over every internal step,
+// PlanarRun's energy_balance_residual and gross_work: W is the ledger's
+// drive + effort - damping - friction - structural (0 at the start).
 class EnergyAccount {
  public:
   EnergyAccount(const PlanarMechanism& m, const State& s0)
-      : m_(m), E0_(m.mechanical_energy(s0)), t_(s0.getTime()), p_(power(s0)) {}
-  void add(const State& s) {
-    const PlanarMechanism::Powers w = m_.work(s);
-    const double in = w.drive + w.effort - w.damping - w.friction - w.structural;
-    residual_ = std::max(residual_, std::abs(m_.mechanical_energy(s) - E0_ - in));
-    const double p = power(s);
-    gross_ += 0.5 * (p + p_) * (s.getTime() - t_);
-    t_ = s.getTime();
-    p_ = p;
-  }
-  double residual() const { return residual_; }
-  double gross() const { return gross_; }
+      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), work(s0), power(s0)) {}
+  void add(const State& s) { balance_.add(s.getTime(), m_.mechanical_energy(s), work(s), power(s)); }
+  double residual() const { return balance_.residual(); }
+  double gross() const { return balance_.gross(); }
 
  private:
+  double work(const State& s) const {
+    const PlanarMechanism::Powers w = m_.work(s);
+    return w.drive + w.effort - w.damping - w.friction - w.structural;
+  }
   double power(const State& s) const {
     const PlanarMechanism::Powers p = m_.powers(s);
     return std::abs(p.drive) + std::abs(p.effort) + p.damping + p.friction + p.structural;
   }
   const PlanarMechanism& m_;
-  double E0_, t_, p_, residual_ = 0, gross_ = 0;
+  internal::EnergyBalance balance_;
 };
 
 // The first crossing of each joint limit.
