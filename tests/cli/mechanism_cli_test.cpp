@@ -4,6 +4,7 @@
 // input (exit 2); a change point driven through is a numerical failure
 // (exit 3) with the time reached; neither leaves an output file.
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -32,8 +33,14 @@ int count_lines(const std::string& s) {
 }
 
 TEST(MechanismCli, RunsEveryBundledMechanism) {
-  for (const char* name :
-       {"rigid_slider_crank", "offset_slider_crank", "four_bar", "two_link_arm", "two_link_arm_flexible"}) {
+  // Degrees of freedom besides the drive and flexible links. The flexible
+  // arm: 2 joints and 8 planar nodes of 3 coordinates each; the flexible
+  // four-bar: the coupler's root pin, the rocker and 8 planar nodes, less
+  // the loop's 2 equations.
+  const std::map<std::string, std::pair<int, size_t>> expected = {
+      {"rigid_slider_crank", {0, 0}}, {"offset_slider_crank", {0, 0}},    {"four_bar", {0, 0}},
+      {"two_link_arm", {1, 0}},       {"two_link_arm_flexible", {26, 1}}, {"four_bar_flexible", {24, 1}}};
+  for (const auto& [name, counts] : expected) {
     const std::string csv = temp_dir() + "/samples.csv";
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
@@ -44,10 +51,8 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     EXPECT_EQ(j["run"]["periods"], 1);
     // Closed to the assembly tolerance (1e-10 of the mechanism's size).
     EXPECT_LT(j["run"]["assembly_residual_m"].get<double>(), 1e-10) << name;
-    // The flexible arm: 2 joints and 8 planar nodes of 3 coordinates each.
-    const int dof = std::string(name) == "two_link_arm" ? 1 : std::string(name) == "two_link_arm_flexible" ? 26 : 0;
-    EXPECT_EQ(j["model"]["degrees_of_freedom"], dof) << name;
-    EXPECT_EQ(j["flexible_links"].size(), std::string(name) == "two_link_arm_flexible" ? 1u : 0u) << name;
+    EXPECT_EQ(j["model"]["degrees_of_freedom"], counts.first) << name;
+    EXPECT_EQ(j["flexible_links"].size(), counts.second) << name;
     EXPECT_EQ(count_lines(slurp(csv)), 1 + 91) << name;  // header and t = 0 .. t_end
   }
 }

@@ -170,11 +170,7 @@ TEST(PlanarLoader, FlexibleLinkIsRead) {
                  "second_moment='1e-9' rayleigh_beta='1e-4' element='2-node'/></link><joint name='r' type='continuous'>"
                  "<parent link='arm'/><child link='rod'/><axis xyz='0 0 1'/></joint><link name='tip'/><joint name='t' "
                  "type='fixed'><parent link='rod'/><child link='tip'/><origin xyz='0.5 0 0'/></joint>");
-  // Loops with flexible links come later: drop the pendulum's loop.
-  std::string no_loop = text;
-  no_loop.erase(no_loop.find("<loop_joint"),
-                no_loop.find("/>", no_loop.find("<loop_joint")) + 2 - no_loop.find("<loop_joint"));
-  const PlanarMechanismSpec s = parse_planar_mechanism(no_loop, "t.urdf");
+  const PlanarMechanismSpec s = parse_planar_mechanism(text, "t.urdf");
   const PlanarLink& rod = *s.find_link("rod");
   EXPECT_TRUE(rod.flexible);
   EXPECT_FALSE(rod.massless);
@@ -221,14 +217,14 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
            "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint><link name=\"tip\"/>"
            "<joint name=\"t\" type=\"fixed\"><parent link=\"rod\"/><child link=\"tip\"/>"
            "<origin xyz=\"0.25 0 0\"/></joint>",
-       "joint 't' sits at (0.25 0) on flexible link 'rod': a flexible link carries children at its ends, (0 0) or "
-       "(0.5 0)"},
+       "joint 't' sits at (0.25 0) on flexible link 'rod': a flexible link is joined at its ends, (0 0) or (0.5 0)"},
       {"EXTRA",
        std::string("<link name=\"rod\">") + kBeam +
            "</link><joint name=\"r\" type=\"continuous\">"
-           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
-       "loop_joint 'pin': the mechanism has flexible link 'rod', and 'mechanism' does not close loops with flexible "
-       "links yet"},
+           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint><loop_joint name=\"mid\" "
+           "type=\"pin\" link1=\"world\" point1=\"2 0\" link2=\"rod\" point2=\"0.3 0\"/>",
+       "loop_joint 'mid': point2 is at (0.3 0) on flexible link 'rod': a flexible link is joined at its ends, (0 0) "
+       "or (0.5 0)"},
       {"EXTRA",
        "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
        "area=\"1e-4\" second_moment=\"1e-9\" element=\"5-node\"/></link>"

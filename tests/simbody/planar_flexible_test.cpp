@@ -1,7 +1,8 @@
 // Flexible links of a planar mechanism: a welded cantilever settling under
-// gravity to its static deflection, the rigid limit of the bundled arm with
-// a flexible forearm (its difference to the rigid arm falls like 1 / E),
-// and the energy balance with the beams' strain energy and damping.
+// gravity to its static deflection, the rigid limits of the bundled arm
+// with a flexible forearm and of the four-bar with a flexible coupler (the
+// difference to the rigid mechanism falls like 1 / E), and the energy
+// balance with the beams' strain energy and damping.
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -102,6 +103,70 @@ TEST(PlanarFlexible, BundledArmBalancesItsEnergy) {
   const Eigen::Index last = r.t.size() - 1;
   EXPECT_GT(r.ledger(last, 4), 0);  // the beam dissipates
   EXPECT_GT(r.beams.at(0).stress, 0);
+  EXPECT_GT(r.beams.at(0).deflection, 0);
+  EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+}
+
+// The flexible link of `spec` as a rigid link of the same mass, centre of
+// mass and moment of inertia (the sections' rotary inertia rho I L
+// included), or with its Young's modulus times `stiffer`.
+model::PlanarMechanismSpec with_coupler(model::PlanarMechanismSpec spec, const std::string& link, double stiffer) {
+  for (model::PlanarLink& l : spec.links) {
+    if (l.name != link) continue;
+    if (stiffer > 0) {
+      l.beam.E *= stiffer;
+      l.beam.rayleigh_beta /= std::sqrt(stiffer);
+    } else {
+      l.flexible = false;
+      l.izz += l.beam.rho * l.beam.I * l.beam.length;
+    }
+  }
+  return spec;
+}
+
+// The bundled four-bar's coupler made 1, 4 and 16 times stiffer, its
+// damping 1 / sqrt(E) as strong so that each mode keeps its damping ratio:
+// over a quarter turn the joints approach the rigid four-bar's (the coupler
+// of the same mass, centre of mass and inertia). The coupler's angle at its
+// root is the beam's slope there, like 1 / E; the rocker's angle follows
+// the chord's length, whose stretch goes like 1 / E and whose bending
+// shortening like 1 / E^2 (it dominates at E: the rocker's difference falls
+// by 17 and then 30). The loop closes at the beam's tip.
+TEST(PlanarFlexible, FourBarApproachesItsRigidLimitLikeOneOverE) {
+  const model::PlanarMechanismSpec spec =
+      model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar_flexible.urdf");
+  const double t = M_PI / 40;  // a quarter turn at 20 rad/s
+  const int samples = 40;      // the largest difference over them bounds the vibration's phase
+  const PlanarRun r0 = run(PlanarMechanism(with_coupler(spec, "coupler", 0)), t, samples, 1e-10);
+  const Eigen::Index rocker = 1, coupler = 2;
+  auto largest = [&r0](const PlanarRun& r, Eigen::Index j) { return (r.q.col(j) - r0.q.col(j)).cwiseAbs().maxCoeff(); };
+  double previous_coupler = 0, previous_rocker = 0;
+  for (double stiffer : {1.0, 4.0, 16.0}) {
+    const PlanarMechanism m(with_coupler(spec, "coupler", stiffer));
+    const PlanarRun r = run(m, t, samples, 1e-10);
+    EXPECT_TRUE(m.loops_through_beams());
+    EXPECT_LT(r.max_loop_residual, 1e-8);
+    const double dc = largest(r, coupler), dr = largest(r, rocker);
+    if (previous_coupler > 0) {
+      // 1 / E gives 4 (measured 3.92 and 4.05); the vibration's phase at the
+      // samples moves it, hence 3.5 .. 4.5.
+      EXPECT_GT(previous_coupler / dc, 3.5) << stiffer;
+      EXPECT_LT(previous_coupler / dc, 4.5) << stiffer;
+      EXPECT_GT(previous_rocker / dr, 3.5) << stiffer;
+    }
+    previous_coupler = dc;
+    previous_rocker = dr;
+  }
+  // rad: 2.8e-2 at E, 1.8e-3 at 16 E (measured).
+  EXPECT_LT(previous_coupler, 3e-3);
+}
+
+// The bundled flexible four-bar over a turn: the drive's work, gravity, the
+// beam's strain energy and damping close the balance.
+TEST(PlanarFlexible, FourBarBalancesItsEnergy) {
+  const PlanarMechanism m(model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar_flexible.urdf"));
+  const PlanarRun r = run(m, 2 * M_PI / 20, 20, 1e-10);
+  EXPECT_GT(r.ledger(r.t.size() - 1, 4), 0);  // the beam dissipates
   EXPECT_GT(r.beams.at(0).deflection, 0);
   EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
 }

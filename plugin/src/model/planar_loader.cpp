@@ -464,34 +464,34 @@ class PlanarLoader : public XmlReader {
     return l;
   }
 
-  // What a flexible link may be joined by, until loops through beams come:
-  // a pin about +z or a weld from its parent, children at its ends, no loop.
+  // What a flexible link may be joined by: a pin about +z or a weld from
+  // its parent; children and loop points at its ends.
   void check_flexible_links() const {
     for (const PlanarJoint& j : s_.joints) {
       const PlanarLink& child = *s_.find_link(j.child);
-      const PlanarLink& parent = *s_.find_link(j.parent);
       const TiXmlElement* e = element("joint", j.name);
       if (child.flexible && (j.kind == PlanarJointKind::slider || j.sign < 0)) {
         fail(e, "joint '" + j.name + "' carries flexible link '" + child.name +
                     "': a flexible link hangs from a pin about +z or a weld ('mechanism' does not read a slider or "
                     "a pin about -z there yet)");
       }
-      if (!parent.flexible) continue;
-      const double L = parent.beam.length, tol = 1e-9 * L;
-      const bool at_root = std::hypot(j.x, j.y) <= tol, at_tip = std::hypot(j.x - L, j.y) <= tol;
-      if (!at_root && !at_tip) {
-        fail(e, "joint '" + j.name + "' sits at (" + fmt(j.x) + " " + fmt(j.y) + ") on flexible link '" + parent.name +
-                    "': a flexible link carries children at its ends, (0 0) or (" + fmt(L) + " 0)");
-      }
+      check_at_an_end(e, "joint '" + j.name + "' sits", *s_.find_link(j.parent), j.x, j.y);
     }
     for (const PlanarLoop& l : s_.loops) {
-      for (const PlanarLink& k : s_.links) {
-        if (!k.flexible) continue;
-        fail(element("loop_joint", l.name), "loop_joint '" + l.name + "': the mechanism has flexible link '" + k.name +
-                                                "', and 'mechanism' does not close loops with flexible "
-                                                "links yet");
-      }
+      const TiXmlElement* e = element("loop_joint", l.name);
+      check_at_an_end(e, "loop_joint '" + l.name + "': point1 is", *s_.find_link(l.link1), l.x1, l.y1);
+      check_at_an_end(e, "loop_joint '" + l.name + "': point2 is", *s_.find_link(l.link2), l.x2, l.y2);
     }
+  }
+
+  // A point on a flexible link is one of its beam's end nodes.
+  void check_at_an_end(const TiXmlElement* e, const std::string& what, const PlanarLink& link, double x,
+                       double y) const {
+    if (!link.flexible) return;
+    const double L = link.beam.length, tol = 1e-9 * L;
+    if (std::hypot(x, y) <= tol || std::hypot(x - L, y) <= tol) return;
+    fail(e, what + " at (" + fmt(x) + " " + fmt(y) + ") on flexible link '" + link.name +
+                "': a flexible link is joined at its ends, (0 0) or (" + fmt(L) + " 0)");
   }
 
   UrdfDocument doc_;

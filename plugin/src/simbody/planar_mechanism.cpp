@@ -194,16 +194,22 @@ void PlanarMechanism::add_bodies() {
 }
 
 MobilizedBody& PlanarMechanism::parent_of(const model::PlanarJoint& j, Transform& X_PJ) {
-  const size_t p = link_index(j.parent);
-  X_PJ = planar(j.x, j.y, j.yaw);
-  if (!spec_.links[p].flexible) return bodies_[p];
-  // At the beam's root (node 0, the link's frame) or its tip (the last
-  // node, whose frame is the link's frame moved to the tip while the beam
-  // is straight): the loader allows nothing else.
+  Vec3 station;
+  MobilizedBody& body = point_body(link_index(j.parent), j.x, j.y, station);
+  X_PJ = planar(station[0], station[1], j.yaw);
+  return body;
+}
+
+MobilizedBody& PlanarMechanism::point_body(size_t link, double x, double y, Vec3& station) {
+  station = Vec3(x, y, 0);
+  if (!spec_.links[link].flexible) return bodies_[link];
+  // The beam's root (node 0, the link's frame) or its tip (the last node,
+  // whose frame is the link's frame moved to the tip while the beam is
+  // straight): the loader allows nothing else.
   const CorotationalBeam& beam =
-      *beams_[static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), p) - beam_links_.begin())];
-  X_PJ = planar(0, 0, j.yaw);
-  const bool tip = std::hypot(j.x, j.y) > 0.5 * spec_.links[p].beam.length;
+      *beams_[static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), link) - beam_links_.begin())];
+  station = Vec3(0);
+  const bool tip = std::hypot(x, y) > 0.5 * spec_.links[link].beam.length;
   return matter_.updMobilizedBody((tip ? beam.last_node() : beam.node(0)).getMobilizedBodyIndex());
 }
 
@@ -222,18 +228,28 @@ MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, Mobiliz
 
 void PlanarMechanism::add_loops() {
   for (const model::PlanarLoop& l : spec_.loops) {
-    MobilizedBody& b1 = bodies_[link_index(l.link1)];
-    MobilizedBody& b2 = bodies_[link_index(l.link2)];
-    const Vec3 p2(l.x2, l.y2, 0);
+    Vec3 p1, p2;
+    MobilizedBody& b1 = point_body(link_index(l.link1), l.x1, l.y1, p1);
+    MobilizedBody& b2 = point_body(link_index(l.link2), l.x2, l.y2, p2);
     std::vector<SimTK::Constraint> c;
     if (l.kind == model::PlanarLoopKind::pin) {
-      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(1, 0, 0), l.x1, b2, p2));
-      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(0, 1, 0), l.y1, b2, p2));
+      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(1, 0, 0), p1[0], b2, p2));
+      c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(0, 1, 0), p1[1], b2, p2));
     } else {
       const SimTK::UnitVec3 n(-l.axis_y, l.axis_x, 0);
-      c.push_back(SimTK::Constraint::PointInPlane(b1, n, -l.axis_y * l.x1 + l.axis_x * l.y1, b2, p2));
+      c.push_back(SimTK::Constraint::PointInPlane(b1, n, -l.axis_y * p1[0] + l.axis_x * p1[1], b2, p2));
     }
     loops_.push_back(c);
+  }
+  if (spec_.loops.empty()) return;
+  // Assembly treats every beam as its chord: a weld of the last node to
+  // node 0 where the straight beam puts it, enabled only while assembling.
+  for (const std::unique_ptr<CorotationalBeam>& b : beams_) {
+    SimTK::Constraint::Weld chord(matter_.updMobilizedBody(b->node(0).getMobilizedBodyIndex()),
+                                  planar(b->length(), 0, 0),
+                                  matter_.updMobilizedBody(b->last_node().getMobilizedBodyIndex()), planar(0, 0, 0));
+    chord.setDisabledByDefault(true);
+    chords_.push_back(chord);
   }
 }
 
@@ -375,6 +391,8 @@ void PlanarMechanism::set_motor_speeds(State& s) const {
 State PlanarMechanism::assembled_state() const {
   State s = system_.getDefaultState();
   const double tolerance = kAssemblyTolerance * spec_.size;
+  // The beams are their chords until the speeds are set.
+  for (const SimTK::Constraint& c : chords_) c.enable(s);
   if (!loops_.empty()) {
     SimTK::Assembler assembler(system_);
     assembler.setAccuracy(1e-14).setErrorTolerance(tolerance / 10);
@@ -399,9 +417,14 @@ State PlanarMechanism::assembled_state() const {
   }
   set_motor_speeds(s);
   system_.prescribeU(s);
+  // With the chords on, the speeds of the beams' last nodes. A rigid
+  // mechanism is projected once, below the rank checks: Simbody 3.7
+  // crashes projecting a loop that has no free speed (a locked drive).
+  if (!chords_.empty()) system_.projectU(s, 1e-12);
   // The beams straight and moving rigidly with their root nodes, parents'
-  // first (beams_ is in joint order).
+  // first (beams_ is in joint order); the chords held their last nodes there.
   for (const std::unique_ptr<CorotationalBeam>& b : beams_) b->set_rigid(s);
+  for (const SimTK::Constraint& c : chords_) c.disable(s);
   system_.realize(s, SimTK::Stage::Position);
   check_ranks(s);
   check_mass_matrix(s);
@@ -425,6 +448,14 @@ void PlanarMechanism::check_ranks(const State& s) const {
                        "(redundant loops are refused)");
     }
     reached = now;
+  }
+  // A loop through a beam moves its free nodes (node 0 is a joint's).
+  flexible_loops_ = false;
+  for (const std::unique_ptr<CorotationalBeam>& b : beams_) {
+    for (int i = 1; i < b->nodes(); ++i) {
+      const int k = b->node(i).getFirstUIndex(s);
+      flexible_loops_ = flexible_loops_ || g.middleCols(k, 3).norm() > 0;
+    }
   }
   const Eigen::MatrixXd free = free_jacobian(s);
   if (drive_joint_ >= 0 && rank(free_jacobian(s, true)) < reached) {
@@ -477,6 +508,9 @@ namespace {
 class RankWatch {
  public:
   RankWatch(const PlanarMechanism& m, const State& s) : m_(m) {
+    // Through a beam a loop keeps its rank: the beam's compliance carries
+    // the rigid mechanism's toggle (its axial stiffness, its load).
+    if (m.loops_through_beams()) return;
     const Eigen::MatrixXd g = m.free_jacobian(s);
     if (g.rows() == 0) return;
     active_ = true;

@@ -102,6 +102,10 @@ class PlanarMechanism {
   SimTK::State assembled_state() const;
   /// Degrees of freedom the drive and the loops leave (after assembly).
   int degrees_of_freedom() const { return dof_; }
+  /// Whether a loop closes through a flexible link (after assembly): then
+  /// the loops cannot lose rank, since the beam's free nodes move with them,
+  /// and the run does not watch for it.
+  bool loops_through_beams() const { return flexible_loops_; }
 
  private:
   size_t link_index(const std::string& link) const;
@@ -109,6 +113,8 @@ class PlanarMechanism {
   SimTK::MobilizedBody add_flexible(const model::PlanarJoint& j, SimTK::MobilizedBody& parent, size_t link);
   // The body a child joint of `link` hangs from, and its frame there.
   SimTK::MobilizedBody& parent_of(const model::PlanarJoint& j, SimTK::Transform& X_PJ);
+  // The body point (x, y) of a link sits on, and its station there.
+  SimTK::MobilizedBody& point_body(size_t link, double x, double y, SimTK::Vec3& station);
   void add_loops();
   int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
   int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
@@ -124,11 +130,13 @@ class PlanarMechanism {
   std::vector<SimTK::MobilizedBody> bodies_;           // per spec_.links; Ground for the root
   std::vector<SimTK::MobilizedBody> joint_bodies_;     // per spec_.joints: the child's
   std::vector<std::vector<SimTK::Constraint>> loops_;  // per spec_.loops
+  std::vector<SimTK::Constraint> chords_;              // per beam, with loops: enabled while assembling
   int drive_joint_ = -1;
   SimTK::ZIndex ledger_;  // first of the five work z states
   std::vector<std::unique_ptr<CorotationalBeam>> beams_;
   std::vector<size_t> beam_links_;
   mutable int dof_ = 0;
+  mutable bool flexible_loops_ = false;
 };
 
 struct PlanarRunOptions {
