@@ -19,61 +19,50 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/2";
+const char* kSchemaMechanism = "flexcrank.mechanism/3";
 
 struct MechanismOptions {
-  std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator;
-  bool json = false;
+  std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
+  bool json = false, steady = false;
 };
 
 struct MechanismRequest {
   model::PlanarMechanismSpec spec;
   simbody::PlanarRunOptions run;
-  double periods = 0;  // > 0: the run is this many periods (turns of a speed drive, or of the time tables)
+  double periods = 0;   // > 0: the run is this many periods (turns of a speed drive, or of the time tables)
+  bool steady = false;  // to the periodic steady state (run.samples per period)
+  simbody::PlanarSteadyOptions steady_options;
 };
 
 const char* kind_name(model::PlanarJointKind k) {
   return k == model::PlanarJointKind::pin ? "pin" : k == model::PlanarJointKind::slider ? "slider" : "weld";
 }
 
-// The period of a mechanism periodic in time: a speed drive's turn, or
-// without a drive the common period of its effort tables by time. 0 when
-// it has none (a motor, a slider drive, tables of different periods).
-double period_of(const model::PlanarMechanismSpec& s, std::string& why) {
-  const model::PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
-  if (drive) {
-    if (drive->kind != model::PlanarJointKind::pin) {
-      why = "the drive on joint '" + drive->name + "' is a slider, it does not turn";
-    } else if (s.drive.kind == model::PlanarDriveKind::motor) {
-      why = "the motor on joint '" + drive->name + "' turns at no fixed speed";
-    } else {
-      return 2 * M_PI / std::abs(s.drive.speed);
-    }
-    return 0;
-  }
-  double period = 0;
-  for (const model::PlanarEffortTable& t : s.efforts) {
-    if (period > 0 && t.period != period) {
-      why = "its effort tables' periods differ";
-      return 0;
-    }
-    period = t.period;
-  }
-  if (period == 0) why = "the mechanism has no drive and no effort table by time";
-  return period;
-}
-
-// --periods needs a period (period_of); --t-end works for any mechanism.
+// --periods needs a period (model::time_period); --t-end works for any mechanism.
 void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   if (!o.periods.empty() && !o.t_end.empty()) {
     throw model::InputError("options --periods and --t-end conflict: give one");
+  }
+  if (o.steady) {
+    if (!o.periods.empty() || !o.t_end.empty()) {
+      throw model::InputError(std::string("options --steady and ") + (o.t_end.empty() ? "--periods" : "--t-end") +
+                              " conflict: the steady state runs as many periods as it takes");
+    }
+    q.steady = true;
+    if (!o.tolerance.empty()) q.steady_options.tolerance = parse_positive("--tolerance", o.tolerance, 1);
+    q.steady_options.max_periods = parse_int_in("--max-periods", o.max_periods, 2, 1000000, 500);
+    q.run.t_end = 0;
+    return;
+  }
+  for (const auto& [name, value] : {std::pair{"--tolerance", &o.tolerance}, {"--max-periods", &o.max_periods}}) {
+    if (!value->empty()) throw model::InputError(std::string("option ") + name + " needs --steady");
   }
   if (!o.t_end.empty()) {
     q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
     return;
   }
   std::string why;
-  const double period = period_of(q.spec, why);
+  const double period = model::time_period(q.spec, why);
   if (period == 0) throw model::InputError(q.spec.source + ": " + why + ": give the run's length with --t-end");
   q.periods = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
   q.run.t_end = q.periods * period;
@@ -83,7 +72,7 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   MechanismRequest q;
   q.spec = model::load_planar_mechanism(o.model);
   parse_duration(o, q);
-  const int per = q.periods > 0 ? 360 : 1000;
+  const int per = q.periods > 0 || q.steady ? 360 : 1000;
   q.run.samples =
       parse_int_in("--samples", o.samples, 1, 10000000, q.periods > 0 ? static_cast<int>(per * q.periods) : per);
   if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
@@ -182,9 +171,18 @@ std::string crossing_text(const simbody::LimitCrossing& c) {
   return os.str();
 }
 
+Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarSteadyOptions& o) {
+  return {{"period_s", st.period},
+          {"periods", st.periods},
+          {"change", st.change},
+          {"multiplier", st.multiplier},
+          {"error_estimate", st.error_estimate},
+          {"tolerance", o.tolerance}};
+}
+
 Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   Json j;
-  j["t_end_s"] = q.run.t_end;
+  j["t_end_s"] = r.t(r.t.size() - 1);
   if (q.periods > 0) j["periods"] = q.periods;
   j["samples"] = q.run.samples;
   j["accuracy"] = q.run.accuracy;
@@ -192,12 +190,15 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   j["cpu_s"] = r.cpu_s;
   j["assembly_residual_m"] = r.assembly_residual;
   j["max_loop_residual_m"] = r.max_loop_residual;
+  // Over the samples reported (the last period of a steady run).
   const Eigen::Index last = r.t.size() - 1;
-  j["energy"] = {{"drive_work_J", r.ledger(last, 0)},
-                 {"effort_work_J", r.ledger(last, 1)},
-                 {"damping_dissipation_J", r.ledger(last, 2)},
-                 {"friction_dissipation_J", r.ledger(last, 3)},
-                 {"structural_dissipation_J", r.ledger(last, 4)},
+  const Eigen::VectorXd w = (r.ledger.row(last) - r.ledger.row(0)).transpose();
+  j["steady"] = q.steady ? steady_json(r.steady, q.steady_options) : Json();
+  j["energy"] = {{"drive_work_J", w(0)},
+                 {"effort_work_J", w(1)},
+                 {"damping_dissipation_J", w(2)},
+                 {"friction_dissipation_J", w(3)},
+                 {"structural_dissipation_J", w(4)},
                  {"mechanical_energy_change_J", r.energy(last) - r.energy(0)},
                  {"balance_residual_J", r.energy_balance_residual},
                  {"gross_work_J", r.gross_work}};
@@ -267,8 +268,12 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     std::cout << "  drive: joint " << s.drive.joint << ", a motor: stall " << s.drive.stall_effort << ", free speed "
               << s.drive.free_speed << ", from " << s.drive.speed << "\n";
   }
-  std::cout << "  run: t = 0 .. " << q.run.t_end << " s";
-  if (q.periods > 0) {
+  std::cout << "  run: t = 0 .. " << r.t(r.t.size() - 1) << " s";
+  if (q.steady) {
+    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), "period")
+              << " to the steady state: estimated error " << r.steady.error_estimate << ", change " << r.steady.change
+              << " per period, contraction " << r.steady.multiplier << "; the last period reported)";
+  } else if (q.periods > 0) {
     std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
               << (q.spec.driven ? " of the drive)" : " of the effort tables)");
   }
@@ -283,10 +288,10 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "\n";
   }
   const Eigen::Index last = r.t.size() - 1;
-  std::cout << "  energy: drive " << r.ledger(last, 0) << " J, efforts " << r.ledger(last, 1) << " J, damping -"
-            << r.ledger(last, 2) << " J, friction -" << r.ledger(last, 3) << " J, beams -" << r.ledger(last, 4)
-            << " J; mechanical energy change " << r.energy(last) - r.energy(0) << " J, balance residual "
-            << r.energy_balance_residual << " J of " << r.gross_work << " J gross\n";
+  const Eigen::VectorXd w = (r.ledger.row(last) - r.ledger.row(0)).transpose();
+  std::cout << "  energy: drive " << w(0) << " J, efforts " << w(1) << " J, damping -" << w(2) << " J, friction -"
+            << w(3) << " J, beams -" << w(4) << " J; mechanical energy change " << r.energy(last) - r.energy(0)
+            << " J, balance residual " << r.energy_balance_residual << " J of " << r.gross_work << " J gross\n";
   for (size_t k = 0; k < m.beams().size(); ++k) {
     const simbody::PlanarRun::BeamPeaks& p = r.beams[k];
     std::cout << "  flexible link " << s.links[m.beam_links()[k]].name << ": peak stress " << p.stress
@@ -296,7 +301,8 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   for (const simbody::LimitCrossing& c : r.crossings) std::cout << "  valid: false: " << crossing_text(c) << "\n";
 }
 
-std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& r) {
+std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::PlanarMechanism& m,
+                        const simbody::PlanarRun& r) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s";
@@ -305,7 +311,9 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
   }
   for (const model::PlanarJoint& j : s.joints) csv << ",Rx_" << j.name << ",Ry_" << j.name;
   csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,"
-         "structural_dissipation_J\n";
+         "structural_dissipation_J";
+  for (size_t link : m.beam_links()) csv << ",defl_" << s.links[link].name;
+  csv << "\n";
   for (Eigen::Index i = 0; i < r.t.size(); ++i) {
     csv << r.t(i);
     for (size_t k = 0; k < s.joints.size(); ++k) {
@@ -316,6 +324,7 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
       csv << "," << r.reaction_x(i, k) << "," << r.reaction_y(i, k);
     csv << "," << r.drive_force(i) << "," << r.energy(i);
     for (Eigen::Index k = 0; k < r.ledger.cols(); ++k) csv << "," << r.ledger(i, k);
+    for (Eigen::Index k = 0; k < r.deflection.cols(); ++k) csv << "," << r.deflection(i, k);
     csv << "\n";
   }
   return csv.str();
@@ -326,13 +335,13 @@ void run_mechanism(const MechanismOptions& o) {
   const simbody::PlanarMechanism m(q.spec);
   simbody::PlanarRun r;
   try {
-    r = simbody::run_planar_mechanism(m, q.run);
+    r = q.steady ? simbody::run_planar_steady(m, q.run, q.steady_options) : simbody::run_planar_mechanism(m, q.run);
   } catch (const model::InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw NumericalFailure(e.what());
   }
-  if (!o.out.empty()) write_file_atomic(o.out, samples_csv(q.spec, r));
+  if (!o.out.empty()) write_file_atomic(o.out, samples_csv(q.spec, m, r));
   if (o.json) {
     write_json(q, m, r);
   } else {
@@ -353,7 +362,13 @@ void register_mechanism(CLI::App& app) {
   c->add_option("--periods", o->periods,
                 "periods: turns of a speed drive, or of the effort tables by time (default 1)");
   c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
-  c->add_option("--samples", o->samples, "samples after t = 0 (default 360 a turn, or 1000)");
+  c->add_flag("--steady", o->steady,
+              "run period after period to the periodic steady state and report its last period (a speed drive's "
+              "turn, or the effort tables' period)");
+  c->add_option("--tolerance", o->tolerance, "with --steady: the steady-state error estimate to reach (default 1e-6)");
+  c->add_option("--max-periods", o->max_periods, "with --steady: give up after this many periods (default 500)");
+  c->add_option("--samples", o->samples,
+                "samples after t = 0, or per period with --steady (default 360 a turn or period, or 1000)");
   c->add_option("--accuracy", o->accuracy, "the integrator's relative accuracy (default 1e-10)");
   c->add_option("--integrator", o->integrator,
                 "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", "));

@@ -3,6 +3,7 @@
 // warning; a mechanism that cannot be assembled or a wrong option is bad
 // input (exit 2); a change point driven through is a numerical failure
 // (exit 3) with the time reached; neither leaves an output file.
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <string>
@@ -45,7 +46,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/2");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/3");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -53,7 +54,10 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     EXPECT_LT(j["run"]["assembly_residual_m"].get<double>(), 1e-10) << name;
     EXPECT_EQ(j["model"]["degrees_of_freedom"], counts.first) << name;
     EXPECT_EQ(j["flexible_links"].size(), counts.second) << name;
-    EXPECT_EQ(count_lines(slurp(csv)), 1 + 91) << name;  // header and t = 0 .. t_end
+    const std::string text = slurp(csv);
+    EXPECT_EQ(count_lines(text), 1 + 91) << name;  // header and t = 0 .. t_end
+    // Each flexible link's midspan deflection closes the header.
+    EXPECT_EQ(text.substr(0, text.find('\n')).find(",defl_") != std::string::npos, counts.second > 0) << name;
   }
 }
 
@@ -139,6 +143,40 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_EQ(run("mechanism " + write_model("motor.urdf", motor) + " --t-end 0.2").status, 0);
 }
 
+// --steady: the rigid four-bar has no degree of freedom besides its drive,
+// so its second turn is its steady state (the change between the turns is
+// the integrator's error); a lightly damped pendulum is not steady after 3
+// periods, a numerical failure (exit 3) with no output file.
+TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
+  const std::string csv = temp_dir() + "/steady.csv";
+  const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/3");
+  const nlohmann::json& st = j["run"]["steady"];
+  EXPECT_EQ(st["periods"], 2);
+  EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
+  EXPECT_LE(st["error_estimate"].get<double>(), 1e-6);
+  EXPECT_DOUBLE_EQ(j["run"]["t_end_s"].get<double>(), 4 * M_PI / 20);
+  const std::string text = slurp(csv);
+  EXPECT_EQ(count_lines(text), 1 + 37);  // the last turn, both ends
+  EXPECT_EQ(std::stod(text.substr(text.find('\n') + 1)), 2 * M_PI / 20);
+  const std::string pendulum =
+      write_model("light.urdf",
+                  "<robot name='p'><link name='world'/><gravity/><link name='bob'><inertial><origin xyz='0.3 0 0'/>"
+                  "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
+                  "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/>"
+                  "<effort_table by='time' period='0.5' time='0 0.25' effort='1 -1'/><dynamics damping='0.01'/>"
+                  "</joint></robot>");
+  const std::string never = temp_dir() + "/never_steady.csv";
+  const Outcome f = run("mechanism " + pendulum + " --steady --max-periods 3 --out " + never);
+  EXPECT_EQ(f.status, 3) << f.err;
+  EXPECT_EQ(count_lines(f.err), 1) << f.err;
+  EXPECT_NE(f.err.find("mechanism: steady state not reached in 3 periods (estimated error "), std::string::npos)
+      << f.err;
+  EXPECT_FALSE(std::ifstream(never).good());
+}
+
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
   const std::string free =
@@ -157,6 +195,13 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
        "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
       {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
        "<flexible>: unknown attribute 'rayleigh_alpha'"},
+      {"mechanism " + model("four_bar") + " --steady --periods 2",
+       "options --steady and --periods conflict: the steady state runs as many periods as it takes"},
+      {"mechanism " + model("four_bar") + " --tolerance 1e-6", "option --tolerance needs --steady"},
+      {"mechanism " + model("four_bar") + " --steady --max-periods 1",
+       "option --max-periods: expected an integer in 2..1000000"},
+      {"mechanism " + free + " --steady",
+       "pendulum.urdf: no periodic steady state: the mechanism has no drive and no effort table by time"},
   };
   for (const auto& c : cases) {
     const Outcome o = run(c.args);

@@ -33,6 +33,30 @@ double PlanarEffortTable::value(double x) const {
   return effort[i] + (effort[(i + 1) % n] - effort[i]) * (yy - a) / (b - a);
 }
 
+double time_period(const PlanarMechanismSpec& s, std::string& why) {
+  const PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
+  if (drive) {
+    if (drive->kind != PlanarJointKind::pin) {
+      why = "the drive on joint '" + drive->name + "' is a slider, it does not turn";
+    } else if (s.drive.kind == PlanarDriveKind::motor) {
+      why = "the motor on joint '" + drive->name + "' turns at no fixed speed";
+    } else {
+      return 2 * M_PI / std::abs(s.drive.speed);
+    }
+    return 0;
+  }
+  double period = 0;
+  for (const PlanarEffortTable& t : s.efforts) {
+    if (period > 0 && t.period != period) {
+      why = "its effort tables' periods differ";
+      return 0;
+    }
+    period = t.period;
+  }
+  if (period == 0) why = "the mechanism has no drive and no effort table by time";
+  return period;
+}
+
 const PlanarJoint* PlanarMechanismSpec::find_joint(const std::string& n) const {
   for (const PlanarJoint& j : joints)
     if (j.name == n) return &j;

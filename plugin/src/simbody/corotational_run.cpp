@@ -13,6 +13,7 @@
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
+#include "steady_estimate.h"
 
 namespace flexcrank::simbody {
 
@@ -410,24 +411,6 @@ void report(const Revolution& rev, CorotationalRun& run) {
   run.last_revolution = rev.samples;
 }
 
-// The slowest decay the differences show: the largest of
-// (d_n / d_(n-w))^(1/w) over windows w = 1, 2, 4, ... (two close modes
-// beat, so one ratio can hide a slow decay; a window that shows none, a
-// ratio >= 1, means the differences have stopped falling).
-double observed_contraction(const std::vector<double>& d) {
-  const size_t n = d.size();
-  double mu = 0;
-  for (size_t w = 1; w < n; w *= 2) {
-    mu = std::max(mu, std::pow(d[n - 1] / d[n - 1 - w], 1.0 / static_cast<double>(w)));
-  }
-  return mu;
-}
-
-// Revolutions over which the differences must fall (they do by mu^16, 0.5
-// even at mu = 0.96) before a run counts as stalled at the integrator's
-// floor.
-constexpr size_t kStallWindow = 16;
-
 // Revolutions from `start` (at theta = 0) until the estimate meets the
 // tolerance; mu observed, or the given one (shooting's monodromy).
 void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
@@ -454,14 +437,14 @@ void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptio
     if (!observe) {
       run.floquet_multiplier = known_mu;
     } else if (n >= 2) {
-      run.floquet_multiplier = observed_contraction(d);
+      run.floquet_multiplier = internal::observed_contraction(d);
     }
     const double mu = run.floquet_multiplier;
-    if (std::isfinite(mu)) run.steady_error_estimate = mu < 1 ? run.difference * mu / (1 - mu) : INFINITY;
+    if (std::isfinite(mu)) run.steady_error_estimate = internal::steady_error_estimate(run.difference, mu);
     if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
-    // No fall over kStallWindow revolutions: the integrator's floor, which
-    // more revolutions cannot pass.
-    if (o.periods == 0 && n > kStallWindow && !(d[n - 1] < d[n - 1 - kStallWindow])) {
+    // No fall over internal::kStallWindow revolutions: the integrator's
+    // floor, which more revolutions cannot pass.
+    if (o.periods == 0 && internal::stalled(d)) {
       stalled = true;
       break;
     }

@@ -9,6 +9,7 @@
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
+#include "steady_estimate.h"
 
 namespace flexcrank::simbody {
 
@@ -633,7 +634,7 @@ void check_limits(const PlanarMechanism& m, const State& s, double force, Planar
 }
 
 // The beams' peaks so far, with the sample at s.
-void record_beams(const PlanarMechanism& m, const State& s, PlanarRun& r) {
+void record_beams(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
   for (size_t k = 0; k < m.beams().size(); ++k) {
     const CorotationalBeam& b = *m.beams()[k];
     const model::PlanarBeam& spec = m.spec().links[m.beam_links()[k]].beam;
@@ -650,7 +651,8 @@ void record_beams(const PlanarMechanism& m, const State& s, PlanarRun& r) {
       p.Q = std::max(p.Q, std::abs(e.Q));
       p.M = std::max({p.M, std::abs(e.M_a), std::abs(e.M_b)});
     }
-    p.deflection = std::max(p.deflection, std::abs(b.deflection_from_chord(s, b.length() / 2)));
+    r.deflection(i, static_cast<Eigen::Index>(k)) = b.deflection_from_chord(s, b.length() / 2);
+    p.deflection = std::max(p.deflection, std::abs(r.deflection(i, static_cast<Eigen::Index>(k))));
   }
 }
 
@@ -669,7 +671,7 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
   r.energy(i) = m.mechanical_energy(s);
   const PlanarMechanism::Powers w = m.work(s);
   r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
-  record_beams(m, s, r);
+  record_beams(m, s, i, r);
   for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
       !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
@@ -683,14 +685,76 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
 
 }  // namespace
 
-PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
-  if (!(o.t_end > 0) || o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
-    throw std::invalid_argument("run_planar_mechanism: t_end, samples, accuracy and max_cpu_s must be positive");
+namespace {
+
+// The run's integrator with the checks of every internal step (the rank
+// watch, the energy account, the CPU cap), stopping at report times.
+class Integration {
+ public:
+  Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0)
+      : m_(m), o_(o), cpu0_(cpu0), watch_(m, s0), energy_(m, s0) {
+    const std::string name = !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
+    integ_ = name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
+    if (name != "cpodes") set_accuracy(*integ_, o.accuracy);
+    integ_->setReturnEveryInternalStep(true);
+    integ_->initialize(s0);
   }
-  const double cpu0 = cpu_seconds();
-  const State s0 = m.assembled_state();
-  const Eigen::Index n = o.samples + 1, nj = static_cast<Eigen::Index>(m.spec().joints.size());
-  PlanarRun r;
+
+  const State& state() const { return integ_->getState(); }
+
+  // Integrates to the report time `target`; the state there (through
+  // Acceleration).
+  const State& to(double target) {
+    for (;;) {
+      SimTK::Integrator::SuccessfulStepStatus status;
+      try {
+        status = integ_->stepTo(target);
+      } catch (const std::exception& e) {
+        watch_.integrator_failed(integ_->getTime(), e.what());
+      }
+      if (status == SimTK::Integrator::EndOfSimulation) {
+        std::ostringstream os;
+        os << "mechanism: the integrator stopped at t = " << integ_->getTime()
+           << " s: " << SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason());
+        throw std::runtime_error(os.str());
+      }
+      const State& s = integ_->getState();
+      m_.system().realize(s, SimTK::Stage::Acceleration);
+      watch_.check(s);
+      energy_.add(s);
+      if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
+        std::ostringstream os;
+        os << "mechanism: CPU limit of " << o_.max_cpu_s << " s reached at t = " << integ_->getTime() << " s";
+        throw std::runtime_error(os.str());
+      }
+      if (status == SimTK::Integrator::ReachedReportTime) return s;
+    }
+  }
+
+  // The run's totals into r.
+  void finish(PlanarRun& r) const {
+    r.final_state = integ_->getState();
+    m_.system().realize(r.final_state, SimTK::Stage::Acceleration);
+    r.energy_balance_residual = energy_.residual();
+    r.gross_work = energy_.gross();
+    r.steps = integ_->getNumStepsTaken();
+    r.cpu_s = cpu_seconds() - cpu0_;
+  }
+
+ private:
+  const PlanarMechanism& m_;
+  const PlanarRunOptions& o_;
+  double cpu0_;
+  RankWatch watch_;
+  EnergyAccount energy_;
+  std::unique_ptr<SimTK::Integrator> integ_;
+};
+
+// Samples t0 .. t1 into r: samples + 1 rows, the first the integration's
+// present state. The beams' peaks start again; crossings and the largest
+// loop residual carry on.
+void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int samples, PlanarRun& r) {
+  const Eigen::Index n = samples + 1, nj = static_cast<Eigen::Index>(m.spec().joints.size());
   r.t.resize(n);
   r.q.resize(n, nj);
   r.u.resize(n, nj);
@@ -699,49 +763,125 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   r.reaction_y.resize(n, nj);
   r.energy.resize(n);
   r.ledger.resize(n, 5);
-  r.beams.resize(m.beams().size());
+  r.deflection.resize(n, static_cast<Eigen::Index>(m.beams().size()));
+  r.beams.assign(m.beams().size(), PlanarRun::BeamPeaks());
+  record(m, in.state(), 0, r);
+  for (Eigen::Index i = 1; i < n; ++i) {
+    record(m, in.to(t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(samples)), i, r);
+  }
+}
+
+void check_options(const PlanarRunOptions& o) {
+  if (o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
+    throw std::invalid_argument("run_planar_mechanism: samples, accuracy and max_cpu_s must be positive");
+  }
+}
+
+}  // namespace
+
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
+  check_options(o);
+  if (!(o.t_end > 0)) throw std::invalid_argument("run_planar_mechanism: t_end must be positive");
+  const double cpu0 = cpu_seconds();
+  const State s0 = m.assembled_state();
+  Integration in(m, o, s0, cpu0);
+  PlanarRun r;
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
-  record(m, s0, 0, r);
-  const std::string name = !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
-  std::unique_ptr<SimTK::Integrator> owned =
-      name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
-  SimTK::Integrator& integ = *owned;
-  if (name != "cpodes") set_accuracy(integ, o.accuracy);
-  integ.setReturnEveryInternalStep(true);
-  integ.initialize(s0);
-  RankWatch watch(m, s0);
-  EnergyAccount energy(m, s0);
-  for (Eigen::Index i = 1; i < n;) {
-    const double target = o.t_end * static_cast<double>(i) / static_cast<double>(o.samples);
-    SimTK::Integrator::SuccessfulStepStatus status;
-    try {
-      status = integ.stepTo(target);
-    } catch (const std::exception& e) {
-      watch.integrator_failed(integ.getTime(), e.what());
-    }
-    if (status == SimTK::Integrator::EndOfSimulation) {
-      std::ostringstream os;
-      os << "mechanism: the integrator stopped at t = " << integ.getTime()
-         << " s: " << SimTK::Integrator::getTerminationReasonString(integ.getTerminationReason());
-      throw std::runtime_error(os.str());
-    }
-    const State& s = integ.getState();
-    m.system().realize(s, SimTK::Stage::Acceleration);
-    watch.check(s);
-    energy.add(s);
-    if (status == SimTK::Integrator::ReachedReportTime) record(m, s, i++, r);
-    if (cpu_seconds() - cpu0 > o.max_cpu_s) {
-      std::ostringstream os;
-      os << "mechanism: CPU limit of " << o.max_cpu_s << " s reached at t = " << integ.getTime() << " s";
-      throw std::runtime_error(os.str());
+  sample(m, in, 0, o.t_end, o.samples, r);
+  in.finish(r);
+  return r;
+}
+
+namespace {
+
+// The period of a mechanism periodic in time; refuses one that is not.
+double steady_period(const model::PlanarMechanismSpec& spec) {
+  std::string why;
+  const double T = model::time_period(spec, why);
+  if (T == 0) throw InputError(spec.source + ": no periodic steady state: " + why);
+  for (const model::PlanarEffortTable& t : spec.efforts) {
+    if (t.by == model::EffortIndex::time && std::abs(t.period - T) > 1e-12 * T) {
+      throw InputError(spec.source + ": no periodic steady state: the effort table by time on joint '" + t.joint +
+                       "' has period " + fmt(t.period) + " s, the drive's turn " + fmt(T) + " s");
     }
   }
-  r.final_state = integ.getState();
-  m.system().realize(r.final_state, SimTK::Stage::Acceleration);
-  r.energy_balance_residual = energy.residual();
-  r.gross_work = energy.gross();
-  r.steps = integ.getNumStepsTaken();
-  r.cpu_s = cpu_seconds() - cpu0;
+  return T;
+}
+
+// One channel's change between two periods relative to its swing (its
+// largest distance from its mean over the later one, at least `floor`).
+double relative_change(const Eigen::VectorXd& before, const Eigen::VectorXd& now, bool angle, double floor) {
+  Eigen::VectorXd d = now - before;
+  if (angle)
+    for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::remainder(d(i), 2 * M_PI);
+  const double swing = (now.array() - now.mean()).abs().maxCoeff();
+  return d.cwiseAbs().maxCoeff() / std::max(swing, floor);
+}
+
+// The largest relative change over the channels (run_planar_steady).
+double period_change(const PlanarMechanism& m, const PlanarRun& before, const PlanarRun& now, double period) {
+  const model::PlanarMechanismSpec& spec = m.spec();
+  double change = 0;
+  for (size_t j = 0; j < spec.joints.size(); ++j) {
+    const model::PlanarJoint& J = spec.joints[j];
+    const bool prescribed = static_cast<int>(j) == m.drive_joint() && spec.drive.kind == model::PlanarDriveKind::speed;
+    if (J.kind == PlanarJointKind::weld || prescribed) continue;
+    const bool pin = J.kind == PlanarJointKind::pin;
+    // Floors far below any motion: 1e-9 of a half turn or of the size.
+    const double q_floor = 1e-9 * (pin ? M_PI : spec.size), u_floor = q_floor / period;
+    const Eigen::Index c = static_cast<Eigen::Index>(j);
+    change = std::max(change, relative_change(before.q.col(c), now.q.col(c), pin, q_floor));
+    change = std::max(change, relative_change(before.u.col(c), now.u.col(c), false, u_floor));
+  }
+  for (Eigen::Index b = 0; b < now.deflection.cols(); ++b) {
+    change =
+        std::max(change, relative_change(before.deflection.col(b), now.deflection.col(b), false, 1e-12 * spec.size));
+  }
+  return change;
+}
+
+}  // namespace
+
+PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so) {
+  check_options(o);
+  if (!(so.tolerance > 0) || so.max_periods < 2) {
+    throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
+  }
+  const double T = steady_period(m.spec());
+  const double cpu0 = cpu_seconds();
+  const State s0 = m.assembled_state();
+  Integration in(m, o, s0, cpu0);
+  PlanarRun r, before;
+  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  r.steady.period = T;
+  std::vector<double> d;
+  for (int k = 0; k < so.max_periods; ++k) {
+    sample(m, in, k * T, (k + 1) * T, o.samples, r);
+    r.steady.periods = k + 1;
+    if (k > 0) {
+      d.push_back(period_change(m, before, r, T));
+      PlanarRun::Steady& st = r.steady;
+      st.change = d.back();
+      st.multiplier = d.size() >= 2 ? internal::observed_contraction(d) : 0.0;
+      const bool floor = m.degrees_of_freedom() == 0 || st.change <= 100 * o.accuracy;
+      st.error_estimate = floor           ? st.change
+                          : d.size() >= 2 ? internal::steady_error_estimate(st.change, st.multiplier)
+                                          : INFINITY;
+      if (st.error_estimate <= so.tolerance || internal::stalled(d)) break;
+    }
+    before.q = r.q;
+    before.u = r.u;
+    before.deflection = r.deflection;
+  }
+  in.finish(r);
+  if (!(r.steady.error_estimate <= so.tolerance)) {
+    std::ostringstream os;
+    os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
+       << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change
+       << " per period, contraction " << r.steady.multiplier
+       << (internal::stalled(d) ? "; the change stopped falling, at the integrator's error: lower --accuracy)" : ")");
+    throw std::runtime_error(os.str());
+  }
   return r;
 }
 

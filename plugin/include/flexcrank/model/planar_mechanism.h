@@ -115,6 +115,12 @@ struct PlanarMechanismSpec {
   const PlanarJoint* find_joint(const std::string& name) const;
 };
 
+/// The period in time of a mechanism periodic in time [s]: a speed drive's
+/// turn (2 pi / |speed| on a pin), or without a drive the common period of
+/// its effort tables by time. 0 when it has none (a motor, a slider drive,
+/// tables of different periods, nothing periodic), with the reason in why.
+double time_period(const PlanarMechanismSpec& s, std::string& why);
+
 /// Loads and validates a model file for `flexcrank mechanism`.
 /// @throws InputError with one line naming the file, element and value.
 PlanarMechanismSpec load_planar_mechanism(const std::string& path);

@@ -173,6 +173,9 @@ struct PlanarRun {
     double deflection = 0;                        ///< largest |midspan deflection| from the chord [m]
   };
   std::vector<BeamPeaks> beams;
+  /// Per sample (rows) and flexible link (columns): the midspan deflection
+  /// from the chord [m].
+  Eigen::MatrixXd deflection;
   SimTK::State final_state;  ///< at t_end, realized through Acceleration
   /// Largest |E(t) - E(0) - (W_drive + W_effort - D_damping - D_friction)|
   /// over every internal step, and the gross work: the integral of the
@@ -183,6 +186,14 @@ struct PlanarRun {
   int steps = 0;
   double cpu_s = 0;
   std::vector<LimitCrossing> crossings;
+  /// run_planar_steady's outcome (zeros from run_planar_mechanism).
+  struct Steady {
+    int periods = 0;            ///< periods integrated; the samples are the last one's
+    double period = 0;          ///< [s]
+    double change = 0;          ///< the last period's change (see run_planar_steady)
+    double multiplier = 0;      ///< mu, the observed contraction of the changes
+    double error_estimate = 0;  ///< change mu / (1 - mu), or see run_planar_steady
+  } steady;
 };
 
 /// Integrates the assembled mechanism (RK-Merson, every internal step
@@ -191,5 +202,30 @@ struct PlanarRun {
 /// becomes singular: a change point or a toggle driven through), the
 /// integrator fails, a value is not finite, or the CPU cap is reached.
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o);
+
+struct PlanarSteadyOptions {
+  double tolerance = 1e-6;  ///< the steady-state error estimate to reach
+  int max_periods = 500;    ///< give up after this many periods
+};
+
+/// The periodic steady state of a mechanism periodic in time
+/// (model::time_period: a speed drive's turn, or the effort tables' common
+/// period), period after period from the assembled start; o.samples per
+/// period, o.t_end unused. Each period's change is the largest, over the
+/// channels, of its samples' change from the period before relative to the
+/// channel's swing (largest distance from its mean) over the period; the
+/// channels are every joint's coordinate (a pin's change taken modulo
+/// 2 pi) and speed but a speed drive's, and every flexible link's midspan
+/// deflection from its chord. Transients decay like mu^k; mu is the
+/// observed contraction of the changes, and the error estimate
+/// change mu / (1 - mu). Without a degree of freedom besides the drive, or
+/// with a change below 100 times o.accuracy (the integrator's own error,
+/// where mu is noise), the estimate is the change itself. Returns the last
+/// period's samples; energy balance, steps and CPU over the whole run.
+/// @throws model::InputError when the mechanism is not periodic in time,
+/// std::runtime_error as run_planar_mechanism, and when the estimate does
+/// not reach the tolerance in max_periods periods or the changes stop
+/// falling (over 16 periods) above it.
+PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so);
 
 }  // namespace flexcrank::simbody
