@@ -9,25 +9,27 @@ namespace flexcrank::simbody {
 
 using namespace SimTK;
 
+namespace {
+
 // The piston load on the slider (or on node B without a slider body): gas
 // force and Coulomb friction (header).
 class PistonForce : public Force::Custom::Implementation {
  public:
-  explicit PistonForce(const CorotationalSliderCrank& m) : m_(m) {}
+  PistonForce(const CorotationalSliderCrank& m, const MobilizedBody& piston) : m_(m), piston_(piston) {}
   void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
-    const MobilizedBody& P = m_.piston();
+    const MobilizedBody& P = piston_;
     const double theta = m_.crank().getOneQ(s, 0);
     const double v = P.getBodyOriginVelocity(s)[0];
     double F = -m_.gas_force(theta);
-    if (m_.o_.friction > 0) {
-      F += -m_.o_.friction * std::abs(m_.normal_force(s)) * std::tanh(v / m_.o_.friction_speed);
-    }
+    const CorotationalSliderCrankOptions& o = m_.options();
+    if (o.friction > 0) F += -o.friction * std::abs(m_.normal_force(s)) * std::tanh(v / o.friction_speed);
     P.applyBodyForce(s, SpatialVec(Vec3(0), Vec3(F, 0, 0)), bodyForces);
   }
   Real calcPotentialEnergy(const State&) const override { return 0; }
 
  private:
   const CorotationalSliderCrank& m_;
+  MobilizedBody piston_;
 };
 
 // Integrates the powers into four z states (drive, gas, friction work and
@@ -54,6 +56,8 @@ class WorkLedger : public Force::Custom::Implementation {
   const GeneralForceSubsystem& forces_;
   ZIndex& z_;
 };
+
+}  // namespace
 
 namespace {
 
@@ -114,7 +118,7 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
                              Vec3(0));
   }
   if (o.gravity) Force::Gravity(forces_, matter_, -YAxis, o.g);
-  if (!o.gas_theta.empty() || o.friction > 0) Force::Custom(forces_, new PistonForce(*this));
+  if (!o.gas_theta.empty() || o.friction > 0) Force::Custom(forces_, new PistonForce(*this, piston()));
   Force::Custom(forces_, new WorkLedger(*this, forces_, ledger_));
   system_.realizeTopology();
 }

@@ -183,7 +183,6 @@ class CorotationalSliderCrank {
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
-  friend class PistonForce;
 };
 
 }  // namespace flexcrank::simbody
