@@ -171,6 +171,12 @@ std::string crossing_text(const simbody::LimitCrossing& c) {
   return os.str();
 }
 
+// The ledger's five works over the samples reported (the last period of a
+// steady run; from t = 0 otherwise).
+Eigen::VectorXd work_over_samples(const simbody::PlanarRun& r) {
+  return (r.ledger.row(r.ledger.rows() - 1) - r.ledger.row(0)).transpose();
+}
+
 Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarSteadyOptions& o) {
   return {{"period_s", st.period},
           {"periods", st.periods},
@@ -192,7 +198,7 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   j["max_loop_residual_m"] = r.max_loop_residual;
   // Over the samples reported (the last period of a steady run).
   const Eigen::Index last = r.t.size() - 1;
-  const Eigen::VectorXd w = (r.ledger.row(last) - r.ledger.row(0)).transpose();
+  const Eigen::VectorXd w = work_over_samples(r);
   j["steady"] = q.steady ? steady_json(r.steady, q.steady_options) : Json();
   j["energy"] = {{"drive_work_J", w(0)},
                  {"effort_work_J", w(1)},
@@ -288,7 +294,7 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "\n";
   }
   const Eigen::Index last = r.t.size() - 1;
-  const Eigen::VectorXd w = (r.ledger.row(last) - r.ledger.row(0)).transpose();
+  const Eigen::VectorXd w = work_over_samples(r);
   std::cout << "  energy: drive " << w(0) << " J, efforts " << w(1) << " J, damping -" << w(2) << " J, friction -"
             << w(3) << " J, beams -" << w(4) << " J; mechanical energy change " << r.energy(last) - r.energy(0)
             << " J, balance residual " << r.energy_balance_residual << " J of " << r.gross_work << " J gross\n";

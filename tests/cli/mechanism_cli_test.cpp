@@ -97,16 +97,21 @@ TEST(MechanismCli, ChangePointIsANumericalFailureWithTheTime) {
   EXPECT_FALSE(std::ifstream(csv).good());
 }
 
+// A pendulum under gravity and a torque table by time (period 0.5 s), its
+// pivot's <dynamics> given.
+std::string torqued_pendulum(const std::string& dynamics) {
+  return "<robot name='p'><link name='world'/><gravity/><link name='bob'><inertial><origin xyz='0.3 0 0'/>"
+         "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
+         "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/>"
+         "<effort_table by='time' period='0.5' time='0 0.25' effort='1 -1'/>" +
+         dynamics + "</joint></robot>";
+}
+
 // A pendulum under a torque table by time runs for --periods of the table;
 // the JSON's ledger closes the balance and the CSV carries it.
 TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   const std::string path =
-      write_model("torqued.urdf",
-                  "<robot name='p'><link name='world'/><gravity/><link name='bob'><inertial><origin xyz='0.3 0 0'/>"
-                  "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
-                  "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/>"
-                  "<effort_table by='time' period='0.5' time='0 0.25' effort='1 -1'/><dynamics damping='0.01' "
-                  "friction='0.02' friction_speed='0.01'/></joint></robot>");
+      write_model("torqued.urdf", torqued_pendulum("<dynamics damping='0.01' friction='0.02' friction_speed='0.01'/>"));
   const std::string csv = temp_dir() + "/torqued.csv";
   const Outcome o = run("mechanism " + path + " --periods 2 --samples 20 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
@@ -161,13 +166,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const std::string text = slurp(csv);
   EXPECT_EQ(count_lines(text), 1 + 37);  // the last turn, both ends
   EXPECT_EQ(std::stod(text.substr(text.find('\n') + 1)), 2 * M_PI / 20);
-  const std::string pendulum =
-      write_model("light.urdf",
-                  "<robot name='p'><link name='world'/><gravity/><link name='bob'><inertial><origin xyz='0.3 0 0'/>"
-                  "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
-                  "<joint name='pivot' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/>"
-                  "<effort_table by='time' period='0.5' time='0 0.25' effort='1 -1'/><dynamics damping='0.01'/>"
-                  "</joint></robot>");
+  const std::string pendulum = write_model("light.urdf", torqued_pendulum("<dynamics damping='0.01'/>"));
   const std::string never = temp_dir() + "/never_steady.csv";
   const Outcome f = run("mechanism " + pendulum + " --steady --max-periods 3 --out " + never);
   EXPECT_EQ(f.status, 3) << f.err;
