@@ -19,7 +19,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/3";
+const char* kSchemaMechanism = "flexcrank.mechanism/4";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
@@ -211,13 +211,16 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   return j;
 }
 
+// The largest magnitude of the reactions (x, y) in column c.
+double largest_reaction(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, Eigen::Index c) {
+  return (x.col(c).array().square() + y.col(c).array().square()).sqrt().maxCoeff();
+}
+
 Json joints_json(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& r) {
   Json out = Json::array();
   for (size_t k = 0; k < s.joints.size(); ++k) {
     const Eigen::Index c = static_cast<Eigen::Index>(k);
-    const double reaction =
-        (r.reaction_x.col(c).array().square() + r.reaction_y.col(c).array().square()).sqrt().maxCoeff();
-    Json j = {{"name", s.joints[k].name}, {"reaction_max_N", reaction}};
+    Json j = {{"name", s.joints[k].name}, {"reaction_max_N", largest_reaction(r.reaction_x, r.reaction_y, c)}};
     if (s.joints[k].kind != model::PlanarJointKind::weld) {
       j["q_min"] = r.q.col(c).minCoeff();
       j["q_max"] = r.q.col(c).maxCoeff();
@@ -235,6 +238,13 @@ void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   j["model"] = spec_json(q.spec, m.degrees_of_freedom());
   j["run"] = run_json(q, r);
   j["joints"] = joints_json(q.spec, r);
+  Json loops = Json::array();
+  for (size_t k = 0; k < q.spec.loops.size(); ++k) {
+    loops.push_back(
+        {{"name", q.spec.loops[k].name},
+         {"reaction_max_N", largest_reaction(r.loop_reaction_x, r.loop_reaction_y, static_cast<Eigen::Index>(k))}});
+  }
+  j["loops"] = loops;
   if (q.spec.driven) {
     const Eigen::VectorXd& f = r.drive_force;
     j["drive_force"] = {{"min", f.minCoeff()}, {"max", f.maxCoeff()}, {"rms", std::sqrt(f.squaredNorm() / f.size())}};
@@ -250,6 +260,7 @@ void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     beams.push_back({{"link", q.spec.links[m.beam_links()[k]].name},
                      {"peak_stress_Pa", p.stress},
                      {"peak_stress_t_s", p.t_stress},
+                     {"peak_stress_element", p.element},
                      {"peak_strain", p.strain},
                      {"max_axial_force_N", p.N},
                      {"max_shear_force_N", p.Q},
@@ -301,36 +312,67 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   for (size_t k = 0; k < m.beams().size(); ++k) {
     const simbody::PlanarRun::BeamPeaks& p = r.beams[k];
     std::cout << "  flexible link " << s.links[m.beam_links()[k]].name << ": peak stress " << p.stress
-              << " Pa at t = " << p.t_stress << " s, peak strain " << p.strain << ", |N| <= " << p.N
-              << " N, |M| <= " << p.M << " N m, midspan deflection <= " << p.deflection << " m\n";
+              << " Pa at t = " << p.t_stress << " s in sub-element " << p.element << ", peak strain " << p.strain
+              << ", |N| <= " << p.N << " N, |M| <= " << p.M << " N m, midspan deflection <= " << p.deflection << " m\n";
+  }
+  for (size_t k = 0; k < s.loops.size(); ++k) {
+    std::cout << "  loop " << s.loops[k].name << ": reaction <= "
+              << largest_reaction(r.loop_reaction_x, r.loop_reaction_y, static_cast<Eigen::Index>(k)) << " N\n";
   }
   for (const simbody::LimitCrossing& c : r.crossings) std::cout << "  valid: false: " << crossing_text(c) << "\n";
+}
+
+// The header: joints' coordinates and speeds, the joints' and the loops'
+// reactions, the drive, the ledger, then per flexible link its midspan
+// deflection, largest stress and the resultants per sub-element.
+std::string samples_csv_header(const model::PlanarMechanismSpec& s, const simbody::PlanarMechanism& m,
+                               const simbody::PlanarRun& r) {
+  std::ostringstream csv;
+  csv << "t_s";
+  for (const model::PlanarJoint& j : s.joints) {
+    if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
+  }
+  for (const model::PlanarJoint& j : s.joints) csv << ",Rx_" << j.name << ",Ry_" << j.name;
+  for (const model::PlanarLoop& l : s.loops) csv << ",Rx_" << l.name << ",Ry_" << l.name;
+  csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,"
+         "structural_dissipation_J";
+  for (size_t k = 0; k < m.beam_links().size(); ++k) {
+    const std::string& name = s.links[m.beam_links()[k]].name;
+    csv << ",defl_" << name << ",stress_" << name;
+    for (const char* x : {"N", "Q", "M_a", "M_b"}) {
+      for (Eigen::Index e = 1; e <= r.sections[k].N.cols(); ++e) csv << "," << x << "_" << name << "_" << e;
+    }
+  }
+  csv << "\n";
+  return csv.str();
 }
 
 std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::PlanarMechanism& m,
                         const simbody::PlanarRun& r) {
   std::ostringstream csv;
   csv.precision(17);
-  csv << "t_s";
-  for (const model::PlanarJoint& j : s.joints) {
-    if (j.kind != model::PlanarJointKind::weld) csv << ",q_" << j.name << ",u_" << j.name;
-  }
-  for (const model::PlanarJoint& j : s.joints) csv << ",Rx_" << j.name << ",Ry_" << j.name;
-  csv << ",drive_force,energy_J,drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,"
-         "structural_dissipation_J";
-  for (size_t link : m.beam_links()) csv << ",defl_" << s.links[link].name;
-  csv << "\n";
+  csv << samples_csv_header(s, m, r);
+  auto row = [&csv](const Eigen::MatrixXd& x, Eigen::Index i) {
+    for (Eigen::Index k = 0; k < x.cols(); ++k) csv << "," << x(i, k);
+  };
+  auto pairs = [&csv](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, Eigen::Index i) {
+    for (Eigen::Index k = 0; k < x.cols(); ++k) csv << "," << x(i, k) << "," << y(i, k);
+  };
   for (Eigen::Index i = 0; i < r.t.size(); ++i) {
     csv << r.t(i);
     for (size_t k = 0; k < s.joints.size(); ++k) {
       if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
       csv << "," << r.q(i, static_cast<Eigen::Index>(k)) << "," << r.u(i, static_cast<Eigen::Index>(k));
     }
-    for (Eigen::Index k = 0; k < r.reaction_x.cols(); ++k)
-      csv << "," << r.reaction_x(i, k) << "," << r.reaction_y(i, k);
+    pairs(r.reaction_x, r.reaction_y, i);
+    pairs(r.loop_reaction_x, r.loop_reaction_y, i);
     csv << "," << r.drive_force(i) << "," << r.energy(i);
-    for (Eigen::Index k = 0; k < r.ledger.cols(); ++k) csv << "," << r.ledger(i, k);
-    for (Eigen::Index k = 0; k < r.deflection.cols(); ++k) csv << "," << r.deflection(i, k);
+    row(r.ledger, i);
+    for (size_t k = 0; k < r.sections.size(); ++k) {
+      const simbody::PlanarRun::BeamSamples& b = r.sections[k];
+      csv << "," << r.deflection(i, static_cast<Eigen::Index>(k)) << "," << b.stress(i);
+      for (const Eigen::MatrixXd* x : {&b.N, &b.Q, &b.M_a, &b.M_b}) row(*x, i);
+    }
     csv << "\n";
   }
   return csv.str();

@@ -33,31 +33,55 @@ int count_lines(const std::string& s) {
   return n;
 }
 
+// How many times `what` occurs in `text`.
+int occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 TEST(MechanismCli, RunsEveryBundledMechanism) {
-  // Degrees of freedom besides the drive and flexible links. The flexible
-  // arm: 2 joints and 8 planar nodes of 3 coordinates each; the flexible
-  // four-bar: the coupler's root pin, the rocker and 8 planar nodes, less
-  // the loop's 2 equations.
-  const std::map<std::string, std::pair<int, size_t>> expected = {
-      {"rigid_slider_crank", {0, 0}}, {"offset_slider_crank", {0, 0}},    {"four_bar", {0, 0}},
-      {"two_link_arm", {1, 0}},       {"two_link_arm_flexible", {26, 1}}, {"four_bar_flexible", {24, 1}}};
+  // Degrees of freedom besides the drive, flexible links and loops. The
+  // flexible arm: 2 joints and 8 planar nodes of 3 coordinates each; the
+  // flexible four-bar: the coupler's root pin, the rocker and 8 planar
+  // nodes, less the loop's 2 equations.
+  struct Counts {
+    int dof;
+    size_t flexible, loops;
+  };
+  const std::map<std::string, Counts> expected = {
+      {"rigid_slider_crank", {0, 0, 1}}, {"offset_slider_crank", {0, 0, 1}},    {"four_bar", {0, 0, 1}},
+      {"two_link_arm", {1, 0, 0}},       {"two_link_arm_flexible", {26, 1, 0}}, {"four_bar_flexible", {24, 1, 1}}};
   for (const auto& [name, counts] : expected) {
     const std::string csv = temp_dir() + "/samples.csv";
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/3");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/4");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
     // Closed to the assembly tolerance (1e-10 of the mechanism's size).
     EXPECT_LT(j["run"]["assembly_residual_m"].get<double>(), 1e-10) << name;
-    EXPECT_EQ(j["model"]["degrees_of_freedom"], counts.first) << name;
-    EXPECT_EQ(j["flexible_links"].size(), counts.second) << name;
-    const std::string text = slurp(csv);
+    EXPECT_EQ(j["model"]["degrees_of_freedom"], counts.dof) << name;
+    EXPECT_EQ(j["flexible_links"].size(), counts.flexible) << name;
+    EXPECT_EQ(j["loops"].size(), counts.loops) << name;
+    // A loop carries load (the links' weights and inertia at least).
+    for (const nlohmann::json& l : j["loops"]) EXPECT_GT(l["reaction_max_N"].get<double>(), 0) << name;
+    const std::string text = slurp(csv), header = text.substr(0, text.find('\n') + 1);
     EXPECT_EQ(count_lines(text), 1 + 91) << name;  // header and t = 0 .. t_end
-    // Each flexible link's midspan deflection closes the header.
-    EXPECT_EQ(text.substr(0, text.find('\n')).find(",defl_") != std::string::npos, counts.second > 0) << name;
+    EXPECT_EQ(occurrences(header, ",Rx_"), static_cast<int>(j["joints"].size() + counts.loops)) << name;
+    // Per flexible link: its deflection and largest stress, then N, Q,
+    // M_a, M_b per sub-element (4 three-node elements: 8).
+    EXPECT_EQ(occurrences(header, ",defl_"), static_cast<int>(counts.flexible)) << name;
+    EXPECT_EQ(occurrences(header, ",stress_"), static_cast<int>(counts.flexible)) << name;
+    EXPECT_EQ(occurrences(header, ",M_b_"), static_cast<int>(8 * counts.flexible)) << name;
+    if (counts.flexible > 0) {
+      EXPECT_NE(header.find("_8\n"), std::string::npos) << name;
+      const int element = j["flexible_links"][0]["peak_stress_element"].get<int>();
+      EXPECT_GE(element, 1) << name;
+      EXPECT_LE(element, 8) << name;
+    }
   }
 }
 
@@ -157,7 +181,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/3");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/4");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);

@@ -312,6 +312,8 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
        "joint 'tip' is fixed: there is nothing to drive"},
       {"EXTRA", "<loop_joint name=\"pin\" type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
        "name: a second loop called 'pin'"},
+      {"EXTRA", "<loop_joint name=\"pivot\" type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
+       "name: a joint is called 'pivot' too: name the loop apart"},
       {"EXTRA", "<loop_joint type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
        "missing required attribute name"},
   };

@@ -57,6 +57,28 @@ TEST(PlanarFlexible, CantileverSettlesToItsStaticDeflection) {
   EXPECT_NEAR(-tip.position[1], static_tip, 5e-4 * static_tip);
   EXPECT_NEAR(tip.velocity.norm(), 0, 1e-8);
   EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+  // At rest the clamp carries the weight: the first sub-element's end
+  // moment at the root is w L^2 / 2 whichever nodal masses the element
+  // lumps (they sum moments of a linear load exactly), to the same
+  // ~(deflection / L)^2 of the large-rotation terms (measured -7.8e-5);
+  // its shear is w L less the weight the root node carries itself, a sixth
+  // of its element's (Simpson's weights of the 3-node element's masses);
+  // its axial force is the weight outboard times the sine of its small
+  // chord angle (measured 3.1e-3 w L).
+  const PlanarRun::BeamSamples& at = r.sections.at(0);
+  const Eigen::Index last = r.t.size() - 1;
+  ASSERT_EQ(at.N.cols(), 8);  // 4 three-node elements: 8 sub-elements
+  const double root = w * L * L / 2;
+  EXPECT_NEAR(std::abs(at.M_a(last, 0)), root, 5e-4 * root);
+  const double shear = w * L * (1 - 1.0 / 24);
+  EXPECT_NEAR(std::abs(at.Q(last, 0)), shear, 5e-4 * shear);
+  EXPECT_LT(std::abs(at.N(last, 0)), 0.01 * w * L);
+  // The root carries the largest moment, so the largest stress: at least
+  // the bending stress M c / I there (c = h / 2, h = sqrt(12 I / A)).
+  const double c = std::sqrt(12 * I / A) / 2;
+  EXPECT_EQ(r.beams.at(0).element, 1);
+  EXPECT_GE(at.stress(last), root * c / I * (1 - 5e-4));
+  EXPECT_LE(at.stress(last), r.beams.at(0).stress);
 }
 
 // The bundled arm's forearm made 1, 4 and 16 times stiffer: its joint

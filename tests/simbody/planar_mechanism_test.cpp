@@ -206,6 +206,35 @@ TEST(PlanarMechanism, FourBarFollowsFreudensteinsEquation) {
   expect_torque(m, run, poses, {"crank", "coupler", "rocker"});
 }
 
+// Newton's second law for the four-bar's coupler and rocker: the reactions
+// of their pins (the tree joints', from Simbody's mobilizer reactions), the
+// loop's at the coupler's tip (from the loop's multipliers) and their
+// weights sum to mass times the centre of mass's acceleration. Simbody
+// solves for the multipliers to rounding: 1e-9 of m a is far above it.
+TEST(PlanarMechanism, LoopReactionClosesNewtonsLawOnTheFourBarsLinks) {
+  const PlanarMechanism m(bundled("four_bar"));
+  const PlanarRun run = run_turns(m, 0.37, 3);
+  const SimTK::State& s = run.final_state;
+  const Eigen::Index last = run.t.size() - 1;
+  const SimTK::Vec2 loop = m.loop_reaction(s, 0);  // the rocker's on the coupler's tip
+  EXPECT_EQ(loop[0], run.loop_reaction_x(last, 0));
+  EXPECT_EQ(loop[1], run.loop_reaction_y(last, 0));
+  struct Link {
+    const char *name, *joint;
+    double sign;  // of the loop's reaction on the link
+  };
+  for (const Link& l : {Link{"coupler", "crank_coupler", 1}, Link{"rocker", "rocker_pivot", -1}}) {
+    const model::PlanarLink& link = *m.spec().find_link(l.name);
+    const SimTK::Vec3 a = m.body(l.name).findStationAccelerationInGround(s, SimTK::Vec3(link.com_x, link.com_y, 0));
+    const SimTK::Vec2 pin = m.joint_reaction(s, joint_index(m.spec(), l.joint));
+    const SimTK::Vec2 sum = pin + l.sign * loop + SimTK::Vec2(0, -9.81 * link.mass);
+    const double ma = link.mass * a.norm();
+    ASSERT_GT(ma, 1) << l.name;  // N: the check is not vacuous
+    EXPECT_NEAR(sum[0], link.mass * a[0], 1e-9 * ma) << l.name;
+    EXPECT_NEAR(sum[1], link.mass * a[1], 1e-9 * ma) << l.name;
+  }
+}
+
 // The arm's forearm on a pivot carried round at w: its absolute angle phi
 // obeys J phi'' = m c l1 w^2 sin(w t - phi) - m g c cos(phi) (about the
 // moving pivot), integrated here by RK4 at a fine fixed step.

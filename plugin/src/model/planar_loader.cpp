@@ -449,6 +449,9 @@ class PlanarLoader : public XmlReader {
       s_.loops.push_back(read_loop(e));
       if (!names.insert(s_.loops.back().name).second)
         fail(e, "name: a second loop called '" + s_.loops.back().name + "'");
+      // Joints and loops share the outputs' columns (Rx_<name>).
+      if (s_.find_joint(s_.loops.back().name))
+        fail(e, "name: a joint is called '" + s_.loops.back().name + "' too: name the loop apart");
     }
   }
 

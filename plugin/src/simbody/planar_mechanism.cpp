@@ -241,6 +241,7 @@ void PlanarMechanism::add_loops() {
       c.push_back(SimTK::Constraint::PointInPlane(b1, n, -l.axis_y * p1[0] + l.axis_x * p1[1], b2, p2));
     }
     loops_.push_back(c);
+    loop_bodies_.push_back(b2.getMobilizedBodyIndex());
   }
   if (spec_.loops.empty()) return;
   // Assembly treats every beam as its chord: a weld of the last node to
@@ -283,6 +284,18 @@ double PlanarMechanism::drive_force(const State& s) const {
 SimTK::Vec2 PlanarMechanism::joint_reaction(const State& s, size_t j) const {
   const SimTK::SpatialVec R = joint_bodies_[j].findMobilizerReactionOnBodyAtMInGround(s);
   return SimTK::Vec2(R[1][0], R[1][1]);
+}
+
+SimTK::Vec2 PlanarMechanism::loop_reaction(const State& s, size_t i) const {
+  // Constraint forces carry the sign opposite to applied forces'.
+  Vec3 f(0);
+  for (const SimTK::Constraint& c : loops_[i]) {
+    const SimTK::Vector_<SimTK::SpatialVec> F = c.getConstrainedBodyForcesAsVector(s);
+    for (SimTK::ConstrainedBodyIndex k(0); k < c.getNumConstrainedBodies(); ++k) {
+      if (c.getMobilizedBodyFromConstrainedBody(k).getMobilizedBodyIndex() == loop_bodies_[i]) f -= F[k][1];
+    }
+  }
+  return SimTK::Vec2(f[0], f[1]);
 }
 
 PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j) const {
@@ -633,24 +646,32 @@ void check_limits(const PlanarMechanism& m, const State& s, double force, Planar
   }
 }
 
-// The beams' peaks so far, with the sample at s.
+// The beams' resultants at sample i, and their peaks so far.
 void record_beams(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
   for (size_t k = 0; k < m.beams().size(); ++k) {
     const CorotationalBeam& b = *m.beams()[k];
     const model::PlanarBeam& spec = m.spec().links[m.beam_links()[k]].beam;
     const std::vector<CorotationalBeam::Resultants> x = b.resultants(s);
     const PeakStress peak = peak_stress(fe::BeamSection(spec.E, spec.nu, spec.kappa, spec.rho, spec.A, spec.I), x);
+    PlanarRun::BeamSamples& at = r.sections[k];
+    for (size_t e = 0; e < x.size(); ++e) {
+      const Eigen::Index c = static_cast<Eigen::Index>(e);
+      at.N(i, c) = x[e].N;
+      at.Q(i, c) = x[e].Q;
+      at.M_a(i, c) = x[e].M_a;
+      at.M_b(i, c) = x[e].M_b;
+    }
+    at.stress(i) = peak.stress;
     PlanarRun::BeamPeaks& p = r.beams[k];
     if (peak.stress > p.stress) {
       p.stress = peak.stress;
       p.t_stress = s.getTime();
+      p.element = peak.element;
     }
     p.strain = std::max(p.strain, peak.strain);
-    for (const CorotationalBeam::Resultants& e : x) {
-      p.N = std::max(p.N, std::abs(e.N));
-      p.Q = std::max(p.Q, std::abs(e.Q));
-      p.M = std::max({p.M, std::abs(e.M_a), std::abs(e.M_b)});
-    }
+    p.N = std::max(p.N, at.N.row(i).cwiseAbs().maxCoeff());
+    p.Q = std::max(p.Q, at.Q.row(i).cwiseAbs().maxCoeff());
+    p.M = std::max({p.M, at.M_a.row(i).cwiseAbs().maxCoeff(), at.M_b.row(i).cwiseAbs().maxCoeff()});
     r.deflection(i, static_cast<Eigen::Index>(k)) = b.deflection_from_chord(s, b.length() / 2);
     p.deflection = std::max(p.deflection, std::abs(r.deflection(i, static_cast<Eigen::Index>(k))));
   }
@@ -668,6 +689,11 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
     r.reaction_x(i, static_cast<Eigen::Index>(j)) = R[0];
     r.reaction_y(i, static_cast<Eigen::Index>(j)) = R[1];
   }
+  for (size_t l = 0; l < m.spec().loops.size(); ++l) {
+    const SimTK::Vec2 R = m.loop_reaction(s, l);
+    r.loop_reaction_x(i, static_cast<Eigen::Index>(l)) = R[0];
+    r.loop_reaction_y(i, static_cast<Eigen::Index>(l)) = R[1];
+  }
   r.energy(i) = m.mechanical_energy(s);
   const PlanarMechanism::Powers w = m.work(s);
   r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
@@ -675,7 +701,8 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
   for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
       !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
-      !r.reaction_y.row(i).allFinite()) {
+      !r.reaction_y.row(i).allFinite() || !r.loop_reaction_x.row(i).allFinite() ||
+      !r.loop_reaction_y.row(i).allFinite()) {
     std::ostringstream os;
     os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
     throw std::runtime_error(os.str());
@@ -763,8 +790,17 @@ void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int
   r.reaction_y.resize(n, nj);
   r.energy.resize(n);
   r.ledger.resize(n, 5);
+  r.loop_reaction_x.resize(n, static_cast<Eigen::Index>(m.spec().loops.size()));
+  r.loop_reaction_y.resize(n, static_cast<Eigen::Index>(m.spec().loops.size()));
   r.deflection.resize(n, static_cast<Eigen::Index>(m.beams().size()));
   r.beams.assign(m.beams().size(), PlanarRun::BeamPeaks());
+  r.sections.assign(m.beams().size(), PlanarRun::BeamSamples());
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const Eigen::Index subs = static_cast<Eigen::Index>(m.beams()[k]->resultants(in.state()).size());
+    for (Eigen::MatrixXd* x : {&r.sections[k].N, &r.sections[k].Q, &r.sections[k].M_a, &r.sections[k].M_b})
+      x->resize(n, subs);
+    r.sections[k].stress.resize(n);
+  }
   record(m, in.state(), 0, r);
   for (Eigen::Index i = 1; i < n; ++i) {
     record(m, in.to(t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(samples)), i, r);

@@ -54,6 +54,10 @@ class PlanarMechanism {
   /// (x, y) in Ground [N] (the mobilizer's reaction; Acceleration stage).
   /// For a flexible child, on its beam's node 0.
   SimTK::Vec2 joint_reaction(const SimTK::State& s, size_t j) const;
+  /// The force loop i's link1 applies to its link2 at the loop's point,
+  /// (x, y) in Ground [N] (from the loop's multipliers; Acceleration
+  /// stage). A slider loop's is normal to its line.
+  SimTK::Vec2 loop_reaction(const SimTK::State& s, size_t i) const;
 
   /// The generalized forces on tree joint j other than a speed drive's and
   /// the loops' (Velocity stage) [N m or N].
@@ -127,10 +131,11 @@ class PlanarMechanism {
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
-  std::vector<SimTK::MobilizedBody> bodies_;           // per spec_.links; Ground for the root
-  std::vector<SimTK::MobilizedBody> joint_bodies_;     // per spec_.joints: the child's
-  std::vector<std::vector<SimTK::Constraint>> loops_;  // per spec_.loops
-  std::vector<SimTK::Constraint> chords_;              // per beam, with loops: enabled while assembling
+  std::vector<SimTK::MobilizedBody> bodies_;            // per spec_.links; Ground for the root
+  std::vector<SimTK::MobilizedBody> joint_bodies_;      // per spec_.joints: the child's
+  std::vector<std::vector<SimTK::Constraint>> loops_;   // per spec_.loops
+  std::vector<SimTK::MobilizedBodyIndex> loop_bodies_;  // per spec_.loops: link2's body
+  std::vector<SimTK::Constraint> chords_;               // per beam, with loops: enabled while assembling
   int drive_joint_ = -1;
   SimTK::ZIndex ledger_;  // first of the five work z states
   std::vector<std::unique_ptr<CorotationalBeam>> beams_;
@@ -162,6 +167,8 @@ struct PlanarRun {
   Eigen::VectorXd drive_force;  ///< per sample
   /// Per sample (rows) and tree joint (columns): joint_reaction's x and y [N].
   Eigen::MatrixXd reaction_x, reaction_y;
+  /// Per sample (rows) and loop (columns): loop_reaction's x and y [N].
+  Eigen::MatrixXd loop_reaction_x, loop_reaction_y;
   Eigen::VectorXd energy;  ///< kinetic + gravity's potential energy [J]
   /// Per sample: drive work, effort tables' work, damping's, friction's and
   /// the beams' dissipation [J] from t = 0 (PlanarMechanism::work).
@@ -169,6 +176,7 @@ struct PlanarRun {
   /// Per flexible link (PlanarMechanism::beam_links order), over the samples.
   struct BeamPeaks {
     double stress = 0, strain = 0, t_stress = 0;  ///< peak [Pa], [-], when [s]
+    int element = 0;                              ///< the peak stress's sub-element, 1-based from node 0
     double N = 0, Q = 0, M = 0;                   ///< largest |N|, |Q| [N], |M| [N m]
     double deflection = 0;                        ///< largest |midspan deflection| from the chord [m]
   };
@@ -176,6 +184,16 @@ struct PlanarRun {
   /// Per sample (rows) and flexible link (columns): the midspan deflection
   /// from the chord [m].
   Eigen::MatrixXd deflection;
+  /// Per flexible link, per sample (rows) and sub-element (columns, from
+  /// node 0; a 3-node element has two): CorotationalBeam::Resultants, the
+  /// axial force N (tension > 0) and shear force Q [N] and the end moments
+  /// M_a, M_b acting on the sub-element [N m]; and per sample the largest
+  /// normal stress along the beam, |N| / A + |M| c / I [Pa].
+  struct BeamSamples {
+    Eigen::MatrixXd N, Q, M_a, M_b;
+    Eigen::VectorXd stress;
+  };
+  std::vector<BeamSamples> sections;
   SimTK::State final_state;  ///< at t_end, realized through Acceleration
   /// Largest |E(t) - E(0) - (W_drive + W_effort - D_damping - D_friction)|
   /// over every internal step, and the gross work: the integral of the
