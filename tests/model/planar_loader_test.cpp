@@ -207,12 +207,6 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"EXTRA", "<piston_load/>", "loads are not read by 'mechanism' yet"},
       {"EXTRA",
        std::string("<link name=\"rod\">") + kBeam +
-           "</link><joint name=\"r\" type=\"prismatic\">"
-           "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"1\" "
-           "effort=\"0\" velocity=\"0\"/></joint>",
-       "joint 'r' carries flexible link 'rod': a flexible link hangs from a pin about +z or a weld"},
-      {"EXTRA",
-       std::string("<link name=\"rod\">") + kBeam +
            "</link><joint name=\"r\" type=\"continuous\">"
            "<parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint><link name=\"tip\"/>"
            "<joint name=\"t\" type=\"fixed\"><parent link=\"rod\"/><child link=\"tip\"/>"

@@ -81,6 +81,63 @@ TEST(PlanarFlexible, CantileverSettlesToItsStaticDeflection) {
   EXPECT_LE(at.stress(last), r.beams.at(0).stress);
 }
 
+// A flexible pendulum of `kBeam` on a pin about (0 0 axis), released
+// horizontally under gravity.
+const char* kBeam =
+    "<flexible length='0.4' elements='4' youngs_modulus='7e9' density='2500' area='1e-3' second_moment='2e-9' "
+    "rayleigh_beta='1e-4'/>";
+
+std::string flexible_pendulum(const char* axis) {
+  return std::string("<robot name='p'><link name='world'/><gravity g='9.81'/><link name='beam'>") + kBeam +
+         "</link><joint name='pivot' type='continuous'><parent link='world'/><child link='beam'/><axis xyz='0 0 " +
+         axis + "'/></joint></robot>";
+}
+
+// A pin about -z is the pin about +z counted the other way: the same
+// motion, the coordinate and speed of the opposite sign (to the
+// integrator's accuracy: 1e-10 per step, ~1e-8 over the run; measured
+// 5.8e-11 rad, 2.1e-8 rad/s of ~10, and the tips 1.1e-13 m apart).
+TEST(PlanarFlexible, PinAboutMinusZMirrorsThePinAboutPlusZ) {
+  const PlanarMechanism plus(model::parse_planar_mechanism(flexible_pendulum("1"), "plus.urdf"));
+  const PlanarMechanism minus(model::parse_planar_mechanism(flexible_pendulum("-1"), "minus.urdf"));
+  const PlanarRun a = run(plus, 0.3, 6, 1e-10), b = run(minus, 0.3, 6, 1e-10);
+  const Eigen::Index last = a.t.size() - 1;
+  EXPECT_LT(a.q(last, 0), -1);  // rad: it falls clockwise, about +z negative (measured -1.52)
+  EXPECT_LT((a.q.col(0) + b.q.col(0)).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((a.u.col(0) + b.u.col(0)).cwiseAbs().maxCoeff(), 1e-7);  // rad/s, of a few
+  const CorotationalBeam &ba = *plus.beams().at(0), &bb = *minus.beams().at(0);
+  const SimTK::Vec2 tip_a = ba.node_state(a.final_state, ba.nodes() - 1).position;
+  const SimTK::Vec2 tip_b = bb.node_state(b.final_state, bb.nodes() - 1).position;
+  EXPECT_LT((tip_a - tip_b).norm(), 1e-9);    // m
+  EXPECT_GT(a.beams.at(0).deflection, 1e-5);  // m: the beam bends as it falls
+}
+
+// A flexible link on a frictionless guide inclined at 30 degrees: the node
+// on the guide keeps its orientation (a clamped carriage), gravity's
+// component across the guide bends the beam, and along the guide nothing
+// but gravity acts, so the system's momentum along it is -M g sin(30) t
+// however the beam vibrates (measured to 2e-14 of M g t: a BDF method
+// keeps linear invariants; the bound allows any integrator's 1e-8).
+TEST(PlanarFlexible, LinkOnASliderGainsGravitysMomentumAlongTheGuide) {
+  const std::string xml =
+      std::string("<robot name='s'><link name='world'/><gravity g='9.81'/><link name='beam'>") + kBeam +
+      "</link><joint name='guide' type='prismatic'><parent link='world'/><child link='beam'/>"
+      "<axis xyz='0.8660254037844386 0.5 0'/><limit lower='-100' upper='100' effort='0' velocity='0'/></joint>"
+      "</robot>";
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "slider.urdf"));
+  const double t = 0.3, M = 2500 * 1e-3 * 0.4, g = 9.81;
+  const PlanarRun r = run(m, t, 6, 1e-10);
+  const SimTK::Vec3 P = m.matter().calcSystemMomentumAboutGroundOrigin(r.final_state)[1];
+  const double along = P[0] * std::sqrt(0.75) + P[1] * 0.5, across = -P[0] * 0.5 + P[1] * std::sqrt(0.75);
+  EXPECT_NEAR(along, -M * g * 0.5 * t, 1e-8 * M * g * t);
+  EXPECT_GT(std::abs(across), 1e-6);          // kg m/s: the beam's vibration across the guide
+  EXPECT_GT(r.beams.at(0).deflection, 1e-4);  // m
+  // The carriage slides down the guide, about g sin(30) t^2 / 2 = 0.22 m
+  // (measured 0.2197: the beam's vibration moves it too).
+  EXPECT_NEAR(r.q(r.t.size() - 1, 0), -g * 0.5 * t * t / 2, 0.01);
+  EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+}
+
 // The bundled arm's forearm made 1, 4 and 16 times stiffer: its joint
 // angles after half a period approach the rigid arm's (same mass, centre
 // of mass and moment of inertia, the sections' rotary inertia rho I L

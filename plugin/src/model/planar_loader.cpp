@@ -491,17 +491,11 @@ class PlanarLoader : public XmlReader {
     return l;
   }
 
-  // What a flexible link may be joined by: a pin about +z or a weld from
-  // its parent; children and loop points at its ends.
+  // Where a flexible link is joined: its children and loop points at its
+  // ends (any joint may carry it).
   void check_flexible_links() const {
     for (const PlanarJoint& j : s_.joints) {
-      const PlanarLink& child = *s_.find_link(j.child);
       const TiXmlElement* e = element("joint", j.name);
-      if (child.flexible && (j.kind == PlanarJointKind::slider || j.sign < 0)) {
-        fail(e, "joint '" + j.name + "' carries flexible link '" + child.name +
-                    "': a flexible link hangs from a pin about +z or a weld ('mechanism' does not read a slider or "
-                    "a pin about -z there yet)");
-      }
       check_at_an_end(e, "joint '" + j.name + "' sits", *s_.find_link(j.parent), j.x, j.y);
     }
     for (const PlanarLoop& l : s_.loops) {

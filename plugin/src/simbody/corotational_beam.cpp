@@ -81,12 +81,33 @@ class BeamForce : public Force::Custom::Implementation {
   fe::CorotationalElement sub_;
 };
 
+// Node 0's mobilizer on `parent`'s frame X_PF. The pin about -z turns
+// both of its frames half a turn about x, and the slider turns them onto
+// its line (Simbody's slider moves along x): the node's own frame keeps
+// the parent frame's orientation, z up.
+MobilizedBodyIndex attach_root(MobilizedBody& parent, const Transform& X_PF, const Body::Rigid& body,
+                               BeamAttachment attachment, double slider_angle) {
+  Transform turn;
+  if (attachment == BeamAttachment::pin_about_minus_z) turn.updR().setRotationFromAngleAboutX(M_PI);
+  if (attachment == BeamAttachment::slider) turn.updR().setRotationFromAngleAboutZ(slider_angle);
+  switch (attachment) {
+    case BeamAttachment::pin:
+    case BeamAttachment::pin_about_minus_z:
+      return MobilizedBody::Pin(parent, X_PF * turn, body, turn).getMobilizedBodyIndex();
+    case BeamAttachment::slider:
+      return MobilizedBody::Slider(parent, X_PF * turn, body, turn).getMobilizedBodyIndex();
+    case BeamAttachment::weld:
+      break;
+  }
+  return MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex();
+}
+
 }  // namespace
 
 CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
                                    const fe::BeamSection& section, double L, int elements, const MobilizedBody& base,
                                    const Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta,
-                                   fe::CorotationalElementKind element)
+                                   fe::CorotationalElementKind element, double slider_angle)
     : matter_(matter),
       forces_(forces),
       layout_(fe::corotational_layout(section, L, elements, element)),
@@ -103,12 +124,8 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
     Transform X_PF;
     X_PF.updR().setRotationFromAngleAboutZ(angle);
     X_PF.updP() = station;
-    MobilizedBody& parent = matter.updMobilizedBody(base.getMobilizedBodyIndex());
-    if (attachment == BeamAttachment::pin) {
-      nodes_.push_back(MobilizedBody::Pin(parent, X_PF, body, Transform()).getMobilizedBodyIndex());
-    } else {
-      nodes_.push_back(MobilizedBody::Weld(parent, X_PF, body, Transform()).getMobilizedBodyIndex());
-    }
+    nodes_.push_back(
+        attach_root(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, attachment, slider_angle));
   }
   force_ = Force::Custom(forces, new BeamForce(matter, nodes_, sub_)).getForceIndex();
 }

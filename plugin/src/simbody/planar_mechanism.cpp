@@ -219,10 +219,15 @@ MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, Mobiliz
   const fe::BeamSection section(b.E, b.nu, b.kappa, b.rho, b.A, b.I);
   const Transform X_PJ = planar(j.x, j.y, j.yaw);
   // Node 0 at the joint on the parent, the beam along the joint frame's x.
+  const BeamAttachment attachment = j.kind == PlanarJointKind::weld     ? BeamAttachment::weld
+                                    : j.kind == PlanarJointKind::slider ? BeamAttachment::slider
+                                    : j.sign > 0                        ? BeamAttachment::pin
+                                                                        : BeamAttachment::pin_about_minus_z;
+  // A slider's axis is in the joint frame, along whose x the beam lies.
   beams_.push_back(std::make_unique<CorotationalBeam>(
-      matter_, forces_, section, b.length, b.elements, parent, X_PJ.p(),
-      j.kind == PlanarJointKind::weld ? BeamAttachment::weld : BeamAttachment::pin, j.yaw, b.rayleigh_beta,
-      b.two_node ? fe::CorotationalElementKind::two_node_lumped : fe::CorotationalElementKind::three_node_lobatto));
+      matter_, forces_, section, b.length, b.elements, parent, X_PJ.p(), attachment, j.yaw, b.rayleigh_beta,
+      b.two_node ? fe::CorotationalElementKind::two_node_lumped : fe::CorotationalElementKind::three_node_lobatto,
+      std::atan2(j.axis_y, j.axis_x)));
   beam_links_.push_back(link);
   return beams_.back()->node(0);
 }

@@ -36,7 +36,10 @@
 
 namespace flexcrank::simbody {
 
-enum class BeamAttachment { pin, weld };
+/// How node 0 hangs from its base: pinned (turning about +z, or about -z:
+/// the same pin, its coordinate counted the other way), welded, or on a
+/// slider (the node keeps the base's orientation and moves along a line).
+enum class BeamAttachment { pin, pin_about_minus_z, weld, slider };
 /// How the last node attaches (attach_end): pinned to a body's station,
 /// welded to it (the pin plus a constant angle), or kept on a line of the
 /// body through the station (a slider end: the node slides and turns).
@@ -56,12 +59,14 @@ class CorotationalBeam {
   /// for the 3-node one). Node 0 is attached to `base` at `station` (base
   /// frame) by `attachment`, the beam pointing along the base frame's
   /// direction `angle` [rad] about Z. rayleigh_beta [s] >= 0 damps the
-  /// natural deformation rates.
+  /// natural deformation rates. A slider's line is turned by slider_angle
+  /// [rad] about Z from the beam's direction.
   /// @throws std::invalid_argument for bad sizes or values.
   CorotationalBeam(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                    const fe::BeamSection& section, double L, int elements, const SimTK::MobilizedBody& base,
                    const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0,
-                   fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto);
+                   fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto,
+                   double slider_angle = 0);
 
   /// Attaches the last node to `body` at `station` (body frame) with
   /// ordinary Simbody constraints (PointInPlane, ConstantAngle).
