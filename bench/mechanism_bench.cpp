@@ -1,8 +1,9 @@
 // Cost per simulated period of `flexcrank mechanism`'s path
 // (simbody::run_planar_mechanism, assembly included): the bundled rigid
-// mechanisms (RK-Merson) and the arm with a flexible forearm over its
-// element count (CPodes), all at the CLI's default accuracy 1e-10 unless
-// the row says otherwise. docs/benchmarks.md reads these rows.
+// mechanisms (RK-Merson), the arm with a flexible forearm and the four-bar
+// with a flexible coupler over their element counts (CPodes), all at the
+// CLI's default accuracy 1e-10 unless the row says otherwise.
+// docs/benchmarks.md reads these rows.
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -45,21 +46,28 @@ BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, four_bar, "four_bar")->Unit(benchmark
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, offset_slider_crank, "offset_slider_crank")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, two_link_arm, "two_link_arm")->Unit(benchmark::kMillisecond);
 
-// The arm under its torque tables (period 1 s), its forearm flexible with
-// range(0) elements, or rigid with the same mass and inertia (0); CPodes at
-// range(1) = -log10 of the accuracy.
-void BM_FlexibleArmPeriod(benchmark::State& st) {
-  PlanarMechanismSpec spec = flexcrank::model::load_planar_mechanism(models("two_link_arm_flexible"));
+// The bundled model `name` with its flexible link of `elements` elements,
+// or rigid with the same mass and inertia (0).
+PlanarMechanismSpec with_elements(const char* name, long elements) {
+  PlanarMechanismSpec spec = flexcrank::model::load_planar_mechanism(models(name));
   for (flexcrank::model::PlanarLink& l : spec.links) {
     if (!l.flexible) continue;
-    if (st.range(0) == 0) {
+    if (elements == 0) {
       l.flexible = false;  // the same mass and inertia as a rigid link
       l.izz += l.beam.rho * l.beam.I * l.beam.length;
     } else {
-      l.beam.elements = static_cast<int>(st.range(0));
+      l.beam.elements = static_cast<int>(elements);
     }
   }
-  run_periods(st, spec, 1.0, std::pow(10.0, -static_cast<double>(st.range(1))));
+  return spec;
+}
+
+// The arm under its torque tables (period 1 s), its forearm flexible with
+// range(0) elements, or rigid (0); CPodes at range(1) = -log10 of the
+// accuracy.
+void BM_FlexibleArmPeriod(benchmark::State& st) {
+  run_periods(st, with_elements("two_link_arm_flexible", st.range(0)), 1.0,
+              std::pow(10.0, -static_cast<double>(st.range(1))));
 }
 BENCHMARK(BM_FlexibleArmPeriod)
     ->ArgNames({"elements", "digits"})
@@ -72,6 +80,14 @@ BENCHMARK(BM_FlexibleArmPeriod)
     ->Args({4, 8})
     ->Args({16, 8})
     ->Unit(benchmark::kMillisecond);
+
+// The four-bar's first turn at 20 rad/s, its coupler flexible with
+// range(0) elements, or rigid (0); CPodes at 1e-10.
+void BM_FlexibleFourBarPeriod(benchmark::State& st) {
+  const PlanarMechanismSpec spec = with_elements("four_bar_flexible", st.range(0));
+  run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
+}
+BENCHMARK(BM_FlexibleFourBarPeriod)->ArgName("elements")->Arg(0)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -132,6 +132,9 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
     if (j.has_range) jj["range"] = {j.lower, j.upper};
     if (j.damping > 0) jj["damping"] = j.damping;
     if (j.friction > 0) jj["friction"] = {{"value", j.friction}, {"friction_speed", j.friction_speed}};
+    if (j.friction_coefficient > 0) {
+      jj["friction_coefficient"] = {{"value", j.friction_coefficient}, {"friction_speed", j.friction_speed}};
+    }
     joints.push_back(jj);
   }
   for (const model::PlanarLoop& l : s.loops) {

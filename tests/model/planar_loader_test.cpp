@@ -310,6 +310,13 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
        "name: a joint is called 'pivot' too: name the loop apart"},
       {"EXTRA", "<loop_joint type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
        "missing required attribute name"},
+      {"velocity=\"0\"/></joint>", "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>",
+       "joint 'guide' <dynamics> friction_coefficient: loop_joint 'pin' joins rigid link 'arm' to link 'block' on the "
+       "guide (only flexible links' ends, pinned or welded)"},
+      {"velocity=\"0\"/></joint>", "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"11\"/></joint>",
+       "friction_coefficient: expected in [0, 10], got 11"},
+      {"DRIVE</joint>", "DRIVE<dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>",
+       "joint 'pivot' <dynamics> friction_coefficient: only a slider's guide has a normal force to scale"},
   };
   for (const Bad& c : cases) {
     try {

@@ -87,6 +87,74 @@ TEST(PlanarLoads, SliderAgainstCoulombFrictionSettlesAtTheMotorsBalance) {
 
 // A torque ramp 2 t N m (a table by time 0 -> 1 N m over [0, 0.5) s) on a
 // free wheel of inertia J: u = t^2 / J, q = t^3 / (3 J) until 0.5 s.
+// A block sliding down a guide inclined at 30 degrees against Coulomb
+// friction of coefficient 0.2: the guide's normal force is its weight's
+// component m g cos(30) across the guide, and once the speed is far above
+// the regularisation's 1e-5 m/s it accelerates at g (sin(30) - 0.2
+// cos(30)). Through the regularised start, where friction is weaker, it
+// gains a little speed (measured 2.9e-6 m/s of 3.2 and 2.9e-6 m of 1.6).
+// The Velocity-stage normal force equals the component across the guide
+// of Simbody's mobilizer reaction (an Acceleration-stage solve) to
+// rounding (measured: equal; the friction along it to 2e-15 N).
+TEST(PlanarLoads, BlockOnAnInclineSlidesAgainstFrictionProportionalToItsWeight) {
+  const double m = 2, g = 9.81, mu = 0.2, t = 1, c = std::sqrt(0.75);
+  const std::string xml =
+      "<robot name='incline'><link name='world'/><gravity g='9.81'/><link name='block'><inertial><mass value='2'/>"
+      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='guide' "
+      "type='prismatic'><parent link='world'/><child link='block'/><axis xyz='0.8660254037844386 0.5 0'/><limit "
+      "lower='-100' upper='100' effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='0.2' "
+      "friction_speed='1e-5'/></joint></robot>";
+  const PlanarMechanism mech(model::parse_planar_mechanism(xml, "incline.urdf"));
+  const PlanarRun r = run(mech, t, 4);
+  const double a = -g * (0.5 - mu * c);
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_NEAR(r.u(last, 0), a * t, 1e-4);
+  EXPECT_NEAR(r.q(last, 0), a * t * t / 2, 1e-4);
+  const SimTK::State& s = r.final_state;
+  const double N = mech.guide_normal_force(s, 0);
+  EXPECT_NEAR(N, m * g * c, 1e-12 * m * g);
+  const SimTK::Vec2 R = mech.joint_reaction(s, 0);
+  EXPECT_NEAR(-0.5 * R[0] + c * R[1], N, 1e-9 * m * g);
+  EXPECT_NEAR(c * R[0] + 0.5 * R[1], mu * N, 1e-9 * m * g);  // up the slope, against the motion
+  EXPECT_GT(r.ledger(last, 3), 0);
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+}
+
+// A slider-crank with a flexible rod pinned to a piston on a frictional
+// guide: the guide's normal force, from the piston's and the rod tip's
+// weights and the beam's force on its tip (Velocity stage), equals
+// Simbody's mobilizer reaction across the guide (Acceleration stage) to
+// rounding (measured: equal, 4.6 N), and the ledger balances with the
+// friction it scales (CPodes at the default 1e-10: 2.6e-10 of the gross
+// work).
+TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
+  const std::string xml =
+      "<robot name='sc'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin "
+      "xyz='0.025 0 0'/><mass value='0.5'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1e-4'/>"
+      "</inertial></link><joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis "
+      "xyz='0 0 1'/><drive speed='30'/></joint><link name='rod'><flexible length='0.2' elements='2' "
+      "youngs_modulus='7e9' density='2700' area='1e-4' second_moment='1e-10' rayleigh_beta='1e-4'/></link>"
+      "<joint name='big_end' type='continuous'><parent link='crank'/><child link='rod'/><origin xyz='0.05 0 0'/>"
+      "<axis xyz='0 0 1'/></joint><link name='piston'><inertial><mass value='0.3'/><inertia ixx='0' ixy='0' "
+      "ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='guide' type='prismatic'><parent "
+      "link='world'/><child link='piston'/><origin xyz='0.25 0 0'/><axis xyz='1 0 0'/><limit lower='-1' upper='1' "
+      "effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='0.1' "
+      "friction_speed='0.01'/></joint><loop_joint "
+      "name='wrist' type='pin' link1='piston' point1='0 0' link2='rod' point2='0.2 0'/></robot>";
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "slider_crank.urdf"));
+  PlanarRunOptions o;
+  o.t_end = 0.37 * 2 * M_PI / 30;
+  o.samples = 4;
+  const PlanarRun r = run_planar_mechanism(m, o);
+  const size_t guide = static_cast<size_t>(m.spec().find_joint("guide") - m.spec().joints.data());
+  const double N = m.guide_normal_force(r.final_state, guide);
+  EXPECT_GT(std::abs(N), 1);  // N: the rod pushes the piston across the guide
+  EXPECT_NEAR(m.joint_reaction(r.final_state, guide)[1], N, 1e-8 * std::abs(N));
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_GT(r.ledger(last, 3), 0);
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+}
+
 TEST(PlanarLoads, TimeTableRampsAFreeWheel) {
   const double J = 0.2;
   const PlanarMechanism m(model::parse_planar_mechanism(

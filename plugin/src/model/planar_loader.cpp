@@ -33,6 +33,96 @@ double PlanarEffortTable::value(double x) const {
   return effort[i] + (effort[(i + 1) % n] - effort[i]) * (yy - a) / (b - a);
 }
 
+namespace {
+
+// What joins a link at a point (a flexible link: at one end).
+struct Attachment {
+  std::string what;  // "joint 'x'" or "loop_joint 'y'"
+  size_t other;      // the link at the other side
+  bool other_tip;    // a flexible other side: at its tip (else node 0)
+  bool pin_or_weld;  // a tree pin or weld, or a pin loop
+};
+
+size_t link_at(const PlanarMechanismSpec& s, const std::string& name) {
+  const PlanarLink* l = s.find_link(name);
+  if (!l) throw InputError(s.source + ": no link named '" + name + "'");
+  return static_cast<size_t>(l - s.links.data());
+}
+
+bool tip_of(const PlanarLink& l, double x, double y) {
+  return l.flexible && std::hypot(x, y) > 0.5 * l.beam.length;
+}
+
+// Everything joined to link `l` (for a flexible link, at its tip or at
+// node 0), but the tree joint `except`.
+std::vector<Attachment> attachments(const PlanarMechanismSpec& s, size_t l, bool tip, size_t except) {
+  const PlanarLink& L = s.links[l];
+  std::vector<Attachment> out;
+  for (size_t k = 0; k < s.joints.size(); ++k) {
+    const PlanarJoint& j = s.joints[k];
+    const bool pin_or_weld = j.kind != PlanarJointKind::slider;
+    if (k == except) continue;
+    if (j.parent == L.name && tip_of(L, j.x, j.y) == tip)
+      out.push_back({"joint '" + j.name + "'", link_at(s, j.child), false, pin_or_weld});
+    if (j.child == L.name && !tip) {
+      const size_t p = link_at(s, j.parent);
+      out.push_back({"joint '" + j.name + "'", p, tip_of(s.links[p], j.x, j.y), pin_or_weld});
+    }
+  }
+  for (const PlanarLoop& c : s.loops) {
+    const bool pin = c.kind == PlanarLoopKind::pin;
+    if (c.link1 == L.name && tip_of(L, c.x1, c.y1) == tip) {
+      const size_t o = link_at(s, c.link2);
+      out.push_back({"loop_joint '" + c.name + "'", o, tip_of(s.links[o], c.x2, c.y2), pin});
+    }
+    if (c.link2 == L.name && tip_of(L, c.x2, c.y2) == tip) {
+      const size_t o = link_at(s, c.link1);
+      out.push_back({"loop_joint '" + c.name + "'", o, tip_of(s.links[o], c.x1, c.y1), pin});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& why) {
+  GuideGroup g;
+  why.clear();
+  const PlanarJoint& J = s.joints[joint];
+  if (J.kind != PlanarJointKind::slider) {
+    why = "joint '" + J.name + "' is not a slider";
+    return g;
+  }
+  if (J.parent != s.root) {
+    why = "its guide is on link '" + J.parent + "', which moves: the guide must be on the root '" + s.root + "'";
+    return g;
+  }
+  const size_t c = link_at(s, J.child);
+  g.rigid_child = !s.links[c].flexible;
+  const std::vector<Attachment> at = attachments(s, c, false, joint);
+  if (!g.rigid_child) {
+    g.beam_ends.emplace_back(c, false);
+    if (!at.empty()) why = at.front().what + " joins the flexible link's node 0 on the guide";
+    return g;
+  }
+  for (const Attachment& a : at) {
+    const PlanarLink& o = s.links[a.other];
+    if (!o.flexible || !a.pin_or_weld) {
+      why = a.what + " joins " + (o.flexible ? "by a slider" : "rigid link '" + o.name + "'") + " to link '" +
+            s.links[c].name + "' on the guide (only flexible links' ends, pinned or welded)";
+      return g;
+    }
+    const std::vector<Attachment> more = attachments(s, a.other, a.other_tip, s.joints.size());
+    if (more.size() != 1) {
+      why = "flexible link '" + o.name + "' has more than link '" + s.links[c].name +
+            "' joined at the end it joins it by";
+      return g;
+    }
+    g.beam_ends.emplace_back(a.other, a.other_tip);
+  }
+  return g;
+}
+
 double time_period(const PlanarMechanismSpec& s, std::string& why) {
   const PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
   if (drive) {
@@ -94,7 +184,9 @@ const std::map<std::string, std::set<std::string>> kChildren = {
 };
 // Extensions of the slider-crank file that come to this loader later.
 const std::map<std::string, std::string> kLater = {
-    {"piston_load", "loads are not read by 'mechanism' yet (use 'corotational' for the slider-crank)"},
+    {"piston_load",
+     "loads are not read by 'mechanism' yet (use 'corotational' for the slider-crank; here friction "
+     "on a guide is <dynamics friction_coefficient>, a gas table an <effort_table by=\"angle\">)"},
 };
 
 class PlanarLoader : public XmlReader {
@@ -299,7 +391,7 @@ class PlanarLoader : public XmlReader {
   void read_dynamics(const urdf::JointDynamics& d, const TiXmlElement* e, const std::string& what,
                      PlanarJoint& j) const {
     const TiXmlElement* x = e->FirstChildElement("dynamics");
-    only_attributes(x, {"damping", "friction", "friction_speed"});
+    only_attributes(x, {"damping", "friction", "friction_speed", "friction_coefficient"});
     if (!(d.damping >= 0 && d.damping <= 1e9) || !(d.friction >= 0 && d.friction <= 1e9)) {
       fail(x, what + " <dynamics>: damping and friction must be in [0, 1e9], got " + fmt(d.damping) + " and " +
                   fmt(d.friction));
@@ -313,6 +405,12 @@ class PlanarLoader : public XmlReader {
     j.damping = d.damping;
     j.friction = d.friction;
     if (attr(x, "friction_speed")) j.friction_speed = bounded(x, "friction_speed", 1e-12, 1e3, "in (0, 1e3]");
+    if (!attr(x, "friction_coefficient")) return;
+    j.friction_coefficient = bounded(x, "friction_coefficient", 0, 10, "in [0, 10]");
+    if (j.kind != PlanarJointKind::slider && j.friction_coefficient > 0) {
+      fail(x, what + " <dynamics> friction_coefficient: only a slider's guide has a normal force to scale; give a " +
+                  (j.kind == PlanarJointKind::pin ? "pin's friction torque as friction" : "fixed joint none"));
+    }
   }
 
   // <drive speed> inside one joint of the tree.
@@ -497,6 +595,15 @@ class PlanarLoader : public XmlReader {
     for (const PlanarJoint& j : s_.joints) {
       const TiXmlElement* e = element("joint", j.name);
       check_at_an_end(e, "joint '" + j.name + "' sits", *s_.find_link(j.parent), j.x, j.y);
+    }
+    for (size_t k = 0; k < s_.joints.size(); ++k) {
+      if (s_.joints[k].friction_coefficient == 0) continue;
+      std::string why;
+      (void)guide_group(s_, k, why);
+      if (!why.empty()) {
+        fail(element("joint", s_.joints[k].name)->FirstChildElement("dynamics"),
+             "joint '" + s_.joints[k].name + "' <dynamics> friction_coefficient: " + why);
+      }
     }
     for (const PlanarLoop& l : s_.loops) {
       const TiXmlElement* e = element("loop_joint", l.name);

@@ -143,6 +143,7 @@ PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
     : spec_(std::move(spec)), matter_(system_), forces_(system_) {
   add_bodies();
   add_loops();
+  add_guides();
   if (spec_.gravity) {
     SimTK::Force::Gravity(forces_, matter_, SimTK::UnitVec3(spec_.gx, spec_.gy, 0), spec_.g);
   }
@@ -260,6 +261,28 @@ void PlanarMechanism::add_loops() {
   }
 }
 
+void PlanarMechanism::add_guides() {
+  guides_.resize(spec_.joints.size());
+  for (size_t k = 0; k < spec_.joints.size(); ++k) {
+    const model::PlanarJoint& j = spec_.joints[k];
+    if (j.friction_coefficient == 0) continue;
+    std::string why;
+    const model::GuideGroup g = model::guide_group(spec_, k, why);
+    if (!why.empty()) throw InputError(spec_.source + ": joint '" + j.name + "' friction_coefficient: " + why);
+    Guide& G = guides_[k];
+    if (g.rigid_child) G.rigid_mass = spec_.links[link_index(j.child)].mass;
+    // The axis in Ground: the joint frame's (the guide is on the root).
+    const double c = std::cos(j.yaw), s = std::sin(j.yaw);
+    const double ax = c * j.axis_x - s * j.axis_y, ay = s * j.axis_x + c * j.axis_y;
+    G.normal = Vec3(-ay, ax, 0);
+    for (const auto& [link, tip] : g.beam_ends) {
+      const size_t b =
+          static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), link) - beam_links_.begin());
+      G.nodes.emplace_back(b, tip ? beams_[b]->nodes() - 1 : 0);
+    }
+  }
+}
+
 const MobilizedBody& PlanarMechanism::body(const std::string& link) const {
   return bodies_[link_index(link)];
 }
@@ -303,6 +326,19 @@ SimTK::Vec2 PlanarMechanism::loop_reaction(const State& s, size_t i) const {
   return SimTK::Vec2(f[0], f[1]);
 }
 
+double PlanarMechanism::guide_normal_force(const State& s, size_t j) const {
+  if (spec_.joints[j].friction_coefficient == 0) return 0;
+  const Guide& g = guides_[j];
+  Vec3 F(0);
+  double mass = g.rigid_mass;
+  for (const auto& [b, i] : g.nodes) {
+    F += beams_[b]->node_force(s, i)[1];
+    mass += beams_[b]->node(i).getBodyMass(s);
+  }
+  if (spec_.gravity) F += mass * spec_.g * Vec3(spec_.gx, spec_.gy, 0);
+  return -SimTK::dot(F, g.normal);
+}
+
 PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j) const {
   const model::PlanarJoint& J = spec_.joints[j];
   JointLoad l;
@@ -317,7 +353,8 @@ PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j)
     l.table = t.value(by_angle ? q(s, static_cast<size_t>(drive_joint_)) : s.getTime());
   }
   l.damping = -J.damping * w;
-  l.friction = J.friction > 0 ? -J.friction * std::tanh(w / J.friction_speed) : 0.0;
+  const double friction = J.friction + J.friction_coefficient * std::abs(guide_normal_force(s, j));
+  l.friction = friction > 0 ? -friction * std::tanh(w / J.friction_speed) : 0.0;
   return l;
 }
 

@@ -51,6 +51,9 @@ struct PlanarJoint {
   /// [N m or N], regularised as friction tanh(u / friction_speed).
   double damping = 0, friction = 0;
   double friction_speed = 1e-3;  ///< [rad/s or m/s]
+  /// A slider's Coulomb friction proportional to its guide's normal force
+  /// N: friction_coefficient |N| tanh(u / friction_speed) (guide_group).
+  double friction_coefficient = 0;
 };
 
 enum class PlanarLoopKind { pin, slider };
@@ -120,6 +123,24 @@ struct PlanarMechanismSpec {
 /// its effort tables by time. 0 when it has none (a motor, a slider drive,
 /// tables of different periods, nothing periodic), with the reason in why.
 double time_period(const PlanarMechanismSpec& s, std::string& why);
+
+/// The bodies that move with a fixed guide across it, for friction
+/// proportional to its normal force: the slider joint's child link, and
+/// the flexible links' ends pinned or welded to a rigid child (by tree
+/// joints or pin loops). None of them accelerates across the guide, so the
+/// guide's normal force balances their weights and the beams' forces on
+/// those ends, all known from positions and speeds.
+struct GuideGroup {
+  bool rigid_child = false;  ///< the child is rigid (else flexible, its node 0 on the guide)
+  /// Flexible links' ends in the group: link index, and whether the end is
+  /// the tip (else node 0).
+  std::vector<std::pair<size_t, bool>> beam_ends;
+};
+/// joint's group; empty `why` when it qualifies, else the reason: the guide
+/// is not fixed to the root, or a rigid link, a slider or anything else
+/// joins the group's bodies (their accelerations across the guide would be
+/// needed).
+GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& why);
 
 /// Loads and validates a model file for `flexcrank mechanism`.
 /// @throws InputError with one line naming the file, element and value.

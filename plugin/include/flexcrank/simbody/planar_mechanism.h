@@ -59,13 +59,21 @@ class PlanarMechanism {
   /// stage). A slider loop's is normal to its line.
   SimTK::Vec2 loop_reaction(const SimTK::State& s, size_t i) const;
 
+  /// The normal force of slider joint j's guide on the bodies that move
+  /// with it (model::guide_group), along the guide's left normal in Ground
+  /// [N]: minus their weights' and the beams' forces on their nodes'
+  /// component across the guide, none of them accelerating across it
+  /// (Velocity stage). 0 for a joint without a friction_coefficient.
+  double guide_normal_force(const SimTK::State& s, size_t j) const;
+
   /// The generalized forces on tree joint j other than a speed drive's and
   /// the loops' (Velocity stage) [N m or N].
   struct JointLoad {
-    double motor = 0;     ///< the motor's law, on the driving joint
-    double table = 0;     ///< the joint's effort table
-    double damping = 0;   ///< -damping u
-    double friction = 0;  ///< -friction tanh(u / friction_speed)
+    double motor = 0;    ///< the motor's law, on the driving joint
+    double table = 0;    ///< the joint's effort table
+    double damping = 0;  ///< -damping u
+    /// -(friction + friction_coefficient |guide_normal_force|) tanh(u / friction_speed)
+    double friction = 0;
   };
   JointLoad joint_load(const SimTK::State& s, size_t j) const;
 
@@ -120,6 +128,7 @@ class PlanarMechanism {
   // The body point (x, y) of a link sits on, and its station there.
   SimTK::MobilizedBody& point_body(size_t link, double x, double y, SimTK::Vec3& station);
   void add_loops();
+  void add_guides();
   int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
   int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
   bool prescribed() const;
@@ -136,6 +145,14 @@ class PlanarMechanism {
   std::vector<std::vector<SimTK::Constraint>> loops_;   // per spec_.loops
   std::vector<SimTK::MobilizedBodyIndex> loop_bodies_;  // per spec_.loops: link2's body
   std::vector<SimTK::Constraint> chords_;               // per beam, with loops: enabled while assembling
+  // Per joint with a friction coefficient: the group's rigid mass, the
+  // guide's normal and the beams' nodes in the group (beam, node).
+  struct Guide {
+    double rigid_mass = 0;
+    SimTK::Vec3 normal{0};
+    std::vector<std::pair<size_t, int>> nodes;
+  };
+  std::vector<Guide> guides_;  // per spec_.joints
   int drive_joint_ = -1;
   SimTK::ZIndex ledger_;  // first of the five work z states
   std::vector<std::unique_ptr<CorotationalBeam>> beams_;
