@@ -172,6 +172,28 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_EQ(run("mechanism " + write_model("motor.urdf", motor) + " --t-end 0.2").status, 0);
 }
 
+// A block sliding down a 30-degree incline against friction of
+// coefficient 0.2: the JSON reports the coefficient and the friction's
+// dissipation, mu m g cos(30) times the distance slid (3.4 N over 0.144 m
+// in 0.3 s; the regularised start, below 1e-5 m/s, takes a few
+// microseconds and changes it by far less than the 1e-4 allowed).
+TEST(MechanismCli, GuideFrictionCoefficientReachesTheOutputs) {
+  const std::string xml =
+      "<robot name='incline'><link name='world'/><gravity g='9.81'/><link name='block'><inertial><mass value='2'/>"
+      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='guide' "
+      "type='prismatic'><parent link='world'/><child link='block'/><axis xyz='0.8660254037844386 0.5 0'/><limit "
+      "lower='-100' upper='100' effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='0.2' "
+      "friction_speed='1e-5'/></joint></robot>";
+  const Outcome o = run("mechanism " + write_model("incline.urdf", xml) + " --t-end 0.3 --json");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["value"], 0.2);
+  EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["friction_speed"], 1e-5);
+  const double slid = -j["joints"][0]["q_min"].get<double>();
+  const double friction = 0.2 * 2 * 9.81 * std::sqrt(0.75) * slid;
+  EXPECT_NEAR(j["run"]["energy"]["friction_dissipation_J"].get<double>(), friction, 1e-4 * friction);
+}
+
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
 // so its second turn is its steady state (the change between the turns is
 // the integrator's error); a lightly damped pendulum is not steady after 3
