@@ -6,7 +6,9 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -192,6 +194,67 @@ TEST(MechanismCli, GuideFrictionCoefficientReachesTheOutputs) {
   const double slid = -j["joints"][0]["q_min"].get<double>();
   const double friction = 0.2 * 2 * 9.81 * std::sqrt(0.75) * slid;
   EXPECT_NEAR(j["run"]["energy"]["friction_dissipation_J"].get<double>(), friction, 1e-4 * friction);
+}
+
+// A CSV's columns by name.
+std::map<std::string, std::vector<double>> columns(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, name;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::istringstream header(line);
+  while (std::getline(header, name, ',')) names.push_back(name);
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (size_t k = 0; k < names.size() && std::getline(row, name, ','); ++k) out[names[k]].push_back(std::stod(name));
+  }
+  return out;
+}
+
+// The seed's slider-crank written for `mechanism`: the rod a flexible link
+// whose tip a slider loop keeps on the x axis, the slider massless (a
+// crank of some mass at constant speed and no gravity change nothing).
+// Over the first turn from the same rigid start it is `corotational`'s
+// mechanism: the same rod (4 three-node elements, Rayleigh beta 2e-5),
+// the same closure, so the same numbers to the two integrations' error
+// (CPodes at 1e-10 on different coordinates; measured 1e-8 to 3e-7 of each
+// channel's largest value, 1e-5 allowed).
+TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
+  const std::string xml =
+      "<robot name='seed'><link name='world'/><link name='crank'><inertial><origin xyz='0.0254 0 0'/><mass "
+      "value='0.1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1e-4'/></inertial></link><joint "
+      "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
+      "speed='100'/></joint><link name='rod'><flexible length='0.254' elements='4' youngs_modulus='2.0684e11' "
+      "poisson_ratio='0.3' shear_coefficient='0.85' density='7747.96' area='1.6129e-4' "
+      "second_moment='1.35492e-10' rayleigh_beta='2e-5'/></link><joint name='crank_pin' type='continuous'><parent "
+      "link='crank'/><child link='rod'/><origin xyz='0.0508 0 0'/><axis xyz='0 0 1'/></joint><loop_joint "
+      "name='slider_end' type='slider' link1='world' point1='0 0' axis='1 0' link2='rod' point2='0.254 0'/></robot>";
+  const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
+  ASSERT_EQ(run("mechanism " + write_model("seed.urdf", xml) + " --samples 100 --out " + mech).status, 0);
+  ASSERT_EQ(run("corotational " + model("fung_chen_1997") +
+                " --damping 0,2e-5 --gravity off --periods 1 --samples 100 --out " + coro)
+                .status,
+            0);
+  const auto a = columns(slurp(mech)), b = columns(slurp(coro));
+  const std::vector<std::pair<std::string, std::string>> channels = {{"defl_rod", "midspan_deflection_m"},
+                                                                     {"stress_rod", "peak_stress_Pa"},
+                                                                     {"drive_force", "crank_torque_Nm"},
+                                                                     {"Ry_slider_end", "guide_normal_N"},
+                                                                     {"N_rod_1", "N_1"},
+                                                                     {"Q_rod_1", "Q_1"},
+                                                                     {"M_a_rod_3", "M_a_3"},
+                                                                     {"M_a_rod_8", "M_a_8"}};
+  for (const auto& [x, y] : channels) {
+    ASSERT_EQ(b.at(y).size(), 100u) << y;  // corotational: the turn's 100 crank angles from 0
+    double largest = 0, worst = 0;
+    for (size_t i = 0; i < b.at(y).size(); ++i) {
+      largest = std::max(largest, std::abs(b.at(y)[i]));
+      worst = std::max(worst, std::abs(a.at(x).at(i) - b.at(y)[i]));
+    }
+    EXPECT_GT(largest, 0) << y;
+    EXPECT_LT(worst, 1e-5 * largest) << x << " against " << y;
+  }
 }
 
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
