@@ -4,12 +4,34 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "errors.h"
 #include "flexcrank/model/mechanism_spec.h"
+
+namespace {
+
+// A message on one line: line breaks and the indentation after them
+// become one space.
+std::string one_line(const std::string& what) {
+  std::string out;
+  bool gap = false;
+  for (char c : what) {
+    if (c == '\n' || c == '\r' || ((c == ' ' || c == '\t') && gap)) {
+      gap = true;
+      continue;
+    }
+    if (gap && !out.empty()) out += ' ';
+    gap = false;
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace flexcrank::cli;
@@ -48,22 +70,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::cerr << "flexcrank: " << what << " (see flexcrank --help)\n";
+    std::cerr << "flexcrank: " << one_line(e.what()) << " (see flexcrank --help)\n";
     return kBadInput;
   } catch (const flexcrank::model::InputError& e) {
-    std::cerr << "flexcrank: " << e.what() << "\n";
+    std::cerr << "flexcrank: " << one_line(e.what()) << "\n";
     return kBadInput;
   } catch (const NumericalFailure& e) {
-    std::cerr << "flexcrank: numerical failure: " << e.what() << "\n";
+    std::cerr << "flexcrank: numerical failure: " << one_line(e.what()) << "\n";
     return kNumericalFailure;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "flexcrank: " << e.what() << "\n";
+    std::cerr << "flexcrank: " << one_line(e.what()) << "\n";
     return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "flexcrank: numerical failure: " << e.what() << "\n";
+    // Simbody's exceptions span several lines.
+    std::cerr << "flexcrank: numerical failure: " << one_line(e.what()) << "\n";
     return kNumericalFailure;
   }
   return kOk;

@@ -212,49 +212,110 @@ std::map<std::string, std::vector<double>> columns(const std::string& text) {
   return out;
 }
 
+// Each (mechanism column, corotational column) pair agrees over the rows
+// within `tolerance` of the corotational channel's largest magnitude.
+void expect_same_channels(const std::string& mechanism_csv, const std::string& corotational_csv,
+                          const std::vector<std::pair<std::string, std::string>>& channels, size_t rows,
+                          double tolerance) {
+  const auto a = columns(slurp(mechanism_csv)), b = columns(slurp(corotational_csv));
+  for (const auto& [x, y] : channels) {
+    ASSERT_EQ(b.at(y).size(), rows) << y;
+    ASSERT_GE(a.at(x).size(), rows) << x;
+    double largest = 0, worst = 0;
+    for (size_t i = 0; i < rows; ++i) {
+      largest = std::max(largest, std::abs(b.at(y)[i]));
+      worst = std::max(worst, std::abs(a.at(x)[i] - b.at(y)[i]));
+    }
+    EXPECT_GT(largest, 0) << y;
+    EXPECT_LT(worst, tolerance * largest) << x << " against " << y << ": " << worst << " of " << largest;
+  }
+}
+
+// The rod of the seed (4 three-node elements) for `mechanism`, its
+// Rayleigh beta given; the crank carries it at (0.0508 0).
+std::string seed_rod(const char* beta) {
+  return std::string(
+             "<link name='rod'><flexible length='0.254' elements='4' youngs_modulus='2.0684e11' poisson_ratio='0.3' "
+             "shear_coefficient='0.85' density='7747.96' area='1.6129e-4' second_moment='1.35492e-10' "
+             "rayleigh_beta='") +
+         beta +
+         "'/></link><joint name='crank_pin' type='continuous'><parent link='crank'/><child link='rod'/><origin "
+         "xyz='0.0508 0 0'/><axis xyz='0 0 1'/></joint>";
+}
+
 // The seed's slider-crank written for `mechanism`: the rod a flexible link
 // whose tip a slider loop keeps on the x axis, the slider massless (a
 // crank of some mass at constant speed and no gravity change nothing).
 // Over the first turn from the same rigid start it is `corotational`'s
-// mechanism: the same rod (4 three-node elements, Rayleigh beta 2e-5),
-// the same closure, so the same numbers to the two integrations' error
-// (CPodes at 1e-10 on different coordinates; measured 1e-8 to 3e-7 of each
-// channel's largest value, 1e-5 allowed).
+// mechanism: the same rod (Rayleigh beta 2e-5), the same closure, so the
+// same numbers to the two integrations' error (CPodes at 1e-10 on
+// different coordinates; measured 1e-8 to 3e-7 of each channel's largest
+// value, 1e-5 allowed).
 TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
   const std::string xml =
       "<robot name='seed'><link name='world'/><link name='crank'><inertial><origin xyz='0.0254 0 0'/><mass "
       "value='0.1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1e-4'/></inertial></link><joint "
       "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
-      "speed='100'/></joint><link name='rod'><flexible length='0.254' elements='4' youngs_modulus='2.0684e11' "
-      "poisson_ratio='0.3' shear_coefficient='0.85' density='7747.96' area='1.6129e-4' "
-      "second_moment='1.35492e-10' rayleigh_beta='2e-5'/></link><joint name='crank_pin' type='continuous'><parent "
-      "link='crank'/><child link='rod'/><origin xyz='0.0508 0 0'/><axis xyz='0 0 1'/></joint><loop_joint "
-      "name='slider_end' type='slider' link1='world' point1='0 0' axis='1 0' link2='rod' point2='0.254 0'/></robot>";
+      "speed='100'/></joint>" +
+      seed_rod("2e-5") +
+      "<loop_joint name='slider_end' type='slider' link1='world' point1='0 0' axis='1 0' link2='rod' "
+      "point2='0.254 0'/></robot>";
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
   ASSERT_EQ(run("mechanism " + write_model("seed.urdf", xml) + " --samples 100 --out " + mech).status, 0);
   ASSERT_EQ(run("corotational " + model("fung_chen_1997") +
                 " --damping 0,2e-5 --gravity off --periods 1 --samples 100 --out " + coro)
                 .status,
             0);
-  const auto a = columns(slurp(mech)), b = columns(slurp(coro));
-  const std::vector<std::pair<std::string, std::string>> channels = {{"defl_rod", "midspan_deflection_m"},
-                                                                     {"stress_rod", "peak_stress_Pa"},
-                                                                     {"drive_force", "crank_torque_Nm"},
-                                                                     {"Ry_slider_end", "guide_normal_N"},
-                                                                     {"N_rod_1", "N_1"},
-                                                                     {"Q_rod_1", "Q_1"},
-                                                                     {"M_a_rod_3", "M_a_3"},
-                                                                     {"M_a_rod_8", "M_a_8"}};
-  for (const auto& [x, y] : channels) {
-    ASSERT_EQ(b.at(y).size(), 100u) << y;  // corotational: the turn's 100 crank angles from 0
-    double largest = 0, worst = 0;
-    for (size_t i = 0; i < b.at(y).size(); ++i) {
-      largest = std::max(largest, std::abs(b.at(y)[i]));
-      worst = std::max(worst, std::abs(a.at(x).at(i) - b.at(y)[i]));
-    }
-    EXPECT_GT(largest, 0) << y;
-    EXPECT_LT(worst, 1e-5 * largest) << x << " against " << y;
-  }
+  // corotational: the turn's 100 crank angles from 0.
+  expect_same_channels(mech, coro,
+                       {{"defl_rod", "midspan_deflection_m"},
+                        {"stress_rod", "peak_stress_Pa"},
+                        {"drive_force", "crank_torque_Nm"},
+                        {"Ry_slider_end", "guide_normal_N"},
+                        {"N_rod_1", "N_1"},
+                        {"Q_rod_1", "Q_1"},
+                        {"M_a_rod_3", "M_a_3"},
+                        {"M_a_rod_8", "M_a_8"}},
+                       100, 1e-5);
+}
+
+// The bundled compressor written for `mechanism`: a motor with the
+// flywheel as the crank's inertia, the gas table as an effort table by
+// angle on the guide (towards the crank: negative), the piston's Coulomb
+// friction as the guide's friction coefficient, the 0.5 kg piston pinned
+// to the rod's tip by a loop, gravity. The rod's damping is Rayleigh beta
+// only (`mechanism` has no mass-proportional alpha yet): corotational runs
+// with --damping 0,0.002. Over the first turn's time from the same rigid
+// start the same numbers to the integrations' error (measured: speed
+// 1.5e-10, torque 1.3e-9, deflection 9e-9, normal force 5e-8, axial force
+// 8e-7 of each channel's largest; 1e-5 allowed).
+TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
+  const std::string xml =
+      "<robot name='compressor'><gravity g='9.80665'/><link name='world'/><link name='crank'><inertial><mass "
+      "value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.02'/></inertial></link><joint "
+      "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
+      "speed='100' stall_torque='20' free_speed='110'/></joint>" +
+      seed_rod("0.002") +
+      "<link name='slider'><inertial><mass value='0.5'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' "
+      "izz='0'/></inertial></link><joint name='slider_guide' type='prismatic'><parent link='world'/><child "
+      "link='slider'/><origin xyz='0.3048 0 0'/><axis xyz='1 0 0'/><limit lower='-1' upper='1' effort='0' "
+      "velocity='0'/><dynamics friction='0' friction_coefficient='0.05' friction_speed='0.01'/><effort_table "
+      "by='angle' angle_deg='0 30 60 180 270 330' effort='-600 -100 0 0 -100 -400'/></joint><loop_joint "
+      "name='slider_end' type='pin' link1='slider' point1='0 0' link2='rod' point2='0.254 0'/></robot>";
+  const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
+  const std::string turn = " --t-end 0.06283185307179587 --samples 100 --out ";
+  ASSERT_EQ(run("mechanism " + write_model("compressor.urdf", xml) + turn + mech).status, 0);
+  ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + " --damping 0,0.002" + turn + coro).status, 0);
+  expect_same_channels(mech, coro,
+                       {{"u_crank_drive", "omega_rad_s"},
+                        {"drive_force", "crank_torque_Nm"},
+                        {"defl_rod", "midspan_deflection_m"},
+                        {"stress_rod", "peak_stress_Pa"},
+                        {"Ry_slider_guide", "guide_normal_N"},
+                        {"Ry_slider_end", "R_By_N"},
+                        {"N_rod_1", "N_1"},
+                        {"M_a_rod_4", "M_a_4"}},
+                       101, 1e-5);
 }
 
 // --steady: the rigid four-bar has no degree of freedom besides its drive,

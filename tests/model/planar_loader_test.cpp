@@ -290,6 +290,8 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"direction=\"1 -1 0\"", "direction=\"0 0 -1\"", "direction: expected three numbers with z = 0"},
       {"<mass value=\"2\"/>", "<mass value=\"-2\"/>", "link 'block' <inertial> mass: expected [0, 1e15] kg, got -2"},
       {"izz=\"0.1\"", "izz=\"-0.1\"", "link 'arm' <inertial> izz: expected [0, 1e15] kg m^2, got -0.1"},
+      {"<mass value=\"1\"/>", "<mass value=\"0\"/>",
+       "link 'arm' <inertial>: izz 0.1 with mass 0: a body with inertia needs a mass"},
       {"DRIVE", "<drive speed=\"3\"/><limit effort=\"0\" velocity=\"2\"/>",
        "speed 3 exceeds joint 'pivot' <limit velocity> 2"},
       {"lower=\"-1\" upper=\"1\"", "lower=\"1\" upper=\"-1\"", "joint 'guide' <limit>: expected lower <= upper"},

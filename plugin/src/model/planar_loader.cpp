@@ -269,6 +269,11 @@ class PlanarLoader : public XmlReader {
         l.izz = in->izz;
         l.com_x = in->origin.position.x;
         l.com_y = in->origin.position.y;
+        if (l.mass == 0 && l.izz > 0) {
+          fail(e, what + ": izz " + fmt(l.izz) +
+                      " with mass 0: a body with inertia needs a mass (Simbody's rule); give it one (centred on a "
+                      "pin's axis it changes nothing but the pin's reaction)");
+        }
         l.massless = l.mass == 0 && l.izz == 0;
         grow(l.com_x, l.com_y);
       }
