@@ -283,10 +283,11 @@ TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
 // flywheel as the crank's inertia, the gas table as an effort table by
 // angle on the guide (towards the crank: negative), the piston's Coulomb
 // friction as the guide's friction coefficient, the 0.5 kg piston pinned
-// to the rod's tip by a loop, gravity. The rod's damping is Rayleigh beta
-// only (`mechanism` has no mass-proportional alpha yet): corotational runs
-// with --damping 0,0.002. Over the first turn's time from the same rigid
-// start the same numbers to the integrations' error (measured: speed
+// to the rod's tip by a loop, gravity. The rod's damping is the file's
+// Rayleigh beta: both corotational beams damp their deformation rates
+// only (the file's rayleigh_alpha is outside corotational's model). Over
+// the first turn's time from the same rigid start, with corotational's
+// defaults, the same numbers to the integrations' error (measured: speed
 // 1.5e-10, torque 1.3e-9, deflection 9e-9, normal force 5e-8, axial force
 // 8e-7 of each channel's largest; 1e-5 allowed).
 TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
@@ -305,7 +306,7 @@ TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
   const std::string turn = " --t-end 0.06283185307179587 --samples 100 --out ";
   ASSERT_EQ(run("mechanism " + write_model("compressor.urdf", xml) + turn + mech).status, 0);
-  ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + " --damping 0,0.002" + turn + coro).status, 0);
+  ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + turn + coro).status, 0);
   expect_same_channels(mech, coro,
                        {{"u_crank_drive", "omega_rad_s"},
                         {"drive_force", "crank_torque_Nm"},
