@@ -49,10 +49,6 @@ size_t link_at(const PlanarMechanismSpec& s, const std::string& name) {
   return static_cast<size_t>(l - s.links.data());
 }
 
-bool tip_of(const PlanarLink& l, double x, double y) {
-  return l.flexible && std::hypot(x, y) > 0.5 * l.beam.length;
-}
-
 // Everything joined to link `l` (for a flexible link, at its tip or at
 // node 0), but the tree joint `except`.
 std::vector<Attachment> attachments(const PlanarMechanismSpec& s, size_t l, bool tip, size_t except) {
@@ -62,28 +58,32 @@ std::vector<Attachment> attachments(const PlanarMechanismSpec& s, size_t l, bool
     const PlanarJoint& j = s.joints[k];
     const bool pin_or_weld = j.kind != PlanarJointKind::slider;
     if (k == except) continue;
-    if (j.parent == L.name && tip_of(L, j.x, j.y) == tip)
+    if (j.parent == L.name && at_tip(L, j.x, j.y) == tip)
       out.push_back({"joint '" + j.name + "'", link_at(s, j.child), false, pin_or_weld});
     if (j.child == L.name && !tip) {
       const size_t p = link_at(s, j.parent);
-      out.push_back({"joint '" + j.name + "'", p, tip_of(s.links[p], j.x, j.y), pin_or_weld});
+      out.push_back({"joint '" + j.name + "'", p, at_tip(s.links[p], j.x, j.y), pin_or_weld});
     }
   }
   for (const PlanarLoop& c : s.loops) {
     const bool pin = c.kind == PlanarLoopKind::pin;
-    if (c.link1 == L.name && tip_of(L, c.x1, c.y1) == tip) {
+    if (c.link1 == L.name && at_tip(L, c.x1, c.y1) == tip) {
       const size_t o = link_at(s, c.link2);
-      out.push_back({"loop_joint '" + c.name + "'", o, tip_of(s.links[o], c.x2, c.y2), pin});
+      out.push_back({"loop_joint '" + c.name + "'", o, at_tip(s.links[o], c.x2, c.y2), pin});
     }
-    if (c.link2 == L.name && tip_of(L, c.x2, c.y2) == tip) {
+    if (c.link2 == L.name && at_tip(L, c.x2, c.y2) == tip) {
       const size_t o = link_at(s, c.link1);
-      out.push_back({"loop_joint '" + c.name + "'", o, tip_of(s.links[o], c.x1, c.y1), pin});
+      out.push_back({"loop_joint '" + c.name + "'", o, at_tip(s.links[o], c.x1, c.y1), pin});
     }
   }
   return out;
 }
 
 }  // namespace
+
+bool at_tip(const PlanarLink& l, double x, double y) {
+  return l.flexible && std::hypot(x, y) > 0.5 * l.beam.length;
+}
 
 GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& why) {
   GuideGroup g;

@@ -154,6 +154,10 @@ PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
 
 PlanarMechanism::~PlanarMechanism() = default;
 
+size_t PlanarMechanism::beam_of(size_t link) const {
+  return static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), link) - beam_links_.begin());
+}
+
 size_t PlanarMechanism::link_index(const std::string& link) const {
   for (size_t i = 0; i < spec_.links.size(); ++i)
     if (spec_.links[i].name == link) return i;
@@ -208,10 +212,9 @@ MobilizedBody& PlanarMechanism::point_body(size_t link, double x, double y, Vec3
   // The beam's root (node 0, the link's frame) or its tip (the last node,
   // whose frame is the link's frame moved to the tip while the beam is
   // straight): the loader allows nothing else.
-  const CorotationalBeam& beam =
-      *beams_[static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), link) - beam_links_.begin())];
+  const CorotationalBeam& beam = *beams_[beam_of(link)];
   station = Vec3(0);
-  const bool tip = std::hypot(x, y) > 0.5 * spec_.links[link].beam.length;
+  const bool tip = model::at_tip(spec_.links[link], x, y);
   return matter_.updMobilizedBody((tip ? beam.last_node() : beam.node(0)).getMobilizedBodyIndex());
 }
 
@@ -270,15 +273,16 @@ void PlanarMechanism::add_guides() {
     const model::GuideGroup g = model::guide_group(spec_, k, why);
     if (!why.empty()) throw InputError(spec_.source + ": joint '" + j.name + "' friction_coefficient: " + why);
     Guide& G = guides_[k];
-    if (g.rigid_child) G.rigid_mass = spec_.links[link_index(j.child)].mass;
+    if (g.rigid_child) G.mass = spec_.links[link_index(j.child)].mass;
     // The axis in Ground: the joint frame's (the guide is on the root).
     const double c = std::cos(j.yaw), s = std::sin(j.yaw);
     const double ax = c * j.axis_x - s * j.axis_y, ay = s * j.axis_x + c * j.axis_y;
     G.normal = Vec3(-ay, ax, 0);
     for (const auto& [link, tip] : g.beam_ends) {
-      const size_t b =
-          static_cast<size_t>(std::find(beam_links_.begin(), beam_links_.end(), link) - beam_links_.begin());
-      G.nodes.emplace_back(b, tip ? beams_[b]->nodes() - 1 : 0);
+      const size_t b = beam_of(link);
+      const int node = tip ? beams_[b]->nodes() - 1 : 0;
+      G.nodes.emplace_back(b, node);
+      G.mass += beams_[b]->node(node).getBody().getDefaultRigidBodyMassProperties().getMass();
     }
   }
 }
@@ -330,12 +334,8 @@ double PlanarMechanism::guide_normal_force(const State& s, size_t j) const {
   if (spec_.joints[j].friction_coefficient == 0) return 0;
   const Guide& g = guides_[j];
   Vec3 F(0);
-  double mass = g.rigid_mass;
-  for (const auto& [b, i] : g.nodes) {
-    F += beams_[b]->node_force(s, i)[1];
-    mass += beams_[b]->node(i).getBodyMass(s);
-  }
-  if (spec_.gravity) F += mass * spec_.g * Vec3(spec_.gx, spec_.gy, 0);
+  for (const auto& [b, i] : g.nodes) F += beams_[b]->node_force(s, i)[1];
+  if (spec_.gravity) F += g.mass * spec_.g * Vec3(spec_.gx, spec_.gy, 0);
   return -SimTK::dot(F, g.normal);
 }
 
@@ -838,7 +838,7 @@ void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int
   r.beams.assign(m.beams().size(), PlanarRun::BeamPeaks());
   r.sections.assign(m.beams().size(), PlanarRun::BeamSamples());
   for (size_t k = 0; k < m.beams().size(); ++k) {
-    const Eigen::Index subs = static_cast<Eigen::Index>(m.beams()[k]->resultants(in.state()).size());
+    const Eigen::Index subs = m.beams()[k]->nodes() - 1;  // a sub-element between each two nodes
     for (Eigen::MatrixXd* x : {&r.sections[k].N, &r.sections[k].Q, &r.sections[k].M_a, &r.sections[k].M_b})
       x->resize(n, subs);
     r.sections[k].stress.resize(n);

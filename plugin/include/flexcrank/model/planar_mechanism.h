@@ -124,6 +124,11 @@ struct PlanarMechanismSpec {
 /// tables of different periods, nothing periodic), with the reason in why.
 double time_period(const PlanarMechanismSpec& s, std::string& why);
 
+/// Whether point (x, y) of link l is at a flexible link's tip (else at its
+/// node 0; the loader allows a flexible link no other points). False for a
+/// rigid link.
+bool at_tip(const PlanarLink& l, double x, double y);
+
 /// The bodies that move with a fixed guide across it, for friction
 /// proportional to its normal force: the slider joint's child link, and
 /// the flexible links' ends pinned or welded to a rigid child (by tree

@@ -121,6 +121,7 @@ class PlanarMechanism {
 
  private:
   size_t link_index(const std::string& link) const;
+  size_t beam_of(size_t link) const;  // the index in beams_ of flexible link `link`
   void add_bodies();
   SimTK::MobilizedBody add_flexible(const model::PlanarJoint& j, SimTK::MobilizedBody& parent, size_t link);
   // The body a child joint of `link` hangs from, and its frame there.
@@ -145,10 +146,11 @@ class PlanarMechanism {
   std::vector<std::vector<SimTK::Constraint>> loops_;   // per spec_.loops
   std::vector<SimTK::MobilizedBodyIndex> loop_bodies_;  // per spec_.loops: link2's body
   std::vector<SimTK::Constraint> chords_;               // per beam, with loops: enabled while assembling
-  // Per joint with a friction coefficient: the group's rigid mass, the
-  // guide's normal and the beams' nodes in the group (beam, node).
+  // Per joint with a friction coefficient: the group's mass (the rigid
+  // child's and the nodes'), the guide's normal and the beams' nodes in the
+  // group (beam, node).
   struct Guide {
-    double rigid_mass = 0;
+    double mass = 0;
     SimTK::Vec3 normal{0};
     std::vector<std::pair<size_t, int>> nodes;
   };
