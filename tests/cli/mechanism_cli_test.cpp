@@ -15,6 +15,7 @@
 
 #include "cli_support.h"
 #include "support/four_bar.h"
+#include "support/incline.h"
 
 namespace flexcrank::testing {
 namespace {
@@ -180,13 +181,8 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
 // in 0.3 s; the regularised start, below 1e-5 m/s, takes a few
 // microseconds and changes it by far less than the 1e-4 allowed).
 TEST(MechanismCli, GuideFrictionCoefficientReachesTheOutputs) {
-  const std::string xml =
-      "<robot name='incline'><link name='world'/><gravity g='9.81'/><link name='block'><inertial><mass value='2'/>"
-      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='guide' "
-      "type='prismatic'><parent link='world'/><child link='block'/><axis xyz='0.8660254037844386 0.5 0'/><limit "
-      "lower='-100' upper='100' effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='0.2' "
-      "friction_speed='1e-5'/></joint></robot>";
-  const Outcome o = run("mechanism " + write_model("incline.urdf", xml) + " --t-end 0.3 --json");
+  const Outcome o =
+      run("mechanism " + write_model("incline.urdf", flexcrank::testing::incline_xml()) + " --t-end 0.3 --json");
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
   EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["value"], 0.2);

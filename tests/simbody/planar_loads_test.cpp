@@ -11,6 +11,7 @@
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "support/four_bar.h"
+#include "support/incline.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -98,13 +99,7 @@ TEST(PlanarLoads, SliderAgainstCoulombFrictionSettlesAtTheMotorsBalance) {
 // rounding (measured: equal; the friction along it to 2e-15 N).
 TEST(PlanarLoads, BlockOnAnInclineSlidesAgainstFrictionProportionalToItsWeight) {
   const double m = 2, g = 9.81, mu = 0.2, t = 1, c = std::sqrt(0.75);
-  const std::string xml =
-      "<robot name='incline'><link name='world'/><gravity g='9.81'/><link name='block'><inertial><mass value='2'/>"
-      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='guide' "
-      "type='prismatic'><parent link='world'/><child link='block'/><axis xyz='0.8660254037844386 0.5 0'/><limit "
-      "lower='-100' upper='100' effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='0.2' "
-      "friction_speed='1e-5'/></joint></robot>";
-  const PlanarMechanism mech(model::parse_planar_mechanism(xml, "incline.urdf"));
+  const PlanarMechanism mech(model::parse_planar_mechanism(flexcrank::testing::incline_xml(), "incline.urdf"));
   const PlanarRun r = run(mech, t, 4);
   const double a = -g * (0.5 - mu * c);
   const Eigen::Index last = r.t.size() - 1;
