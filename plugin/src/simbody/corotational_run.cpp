@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <memory>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
@@ -22,9 +22,7 @@ namespace {
 using Sample = CorotationalSliderCrank::Sample;
 using Status = CorotationalRun::Status;
 
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
+using internal::cpu_seconds;
 
 std::string fmt(double v) {
   return model::format_significant(v, 6);  // as time_domain.cpp's messages

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "cpu_clock.h"
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/mechanism_spec.h"
@@ -20,9 +20,7 @@
 namespace flexcrank::simbody {
 namespace {
 
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
+using internal::cpu_seconds;
 
 std::string fmt(double v) {
   return model::format_significant(v, 6);

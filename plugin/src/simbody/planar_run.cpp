@@ -1,0 +1,447 @@
+// The runs of a planar mechanism (PlanarMechanism, planar_mechanism.h):
+// the integration with its checks of every step, the samples, and the
+// periodic steady state.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "cpu_clock.h"
+#include "energy_balance.h"
+#include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/simbody/integrators.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+#include "steady_estimate.h"
+
+namespace flexcrank::simbody {
+
+using internal::cpu_seconds;
+using model::InputError;
+using model::PlanarJointKind;
+using SimTK::State;
+
+namespace {
+
+// The free Jacobian's reciprocal condition number below this is a lost
+// degree of freedom.
+constexpr double kSingularDet = 1e-9;
+// An integrator that fails after a step with a reciprocal condition number
+// below this failed on the singular pose (it falls like the distance).
+constexpr double kNearSingularDet = 1e-2;
+
+std::string fmt(double v) {
+  return model::format_number(v);
+}
+
+}  // namespace
+
+namespace {
+
+// Watches every step for a lost degree of freedom: while the loops keep
+// their rank, the free Jacobian's reciprocal condition number stays away
+// from zero and the determinant of the Jacobian completed by an orthonormal
+// basis of the free directions (carried along from the step before) keeps
+// its sign.
+class RankWatch {
+ public:
+  RankWatch(const PlanarMechanism& m, const State& s) : m_(m) {
+    // Through a beam a loop keeps its rank: the beam's compliance carries
+    // the rigid mechanism's toggle (its axial stiffness, its load).
+    if (m.loops_through_beams()) return;
+    const Eigen::MatrixXd g = m.free_jacobian(s);
+    if (g.rows() == 0) return;
+    active_ = true;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(g, Eigen::ComputeFullV);
+    z_ = svd.matrixV().rightCols(g.cols() - g.rows());
+    sign_ = det(g) > 0 ? 1 : -1;
+  }
+
+  // Throws when the step to s lost a degree of freedom.
+  void check(const State& s) {
+    if (!active_) return;
+    const Eigen::MatrixXd g = m_.free_jacobian(s);
+    const double d = det(g);
+    last_ = std::abs(d);
+    if (m_.drive_joint() >= 0) drive_q_ = m_.q(s, static_cast<size_t>(m_.drive_joint()));
+    if (!(std::abs(d) > kSingularDet) || (d > 0 ? 1 : -1) != sign_) {
+      fail(s.getTime(), std::abs(d) > kSingularDet ? " after a change of sign" : "");
+    }
+    // Carry the free directions along: project onto the new null space and
+    // orthonormalise in order (small steps keep their orientation).
+    const Eigen::MatrixXd p =
+        Eigen::MatrixXd::Identity(g.cols(), g.cols()) - g.transpose() * (g * g.transpose()).ldlt().solve(g);
+    Eigen::MatrixXd z = p * z_;
+    for (Eigen::Index c = 0; c < z.cols(); ++c) {
+      for (Eigen::Index k = 0; k < c; ++k) z.col(c) -= z.col(k).dot(z.col(c)) * z.col(k);
+      z.col(c).normalize();
+    }
+    z_ = z;
+  }
+
+  // An integrator failure at t: a lost degree of freedom when the last step
+  // came close to one (the step onto the singular pose is what fails).
+  [[noreturn]] void integrator_failed(double t, const std::string& what) const {
+    if (active_ && last_ < kNearSingularDet) fail(t, ", where the integrator failed");
+    std::string line = "mechanism: the integrator failed at t = " + std::to_string(t) + " s: " + what;
+    for (char& c : line)
+      if (c == '\n') c = ' ';
+    throw std::runtime_error(line);
+  }
+
+ private:
+  [[noreturn]] void fail(double t, const char* how) const {
+    std::ostringstream os;
+    os << "mechanism: loses a degree of freedom at t = " << t << " s";
+    const model::PlanarMechanismSpec& spec = m_.spec();
+    if (spec.driven) os << " (joint '" << spec.drive.joint << "' driven to " << drive_q_ << ")";
+    os << ": the loops' Jacobian became singular (a change point or a toggle position driven through), "
+          "reciprocal condition number "
+       << last_ << how;
+    throw std::runtime_error(os.str());
+  }
+
+  // The free Jacobian's reciprocal condition number, with the sign of the
+  // determinant of [g; z^T] (the orientation of its rows).
+  double det(const Eigen::MatrixXd& g) const {
+    Eigen::MatrixXd a(g.cols(), g.cols());
+    a.topRows(g.rows()) = g;
+    a.bottomRows(z_.cols()) = z_.transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(g);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    const double rcond = sv(0) > 0 ? sv(sv.size() - 1) / sv(0) : 0;
+    return a.determinant() < 0 ? -rcond : rcond;
+  }
+
+  const PlanarMechanism& m_;
+  bool active_ = false;
+  Eigen::MatrixXd z_;
+  int sign_ = 1;
+  double last_ = 1;     // the reciprocal condition number at the last step checked
+  double drive_q_ = 0;  // the driving joint's coordinate there
+};
+
+// The energy balance (internal::EnergyBalance) over every internal step,
+// PlanarRun's energy_balance_residual and gross_work: W is the ledger's
+// drive + effort - damping - friction - structural (0 at the start).
+class EnergyAccount {
+ public:
+  EnergyAccount(const PlanarMechanism& m, const State& s0)
+      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), work(s0), power(s0)) {}
+  void add(const State& s) { balance_.add(s.getTime(), m_.mechanical_energy(s), work(s), power(s)); }
+  double residual() const { return balance_.residual(); }
+  double gross() const { return balance_.gross(); }
+
+ private:
+  double work(const State& s) const {
+    const PlanarMechanism::Powers w = m_.work(s);
+    return w.drive + w.effort - w.damping - w.friction - w.structural;
+  }
+  double power(const State& s) const {
+    const PlanarMechanism::Powers p = m_.powers(s);
+    return std::abs(p.drive) + std::abs(p.effort) + p.damping + p.friction + p.structural;
+  }
+  const PlanarMechanism& m_;
+  internal::EnergyBalance balance_;
+};
+
+// The first crossing of each joint limit.
+void check_limits(const PlanarMechanism& m, const State& s, double force, PlanarRun& r) {
+  const model::PlanarMechanismSpec& spec = m.spec();
+  auto cross = [&r, &s](const std::string& joint, const char* what, double value, double limit) {
+    for (const LimitCrossing& c : r.crossings)
+      if (c.joint == joint && c.what == what) return;
+    r.crossings.push_back({joint, what, s.getTime(), value, limit});
+  };
+  for (size_t j = 0; j < spec.joints.size(); ++j) {
+    const model::PlanarJoint& J = spec.joints[j];
+    const double q = m.q(s, j), u = m.u(s, j);
+    if (J.has_range && q < J.lower) cross(J.name, "range", q, J.lower);
+    if (J.has_range && q > J.upper) cross(J.name, "range", q, J.upper);
+    if (J.max_speed > 0 && std::abs(u) > J.max_speed) cross(J.name, "velocity", u, J.max_speed);
+    // The actuator's effort: the drive's and the effort table's.
+    const bool driving = static_cast<int>(j) == m.drive_joint();
+    const bool tabled = std::any_of(spec.efforts.begin(), spec.efforts.end(),
+                                    [&J](const model::PlanarEffortTable& t) { return t.joint == J.name; });
+    const double effort = (driving ? force : 0.0) + m.joint_load(s, j).table;
+    if (J.max_effort > 0 && (driving || tabled) && std::abs(effort) > J.max_effort) {
+      cross(J.name, "effort", effort, J.max_effort);
+    }
+  }
+}
+
+// The beams' resultants at sample i, and their peaks so far.
+void record_beams(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const CorotationalBeam& b = *m.beams()[k];
+    const model::PlanarBeam& spec = m.spec().links[m.beam_links()[k]].beam;
+    const std::vector<CorotationalBeam::Resultants> x = b.resultants(s);
+    const PeakStress peak = peak_stress(fe::BeamSection(spec.E, spec.nu, spec.kappa, spec.rho, spec.A, spec.I), x);
+    PlanarRun::BeamSamples& at = r.sections[k];
+    for (size_t e = 0; e < x.size(); ++e) {
+      const Eigen::Index c = static_cast<Eigen::Index>(e);
+      at.N(i, c) = x[e].N;
+      at.Q(i, c) = x[e].Q;
+      at.M_a(i, c) = x[e].M_a;
+      at.M_b(i, c) = x[e].M_b;
+    }
+    at.stress(i) = peak.stress;
+    PlanarRun::BeamPeaks& p = r.beams[k];
+    if (peak.stress > p.stress) {
+      p.stress = peak.stress;
+      p.t_stress = s.getTime();
+      p.element = peak.element;
+    }
+    p.strain = std::max(p.strain, peak.strain);
+    p.N = std::max(p.N, at.N.row(i).cwiseAbs().maxCoeff());
+    p.Q = std::max(p.Q, at.Q.row(i).cwiseAbs().maxCoeff());
+    p.M = std::max({p.M, at.M_a.row(i).cwiseAbs().maxCoeff(), at.M_b.row(i).cwiseAbs().maxCoeff()});
+    r.deflection(i, static_cast<Eigen::Index>(k)) = b.deflection_from_chord(s, b.length() / 2);
+    p.deflection = std::max(p.deflection, std::abs(r.deflection(i, static_cast<Eigen::Index>(k))));
+  }
+}
+
+void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun& r) {
+  r.t(i) = s.getTime();
+  for (size_t j = 0; j < m.spec().joints.size(); ++j) {
+    r.q(i, static_cast<Eigen::Index>(j)) = m.q(s, j);
+    r.u(i, static_cast<Eigen::Index>(j)) = m.u(s, j);
+  }
+  r.drive_force(i) = m.drive_force(s);
+  for (size_t j = 0; j < m.spec().joints.size(); ++j) {
+    const SimTK::Vec2 R = m.joint_reaction(s, j);
+    r.reaction_x(i, static_cast<Eigen::Index>(j)) = R[0];
+    r.reaction_y(i, static_cast<Eigen::Index>(j)) = R[1];
+  }
+  for (size_t l = 0; l < m.spec().loops.size(); ++l) {
+    const SimTK::Vec2 R = m.loop_reaction(s, l);
+    r.loop_reaction_x(i, static_cast<Eigen::Index>(l)) = R[0];
+    r.loop_reaction_y(i, static_cast<Eigen::Index>(l)) = R[1];
+  }
+  r.energy(i) = m.mechanical_energy(s);
+  const PlanarMechanism::Powers w = m.work(s);
+  r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
+  record_beams(m, s, i, r);
+  for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
+  if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
+      !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
+      !r.reaction_y.row(i).allFinite() || !r.loop_reaction_x.row(i).allFinite() ||
+      !r.loop_reaction_y.row(i).allFinite()) {
+    std::ostringstream os;
+    os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
+    throw std::runtime_error(os.str());
+  }
+  check_limits(m, s, r.drive_force(i), r);
+}
+
+}  // namespace
+
+namespace {
+
+// The run's integrator with the checks of every internal step (the rank
+// watch, the energy account, the CPU cap), stopping at report times.
+class Integration {
+ public:
+  Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0)
+      : m_(m), o_(o), cpu0_(cpu0), watch_(m, s0), energy_(m, s0) {
+    const std::string name = !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
+    integ_ = name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
+    if (name != "cpodes") set_accuracy(*integ_, o.accuracy);
+    integ_->setReturnEveryInternalStep(true);
+    integ_->initialize(s0);
+  }
+
+  const State& state() const { return integ_->getState(); }
+
+  // Integrates to the report time `target`; the state there (through
+  // Acceleration).
+  const State& to(double target) {
+    for (;;) {
+      SimTK::Integrator::SuccessfulStepStatus status;
+      try {
+        status = integ_->stepTo(target);
+      } catch (const std::exception& e) {
+        watch_.integrator_failed(integ_->getTime(), e.what());
+      }
+      if (status == SimTK::Integrator::EndOfSimulation) {
+        std::ostringstream os;
+        os << "mechanism: the integrator stopped at t = " << integ_->getTime()
+           << " s: " << SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason());
+        throw std::runtime_error(os.str());
+      }
+      const State& s = integ_->getState();
+      m_.system().realize(s, SimTK::Stage::Acceleration);
+      watch_.check(s);
+      energy_.add(s);
+      if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
+        std::ostringstream os;
+        os << "mechanism: CPU limit of " << o_.max_cpu_s << " s reached at t = " << integ_->getTime() << " s";
+        throw std::runtime_error(os.str());
+      }
+      if (status == SimTK::Integrator::ReachedReportTime) return s;
+    }
+  }
+
+  // The run's totals into r.
+  void finish(PlanarRun& r) const {
+    r.final_state = integ_->getState();
+    m_.system().realize(r.final_state, SimTK::Stage::Acceleration);
+    r.energy_balance_residual = energy_.residual();
+    r.gross_work = energy_.gross();
+    r.steps = integ_->getNumStepsTaken();
+    r.cpu_s = cpu_seconds() - cpu0_;
+  }
+
+ private:
+  const PlanarMechanism& m_;
+  const PlanarRunOptions& o_;
+  double cpu0_;
+  RankWatch watch_;
+  EnergyAccount energy_;
+  std::unique_ptr<SimTK::Integrator> integ_;
+};
+
+// Samples t0 .. t1 into r: samples + 1 rows, the first the integration's
+// present state. The beams' peaks start again; crossings and the largest
+// loop residual carry on.
+void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int samples, PlanarRun& r) {
+  const Eigen::Index n = samples + 1, nj = static_cast<Eigen::Index>(m.spec().joints.size());
+  r.t.resize(n);
+  r.q.resize(n, nj);
+  r.u.resize(n, nj);
+  r.drive_force.resize(n);
+  r.reaction_x.resize(n, nj);
+  r.reaction_y.resize(n, nj);
+  r.energy.resize(n);
+  r.ledger.resize(n, 5);
+  r.loop_reaction_x.resize(n, static_cast<Eigen::Index>(m.spec().loops.size()));
+  r.loop_reaction_y.resize(n, static_cast<Eigen::Index>(m.spec().loops.size()));
+  r.deflection.resize(n, static_cast<Eigen::Index>(m.beams().size()));
+  r.beams.assign(m.beams().size(), PlanarRun::BeamPeaks());
+  r.sections.assign(m.beams().size(), PlanarRun::BeamSamples());
+  for (size_t k = 0; k < m.beams().size(); ++k) {
+    const Eigen::Index subs = m.beams()[k]->nodes() - 1;  // a sub-element between each two nodes
+    for (Eigen::MatrixXd* x : {&r.sections[k].N, &r.sections[k].Q, &r.sections[k].M_a, &r.sections[k].M_b})
+      x->resize(n, subs);
+    r.sections[k].stress.resize(n);
+  }
+  record(m, in.state(), 0, r);
+  for (Eigen::Index i = 1; i < n; ++i) {
+    record(m, in.to(t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(samples)), i, r);
+  }
+}
+
+void check_options(const PlanarRunOptions& o) {
+  if (o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
+    throw std::invalid_argument("run_planar_mechanism: samples, accuracy and max_cpu_s must be positive");
+  }
+}
+
+}  // namespace
+
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
+  check_options(o);
+  if (!(o.t_end > 0)) throw std::invalid_argument("run_planar_mechanism: t_end must be positive");
+  const double cpu0 = cpu_seconds();
+  const State s0 = m.assembled_state();
+  Integration in(m, o, s0, cpu0);
+  PlanarRun r;
+  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  sample(m, in, 0, o.t_end, o.samples, r);
+  in.finish(r);
+  return r;
+}
+
+namespace {
+
+// The period of a mechanism periodic in time; refuses one that is not.
+double steady_period(const model::PlanarMechanismSpec& spec) {
+  std::string why;
+  const double T = model::time_period(spec, why);
+  if (T == 0) throw InputError(spec.source + ": no periodic steady state: " + why);
+  for (const model::PlanarEffortTable& t : spec.efforts) {
+    if (t.by == model::EffortIndex::time && std::abs(t.period - T) > 1e-12 * T) {
+      throw InputError(spec.source + ": no periodic steady state: the effort table by time on joint '" + t.joint +
+                       "' has period " + fmt(t.period) + " s, the drive's turn " + fmt(T) + " s");
+    }
+  }
+  return T;
+}
+
+// One channel's change between two periods relative to its swing (its
+// largest distance from its mean over the later one, at least `floor`).
+double relative_change(const Eigen::VectorXd& before, const Eigen::VectorXd& now, bool angle, double floor) {
+  Eigen::VectorXd d = now - before;
+  if (angle)
+    for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::remainder(d(i), 2 * M_PI);
+  const double swing = (now.array() - now.mean()).abs().maxCoeff();
+  return d.cwiseAbs().maxCoeff() / std::max(swing, floor);
+}
+
+// The largest relative change over the channels (run_planar_steady).
+double period_change(const PlanarMechanism& m, const PlanarRun& before, const PlanarRun& now, double period) {
+  const model::PlanarMechanismSpec& spec = m.spec();
+  double change = 0;
+  for (size_t j = 0; j < spec.joints.size(); ++j) {
+    const model::PlanarJoint& J = spec.joints[j];
+    const bool prescribed = static_cast<int>(j) == m.drive_joint() && spec.drive.kind == model::PlanarDriveKind::speed;
+    if (J.kind == PlanarJointKind::weld || prescribed) continue;
+    const bool pin = J.kind == PlanarJointKind::pin;
+    // Floors far below any motion: 1e-9 of a half turn or of the size.
+    const double q_floor = 1e-9 * (pin ? M_PI : spec.size), u_floor = q_floor / period;
+    const Eigen::Index c = static_cast<Eigen::Index>(j);
+    change = std::max(change, relative_change(before.q.col(c), now.q.col(c), pin, q_floor));
+    change = std::max(change, relative_change(before.u.col(c), now.u.col(c), false, u_floor));
+  }
+  for (Eigen::Index b = 0; b < now.deflection.cols(); ++b) {
+    change =
+        std::max(change, relative_change(before.deflection.col(b), now.deflection.col(b), false, 1e-12 * spec.size));
+  }
+  return change;
+}
+
+}  // namespace
+
+PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so) {
+  check_options(o);
+  if (!(so.tolerance > 0) || so.max_periods < 2) {
+    throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
+  }
+  const double T = steady_period(m.spec());
+  const double cpu0 = cpu_seconds();
+  const State s0 = m.assembled_state();
+  Integration in(m, o, s0, cpu0);
+  PlanarRun r, before;
+  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  r.steady.period = T;
+  std::vector<double> d;
+  for (int k = 0; k < so.max_periods; ++k) {
+    sample(m, in, k * T, (k + 1) * T, o.samples, r);
+    r.steady.periods = k + 1;
+    if (k > 0) {
+      d.push_back(period_change(m, before, r, T));
+      PlanarRun::Steady& st = r.steady;
+      st.change = d.back();
+      st.multiplier = d.size() >= 2 ? internal::observed_contraction(d) : 0.0;
+      const bool floor = m.degrees_of_freedom() == 0 || st.change <= 100 * o.accuracy;
+      st.error_estimate = floor           ? st.change
+                          : d.size() >= 2 ? internal::steady_error_estimate(st.change, st.multiplier)
+                                          : INFINITY;
+      if (st.error_estimate <= so.tolerance || internal::stalled(d)) break;
+    }
+    before.q = r.q;
+    before.u = r.u;
+    before.deflection = r.deflection;
+  }
+  in.finish(r);
+  if (!(r.steady.error_estimate <= so.tolerance)) {
+    std::ostringstream os;
+    os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
+       << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change
+       << " per period, contraction " << r.steady.multiplier
+       << (internal::stalled(d) ? "; the change stopped falling, at the integrator's error: lower --accuracy)" : ")");
+    throw std::runtime_error(os.str());
+  }
+  return r;
+}
+
+}  // namespace flexcrank::simbody
