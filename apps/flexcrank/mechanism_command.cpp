@@ -19,7 +19,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/4";
+const char* kSchemaMechanism = "flexcrank.mechanism/5";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
@@ -29,7 +29,7 @@ struct MechanismOptions {
 struct MechanismRequest {
   model::PlanarMechanismSpec spec;
   simbody::PlanarRunOptions run;
-  double periods = 0;   // > 0: the run is this many periods (turns of a speed drive, or of the time tables)
+  double periods = 0;   // > 0: the run is this many periods (turns of the drive, or of the time tables)
   bool steady = false;  // to the periodic steady state (run.samples per period)
   simbody::PlanarSteadyOptions steady_options;
 };
@@ -38,7 +38,8 @@ const char* kind_name(model::PlanarJointKind k) {
   return k == model::PlanarJointKind::pin ? "pin" : k == model::PlanarJointKind::slider ? "slider" : "weld";
 }
 
-// --periods needs a period (model::time_period); --t-end works for any mechanism.
+// --periods needs a period: in time (model::time_period) or a motor's turn
+// (model::turn_periodic); --t-end works for any mechanism.
 void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   if (!o.periods.empty() && !o.t_end.empty()) {
     throw model::InputError("options --periods and --t-end conflict: give one");
@@ -61,11 +62,18 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
     q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
     return;
   }
-  std::string why;
+  std::string why, why_not_turns;
   const double period = model::time_period(q.spec, why);
-  if (period == 0) throw model::InputError(q.spec.source + ": " + why + ": give the run's length with --t-end");
-  q.periods = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
-  q.run.t_end = q.periods * period;
+  const bool turns = period == 0 && model::turn_periodic(q.spec, why_not_turns);
+  if (period == 0 && !turns) {
+    const bool motor = q.spec.driven && q.spec.drive.kind == model::PlanarDriveKind::motor;
+    throw model::InputError(q.spec.source + ": " + (motor ? why_not_turns : why) +
+                            ": give the run's length with --t-end");
+  }
+  const int n = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
+  q.periods = n;
+  if (turns) q.run.turns = n;
+  q.run.t_end = turns ? 0 : n * period;
 }
 
 MechanismRequest parse_mechanism(const MechanismOptions& o) {
@@ -193,6 +201,10 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   Json j;
   j["t_end_s"] = r.t(r.t.size() - 1);
   if (q.periods > 0) j["periods"] = q.periods;
+  // What the periods are: time, or the motor's angle (its turns' durations
+  // vary with the load).
+  const bool by_angle = q.run.turns > 0 || (q.steady && r.steady.by_angle);
+  j["periodic_in"] = q.periods > 0 || q.steady ? Json(by_angle ? "angle" : "time") : Json();
   j["samples"] = q.run.samples;
   j["accuracy"] = q.run.accuracy;
   j["steps"] = r.steps;
@@ -290,9 +302,11 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   }
   std::cout << "  run: t = 0 .. " << r.t(r.t.size() - 1) << " s";
   if (q.steady) {
-    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), "period")
+    const char* period = r.steady.by_angle ? "turn" : "period";
+    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period)
               << " to the steady state: estimated error " << r.steady.error_estimate << ", change " << r.steady.change
-              << " per period, contraction " << r.steady.multiplier << "; the last period reported)";
+              << " per " << period << ", contraction " << r.steady.multiplier << "; the last " << period
+              << " reported, " << r.steady.period << " s)";
   } else if (q.periods > 0) {
     std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
               << (q.spec.driven ? " of the drive)" : " of the effort tables)");
@@ -410,12 +424,14 @@ void register_mechanism(CLI::App& app) {
       "mechanism",
       "any planar mechanism (rigid and flexible links) from its model file (docs/mechanism_file.md), in Simbody");
   c->add_option("MODEL", o->model, "model file (URDF with flexcrank's extensions)")->required();
-  c->add_option("--periods", o->periods,
-                "periods: turns of a speed drive, or of the effort tables by time (default 1)");
+  c->add_option(
+      "--periods", o->periods,
+      "periods: turns of the drive (a motor's sampled in its angle), or of the effort tables by time (default "
+      "1)");
   c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
   c->add_flag("--steady", o->steady,
-              "run period after period to the periodic steady state and report its last period (a speed drive's "
-              "turn, or the effort tables' period)");
+              "run period after period to the periodic steady state and report its last period (a turn of the "
+              "drive, a motor's periodic in its angle, or the effort tables' period)");
   c->add_option("--tolerance", o->tolerance, "with --steady: the steady-state error estimate to reach (default 1e-6)");
   c->add_option("--max-periods", o->max_periods, "with --steady: give up after this many periods (default 500)");
   c->add_option("--samples", o->samples,

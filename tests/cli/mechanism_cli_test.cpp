@@ -60,7 +60,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/4");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -162,16 +162,17 @@ TEST(MechanismCli, EffortTablesAndTheLedgerReachTheOutputs) {
   EXPECT_NE(
       text.find(",drive_work_J,effort_work_J,damping_dissipation_J,friction_dissipation_J,structural_dissipation_J\n"),
       std::string::npos);
-  // A motor turns at no fixed speed: its run's length is --t-end.
+  // A motor turns at no fixed speed: its run is a turn of its joint from
+  // rest (sampled in its angle), or --t-end.
   std::string motor = slurp(model("four_bar"));
   const std::string drive = "<drive speed=\"20\"/>";
   ASSERT_NE(motor.find(drive), std::string::npos);
   motor.replace(motor.find(drive), drive.size(), "<drive stall_torque=\"2\" free_speed=\"30\"/>");
-  const Outcome m = run("mechanism " + write_model("motor.urdf", motor));
-  EXPECT_EQ(m.status, 2);
-  EXPECT_NE(m.err.find("the motor on joint 'crank_drive' turns at no fixed speed: give the run's length with --t-end"),
-            std::string::npos)
-      << m.err;
+  const Outcome m = run("mechanism " + write_model("motor.urdf", motor) + " --json");
+  ASSERT_EQ(m.status, 0) << m.err;
+  const nlohmann::json turn = nlohmann::json::parse(m.out);
+  EXPECT_EQ(turn["run"]["periodic_in"], "angle");
+  EXPECT_NEAR(turn["joints"][0]["q_max"].get<double>(), 2 * M_PI, 1e-10);
   EXPECT_EQ(run("mechanism " + write_model("motor.urdf", motor) + " --t-end 0.2").status, 0);
 }
 
@@ -281,38 +282,66 @@ TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
 // friction as the guide's friction coefficient, the 0.5 kg piston pinned
 // to the rod's tip by a loop, gravity. The rod's damping is the file's
 // Rayleigh beta: both corotational beams damp their deformation rates
-// only (the file's rayleigh_alpha is outside corotational's model). Over
-// the first turn's time from the same rigid start, with corotational's
-// defaults, the same numbers to the integrations' error (measured: speed
-// 1.5e-10, torque 1.3e-9, deflection 9e-9, normal force 5e-8, axial force
-// 8e-7 of each channel's largest; 1e-5 allowed).
+// only (the file's rayleigh_alpha is outside corotational's model).
+std::string compressor_xml() {
+  return "<robot name='compressor'><gravity g='9.80665'/><link name='world'/><link name='crank'><inertial><mass "
+         "value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.02'/></inertial></link><joint "
+         "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
+         "speed='100' stall_torque='20' free_speed='110'/></joint>" +
+         seed_rod("0.002") +
+         "<link name='slider'><inertial><mass value='0.5'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' "
+         "izz='0'/></inertial></link><joint name='slider_guide' type='prismatic'><parent link='world'/><child "
+         "link='slider'/><origin xyz='0.3048 0 0'/><axis xyz='1 0 0'/><limit lower='-1' upper='1' effort='0' "
+         "velocity='0'/><dynamics friction='0' friction_coefficient='0.05' friction_speed='0.01'/><effort_table "
+         "by='angle' angle_deg='0 30 60 180 270 330' effort='-600 -100 0 0 -100 -400'/></joint><loop_joint "
+         "name='slider_end' type='pin' link1='slider' point1='0 0' link2='rod' point2='0.254 0'/></robot>";
+}
+
+// The channels the compressor's two runs share: mechanism's, corotational's.
+const std::vector<std::pair<std::string, std::string>> kCompressorChannels = {{"u_crank_drive", "omega_rad_s"},
+                                                                              {"drive_force", "crank_torque_Nm"},
+                                                                              {"defl_rod", "midspan_deflection_m"},
+                                                                              {"stress_rod", "peak_stress_Pa"},
+                                                                              {"Ry_slider_guide", "guide_normal_N"},
+                                                                              {"Ry_slider_end", "R_By_N"},
+                                                                              {"N_rod_1", "N_1"},
+                                                                              {"M_a_rod_4", "M_a_4"}};
+
+// Over the first turn's time from the same rigid start, with
+// corotational's defaults, the same numbers to the integrations' error
+// (measured: speed 1.5e-10, torque 1.3e-9, deflection 9e-9, normal force
+// 5e-8, axial force 8e-7 of each channel's largest; 1e-5 allowed).
 TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
-  const std::string xml =
-      "<robot name='compressor'><gravity g='9.80665'/><link name='world'/><link name='crank'><inertial><mass "
-      "value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.02'/></inertial></link><joint "
-      "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
-      "speed='100' stall_torque='20' free_speed='110'/></joint>" +
-      seed_rod("0.002") +
-      "<link name='slider'><inertial><mass value='0.5'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' "
-      "izz='0'/></inertial></link><joint name='slider_guide' type='prismatic'><parent link='world'/><child "
-      "link='slider'/><origin xyz='0.3048 0 0'/><axis xyz='1 0 0'/><limit lower='-1' upper='1' effort='0' "
-      "velocity='0'/><dynamics friction='0' friction_coefficient='0.05' friction_speed='0.01'/><effort_table "
-      "by='angle' angle_deg='0 30 60 180 270 330' effort='-600 -100 0 0 -100 -400'/></joint><loop_joint "
-      "name='slider_end' type='pin' link1='slider' point1='0 0' link2='rod' point2='0.254 0'/></robot>";
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
   const std::string turn = " --t-end 0.06283185307179587 --samples 100 --out ";
-  ASSERT_EQ(run("mechanism " + write_model("compressor.urdf", xml) + turn + mech).status, 0);
+  ASSERT_EQ(run("mechanism " + write_model("compressor.urdf", compressor_xml()) + turn + mech).status, 0);
   ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + turn + coro).status, 0);
-  expect_same_channels(mech, coro,
-                       {{"u_crank_drive", "omega_rad_s"},
-                        {"drive_force", "crank_torque_Nm"},
-                        {"defl_rod", "midspan_deflection_m"},
-                        {"stress_rod", "peak_stress_Pa"},
-                        {"Ry_slider_guide", "guide_normal_N"},
-                        {"Ry_slider_end", "R_By_N"},
-                        {"N_rod_1", "N_1"},
-                        {"M_a_rod_4", "M_a_4"}},
-                       101, 1e-5);
+  expect_same_channels(mech, coro, kCompressorChannels, 101, 1e-5);
+}
+
+// The compressor's steady state, periodic in the crank's angle: mechanism
+// samples its last turn at the crank angles 2 pi j / 100 as corotational
+// does (whose CSV leaves out the turn's end). Each reaches its own
+// estimate of 1e-6 (mechanism: of every channel's swing, 27 turns;
+// corotational: of the rod's Fourier coefficients and the mean speed, 22
+// turns), so the two last turns differ by about that: measured 4e-7 (speed)
+// to 2.4e-6 (torque) of each channel's largest; 1e-5 allowed.
+TEST(MechanismCli, CompressorsSteadyTurnIsTheCorotationalOne) {
+  const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
+  const Outcome o = run("mechanism " + write_model("compressor.urdf", compressor_xml()) +
+                        " --steady --samples 100 --json --out " + mech);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["run"]["periodic_in"], "angle");
+  EXPECT_LE(j["run"]["steady"]["error_estimate"].get<double>(), 1e-6);
+  ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + " --samples 100 --out " + coro).status, 0);
+  expect_same_channels(mech, coro, kCompressorChannels, 100, 1e-5);
+  const auto a = columns(slurp(mech)), b = columns(slurp(coro));
+  // The crank's angle at every sample, both ways.
+  for (size_t i = 0; i < 100; ++i)
+    EXPECT_NEAR(std::remainder(a.at("q_crank_drive")[i], 2 * M_PI), std::remainder(b.at("theta_rad")[i], 2 * M_PI),
+                1e-10)
+        << i;
 }
 
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
@@ -324,7 +353,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/4");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -343,6 +372,34 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   EXPECT_FALSE(std::ifstream(never).good());
 }
 
+// Under a motor the periods are the driving joint's turns, sampled equally
+// in its angle (to 1e-12 rad of it; 1e-10 allowed), however long each turn
+// takes; the JSON says so.
+TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
+  const std::string crank = write_model(
+      "motor_crank.urdf",
+      "<robot name='m'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin xyz='0.1 0 0'/>"
+      "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.002'/></inertial></link>"
+      "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
+      "<drive speed='30' stall_torque='2' free_speed='40'/><dynamics damping='0.01'/></joint></robot>");
+  const std::string csv = temp_dir() + "/turns.csv";
+  const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
+  EXPECT_EQ(j["run"]["periodic_in"], "angle");
+  EXPECT_EQ(j["run"]["periods"], 2);
+  const auto c = columns(slurp(csv));
+  ASSERT_EQ(c.at("q_drive").size(), 9u);
+  for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(c.at("q_drive")[i], 4 * M_PI * i / 8.0, 1e-10) << i;
+  EXPECT_DOUBLE_EQ(j["run"]["t_end_s"].get<double>(), c.at("t_s")[8]);
+  // The weight's torque makes the second turn's quarters unequal in time:
+  // it opposes the crank rising from 0 to 90 degrees (to the top, the
+  // slowest quarter) and drives it falling from 180 to 270 (the fastest;
+  // measured 0.0514 s and 0.0455 s).
+  EXPECT_GT(c.at("t_s")[5] - c.at("t_s")[4], 1.1 * (c.at("t_s")[7] - c.at("t_s")[6]));
+}
+
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
   const std::string free =
@@ -350,6 +407,8 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
                   "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
                   "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pivot' "
                   "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
+  const std::string motor_by_time =
+      write_model("motor_by_time.urdf", torqued_pendulum("<drive speed='1' stall_torque='5' free_speed='10'/>"));
   const struct {
     std::string args, message;
   } cases[] = {
@@ -368,6 +427,12 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
        "option --max-periods: expected an integer in 2..1000000"},
       {"mechanism " + free + " --steady",
        "pendulum.urdf: no periodic steady state: the mechanism has no drive and no effort table by time"},
+      {"mechanism " + motor_by_time + " --steady",
+       "motor_by_time.urdf: no periodic steady state: the effort table on joint 'pivot' is by time, and the motor's "
+       "turn takes no fixed time"},
+      {"mechanism " + motor_by_time,
+       "motor_by_time.urdf: the effort table on joint 'pivot' is by time, and the motor's turn takes no fixed time: "
+       "give the run's length with --t-end"},
   };
   for (const auto& c : cases) {
     const Outcome o = run(c.args);

@@ -1,8 +1,11 @@
 // The periodic steady state of a planar mechanism (run_planar_steady): a
 // damped pendulum under a periodic torque, whose transient decays by the
 // closed form's multiplier per period, and whose error estimate is checked
-// against a steady state converged much further.
+// against a steady state converged much further; and an unbalanced crank
+// under a motor, periodic in its angle, whose transient decays by its own
+// closed form's multiplier per turn.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -68,6 +71,42 @@ TEST(PlanarSteady, ErrorEstimateBoundsTheDistanceToTheSteadyState) {
   }
   EXPECT_LE(distance, coarse.steady.error_estimate);
   EXPECT_GT(distance, 0.1 * coarse.steady.error_estimate);
+}
+
+// An unbalanced crank under a motor: 1 kg at r = 0.1 m from its pin,
+// J = 0.002 + m r^2 = 0.012 kg m^2 about it, gravity, the motor's law
+// 2 (1 - w / 40) N m and joint damping c = 0.01 N m s: it settles near
+// 2 / b = 33 rad/s (b = 2 / 40 + c = 0.06 N m s), its speed swinging with
+// the weight's torque (m g r = 0.98 N m) turn after turn.
+const char* kMotorCrank =
+    "<robot name='m'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin xyz='0.1 0 0'/>"
+    "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.002'/></inertial></link>"
+    "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
+    "<drive speed='30' stall_torque='2' free_speed='40'/><dynamics damping='0.01'/></joint></robot>";
+
+// In the crank's angle, J w dw/dtheta = 2 - b w - m g r cos(theta): a
+// change dw of the speed at an angle obeys J d(w dw)/dtheta = -b dw, so
+// w dw falls by exp(-b T / J) per turn of duration T, exactly to first
+// order. The observed contraction finds it within 1e-4 (measured 3e-6);
+// every sample lies at its angle, 2 pi (k + j / S), to 1e-12 rad; the
+// last turn is periodic: the crank's energy changes over it by less than
+// the estimate times the weight's swing of energy 2 m g r.
+TEST(PlanarSteady, MotorsTurnsContractByTheCranksMultiplier) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kMotorCrank, "motor_crank.urdf"));
+  PlanarRunOptions o;
+  o.samples = 72;
+  const PlanarRun r = run_planar_steady(m, o, PlanarSteadyOptions());
+  ASSERT_TRUE(r.steady.by_angle);
+  const double T = r.steady.period, mu = std::exp(-0.06 * T / 0.012);
+  std::printf("motor crank: %d turns, T %.6f s, contraction %.6f against exp(-b T / J) %.6f\n", r.steady.periods, T,
+              r.steady.multiplier, mu);
+  EXPECT_NEAR(r.steady.multiplier, mu, 1e-4 * mu);
+  EXPECT_NEAR(T, 2 * M_PI / 33.3, 0.05 * T);
+  for (Eigen::Index j = 0; j <= 72; ++j) {
+    EXPECT_NEAR(r.q(j, 0), 2 * M_PI * (r.steady.periods - 1 + j / 72.0), 1e-12 * r.q(72, 0)) << j;
+  }
+  EXPECT_LT(std::abs(r.energy(72) - r.energy(0)), r.steady.error_estimate * 2 * 9.81 * 0.1);
+  EXPECT_NEAR(r.t(72) - r.t(0), T, 1e-15);
 }
 
 }  // namespace

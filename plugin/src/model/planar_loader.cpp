@@ -147,6 +147,21 @@ double time_period(const PlanarMechanismSpec& s, std::string& why) {
   return period;
 }
 
+bool turn_periodic(const PlanarMechanismSpec& s, std::string& why) {
+  const PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
+  if (!drive || s.drive.kind != PlanarDriveKind::motor || drive->kind != PlanarJointKind::pin) {
+    why = drive ? "its drive is not a motor on a pin" : "the mechanism has no drive";
+    return false;
+  }
+  for (const PlanarEffortTable& t : s.efforts) {
+    if (t.by == EffortIndex::time) {
+      why = "the effort table on joint '" + t.joint + "' is by time, and the motor's turn takes no fixed time";
+      return false;
+    }
+  }
+  return true;
+}
+
 const PlanarJoint* PlanarMechanismSpec::find_joint(const std::string& n) const {
   for (const PlanarJoint& j : joints)
     if (j.name == n) return &j;

@@ -288,6 +288,14 @@ double PlanarMechanism::u(const State& s, size_t j) const {
   return spec_.joints[j].kind == PlanarJointKind::weld ? 0.0 : joint_bodies_[j].getOneU(s, 0);
 }
 
+double PlanarMechanism::udot(const State& s, size_t j) const {
+  return spec_.joints[j].kind == PlanarJointKind::weld ? 0.0 : joint_bodies_[j].getOneUDot(s, 0);
+}
+
+int PlanarMechanism::y_index(const State& s, size_t j) const {
+  return s.getQStart(matter_.getMySubsystemIndex()) + joint_bodies_[j].getFirstQIndex(s);
+}
+
 bool PlanarMechanism::prescribed() const {
   return spec_.driven && spec_.drive.kind == model::PlanarDriveKind::speed;
 }

@@ -237,8 +237,19 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
 
 namespace {
 
+// The time to turn dth > 0 at speed w and acceleration a: the positive
+// root of w tau + a tau^2 / 2 = dth; where the quadratic says the joint
+// never gets there while turning forwards, 4/3 of dth / w. Infinite when
+// it neither turns nor accelerates forwards.
+double time_to_turn(double w, double a, double dth) {
+  const double disc = std::max(w * w + 2 * a * dth, w > 0 ? 0.25 * w * w : 0.0);
+  const double den = w + std::sqrt(disc);
+  return den > 0 ? 2 * dth / den : INFINITY;
+}
+
 // The run's integrator with the checks of every internal step (the rank
-// watch, the energy account, the CPU cap), stopping at report times.
+// watch, the energy account, the CPU cap), stopping at report times or at
+// a joint's angles.
 class Integration {
  public:
   Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0)
@@ -250,24 +261,16 @@ class Integration {
     integ_->initialize(s0);
   }
 
-  const State& state() const { return integ_->getState(); }
+  // The last target reached, through Acceleration: the integrator's report,
+  // or a state interpolated between its last two reports.
+  const State& state() const { return interpolated_ ? between_ : integ_->getState(); }
 
-  // Integrates to the report time `target`; the state there (through
-  // Acceleration).
+  // Integrates to the report time `target`; the state there.
   const State& to(double target) {
+    keep_before();
+    interpolated_ = false;
     for (;;) {
-      SimTK::Integrator::SuccessfulStepStatus status;
-      try {
-        status = integ_->stepTo(target);
-      } catch (const std::exception& e) {
-        watch_.integrator_failed(integ_->getTime(), e.what());
-      }
-      if (status == SimTK::Integrator::EndOfSimulation) {
-        std::ostringstream os;
-        os << "mechanism: the integrator stopped at t = " << integ_->getTime()
-           << " s: " << SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason());
-        throw std::runtime_error(os.str());
-      }
+      const SimTK::Integrator::SuccessfulStepStatus status = step(target);
       const State& s = integ_->getState();
       m_.system().realize(s, SimTK::Stage::Acceleration);
       watch_.check(s);
@@ -281,9 +284,37 @@ class Integration {
     }
   }
 
+  // Integrates until tree joint j's coordinate reaches `target` from below
+  // (to 1e-12 rad): Newton's steps in time to report times, an overshoot
+  // interpolated between the last two reports; the state there.
+  const State& to_angle(size_t j, double target) {
+    const double tolerance = 1e-12 * std::max(1.0, std::abs(target));
+    for (int it = 0; it < 50; ++it) {
+      const State& s = integ_->getState();
+      const double dth = target - m_.q(s, j);
+      if (std::abs(dth) <= tolerance) {
+        interpolated_ = false;
+        return s;
+      }
+      if (dth < 0) return interpolate(j, target);
+      const double tau = time_to_turn(m_.u(s, j), m_.udot(s, j), dth);
+      if (!std::isfinite(tau)) {
+        std::ostringstream os;
+        os << "mechanism: joint '" << m_.spec().joints[j].name << "' stalled at t = " << s.getTime() << " s (speed "
+           << m_.u(s, j) << ", acceleration " << m_.udot(s, j) << ")";
+        throw std::runtime_error(os.str());
+      }
+      to(s.getTime() + tau);
+    }
+    std::ostringstream os;
+    os << "mechanism: joint '" << m_.spec().joints[j].name << "' did not reach " << target
+       << " rad by t = " << integ_->getTime() << " s";
+    throw std::runtime_error(os.str());
+  }
+
   // The run's totals into r.
   void finish(PlanarRun& r) const {
-    r.final_state = integ_->getState();
+    r.final_state = state();
     m_.system().realize(r.final_state, SimTK::Stage::Acceleration);
     r.energy_balance_residual = energy_.residual();
     r.gross_work = energy_.gross();
@@ -292,19 +323,79 @@ class Integration {
   }
 
  private:
+  SimTK::Integrator::SuccessfulStepStatus step(double target) {
+    SimTK::Integrator::SuccessfulStepStatus status{};
+    try {
+      status = integ_->stepTo(target);
+    } catch (const std::exception& e) {
+      watch_.integrator_failed(integ_->getTime(), e.what());
+    }
+    if (status == SimTK::Integrator::EndOfSimulation) {
+      std::ostringstream os;
+      os << "mechanism: the integrator stopped at t = " << integ_->getTime()
+         << " s: " << SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason());
+      throw std::runtime_error(os.str());
+    }
+    return status;
+  }
+
+  // The state where joint j's coordinate is `target` between the last two
+  // reports, by cubic Hermite interpolation of every state variable.
+  const State& interpolate(size_t j, double target) {
+    const State& now = integ_->getState();
+    const double t0 = t0_, t1 = now.getTime(), h = t1 - t0;
+    const SimTK::Vector &y1 = now.getY(), &d1 = now.getYDot();
+    const int iq = m_.y_index(now, j);
+    auto at = [&](int i, double x) {
+      const double x2 = x * x, x3 = x2 * x;
+      return (2 * x3 - 3 * x2 + 1) * y0_[i] + (x3 - 2 * x2 + x) * h * d0_[i] + (-2 * x3 + 3 * x2) * y1[i] +
+             (x3 - x2) * h * d1[i];
+    };
+    if (!(h > 0) || !(at(iq, 0) <= target)) {
+      std::ostringstream os;
+      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target << " rad before t = " << t0
+         << " s";
+      throw std::runtime_error(os.str());
+    }
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (at(iq, mid) < target ? lo : hi) = mid;
+    }
+    const double x = 0.5 * (lo + hi);
+    between_ = now;
+    SimTK::Vector y(y1.size());
+    for (int i = 0; i < y.size(); ++i) y[i] = at(i, x);
+    between_.updY() = y;
+    between_.updTime() = t0 + x * h;
+    m_.system().realize(between_, SimTK::Stage::Acceleration);
+    interpolated_ = true;
+    return between_;
+  }
+
+  // The integrator's present report (time, Y, Y'), before it moves on.
+  void keep_before() {
+    const State& s = integ_->getState();
+    t0_ = s.getTime();
+    y0_ = s.getY();
+    d0_ = s.getYDot();
+  }
+
   const PlanarMechanism& m_;
   const PlanarRunOptions& o_;
   double cpu0_;
   RankWatch watch_;
   EnergyAccount energy_;
   std::unique_ptr<SimTK::Integrator> integ_;
+  State between_;  // interpolated, when interpolated_
+  bool interpolated_ = false;
+  double t0_ = 0;
+  SimTK::Vector y0_, d0_;
 };
 
-// Samples t0 .. t1 into r: samples + 1 rows, the first the integration's
-// present state. The beams' peaks start again; crossings and the largest
-// loop residual carry on.
-void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int samples, PlanarRun& r) {
-  const Eigen::Index n = samples + 1, nj = static_cast<Eigen::Index>(m.spec().joints.size());
+// Sizes r's per-sample outputs for n samples. The beams' peaks start again.
+void size_samples(const PlanarMechanism& m, Eigen::Index n, PlanarRun& r) {
+  const Eigen::Index nj = static_cast<Eigen::Index>(m.spec().joints.size());
   r.t.resize(n);
   r.q.resize(n, nj);
   r.u.resize(n, nj);
@@ -324,9 +415,25 @@ void sample(const PlanarMechanism& m, Integration& in, double t0, double t1, int
       x->resize(n, subs);
     r.sections[k].stress.resize(n);
   }
+}
+
+// Where the samples fall: equally in time from t0, or in the driving
+// joint's angle from angle0 (a motor's turns, model::turn_periodic).
+struct Clock {
+  bool by_angle = false;
+  size_t joint = 0;
+  double start = 0, span = 0;  // [s] or [rad]
+};
+
+// Samples the clock's span into r: samples + 1 rows, the first the
+// integration's present state. The beams' peaks start again; crossings and
+// the largest loop residual carry on.
+void sample(const PlanarMechanism& m, Integration& in, const Clock& c, int samples, PlanarRun& r) {
+  size_samples(m, samples + 1, r);
   record(m, in.state(), 0, r);
-  for (Eigen::Index i = 1; i < n; ++i) {
-    record(m, in.to(t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(samples)), i, r);
+  for (Eigen::Index i = 1; i <= samples; ++i) {
+    const double at = c.start + c.span * static_cast<double>(i) / static_cast<double>(samples);
+    record(m, c.by_angle ? in.to_angle(c.joint, at) : in.to(at), i, r);
   }
 }
 
@@ -338,24 +445,48 @@ void check_options(const PlanarRunOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// A motor's turns, or refuses a mechanism that has none.
+Clock turns_of_the_motor(const PlanarMechanism& m, double turns) {
+  std::string why;
+  if (!model::turn_periodic(m.spec(), why)) {
+    throw InputError(m.spec().source + ": no turns to run by: " + why);
+  }
+  const size_t j = static_cast<size_t>(m.drive_joint());
+  return {true, j, 0, 2 * M_PI * turns};
+}
+
+}  // namespace
+
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
   check_options(o);
-  if (!(o.t_end > 0)) throw std::invalid_argument("run_planar_mechanism: t_end must be positive");
+  if (o.turns < 0 || (o.turns == 0 && !(o.t_end > 0))) {
+    throw std::invalid_argument("run_planar_mechanism: expected a positive t_end or turns");
+  }
+  const Clock c = o.turns > 0 ? turns_of_the_motor(m, o.turns) : Clock{false, 0, 0, o.t_end};
   const double cpu0 = cpu_seconds();
   const State s0 = m.assembled_state();
   Integration in(m, o, s0, cpu0);
   PlanarRun r;
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
-  sample(m, in, 0, o.t_end, o.samples, r);
+  sample(m, in, c, o.samples, r);
   in.finish(r);
   return r;
 }
 
 namespace {
 
-// The period of a mechanism periodic in time; refuses one that is not.
-double steady_period(const model::PlanarMechanismSpec& spec) {
+// The period of a mechanism periodic in time, or a turn of its motor's
+// joint (model::turn_periodic; T is then 2 pi); refuses one that is
+// neither.
+Clock steady_period(const PlanarMechanism& m) {
+  const model::PlanarMechanismSpec& spec = m.spec();
   std::string why;
+  if (model::turn_periodic(spec, why)) return turns_of_the_motor(m, 1);
+  if (spec.driven && spec.drive.kind == model::PlanarDriveKind::motor) {
+    throw InputError(spec.source + ": no periodic steady state: " + why);
+  }
   const double T = model::time_period(spec, why);
   if (T == 0) throw InputError(spec.source + ": no periodic steady state: " + why);
   for (const model::PlanarEffortTable& t : spec.efforts) {
@@ -364,7 +495,7 @@ double steady_period(const model::PlanarMechanismSpec& spec) {
                        "' has period " + fmt(t.period) + " s, the drive's turn " + fmt(T) + " s");
     }
   }
-  return T;
+  return {false, 0, 0, T};
 }
 
 // One channel's change between two periods relative to its swing (its
@@ -406,19 +537,20 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   if (!(so.tolerance > 0) || so.max_periods < 2) {
     throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
   }
-  const double T = steady_period(m.spec());
+  const Clock c = steady_period(m);
   const double cpu0 = cpu_seconds();
   const State s0 = m.assembled_state();
   Integration in(m, o, s0, cpu0);
   PlanarRun r, before;
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
-  r.steady.period = T;
+  r.steady.by_angle = c.by_angle;
   std::vector<double> d;
   for (int k = 0; k < so.max_periods; ++k) {
-    sample(m, in, k * T, (k + 1) * T, o.samples, r);
+    sample(m, in, {c.by_angle, c.joint, k * c.span, c.span}, o.samples, r);
     r.steady.periods = k + 1;
+    r.steady.period = r.t(r.t.size() - 1) - r.t(0);
     if (k > 0) {
-      d.push_back(period_change(m, before, r, T));
+      d.push_back(period_change(m, before, r, r.steady.period));
       PlanarRun::Steady& st = r.steady;
       st.change = d.back();
       st.multiplier = d.size() >= 2 ? internal::observed_contraction(d) : 0.0;

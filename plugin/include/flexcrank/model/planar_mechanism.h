@@ -124,6 +124,12 @@ struct PlanarMechanismSpec {
 /// tables of different periods, nothing periodic), with the reason in why.
 double time_period(const PlanarMechanismSpec& s, std::string& why);
 
+/// Whether the mechanism is periodic in its driving joint's angle, turn
+/// after turn, instead of in time: a motor on a pin (it turns its joint
+/// the positive way, at a speed the load sets) and no effort table by time
+/// (those by angle turn with it). False otherwise, with the reason in why.
+bool turn_periodic(const PlanarMechanismSpec& s, std::string& why);
+
 /// Whether point (x, y) of link l is at a flexible link's tip (else at its
 /// node 0; the loader allows a flexible link no other points). False for a
 /// rigid link.

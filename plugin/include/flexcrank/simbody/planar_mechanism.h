@@ -46,6 +46,11 @@ class PlanarMechanism {
   /// weld): the pin's angle about its axis [rad], the slider's travel [m].
   double q(const SimTK::State& s, size_t j) const;
   double u(const SimTK::State& s, size_t j) const;
+  /// Its acceleration (Acceleration stage; 0 for a weld).
+  double udot(const SimTK::State& s, size_t j) const;
+  /// The place of tree joint j's coordinate in the state's Y = (q, u, z)
+  /// (not a weld's; Model stage).
+  int y_index(const SimTK::State& s, size_t j) const;
   /// The generalized force the drive applies to its joint [N m or N]: a
   /// speed drive's through Acceleration, a motor's through Velocity. 0
   /// without a drive.
@@ -164,7 +169,11 @@ class PlanarMechanism {
 };
 
 struct PlanarRunOptions {
-  double t_end = 0;         ///< [s], > 0
+  double t_end = 0;  ///< [s], > 0 (unless turns)
+  /// > 0: the run is this many turns of a motor's joint instead
+  /// (model::turn_periodic), its samples equally spaced in the joint's
+  /// angle from 0; t_end unused.
+  int turns = 0;
   int samples = 360;        ///< reported samples after t = 0, equally spaced
   double accuracy = 1e-10;  ///< the integrator's relative accuracy
   /// An integrator name (integrators.h); empty: RK-Merson for rigid links,
@@ -225,8 +234,11 @@ struct PlanarRun {
   std::vector<LimitCrossing> crossings;
   /// run_planar_steady's outcome (zeros from run_planar_mechanism).
   struct Steady {
-    int periods = 0;            ///< periods integrated; the samples are the last one's
-    double period = 0;          ///< [s]
+    int periods = 0;  ///< periods integrated; the samples are the last one's
+    /// Whether the periods are turns of a motor's joint
+    /// (model::turn_periodic), sampled in its angle; else in time.
+    bool by_angle = false;
+    double period = 0;          ///< [s]: the last period's duration
     double change = 0;          ///< the last period's change (see run_planar_steady)
     double multiplier = 0;      ///< mu, the observed contraction of the changes
     double error_estimate = 0;  ///< change mu / (1 - mu), or see run_planar_steady
@@ -234,10 +246,15 @@ struct PlanarRun {
 };
 
 /// Integrates the assembled mechanism (RK-Merson, every internal step
-/// checked) to o.t_end. @throws std::runtime_error naming the time reached
-/// when the mechanism loses a degree of freedom (the loops' Jacobian
-/// becomes singular: a change point or a toggle driven through), the
-/// integrator fails, a value is not finite, or the CPU cap is reached.
+/// checked) to o.t_end, or o.turns turns of its motor's joint (a sample at
+/// an angle lies between two of the integrator's reports, where Newton's
+/// steps in time bring the angle to 1e-12 rad, and an overshoot is
+/// interpolated by cubic Hermite between the last two).
+/// @throws model::InputError for turns without a motor on a pin,
+/// std::runtime_error naming the time reached when the mechanism loses a
+/// degree of freedom (the loops' Jacobian becomes singular: a change point
+/// or a toggle driven through), the integrator fails, a value is not
+/// finite, the motor's joint stalls, or the CPU cap is reached.
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o);
 
 struct PlanarSteadyOptions {
@@ -247,8 +264,10 @@ struct PlanarSteadyOptions {
 
 /// The periodic steady state of a mechanism periodic in time
 /// (model::time_period: a speed drive's turn, or the effort tables' common
-/// period), period after period from the assembled start; o.samples per
-/// period, o.t_end unused. Each period's change is the largest, over the
+/// period) or in its motor's angle (model::turn_periodic: turn after turn,
+/// sampled in the angle as run_planar_mechanism's turns), period after
+/// period from the assembled start; o.samples per period, o.t_end and
+/// o.turns unused. Each period's change is the largest, over the
 /// channels, of its samples' change from the period before relative to the
 /// channel's swing (largest distance from its mean) over the period; the
 /// channels are every joint's coordinate (a pin's change taken modulo
@@ -259,7 +278,7 @@ struct PlanarSteadyOptions {
 /// with a change below 100 times o.accuracy (the integrator's own error,
 /// where mu is noise), the estimate is the change itself. Returns the last
 /// period's samples; energy balance, steps and CPU over the whole run.
-/// @throws model::InputError when the mechanism is not periodic in time,
+/// @throws model::InputError when the mechanism is periodic in neither,
 /// std::runtime_error as run_planar_mechanism, and when the estimate does
 /// not reach the tolerance in max_periods periods or the changes stop
 /// falling (over 16 periods) above it.
