@@ -38,6 +38,7 @@ endforeach()
 flexcrank_library(model
   SOURCES src/model/mechanism_spec.cpp src/model/model_loader.cpp src/model/state_file.cpp
           src/model/urdf_fidelity.cpp src/model/xml_reader.cpp src/model/urdf_document.cpp src/model/planar_loader.cpp
+          src/model/planar_slider_crank.cpp
   PUBLIC flexcrank::mechanism
   PRIVATE urdfdom::urdfdom_model PkgConfig::TINYXML console_bridge::console_bridge)
 

@@ -262,17 +262,6 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   return chart::svg_chart(title.str(), {speed, torque, forces, rod}, 2, foot.str());
 }
 
-// What the model file says that this mechanism does not model.
-std::string ignored_parameters(const model::MechanismSpec& spec) {
-  std::string ignored =
-      spec.rayleigh_alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
-  if (spec.modes > 0) {
-    ignored += std::string(ignored.empty() ? "" : "; ") +
-               "modes and quasi_static_above (the corotational beam is not reduced)";
-  }
-  return ignored;
-}
-
 // The rod's shape over the samples: the midspan deflection from the chord
 // and in the rigid rod frame, the slider displacement D_B.
 void add_shape_outputs(Json& j, const simbody::RevolutionSummary& sum) {
@@ -395,7 +384,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
   add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
                validity(spec, o.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
-  const std::string ignored = ignored_parameters(spec);
+  const std::string ignored = model::ignored_by_corotational(spec);
   if (!ignored.empty()) j["ignored"] = ignored;
   std::cout << j.dump(2) << "\n";
 }
@@ -442,7 +431,7 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
             << " J gross work over the last revolution\n"
             << "  peak strain " << sum.peak_strain << " (strain_limit " << spec.strain_limit << ")\n"
             << steady_line(run);
-  const std::string ignored = ignored_parameters(spec);
+  const std::string ignored = model::ignored_by_corotational(spec);
   if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
 }
 

@@ -168,6 +168,7 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   m["effort_tables"] = efforts;
   m["gravity"] = s.gravity ? Json{{"g_m_s2", s.g}, {"direction", {s.gx, s.gy}}} : Json();
   m["degrees_of_freedom"] = dof;
+  m["ignored"] = s.ignored.empty() ? Json() : Json(s.ignored);
   return m;
 }
 
@@ -294,6 +295,7 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
             << count(static_cast<size_t>(m.degrees_of_freedom()), "degree") << " of freedom"
             << (s.driven ? " besides the drive\n" : "\n");
   std::cout << std::setprecision(6);
+  if (!s.ignored.empty()) std::cout << "  note: ignored " << s.ignored << "\n";
   if (s.driven && s.drive.kind == model::PlanarDriveKind::speed) {
     std::cout << "  drive: joint " << s.drive.joint << " at " << s.drive.speed << "\n";
   } else if (s.driven) {

@@ -52,9 +52,18 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     int dof;
     size_t flexible, loops;
   };
-  const std::map<std::string, Counts> expected = {
-      {"rigid_slider_crank", {0, 0, 1}}, {"offset_slider_crank", {0, 0, 1}},    {"four_bar", {0, 0, 1}},
-      {"two_link_arm", {1, 0, 0}},       {"two_link_arm_flexible", {26, 1, 0}}, {"four_bar_flexible", {24, 1, 1}}};
+  const std::map<std::string, Counts> expected = {{"rigid_slider_crank", {0, 0, 1}},
+                                                  {"offset_slider_crank", {0, 0, 1}},
+                                                  {"four_bar", {0, 0, 1}},
+                                                  {"two_link_arm", {1, 0, 0}},
+                                                  {"two_link_arm_flexible", {26, 1, 0}},
+                                                  {"four_bar_flexible", {24, 1, 1}},
+                                                  // The slider-crank files of `corotational` (planar_slider_crank): the
+                                                  // crank pin and 8 planar nodes less the slider loop's equation; the
+                                                  // compressor's motor and piston add two, its pin loop one equation.
+                                                  {"fung_chen_1997", {24, 1, 1}},
+                                                  {"fung_chen_1997_light", {24, 1, 1}},
+                                                  {"fung_chen_1997_compressor", {25, 1, 1}}};
   for (const auto& [name, counts] : expected) {
     const std::string csv = temp_dir() + "/samples.csv";
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
@@ -319,9 +328,11 @@ TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
   expect_same_channels(mech, coro, kCompressorChannels, 101, 1e-5);
 }
 
-// The compressor's steady state, periodic in the crank's angle: mechanism
-// samples its last turn at the crank angles 2 pi j / 100 as corotational
-// does (whose CSV leaves out the turn's end). Each reaches its own
+// The bundled compressor's steady state, periodic in the crank's angle,
+// the same file read by both commands (mechanism through
+// planar_slider_crank): mechanism samples its last turn at the crank
+// angles 2 pi j / 100 as corotational does (whose CSV leaves out the
+// turn's end). Each reaches its own
 // estimate of 1e-6 (mechanism: of every channel's swing, 27 turns;
 // corotational: of the rod's Fourier coefficients and the mean speed, 22
 // turns), so the two last turns differ by about that: measured 4e-7 (speed)
@@ -407,6 +418,9 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
                   "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
                   "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pivot' "
                   "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
+  std::string seed = slurp(model("fung_chen_1997"));
+  seed.replace(seed.find("boundary=\"slider\""), 17, "boundary=\"pinned\"");
+  const std::string pinned = write_model("pinned.urdf", seed);
   const std::string motor_by_time =
       write_model("motor_by_time.urdf", torqued_pendulum("<drive speed='1' stall_torque='5' free_speed='10'/>"));
   const struct {
@@ -418,8 +432,9 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + model("four_bar") + " --samples x", "option --samples"},
       {"mechanism " + free,
        "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
-      {"mechanism " + std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf",
-       "<flexible>: unknown attribute 'rayleigh_alpha'"},
+      {"mechanism " + pinned,
+       "pinned.urdf: a slider-crank file (its loop_joint is type slider_end): the corotational mechanism has the "
+       "slider end only (got boundary pinned)"},
       {"mechanism " + model("four_bar") + " --steady --periods 2",
        "options --steady and --periods conflict: the steady state runs as many periods as it takes"},
       {"mechanism " + model("four_bar") + " --tolerance 1e-6", "option --tolerance needs --steady"},

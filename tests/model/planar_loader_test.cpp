@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/model/model_loader.h"
 #include "flexcrank/model/planar_mechanism.h"
 
 namespace flexcrank::model {
@@ -182,6 +183,84 @@ TEST(PlanarLoader, FlexibleLinkIsRead) {
   EXPECT_DOUBLE_EQ(rod.izz, rod.mass * 0.25 / 12);
 }
 
+// A slider-crank file (the seed's format) is read as its planar mechanism
+// (planar_slider_crank): the bundled compressor's motor and flywheel, rod,
+// piston, gas table and friction, and the seed's slider loop without a
+// piston mass.
+TEST(PlanarLoader, SliderCrankFileIsReadAsItsPlanarMechanism) {
+  const PlanarMechanismSpec c =
+      load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  EXPECT_EQ(c.name, "fung_chen_1997_compressor");
+  ASSERT_EQ(c.links.size(), 4u);
+  const PlanarLink& crank = *c.find_link("crank");
+  EXPECT_EQ(crank.izz, 0.02);  // the flywheel
+  EXPECT_DOUBLE_EQ(crank.mass, 2 * 0.02 / (0.0508 * 0.0508));
+  EXPECT_EQ(crank.com_x, 0);
+  ASSERT_TRUE(c.driven);
+  EXPECT_EQ(c.drive.kind, PlanarDriveKind::motor);
+  EXPECT_EQ(c.drive.joint, "crank_drive");
+  EXPECT_EQ(c.drive.speed, 100);
+  EXPECT_EQ(c.drive.stall_effort, 20);
+  EXPECT_EQ(c.drive.free_speed, 110);
+  const PlanarLink& rod = *c.find_link("rod");
+  ASSERT_TRUE(rod.flexible);
+  EXPECT_EQ(rod.beam.length, 0.254);
+  EXPECT_EQ(rod.beam.elements, 4);
+  EXPECT_EQ(rod.beam.E, 2.0684e11);
+  EXPECT_EQ(rod.beam.I, 1.35492e-10);
+  EXPECT_EQ(rod.beam.rayleigh_beta, 0.002);
+  EXPECT_FALSE(rod.beam.two_node);
+  EXPECT_EQ(c.find_joint("crank_pin")->x, 0.0508);
+  const PlanarJoint& guide = *c.find_joint("slider_guide");
+  EXPECT_EQ(guide.kind, PlanarJointKind::slider);
+  EXPECT_DOUBLE_EQ(guide.x, 0.0508 + 0.254);
+  EXPECT_EQ(guide.friction_coefficient, 0.05);
+  EXPECT_EQ(guide.friction_speed, 0.01);
+  EXPECT_EQ(c.find_link("slider")->mass, 0.5);
+  ASSERT_EQ(c.efforts.size(), 1u);
+  EXPECT_EQ(c.efforts[0].joint, "slider_guide");
+  EXPECT_EQ(c.efforts[0].by, EffortIndex::angle);
+  EXPECT_EQ(c.efforts[0].effort, (std::vector<double>{-600, -100, 0, 0, -100, -400}));
+  EXPECT_DOUBLE_EQ(c.efforts[0].at[1], M_PI / 6);
+  ASSERT_EQ(c.loops.size(), 1u);
+  EXPECT_EQ(c.loops[0].kind, PlanarLoopKind::pin);
+  EXPECT_EQ(c.loops[0].link1, "slider");
+  EXPECT_EQ(c.loops[0].link2, "rod");
+  EXPECT_EQ(c.loops[0].x2, 0.254);
+  EXPECT_TRUE(c.gravity);
+  EXPECT_EQ(c.g, 9.80665);
+  EXPECT_NE(c.ignored.find("rayleigh_alpha"), std::string::npos);
+  const PlanarMechanismSpec seed = load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  EXPECT_EQ(seed.drive.kind, PlanarDriveKind::speed);
+  EXPECT_TRUE(seed.find_link("crank")->massless);
+  EXPECT_EQ(seed.find_joint("slider_guide"), nullptr);
+  ASSERT_EQ(seed.loops.size(), 1u);
+  EXPECT_EQ(seed.loops[0].kind, PlanarLoopKind::slider);
+  EXPECT_EQ(seed.loops[0].link1, "world");
+  EXPECT_EQ(seed.loops[0].axis_x, 1);
+  EXPECT_FALSE(seed.gravity);
+}
+
+// What the planar mechanism cannot take from a slider-crank file: the
+// pinned end, and a piston load on a massless slider.
+TEST(PlanarLoader, SliderCrankFileRefusesWhatItCannotModel) {
+  MechanismSpec s = load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  s.bc = fe::BoundaryCondition::pinned;
+  EXPECT_THROW(
+      {
+        try {
+          planar_slider_crank(s, "seed");
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("the slider end only (got boundary pinned)"), std::string::npos);
+          throw;
+        }
+      },
+      InputError);
+  s.bc = fe::BoundaryCondition::slider;
+  s.piston.friction = 0.1;
+  EXPECT_THROW(planar_slider_crank(s, "seed"), InputError);
+}
+
 struct Bad {
   std::string from;
   std::string to;
@@ -238,7 +317,8 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
       {"link1=\"block\"", "link1=\"nowhere\"", "link1: no link named 'nowhere'"},
       {"link1=\"block\"", "link1=\"arm\"", "link1 and link2 are the same link 'arm'"},
       {"type=\"pin\"", "type=\"ball\"", "<loop_joint>: type: expected pin or slider, got 'ball'"},
-      {"type=\"pin\"", "type=\"slider_end\"", "type slider_end closes a flexible rod"},
+      {"type=\"pin\"", "type=\"slider_end\"",
+       "t.urdf: a slider-crank file (its loop_joint is type slider_end): missing required element <flexible>"},
       {"point2=\"1 0 0\"", "point2=\"1 0 2\"", "point2: expected 'x y' or 'x y 0'"},
       {"point2=\"1 0 0\"", "point2=\"1e10 0 0\"", "point2: expected coordinates of at most 1e9 m"},
       {"<origin xyz=\"1 0 0\"/>", "<origin xyz=\"2e9 0 0\"/>",

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/model/model_loader.h"
 #include "flexcrank/model/planar_mechanism.h"
 #include "urdf_document.h"
 #include "xml_reader.h"
@@ -212,6 +213,7 @@ class PlanarLoader : public XmlReader {
     read_urdf_document(*this, xml, doc_);
     s_.source = source();
     if (const char* n = doc_.robot->Attribute("name")) s_.name = n;
+    if (slider_crank_file()) return slider_crank(xml);
     check_elements(doc_.robot);
     s_.root = doc_.urdf->getRoot()->name;
     read_links();
@@ -226,6 +228,27 @@ class PlanarLoader : public XmlReader {
   }
 
  private:
+  // A file in the seed's format, its errors saying so.
+  PlanarMechanismSpec slider_crank(const std::string& xml) const {
+    try {
+      return planar_slider_crank(parse_model(xml, source()), s_.name);
+    } catch (const InputError& e) {
+      std::string what = e.what();
+      const std::string head = source() + ": ";
+      if (what.rfind(head, 0) == 0) what = what.substr(head.size());
+      throw InputError(head + "a slider-crank file (its loop_joint is type slider_end): " + what);
+    }
+  }
+
+  // The seed's format: its closure is <loop_joint type="slider_end">.
+  bool slider_crank_file() const {
+    for (const TiXmlElement* e = doc_.robot->FirstChildElement("loop_joint"); e;
+         e = e->NextSiblingElement("loop_joint")) {
+      if (attr(e, "type") && std::string(attr(e, "type")) == "slider_end") return true;
+    }
+    return false;
+  }
+
   void check_elements(const TiXmlElement* e) const {
     const std::string tag = e->Value();
     const auto allowed = kChildren.find(tag);
@@ -583,8 +606,6 @@ class PlanarLoader : public XmlReader {
       l.kind = PlanarLoopKind::pin;
     } else if (type == "slider") {
       l.kind = PlanarLoopKind::slider;
-    } else if (type == "slider_end") {
-      fail(e, "type slider_end closes a flexible rod, which 'mechanism' does not read yet (use 'corotational')");
     } else {
       fail(e, "type: expected pin or slider, got '" + truncate(type) + "'");
     }

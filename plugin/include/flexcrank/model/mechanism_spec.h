@@ -79,6 +79,11 @@ struct MechanismSpec {
   }
 };
 
+/// What a slider-crank file (MechanismSpec) says that the corotational
+/// slider-crank does not model: its rayleigh_alpha, its modal reduction;
+/// empty: nothing.
+std::string ignored_by_corotational(const MechanismSpec& s);
+
 /// A parameter with a valid range in docs/model.md.
 enum class Param {
   L,

@@ -9,6 +9,8 @@
 
 namespace flexcrank::model {
 
+struct MechanismSpec;
+
 /// A flexible link's beam (<flexible>): a corotational Timoshenko beam
 /// along the link's x axis from its origin (the parent joint) to (length, 0).
 struct PlanarBeam {
@@ -112,6 +114,9 @@ struct PlanarMechanismSpec {
   double g = 9.80665;      ///< [m/s^2], standard gravity by default
   double gx = 0, gy = -1;  ///< unit direction in the plane
   double size = 0;         ///< largest distance in the file [m] (tolerances)
+  /// What the file says that the mechanism does not model (a slider-crank
+  /// file's, planar_slider_crank); empty: nothing.
+  std::string ignored;
 
   /// The link or joint called name; nullptr if there is none.
   const PlanarLink* find_link(const std::string& name) const;
@@ -153,7 +158,24 @@ struct GuideGroup {
 /// needed).
 GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& why);
 
-/// Loads and validates a model file for `flexcrank mechanism`.
+/// A slider-crank file (the seed's format: `corotational`'s) as a planar
+/// mechanism: links world, crank (massless; under a motor, its flywheel a
+/// disc of the crank's radius about the pivot), rod (flexible, the file's
+/// section, elements and rayleigh_beta; two_node: the 2-node element) and
+/// slider; joints crank_drive (the file's drive: a constant speed, or the
+/// motor from its initial speed), crank_pin at (r, 0) and, with a slider
+/// mass, slider_guide at (r + L, 0) along x carrying the piston's gas
+/// table (negated: it pushes towards the crank) by the crank's angle and
+/// its friction coefficient; the loop slider_end pins the rod's tip to the
+/// slider, or without a slider mass keeps it on the x axis. Gravity as the
+/// file's. docs/mechanism_file.md, "The slider-crank of `corotational` in
+/// this format". @throws InputError for the pinned end, or a piston load
+/// on a massless slider.
+PlanarMechanismSpec planar_slider_crank(const MechanismSpec& s, const std::string& name, bool two_node = false);
+
+/// Loads and validates a model file for `flexcrank mechanism` (a
+/// slider-crank file, with <loop_joint type="slider_end">, through
+/// load_model and planar_slider_crank).
 /// @throws InputError with one line naming the file, element and value.
 PlanarMechanismSpec load_planar_mechanism(const std::string& path);
 /// The same for model text in memory; `source` names it in messages.
