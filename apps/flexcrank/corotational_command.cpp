@@ -384,7 +384,7 @@ void write_corotational_json(const model::MechanismSpec& spec, const simbody::Co
   j["peak_stress_theta_deg"] = peak_stress_degrees(sum);
   add_validity(j, sum.peak_strain, run.energy_balance_residual, run.gross_work,
                validity(spec, o.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
-  const std::string ignored = model::ignored_by_corotational(spec);
+  const std::string ignored = join(model::ignored_by_corotational(spec), "; ");
   if (!ignored.empty()) j["ignored"] = ignored;
   std::cout << j.dump(2) << "\n";
 }
@@ -431,7 +431,7 @@ void write_corotational_text(const model::MechanismSpec& spec, const simbody::Co
             << " J gross work over the last revolution\n"
             << "  peak strain " << sum.peak_strain << " (strain_limit " << spec.strain_limit << ")\n"
             << steady_line(run);
-  const std::string ignored = model::ignored_by_corotational(spec);
+  const std::string ignored = join(model::ignored_by_corotational(spec), "; ");
   if (!ignored.empty()) std::cout << "  note: ignored " << ignored << "\n";
 }
 

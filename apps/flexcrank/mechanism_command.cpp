@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "errors.h"
+#include "flexcrank/fe/corotational_element.h"
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
@@ -23,6 +24,7 @@ const char* kSchemaMechanism = "flexcrank.mechanism/5";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
+  std::string elements, element, damping, gravity;  // overrides of the file's
   bool json = false, steady = false;
 };
 
@@ -76,9 +78,52 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   q.run.t_end = turns ? 0 : n * period;
 }
 
+// --elements, --element and --damping on every flexible link, --gravity on
+// the mechanism.
+void apply_overrides(const MechanismOptions& o, model::PlanarMechanismSpec& s) {
+  const bool flexible = std::any_of(s.links.begin(), s.links.end(), [](const auto& l) { return l.flexible; });
+  for (const auto& [name, text] :
+       {std::pair{"--elements", &o.elements}, {"--element", &o.element}, {"--damping", &o.damping}}) {
+    if (!text->empty() && !flexible) {
+      throw model::InputError(std::string("option ") + name + ": " + s.source + " has no flexible link, got '" + *text +
+                              "'");
+    }
+  }
+  int elements = 0;
+  if (!o.elements.empty()) {
+    elements = parse_int("--elements", o.elements);
+    check_range("--elements", model::Param::elements, elements);
+  }
+  fe::CorotationalElementKind kind{};
+  if (!o.element.empty() && !fe::parse_element_kind(o.element, kind)) {
+    throw model::InputError("option --element: expected 2-node or 3-node, got '" + o.element + "'");
+  }
+  double beta = -1;
+  if (!o.damping.empty()) {
+    const std::vector<std::string> ab = split_list(o.damping);
+    if (ab.size() != 2 || parse_double("--damping", ab[0]) != 0) {
+      throw model::InputError(
+          "option --damping: expected 0,BETA (the corotational beam damps its deformation rates "
+          "by beta only), got '" +
+          o.damping + "'");
+    }
+    beta = parse_double("--damping", ab[1]);
+    check_range("--damping (beta)", model::Param::beta, beta);
+    s.ignored.erase(std::remove(s.ignored.begin(), s.ignored.end(), model::kIgnoredAlpha), s.ignored.end());
+  }
+  for (model::PlanarLink& l : s.links) {
+    if (!l.flexible) continue;
+    if (elements > 0) l.beam.elements = elements;
+    if (!o.element.empty()) l.beam.two_node = kind == fe::CorotationalElementKind::two_node_lumped;
+    if (beta >= 0) l.beam.rayleigh_beta = beta;
+  }
+  if (!o.gravity.empty()) s.gravity = parse_on_off("--gravity", o.gravity);
+}
+
 MechanismRequest parse_mechanism(const MechanismOptions& o) {
   MechanismRequest q;
   q.spec = model::load_planar_mechanism(o.model);
+  apply_overrides(o, q.spec);
   parse_duration(o, q);
   const int per = q.periods > 0 || q.steady ? 360 : 1000;
   q.run.samples =
@@ -168,7 +213,7 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   m["effort_tables"] = efforts;
   m["gravity"] = s.gravity ? Json{{"g_m_s2", s.g}, {"direction", {s.gx, s.gy}}} : Json();
   m["degrees_of_freedom"] = dof;
-  m["ignored"] = s.ignored.empty() ? Json() : Json(s.ignored);
+  m["ignored"] = s.ignored.empty() ? Json() : Json(join(s.ignored, "; "));
   return m;
 }
 
@@ -295,7 +340,7 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
             << count(static_cast<size_t>(m.degrees_of_freedom()), "degree") << " of freedom"
             << (s.driven ? " besides the drive\n" : "\n");
   std::cout << std::setprecision(6);
-  if (!s.ignored.empty()) std::cout << "  note: ignored " << s.ignored << "\n";
+  if (!s.ignored.empty()) std::cout << "  note: ignored " << join(s.ignored, "; ") << "\n";
   if (s.driven && s.drive.kind == model::PlanarDriveKind::speed) {
     std::cout << "  drive: joint " << s.drive.joint << " at " << s.drive.speed << "\n";
   } else if (s.driven) {
@@ -438,6 +483,10 @@ void register_mechanism(CLI::App& app) {
   c->add_option("--max-periods", o->max_periods, "with --steady: give up after this many periods (default 500)");
   c->add_option("--samples", o->samples,
                 "samples after t = 0, or per period with --steady (default 360 a turn or period, or 1000)");
+  c->add_option("--elements", o->elements, "elements of every flexible link (1..1000; default the file's)");
+  c->add_option("--element", o->element, "element of every flexible link: 3-node or 2-node (default the file's)");
+  c->add_option("--damping", o->damping, "0,BETA: every flexible link's Rayleigh beta [s] (default the file's)");
+  c->add_option("--gravity", o->gravity, "on|off (default: the model file's <gravity>; on: 9.80665 along -y)");
   c->add_option("--accuracy", o->accuracy, "the integrator's relative accuracy (default 1e-10)");
   c->add_option("--integrator", o->integrator,
                 "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", "));

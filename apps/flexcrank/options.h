@@ -55,6 +55,8 @@ double parse_positive(const std::string& option, const std::string& text, double
 /// empty, else a number in (0, hi], hi a power of ten.
 double parse_limit(const std::string& option, const std::string& text, double fallback, double hi);
 std::vector<std::string> split_list(const std::string& text);
+/// The parts with `separator` between them.
+std::string join(const std::vector<std::string>& parts, const std::string& separator);
 void check_range(const std::string& option, model::Param p, double value);
 fe::BoundaryCondition parse_bc(const std::string& option, const std::string& text);
 fe::MassModel parse_mass(const std::string& option, const std::string& text);

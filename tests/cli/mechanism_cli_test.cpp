@@ -283,6 +283,20 @@ TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
                         {"M_a_rod_3", "M_a_3"},
                         {"M_a_rod_8", "M_a_8"}},
                        100, 1e-5);
+  // The bundled file itself, read by both commands with the same options
+  // (mechanism through planar_slider_crank; its gravity is off already),
+  // here with the 2-node element: the same agreement (measured 2.6e-9
+  // deflection to 5e-7 torque).
+  const std::string options = " --damping 0,2e-5 --element 2-node --samples 100 --out ";
+  ASSERT_EQ(run("mechanism " + model("fung_chen_1997") + options + mech).status, 0);
+  ASSERT_EQ(run("corotational " + model("fung_chen_1997") + " --periods 1" + options + coro).status, 0);
+  expect_same_channels(mech, coro,
+                       {{"defl_rod", "midspan_deflection_m"},
+                        {"drive_force", "crank_torque_Nm"},
+                        {"Ry_slider_end", "guide_normal_N"},
+                        {"N_rod_1", "N_1"},
+                        {"M_a_rod_4", "M_a_4"}},
+                       100, 1e-5);
 }
 
 // The bundled compressor written for `mechanism`: a motor with the
@@ -432,6 +446,14 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + model("four_bar") + " --samples x", "option --samples"},
       {"mechanism " + free,
        "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
+      {"mechanism " + model("four_bar") + " --elements 3",
+       "option --elements: " + model("four_bar") + " has no flexible link, got '3'"},
+      {"mechanism " + model("fung_chen_1997") + " --damping 0.1,2e-5",
+       "option --damping: expected 0,BETA (the corotational beam damps its deformation rates by beta only), got "
+       "'0.1,2e-5'"},
+      {"mechanism " + model("fung_chen_1997") + " --element 5-node",
+       "option --element: expected 2-node or 3-node, got '5-node'"},
+      {"mechanism " + model("fung_chen_1997") + " --gravity maybe", "option --gravity"},
       {"mechanism " + pinned,
        "pinned.urdf: a slider-crank file (its loop_joint is type slider_end): the corotational mechanism has the "
        "slider end only (got boundary pinned)"},

@@ -229,7 +229,7 @@ TEST(PlanarLoader, SliderCrankFileIsReadAsItsPlanarMechanism) {
   EXPECT_EQ(c.loops[0].x2, 0.254);
   EXPECT_TRUE(c.gravity);
   EXPECT_EQ(c.g, 9.80665);
-  EXPECT_NE(c.ignored.find("rayleigh_alpha"), std::string::npos);
+  EXPECT_EQ(c.ignored, std::vector<std::string>{kIgnoredAlpha});
   const PlanarMechanismSpec seed = load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
   EXPECT_EQ(seed.drive.kind, PlanarDriveKind::speed);
   EXPECT_TRUE(seed.find_link("crank")->massless);

@@ -180,13 +180,10 @@ mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
                                   mechanism::SliderCrankKinematics(s.r, s.L), o);
 }
 
-std::string ignored_by_corotational(const MechanismSpec& s) {
-  std::string ignored =
-      s.rayleigh_alpha > 0 ? "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)" : "";
-  if (s.modes > 0) {
-    ignored += std::string(ignored.empty() ? "" : "; ") +
-               "modes and quasi_static_above (the corotational beam is not reduced)";
-  }
+std::vector<std::string> ignored_by_corotational(const MechanismSpec& s) {
+  std::vector<std::string> ignored;
+  if (s.rayleigh_alpha > 0) ignored.push_back(kIgnoredAlpha);
+  if (s.modes > 0) ignored.emplace_back("modes and quasi_static_above (the corotational beam is not reduced)");
   return ignored;
 }
 

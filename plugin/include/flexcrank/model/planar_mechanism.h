@@ -114,9 +114,9 @@ struct PlanarMechanismSpec {
   double g = 9.80665;      ///< [m/s^2], standard gravity by default
   double gx = 0, gy = -1;  ///< unit direction in the plane
   double size = 0;         ///< largest distance in the file [m] (tolerances)
-  /// What the file says that the mechanism does not model (a slider-crank
-  /// file's, planar_slider_crank); empty: nothing.
-  std::string ignored;
+  /// What the file says that the mechanism does not model, one clause each
+  /// (a slider-crank file's, planar_slider_crank); empty: nothing.
+  std::vector<std::string> ignored;
 
   /// The link or joint called name; nullptr if there is none.
   const PlanarLink* find_link(const std::string& name) const;
