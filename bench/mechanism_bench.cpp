@@ -2,7 +2,9 @@
 // (simbody::run_planar_mechanism, assembly included): the bundled rigid
 // mechanisms (RK-Merson), the arm with a flexible forearm and the four-bar
 // with a flexible coupler over their element counts (CPodes), all at the
-// CLI's default accuracy 1e-10 unless the row says otherwise.
+// CLI's default accuracy 1e-10 unless the row says otherwise; and the
+// bundled slider-crank files' first turn by both paths, the planar
+// mechanism (planar_slider_crank) and the corotational slider-crank.
 // docs/benchmarks.md reads these rows.
 #include <cmath>
 #include <fstream>
@@ -11,7 +13,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include "flexcrank/model/model_loader.h"
 #include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 
 namespace {
@@ -88,6 +92,43 @@ void BM_FlexibleFourBarPeriod(benchmark::State& st) {
   run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
 }
 BENCHMARK(BM_FlexibleFourBarPeriod)->ArgName("elements")->Arg(0)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
+// A bundled slider-crank file's first 2 pi / Omega seconds from the rigid
+// start (a motor's first turn takes about that), CPodes at 1e-10, 100
+// samples: through `mechanism`'s path (planar) or `corotational`'s.
+void BM_SliderCrankFirstTurn(benchmark::State& st, const char* name, bool planar) {
+  const flexcrank::model::MechanismSpec spec = flexcrank::model::load_model(models(name));
+  const double T = 2 * M_PI / spec.Omega;
+  long steps = 0;
+  if (planar) {
+    const flexcrank::simbody::PlanarMechanism m(flexcrank::model::load_planar_mechanism(models(name)));
+    flexcrank::simbody::PlanarRunOptions o;
+    o.t_end = T;
+    o.samples = 100;
+    for (auto _ : st) steps += flexcrank::simbody::run_planar_mechanism(m, o).steps;
+  } else {
+    const flexcrank::simbody::CorotationalSliderCrank m(flexcrank::model::make_section(spec),
+                                                        flexcrank::simbody::corotational_options(spec));
+    flexcrank::simbody::TransientOptions o;
+    o.t_end = T;
+    o.dt = T / 100;
+    for (auto _ : st) {
+      const flexcrank::simbody::TransientRun r = flexcrank::simbody::run_transient(m, m.rest_state(0), o);
+      if (r.status != flexcrank::simbody::CorotationalRun::Status::ok) {
+        st.SkipWithError(r.message.c_str());
+        return;
+      }
+      steps += r.stats.steps;
+    }
+  }
+  st.counters["steps/period"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_SliderCrankFirstTurn, seed_planar, "fung_chen_1997", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SliderCrankFirstTurn, seed_corotational, "fung_chen_1997", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SliderCrankFirstTurn, compressor_planar, "fung_chen_1997_compressor", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SliderCrankFirstTurn, compressor_corotational, "fung_chen_1997_compressor", false)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
