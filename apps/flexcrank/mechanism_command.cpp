@@ -293,6 +293,23 @@ Json joints_json(const model::PlanarMechanismSpec& s, const simbody::PlanarRun& 
   return out;
 }
 
+// The driving joint's speed over the samples: its time average (the net
+// travel over the time: 2 pi / T over a turn), extremes, and (max - min) /
+// |mean|.
+struct DriveSpeed {
+  double mean = 0, min = 0, max = 0, fluctuation = 0;
+};
+
+DriveSpeed drive_speed(const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
+  const Eigen::Index c = m.drive_joint(), last = r.t.size() - 1;
+  DriveSpeed w;
+  w.mean = last > 0 ? (r.q(last, c) - r.q(0, c)) / (r.t(last) - r.t(0)) : r.u(0, c);
+  w.min = r.u.col(c).minCoeff();
+  w.max = r.u.col(c).maxCoeff();
+  w.fluctuation = w.mean != 0 ? (w.max - w.min) / std::abs(w.mean) : 0;
+  return w;
+}
+
 void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
   Json j;
   j["schema"] = kSchemaMechanism;
@@ -309,6 +326,8 @@ void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   if (q.spec.driven) {
     const Eigen::VectorXd& f = r.drive_force;
     j["drive_force"] = {{"min", f.minCoeff()}, {"max", f.maxCoeff()}, {"rms", std::sqrt(f.squaredNorm() / f.size())}};
+    const DriveSpeed w = drive_speed(m, r);
+    j["drive_speed"] = {{"mean", w.mean}, {"min", w.min}, {"max", w.max}, {"fluctuation", w.fluctuation}};
   }
   Json crossings = Json::array();
   for (const simbody::LimitCrossing& c : r.crossings) {
@@ -366,7 +385,9 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
               << ", speed " << r.u.col(c).minCoeff() << " .. " << r.u.col(c).maxCoeff() << "\n";
   }
   if (s.driven) {
-    std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "\n";
+    const DriveSpeed w = drive_speed(m, r);
+    std::cout << "  drive force: " << r.drive_force.minCoeff() << " .. " << r.drive_force.maxCoeff() << "; speed: mean "
+              << w.mean << ", " << w.min << " .. " << w.max << ", fluctuation " << w.fluctuation << "\n";
   }
   const Eigen::Index last = r.t.size() - 1;
   const Eigen::VectorXd w = work_over_samples(r);

@@ -359,8 +359,16 @@ TEST(MechanismCli, CompressorsSteadyTurnIsTheCorotationalOne) {
   const nlohmann::json j = nlohmann::json::parse(o.out);
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_LE(j["run"]["steady"]["error_estimate"].get<double>(), 1e-6);
-  ASSERT_EQ(run("corotational " + model("fung_chen_1997_compressor") + " --samples 100 --out " + coro).status, 0);
+  const Outcome c = run("corotational " + model("fung_chen_1997_compressor") + " --samples 100 --json --out " + coro);
+  ASSERT_EQ(c.status, 0) << c.err;
   expect_same_channels(mech, coro, kCompressorChannels, 100, 1e-5);
+  // The flywheel's answer: the mean speed 2 pi / T and the speed's
+  // fluctuation (max - min) / mean over the turn's samples (measured 2.8e-7
+  // and 1e-6 apart, relative).
+  const nlohmann::json k = nlohmann::json::parse(c.out);
+  const double mean = k["mean_speed_rad_s"], fluctuation = k["speed_fluctuation"];
+  EXPECT_NEAR(j["drive_speed"]["mean"].get<double>(), mean, 1e-5 * mean);
+  EXPECT_NEAR(j["drive_speed"]["fluctuation"].get<double>(), fluctuation, 1e-5 * fluctuation);
   const auto a = columns(slurp(mech)), b = columns(slurp(coro));
   // The crank's angle at every sample, both ways.
   for (size_t i = 0; i < 100; ++i)
