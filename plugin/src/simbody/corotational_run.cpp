@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "angle_landing.h"
 #include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
@@ -189,9 +190,7 @@ class Stepper {
       }
       if (dth < 0) return interpolate(target);
       if (!(w > 0)) return log_.fail(Status::stalled, "the crank stalled", now_.getTime());
-      const double a = crank.getOneUDot(now_, 0);
-      const double tau = 2 * dth / (w + std::sqrt(std::max(w * w + 2 * a * dth, 0.25 * w * w)));
-      if (!to_time(now_.getTime() + tau)) return false;
+      if (!to_time(now_.getTime() + internal::time_to_turn(w, crank.getOneUDot(now_, 0), dth))) return false;
     }
     return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad not reached", now_.getTime());
   }
@@ -231,42 +230,23 @@ class Stepper {
   }
 
   // The state where theta = target between the last two integrator
-  // reports, by cubic Hermite interpolation of every state variable.
+  // reports (internal::hermite_between).
   bool interpolate(double target) {
-    const double t0 = t0_, t1 = now_.getTime(), h = t1 - t0;
-    const SimTK::Vector &y0 = y0_, &y1 = now_.getY(), &d0 = d0_, &d1 = now_.getYDot();
     // Y = (q, u, z): the crank angle's place in it.
     const int iq = now_.getQStart(m_.matter().getMySubsystemIndex()) + m_.crank().getFirstQIndex(now_);
-    auto at = [&](int i, double x) {
-      const double x2 = x * x, x3 = x2 * x;
-      return (2 * x3 - 3 * x2 + 1) * y0[i] + (x3 - 2 * x2 + x) * h * d0[i] + (-2 * x3 + 3 * x2) * y1[i] +
-             (x3 - x2) * h * d1[i];
-    };
-    if (!(h > 0) || !(at(iq, 0) <= target)) {
-      return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", t1);
+    // A fresh copy of the integrator's state: a copy of a copy has untrusted caches.
+    const SimTK::State& fresh = alpha_ ? alpha_->state() : integ_->getState();
+    if (!internal::hermite_between(before_, now_, iq, target, fresh, between_)) {
+      return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", now_.getTime());
     }
-    double lo = 0, hi = 1;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (at(iq, mid) < target ? lo : hi) = mid;
-    }
-    const double x = 0.5 * (lo + hi);
-    between_ = alpha_ ? alpha_->state() : integ_->getState();  // a fresh copy (a copy of a copy has untrusted caches)
-    SimTK::Vector y(y0.size());
-    for (int i = 0; i < y.size(); ++i) y[i] = at(i, x);
-    between_.updY() = y;
-    between_.updTime() = t0 + x * h;
     m_.system().realize(between_, SimTK::Stage::Acceleration);
     interpolated_ = true;
     return true;
   }
 
-  // The integrator's last report, for the interpolation: time, Y, Y'.
+  // The integrator's last report, for the interpolation.
   void keep_before() {
-    if (now_.getNumSubsystems() == 0) return;
-    t0_ = now_.getTime();
-    y0_ = now_.getY();
-    d0_ = now_.getYDot();
+    if (now_.getNumSubsystems() > 0) before_ = internal::report_of(now_);
   }
 
   const CorotationalSliderCrank& m_;
@@ -277,8 +257,7 @@ class Stepper {
   SimTK::State now_;      // the integrator's last report, realized through Acceleration
   SimTK::State between_;  // interpolated at the caller's target, when interpolated_
   bool interpolated_ = false;
-  double t0_ = 0;
-  SimTK::Vector y0_, d0_;
+  internal::Report before_;  // the report before now_
 };
 
 // A sample checked for what ends a run: non-finite values, a stalled crank,

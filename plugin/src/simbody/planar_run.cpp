@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "angle_landing.h"
 #include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
@@ -28,14 +29,6 @@ constexpr double kSingularDet = 1e-9;
 // An integrator that fails after a step with a reciprocal condition number
 // below this failed on the singular pose (it falls like the distance).
 constexpr double kNearSingularDet = 1e-2;
-
-std::string fmt(double v) {
-  return model::format_number(v);
-}
-
-}  // namespace
-
-namespace {
 
 // Watches every step for a lost degree of freedom: while the loops keep
 // their rank, the free Jacobian's reciprocal condition number stays away
@@ -237,16 +230,6 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
 
 namespace {
 
-// The time to turn dth > 0 at speed w and acceleration a: the positive
-// root of w tau + a tau^2 / 2 = dth; where the quadratic says the joint
-// never gets there while turning forwards, 4/3 of dth / w. Infinite when
-// it neither turns nor accelerates forwards.
-double time_to_turn(double w, double a, double dth) {
-  const double disc = std::max(w * w + 2 * a * dth, w > 0 ? 0.25 * w * w : 0.0);
-  const double den = w + std::sqrt(disc);
-  return den > 0 ? 2 * dth / den : INFINITY;
-}
-
 // The run's integrator with the checks of every internal step (the rank
 // watch, the energy account, the CPU cap), stopping at report times or at
 // a joint's angles.
@@ -267,7 +250,7 @@ class Integration {
 
   // Integrates to the report time `target`; the state there.
   const State& to(double target) {
-    keep_before();
+    before_ = internal::report_of(integ_->getState());
     interpolated_ = false;
     for (;;) {
       const SimTK::Integrator::SuccessfulStepStatus status = step(target);
@@ -297,7 +280,7 @@ class Integration {
         return s;
       }
       if (dth < 0) return interpolate(j, target);
-      const double tau = time_to_turn(m_.u(s, j), m_.udot(s, j), dth);
+      const double tau = internal::time_to_turn(m_.u(s, j), m_.udot(s, j), dth);
       if (!std::isfinite(tau)) {
         std::ostringstream os;
         os << "mechanism: joint '" << m_.spec().joints[j].name << "' stalled at t = " << s.getTime() << " s (speed "
@@ -340,45 +323,18 @@ class Integration {
   }
 
   // The state where joint j's coordinate is `target` between the last two
-  // reports, by cubic Hermite interpolation of every state variable.
+  // reports (internal::hermite_between).
   const State& interpolate(size_t j, double target) {
     const State& now = integ_->getState();
-    const double t0 = t0_, t1 = now.getTime(), h = t1 - t0;
-    const SimTK::Vector &y1 = now.getY(), &d1 = now.getYDot();
-    const int iq = m_.y_index(now, j);
-    auto at = [&](int i, double x) {
-      const double x2 = x * x, x3 = x2 * x;
-      return (2 * x3 - 3 * x2 + 1) * y0_[i] + (x3 - 2 * x2 + x) * h * d0_[i] + (-2 * x3 + 3 * x2) * y1[i] +
-             (x3 - x2) * h * d1[i];
-    };
-    if (!(h > 0) || !(at(iq, 0) <= target)) {
+    if (!internal::hermite_between(before_, now, m_.y_index(now, j), target, now, between_)) {
       std::ostringstream os;
-      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target << " rad before t = " << t0
+      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target << " rad before t = " << before_.t
          << " s";
       throw std::runtime_error(os.str());
     }
-    double lo = 0, hi = 1;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (at(iq, mid) < target ? lo : hi) = mid;
-    }
-    const double x = 0.5 * (lo + hi);
-    between_ = now;
-    SimTK::Vector y(y1.size());
-    for (int i = 0; i < y.size(); ++i) y[i] = at(i, x);
-    between_.updY() = y;
-    between_.updTime() = t0 + x * h;
     m_.system().realize(between_, SimTK::Stage::Acceleration);
     interpolated_ = true;
     return between_;
-  }
-
-  // The integrator's present report (time, Y, Y'), before it moves on.
-  void keep_before() {
-    const State& s = integ_->getState();
-    t0_ = s.getTime();
-    y0_ = s.getY();
-    d0_ = s.getYDot();
   }
 
   const PlanarMechanism& m_;
@@ -389,8 +345,7 @@ class Integration {
   std::unique_ptr<SimTK::Integrator> integ_;
   State between_;  // interpolated, when interpolated_
   bool interpolated_ = false;
-  double t0_ = 0;
-  SimTK::Vector y0_, d0_;
+  internal::Report before_;  // the integrator's report before its present one
 };
 
 // Sizes r's per-sample outputs for n samples. The beams' peaks start again.
@@ -492,7 +447,8 @@ Clock steady_period(const PlanarMechanism& m) {
   for (const model::PlanarEffortTable& t : spec.efforts) {
     if (t.by == model::EffortIndex::time && std::abs(t.period - T) > 1e-12 * T) {
       throw InputError(spec.source + ": no periodic steady state: the effort table by time on joint '" + t.joint +
-                       "' has period " + fmt(t.period) + " s, the drive's turn " + fmt(T) + " s");
+                       "' has period " + model::format_number(t.period) + " s, the drive's turn " +
+                       model::format_number(T) + " s");
     }
   }
   return {false, 0, 0, T};
