@@ -148,6 +148,16 @@ double time_period(const PlanarMechanismSpec& s, std::string& why) {
   return period;
 }
 
+void make_flexible(PlanarLink& l, const PlanarBeam& b) {
+  l.beam = b;
+  l.flexible = true;
+  l.massless = false;
+  l.mass = b.rho * b.A * b.length;
+  l.com_x = b.length / 2;
+  l.com_y = 0;
+  l.izz = l.mass * b.length * b.length / 12;
+}
+
 bool turn_periodic(const PlanarMechanismSpec& s, std::string& why) {
   const PlanarJoint* drive = s.driven ? s.find_joint(s.drive.joint) : nullptr;
   if (!drive || s.drive.kind != PlanarDriveKind::motor || drive->kind != PlanarJointKind::pin) {
@@ -346,12 +356,7 @@ class PlanarLoader : public XmlReader {
       fail(f, "element: expected 3-node or 2-node, got '" + truncate(element) + "'");
     }
     b.two_node = element == "2-node";
-    l.flexible = true;
-    l.massless = false;
-    l.mass = b.rho * b.A * b.length;
-    l.com_x = b.length / 2;
-    l.com_y = 0;
-    l.izz = l.mass * b.length * b.length / 12;
+    make_flexible(l, b);
     grow(b.length, 0);
   }
 

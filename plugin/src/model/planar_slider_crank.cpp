@@ -20,9 +20,7 @@ PlanarLink rigid(const std::string& name, double mass, double izz) {
 }
 
 PlanarLink rod(const MechanismSpec& s, bool two_node) {
-  PlanarLink l;
-  l.name = "rod";
-  PlanarBeam& b = l.beam;
+  PlanarBeam b;
   b.length = s.L;
   b.elements = s.elements;
   b.E = s.E;
@@ -33,11 +31,9 @@ PlanarLink rod(const MechanismSpec& s, bool two_node) {
   b.I = s.I;
   b.rayleigh_beta = s.rayleigh_beta;
   b.two_node = two_node;
-  l.flexible = true;
-  l.massless = false;
-  l.mass = s.rho * s.A * s.L;
-  l.com_x = s.L / 2;
-  l.izz = l.mass * s.L * s.L / 12;
+  PlanarLink l;
+  l.name = "rod";
+  make_flexible(l, b);
   return l;
 }
 

@@ -33,6 +33,10 @@ struct PlanarLink {
   PlanarBeam beam;
 };
 
+/// Makes l the flexible link of beam b: its mass, centre of mass and izz
+/// are the uniform beam's (rho A L at L / 2, m L^2 / 12).
+void make_flexible(PlanarLink& l, const PlanarBeam& b);
+
 enum class PlanarJointKind { pin, slider, weld };
 
 /// A joint of the tree (a URDF <joint>): the child's frame is the parent's
