@@ -60,14 +60,6 @@ model::MechanismSpec corotational_spec(const CommonOptions& common, const Corota
   return spec;
 }
 
-fe::CorotationalElementKind element_kind(const CorotationalOptions& options) {
-  fe::CorotationalElementKind kind = fe::CorotationalElementKind::three_node_lobatto;
-  if (!options.element.empty() && !fe::parse_element_kind(options.element, kind)) {
-    throw model::InputError("option --element: expected 2-node or 3-node, got " + options.element);
-  }
-  return kind;
-}
-
 double peak_stress_degrees(const simbody::RevolutionSummary& sum) {
   return std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
 }
@@ -526,7 +518,7 @@ void run_transient(const CommonOptions& common, const CorotationalOptions& optio
 void run_corotational(const CommonOptions& common, const CorotationalOptions& options) {
   const model::MechanismSpec spec = corotational_spec(common, options);
   simbody::CorotationalSliderCrankOptions mo = simbody::corotational_options(spec);
-  mo.element = element_kind(options);
+  mo.element = parse_element(options.element);
   if (options.t_end.empty() && (!options.start.empty() || !options.save_state.empty())) {
     throw model::InputError(std::string("option ") + (options.start.empty() ? "--save-state" : "--start") +
                             ": needs --t-end (a transient)");

@@ -94,21 +94,17 @@ void apply_overrides(const MechanismOptions& o, model::PlanarMechanismSpec& s) {
     elements = parse_int("--elements", o.elements);
     check_range("--elements", model::Param::elements, elements);
   }
-  fe::CorotationalElementKind kind{};
-  if (!o.element.empty() && !fe::parse_element_kind(o.element, kind)) {
-    throw model::InputError("option --element: expected 2-node or 3-node, got '" + o.element + "'");
-  }
+  const fe::CorotationalElementKind kind = parse_element(o.element);
   double beta = -1;
   if (!o.damping.empty()) {
-    const std::vector<std::string> ab = split_list(o.damping);
-    if (ab.size() != 2 || parse_double("--damping", ab[0]) != 0) {
+    const auto [alpha, b] = parse_damping(o.damping);
+    if (alpha != 0) {
       throw model::InputError(
           "option --damping: expected 0,BETA (the corotational beam damps its deformation rates "
           "by beta only), got '" +
           o.damping + "'");
     }
-    beta = parse_double("--damping", ab[1]);
-    check_range("--damping (beta)", model::Param::beta, beta);
+    beta = b;
     s.ignored.erase(std::remove(s.ignored.begin(), s.ignored.end(), model::kIgnoredAlpha), s.ignored.end());
   }
   for (model::PlanarLink& l : s.links) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <sstream>
+#include <tuple>
 
 #include "flexcrank/model/model_loader.h"
 
@@ -22,13 +23,7 @@ namespace {
 }
 
 void apply_damping(const std::string& text, model::MechanismSpec& spec) {
-  const std::vector<std::string> ab = split_list(text);
-  if (ab.size() != 2) bad("--damping", "ALPHA,BETA", text);
-  const double a = parse_double("--damping", ab[0]), b = parse_double("--damping", ab[1]);
-  check_range("--damping (alpha)", model::Param::alpha, a);
-  check_range("--damping (beta)", model::Param::beta, b);
-  spec.rayleigh_alpha = a;
-  spec.rayleigh_beta = b;
+  std::tie(spec.rayleigh_alpha, spec.rayleigh_beta) = parse_damping(text);
 }
 
 void apply_modes(const std::string& text, model::MechanismSpec& spec) {
@@ -147,6 +142,23 @@ double parse_limit(const std::string& option, const std::string& text, double fa
     bad(option, "a number in (0, 1e" + std::to_string(static_cast<int>(std::lround(std::log10(hi)))) + "]", text);
   }
   return v;
+}
+
+std::pair<double, double> parse_damping(const std::string& text) {
+  const std::vector<std::string> ab = split_list(text);
+  if (ab.size() != 2) bad("--damping", "ALPHA,BETA", text);
+  const double a = parse_double("--damping", ab[0]), b = parse_double("--damping", ab[1]);
+  check_range("--damping (alpha)", model::Param::alpha, a);
+  check_range("--damping (beta)", model::Param::beta, b);
+  return {a, b};
+}
+
+fe::CorotationalElementKind parse_element(const std::string& text) {
+  fe::CorotationalElementKind kind = fe::CorotationalElementKind::three_node_lobatto;
+  if (!text.empty() && !fe::parse_element_kind(text, kind)) {
+    throw InputError("option --element: expected 2-node or 3-node, got " + text);
+  }
+  return kind;
 }
 
 std::string join(const std::vector<std::string>& parts, const std::string& separator) {

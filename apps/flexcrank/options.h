@@ -4,10 +4,12 @@
 // model::InputError "option --name: expected ..., got ...".
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "flexcrank/fe/corotational_element.h"
 #include "flexcrank/hb/steady_state.h"
 #include "flexcrank/model/mechanism_spec.h"
 
@@ -59,6 +61,11 @@ std::vector<std::string> split_list(const std::string& text);
 std::string join(const std::vector<std::string>& parts, const std::string& separator);
 void check_range(const std::string& option, model::Param p, double value);
 fe::BoundaryCondition parse_bc(const std::string& option, const std::string& text);
+/// --element: 2-node or 3-node (fe::parse_element_kind); the 3-node element
+/// when text is empty.
+fe::CorotationalElementKind parse_element(const std::string& text);
+/// --damping ALPHA,BETA (Rayleigh, each in its range): (alpha, beta).
+std::pair<double, double> parse_damping(const std::string& text);
 fe::MassModel parse_mass(const std::string& option, const std::string& text);
 bool parse_on_off(const std::string& option, const std::string& text);
 /// Refuses an output file path that names a directory.

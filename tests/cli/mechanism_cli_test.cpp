@@ -460,7 +460,7 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
        "option --damping: expected 0,BETA (the corotational beam damps its deformation rates by beta only), got "
        "'0.1,2e-5'"},
       {"mechanism " + model("fung_chen_1997") + " --element 5-node",
-       "option --element: expected 2-node or 3-node, got '5-node'"},
+       "option --element: expected 2-node or 3-node, got 5-node"},
       {"mechanism " + model("fung_chen_1997") + " --gravity maybe", "option --gravity"},
       {"mechanism " + pinned,
        "pinned.urdf: a slider-crank file (its loop_joint is type slider_end): the corotational mechanism has the "
