@@ -101,7 +101,7 @@ void BM_SliderCrankFirstTurn(benchmark::State& st, const char* name, bool planar
   const double T = 2 * M_PI / spec.Omega;
   long steps = 0;
   if (planar) {
-    const flexcrank::simbody::PlanarMechanism m(flexcrank::model::load_planar_mechanism(models(name)));
+    const flexcrank::simbody::PlanarMechanism m(flexcrank::model::planar_slider_crank(spec, name));
     flexcrank::simbody::PlanarRunOptions o;
     o.t_end = T;
     o.samples = 100;
