@@ -2,7 +2,6 @@
 // the model file's motor drive, piston load and gravity; outputs over the
 // last crank revolution.
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -459,16 +458,8 @@ Transient transient_options(const CorotationalOptions& options, const model::Mec
 
 SimTK::State transient_start(const simbody::CorotationalSliderCrank& m, const std::string& file) {
   if (file.empty()) return m.rest_state(0);
-  std::ifstream in(file);
-  if (!in) throw model::InputError("option --start: cannot read " + file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  try {
-    return simbody::state_from(m, model::parse_start(text.str(), file));
-  } catch (const model::InputError& e) {
-    const std::string what = e.what();
-    throw model::InputError(what.rfind(file, 0) == 0 ? what : file + ": " + what);
-  }
+  return from_input_file(
+      "--start", file, [&](const std::string& text) { return simbody::state_from(m, model::parse_start(text, file)); });
 }
 
 void write_transient_json(const model::MechanismSpec& spec, const simbody::CorotationalSliderCrank& m,

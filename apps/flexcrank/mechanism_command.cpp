@@ -20,11 +20,12 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/5";
+const char* kSchemaMechanism = "flexcrank.mechanism/6";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
   std::string elements, element, damping, gravity;  // overrides of the file's
+  std::string start, save_state;                    // state files
   bool json = false, steady = false;
 };
 
@@ -34,6 +35,9 @@ struct MechanismRequest {
   double periods = 0;   // > 0: the run is this many periods (turns of the drive, or of the time tables)
   bool steady = false;  // to the periodic steady state (run.samples per period)
   simbody::PlanarSteadyOptions steady_options;
+  bool has_start = false;  // from the --start file's state instead of the assembled one
+  std::string start_file;
+  model::MechanismState start;
 };
 
 const char* kind_name(model::PlanarJointKind k) {
@@ -62,6 +66,10 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   }
   if (!o.t_end.empty()) {
     q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
+    if (q.has_start && !(q.run.t_end > q.start.t)) {
+      throw model::InputError("option --t-end: " + o.t_end + " s is not after the start state's t = " +
+                              model::format_number(q.start.t) + " s (" + o.start + ")");
+    }
     return;
   }
   std::string why, why_not_turns;
@@ -75,7 +83,34 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   const int n = o.periods.empty() ? 1 : parse_int_in("--periods", o.periods, 1, 1000000);
   q.periods = n;
   if (turns) q.run.turns = n;
-  q.run.t_end = turns ? 0 : n * period;
+  q.run.t_end = turns ? 0 : q.start.t + n * period;
+}
+
+// --start's state file, and --save-state's names (every joint's and
+// flexible link's must fit in the file before the run).
+void parse_state_files(const MechanismOptions& o, MechanismRequest& q) {
+  if (!o.start.empty()) {
+    q.has_start = true;
+    q.start_file = o.start;
+    q.start = from_input_file("--start", o.start,
+                              [&](const std::string& text) { return model::parse_mechanism_state(text, o.start); });
+  }
+  if (o.save_state.empty()) return;
+  refuse_directory("--save-state", o.save_state);
+  for (const model::PlanarJoint& j : q.spec.joints) {
+    if (j.kind != model::PlanarJointKind::weld && !model::state_file_name(j.name)) {
+      throw model::InputError("option --save-state: joint '" + j.name +
+                              "': a name with a comma, '#', a control character or a blank at an end cannot be "
+                              "written to a state file");
+    }
+  }
+  for (const model::PlanarLink& l : q.spec.links) {
+    if (l.flexible && !model::state_file_name(l.name)) {
+      throw model::InputError("option --save-state: link '" + l.name +
+                              "': a name with a comma, '#', a control character or a blank at an end cannot be "
+                              "written to a state file");
+    }
+  }
 }
 
 // --elements, --element and --damping on every flexible link, --gravity on
@@ -120,6 +155,7 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   MechanismRequest q;
   q.spec = model::load_planar_mechanism(o.model);
   apply_overrides(o, q.spec);
+  parse_state_files(o, q);
   parse_duration(o, q);
   const int per = q.periods > 0 || q.steady ? 360 : 1000;
   q.run.samples =
@@ -225,7 +261,7 @@ std::string crossing_text(const simbody::LimitCrossing& c) {
 }
 
 // The ledger's five works over the samples reported (the last period of a
-// steady run; from t = 0 otherwise).
+// steady run; from the start otherwise).
 Eigen::VectorXd work_over_samples(const simbody::PlanarRun& r) {
   return (r.ledger.row(r.ledger.rows() - 1) - r.ledger.row(0)).transpose();
 }
@@ -241,6 +277,8 @@ Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarStea
 
 Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   Json j;
+  j["start"] = q.has_start ? Json(q.start_file) : Json();
+  j["t_start_s"] = r.t(0);
   j["t_end_s"] = r.t(r.t.size() - 1);
   if (q.periods > 0) j["periods"] = q.periods;
   // What the periods are: time, or the motor's angle (its turns' durations
@@ -362,7 +400,8 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     std::cout << "  drive: joint " << s.drive.joint << ", a motor: stall " << s.drive.stall_effort << ", free speed "
               << s.drive.free_speed << ", from " << s.drive.speed << "\n";
   }
-  std::cout << "  run: t = 0 .. " << r.t(r.t.size() - 1) << " s";
+  std::cout << "  run: t = " << r.t(0) << " .. " << r.t(r.t.size() - 1) << " s";
+  if (q.has_start) std::cout << " from " << q.start_file;
   if (q.steady) {
     const char* period = r.steady.by_angle ? "turn" : "period";
     std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period)
@@ -459,23 +498,38 @@ std::string samples_csv(const model::PlanarMechanismSpec& s, const simbody::Plan
   return csv.str();
 }
 
+// The --start file's state, or the assembled one.
+SimTK::State start_state(const MechanismRequest& q, const simbody::PlanarMechanism& m) {
+  if (!q.has_start) return m.assembled_state();
+  try {
+    return m.state_from(q.start);
+  } catch (const model::InputError& e) {
+    throw naming_file(q.start_file, e);
+  }
+}
+
 void run_mechanism(const MechanismOptions& o) {
   const MechanismRequest q = parse_mechanism(o);
   const simbody::PlanarMechanism m(q.spec);
+  const SimTK::State start = start_state(q, m);
   simbody::PlanarRun r;
   try {
-    r = q.steady ? simbody::run_planar_steady(m, q.run, q.steady_options) : simbody::run_planar_mechanism(m, q.run);
+    r = q.steady ? simbody::run_planar_steady(m, q.run, q.steady_options, start)
+                 : simbody::run_planar_mechanism(m, q.run, start);
   } catch (const model::InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw NumericalFailure(e.what());
   }
   if (!o.out.empty()) write_file_atomic(o.out, samples_csv(q.spec, m, r));
+  if (!o.save_state.empty())
+    write_file_atomic(o.save_state, model::format_mechanism_state(m.state_record(r.final_state)));
   if (o.json) {
     write_json(q, m, r);
   } else {
     write_text(q, m, r);
     if (!o.out.empty()) std::cout << "wrote " << o.out << "\n";
+    if (!o.save_state.empty()) std::cout << "wrote " << o.save_state << "\n";
   }
   for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
 }
@@ -510,6 +564,10 @@ void register_mechanism(CLI::App& app) {
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option("--out", o->out,
                 "CSV of every sample: t, each joint's q, speed and reaction, drive force, energy and its ledger");
+  c->add_option("--start", o->start,
+                "start from this state file (docs/mechanism_file.md, \"State files\"; default: the assembled pose at "
+                "t = 0); --t-end is then an end time after the file's t, --periods and --steady count from it");
+  c->add_option("--save-state", o->save_state, "write the final state as a state file (for --start)");
   c->add_flag("--json", o->json, "machine-readable JSON on stdout");
   c->callback([o] { run_mechanism(*o); });
 }

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "flexcrank/model/mechanism_spec.h"
 
@@ -26,6 +28,19 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw InputError("cannot write " + path + ": " + why);
   }
+}
+
+std::string read_input_file(const std::string& option, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("option " + option + ": cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+InputError naming_file(const std::string& path, const InputError& e) {
+  const std::string what = e.what();
+  return InputError(what.rfind(path, 0) == 0 ? what : path + ": " + what);
 }
 
 void ensure_output_dir(const std::string& option, const std::string& dir) {

@@ -69,7 +69,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -386,7 +386,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -419,7 +419,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/5");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_EQ(j["run"]["periods"], 2);
   const auto c = columns(slurp(csv));
@@ -431,6 +431,71 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   // slowest quarter) and drives it falling from 180 to 270 (the fastest;
   // measured 0.0514 s and 0.0455 s).
   EXPECT_GT(c.at("t_s")[5] - c.at("t_s")[4], 1.1 * (c.at("t_s")[7] - c.at("t_s")[6]));
+}
+
+// --save-state leaves the state a run ended in and --start carries a run
+// on from it: a motor's second turn from the first's state is sampled in
+// its angle from there (to 1e-12 rad; 1e-10 allowed) and ends when the two
+// turns run at once do (to the integrator's error: 1e-10 accuracy,
+// ~1e-9 s allowed); a state that is not this mechanism's, or a file that
+// cannot be read, is one line and exit 2, with no output file.
+TEST(MechanismCli, StateFilesCarryARunOn) {
+  const std::string crank = write_model(
+      "motor_crank.urdf",
+      "<robot name='m'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin xyz='0.1 0 0'/>"
+      "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.002'/></inertial></link>"
+      "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
+      "<drive speed='30' stall_torque='2' free_speed='40'/><dynamics damping='0.01'/></joint></robot>");
+  const std::string first = temp_dir() + "/first_turn.csv", csv = temp_dir() + "/second_turn.csv";
+  const Outcome a = run("mechanism " + crank + " --periods 1 --samples 4 --save-state " + first);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.out.find("wrote " + first), std::string::npos) << a.out;
+  EXPECT_EQ(slurp(first).rfind("flexcrank-mechanism-state,1\n", 0), 0u);
+  const Outcome b = run("mechanism " + crank + " --start " + first + " --periods 1 --samples 8 --json --out " + csv);
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json j = nlohmann::json::parse(b.out);
+  EXPECT_EQ(j["run"]["start"], first);
+  const auto c = columns(slurp(csv));
+  ASSERT_EQ(c.at("q_drive").size(), 9u);
+  for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(c.at("q_drive")[i], 2 * M_PI * (1 + i / 8.0), 1e-10) << i;
+  EXPECT_DOUBLE_EQ(j["run"]["t_start_s"].get<double>(), c.at("t_s")[0]);
+  const Outcome whole = run("mechanism " + crank + " --periods 2 --samples 8 --json");
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  const double t_whole = nlohmann::json::parse(whole.out)["run"]["t_end_s"].get<double>();
+  EXPECT_NEAR(j["run"]["t_end_s"].get<double>(), t_whole, 1e-9);
+  // What does not fit, and a name the file cannot hold.
+  const std::string flexible = temp_dir() + "/four_bar_flexible_state.csv";
+  ASSERT_EQ(run("mechanism " + model("four_bar_flexible") + " --t-end 0.01 --save-state " + flexible).status, 0);
+  const std::string comma =
+      write_model("comma.urdf",
+                  "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
+                  "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pi,vot' "
+                  "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
+  const std::string never = temp_dir() + "/never.csv", none = temp_dir() + "/none.csv";
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"mechanism " + crank + " --start " + none + " --t-end 1", "option --start: cannot read " + none},
+      {"mechanism " + model("four_bar_flexible") + " --start " + flexible + " --t-end 0.005",
+       "option --t-end: 0.005 s is not after the start state's t = 0.01 s (" + flexible + ")"},
+      {"mechanism " + model("four_bar") + " --start " + flexible + " --t-end 1",
+       flexible + ": start state: nodes of link 'coupler', which is not flexible"},
+      {"mechanism " + model("four_bar_flexible") + " --elements 2 --start " + flexible + " --t-end 1",
+       flexible + ": start state: flexible link 'coupler' has 9 nodes, its beam 5 nodes (2 3-node elements)"},
+      {"mechanism " + crank + " --start " + flexible + " --t-end 1",
+       flexible + ": start state: joint 'crank_drive' is not in " + crank},
+      {"mechanism " + crank + " --periods 1 --save-state " + temp_dir(), "option --save-state"},
+      {"mechanism " + comma + " --t-end 0.1 --save-state " + never,
+       "option --save-state: joint 'pi,vot': a name with a comma, '#', a control character or a blank at an end "
+       "cannot be written to a state file"},
+  };
+  for (const auto& k : cases) {
+    const Outcome o = run(k.args + " --out " + never);
+    EXPECT_EQ(o.status, 2) << k.args << ": " << o.err;
+    EXPECT_EQ(count_lines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(k.message), std::string::npos) << o.err;
+    EXPECT_FALSE(std::ifstream(never).good()) << k.args;
+  }
 }
 
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {

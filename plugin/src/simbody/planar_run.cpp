@@ -402,29 +402,40 @@ void check_options(const PlanarRunOptions& o) {
 
 namespace {
 
-// A motor's turns, or refuses a mechanism that has none.
-Clock turns_of_the_motor(const PlanarMechanism& m, double turns) {
+// A motor's turns from its joint's angle `from`, or refuses a mechanism
+// that has none.
+Clock turns_of_the_motor(const PlanarMechanism& m, double turns, double from) {
   std::string why;
   if (!model::turn_periodic(m.spec(), why)) {
     throw InputError(m.spec().source + ": no turns to run by: " + why);
   }
   const size_t j = static_cast<size_t>(m.drive_joint());
-  return {true, j, 0, 2 * M_PI * turns};
+  return {true, j, from, 2 * M_PI * turns};
+}
+
+// The drive's angle in s (0 without a drive).
+double drive_angle(const PlanarMechanism& m, const State& s) {
+  return m.drive_joint() < 0 ? 0.0 : m.q(s, static_cast<size_t>(m.drive_joint()));
 }
 
 }  // namespace
 
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
+  return run_planar_mechanism(m, o, m.assembled_state());
+}
+
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o, const State& start) {
   check_options(o);
-  if (o.turns < 0 || (o.turns == 0 && !(o.t_end > 0))) {
-    throw std::invalid_argument("run_planar_mechanism: expected a positive t_end or turns");
+  const double t0 = start.getTime();
+  if (o.turns < 0 || (o.turns == 0 && !(o.t_end > t0))) {
+    throw std::invalid_argument("run_planar_mechanism: expected turns, or a t_end after the start's time");
   }
-  const Clock c = o.turns > 0 ? turns_of_the_motor(m, o.turns) : Clock{false, 0, 0, o.t_end};
+  const Clock c =
+      o.turns > 0 ? turns_of_the_motor(m, o.turns, drive_angle(m, start)) : Clock{false, 0, t0, o.t_end - t0};
   const double cpu0 = cpu_seconds();
-  const State s0 = m.assembled_state();
-  Integration in(m, o, s0, cpu0);
+  Integration in(m, o, start, cpu0);
   PlanarRun r;
-  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  for (double e : m.loop_residuals(start)) r.assembly_residual = std::max(r.assembly_residual, e);
   sample(m, in, c, o.samples, r);
   in.finish(r);
   return r;
@@ -433,12 +444,12 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
 namespace {
 
 // The period of a mechanism periodic in time, or a turn of its motor's
-// joint (model::turn_periodic; T is then 2 pi); refuses one that is
-// neither.
-Clock steady_period(const PlanarMechanism& m) {
+// joint (model::turn_periodic; T is then 2 pi), from the start s; refuses
+// one that is neither.
+Clock steady_period(const PlanarMechanism& m, const State& s) {
   const model::PlanarMechanismSpec& spec = m.spec();
   std::string why;
-  if (model::turn_periodic(spec, why)) return turns_of_the_motor(m, 1);
+  if (model::turn_periodic(spec, why)) return turns_of_the_motor(m, 1, drive_angle(m, s));
   if (spec.driven && spec.drive.kind == model::PlanarDriveKind::motor) {
     throw InputError(spec.source + ": no periodic steady state: " + why);
   }
@@ -451,7 +462,7 @@ Clock steady_period(const PlanarMechanism& m) {
                        model::format_number(T) + " s");
     }
   }
-  return {false, 0, 0, T};
+  return {false, 0, s.getTime(), T};
 }
 
 // One channel's change between two periods relative to its swing (its
@@ -489,20 +500,24 @@ double period_change(const PlanarMechanism& m, const PlanarRun& before, const Pl
 }  // namespace
 
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so) {
+  return run_planar_steady(m, o, so, m.assembled_state());
+}
+
+PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so,
+                            const State& s0) {
   check_options(o);
   if (!(so.tolerance > 0) || so.max_periods < 2) {
     throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
   }
-  const Clock c = steady_period(m);
+  const Clock c = steady_period(m, s0);
   const double cpu0 = cpu_seconds();
-  const State s0 = m.assembled_state();
   Integration in(m, o, s0, cpu0);
   PlanarRun r, before;
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
   r.steady.by_angle = c.by_angle;
   std::vector<double> d;
   for (int k = 0; k < so.max_periods; ++k) {
-    sample(m, in, {c.by_angle, c.joint, k * c.span, c.span}, o.samples, r);
+    sample(m, in, {c.by_angle, c.joint, c.start + k * c.span, c.span}, o.samples, r);
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);
     if (k > 0) {

@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/model/state_file.h"
 #include "flexcrank/simbody/corotational_beam.h"
 
 namespace flexcrank::simbody {
@@ -117,6 +118,20 @@ class PlanarMechanism {
   /// residual), a loop that repeats another, a drive the loops lock, or a
   /// massless link the mass matrix cannot do without.
   SimTK::State assembled_state() const;
+  /// The state file's record of s (model::MechanismState; s through
+  /// Velocity): its time, every tree joint's q and u but a weld's, every
+  /// flexible link's nodes in Ground.
+  model::MechanismState state_record(const SimTK::State& s) const;
+  /// The state `record` describes, its energy ledger at zero, realized
+  /// through Acceleration (docs/mechanism_file.md, "State files"). Every
+  /// tree joint but a weld is given once and every flexible link with its
+  /// node count; node 0 of each follows its joint and is checked, not set;
+  /// the loops must be closed and their velocity errors zero, a speed drive
+  /// at its speed (positions to 1e-9 of spec().size, angles to 1e-9 rad,
+  /// speeds to 1e-6 of the size per second).
+  /// @throws model::InputError "start state: ..." naming what does not fit
+  /// and by how much.
+  SimTK::State state_from(const model::MechanismState& record) const;
   /// Degrees of freedom the drive and the loops leave (after assembly).
   int degrees_of_freedom() const { return dof_; }
   /// Whether a loop closes through a flexible link (after assembly): then
@@ -140,6 +155,9 @@ class PlanarMechanism {
   bool prescribed() const;
   void set_motor_speeds(SimTK::State& s) const;
   void check_ranks(const SimTK::State& s) const;
+  void set_joints(SimTK::State& s, const model::MechanismState& record) const;
+  void set_nodes(SimTK::State& s, const model::MechanismState& record) const;
+  void check_closed(const SimTK::State& s, const model::MechanismState& record) const;
   void check_mass_matrix(const SimTK::State& s) const;
 
   model::PlanarMechanismSpec spec_;
@@ -169,10 +187,10 @@ class PlanarMechanism {
 };
 
 struct PlanarRunOptions {
-  double t_end = 0;  ///< [s], > 0 (unless turns)
+  double t_end = 0;  ///< the end time [s], after the start's (unless turns)
   /// > 0: the run is this many turns of a motor's joint instead
   /// (model::turn_periodic), its samples equally spaced in the joint's
-  /// angle from 0; t_end unused.
+  /// angle from the start's; t_end unused.
   int turns = 0;
   int samples = 360;        ///< reported samples after t = 0, equally spaced
   double accuracy = 1e-10;  ///< the integrator's relative accuracy
@@ -190,7 +208,7 @@ struct LimitCrossing {
 };
 
 struct PlanarRun {
-  Eigen::VectorXd t;            ///< sample times, t(0) = 0
+  Eigen::VectorXd t;            ///< sample times, t(0) the start's
   Eigen::MatrixXd q, u;         ///< per sample (rows) and tree joint (columns)
   Eigen::VectorXd drive_force;  ///< per sample
   /// Per sample (rows) and tree joint (columns): joint_reaction's x and y [N].
@@ -256,6 +274,10 @@ struct PlanarRun {
 /// or a toggle driven through), the integrator fails, a value is not
 /// finite, the motor's joint stalls, or the CPU cap is reached.
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o);
+/// The same from `start` (a state of m through Acceleration, such as
+/// PlanarMechanism::state_from's) instead of the assembled state at t = 0.
+/// The ledger counts from the start's z states.
+PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o, const SimTK::State& start);
 
 struct PlanarSteadyOptions {
   double tolerance = 1e-6;  ///< the steady-state error estimate to reach
@@ -283,5 +305,9 @@ struct PlanarSteadyOptions {
 /// not reach the tolerance in max_periods periods or the changes stop
 /// falling (over 16 periods) above it.
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so);
+/// The same from `start` (as run_planar_mechanism's): the periods from its
+/// time, or its motor's turns from its angle.
+PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so,
+                            const SimTK::State& start);
 
 }  // namespace flexcrank::simbody
