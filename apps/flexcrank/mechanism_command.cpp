@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include "commands.h"
 #include "errors.h"
@@ -130,23 +131,14 @@ void apply_overrides(const MechanismOptions& o, model::PlanarMechanismSpec& s) {
     check_range("--elements", model::Param::elements, elements);
   }
   const fe::CorotationalElementKind kind = parse_element(o.element);
-  double beta = -1;
-  if (!o.damping.empty()) {
-    const auto [alpha, b] = parse_damping(o.damping);
-    if (alpha != 0) {
-      throw model::InputError(
-          "option --damping: expected 0,BETA (the corotational beam damps its deformation rates "
-          "by beta only), got '" +
-          o.damping + "'");
-    }
-    beta = b;
-    s.ignored.erase(std::remove(s.ignored.begin(), s.ignored.end(), model::kIgnoredAlpha), s.ignored.end());
-  }
+  double alpha = -1, beta = -1;
+  if (!o.damping.empty()) std::tie(alpha, beta) = parse_damping(o.damping);
   for (model::PlanarLink& l : s.links) {
     if (!l.flexible) continue;
     if (elements > 0) l.beam.elements = elements;
     if (!o.element.empty()) l.beam.two_node = kind == fe::CorotationalElementKind::two_node_lumped;
     if (beta >= 0) l.beam.rayleigh_beta = beta;
+    if (alpha >= 0) l.beam.rayleigh_alpha = alpha;
   }
   if (!o.gravity.empty()) s.gravity = parse_on_off("--gravity", o.gravity);
 }
@@ -190,6 +182,7 @@ Json beam_json(const model::PlanarBeam& b) {
           {"density_kg_m3", b.rho},
           {"area_m2", b.A},
           {"second_moment_m4", b.I},
+          {"rayleigh_alpha_1_s", b.rayleigh_alpha},
           {"rayleigh_beta_s", b.rayleigh_beta}};
 }
 
@@ -556,7 +549,8 @@ void register_mechanism(CLI::App& app) {
                 "samples after t = 0, or per period with --steady (default 360 a turn or period, or 1000)");
   c->add_option("--elements", o->elements, "elements of every flexible link (1..1000; default the file's)");
   c->add_option("--element", o->element, "element of every flexible link: 3-node or 2-node (default the file's)");
-  c->add_option("--damping", o->damping, "0,BETA: every flexible link's Rayleigh beta [s] (default the file's)");
+  c->add_option("--damping", o->damping,
+                "ALPHA,BETA: every flexible link's Rayleigh alpha [1/s] and beta [s] (default the file's)");
   c->add_option("--gravity", o->gravity, "on|off (default: the model file's <gravity>; on: 9.80665 along -y)");
   c->add_option("--accuracy", o->accuracy, "the integrator's relative accuracy (default 1e-10)");
   c->add_option("--integrator", o->integrator,

@@ -370,11 +370,10 @@ TEST(MechanismCli, CompressorsSteadyTurnIsTheCorotationalOne) {
   EXPECT_NEAR(j["drive_speed"]["mean"].get<double>(), mean, 1e-5 * mean);
   EXPECT_NEAR(j["drive_speed"]["fluctuation"].get<double>(), fluctuation, 1e-5 * fluctuation);
   const auto a = columns(slurp(mech)), b = columns(slurp(coro));
-  // The crank's angle at every sample, both ways.
+  // The crank's angle at every sample, both ways (the same angle, turns
+  // apart).
   for (size_t i = 0; i < 100; ++i)
-    EXPECT_NEAR(std::remainder(a.at("q_crank_drive")[i], 2 * M_PI), std::remainder(b.at("theta_rad")[i], 2 * M_PI),
-                1e-10)
-        << i;
+    EXPECT_NEAR(std::remainder(a.at("q_crank_drive")[i] - b.at("theta_rad")[i], 2 * M_PI), 0, 1e-10) << i;
 }
 
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
@@ -521,9 +520,8 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
        "pendulum.urdf: the mechanism has no drive and no effort table by time: give the run's length with --t-end"},
       {"mechanism " + model("four_bar") + " --elements 3",
        "option --elements: " + model("four_bar") + " has no flexible link, got '3'"},
-      {"mechanism " + model("fung_chen_1997") + " --damping 0.1,2e-5",
-       "option --damping: expected 0,BETA (the corotational beam damps its deformation rates by beta only), got "
-       "'0.1,2e-5'"},
+      {"mechanism " + model("fung_chen_1997") + " --damping -1,2e-5",
+       "option --damping (alpha): expected in [0, 1e9] 1/s, got -1"},
       {"mechanism " + model("fung_chen_1997") + " --element 5-node",
        "option --element: expected 2-node or 3-node, got 5-node"},
       {"mechanism " + model("fung_chen_1997") + " --gravity maybe", "option --gravity"},

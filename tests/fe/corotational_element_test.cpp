@@ -49,6 +49,62 @@ TEST(CorotationalElement, RigidMotionsCarryNoStrainAndNoLoad) {
   EXPECT_LT(el.strain_energy(a, b), 1e-20);
 }
 
+// A deformed 4-element 3-node beam (9 nodes) turned and moved, with
+// `motion`'s velocities.
+template <class Motion>
+std::vector<PlanarNode> moving_beam(const CorotationalLayout& layout, Motion motion) {
+  std::vector<PlanarNode> p;
+  for (int i = 0; i < layout.nodes(); ++i) {
+    const double s = layout.station[static_cast<size_t>(i)], bend = 0.01 * std::sin(kPi * s / kL);
+    const double x = 0.2 + s * std::cos(0.4) - bend * std::sin(0.4),
+                 y = -0.1 + s * std::sin(0.4) + bend * std::cos(0.4);
+    p.push_back(node(x, y, 0.4 + 0.03 * std::cos(kPi * s / kL)));
+    motion(p.back(), i);
+  }
+  return p;
+}
+
+// Mass-proportional damping acts on the velocities relative to the beam's
+// rigid frame: under a rigid motion (any point, any spin) its loads and
+// power vanish to rounding in either frame; under any motion its loads
+// have no net force or moment (they do no work on a rigid motion), and
+// the power they take, -sum f . v, is alpha w^T M w >= 0.
+TEST(CorotationalElement, MassDampingSparesRigidMotion) {
+  const CorotationalLayout layout = corotational_layout(kSection, kL, 4, CorotationalElementKind::three_node_lobatto);
+  const double alpha = 3, w = 7;
+  const std::vector<PlanarNode> rigid = moving_beam(layout, [&](PlanarNode& p, int) {
+    p.vx = 1.5 - w * (p.y - 0.3);
+    p.vy = -0.5 + w * (p.x + 0.2);
+    p.angular_velocity = w;
+  });
+  const std::vector<PlanarNode> any = moving_beam(layout, [&](PlanarNode& p, int i) {
+    p.vx = 1.5 - w * (p.y - 0.3) + 0.3 * std::sin(1.7 * i);
+    p.vy = -0.5 + w * (p.x + 0.2) + 0.2 * std::cos(2.3 * i);
+    p.angular_velocity = w + 4 * std::sin(0.9 * i);
+  });
+  const double m = layout.mass[1];
+  for (DampingFrame frame : {DampingFrame::chord, DampingFrame::root}) {
+    const std::vector<PlanarLoad> f0 = mass_damping_loads(layout, rigid, alpha, frame);
+    // Loads ~ alpha m |v| rounding: 1e-15 of alpha m 3 m/s.
+    for (const PlanarLoad& f : f0) EXPECT_LT(std::abs(f.fx) + std::abs(f.fy) + std::abs(f.torque), 1e-13 * alpha * m);
+    EXPECT_LT(mass_damping_power(layout, rigid, alpha, frame), 1e-13 * alpha * m);
+    const std::vector<PlanarLoad> f = mass_damping_loads(layout, any, alpha, frame);
+    double Fx = 0, Fy = 0, Mz = 0, power = 0;
+    for (size_t i = 0; i < f.size(); ++i) {
+      Fx += f[i].fx;
+      Fy += f[i].fy;
+      Mz += any[i].x * f[i].fy - any[i].y * f[i].fx + f[i].torque;
+      power -= f[i].fx * any[i].vx + f[i].fy * any[i].vy + f[i].torque * any[i].angular_velocity;
+    }
+    const double scale = alpha * m * 0.3;  // the relative velocities' loads
+    EXPECT_LT(std::abs(Fx) + std::abs(Fy), 1e-13 * scale);
+    EXPECT_LT(std::abs(Mz), 1e-13 * scale);
+    const double P = mass_damping_power(layout, any, alpha, frame);
+    EXPECT_GT(P, 0);
+    EXPECT_NEAR(power, P, 1e-12 * P);
+  }
+}
+
 TEST(CorotationalElement, LoadsAreTheNegativeEnergyGradient) {
   // Central differences of 1/2 d^T K_n d in the six node coordinates of a
   // deformed, rotated element; error O(h^2 U''') ~ 1e-9 of the load scale.

@@ -229,7 +229,9 @@ TEST(PlanarLoader, SliderCrankFileIsReadAsItsPlanarMechanism) {
   EXPECT_EQ(c.loops[0].x2, 0.254);
   EXPECT_TRUE(c.gravity);
   EXPECT_EQ(c.g, 9.80665);
-  EXPECT_EQ(c.ignored, std::vector<std::string>{kIgnoredAlpha});
+  EXPECT_TRUE(c.ignored.empty());
+  EXPECT_EQ(c.find_link("rod")->beam.rayleigh_alpha, 0.002);  // the file's, as the beam's mass-proportional damping
+  EXPECT_EQ(c.find_link("rod")->beam.rayleigh_beta, 0.002);
   const PlanarMechanismSpec seed = load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
   EXPECT_EQ(seed.drive.kind, PlanarDriveKind::speed);
   EXPECT_TRUE(seed.find_link("crank")->massless);
@@ -305,9 +307,9 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
        "element: expected 3-node or 2-node, got '5-node'"},
       {"EXTRA",
        "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
-       "area=\"1e-4\" second_moment=\"1e-9\" rayleigh_alpha=\"1\"/></link>"
+       "area=\"1e-4\" second_moment=\"1e-9\" rayleigh_alpha=\"-1\"/></link>"
        "<joint name=\"r\" type=\"continuous\"><parent link=\"arm\"/><child link=\"rod\"/><axis xyz=\"0 0 1\"/></joint>",
-       "<flexible>: unknown attribute 'rayleigh_alpha'"},
+       "rayleigh_alpha"},
       {"EXTRA",
        "<link name=\"rod\"><flexible length=\"0.5\" youngs_modulus=\"1e9\" density=\"1000\" "
        "area=\"1e-4\"/></link>"

@@ -75,16 +75,21 @@ struct Comparison {
   double D_B_linear;       // the same for the linear part D_B = u_B / cos(phi)
 };
 
-Comparison compare_with_prescribed_frame(int n, double E_factor) {
+// Rayleigh alpha [1/s]: the corotational beam's (on the node velocities
+// relative to the chord AB) and the prescribed-frame model's (alpha M on
+// the elastic coordinates in the rigid frame).
+Comparison compare_with_prescribed_frame(int n, double E_factor, double alpha_corotational = 0,
+                                         double alpha_prescribed = 0) {
   model::MechanismSpec s = seed();
   s.elements = n;
   s.E *= E_factor;
   s.mass = fe::MassModel::lumped;
-  s.rayleigh_alpha = 0;
+  s.rayleigh_alpha = alpha_corotational;
   s.geometric_stiffness = true;
   CorotationalSliderCrankOptions o = corotational_options(s);
   o.element = fe::CorotationalElementKind::two_node_lumped;  // the node-body model's lumped masses
   const CorotationalSliderCrank corot(model::make_section(s), o);
+  s.rayleigh_alpha = alpha_prescribed;
   const mechanism::PeriodicModel pm = model::make_periodic_model(s);
   const NodeBodySliderCrank prescribed(pm, s.Omega);
   const double T = 2 * Pi / s.Omega, l = s.L / n;
@@ -184,6 +189,27 @@ TEST(CorotationalSliderCrank, AgreesWithThePrescribedFrameModelWithGeometricStif
   EXPECT_NEAR(a.v_over_L / b.v_over_L, 10, 0.5);  // quasi-static: deformation ~ 1 / E
   EXPECT_GT(a.v / b.v, 5);                        // the relative difference falls with the deformation
   EXPECT_GT(a.psi / b.psi, 5);
+}
+
+// The corotational beam's mass-proportional damping (relative to the chord
+// AB) is the prescribed-frame model's alpha M (relative to the rigid rod
+// frame) in the small-deformation limit: with alpha = 100 1/s on both
+// (zeta = 0.07 in the first bending mode, ~724 rad/s), which damps the
+// start's transient over the three periods compared, they differ by as
+// little as without it (O(|v| / L), the frames' difference), while the
+// corotational beam with alpha against the prescribed frame without it
+// differs by many times more (measured v 1.09e-3 of the largest with alpha
+// on both, 1.10e-3 without, 2.6e-2 with alpha on the corotational beam
+// only).
+TEST(CorotationalSliderCrank, MassDampingIsThePrescribedFramesAlpha) {
+  const Comparison none = compare_with_prescribed_frame(4, 1);
+  const Comparison both = compare_with_prescribed_frame(4, 1, 100, 100);
+  const Comparison one = compare_with_prescribed_frame(4, 1, 100, 0);
+  EXPECT_LT(both.v, 1.0 * both.v_over_L);
+  EXPECT_LT(both.psi, 1.0 * both.v_over_L);
+  EXPECT_LT(both.torque, 1.0 * both.v_over_L);
+  EXPECT_LT(both.v, 2 * none.v);
+  EXPECT_GT(one.v, 10 * both.v);
 }
 
 // A torque-driven crank with a flywheel, a slider mass, a gas force table,

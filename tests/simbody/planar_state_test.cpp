@@ -1,6 +1,7 @@
 // A planar mechanism's state file (model::MechanismState,
 // PlanarMechanism::state_record and state_from): a cantilever released from
-// a bent start vibrates at its first bending frequency, a run split through
+// a bent start vibrates at its first bending frequency (and with
+// rayleigh_alpha decays at alpha / 2), a run split through
 // the file ends where the whole run does, and what the file gets wrong is
 // named with its line or by how much it is off.
 #include <cmath>
@@ -21,6 +22,8 @@ namespace flexcrank::simbody {
 namespace {
 
 using model::MechanismState;
+
+constexpr double kBeta1L = 1.8751040687119611;  // a cantilever's first root of cos cosh = -1
 
 std::string bundled_text(const std::string& name) {
   std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
@@ -55,9 +58,10 @@ const char* kCantilever =
 // a relative ~(beta_1 L)^2 (1 + E / (kappa G)) I / (2 A L^2) = 9e-6 lower,
 // and the elements' error (4 three-node elements, converging like l^4:
 // ~1e-6). Measured -1.5e-5; 1e-4 allowed.
-TEST(PlanarState, CantileverFromABentStartVibratesAtItsFirstFrequency) {
-  const PlanarMechanism m(model::parse_planar_mechanism(kCantilever, "cantilever.urdf"));
-  const double L = 0.4, E = 7e9, rho = 2500, A = 1e-3, I = 2e-10, bL = 1.8751040687119611;
+// The cantilever's record bent into its first Euler-Bernoulli mode shape,
+// tip `tip` [m], at rest.
+MechanismState bent_start(const PlanarMechanism& m, double tip) {
+  const double L = 0.4, bL = kBeta1L;
   const double sigma = (std::cosh(bL) + std::cos(bL)) / (std::sinh(bL) + std::sin(bL));
   auto shape = [&](double x) {
     const double b = bL * x / L;
@@ -68,18 +72,30 @@ TEST(PlanarState, CantileverFromABentStartVibratesAtItsFirstFrequency) {
     return bL / L * (std::sinh(b) + std::sin(b) - sigma * (std::cosh(b) - std::cos(b)));
   };
   MechanismState start = m.state_record(m.assembled_state());
-  ASSERT_EQ(start.beams.size(), 1u);
-  const double a = 1e-3 / shape(L);
+  const double a = tip / shape(L);
   const std::vector<double>& station = m.beams()[0]->layout().station;
   for (size_t i = 0; i < start.beams[0].nodes.size(); ++i) {
     start.beams[0].nodes[i].y += a * shape(station[i]);
     start.beams[0].nodes[i].angle += std::atan(a * slope(station[i]));
   }
+  return start;
+}
+
+// omega_1 of the cantilever's Euler-Bernoulli beam.
+double cantilever_w1() {
+  const double L = 0.4, E = 7e9, rho = 2500, A = 1e-3, I = 2e-10;
+  return kBeta1L * kBeta1L * std::sqrt(E * I / (rho * A * std::pow(L, 4)));
+}
+
+TEST(PlanarState, CantileverFromABentStartVibratesAtItsFirstFrequency) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kCantilever, "cantilever.urdf"));
+  const MechanismState start = bent_start(m, 1e-3);
+  ASSERT_EQ(start.beams.size(), 1u);
   const MechanismState read = model::parse_mechanism_state(model::format_mechanism_state(start), "start.csv");
   EXPECT_EQ(read.beams[0].nodes[8].y, start.beams[0].nodes[8].y);  // 17 digits: exact round trip
   const SimTK::State s0 = m.state_from(read);
   EXPECT_EQ(m.beams()[0]->node_state(s0, 8).position[1], start.beams[0].nodes[8].y);
-  const double w1 = bL * bL * std::sqrt(E * I / (rho * A * std::pow(L, 4))), T1 = 2 * M_PI / w1;
+  const double w1 = cantilever_w1(), T1 = 2 * M_PI / w1;
   PlanarRunOptions o;
   o.t_end = 6 * T1;
   o.samples = 1200;
@@ -101,6 +117,57 @@ TEST(PlanarState, CantileverFromABentStartVibratesAtItsFirstFrequency) {
   // The ledger balances to the integrator's accuracy (1e-8) of the strain
   // energy it started with.
   EXPECT_LT(r.energy_balance_residual, 1e-4 * (m.mechanical_energy(s0) - m.mechanical_energy(m.assembled_state())));
+}
+
+// With rayleigh_alpha the welded cantilever's nodes are damped by -alpha M v
+// (its root frame is Ground's), so every mode decays at alpha / 2 besides
+// beta's beta omega^2 / 2: released in its first mode it decays like
+// exp(-(alpha + beta omega_1^2) t / 2) (M, K and the damping linear at a tip
+// of 1e-3 m, to ~6e-6; the peaks interpolated by parabolas through three
+// samples, ~1e-8). Measured -2.5e-6 on the fitted rate; 1e-4 allowed. The
+// energy ledger balances, dissipation included, to 1e-6 of the gross work
+// at accuracy 1e-10 (measured 4.6e-7; at 1e-8 the ledger's own error,
+// 9e-6, is larger).
+TEST(PlanarState, CantileversMassDampingDecaysAtHalfAlpha) {
+  std::string xml = kCantilever;
+  xml.replace(xml.find("rayleigh_beta="), 0, "rayleigh_alpha='1' ");
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "cantilever.urdf"));
+  EXPECT_EQ(m.beams()[0]->rayleigh_alpha(), 1);
+  const SimTK::State s0 = m.state_from(bent_start(m, 1e-3));
+  const double w1 = cantilever_w1(), T1 = 2 * M_PI / w1, rate = (1 + 1e-5 * w1 * w1) / 2;
+  PlanarRunOptions o;
+  o.t_end = 6 * T1;
+  o.samples = 1200;
+  o.accuracy = 1e-10;
+  const PlanarRun r = run_planar_mechanism(m, o, s0);
+  // Every extremum of the midspan deflection, by a parabola through the
+  // largest sample and its neighbours: (time, log |value|).
+  std::vector<double> t, log_peak;
+  for (Eigen::Index k = 1; k + 1 < r.t.size(); ++k) {
+    const double a = r.deflection(k - 1, 0), b = r.deflection(k, 0), c = r.deflection(k + 1, 0);
+    if (std::abs(b) < std::abs(a) || std::abs(b) < std::abs(c) || a * b < 0 || b * c < 0) continue;
+    const double h = r.t(k) - r.t(k - 1), x = (a - c) / (2 * (a - 2 * b + c));
+    t.push_back(r.t(k) + x * h);
+    log_peak.push_back(std::log(std::abs(b - (a - c) * x / 4)));
+  }
+  ASSERT_GE(t.size(), 10u);
+  // The least-squares slope of log |peak| against time.
+  const double n = static_cast<double>(t.size());
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    st += t[i];
+    sl += log_peak[i];
+    stt += t[i] * t[i];
+    stl += t[i] * log_peak[i];
+  }
+  const double slope = (n * stl - st * sl) / (n * stt - st * st);
+  std::printf("cantilever with alpha = 1: decay rate %.8g against %.8g (%.3g)\n", -slope, rate, -slope / rate - 1);
+  EXPECT_NEAR(-slope / rate, 1, 1e-4);
+  // Nearly all of the energy went into the beam's damping.
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_NEAR(r.ledger(last, 4), r.energy(0) - r.energy(last), 1e-6 * r.gross_work);
+  EXPECT_GT(r.ledger(last, 4), 0.8 * r.energy(0));
+  EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
 }
 
 // The flexible four-bar to 0.1 s, and to 0.05 s, written to a state file,

@@ -133,6 +133,84 @@ std::vector<PlanarLoad> beam_loads(const CorotationalElement& sub, const std::ve
   return loads;
 }
 
+namespace {
+
+// The node velocities relative to `frame`'s rigid motion (w = (I - P) v),
+// and the chord's c = (-d_y, d_x) / |d|^2 (omega_chord = c . (v_last - v_0)).
+struct RelativeRates {
+  std::vector<PlanarLoad> w;  // (vx, vy, angular) in the load's slots
+  double cx = 0, cy = 0;
+};
+
+RelativeRates relative_rates(const std::vector<PlanarNode>& p, DampingFrame frame) {
+  RelativeRates r;
+  const PlanarNode &a = p.front(), &b = p.back();
+  double omega = a.angular_velocity;
+  if (frame == DampingFrame::chord) {
+    const double dx = b.x - a.x, dy = b.y - a.y, d2 = dx * dx + dy * dy;
+    r.cx = -dy / d2;
+    r.cy = dx / d2;
+    omega = r.cx * (b.vx - a.vx) + r.cy * (b.vy - a.vy);
+  }
+  r.w.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double rx = p[i].x - a.x, ry = p[i].y - a.y;
+    r.w[i] = {p[i].vx - (a.vx - omega * ry), p[i].vy - (a.vy + omega * rx), p[i].angular_velocity - omega};
+  }
+  return r;
+}
+
+void check_mass_damping(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double alpha) {
+  if (static_cast<int>(nodes.size()) != layout.nodes() || nodes.size() < 2 || !(std::isfinite(alpha) && alpha >= 0)) {
+    throw std::invalid_argument("corotational beam: expected one node state per node and alpha >= 0");
+  }
+}
+
+}  // namespace
+
+std::vector<PlanarLoad> mass_damping_loads(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes,
+                                           double alpha, DampingFrame frame) {
+  check_mass_damping(layout, nodes, alpha);
+  const RelativeRates r = relative_rates(nodes, frame);
+  // g = M w, and P^T g: its net force G and moment H about node 0 go to
+  // node 0 (the root's frame), or through the chord's angular velocity to
+  // both ends (G - H c at node 0, H c at the last).
+  std::vector<PlanarLoad> f(nodes.size());
+  double Gx = 0, Gy = 0, H = 0;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const double m = layout.mass[i], J = layout.rotary_inertia[i];
+    const PlanarLoad g{m * r.w[i].fx, m * r.w[i].fy, J * r.w[i].torque};
+    Gx += g.fx;
+    Gy += g.fy;
+    H += (nodes[i].x - nodes[0].x) * g.fy - (nodes[i].y - nodes[0].y) * g.fx + g.torque;
+    f[i] = {-alpha * g.fx, -alpha * g.fy, -alpha * g.torque};
+  }
+  PlanarLoad &first = f.front(), &last = f.back();
+  first.fx += alpha * Gx;
+  first.fy += alpha * Gy;
+  if (frame == DampingFrame::root) {
+    first.torque += alpha * H;
+  } else {
+    first.fx -= alpha * H * r.cx;
+    first.fy -= alpha * H * r.cy;
+    last.fx += alpha * H * r.cx;
+    last.fy += alpha * H * r.cy;
+  }
+  return f;
+}
+
+double mass_damping_power(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double alpha,
+                          DampingFrame frame) {
+  check_mass_damping(layout, nodes, alpha);
+  const RelativeRates r = relative_rates(nodes, frame);
+  double P = 0;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const PlanarLoad& w = r.w[i];
+    P += layout.mass[i] * (w.fx * w.fx + w.fy * w.fy) + layout.rotary_inertia[i] * w.torque * w.torque;
+  }
+  return alpha * P;
+}
+
 std::array<double, 2> point_at(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double at) {
   if (static_cast<int>(nodes.size()) != layout.nodes() || !(at >= 0 && at <= layout.length)) {
     throw std::invalid_argument("corotational beam: expected one node state per node and 0 <= at <= L");

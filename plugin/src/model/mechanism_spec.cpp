@@ -182,7 +182,6 @@ mechanism::PeriodicModel make_periodic_model(const MechanismSpec& s) {
 
 std::vector<std::string> ignored_by_corotational(const MechanismSpec& s) {
   std::vector<std::string> ignored;
-  if (s.rayleigh_alpha > 0) ignored.push_back(kIgnoredAlpha);
   if (s.modes > 0) ignored.emplace_back("modes and quasi_static_above (the corotational beam is not reduced)");
   return ignored;
 }

@@ -340,7 +340,7 @@ class PlanarLoader : public XmlReader {
                   fmt(l.mass) + " and izz " + fmt(l.izz));
     }
     only_attributes(f, {"length", "elements", "youngs_modulus", "poisson_ratio", "shear_coefficient", "density", "area",
-                        "second_moment", "rayleigh_beta", "element"});
+                        "second_moment", "rayleigh_alpha", "rayleigh_beta", "element"});
     PlanarBeam& b = l.beam;
     b.length = checked(f, "length", Param::L, true, 0);
     b.elements = static_cast<int>(checked(f, "elements", Param::elements, false, b.elements));
@@ -351,6 +351,7 @@ class PlanarLoader : public XmlReader {
     b.A = checked(f, "area", Param::A, true, 0);
     b.I = checked(f, "second_moment", Param::I, true, 0);
     b.rayleigh_beta = checked(f, "rayleigh_beta", Param::beta, false, b.rayleigh_beta);
+    b.rayleigh_alpha = checked(f, "rayleigh_alpha", Param::alpha, false, b.rayleigh_alpha);
     const std::string element = attr(f, "element") ? attr(f, "element") : "3-node";
     if (element != "3-node" && element != "2-node") {
       fail(f, "element: expected 3-node or 2-node, got '" + truncate(element) + "'");

@@ -30,6 +30,7 @@ PlanarLink rod(const MechanismSpec& s, bool two_node) {
   b.A = s.A;
   b.I = s.I;
   b.rayleigh_beta = s.rayleigh_beta;
+  b.rayleigh_alpha = s.rayleigh_alpha;
   b.two_node = two_node;
   PlanarLink l;
   l.name = "rod";

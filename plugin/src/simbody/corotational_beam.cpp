@@ -60,13 +60,18 @@ SpatialVec spatial(const fe::PlanarLoad& f) {
 class BeamForce : public Force::Custom::Implementation {
  public:
   BeamForce(const SimbodyMatterSubsystem& matter, std::vector<MobilizedBodyIndex> nodes,
-            const fe::CorotationalElement& sub)
-      : matter_(matter), nodes_(std::move(nodes)), sub_(sub) {}
+            const fe::CorotationalElement& sub, const fe::CorotationalLayout& layout, double alpha,
+            fe::DampingFrame frame)
+      : matter_(matter), nodes_(std::move(nodes)), sub_(sub), layout_(layout), alpha_(alpha), frame_(frame) {}
 
   void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
-    const bool rates = sub_.rayleigh_beta() > 0;
-    const std::vector<fe::PlanarLoad> f = fe::beam_loads(sub_, gather_all(matter_, nodes_, s, rates), rates);
+    const bool rates = sub_.rayleigh_beta() > 0 || alpha_ > 0;
+    const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, rates);
+    const std::vector<fe::PlanarLoad> f = fe::beam_loads(sub_, p, sub_.rayleigh_beta() > 0);
     for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(f[i]);
+    if (alpha_ == 0) return;
+    const std::vector<fe::PlanarLoad> d = fe::mass_damping_loads(layout_, p, alpha_, frame_);
+    for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(d[i]);
   }
   Real calcPotentialEnergy(const State& s) const override {
     const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, false);
@@ -79,6 +84,9 @@ class BeamForce : public Force::Custom::Implementation {
   const SimbodyMatterSubsystem& matter_;
   std::vector<MobilizedBodyIndex> nodes_;
   fe::CorotationalElement sub_;
+  fe::CorotationalLayout layout_;
+  double alpha_;
+  fe::DampingFrame frame_;
 };
 
 // Node 0's mobilizer on `parent`'s frame X_PF. The pin about -z turns
@@ -107,11 +115,18 @@ MobilizedBodyIndex attach_root(MobilizedBody& parent, const Transform& X_PF, con
 CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
                                    const fe::BeamSection& section, double L, int elements, const MobilizedBody& base,
                                    const Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta,
-                                   fe::CorotationalElementKind element, double slider_angle)
+                                   fe::CorotationalElementKind element, double slider_angle, double rayleigh_alpha)
     : matter_(matter),
       forces_(forces),
       layout_(fe::corotational_layout(section, L, elements, element)),
-      sub_(section, layout_.sub_length, rayleigh_beta) {
+      sub_(section, layout_.sub_length, rayleigh_beta),
+      alpha_(rayleigh_alpha),
+      frame_(attachment == BeamAttachment::weld ? fe::DampingFrame::root : fe::DampingFrame::chord) {
+  if (!(std::isfinite(rayleigh_alpha) && rayleigh_alpha >= 0)) {
+    std::ostringstream os;
+    os << "corotational beam: expected rayleigh_alpha >= 0, got " << rayleigh_alpha;
+    throw std::invalid_argument(os.str());
+  }
   for (int i = 0; i < layout_.nodes(); ++i) {
     const double m = layout_.mass[static_cast<size_t>(i)], J = layout_.rotary_inertia[static_cast<size_t>(i)];
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
@@ -127,7 +142,7 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
     nodes_.push_back(
         attach_root(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, attachment, slider_angle));
   }
-  force_ = Force::Custom(forces, new BeamForce(matter, nodes_, sub_)).getForceIndex();
+  force_ = Force::Custom(forces, new BeamForce(matter, nodes_, sub_, layout_, alpha_, frame_)).getForceIndex();
 }
 
 int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAttachment kind,
@@ -233,13 +248,16 @@ SpatialVec CorotationalBeam::node_force(const State& s, int i) const {
   if (i > 0) F += spatial(sub_.evaluate(gather(node(i - 1), s, rates), gather(node(i), s, rates), rates).on_b);
   if (i + 1 < nodes())
     F += spatial(sub_.evaluate(gather(node(i), s, rates), gather(node(i + 1), s, rates), rates).on_a);
+  if (alpha_ > 0)
+    F += spatial(fe::mass_damping_loads(layout_, planar_nodes(s, true), alpha_, frame_)[static_cast<size_t>(i)]);
   return F;
 }
 
 double CorotationalBeam::dissipation_rate(const State& s) const {
-  if (sub_.rayleigh_beta() == 0) return 0;
+  if (sub_.rayleigh_beta() == 0 && alpha_ == 0) return 0;
   const std::vector<fe::PlanarNode> p = planar_nodes(s, true);
-  double P = 0;
+  double P = alpha_ > 0 ? fe::mass_damping_power(layout_, p, alpha_, frame_) : 0;
+  if (sub_.rayleigh_beta() == 0) return P;
   for (size_t i = 0; i + 1 < p.size(); ++i) P += sub_.dissipation_rate(p[i], p[i + 1]);
   return P;
 }

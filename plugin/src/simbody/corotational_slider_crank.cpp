@@ -104,8 +104,9 @@ CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
   } else {
     Motion::Steady(crank, o.Omega);
   }
-  rod_ = std::make_unique<CorotationalBeam>(matter_, forces_, section, o.L, o.elements, crank, Vec3(o.r, 0, 0),
-                                            BeamAttachment::pin, 0.0, o.rayleigh_beta, o.element);
+  rod_ =
+      std::make_unique<CorotationalBeam>(matter_, forces_, section, o.L, o.elements, crank, Vec3(o.r, 0, 0),
+                                         BeamAttachment::pin, 0.0, o.rayleigh_beta, o.element, 0.0, o.rayleigh_alpha);
   const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
   // B on the X axis.
   rod_->attach_end(matter_.updGround(), Vec3(0), EndAttachment::point_on_line, UnitVec3(1, 0, 0));
@@ -129,6 +130,7 @@ CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& 
   o.L = s.L;
   o.elements = s.elements;
   o.rayleigh_beta = s.rayleigh_beta;
+  o.rayleigh_alpha = s.rayleigh_alpha;
   o.Omega = s.Omega;
   o.torque_driven = s.motor.torque_driven;
   o.flywheel_inertia = s.motor.flywheel_inertia;

@@ -220,7 +220,7 @@ MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, Mobiliz
   beams_.push_back(std::make_unique<CorotationalBeam>(
       matter_, forces_, section, b.length, b.elements, parent, X_PJ.p(), attachment, j.yaw, b.rayleigh_beta,
       b.two_node ? fe::CorotationalElementKind::two_node_lumped : fe::CorotationalElementKind::three_node_lobatto,
-      std::atan2(j.axis_y, j.axis_x)));
+      std::atan2(j.axis_y, j.axis_x), b.rayleigh_alpha));
   beam_links_.push_back(link);
   return beams_.back()->node(0);
 }

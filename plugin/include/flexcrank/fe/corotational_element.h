@@ -110,6 +110,26 @@ struct CorotationalLayout {
 CorotationalLayout corotational_layout(const BeamSection& section, double L, int elements,
                                        CorotationalElementKind kind);
 
+/// The rigid frame a beam's mass-proportional damping measures its node
+/// velocities against: its chord (node 0 to the last node: the rigid
+/// frame of a beam pinned or sliding at its ends), or its root node's frame
+/// (a beam welded at node 0).
+enum class DampingFrame { chord, root };
+
+/// Rayleigh's mass-proportional damping, alpha M on the deformation rates:
+/// with w = (I - P) v the node velocities (vx, vy, angular) relative to the
+/// rigid motion P v of `frame` (the chord's: node 0's velocity and the
+/// chord's angular velocity n . (v_last - v_0) / |chord|; the root's: node
+/// 0's velocity and angular velocity), the loads -alpha (I - P)^T M w
+/// (size nodes.size(); M the layout's node masses and rotary inertias).
+/// They do no work on any rigid motion (no net force or moment), and
+/// dissipate alpha w^T M w (mass_damping_power). alpha [1/s] >= 0.
+std::vector<PlanarLoad> mass_damping_loads(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes,
+                                           double alpha, DampingFrame frame);
+/// alpha w^T M w >= 0 [W], the power mass_damping_loads dissipate.
+double mass_damping_power(const CorotationalLayout& layout, const std::vector<PlanarNode>& nodes, double alpha,
+                          DampingFrame frame);
+
 /// The beam's loads on every node (size nodes.size()): the sum of its
 /// sub-elements' (node i to i + 1, each `sub`). Rates when `with_rates`.
 std::vector<PlanarLoad> beam_loads(const CorotationalElement& sub, const std::vector<PlanarNode>& nodes,

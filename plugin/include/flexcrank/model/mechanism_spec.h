@@ -80,11 +80,9 @@ struct MechanismSpec {
 };
 
 /// What a slider-crank file (MechanismSpec) says that the corotational
-/// slider-crank does not model, one clause each: its rayleigh_alpha
-/// (kIgnoredAlpha), its modal reduction; empty: nothing.
+/// slider-crank does not model, one clause each: its modal reduction;
+/// empty: nothing.
 std::vector<std::string> ignored_by_corotational(const MechanismSpec& s);
-inline constexpr const char* kIgnoredAlpha =
-    "rayleigh_alpha (the corotational beam damps its deformation rates: beta only)";
 
 /// A parameter with a valid range in docs/model.md.
 enum class Param {

@@ -19,7 +19,10 @@ struct PlanarBeam {
   double E = 0, nu = 0.3, kappa = 0.85;  ///< [Pa], [-], [-]
   double rho = 0, A = 0, I = 0;          ///< [kg/m^3], [m^2], [m^4]
   double rayleigh_beta = 0;              ///< stiffness-proportional damping [s]
-  bool two_node = false;                 ///< the 2-node lumped element instead of the 3-node one
+  /// Mass-proportional damping [1/s], of the node velocities relative to
+  /// the beam's rigid frame (fe::mass_damping_loads).
+  double rayleigh_alpha = 0;
+  bool two_node = false;  ///< the 2-node lumped element instead of the 3-node one
 };
 
 /// A link. Positions are in the link's own frame, in the plane.

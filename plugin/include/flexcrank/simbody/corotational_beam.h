@@ -59,14 +59,17 @@ class CorotationalBeam {
   /// for the 3-node one). Node 0 is attached to `base` at `station` (base
   /// frame) by `attachment`, the beam pointing along the base frame's
   /// direction `angle` [rad] about Z. rayleigh_beta [s] >= 0 damps the
-  /// natural deformation rates. A slider's line is turned by slider_angle
-  /// [rad] about Z from the beam's direction.
+  /// natural deformation rates; rayleigh_alpha [1/s] >= 0 the node
+  /// velocities relative to the beam's rigid frame, in proportion to the
+  /// node masses (fe::mass_damping_loads: the root node's frame for a weld,
+  /// else the chord from node 0 to the last node). A slider's line is
+  /// turned by slider_angle [rad] about Z from the beam's direction.
   /// @throws std::invalid_argument for bad sizes or values.
   CorotationalBeam(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                    const fe::BeamSection& section, double L, int elements, const SimTK::MobilizedBody& base,
                    const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0,
                    fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto,
-                   double slider_angle = 0);
+                   double slider_angle = 0, double rayleigh_alpha = 0);
 
   /// Attaches the last node to `body` at `station` (body frame) with
   /// ordinary Simbody constraints (PointInPlane, ConstantAngle).
@@ -97,6 +100,7 @@ class CorotationalBeam {
   double length() const { return layout_.length; }
   /// Elements, node stations and masses, sub-element length.
   const fe::CorotationalLayout& layout() const { return layout_; }
+  double rayleigh_alpha() const { return alpha_; }
   fe::CorotationalElementKind element_kind() const { return layout_.kind; }
   const SimTK::MobilizedBody& node(int i) const;
   const SimTK::MobilizedBody& last_node() const { return node(nodes() - 1); }
@@ -116,14 +120,15 @@ class CorotationalBeam {
   /// Natural deformations (ell - l, psi_a, psi_b) of sub-element e (node e
   /// to node e + 1).
   SimTK::Vec3 deformation(const SimTK::State& s, int e) const;
-  /// Stress resultants of every sub-element (s through Velocity: damping
-  /// included).
+  /// Stress resultants of every sub-element (s through Velocity: beta's
+  /// damping included; alpha's acts on the nodes like an outside load, not
+  /// in the sections).
   std::vector<Resultants> resultants(const SimTK::State& s) const;
   /// The beam's force on node i, (torque, force) in Ground (s through
-  /// Velocity; elastic and damping).
+  /// Velocity; elastic and both dampings).
   SimTK::SpatialVec node_force(const SimTK::State& s, int i) const;
-  /// Power dissipated by the damping, beta sum dd^T K_n dd >= 0 [W]
-  /// (s through Velocity).
+  /// Power dissipated by the damping, beta sum dd^T K_n dd + alpha w^T M w
+  /// >= 0 [W] (s through Velocity).
   double dissipation_rate(const SimTK::State& s) const;
 
  private:
@@ -131,6 +136,8 @@ class CorotationalBeam {
   SimTK::GeneralForceSubsystem& forces_;
   fe::CorotationalLayout layout_;
   fe::CorotationalElement sub_;
+  double alpha_;
+  fe::DampingFrame frame_;
   std::vector<SimTK::MobilizedBodyIndex> nodes_;
   SimTK::ForceIndex force_;
 };

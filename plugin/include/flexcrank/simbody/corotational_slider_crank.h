@@ -45,6 +45,7 @@ struct CorotationalSliderCrankOptions {
   /// Gauss-Lobatto masses (2 elements + 1 node bodies), or 2-node lumped.
   fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto;
   double rayleigh_beta = 0;     ///< [s] (damps the natural deformation rates)
+  double rayleigh_alpha = 0;    ///< [1/s] (damps the node velocities relative to the chord AB)
   bool torque_driven = false;   ///< false: prescribed speed Omega
   double Omega = 100;           ///< prescribed speed, or the initial speed [rad/s]
   double flywheel_inertia = 0;  ///< J [kg m^2] (> 0 when torque-driven)
