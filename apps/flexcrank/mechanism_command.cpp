@@ -98,19 +98,16 @@ void parse_state_files(const MechanismOptions& o, MechanismRequest& q) {
   }
   if (o.save_state.empty()) return;
   refuse_directory("--save-state", o.save_state);
+  auto refuse = [](const char* what, const std::string& name) {
+    throw model::InputError(std::string("option --save-state: ") + what + " '" + name +
+                            "': a name with a comma, '#', a control character or a blank at an end cannot be "
+                            "written to a state file");
+  };
   for (const model::PlanarJoint& j : q.spec.joints) {
-    if (j.kind != model::PlanarJointKind::weld && !model::state_file_name(j.name)) {
-      throw model::InputError("option --save-state: joint '" + j.name +
-                              "': a name with a comma, '#', a control character or a blank at an end cannot be "
-                              "written to a state file");
-    }
+    if (j.kind != model::PlanarJointKind::weld && !model::state_file_name(j.name)) refuse("joint", j.name);
   }
   for (const model::PlanarLink& l : q.spec.links) {
-    if (l.flexible && !model::state_file_name(l.name)) {
-      throw model::InputError("option --save-state: link '" + l.name +
-                              "': a name with a comma, '#', a control character or a blank at an end cannot be "
-                              "written to a state file");
-    }
+    if (l.flexible && !model::state_file_name(l.name)) refuse("link", l.name);
   }
 }
 

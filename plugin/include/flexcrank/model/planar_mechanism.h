@@ -168,7 +168,7 @@ GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& 
 /// A slider-crank file (the seed's format: `corotational`'s) as a planar
 /// mechanism: links world, crank (massless; under a motor, its flywheel a
 /// disc of the crank's radius about the pivot), rod (flexible, the file's
-/// section, elements and rayleigh_beta; two_node: the 2-node element) and
+/// section, elements, rayleigh_alpha and rayleigh_beta; two_node: the 2-node element) and
 /// slider; joints crank_drive (the file's drive: a constant speed, or the
 /// motor from its initial speed), crank_pin at (r, 0) and, with a slider
 /// mass, slider_guide at (r + L, 0) along x carrying the piston's gas

@@ -61,10 +61,10 @@ struct CorotationalSliderCrankOptions {
   double g = 9.80665;  ///< [m/s^2], along -Y
 };
 
-/// The options a model file's spec gives: rod, drive (prescribed speed or
-/// its motor), slider mass, piston load (its table in radians),
-/// gravity. Its rayleigh_alpha, mass model and end condition have no
-/// counterpart here (the caller decides what to do about them).
+/// The options a model file's spec gives: rod and its damping, drive
+/// (prescribed speed or its motor), slider mass, piston load (its table in
+/// radians), gravity. Its mass model, modal reduction and end condition
+/// have no counterpart here (the caller decides what to do about them).
 CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& spec);
 
 class CorotationalSliderCrank {
