@@ -215,7 +215,7 @@ struct PlanarRun {
   Eigen::MatrixXd reaction_x, reaction_y;
   /// Per sample (rows) and loop (columns): loop_reaction's x and y [N].
   Eigen::MatrixXd loop_reaction_x, loop_reaction_y;
-  Eigen::VectorXd energy;  ///< kinetic + gravity's potential energy [J]
+  Eigen::VectorXd energy;  ///< mechanical_energy: kinetic, gravity's potential and strain [J]
   /// Per sample: drive work, effort tables' work, damping's, friction's and
   /// the beams' dissipation [J] from t = 0 (PlanarMechanism::work).
   Eigen::MatrixXd ledger;
