@@ -404,16 +404,32 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   EXPECT_FALSE(std::ifstream(never).good());
 }
 
-// Under a motor the periods are the driving joint's turns, sampled equally
-// in its angle (to 1e-12 rad of it; 1e-10 allowed), however long each turn
-// takes; the JSON says so.
-TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
-  const std::string crank = write_model(
+// An unbalanced crank (1 kg at 0.1 m) under a motor and gravity, with
+// joint damping: periodic in its angle.
+std::string motor_crank() {
+  return write_model(
       "motor_crank.urdf",
       "<robot name='m'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin xyz='0.1 0 0'/>"
       "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.002'/></inertial></link>"
       "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
       "<drive speed='30' stall_torque='2' free_speed='40'/><dynamics damping='0.01'/></joint></robot>");
+}
+
+// A pendulum without a drive or gravity, its pivot joint called `joint`.
+std::string free_pendulum(const std::string& file, const std::string& joint) {
+  return write_model(file,
+                     "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
+                     "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='" +
+                         joint +
+                         "' type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint>"
+                         "</robot>");
+}
+
+// Under a motor the periods are the driving joint's turns, sampled equally
+// in its angle (to 1e-12 rad of it; 1e-10 allowed), however long each turn
+// takes; the JSON says so.
+TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
+  const std::string crank = motor_crank();
   const std::string csv = temp_dir() + "/turns.csv";
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
@@ -439,12 +455,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
 // ~1e-9 s allowed); a state that is not this mechanism's, or a file that
 // cannot be read, is one line and exit 2, with no output file.
 TEST(MechanismCli, StateFilesCarryARunOn) {
-  const std::string crank = write_model(
-      "motor_crank.urdf",
-      "<robot name='m'><link name='world'/><gravity g='9.81'/><link name='crank'><inertial><origin xyz='0.1 0 0'/>"
-      "<mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.002'/></inertial></link>"
-      "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
-      "<drive speed='30' stall_torque='2' free_speed='40'/><dynamics damping='0.01'/></joint></robot>");
+  const std::string crank = motor_crank();
   const std::string first = temp_dir() + "/first_turn.csv", csv = temp_dir() + "/second_turn.csv";
   const Outcome a = run("mechanism " + crank + " --periods 1 --samples 4 --save-state " + first);
   ASSERT_EQ(a.status, 0) << a.err;
@@ -465,11 +476,7 @@ TEST(MechanismCli, StateFilesCarryARunOn) {
   // What does not fit, and a name the file cannot hold.
   const std::string flexible = temp_dir() + "/four_bar_flexible_state.csv";
   ASSERT_EQ(run("mechanism " + model("four_bar_flexible") + " --t-end 0.01 --save-state " + flexible).status, 0);
-  const std::string comma =
-      write_model("comma.urdf",
-                  "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
-                  "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pi,vot' "
-                  "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
+  const std::string comma = free_pendulum("comma.urdf", "pi,vot");
   const std::string never = temp_dir() + "/never.csv", none = temp_dir() + "/none.csv";
   const struct {
     std::string args, message;
@@ -499,11 +506,7 @@ TEST(MechanismCli, StateFilesCarryARunOn) {
 
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
-  const std::string free =
-      write_model("pendulum.urdf",
-                  "<robot name='p'><link name='world'/><link name='bob'><inertial><mass value='1'/>"
-                  "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1'/></inertial></link><joint name='pivot' "
-                  "type='continuous'><parent link='world'/><child link='bob'/><axis xyz='0 0 1'/></joint></robot>");
+  const std::string free = free_pendulum("pendulum.urdf", "pivot");
   std::string seed = slurp(model("fung_chen_1997"));
   seed.replace(seed.find("boundary=\"slider\""), 17, "boundary=\"pinned\"");
   const std::string pinned = write_model("pinned.urdf", seed);

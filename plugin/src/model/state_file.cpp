@@ -171,7 +171,7 @@ void check_name(const std::string& name, const char* what) {
   }
 }
 
-// The beam of link f[1] in s (added at its first node record).
+// The beam of `link` in s (added at its first node record; `seen` grows with it).
 MechanismState::Beam& beam_of(MechanismState& s, std::vector<std::vector<bool>>& seen, const std::string& link) {
   for (size_t k = 0; k < s.beams.size(); ++k) {
     if (s.beams[k].link == link) return s.beams[k];
