@@ -43,7 +43,7 @@ simbody::TransientOptions options(Method method, double setting, double Omega, d
   if (method == Method::cpodes) {
     o.accuracy = setting;
   } else {
-    o.integration.steps_per_revolution = static_cast<int>(setting);
+    o.integration.steps_per_period = static_cast<int>(setting);
   }
   return o;
 }

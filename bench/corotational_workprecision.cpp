@@ -68,7 +68,7 @@ void run_case(Case& c) {
   if (c.method == Method::cpodes) {
     ro.accuracy = c.setting;
   } else {
-    ro.integration.steps_per_revolution = static_cast<int>(c.setting);
+    ro.integration.steps_per_period = static_cast<int>(c.setting);
   }
   const double t0 = thread_cpu_seconds();
   const simbody::CorotationalRun run = simbody::run_corotational(m, ro);

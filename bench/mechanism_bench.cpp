@@ -35,7 +35,7 @@ void run_periods(benchmark::State& st, const PlanarMechanismSpec& spec, double p
   long steps = 0;
   for (auto _ : st) {
     const flexcrank::simbody::PlanarRun r = flexcrank::simbody::run_planar_mechanism(m, o);
-    steps += r.steps;
+    steps += r.stats.steps;
     benchmark::DoNotOptimize(r.energy_balance_residual);
   }
   st.counters["steps/period"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
@@ -105,7 +105,7 @@ void BM_SliderCrankFirstTurn(benchmark::State& st, const char* name, bool planar
     flexcrank::simbody::PlanarRunOptions o;
     o.t_end = T;
     o.samples = 100;
-    for (auto _ : st) steps += flexcrank::simbody::run_planar_mechanism(m, o).steps;
+    for (auto _ : st) steps += flexcrank::simbody::run_planar_mechanism(m, o).stats.steps;
   } else {
     const flexcrank::simbody::CorotationalSliderCrank m(flexcrank::model::make_section(spec),
                                                         flexcrank::simbody::corotational_options(spec));

@@ -69,28 +69,11 @@ simbody::CorotationalIntegration integration_options(const CorotationalOptions& 
   simbody::CorotationalIntegration in;
   if (options.integrator == "generalized-alpha") {
     in.method = simbody::CorotationalIntegrator::generalized_alpha;
-    if (!options.accuracy.empty()) {
-      throw model::InputError("option --accuracy: CPodes' (generalized-alpha takes fixed steps: --steps), got " +
-                              options.accuracy);
-    }
   } else if (!options.integrator.empty() && options.integrator != "cpodes") {
     throw model::InputError("option --integrator: expected cpodes or generalized-alpha, got " + options.integrator);
-  } else {
-    for (const auto& [name, text] :
-         {std::pair<const char*, const std::string&>{"--steps", options.steps}, {"--rho-inf", options.rho_inf}}) {
-      if (!text.empty()) {
-        throw model::InputError(std::string("option ") + name +
-                                ": generalized-alpha's (--integrator generalized-alpha), got " + text);
-      }
-    }
   }
-  in.steps_per_revolution = parse_int_in("--steps", options.steps, 16, 10000000, in.steps_per_revolution);
-  if (!options.rho_inf.empty()) {
-    in.rho_infinity = parse_double("--rho-inf", options.rho_inf);
-    if (!(in.rho_infinity >= 0 && in.rho_infinity <= 1)) {
-      throw model::InputError("option --rho-inf: expected a number in [0, 1], got " + options.rho_inf);
-    }
-  }
+  parse_alpha_options(in.method == simbody::CorotationalIntegrator::generalized_alpha, options.accuracy, options.steps,
+                      options.rho_inf, in.steps_per_period, in.rho_infinity);
   return in;
 }
 
@@ -294,13 +277,13 @@ Json number_or_null(double v) {
 
 // The integrator's totals, and per integrated revolution (a transient: per
 // revolution of the crank angle it covered, when it covered one).
-Json stats_json(const simbody::CorotationalStats& st, const simbody::CorotationalIntegration& in, double accuracy,
+Json stats_json(const simbody::IntegratorStats& st, const simbody::CorotationalIntegration& in, double accuracy,
                 double revolutions) {
   const bool alpha = in.method == simbody::CorotationalIntegrator::generalized_alpha;
   auto count = [alpha](long n) { return alpha ? Json(n) : Json(nullptr); };
   Json j{{"method", simbody::to_string(in.method)},
          {"accuracy", alpha ? Json(nullptr) : Json(accuracy)},
-         {"steps_per_revolution", alpha ? Json(in.steps_per_revolution) : Json(nullptr)},
+         {"steps_per_revolution", alpha ? Json(in.steps_per_period) : Json(nullptr)},
          {"rho_infinity", alpha ? Json(in.rho_infinity) : Json(nullptr)},
          {"jacobians", count(st.jacobians)},
          {"factorizations", count(st.factorizations)},

@@ -21,10 +21,11 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/6";
+const char* kSchemaMechanism = "flexcrank.mechanism/7";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
+  std::string steps, rho_inf;                       // generalized-alpha's
   std::string elements, element, damping, gravity;  // overrides of the file's
   std::string start, save_state;                    // state files
   bool json = false, steady = false;
@@ -149,11 +150,13 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   const int per = q.periods > 0 || q.steady ? 360 : 1000;
   q.run.samples =
       parse_int_in("--samples", o.samples, 1, 10000000, q.periods > 0 ? static_cast<int>(per * q.periods) : per);
-  if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
-  if (!o.integrator.empty() && !simbody::is_integrator(o.integrator)) {
-    throw model::InputError("option --integrator: expected one of " + simbody::integrator_names(", ") + ", got '" +
-                            o.integrator + "'");
+  const bool alpha = o.integrator == simbody::kGeneralizedAlpha;
+  if (!o.integrator.empty() && !alpha && !simbody::is_integrator(o.integrator)) {
+    throw model::InputError("option --integrator: expected one of " + simbody::integrator_names(", ") + ", " +
+                            simbody::kGeneralizedAlpha + ", got '" + o.integrator + "'");
   }
+  parse_alpha_options(alpha, o.accuracy, o.steps, o.rho_inf, q.run.alpha.steps_per_period, q.run.alpha.rho_infinity);
+  if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
   q.run.integrator = o.integrator;
   q.run.max_cpu_s = parse_limit("--max-cpu", o.max_cpu, 600, 1e6);
   refuse_directory("--out", o.out);
@@ -265,7 +268,7 @@ Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarStea
           {"tolerance", o.tolerance}};
 }
 
-Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
+Json run_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
   Json j;
   j["start"] = q.has_start ? Json(q.start_file) : Json();
   j["t_start_s"] = r.t(0);
@@ -276,8 +279,18 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarRun& r) {
   const bool by_angle = q.run.turns > 0 || (q.steady && r.steady.by_angle);
   j["periodic_in"] = q.periods > 0 || q.steady ? Json(by_angle ? "angle" : "time") : Json();
   j["samples"] = q.run.samples;
-  j["accuracy"] = q.run.accuracy;
-  j["steps"] = r.steps;
+  const bool alpha = q.run.integrator == simbody::kGeneralizedAlpha;
+  auto alpha_only = [alpha](Json v) { return alpha ? v : Json(); };
+  j["integrator"] = simbody::planar_integrator(m, q.run);
+  j["accuracy"] = alpha ? Json() : Json(q.run.accuracy);
+  j["steps_per_period"] = alpha_only(q.run.alpha.steps_per_period);
+  j["rho_infinity"] = alpha_only(q.run.alpha.rho_infinity);
+  j["steps"] = r.stats.steps;
+  j["attempts"] = r.stats.attempts;
+  j["realizations"] = r.stats.realizations;
+  j["jacobians"] = alpha_only(r.stats.jacobians);
+  j["factorizations"] = alpha_only(r.stats.factorizations);
+  j["halved_steps"] = alpha_only(r.stats.halvings);
   j["cpu_s"] = r.cpu_s;
   j["assembly_residual_m"] = r.assembly_residual;
   j["max_loop_residual_m"] = r.max_loop_residual;
@@ -338,7 +351,7 @@ void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   Json j;
   j["schema"] = kSchemaMechanism;
   j["model"] = spec_json(q.spec, m.degrees_of_freedom());
-  j["run"] = run_json(q, r);
+  j["run"] = run_json(q, m, r);
   j["joints"] = joints_json(q.spec, r);
   Json loops = Json::array();
   for (size_t k = 0; k < q.spec.loops.size(); ++k) {
@@ -402,7 +415,8 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
     std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
               << (q.spec.driven ? " of the drive)" : " of the effort tables)");
   }
-  std::cout << ", " << r.steps << " steps, " << r.cpu_s << " s CPU; loop residual " << r.max_loop_residual << " m\n";
+  std::cout << ", " << r.stats.steps << " steps of " << simbody::planar_integrator(m, q.run) << ", " << r.cpu_s
+            << " s CPU; loop residual " << r.max_loop_residual << " m\n";
   for (size_t k = 0; k < s.joints.size(); ++k) {
     if (s.joints[k].kind == model::PlanarJointKind::weld) continue;
     const Eigen::Index c = static_cast<Eigen::Index>(k);
@@ -549,9 +563,16 @@ void register_mechanism(CLI::App& app) {
   c->add_option("--damping", o->damping,
                 "ALPHA,BETA: every flexible link's Rayleigh alpha [1/s] and beta [s] (default the file's)");
   c->add_option("--gravity", o->gravity, "on|off (default: the model file's <gravity>; on: 9.80665 along -y)");
-  c->add_option("--accuracy", o->accuracy, "the integrator's relative accuracy (default 1e-10)");
+  c->add_option("--accuracy", o->accuracy,
+                "the integrator's relative accuracy (default 1e-10; not generalized-alpha's)");
   c->add_option("--integrator", o->integrator,
-                "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", "));
+                "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", ") +
+                    ", or " + simbody::kGeneralizedAlpha + " (fixed steps, reused Newton matrix)");
+  c->add_option("--steps", o->steps,
+                "generalized-alpha: steps per period (a motor's turn at its start speed, the drive's turn or the "
+                "tables' period, else the run; default 800; rounded up to a whole number per sample)");
+  c->add_option("--rho-inf", o->rho_inf,
+                "generalized-alpha: spectral radius at high frequency, [0, 1] (default 0.8; 1: no numerical damping)");
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");
   c->add_option("--out", o->out,
                 "CSV of every sample: t, each joint's q, speed and reaction, drive force, energy and its ledger");

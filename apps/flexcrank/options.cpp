@@ -209,6 +209,27 @@ void refuse_directory(const std::string& option, const std::string& path) {
   }
 }
 
+void parse_alpha_options(bool alpha, const std::string& accuracy, const std::string& steps_text,
+                         const std::string& rho_text, int& steps, double& rho) {
+  if (alpha && !accuracy.empty()) {
+    throw InputError("option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got " + accuracy);
+  }
+  if (!alpha) {
+    for (const auto& [name, text] :
+         {std::pair<const char*, const std::string&>{"--steps", steps_text}, {"--rho-inf", rho_text}}) {
+      if (!text.empty()) {
+        throw InputError(std::string("option ") + name +
+                         ": generalized-alpha's (--integrator generalized-alpha), got " + text);
+      }
+    }
+  }
+  steps = parse_int_in("--steps", steps_text, 16, 10000000, steps);
+  if (!rho_text.empty()) {
+    rho = parse_double("--rho-inf", rho_text);
+    if (!(rho >= 0 && rho <= 1)) throw InputError("option --rho-inf: expected a number in [0, 1], got " + rho_text);
+  }
+}
+
 double cpu_now() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }

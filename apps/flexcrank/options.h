@@ -71,6 +71,12 @@ bool parse_on_off(const std::string& option, const std::string& text);
 /// Refuses an output file path that names a directory.
 void refuse_directory(const std::string& option, const std::string& path);
 
+/// generalized-alpha's --steps (16..1e7, steps a period) and --rho-inf
+/// ([0, 1]) into steps and rho (unchanged when not given) when `alpha`,
+/// which refuses --accuracy (CPodes'); without it, refuses them.
+void parse_alpha_options(bool alpha, const std::string& accuracy, const std::string& steps_text,
+                         const std::string& rho_text, int& steps, double& rho);
+
 /// Process CPU time [s].
 double cpu_now();
 

@@ -155,7 +155,7 @@ TEST(CorotationalCli, OffersGeneralizedAlphaWithItsOwnOptions) {
   // Each integrator refuses the other's options, one line, exit 2.
   const std::pair<const char*, const char*> refused[] = {
       {" --integrator generalized-alpha --accuracy 1e-6",
-       "option --accuracy: CPodes' (generalized-alpha takes fixed steps: --steps), got 1e-6"},
+       "option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got 1e-6"},
       {" --steps 800", "option --steps: generalized-alpha's (--integrator generalized-alpha), got 800"},
       {" --integrator ga", "option --integrator: expected cpodes or generalized-alpha, got ga"},
       {" --integrator generalized-alpha --rho-inf 1.5", "option --rho-inf: expected a number in [0, 1], got 1.5"},

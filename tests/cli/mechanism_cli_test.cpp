@@ -69,7 +69,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -385,7 +385,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -434,7 +434,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/6");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_EQ(j["run"]["periods"], 2);
   const auto c = columns(slurp(csv));
@@ -504,6 +504,33 @@ TEST(MechanismCli, StateFilesCarryARunOn) {
   }
 }
 
+// --integrator generalized-alpha: its settings and counts in the JSON (the
+// accuracy null: it takes fixed steps), and the flexible four-bar's motion
+// CPodes' to its h^2 error (at 400 steps a turn the rocker's range is off
+// by ~1e-6 rad; 1e-5 allowed).
+TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
+  const std::string args = "mechanism " + model("four_bar_flexible") + " --t-end 0.05 --samples 10 --json";
+  const Outcome a = run(args + " --integrator generalized-alpha --steps 400 --rho-inf 0.5");
+  const Outcome c = run(args);
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(c.status, 0) << c.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jc = nlohmann::json::parse(c.out);
+  const nlohmann::json& r = ja["run"];
+  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/7");
+  EXPECT_EQ(r["integrator"], "generalized-alpha");
+  EXPECT_TRUE(r["accuracy"].is_null());
+  EXPECT_EQ(r["steps_per_period"], 400);
+  EXPECT_EQ(r["rho_infinity"], 0.5);
+  EXPECT_EQ(r["steps"], 10 * 7);  // ceil(400 x 0.005 s / 0.314 s) = 7 a sample
+  EXPECT_GT(r["jacobians"].get<long>(), 0);
+  EXPECT_EQ(r["halved_steps"], 0);
+  EXPECT_EQ(jc["run"]["integrator"], "cpodes");
+  EXPECT_TRUE(jc["run"]["jacobians"].is_null());
+  for (const char* end : {"q_min", "q_max"}) {
+    EXPECT_NEAR(ja["joints"][1][end].get<double>(), jc["joints"][1][end].get<double>(), 1e-5) << end;
+  }
+}
+
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
   const std::string open = write_model("open.urdf", four_bar_xml(0.1, 0.35, 0.3, 0.4, 2));
   const std::string free = free_pendulum("pendulum.urdf", "pivot");
@@ -544,6 +571,15 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + motor_by_time,
        "motor_by_time.urdf: the effort table on joint 'pivot' is by time, and the motor's turn takes no fixed time: "
        "give the run's length with --t-end"},
+      {"mechanism " + model("four_bar") + " --steps 400",
+       "option --steps: generalized-alpha's (--integrator generalized-alpha), got 400"},
+      {"mechanism " + model("four_bar") + " --integrator generalized-alpha --accuracy 1e-6",
+       "option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got 1e-6"},
+      {"mechanism " + model("four_bar") + " --integrator generalized-alpha --rho-inf 2",
+       "option --rho-inf: expected a number in [0, 1], got 2"},
+      {"mechanism " + model("four_bar") + " --integrator euler",
+       "option --integrator: expected one of rk-merson, rk3, rk-feldberg, rk2, cpodes, verlet, semi-explicit-euler2, "
+       "explicit-euler, generalized-alpha, got 'euler'"},
   };
   for (const auto& c : cases) {
     const Outcome o = run(c.args);

@@ -127,7 +127,7 @@ CorotationalRun shoot(const CorotationalSliderCrank& m, int steps) {
   o.tolerance = steps > 0 ? 1e-9 : 1e-7;
   if (steps > 0) {
     o.integration.method = CorotationalIntegrator::generalized_alpha;
-    o.integration.steps_per_revolution = steps;
+    o.integration.steps_per_period = steps;
   }
   return run_corotational(m, o);
 }

@@ -31,16 +31,49 @@ inline Report report_of(const SimTK::State& s) {
   return {s.getTime(), s.getY(), s.getYDot()};
 }
 
+// Generalized-alpha's steps for hermite_between: its q are cubic Hermite
+// from q and u, but its udot is the equations' at its (q, u), where the
+// stiff modes it damps leave terms omega^2 times their tiny amplitudes, far
+// from the slope of its smooth u; so u and z are the cubic through their
+// values at the two steps before `before`, `before` and `now`.
+struct EarlierSteps {
+  int nq = 0;                    // Y's q part: [0, nq)
+  const Report *first, *second;  // the two reports before `before`, oldest first
+};
+
+// Lagrange's cubic through (t[k], v[k]), k < 4, at tx.
+inline double lagrange4(const double (&t)[4], const double (&v)[4], double tx) {
+  double sum = 0;
+  for (int a = 0; a < 4; ++a) {
+    double w = 1;
+    for (int b = 0; b < 4; ++b)
+      if (b != a) w *= (tx - t[b]) / (t[a] - t[b]);
+    sum += w * v[a];
+  }
+  return sum;
+}
+
+// Whether first, second and before are three reports in order.
+inline bool in_order(const Report& first, const Report& second, const Report& before) {
+  return first.y.size() > 0 && second.y.size() > 0 && first.t < second.t && second.t < before.t;
+}
+
 // The state between `before` and `now` where Y[iq] equals target, by cubic
-// Hermite interpolation of every state variable (the place found by 60
-// bisections), into `out`: a copy of `fresh` (a state whose caches are
-// trusted) with that Y and time, for the caller to realize. False when the
-// two reports do not bracket target from below.
+// Hermite interpolation of every state variable (with `steps`, of the q
+// only, EarlierSteps), the place found by 60 bisections, into `out`: a copy
+// of `fresh` (a state whose caches are trusted) with that Y and time, for
+// the caller to realize. False when the two reports do not bracket target
+// from below.
 inline bool hermite_between(const Report& before, const SimTK::State& now, int iq, double target,
-                            const SimTK::State& fresh, SimTK::State& out) {
+                            const SimTK::State& fresh, SimTK::State& out, const EarlierSteps* steps = nullptr) {
   const double t0 = before.t, h = now.getTime() - t0;
   const SimTK::Vector &y0 = before.y, &d0 = before.ydot, &y1 = now.getY(), &d1 = now.getYDot();
   auto at = [&](int i, double x) {
+    if (steps && i >= steps->nq) {
+      const double t[4] = {steps->first->t, steps->second->t, t0, now.getTime()};
+      const double v[4] = {steps->first->y[i], steps->second->y[i], y0[i], y1[i]};
+      return lagrange4(t, v, t0 + x * h);
+    }
     const double x2 = x * x, x3 = x2 * x;
     return (2 * x3 - 3 * x2 + 1) * y0[i] + (x3 - 2 * x2 + x) * h * d0[i] + (-2 * x3 + 3 * x2) * y1[i] +
            (x3 - x2) * h * d1[i];

@@ -36,7 +36,7 @@ struct RunLog {
   Status status = Status::ok;
   std::string message;
   double failure_time = 0, failure_speed = 0;
-  CorotationalStats stats;
+  IntegratorStats stats;
   StderrCapture capture;
 
   bool fail(Status s, const std::string& why, double t) {
@@ -103,25 +103,12 @@ class Stepper {
       : m_(m), log_(log) {
     if (integration.method == CorotationalIntegrator::generalized_alpha) {
       const CorotationalSliderCrankOptions& mo = m.options();
-      GeneralizedAlphaOptions go;
-      go.rho_infinity = integration.rho_infinity;
-      go.position_tolerance = integration.newton_tolerance * mo.L;
-      go.constraint_tolerance = kConstraintToleranceFactor * integration.newton_tolerance * mo.L;
+      const double period = 2 * M_PI / mo.Omega;
+      AlphaPlan plan = alpha_plan(integration, mo.L, period, period / samples);
+      GeneralizedAlphaOptions& go = plan.options;
       go.weights = angle_weights(m, start);
       if (!mo.torque_driven) node_blocks(m, start, go);
-      // Whole steps per sample interval; Jacobians at every d-th sample, d
-      // the divisor of the samples nearest samples / jacobians_per_revolution.
-      const int per_sample = (integration.steps_per_revolution + samples - 1) / samples;
-      h_max_ = 2 * M_PI / mo.Omega / (per_sample * samples);
-      go.fixed_iterations = integration.iterations;
-      if (integration.jacobians_per_revolution > 0) {
-        const double want = static_cast<double>(samples) / integration.jacobians_per_revolution;
-        int d = 1;
-        for (int k = 1; k <= samples; ++k) {
-          if (samples % k == 0 && std::abs(k - want) < std::abs(d - want)) d = k;
-        }
-        go.jacobian_interval = d * per_sample;
-      }
+      h_max_ = plan.h_max;
       alpha_ = std::make_unique<GeneralizedAlpha>(m.system(), go);
       alpha_->initialize(start);
       now_ = alpha_->realized_state();
@@ -137,26 +124,12 @@ class Stepper {
     keep_before();
   }
   ~Stepper() {
-    CorotationalStats& st = log_.stats;
+    IntegratorStats& st = log_.stats;
     if (alpha_) {
-      const GeneralizedAlpha::Stats& a = alpha_->stats();
-      st.steps += a.steps;
-      st.attempts += a.steps + a.halvings;
-      st.realizations += a.realizations;
-      st.projections += a.projections;
-      st.iterations += a.iterations;
-      st.jacobians = std::max(st.jacobians, 0L) + a.jacobians;
-      st.factorizations = std::max(st.factorizations, 0L) + a.factorizations;
-      st.halvings = std::max(st.halvings, 0L) + a.halvings;
+      add_stats(st, alpha_->stats());
       return;
     }
-    st.steps += integ_->getNumStepsTaken();
-    st.attempts += integ_->getNumStepsAttempted();
-    st.realizations += integ_->getNumRealizations();
-    st.error_test_failures += integ_->getNumErrorTestFailures();
-    st.projections += integ_->getNumProjections();
-    st.iterations += integ_->getNumIterations();
-    st.convergence_failures += integ_->getNumConvergenceTestFailures();
+    add_stats(st, *integ_);
     st.warnings = log_.capture.lines();
     st.first_warning = log_.capture.first_line();
   }
@@ -180,7 +153,10 @@ class Stepper {
     const CorotationalSliderCrankOptions& o = m_.options();
     if (!o.torque_driven) return to_time(target / o.Omega);
     const double tol = 1e-12 * std::max(1.0, std::abs(target));
-    for (int it = 0; it < 50; ++it) {
+    // generalized-alpha takes whole steps and interpolates (its
+    // acceleration-like variable and predictor do not survive steps of a
+    // billionth of the others; the interpolation's error is O(h^4)).
+    for (int it = 0; alpha_ || it < 50; ++it) {
       const SimTK::MobilizedBody& crank = m_.crank();
       const double theta = crank.getOneQ(now_, 0), w = crank.getOneU(now_, 0);
       const double dth = target - theta;
@@ -190,7 +166,8 @@ class Stepper {
       }
       if (dth < 0) return interpolate(target);
       if (!(w > 0)) return log_.fail(Status::stalled, "the crank stalled", now_.getTime());
-      if (!to_time(now_.getTime() + internal::time_to_turn(w, crank.getOneUDot(now_, 0), dth))) return false;
+      const double tau = alpha_ ? h_max_ : internal::time_to_turn(w, crank.getOneUDot(now_, 0), dth);
+      if (!to_time(now_.getTime() + tau)) return false;
     }
     return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad not reached", now_.getTime());
   }
@@ -236,7 +213,9 @@ class Stepper {
     const int iq = now_.getQStart(m_.matter().getMySubsystemIndex()) + m_.crank().getFirstQIndex(now_);
     // A fresh copy of the integrator's state: a copy of a copy has untrusted caches.
     const SimTK::State& fresh = alpha_ ? alpha_->state() : integ_->getState();
-    if (!internal::hermite_between(before_, now_, iq, target, fresh, between_)) {
+    const internal::EarlierSteps steps{now_.getNQ(), &earlier_[0], &earlier_[1]};
+    const bool smooth = alpha_ && internal::in_order(earlier_[0], earlier_[1], before_);
+    if (!internal::hermite_between(before_, now_, iq, target, fresh, between_, smooth ? &steps : nullptr)) {
       return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", now_.getTime());
     }
     m_.system().realize(between_, SimTK::Stage::Acceleration);
@@ -246,7 +225,12 @@ class Stepper {
 
   // The integrator's last report, for the interpolation.
   void keep_before() {
-    if (now_.getNumSubsystems() > 0) before_ = internal::report_of(now_);
+    if (now_.getNumSubsystems() == 0) return;
+    if (alpha_ && before_.t < now_.getTime()) {
+      earlier_[0] = std::move(earlier_[1]);
+      earlier_[1] = std::move(before_);
+    }
+    before_ = internal::report_of(now_);
   }
 
   const CorotationalSliderCrank& m_;
@@ -257,7 +241,8 @@ class Stepper {
   SimTK::State now_;      // the integrator's last report, realized through Acceleration
   SimTK::State between_;  // interpolated at the caller's target, when interpolated_
   bool interpolated_ = false;
-  internal::Report before_;  // the report before now_
+  internal::Report before_;      // the report before now_
+  internal::Report earlier_[2];  // generalized-alpha: the two before that, oldest first
 };
 
 // A sample checked for what ends a run: non-finite values, a stalled crank,

@@ -28,6 +28,50 @@ double difference_step(double v) {
 
 }  // namespace
 
+bool same_step(double a, double b) {
+  return std::abs(a - b) <= 1e-12 * std::abs(b);
+}
+
+int whole_steps(double span, double h_max) {
+  return std::max(1, static_cast<int>(std::ceil(span / h_max - 1e-6)));
+}
+
+void add_stats(IntegratorStats& st, const GeneralizedAlpha::Stats& a) {
+  st.steps += a.steps;
+  st.attempts += a.steps + a.halvings;
+  st.realizations += a.realizations;
+  st.projections += a.projections;
+  st.iterations += a.iterations;
+  st.jacobians = std::max(st.jacobians, 0L) + a.jacobians;
+  st.factorizations = std::max(st.factorizations, 0L) + a.factorizations;
+  st.halvings = std::max(st.halvings, 0L) + a.halvings;
+}
+
+AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, double interval) {
+  if (a.steps_per_period < 1 || !(length > 0) || !(period > 0) || !(interval > 0) || a.jacobians_per_period < 0) {
+    throw std::invalid_argument("alpha_plan: expected steps, a length, a period and an interval all positive");
+  }
+  AlphaPlan plan;
+  GeneralizedAlphaOptions& go = plan.options;
+  go.rho_infinity = a.rho_infinity;
+  go.position_tolerance = a.newton_tolerance * length;
+  go.constraint_tolerance = std::max(kConstraintToleranceFactor * a.newton_tolerance, 1e-12) * length;
+  go.fixed_iterations = a.iterations;
+  // Whole steps per sample interval (the ratio's rounding error spared).
+  const int per_sample = std::max(1, static_cast<int>(std::ceil(a.steps_per_period * interval / period * (1 - 1e-12))));
+  plan.h_max = interval / per_sample;
+  if (a.jacobians_per_period > 0) {
+    const int samples = std::max(1, static_cast<int>(std::lround(period / interval)));
+    const double want = static_cast<double>(samples) / a.jacobians_per_period;
+    int d = 1;
+    for (int k = 1; k <= samples; ++k) {
+      if (samples % k == 0 && std::abs(k - want) < std::abs(d - want)) d = k;
+    }
+    go.jacobian_interval = d * per_sample;
+  }
+  return plan;
+}
+
 GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options)
     : system_(system), o_(options) {
   const double rho = o_.rho_infinity;
@@ -213,7 +257,7 @@ void GeneralizedAlpha::factor(double h) {
 
 bool GeneralizedAlpha::iterate(double h) {
   if (!have_jacobian_) refresh_jacobian(h);
-  if (factored_h_ != h) factor(h);
+  if (!same_step(factored_h_, h)) factor(h);
   const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
   const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
   const int nf = static_cast<int>(free_.size());
@@ -297,7 +341,7 @@ void GeneralizedAlpha::accept(double h) {
 bool GeneralizedAlpha::attempt(double h) {
   if (o_.jacobian_interval > 0 && index_ % o_.jacobian_interval == 0 && !jacobian_fresh_) refresh_jacobian(h);
   if (iterate(h)) return true;
-  if (jacobian_fresh_ && jacobian_h_ == h) return false;  // fresh for this very step
+  if (jacobian_fresh_ && same_step(jacobian_h_, h)) return false;  // fresh for this very step
   refresh_jacobian(h);
   return iterate(h);
 }
@@ -340,7 +384,7 @@ bool GeneralizedAlpha::step(double h) {
 bool GeneralizedAlpha::step_to(double t, double h_max) {
   const double span = t - t0_;
   if (!(span > 0)) return true;
-  const int n = std::max(1, static_cast<int>(std::ceil(span / h_max * (1 - 1e-12))));
+  const int n = whole_steps(span, h_max);
   for (int k = 0; k < n; ++k) {
     const double h = k + 1 == n ? t - t0_ : span / n;
     if (!step(h)) return false;

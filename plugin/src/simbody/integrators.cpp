@@ -34,6 +34,16 @@ std::unique_ptr<SimTK::Integrator> make_integrator(const std::string& name, cons
   throw std::invalid_argument("expected an integrator among " + integrator_names(", ") + ", got '" + name + "'");
 }
 
+void add_stats(IntegratorStats& st, const SimTK::Integrator& integrator) {
+  st.steps += integrator.getNumStepsTaken();
+  st.attempts += integrator.getNumStepsAttempted();
+  st.realizations += integrator.getNumRealizations();
+  st.error_test_failures += integrator.getNumErrorTestFailures();
+  st.projections += integrator.getNumProjections();
+  st.iterations += integrator.getNumIterations();
+  st.convergence_failures += integrator.getNumConvergenceTestFailures();
+}
+
 void set_accuracy(SimTK::Integrator& integrator, double accuracy) {
   integrator.setAccuracy(accuracy);
   integrator.setConstraintTolerance(kConstraintToleranceFactor * accuracy);

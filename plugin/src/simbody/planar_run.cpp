@@ -230,14 +230,29 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
 
 namespace {
 
+// Where the samples fall: equally in time from t0, or in the driving
+// joint's angle from angle0 (a motor's turns, model::turn_periodic).
+struct Clock {
+  bool by_angle = false;
+  size_t joint = 0;
+  double start = 0, span = 0;  // [s] or [rad]
+};
+
 // The run's integrator with the checks of every internal step (the rank
 // watch, the energy account, the CPU cap), stopping at report times or at
 // a joint's angles.
 class Integration {
  public:
-  Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0)
+  // c and samples: where the run's samples fall (generalized-alpha's steps
+  // per sample interval).
+  Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0, const Clock& c,
+              int samples)
       : m_(m), o_(o), cpu0_(cpu0), watch_(m, s0), energy_(m, s0) {
-    const std::string name = !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
+    if (o.integrator == kGeneralizedAlpha) {
+      start_alpha(s0, c, samples);
+      return;
+    }
+    const std::string name = planar_integrator(m, o);
     integ_ = name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
     if (name != "cpodes") set_accuracy(*integ_, o.accuracy);
     integ_->setReturnEveryInternalStep(true);
@@ -246,23 +261,17 @@ class Integration {
 
   // The last target reached, through Acceleration: the integrator's report,
   // or a state interpolated between its last two reports.
-  const State& state() const { return interpolated_ ? between_ : integ_->getState(); }
+  const State& state() const { return interpolated_ ? between_ : present(); }
 
   // Integrates to the report time `target`; the state there.
   const State& to(double target) {
-    before_ = internal::report_of(integ_->getState());
     interpolated_ = false;
+    if (alpha_) return alpha_to(target);
+    before_ = internal::report_of(present());
     for (;;) {
       const SimTK::Integrator::SuccessfulStepStatus status = step(target);
       const State& s = integ_->getState();
-      m_.system().realize(s, SimTK::Stage::Acceleration);
-      watch_.check(s);
-      energy_.add(s);
-      if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
-        std::ostringstream os;
-        os << "mechanism: CPU limit of " << o_.max_cpu_s << " s reached at t = " << integ_->getTime() << " s";
-        throw std::runtime_error(os.str());
-      }
+      check_step(s);
       if (status == SimTK::Integrator::ReachedReportTime) return s;
     }
   }
@@ -270,10 +279,13 @@ class Integration {
   // Integrates until tree joint j's coordinate reaches `target` from below
   // (to 1e-12 rad): Newton's steps in time to report times, an overshoot
   // interpolated between the last two reports; the state there.
+  // generalized-alpha takes whole steps instead (its acceleration-like
+  // variable and predictor do not survive steps of a billionth of the
+  // others; the interpolation's error, O(h^4), is below the method's).
   const State& to_angle(size_t j, double target) {
     const double tolerance = 1e-12 * std::max(1.0, std::abs(target));
-    for (int it = 0; it < 50; ++it) {
-      const State& s = integ_->getState();
+    for (int it = 0; alpha_ || it < 50; ++it) {
+      const State& s = present();
       const double dth = target - m_.q(s, j);
       if (std::abs(dth) <= tolerance) {
         interpolated_ = false;
@@ -287,11 +299,15 @@ class Integration {
            << m_.u(s, j) << ", acceleration " << m_.udot(s, j) << ")";
         throw std::runtime_error(os.str());
       }
-      to(s.getTime() + tau);
+      if (alpha_) {
+        alpha_step(h_max_);
+      } else {
+        to(s.getTime() + tau);
+      }
     }
     std::ostringstream os;
     os << "mechanism: joint '" << m_.spec().joints[j].name << "' did not reach " << target
-       << " rad by t = " << integ_->getTime() << " s";
+       << " rad by t = " << present().getTime() << " s";
     throw std::runtime_error(os.str());
   }
 
@@ -301,11 +317,91 @@ class Integration {
     m_.system().realize(r.final_state, SimTK::Stage::Acceleration);
     r.energy_balance_residual = energy_.residual();
     r.gross_work = energy_.gross();
-    r.steps = integ_->getNumStepsTaken();
+    if (alpha_) {
+      add_stats(r.stats, alpha_->stats());
+    } else {
+      add_stats(r.stats, *integ_);
+    }
     r.cpu_s = cpu_seconds() - cpu0_;
   }
 
  private:
+  // generalized-alpha from s0, its steps and Jacobians per sample interval
+  // (PlanarRunOptions::alpha).
+  void start_alpha(const State& s0, const Clock& c, int samples) {
+    const double period = alpha_period(c, s0);
+    // The clock's span in time (a motor's turns at the period's speed).
+    const double span = c.by_angle ? c.span / (2 * M_PI) * period : c.span;
+    AlphaPlan plan = alpha_plan(o_.alpha, m_.spec().size, period, span / samples);
+    plan.options.weights = angle_weights(s0);
+    h_max_ = plan.h_max;
+    alpha_ = std::make_unique<GeneralizedAlpha>(m_.system(), plan.options);
+    alpha_->initialize(s0);
+  }
+
+  // generalized-alpha's period (PlanarRunOptions::alpha).
+  double alpha_period(const Clock& c, const State& s0) const {
+    const model::PlanarMechanismSpec& spec = m_.spec();
+    const int d = m_.drive_joint();
+    if (d >= 0 && spec.drive.kind == model::PlanarDriveKind::motor &&
+        spec.joints[static_cast<size_t>(d)].kind == PlanarJointKind::pin) {
+      const double w = std::abs(m_.u(s0, static_cast<size_t>(d)));
+      return 2 * M_PI / (w > 0 ? w : spec.drive.free_speed);
+    }
+    std::string why;
+    const double T = model::time_period(spec, why);
+    return T > 0 ? T : c.span;
+  }
+
+  // Newton's weights (PlanarRunOptions::alpha): a pin's angle over
+  // spec().size, a beam node's over its sub-element, lengths as they are.
+  std::vector<double> angle_weights(const State& s) const {
+    std::vector<double> w(static_cast<size_t>(s.getNQ()), 1.0);
+    for (size_t j = 0; j < m_.spec().joints.size(); ++j) {
+      if (m_.spec().joints[j].kind == PlanarJointKind::pin) w[static_cast<size_t>(m_.y_index(s, j))] = m_.spec().size;
+    }
+    const int q0 = s.getQStart(m_.matter().getMySubsystemIndex());
+    for (const std::unique_ptr<CorotationalBeam>& b : m_.beams()) {
+      for (int i = 0; i < b->nodes(); ++i) {
+        w[static_cast<size_t>(q0 + b->node(i).getFirstQIndex(s))] = b->layout().sub_length;
+      }
+    }
+    return w;
+  }
+
+  // Equal generalized-alpha steps of at most h_max_ to `target`.
+  const State& alpha_to(double target) {
+    const double t0 = alpha_->time(), span = target - t0;
+    const int n = whole_steps(span, h_max_);
+    for (int k = 0; k < n; ++k) alpha_step(k + 1 == n ? target - alpha_->time() : span / n);
+    return alpha_->realized_state();
+  }
+
+  // One generalized-alpha step of h, checked; the reports before it kept.
+  void alpha_step(double h) {
+    earlier_[0] = std::move(earlier_[1]);
+    earlier_[1] = std::move(before_);
+    before_ = internal::report_of(alpha_->state());
+    if (!alpha_->step(h)) watch_.integrator_failed(alpha_->time(), alpha_->message());
+    check_step(alpha_->realized_state());
+  }
+
+  // Every internal step's checks: the rank watch, the energy account, the
+  // CPU cap.
+  void check_step(const State& s) {
+    m_.system().realize(s, SimTK::Stage::Acceleration);
+    watch_.check(s);
+    energy_.add(s);
+    if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
+      std::ostringstream os;
+      os << "mechanism: CPU limit of " << o_.max_cpu_s << " s reached at t = " << s.getTime() << " s";
+      throw std::runtime_error(os.str());
+    }
+  }
+
+  // The integrator's present state (through Acceleration).
+  const State& present() const { return alpha_ ? alpha_->state() : integ_->getState(); }
+
   SimTK::Integrator::SuccessfulStepStatus step(double target) {
     SimTK::Integrator::SuccessfulStepStatus status{};
     try {
@@ -325,8 +421,11 @@ class Integration {
   // The state where joint j's coordinate is `target` between the last two
   // reports (internal::hermite_between).
   const State& interpolate(size_t j, double target) {
-    const State& now = integ_->getState();
-    if (!internal::hermite_between(before_, now, m_.y_index(now, j), target, now, between_)) {
+    const State& now = present();
+    const internal::EarlierSteps steps{now.getNQ(), &earlier_[0], &earlier_[1]};
+    const bool smooth = alpha_ && internal::in_order(earlier_[0], earlier_[1], before_);
+    if (!internal::hermite_between(before_, now, m_.y_index(now, j), target, now, between_,
+                                   smooth ? &steps : nullptr)) {
       std::ostringstream os;
       os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target << " rad before t = " << before_.t
          << " s";
@@ -342,10 +441,13 @@ class Integration {
   double cpu0_;
   RankWatch watch_;
   EnergyAccount energy_;
-  std::unique_ptr<SimTK::Integrator> integ_;
-  State between_;  // interpolated, when interpolated_
+  std::unique_ptr<SimTK::Integrator> integ_;  // one of the two
+  std::unique_ptr<GeneralizedAlpha> alpha_;
+  double h_max_ = 0;  // generalized-alpha's step
+  State between_;     // interpolated, when interpolated_
   bool interpolated_ = false;
-  internal::Report before_;  // the integrator's report before its present one
+  internal::Report before_;      // the integrator's report before its present one
+  internal::Report earlier_[2];  // generalized-alpha: the two steps before that, oldest first
 };
 
 // Sizes r's per-sample outputs for n samples. The beams' peaks start again.
@@ -372,14 +474,6 @@ void size_samples(const PlanarMechanism& m, Eigen::Index n, PlanarRun& r) {
   }
 }
 
-// Where the samples fall: equally in time from t0, or in the driving
-// joint's angle from angle0 (a motor's turns, model::turn_periodic).
-struct Clock {
-  bool by_angle = false;
-  size_t joint = 0;
-  double start = 0, span = 0;  // [s] or [rad]
-};
-
 // Samples the clock's span into r: samples + 1 rows, the first the
 // integration's present state. The beams' peaks start again; crossings and
 // the largest loop residual carry on.
@@ -395,6 +489,9 @@ void sample(const PlanarMechanism& m, Integration& in, const Clock& c, int sampl
 void check_options(const PlanarRunOptions& o) {
   if (o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
     throw std::invalid_argument("run_planar_mechanism: samples, accuracy and max_cpu_s must be positive");
+  }
+  if (!o.integrator.empty() && o.integrator != kGeneralizedAlpha && !is_integrator(o.integrator)) {
+    throw std::invalid_argument("run_planar_mechanism: no integrator '" + o.integrator + "'");
   }
 }
 
@@ -420,6 +517,10 @@ double drive_angle(const PlanarMechanism& m, const State& s) {
 
 }  // namespace
 
+std::string planar_integrator(const PlanarMechanism& m, const PlanarRunOptions& o) {
+  return !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
+}
+
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o) {
   return run_planar_mechanism(m, o, m.assembled_state());
 }
@@ -433,7 +534,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   const Clock c =
       o.turns > 0 ? turns_of_the_motor(m, o.turns, drive_angle(m, start)) : Clock{false, 0, t0, o.t_end - t0};
   const double cpu0 = cpu_seconds();
-  Integration in(m, o, start, cpu0);
+  Integration in(m, o, start, cpu0, c, o.samples);
   PlanarRun r;
   for (double e : m.loop_residuals(start)) r.assembly_residual = std::max(r.assembly_residual, e);
   sample(m, in, c, o.samples, r);
@@ -511,7 +612,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   }
   const Clock c = steady_period(m, s0);
   const double cpu0 = cpu_seconds();
-  Integration in(m, o, s0, cpu0);
+  Integration in(m, o, s0, cpu0, c, o.samples);
   PlanarRun r, before;
   for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
   r.steady.by_angle = c.by_angle;
@@ -541,7 +642,9 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
        << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change
        << " per period, contraction " << r.steady.multiplier
-       << (internal::stalled(d) ? "; the change stopped falling, at the integrator's error: lower --accuracy)" : ")");
+       << (internal::stalled(d) ? std::string("; the change stopped falling, at the integrator's error: ") +
+                                      (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
+                                : ")");
     throw std::runtime_error(os.str());
   }
   return r;

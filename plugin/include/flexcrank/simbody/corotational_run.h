@@ -9,7 +9,9 @@
 /// state: each target is approached by a quadratic prediction from the
 /// crank's speed and acceleration, and an overshoot is undone by cubic
 /// Hermite interpolation of the whole state between the integrator's last
-/// two reports (the overshoot is ~1e-9 of a sample spacing).
+/// two reports (the overshoot is ~1e-9 of a sample spacing). Generalized-
+/// alpha keeps its whole steps and interpolates between the two that
+/// bracket the target.
 ///
 /// Two ways to the steady state (CorotationalRunOptions::steady):
 /// - revolutions: from the rigid start, revolution after revolution. The
@@ -46,6 +48,8 @@
 #include <vector>
 
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/generalized_alpha.h"
+#include "flexcrank/simbody/integrators.h"
 
 namespace flexcrank::simbody {
 
@@ -57,20 +61,11 @@ const char* to_string(CorotationalSteady m);
 /// steps, a Newton matrix reused across steps).
 enum class CorotationalIntegrator { cpodes, generalized_alpha };
 const char* to_string(CorotationalIntegrator m);
-struct CorotationalIntegration {
+/// The integrator and generalized-alpha's settings (AlphaStepping): its
+/// period is a revolution at the speed Omega (torque-driven, at the initial
+/// speed), and Newton's tolerance is relative to the rod length L.
+struct CorotationalIntegration : AlphaStepping {
   CorotationalIntegrator method = CorotationalIntegrator::cpodes;
-  /// generalized-alpha: at least this many equal steps a revolution (at
-  /// the speed Omega; torque-driven, at the initial speed), rounded up to a
-  /// whole number per sample interval.
-  int steps_per_revolution = 800;
-  double rho_infinity = 0.8;  ///< its high-frequency spectral radius, [0, 1]
-  /// Newton iterations a step (GeneralizedAlphaOptions::fixed_iterations;
-  /// 0: to the tolerance) and fresh Jacobians a revolution (at sample
-  /// angles, the same ones every revolution; 0: only when Newton is slow).
-  int iterations = 2, jacobians_per_revolution = 8;
-  /// Newton's position tolerance relative to the rod length L
-  /// (GeneralizedAlphaOptions::position_tolerance).
-  double newton_tolerance = 1e-8;
 };
 
 struct CorotationalRunOptions {
@@ -93,20 +88,6 @@ struct CorotationalRunOptions {
   /// Called after every integrated revolution with the revolutions so far
   /// and the most the run will make, e.g. for a progress bar. May be empty.
   std::function<void(int done, int most)> on_revolution;
-};
-
-/// Integrator work over a run (all its integrations).
-struct CorotationalStats {
-  long steps = 0, attempts = 0, realizations = 0, error_test_failures = 0, projections = 0;
-  /// The integrator's corrector (Newton) iterations and the steps its
-  /// corrector failed to converge on (Simbody does not expose CPodes'
-  /// Jacobian evaluations; rejected steps are attempts - steps).
-  long iterations = 0, convergence_failures = 0;
-  /// generalized-alpha only: its finite-difference Jacobians, Newton-matrix
-  /// factorizations and halved steps (-1 for CPodes, which does not say).
-  long jacobians = -1, factorizations = -1, halvings = -1;
-  int warnings = 0;           ///< lines CPodes printed (captured)
-  std::string first_warning;  ///< the first of them, if any
 };
 
 struct CorotationalRun {
@@ -139,7 +120,7 @@ struct CorotationalRun {
   /// (trapezoidal over the samples) [J].
   double energy_balance_residual = 0, gross_work = 0;
   double cpu_s = 0;
-  CorotationalStats stats;
+  IntegratorStats stats;
   /// The reported revolution's samples (realized through Acceleration),
   /// exactly `samples` of them at theta = 2 pi (k + j / S).
   std::vector<CorotationalSliderCrank::Sample> last_revolution;
@@ -176,7 +157,7 @@ struct TransientRun {
   std::vector<CorotationalSliderCrank::Sample> history;
   double energy_balance_residual = 0, gross_work = 0;  ///< as in CorotationalRun, from the start
   double cpu_s = 0;
-  CorotationalStats stats;
+  IntegratorStats stats;
   SimTK::State final_state;  ///< at the last sample
 };
 /// Never throws for a numerical failure: the status says what happened.

@@ -43,6 +43,8 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "flexcrank/simbody/integrators.h"
+
 namespace flexcrank::simbody {
 
 struct GeneralizedAlphaOptions {
@@ -158,5 +160,48 @@ class GeneralizedAlpha {
   Stats stats_;
   std::string message_;
 };
+
+/// A run's generalized-alpha settings, as a user gives them: steps and
+/// Jacobians per period of the motion, the spectral radius, and Newton's
+/// tolerance relative to a characteristic length of the mechanism.
+struct AlphaStepping {
+  /// At least this many equal steps a period, rounded up to a whole number
+  /// per sample interval.
+  int steps_per_period = 800;
+  double rho_infinity = 0.8;  ///< its high-frequency spectral radius, [0, 1]
+  /// Newton iterations a step (GeneralizedAlphaOptions::fixed_iterations;
+  /// 0: to the tolerance) and fresh Jacobians a period (at sample
+  /// instants, the same ones every period; 0: only when Newton is slow).
+  int iterations = 2, jacobians_per_period = 8;
+  /// Newton's position tolerance relative to the characteristic length
+  /// (GeneralizedAlphaOptions::position_tolerance).
+  double newton_tolerance = 1e-8;
+};
+
+/// Whether steps a and b are the same to rounding (1e-12 of b): a matrix
+/// made for one serves the other.
+bool same_step(double a, double b);
+/// The fewest equal steps of at most h_max that make `span` (at least 1):
+/// a ratio within 1e-6 of a whole number counts as that number, which spares
+/// the rounding of a span taken as a difference of two times.
+int whole_steps(double span, double h_max);
+
+/// Adds a's counts to st (its attempts: steps plus halvings).
+void add_stats(IntegratorStats& st, const GeneralizedAlpha::Stats& a);
+
+/// The options and step `a` gives for a mechanism of characteristic length `length`
+/// sampled `interval` apart over a period `period` (both in seconds): the
+/// tolerances (Newton's and the constraints', kConstraintToleranceFactor
+/// times Newton's), the iterations, and the Jacobian interval in steps
+/// (every d-th sample, d the divisor of the samples per period nearest
+/// samples / jacobians_per_period). Weights and blocks are the caller's.
+/// The step is interval / ceil(steps_per_period interval / period).
+struct AlphaPlan {
+  GeneralizedAlphaOptions options;
+  double h_max = 0;  ///< the step [s]
+};
+/// @throws std::invalid_argument for no steps or a length, period or
+/// interval that is not positive.
+AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, double interval);
 
 }  // namespace flexcrank::simbody

@@ -41,6 +41,23 @@ void set_accuracy(SimTK::Integrator& integrator, double accuracy);
 /// CPodes (BDF, Newton) at `accuracy`, as set_accuracy() sets it.
 std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, double accuracy);
 
+/// Integrator work over a run (all its integrations).
+struct IntegratorStats {
+  long steps = 0, attempts = 0, realizations = 0, error_test_failures = 0, projections = 0;
+  /// The integrator's corrector (Newton) iterations and the steps its
+  /// corrector failed to converge on (Simbody does not expose CPodes'
+  /// Jacobian evaluations; rejected steps are attempts - steps).
+  long iterations = 0, convergence_failures = 0;
+  /// generalized-alpha only: its finite-difference Jacobians, Newton-matrix
+  /// factorizations and halved steps (-1 for Simbody's integrators, which
+  /// do not say).
+  long jacobians = -1, factorizations = -1, halvings = -1;
+  int warnings = 0;           ///< lines CPodes printed (captured)
+  std::string first_warning;  ///< the first of them, if any
+};
+/// Adds a Simbody integrator's counts since its initialize() to st.
+void add_stats(IntegratorStats& st, const SimTK::Integrator& integrator);
+
 /// Keeps what the process writes on stderr (file descriptor 2) while
 /// capturing: CPodes prints its warnings there and Simbody offers no hook
 /// for them. Wrap each integrator call in start() / stop() and nothing

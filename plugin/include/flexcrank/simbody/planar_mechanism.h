@@ -20,6 +20,8 @@
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/model/state_file.h"
 #include "flexcrank/simbody/corotational_beam.h"
+#include "flexcrank/simbody/generalized_alpha.h"
+#include "flexcrank/simbody/integrators.h"
 
 namespace flexcrank::simbody {
 
@@ -186,6 +188,9 @@ class PlanarMechanism {
   mutable bool flexible_loops_ = false;
 };
 
+/// PlanarRunOptions::integrator's name for GeneralizedAlpha.
+inline constexpr const char* kGeneralizedAlpha = "generalized-alpha";
+
 struct PlanarRunOptions {
   double t_end = 0;  ///< the end time [s], after the start's (unless turns)
   /// > 0: the run is this many turns of a motor's joint instead
@@ -194,12 +199,22 @@ struct PlanarRunOptions {
   int turns = 0;
   int samples = 360;        ///< reported samples after t = 0, equally spaced
   double accuracy = 1e-10;  ///< the integrator's relative accuracy
-  /// An integrator name (integrators.h); empty: RK-Merson for rigid links,
-  /// CPodes (BDF, for the beams' stiff axial and high bending modes) when
-  /// a link is flexible.
+  /// An integrator name (integrators.h) or kGeneralizedAlpha; empty:
+  /// RK-Merson for rigid links, CPodes (BDF, for the beams' stiff axial and
+  /// high bending modes) when a link is flexible.
   std::string integrator;
+  /// generalized-alpha's settings (accuracy unused). Its period is the
+  /// mechanism's: a turn of a motor on a pin at the start's speed (at its
+  /// free speed from rest), else model::time_period, else the run's span.
+  /// Newton's tolerance is relative to spec().size; an angle counts as the
+  /// displacement it makes over spec().size (a beam node's: over its
+  /// sub-element). The Jacobian is dense (the loops couple every body).
+  AlphaStepping alpha;
   double max_cpu_s = 600;
 };
+
+/// The integrator a run with options o uses: o.integrator, or its default.
+std::string planar_integrator(const PlanarMechanism& m, const PlanarRunOptions& o);
 
 /// A joint limit the run crossed (the first time, per joint and kind).
 struct LimitCrossing {
@@ -247,7 +262,7 @@ struct PlanarRun {
   double energy_balance_residual = 0, gross_work = 0;
   double assembly_residual = 0;  ///< largest loop residual after assembly [m]
   double max_loop_residual = 0;  ///< largest over the samples [m]
-  int steps = 0;
+  IntegratorStats stats;         ///< the integrator's work
   double cpu_s = 0;
   std::vector<LimitCrossing> crossings;
   /// run_planar_steady's outcome (zeros from run_planar_mechanism).
@@ -263,7 +278,7 @@ struct PlanarRun {
   } steady;
 };
 
-/// Integrates the assembled mechanism (RK-Merson, every internal step
+/// Integrates the assembled mechanism (o.integrator, every internal step
 /// checked) to o.t_end, or o.turns turns of its motor's joint (a sample at
 /// an angle lies between two of the integrator's reports, where Newton's
 /// steps in time bring the angle to 1e-12 rad, and an overshoot is
@@ -298,8 +313,9 @@ struct PlanarSteadyOptions {
 /// observed contraction of the changes, and the error estimate
 /// change mu / (1 - mu). Without a degree of freedom besides the drive, or
 /// with a change below 100 times o.accuracy (the integrator's own error,
-/// where mu is noise), the estimate is the change itself. Returns the last
-/// period's samples; energy balance, steps and CPU over the whole run.
+/// where mu is noise; generalized-alpha's fixed iterations make a smooth
+/// map whose changes fall to round-off, and it keeps the default's 1e-8), the estimate is the change itself. Returns
+/// the last period's samples; energy balance, steps and CPU over the whole run.
 /// @throws model::InputError when the mechanism is periodic in neither,
 /// std::runtime_error as run_planar_mechanism, and when the estimate does
 /// not reach the tolerance in max_periods periods or the changes stop

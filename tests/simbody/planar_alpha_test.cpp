@@ -1,0 +1,110 @@
+// Generalized-alpha on any planar mechanism (PlanarRunOptions::integrator
+// kGeneralizedAlpha): it converges at second order to CPodes' answer on the
+// flexible four-bar sampled in time, and on a motor's turns, where it keeps
+// its whole steps and interpolates between the two that bracket each
+// sample's angle.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+std::string bundled_text(const std::string& name) {
+  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
+  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
+// The bundled compressor without its gas table and guide friction: a motor
+// driving a flexible slider-crank whose loads are smooth (the table's kinks
+// and the friction's 0.01 m/s switch, shorter than a step, make a
+// fixed-step method's error depend on where they fall in a step).
+PlanarMechanism smooth_compressor() {
+  std::string text = bundled_text("fung_chen_1997_compressor");
+  const std::string gas = "gas_force=\"600 100 0 0 100 400\"", friction = "friction=\"0.05\"";
+  text.replace(text.find(gas), gas.size(), "gas_force=\"0 0 0 0 0 0\"");
+  text.replace(text.find(friction), friction.size(), "friction=\"0\"");
+  return PlanarMechanism(model::parse_planar_mechanism(text, "smooth_compressor.urdf"));
+}
+
+PlanarRun alpha_run(const PlanarMechanism& m, PlanarRunOptions o, int steps) {
+  o.integrator = kGeneralizedAlpha;
+  o.alpha.steps_per_period = steps;
+  return run_planar_mechanism(m, o);
+}
+
+// Largest |a - b| over the samples of one joint's coordinate (column j).
+double largest(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index j) {
+  return (a.col(j) - b.col(j)).cwiseAbs().maxCoeff();
+}
+
+// Over 0.1 s of the flexible four-bar (10 samples), the error against
+// CPodes at accuracy 1e-10 (its own error ~1e-10 of the motion, far below
+// these) falls by 4 per halving of the step: second order. Measured ratios
+// 3.77 (rocker angle) and 3.87 (coupler deflection); 3.5 .. 4.5 allowed for
+// the third-order term at 800 steps a turn.
+TEST(PlanarAlpha, FlexibleFourBarConvergesToCPodesAtSecondOrder) {
+  const PlanarMechanism m(model::parse_planar_mechanism(bundled_text("four_bar_flexible"), "four_bar_flexible.urdf"));
+  PlanarRunOptions o;
+  o.t_end = 0.1;
+  o.samples = 10;
+  const PlanarRun ref = run_planar_mechanism(m, o);
+  const PlanarRun coarse = alpha_run(m, o, 800), fine = alpha_run(m, o, 1600);
+  const Eigen::Index rocker = 1;  // rocker_pivot
+  ASSERT_EQ(m.spec().joints[rocker].name, "rocker_pivot");
+  const double e1 = largest(coarse.q, ref.q, rocker), e2 = largest(fine.q, ref.q, rocker);
+  const double d1 = largest(coarse.deflection, ref.deflection, 0), d2 = largest(fine.deflection, ref.deflection, 0);
+  std::printf("  rocker angle error %.3g -> %.3g (ratio %.3f), deflection %.3g -> %.3g (ratio %.3f)\n", e1, e2, e1 / e2,
+              d1, d2, d1 / d2);
+  EXPECT_GT(e1 / e2, 3.5);
+  EXPECT_LT(e1 / e2, 4.5);
+  EXPECT_GT(d1 / d2, 3.5);
+  EXPECT_LT(d1 / d2, 4.5);
+  EXPECT_LT(e2, 2e-7);                   // measured 1.0e-7 rad (at 1600 steps a turn)
+  EXPECT_EQ(fine.stats.steps, 10 * 51);  // ceil(1600 x 0.01 s / 0.314 s) = 51 steps a sample
+  EXPECT_GT(fine.stats.jacobians, 0);
+}
+
+// A motor's turn sampled in its angle: generalized-alpha keeps its whole
+// steps and interpolates at each sample's angle (positions cubic Hermite,
+// speeds the cubic through four steps: both below the method's h^2). The
+// differences between 800, 1600 and 3200 steps a turn: the rod's deflection
+// falls by 4 per halving (Richardson; measured 4.03, 3.3 .. 4.7 allowed).
+// The crank speed's fall by 2.5 (measured; more than 2 required): its
+// Jacobians come every so many steps, which the turns do not align with,
+// and two Newton iterations leave an error that depends on their age
+// (about 2e-6 of the speed at 800 steps a turn). Landing by Newton's steps
+// in time instead (steps a billionth of the others) broke the method's
+// acceleration-like variable: the rod's stress grew 700 times in three
+// turns of the bundled compressor.
+TEST(PlanarAlpha, MotorsTurnsLandOnWholeStepsAtSecondOrder) {
+  const PlanarMechanism m = smooth_compressor();
+  PlanarRunOptions o;
+  o.turns = 1;
+  o.samples = 8;
+  const PlanarRun a = alpha_run(m, o, 800), b = alpha_run(m, o, 1600), c = alpha_run(m, o, 3200);
+  const Eigen::Index crank = 0;  // crank_drive
+  ASSERT_EQ(m.spec().joints[crank].name, "crank_drive");
+  const double u1 = largest(a.u, b.u, crank), u2 = largest(b.u, c.u, crank);
+  const double d1 = largest(a.deflection, b.deflection, 0), d2 = largest(b.deflection, c.deflection, 0);
+  std::printf("  crank speed differences %.3g, %.3g (ratio %.3f); deflection %.3g, %.3g (ratio %.3f)\n", u1, u2,
+              u1 / u2, d1, d2, d1 / d2);
+  EXPECT_GT(u1 / u2, 2);
+  EXPECT_LT(u1 / u2, 4.7);
+  EXPECT_LT(u1, 4e-4);  // measured 1.9e-4 rad/s of ~100
+  EXPECT_GT(d1 / d2, 3.3);
+  EXPECT_LT(d1 / d2, 4.7);
+  // Every sample at its angle: 2 pi j / 8 to 1e-12 rad (1e-10 allowed).
+  for (Eigen::Index j = 0; j < c.q.rows(); ++j) EXPECT_NEAR(c.q(j, crank), 2 * M_PI * j / 8.0, 1e-10);
+  EXPECT_EQ(c.stats.halvings, 0);
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
