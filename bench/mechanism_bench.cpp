@@ -1,7 +1,8 @@
 // Cost per simulated period of `flexcrank mechanism`'s path
 // (simbody::run_planar_mechanism, assembly included): the bundled rigid
 // mechanisms (RK-Merson), the arm with a flexible forearm and the four-bar
-// with a flexible coupler over their element counts (CPodes), all at the
+// with a flexible coupler over their element counts (CPodes, and
+// generalized-alpha at 800 steps a period), all at the
 // CLI's default accuracy 1e-10 unless the row says otherwise; and the
 // bundled slider-crank files' first turn by both paths, the planar
 // mechanism (planar_slider_crank) and the corotational slider-crank.
@@ -26,12 +27,19 @@ std::string models(const std::string& name) {
   return std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf";
 }
 
+// One period of spec, 36 samples: Simbody's default integrator at
+// `accuracy`, or generalized-alpha at its default 800 steps a period
+// (accuracy 0).
 void run_periods(benchmark::State& st, const PlanarMechanismSpec& spec, double period, double accuracy) {
   const flexcrank::simbody::PlanarMechanism m(spec);
   flexcrank::simbody::PlanarRunOptions o;
   o.t_end = period;
   o.samples = 36;
-  o.accuracy = accuracy;
+  if (accuracy > 0) {
+    o.accuracy = accuracy;
+  } else {
+    o.integrator = flexcrank::simbody::kGeneralizedAlpha;
+  }
   long steps = 0;
   for (auto _ : st) {
     const flexcrank::simbody::PlanarRun r = flexcrank::simbody::run_planar_mechanism(m, o);
@@ -68,10 +76,10 @@ PlanarMechanismSpec with_elements(const char* name, long elements) {
 
 // The arm under its torque tables (period 1 s), its forearm flexible with
 // range(0) elements, or rigid (0); CPodes at range(1) = -log10 of the
-// accuracy.
+// accuracy, or generalized-alpha at 800 steps (range(1) = 0).
 void BM_FlexibleArmPeriod(benchmark::State& st) {
-  run_periods(st, with_elements("two_link_arm_flexible", st.range(0)), 1.0,
-              std::pow(10.0, -static_cast<double>(st.range(1))));
+  const double digits = static_cast<double>(st.range(1));
+  run_periods(st, with_elements("two_link_arm_flexible", st.range(0)), 1.0, digits > 0 ? std::pow(10.0, -digits) : 0);
 }
 BENCHMARK(BM_FlexibleArmPeriod)
     ->ArgNames({"elements", "digits"})
@@ -83,15 +91,28 @@ BENCHMARK(BM_FlexibleArmPeriod)
     ->Args({16, 10})
     ->Args({4, 8})
     ->Args({16, 8})
+    ->Args({1, 0})
+    ->Args({4, 0})
+    ->Args({16, 0})
     ->Unit(benchmark::kMillisecond);
 
 // The four-bar's first turn at 20 rad/s, its coupler flexible with
-// range(0) elements, or rigid (0); CPodes at 1e-10.
+// range(0) elements, or rigid (0); CPodes at 1e-10, or generalized-alpha
+// at 800 steps (range(1) = 1).
 void BM_FlexibleFourBarPeriod(benchmark::State& st) {
   const PlanarMechanismSpec spec = with_elements("four_bar_flexible", st.range(0));
-  run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
+  run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), st.range(1) == 1 ? 0 : 1e-10);
 }
-BENCHMARK(BM_FlexibleFourBarPeriod)->ArgName("elements")->Arg(0)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlexibleFourBarPeriod)
+    ->ArgNames({"elements", "alpha"})
+    ->Args({0, 0})
+    ->Args({2, 0})
+    ->Args({4, 0})
+    ->Args({8, 0})
+    ->Args({2, 1})
+    ->Args({4, 1})
+    ->Args({8, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // A bundled slider-crank file's first 2 pi / Omega seconds from the rigid
 // start (a motor's first turn takes about that), CPodes at 1e-10, 100

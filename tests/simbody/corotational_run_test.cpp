@@ -86,6 +86,41 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
   EXPECT_NE(capped.message.find("2 revolutions"), std::string::npos) << capped.message;
 }
 
+// Generalized-alpha under the motor: its steps stay whole and each sample
+// is interpolated between the two that bracket its angle (landing by
+// Newton's steps in time, a billionth of a step at the last, broke the
+// method: the compressor never reached its steady state). It reaches the
+// tolerance, on the angles, and the mean speed and the speed's range are
+// CPodes' to its h^2 error at 800 steps a revolution: measured 5.5e-7 and
+// 3e-6 of them; 5e-6 and 3e-5 allowed.
+TEST(CorotationalRun, GeneralizedAlphaReachesATorqueDrivenCranksSteadyState) {
+  const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
+  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  mo.element = fe::CorotationalElementKind::two_node_lumped;
+  const CorotationalSliderCrank m(model::make_section(spec), mo);
+  CorotationalRunOptions o;
+  o.tolerance = 1e-5;
+  o.samples = 50;
+  const CorotationalRun cpodes = run_corotational(m, o);
+  o.integration.method = CorotationalIntegrator::generalized_alpha;
+  const CorotationalRun alpha = run_corotational(m, o);
+  ASSERT_EQ(cpodes.status, CorotationalRun::Status::ok) << cpodes.message;
+  ASSERT_EQ(alpha.status, CorotationalRun::Status::ok) << alpha.message;
+  EXPECT_LE(alpha.steady_error_estimate, o.tolerance);
+  const double k = alpha.revolutions - 1;
+  for (size_t j = 0; j < 50; ++j) {
+    EXPECT_NEAR(alpha.last_revolution[j].theta, 2 * M_PI * (k + j / 50.0), 1e-10) << j;
+  }
+  const RevolutionSummary a = summarize_revolution(alpha.last_revolution);
+  const RevolutionSummary c = summarize_revolution(cpodes.last_revolution);
+  std::printf("  mean speed %.9g vs %.9g, speed range %.6g vs %.6g (%d and %d revolutions)\n", alpha.mean_speed,
+              cpodes.mean_speed, a.speed_max - a.speed_min, c.speed_max - c.speed_min, alpha.revolutions,
+              cpodes.revolutions);
+  EXPECT_NEAR(alpha.mean_speed, cpodes.mean_speed, 5e-6 * cpodes.mean_speed);
+  EXPECT_NEAR(a.speed_max - a.speed_min, c.speed_max - c.speed_min, 3e-5 * (c.speed_max - c.speed_min));
+  EXPECT_EQ(alpha.stats.halvings, 0);
+}
+
 TEST(CorotationalRun, CpuLimitIsAStatusAndBadOptionsThrow) {
   const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
   const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
