@@ -47,14 +47,30 @@ TEST(CorotationalRun, PrescribedSpeedSamplesExactlyByCrankAngle) {
   }
 }
 
+// The bundled compressor (torque-driven) with 2-node elements, cheaper to
+// run to a steady state.
+CorotationalSliderCrankOptions two_node_compressor(const model::MechanismSpec& spec) {
+  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  mo.element = fe::CorotationalElementKind::two_node_lumped;
+  return mo;
+}
+
+// The last revolution's S samples at theta = 2 pi (k + j / S), k the last
+// revolution, to 1e-10 (1e-12 of the angle expected).
+void expect_on_their_angles(const CorotationalRun& run, size_t S) {
+  ASSERT_EQ(run.last_revolution.size(), S);
+  const double k = run.revolutions - 1;
+  for (size_t j = 0; j < S; ++j) {
+    EXPECT_NEAR(run.last_revolution[j].theta, 2 * M_PI * (k + static_cast<double>(j) / S), 1e-10) << j;
+  }
+}
+
 TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance) {
   // The crank angle is a state: samples land on 2 pi (k + j / S) by
   // prediction and Hermite interpolation, to 1e-12 of the angle.
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
   ASSERT_TRUE(spec.motor.torque_driven);
-  CorotationalSliderCrankOptions mo = corotational_options(spec);
-  mo.element = fe::CorotationalElementKind::two_node_lumped;
-  const CorotationalSliderCrank m(model::make_section(spec), mo);
+  const CorotationalSliderCrank m(model::make_section(spec), two_node_compressor(spec));
   CorotationalRunOptions o;
   o.tolerance = 1e-5;
   o.samples = 50;
@@ -62,11 +78,7 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
   ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
   EXPECT_GE(run.revolutions, 4);
   EXPECT_LE(run.steady_error_estimate, o.tolerance);
-  ASSERT_EQ(run.last_revolution.size(), 50u);
-  const double k = run.revolutions - 1;
-  for (size_t j = 0; j < 50; ++j) {
-    EXPECT_NEAR(run.last_revolution[j].theta, 2 * M_PI * (k + j / 50.0), 1e-10) << j;
-  }
+  expect_on_their_angles(run, 50);
   EXPECT_NE(run.last_revolution[1].t - run.last_revolution[0].t, run.last_revolution[30].t - run.last_revolution[29].t);
   // A tolerance below the integrator's floor (at accuracy 1e-6 the
   // differences level off near 1e-4): stopped once they stop falling (16
@@ -95,9 +107,7 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
 // 3e-6 of them; 5e-6 and 3e-5 allowed.
 TEST(CorotationalRun, GeneralizedAlphaReachesATorqueDrivenCranksSteadyState) {
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
-  CorotationalSliderCrankOptions mo = corotational_options(spec);
-  mo.element = fe::CorotationalElementKind::two_node_lumped;
-  const CorotationalSliderCrank m(model::make_section(spec), mo);
+  const CorotationalSliderCrank m(model::make_section(spec), two_node_compressor(spec));
   CorotationalRunOptions o;
   o.tolerance = 1e-5;
   o.samples = 50;
@@ -107,10 +117,7 @@ TEST(CorotationalRun, GeneralizedAlphaReachesATorqueDrivenCranksSteadyState) {
   ASSERT_EQ(cpodes.status, CorotationalRun::Status::ok) << cpodes.message;
   ASSERT_EQ(alpha.status, CorotationalRun::Status::ok) << alpha.message;
   EXPECT_LE(alpha.steady_error_estimate, o.tolerance);
-  const double k = alpha.revolutions - 1;
-  for (size_t j = 0; j < 50; ++j) {
-    EXPECT_NEAR(alpha.last_revolution[j].theta, 2 * M_PI * (k + j / 50.0), 1e-10) << j;
-  }
+  expect_on_their_angles(alpha, 50);
   const RevolutionSummary a = summarize_revolution(alpha.last_revolution);
   const RevolutionSummary c = summarize_revolution(cpodes.last_revolution);
   std::printf("  mean speed %.9g vs %.9g, speed range %.6g vs %.6g (%d and %d revolutions)\n", alpha.mean_speed,

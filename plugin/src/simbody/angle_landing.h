@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Simbody.h>
 
@@ -31,16 +32,6 @@ inline Report report_of(const SimTK::State& s) {
   return {s.getTime(), s.getY(), s.getYDot()};
 }
 
-// Generalized-alpha's steps for hermite_between: its q are cubic Hermite
-// from q and u, but its udot is the equations' at its (q, u), where the
-// stiff modes it damps leave terms omega^2 times their tiny amplitudes, far
-// from the slope of its smooth u; so u and z are the cubic through their
-// values at the two steps before `before`, `before` and `now`.
-struct EarlierSteps {
-  int nq = 0;                    // Y's q part: [0, nq)
-  const Report *first, *second;  // the two reports before `before`, oldest first
-};
-
 // Lagrange's cubic through (t[k], v[k]), k < 4, at tx.
 inline double lagrange4(const double (&t)[4], const double (&v)[4], double tx) {
   double sum = 0;
@@ -53,25 +44,50 @@ inline double lagrange4(const double (&t)[4], const double (&v)[4], double tx) {
   return sum;
 }
 
-// Whether first, second and before are three reports in order.
-inline bool in_order(const Report& first, const Report& second, const Report& before) {
-  return first.y.size() > 0 && second.y.size() > 0 && first.t < second.t && second.t < before.t;
-}
+// The integrator's reports before its present one, for hermite_between:
+// the last (`before`) and, kept for generalized-alpha, the two before it.
+struct ReportTrail {
+  Report before;
+  Report earlier[2];  // oldest first
 
-// The state between `before` and `now` where Y[iq] equals target, by cubic
-// Hermite interpolation of every state variable (with `steps`, of the q
-// only, EarlierSteps), the place found by 60 bisections, into `out`: a copy
-// of `fresh` (a state whose caches are trusted) with that Y and time, for
-// the caller to realize. False when the two reports do not bracket target
-// from below.
-inline bool hermite_between(const Report& before, const SimTK::State& now, int iq, double target,
-                            const SimTK::State& fresh, SimTK::State& out, const EarlierSteps* steps = nullptr) {
+  // s (through Acceleration) becomes `before`; with keep_earlier the
+  // older ones move back when s is later.
+  void push(const SimTK::State& s, bool keep_earlier) {
+    if (keep_earlier && before.t < s.getTime()) {
+      earlier[0] = std::move(earlier[1]);
+      earlier[1] = std::move(before);
+    }
+    before = report_of(s);
+  }
+  // Whether the two earlier reports and `before` are three in order.
+  bool in_order() const {
+    return earlier[0].y.size() > 0 && earlier[1].y.size() > 0 && earlier[0].t < earlier[1].t && earlier[1].t < before.t;
+  }
+};
+
+// The state between trail.before and `now` where Y[iq] equals target, by
+// cubic Hermite interpolation of every state variable, the place found by
+// 60 bisections, into `out`: a copy of `fresh` (a state whose caches are
+// trusted) with that Y and time, for the caller to realize. False when the
+// two reports do not bracket target from below.
+//
+// With `smooth_speeds` (generalized-alpha's steps) and three reports in the
+// trail, only the q are cubic Hermite from q and u: the method's udot is
+// the equations' at its (q, u), where the stiff modes it damps leave terms
+// omega^2 times their tiny amplitudes, far from the slope of its smooth u;
+// so u and z are the cubic through their values at the trail's three
+// steps and `now`.
+inline bool hermite_between(const ReportTrail& trail, const SimTK::State& now, int iq, double target,
+                            const SimTK::State& fresh, SimTK::State& out, bool smooth_speeds) {
+  const Report& before = trail.before;
   const double t0 = before.t, h = now.getTime() - t0;
   const SimTK::Vector &y0 = before.y, &d0 = before.ydot, &y1 = now.getY(), &d1 = now.getYDot();
+  const int cubic_end = smooth_speeds && trail.in_order() ? now.getNQ() : y0.size();
   auto at = [&](int i, double x) {
-    if (steps && i >= steps->nq) {
-      const double t[4] = {steps->first->t, steps->second->t, t0, now.getTime()};
-      const double v[4] = {steps->first->y[i], steps->second->y[i], y0[i], y1[i]};
+    if (i >= cubic_end) {
+      const Report &a = trail.earlier[0], &b = trail.earlier[1];
+      const double t[4] = {a.t, b.t, t0, now.getTime()};
+      const double v[4] = {a.y[i], b.y[i], y0[i], y1[i]};
       return lagrange4(t, v, t0 + x * h);
     }
     const double x2 = x * x, x3 = x2 * x;

@@ -213,9 +213,7 @@ class Stepper {
     const int iq = now_.getQStart(m_.matter().getMySubsystemIndex()) + m_.crank().getFirstQIndex(now_);
     // A fresh copy of the integrator's state: a copy of a copy has untrusted caches.
     const SimTK::State& fresh = alpha_ ? alpha_->state() : integ_->getState();
-    const internal::EarlierSteps steps{now_.getNQ(), &earlier_[0], &earlier_[1]};
-    const bool smooth = alpha_ && internal::in_order(earlier_[0], earlier_[1], before_);
-    if (!internal::hermite_between(before_, now_, iq, target, fresh, between_, smooth ? &steps : nullptr)) {
+    if (!internal::hermite_between(trail_, now_, iq, target, fresh, between_, alpha_ != nullptr)) {
       return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", now_.getTime());
     }
     m_.system().realize(between_, SimTK::Stage::Acceleration);
@@ -225,12 +223,7 @@ class Stepper {
 
   // The integrator's last report, for the interpolation.
   void keep_before() {
-    if (now_.getNumSubsystems() == 0) return;
-    if (alpha_ && before_.t < now_.getTime()) {
-      earlier_[0] = std::move(earlier_[1]);
-      earlier_[1] = std::move(before_);
-    }
-    before_ = internal::report_of(now_);
+    if (now_.getNumSubsystems() > 0) trail_.push(now_, alpha_ != nullptr);
   }
 
   const CorotationalSliderCrank& m_;
@@ -241,8 +234,7 @@ class Stepper {
   SimTK::State now_;      // the integrator's last report, realized through Acceleration
   SimTK::State between_;  // interpolated at the caller's target, when interpolated_
   bool interpolated_ = false;
-  internal::Report before_;      // the report before now_
-  internal::Report earlier_[2];  // generalized-alpha: the two before that, oldest first
+  internal::ReportTrail trail_;  // the reports before now_
 };
 
 // A sample checked for what ends a run: non-finite values, a stalled crank,

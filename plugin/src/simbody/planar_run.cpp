@@ -267,7 +267,7 @@ class Integration {
   const State& to(double target) {
     interpolated_ = false;
     if (alpha_) return alpha_to(target);
-    before_ = internal::report_of(present());
+    trail_.push(present(), false);
     for (;;) {
       const SimTK::Integrator::SuccessfulStepStatus status = step(target);
       const State& s = integ_->getState();
@@ -379,9 +379,7 @@ class Integration {
 
   // One generalized-alpha step of h, checked; the reports before it kept.
   void alpha_step(double h) {
-    earlier_[0] = std::move(earlier_[1]);
-    earlier_[1] = std::move(before_);
-    before_ = internal::report_of(alpha_->state());
+    trail_.push(alpha_->state(), true);
     if (!alpha_->step(h)) watch_.integrator_failed(alpha_->time(), alpha_->message());
     check_step(alpha_->realized_state());
   }
@@ -422,13 +420,10 @@ class Integration {
   // reports (internal::hermite_between).
   const State& interpolate(size_t j, double target) {
     const State& now = present();
-    const internal::EarlierSteps steps{now.getNQ(), &earlier_[0], &earlier_[1]};
-    const bool smooth = alpha_ && internal::in_order(earlier_[0], earlier_[1], before_);
-    if (!internal::hermite_between(before_, now, m_.y_index(now, j), target, now, between_,
-                                   smooth ? &steps : nullptr)) {
+    if (!internal::hermite_between(trail_, now, m_.y_index(now, j), target, now, between_, alpha_ != nullptr)) {
       std::ostringstream os;
-      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target << " rad before t = " << before_.t
-         << " s";
+      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target
+         << " rad before t = " << trail_.before.t << " s";
       throw std::runtime_error(os.str());
     }
     m_.system().realize(between_, SimTK::Stage::Acceleration);
@@ -446,8 +441,7 @@ class Integration {
   double h_max_ = 0;  // generalized-alpha's step
   State between_;     // interpolated, when interpolated_
   bool interpolated_ = false;
-  internal::Report before_;      // the integrator's report before its present one
-  internal::Report earlier_[2];  // generalized-alpha: the two steps before that, oldest first
+  internal::ReportTrail trail_;  // the integrator's reports before its present one
 };
 
 // Sizes r's per-sample outputs for n samples. The beams' peaks start again.
