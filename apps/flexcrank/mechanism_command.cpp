@@ -21,14 +21,14 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/7";
+const char* kSchemaMechanism = "flexcrank.mechanism/8";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
   std::string steps, rho_inf;                       // generalized-alpha's
   std::string elements, element, damping, gravity;  // overrides of the file's
   std::string start, save_state;                    // state files
-  bool json = false, steady = false;
+  bool json = false, steady = false, shooting = false;
 };
 
 struct MechanismRequest {
@@ -58,6 +58,7 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
                               " conflict: the steady state runs as many periods as it takes");
     }
     q.steady = true;
+    q.steady_options.shooting = o.shooting;
     if (!o.tolerance.empty()) q.steady_options.tolerance = parse_positive("--tolerance", o.tolerance, 1);
     q.steady_options.max_periods = parse_int_in("--max-periods", o.max_periods, 2, 1000000, 500);
     q.run.t_end = 0;
@@ -66,6 +67,7 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
   for (const auto& [name, value] : {std::pair{"--tolerance", &o.tolerance}, {"--max-periods", &o.max_periods}}) {
     if (!value->empty()) throw model::InputError(std::string("option ") + name + " needs --steady");
   }
+  if (o.shooting) throw model::InputError("option --shooting needs --steady");
   if (!o.t_end.empty()) {
     q.run.t_end = parse_positive("--t-end", o.t_end, 1e6);
     if (q.has_start && !(q.run.t_end > q.start.t)) {
@@ -259,13 +261,24 @@ Eigen::VectorXd work_over_samples(const simbody::PlanarRun& r) {
   return (r.ledger.row(r.ledger.rows() - 1) - r.ledger.row(0)).transpose();
 }
 
+// Whether the steady state is stable: reached by periods it attracts them;
+// by shooting, its monodromy's largest multiplier is below 1.
+bool steady_stable(const simbody::PlanarRun::Steady& st) {
+  return !st.shooting || st.monodromy_multiplier < 1;
+}
+
 Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarSteadyOptions& o) {
   return {{"period_s", st.period},
           {"periods", st.periods},
           {"change", st.change},
           {"multiplier", st.multiplier},
           {"error_estimate", st.error_estimate},
-          {"tolerance", o.tolerance}};
+          {"tolerance", o.tolerance},
+          {"method", st.shooting ? "shooting" : "periods"},
+          {"newton_iterations", st.shooting ? Json(st.newton_iterations) : Json()},
+          {"polished", st.shooting ? Json(st.polished) : Json()},
+          {"monodromy_multiplier", st.shooting ? Json(st.monodromy_multiplier) : Json()},
+          {"stable", steady_stable(st)}};
 }
 
 Json run_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
@@ -407,10 +420,15 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   if (q.has_start) std::cout << " from " << q.start_file;
   if (q.steady) {
     const char* period = r.steady.by_angle ? "turn" : "period";
-    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period)
-              << " to the steady state: estimated error " << r.steady.error_estimate << ", change " << r.steady.change
-              << " per " << period << ", contraction " << r.steady.multiplier << "; the last " << period
-              << " reported, " << r.steady.period << " s)";
+    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period) << " to the steady state";
+    if (r.steady.shooting) {
+      std::cout << " by shooting, " << count(static_cast<size_t>(r.steady.newton_iterations), "Newton correction")
+                << ", monodromy multiplier " << r.steady.monodromy_multiplier
+                << (r.steady.polished ? ", polished by periods" : "");
+    }
+    std::cout << ": estimated error " << r.steady.error_estimate << ", change " << r.steady.change << " per " << period
+              << ", contraction " << r.steady.multiplier << "; the last " << period << " reported, " << r.steady.period
+              << " s)";
   } else if (q.periods > 0) {
     std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
               << (q.spec.driven ? " of the drive)" : " of the effort tables)");
@@ -536,6 +554,10 @@ void run_mechanism(const MechanismOptions& o) {
     if (!o.save_state.empty()) std::cout << "wrote " << o.save_state << "\n";
   }
   for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
+  if (q.steady && !steady_stable(r.steady)) {
+    std::cerr << "flexcrank: warning: the steady state is unstable (monodromy multiplier "
+              << r.steady.monodromy_multiplier << " >= 1): a small disturbance grows\n";
+  }
 }
 
 }  // namespace
@@ -554,6 +576,9 @@ void register_mechanism(CLI::App& app) {
   c->add_flag("--steady", o->steady,
               "run period after period to the periodic steady state and report its last period (a turn of the "
               "drive, a motor's periodic in its angle, or the effort tables' period)");
+  c->add_flag("--shooting", o->shooting,
+              "with --steady: Newton on the state's periodicity (a monodromy by differences, one period per "
+              "coordinate and speed, then corrections) instead of period after period");
   c->add_option("--tolerance", o->tolerance, "with --steady: the steady-state error estimate to reach (default 1e-6)");
   c->add_option("--max-periods", o->max_periods, "with --steady: give up after this many periods (default 500)");
   c->add_option("--samples", o->samples,

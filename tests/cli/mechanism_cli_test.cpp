@@ -69,7 +69,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -385,7 +385,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -434,7 +434,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/7");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_EQ(j["run"]["periods"], 2);
   const auto c = columns(slurp(csv));
@@ -516,7 +516,7 @@ TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
   ASSERT_EQ(c.status, 0) << c.err;
   const nlohmann::json ja = nlohmann::json::parse(a.out), jc = nlohmann::json::parse(c.out);
   const nlohmann::json& r = ja["run"];
-  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/7");
+  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/8");
   EXPECT_EQ(r["integrator"], "generalized-alpha");
   EXPECT_TRUE(r["accuracy"].is_null());
   EXPECT_EQ(r["steps_per_period"], 400);
@@ -529,6 +529,55 @@ TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
   for (const char* end : {"q_min", "q_max"}) {
     EXPECT_NEAR(ja["joints"][1][end].get<double>(), jc["joints"][1][end].get<double>(), 1e-5) << end;
   }
+}
+
+// A bob on a crank turning at 8 pi rad/s, hanging inward or outward from
+// the crank's pin (planar_steady_test.cpp's pendulum: its inward orbit's
+// multiplier is 1.6e3, its outward one's 0.61), under a weak gravity that
+// keeps the inward orbit near the drawn pose.
+std::string crank_pendulum(double bob_x) {
+  return "<robot name='p'><link name='world'/><gravity g='0.001'/><link name='crank'><inertial><mass value='1'/>"
+         "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link>"
+         "<joint name='drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/>"
+         "<drive speed='25.132741228718345'/></joint><link name='bob'><inertial><origin xyz='" +
+         std::to_string(bob_x) +
+         " 0 0'/><mass value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link>"
+         "<joint name='pivot' type='continuous'><parent link='crank'/><child link='bob'/><origin xyz='0.2 0 0'/>"
+         "<axis xyz='0 0 1'/><dynamics damping='0.065536'/></joint></robot>";
+}
+
+// --shooting: its corrections and multiplier reach the JSON and the text;
+// an unstable steady state is an answer, stable false with a warning.
+TEST(MechanismCli, ShootingReportsItsMultiplierAndAnUnstableSteadyState) {
+  const std::string inward = write_model("inward.urdf", crank_pendulum(-0.128));
+  const std::string outward = write_model("outward.urdf", crank_pendulum(0.128));
+  const Outcome u = run("mechanism " + inward + " --steady --shooting --tolerance 1e-9 --samples 36 --json");
+  const Outcome s = run("mechanism " + outward + " --steady --shooting --samples 36 --json");
+  const Outcome t = run("mechanism " + outward + " --steady --shooting --samples 36");
+  // The weak gravity's swing is small: the periods' changes reach CPodes'
+  // floor at ~3e-6 of it.
+  const Outcome p = run("mechanism " + outward + " --steady --tolerance 1e-4 --samples 36 --json");
+  for (const Outcome* o : {&u, &s, &t, &p}) ASSERT_EQ(o->status, 0) << o->err;
+  const nlohmann::json ju = nlohmann::json::parse(u.out)["run"]["steady"];
+  const nlohmann::json js = nlohmann::json::parse(s.out)["run"]["steady"];
+  const nlohmann::json jp = nlohmann::json::parse(p.out)["run"]["steady"];
+  EXPECT_EQ(ju["method"], "shooting");
+  EXPECT_GT(ju["newton_iterations"].get<int>(), 0);
+  EXPECT_EQ(ju["polished"], false);
+  EXPECT_GT(ju["monodromy_multiplier"].get<double>(), 1000);  // 1.6e3 (planar_steady_test.cpp)
+  EXPECT_EQ(ju["stable"], false);
+  EXPECT_NE(u.err.find("warning: the steady state is unstable (monodromy multiplier"), std::string::npos) << u.err;
+  EXPECT_EQ(count_lines(u.err), 1);
+  // exp(-1/2) to 1e-3 (measured 1.3e-4 here, near the orbit's tiny swing:
+  // CPodes' error at 1e-10 on perturbations of 1e-6 rad).
+  EXPECT_NEAR(js["monodromy_multiplier"].get<double>(), std::exp(-0.5), 1e-3);
+  EXPECT_EQ(js["stable"], true);
+  EXPECT_TRUE(s.err.empty()) << s.err;
+  EXPECT_NE(t.out.find("to the steady state by shooting, "), std::string::npos) << t.out;
+  EXPECT_EQ(jp["method"], "periods");
+  EXPECT_TRUE(jp["newton_iterations"].is_null());
+  EXPECT_TRUE(jp["monodromy_multiplier"].is_null());
+  EXPECT_EQ(jp["stable"], true);
 }
 
 TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
@@ -561,6 +610,7 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + model("four_bar") + " --steady --periods 2",
        "options --steady and --periods conflict: the steady state runs as many periods as it takes"},
       {"mechanism " + model("four_bar") + " --tolerance 1e-6", "option --tolerance needs --steady"},
+      {"mechanism " + model("four_bar") + " --shooting", "option --shooting needs --steady"},
       {"mechanism " + model("four_bar") + " --steady --max-periods 1",
        "option --max-periods: expected an integer in 2..1000000"},
       {"mechanism " + free + " --steady",

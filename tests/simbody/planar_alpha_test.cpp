@@ -2,7 +2,9 @@
 // kGeneralizedAlpha): it converges at second order to CPodes' answer on the
 // flexible four-bar sampled in time, and on a motor's turns, where it keeps
 // its whole steps and interpolates between the two that bracket each
-// sample's angle.
+// sample's angle; and shooting under it finds the flexible four-bar's
+// steady state.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +15,7 @@
 
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "support.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -104,6 +107,48 @@ TEST(PlanarAlpha, MotorsTurnsLandOnWholeStepsAtSecondOrder) {
   // Every sample at its angle: 2 pi j / 8 to 1e-12 rad (1e-10 allowed).
   for (Eigen::Index j = 0; j < c.q.rows(); ++j) EXPECT_NEAR(c.q(j, crank), 2 * M_PI * j / 8.0, 1e-10);
   EXPECT_EQ(c.stats.halvings, 0);
+}
+
+// The largest change of a channel (column) from a's samples to b's,
+// relative to its swing over b.
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index c) {
+  const Eigen::VectorXd now = b.col(c);
+  return (now - a.col(c)).cwiseAbs().maxCoeff() / (now.array() - now.mean()).abs().maxCoeff();
+}
+
+// Shooting under generalized-alpha (a smooth period map) on the flexible
+// four-bar with two 2-node elements: x has 16 entries (the coupler's free
+// node and its node 0's pin, the rocker; angles and speeds), so the run is
+// 1 + 16 periods for the start's monodromy, its corrections, and 16 for
+// the steady state's (39 measured, 6 corrections; periods take 53 to 1e-6
+// here). A further period from its end changes the rocker's angle and
+// speed and the coupler's deflection by less than 10 times the tolerance
+// of their swings (measured 1.3e-8 against the estimate 4.4e-9), and its
+// multiplier is below 1 (measured 0.705; the periods' observed
+// contraction is 0.80).
+TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
+  const model::PlanarMechanismSpec spec = testing::two_node_four_bar(2);
+  const PlanarMechanism m(spec);
+  PlanarRunOptions o;
+  o.integrator = kGeneralizedAlpha;
+  o.samples = 90;
+  PlanarSteadyOptions so;
+  so.tolerance = 1e-7;
+  so.shooting = true;
+  const PlanarRun r = run_planar_steady(m, o, so);
+  o.t_end = r.final_state.getTime() + r.steady.period;
+  const PlanarRun next = run_planar_mechanism(m, o, r.final_state);
+  const double change =
+      std::max({relative(r.q, next.q, 1), relative(r.u, next.u, 1), relative(r.deflection, next.deflection, 0)});
+  std::printf("  four-bar by shooting: %d periods, %d corrections, estimate %.3g, multiplier %.4f; a period on: %.3g\n",
+              r.steady.periods, r.steady.newton_iterations, r.steady.error_estimate, r.steady.monodromy_multiplier,
+              change);
+  ASSERT_EQ(m.spec().joints[1].name, "rocker_pivot");
+  EXPECT_FALSE(r.steady.polished);
+  EXPECT_EQ(r.steady.periods, 1 + 16 + r.steady.newton_iterations + 16);
+  EXPECT_LE(r.steady.error_estimate, 1e-7);
+  EXPECT_LT(change, 10 * so.tolerance);
+  EXPECT_LT(r.steady.monodromy_multiplier, 1);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "support.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -248,6 +249,22 @@ TEST(PlanarFlexible, FourBarBalancesItsEnergy) {
   EXPECT_GT(r.ledger(r.t.size() - 1, 4), 0);  // the beam dissipates
   EXPECT_GT(r.beams.at(0).deflection, 0);
   EXPECT_LE(r.energy_balance_residual, 1e-6 * r.gross_work);
+}
+
+// One 2-node element closing the four-bar: the chord that assembly holds
+// its last node with is three equations in the plane (a weld's six made
+// the assembler refuse it: more equations than the five coordinates). The
+// straight coupler puts the rocker where the rigid four-bar's assembly
+// does, to the assembly's tolerance (1e-10 of the size).
+TEST(PlanarFlexible, OneTwoNodeElementClosesTheFourBar) {
+  const model::PlanarMechanismSpec spec = testing::two_node_four_bar(1);
+  const PlanarMechanism flexible(spec);
+  const PlanarMechanism rigid(model::parse_planar_mechanism(bundled_text("four_bar"), "four_bar.urdf"));
+  const SimTK::State a = flexible.assembled_state(), b = rigid.assembled_state();
+  ASSERT_EQ(flexible.spec().joints[1].name, "rocker_pivot");
+  ASSERT_EQ(rigid.spec().joints[1].name, "rocker_pivot");
+  EXPECT_NEAR(flexible.q(a, 1), rigid.q(b, 1), 1e-9);
+  EXPECT_LT(flexible.loop_residuals(a)[0], 1e-10 * spec.size);
 }
 
 }  // namespace

@@ -3,7 +3,10 @@
 // closed form's multiplier per period, and whose error estimate is checked
 // against a steady state converged much further; and an unbalanced crank
 // under a motor, periodic in its angle, whose transient decays by its own
-// closed form's multiplier per turn.
+// closed form's multiplier per turn. Shooting (PlanarSteadyOptions::shooting)
+// finds the same steady states, the pendulum's unstable inward one, and a
+// flexible four-bar's.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -34,13 +37,27 @@ const char* kPendulum =
     "<joint name='pivot' type='continuous'><parent link='crank'/><child link='bob'/><origin xyz='0.2 0 0'/>"
     "<axis xyz='0 0 1'/><dynamics damping='0.065536'/></joint></robot>";
 
-PlanarRun steady(double tolerance, int samples = 90) {
-  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
+PlanarRun steady(double tolerance, int samples = 90, bool shooting = false, const char* xml = kPendulum) {
+  const PlanarMechanism m(model::parse_planar_mechanism(xml, "pendulum.urdf"));
   PlanarRunOptions o;
   o.samples = samples;
   PlanarSteadyOptions so;
   so.tolerance = tolerance;
+  so.shooting = shooting;
   return run_planar_steady(m, o, so);
+}
+
+// The largest change of the pendulum pin's angle or speed from a to b,
+// relative to its swing over b (the steady state's measure).
+double pin_distance(const PlanarRun& a, const PlanarRun& b) {
+  double distance = 0;
+  for (const Eigen::MatrixXd* x : {&a.q, &a.u}) {
+    const Eigen::MatrixXd& f = x == &a.q ? b.q : b.u;
+    const Eigen::VectorXd now = f.col(1), before = x->col(1);
+    const double swing = (now.array() - now.mean()).abs().maxCoeff();
+    distance = std::max(distance, (now - before).cwiseAbs().maxCoeff() / swing);
+  }
+  return distance;
 }
 
 // Transients decay by exp(-c_d T / 2J) per period (0.6065); the observed
@@ -62,13 +79,7 @@ TEST(PlanarSteady, TransientDecaysByTheOscillatorsMultiplier) {
 // decaying part a little) and not far below it.
 TEST(PlanarSteady, ErrorEstimateBoundsTheDistanceToTheSteadyState) {
   const PlanarRun coarse = steady(1e-6), fine = steady(1e-9);
-  double distance = 0;
-  for (const Eigen::MatrixXd* x : {&coarse.q, &coarse.u}) {
-    const Eigen::MatrixXd& f = x == &coarse.q ? fine.q : fine.u;
-    const Eigen::VectorXd now = f.col(1), before = x->col(1);  // the pendulum's pin
-    const double swing = (now.array() - now.mean()).abs().maxCoeff();
-    distance = std::max(distance, (now - before).cwiseAbs().maxCoeff() / swing);
-  }
+  const double distance = pin_distance(coarse, fine);
   EXPECT_LE(distance, coarse.steady.error_estimate);
   EXPECT_GT(distance, 0.1 * coarse.steady.error_estimate);
 }
@@ -107,6 +118,97 @@ TEST(PlanarSteady, MotorsTurnsContractByTheCranksMultiplier) {
   }
   EXPECT_LT(std::abs(r.energy(72) - r.energy(0)), r.steady.error_estimate * 2 * 9.81 * 0.1);
   EXPECT_NEAR(r.t(72) - r.t(0), T, 1e-15);
+}
+
+// Shooting: x is the pin's angle and speed (the crank's are the drive's).
+// Its linearization's trace is -c_d / J at every instant, so the
+// monodromy's determinant is exp(-c_d T / J) = exp(-1) on any orbit, and
+// off resonance its complex pair has the modulus exp(-1/2): the steady
+// state's monodromy by differences finds it to 1e-6 (measured 2e-8). It reaches the
+// steady state that periods converged to 1e-9 reach, to 1e-8 of the swing
+// (measured 8e-10: the two estimates, 1e-9 each, and CPodes' 1e-10), in
+// 1 + 2 + its corrections + 2 periods against the 45 periods take.
+TEST(PlanarSteady, ShootingReachesThePeriodsSteadyStateFromAFewPeriods) {
+  const PlanarRun shot = steady(1e-9, 90, true), periods = steady(1e-9);
+  std::printf("pendulum: shooting %d periods, %d corrections, multiplier %.9f; periods %d; distance %.3g\n",
+              shot.steady.periods, shot.steady.newton_iterations, shot.steady.monodromy_multiplier,
+              periods.steady.periods, pin_distance(shot, periods));
+  ASSERT_TRUE(shot.steady.shooting);
+  EXPECT_FALSE(shot.steady.polished);
+  EXPECT_NEAR(shot.steady.monodromy_multiplier, std::exp(-0.5), 1e-6);
+  EXPECT_LE(shot.steady.error_estimate, 1e-9);
+  EXPECT_LT(pin_distance(shot, periods), 1e-8);
+  EXPECT_EQ(shot.steady.periods, 1 + 2 + shot.steady.newton_iterations + 2);
+  EXPECT_LT(shot.steady.periods, periods.steady.periods / 3);
+}
+
+// The same pendulum hanging inward, 0.072 m from the crank's axis: the
+// centripetal force pushes it out, J phi'' + c_d phi' - m a c Omega^2 phi
+// = f(t) near phi = 0, exponents lambda = (-c_d / J +- sqrt((c_d / J)^2 +
+// 4 a Omega^2 / c)) / 2, the larger 29.5 / s: a multiplier exp(lambda T)
+// = 1.6e3. Gravity is 1e-3 m/s^2 (1e-5 of the centripetal stiffness), so
+// that the orbit is near phi = 0 and the first period from the drawn pose
+// grows its distance to it 1,600-fold but still linearly (with 9.81 the
+// start runs away, and Newton lands on the outward orbit, a half turn
+// away). Periods would run away from it; shooting reports the unstable
+// orbit with its multiplier (within 1e-3 of it; the six digits printed
+// agree).
+TEST(PlanarSteady, ShootingFindsTheInwardPendulumsUnstableOrbit) {
+  std::string xml = kPendulum;
+  xml.replace(xml.find("origin xyz='0.128 0 0'"), 22, "origin xyz='-0.128 0 0'");
+  xml.replace(xml.find("g='9.81'"), 8, "g='0.001'");
+  const PlanarRun r = steady(1e-9, 90, true, xml.c_str());
+  const double w = 8 * M_PI, cj = 4;  // c_d / J = 1 / T
+  const double lambda = (-cj + std::sqrt(cj * cj + 4 * 0.2 * w * w / 0.128)) / 2, mu = std::exp(lambda * 0.25);
+  std::printf("inward pendulum: multiplier %.6g against exp(lambda T) %.6g, %d corrections\n",
+              r.steady.monodromy_multiplier, mu, r.steady.newton_iterations);
+  EXPECT_NEAR(r.steady.monodromy_multiplier, mu, 1e-3 * mu);
+  EXPECT_LE(r.steady.error_estimate, 1e-9);
+  // The inward orbit: the bob stays within 0.01 rad of phi = 0.
+  EXPECT_LT(r.q.col(1).cwiseAbs().maxCoeff(), 0.01);
+}
+
+// The rigid four-bar under its speed drive has no degree of freedom besides
+// it: every perturbation of x is projected back onto the loop, so its
+// monodromy vanishes (below 1e-6; measured 9e-9: CPodes' noise over the
+// perturbations) and one correction reaches the steady state. It would
+// not if the projection moved the crank off the section (it did, before
+// the drive was locked for it: a multiplier of 0.65).
+TEST(PlanarSteady, ShootingHoldsTheDriveOnTheSection) {
+  const PlanarMechanism m(model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar.urdf"));
+  PlanarRunOptions o;
+  o.samples = 36;
+  PlanarSteadyOptions so;
+  so.shooting = true;
+  const PlanarRun r = run_planar_steady(m, o, so);
+  EXPECT_LT(r.steady.monodromy_multiplier, 1e-6);
+  EXPECT_EQ(r.steady.newton_iterations, 1);
+  EXPECT_LE(r.steady.error_estimate, 1e-6);
+}
+
+// The motor's crank by shooting: x is the crank's speed on the section
+// theta = 0 (its angle is the phase condition), and its 1 x 1 monodromy
+// is the turns' contraction exp(-b T / J) on the steady turn (within 1e-4;
+// the six digits printed agree).
+// The steady turn is the one periods reach, the speed to 1e-7 of its
+// swing (both estimates are 1e-8).
+TEST(PlanarSteady, ShootingFindsTheMotorsSteadyTurn) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kMotorCrank, "motor_crank.urdf"));
+  PlanarRunOptions o;
+  o.samples = 72;
+  PlanarSteadyOptions so;
+  so.tolerance = 1e-8;
+  const PlanarRun periods = run_planar_steady(m, o, so);
+  so.shooting = true;
+  const PlanarRun shot = run_planar_steady(m, o, so);
+  ASSERT_TRUE(shot.steady.by_angle);
+  const double mu = std::exp(-0.06 * shot.steady.period / 0.012);
+  std::printf("motor crank by shooting: %d turns, multiplier %.6f against %.6f\n", shot.steady.periods,
+              shot.steady.monodromy_multiplier, mu);
+  EXPECT_NEAR(shot.steady.monodromy_multiplier, mu, 1e-4 * mu);
+  const Eigen::VectorXd a = shot.u.col(0), b = periods.u.col(0);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-7 * (b.array() - b.mean()).abs().maxCoeff());
+  EXPECT_NEAR(shot.steady.period, periods.steady.period, 1e-7 * periods.steady.period);
 }
 
 }  // namespace

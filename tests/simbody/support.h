@@ -1,6 +1,7 @@
 #pragma once
-// Shared by the Simbody tests: the seed's model with changes, and a CPodes
-// run that visits sample times.
+// Shared by the Simbody tests: the seed's model with changes, a CPodes run
+// that visits sample times, and the bundled flexible four-bar with 2-node
+// elements.
 #include <functional>
 #include <memory>
 #include <string>
@@ -8,6 +9,7 @@
 #include <Simbody.h>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
 #include "support/bundled_models.h"
@@ -33,6 +35,18 @@ inline void visit_samples(const SliderCrankSystem& sys, double accuracy, double 
     sys.system().realize(s, SimTK::Stage::Acceleration);
     visit(s);
   }
+}
+
+/// models/four_bar_flexible.urdf with its coupler as `elements` 2-node
+/// elements.
+inline model::PlanarMechanismSpec two_node_four_bar(int elements) {
+  model::PlanarMechanismSpec spec =
+      model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar_flexible.urdf");
+  for (model::PlanarLink& l : spec.links) {
+    l.beam.elements = elements;
+    l.beam.two_node = true;
+  }
+  return spec;
 }
 
 }  // namespace flexcrank::simbody::testing

@@ -2,9 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
-
 #include <stdexcept>
+#include <utility>
 
 namespace flexcrank::simbody {
 
@@ -42,6 +43,23 @@ void add_stats(IntegratorStats& st, const SimTK::Integrator& integrator) {
   st.projections += integrator.getNumProjections();
   st.iterations += integrator.getNumIterations();
   st.convergence_failures += integrator.getNumConvergenceTestFailures();
+}
+
+void add_stats(IntegratorStats& st, const IntegratorStats& more) {
+  st.steps += more.steps;
+  st.attempts += more.attempts;
+  st.realizations += more.realizations;
+  st.error_test_failures += more.error_test_failures;
+  st.projections += more.projections;
+  st.iterations += more.iterations;
+  st.convergence_failures += more.convergence_failures;
+  for (auto [total, part] : {std::pair{&st.jacobians, more.jacobians},
+                             {&st.factorizations, more.factorizations},
+                             {&st.halvings, more.halvings}}) {
+    if (part >= 0) *total = std::max(*total, 0L) + part;
+  }
+  if (st.warnings == 0) st.first_warning = more.first_warning;
+  st.warnings += more.warnings;
 }
 
 void set_accuracy(SimTK::Integrator& integrator, double accuracy) {

@@ -242,15 +242,22 @@ void PlanarMechanism::add_loops() {
     loop_bodies_.push_back(b2.getMobilizedBodyIndex());
   }
   if (spec_.loops.empty()) return;
-  // Assembly treats every beam as its chord: a weld of the last node to
-  // node 0 where the straight beam puts it, enabled only while assembling.
+  // Assembly treats every beam as its chord: its last node held in the
+  // plane where the straight beam puts it on node 0 (its point on two
+  // lines, its x axis along node 0's), enabled only while assembling. A
+  // weld would be six equations, three of them out of the plane, and the
+  // assembler refuses more equations than coordinates (one 2-node element
+  // closing a four-bar has five of each).
   for (const std::unique_ptr<CorotationalBeam>& b : beams_) {
-    SimTK::Constraint::Weld chord(matter_.updMobilizedBody(b->node(0).getMobilizedBodyIndex()),
-                                  planar(b->length(), 0, 0),
-                                  matter_.updMobilizedBody(b->last_node().getMobilizedBodyIndex()), planar(0, 0, 0));
-    chord.setDisabledByDefault(true);
-    chords_.push_back(chord);
+    SimTK::MobilizedBody& root = matter_.updMobilizedBody(b->node(0).getMobilizedBodyIndex());
+    SimTK::MobilizedBody& tip = matter_.updMobilizedBody(b->last_node().getMobilizedBodyIndex());
+    const SimTK::Vec3 at(b->length(), 0, 0);
+    for (const SimTK::UnitVec3& n : {SimTK::UnitVec3(1, 0, 0), SimTK::UnitVec3(0, 1, 0)}) {
+      chords_.push_back(SimTK::Constraint::PointInPlane(root, n, ~n * at, tip, SimTK::Vec3(0)));
+    }
+    chords_.push_back(SimTK::Constraint::ConstantAngle(root, SimTK::UnitVec3(1, 0, 0), tip, SimTK::UnitVec3(0, 1, 0)));
   }
+  for (SimTK::Constraint& c : chords_) c.setDisabledByDefault(true);
 }
 
 void PlanarMechanism::add_guides() {

@@ -12,6 +12,7 @@
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "planar_period.h"
 #include "steady_estimate.h"
 
 namespace flexcrank::simbody {
@@ -333,7 +334,7 @@ class Integration {
     // The clock's span in time (a motor's turns at the period's speed).
     const double span = c.by_angle ? c.span / (2 * M_PI) * period : c.span;
     AlphaPlan plan = alpha_plan(o_.alpha, m_.spec().size, period, span / samples);
-    plan.options.weights = angle_weights(s0);
+    plan.options.weights = internal::coordinate_scales(m_, s0).weight;
     h_max_ = plan.h_max;
     alpha_ = std::make_unique<GeneralizedAlpha>(m_.system(), plan.options);
     alpha_->initialize(s0);
@@ -351,22 +352,6 @@ class Integration {
     std::string why;
     const double T = model::time_period(spec, why);
     return T > 0 ? T : c.span;
-  }
-
-  // Newton's weights (PlanarRunOptions::alpha): a pin's angle over
-  // spec().size, a beam node's over its sub-element, lengths as they are.
-  std::vector<double> angle_weights(const State& s) const {
-    std::vector<double> w(static_cast<size_t>(s.getNQ()), 1.0);
-    for (size_t j = 0; j < m_.spec().joints.size(); ++j) {
-      if (m_.spec().joints[j].kind == PlanarJointKind::pin) w[static_cast<size_t>(m_.y_index(s, j))] = m_.spec().size;
-    }
-    const int q0 = s.getQStart(m_.matter().getMySubsystemIndex());
-    for (const std::unique_ptr<CorotationalBeam>& b : m_.beams()) {
-      for (int i = 0; i < b->nodes(); ++i) {
-        w[static_cast<size_t>(q0 + b->node(i).getFirstQIndex(s))] = b->layout().sub_length;
-      }
-    }
-    return w;
   }
 
   // Equal generalized-alpha steps of at most h_max_ to `target`.
@@ -521,6 +506,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
 
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o, const State& start) {
   check_options(o);
+  m.system().realize(start, SimTK::Stage::Acceleration);  // a copied State may have dropped its realization
   const double t0 = start.getTime();
   if (o.turns < 0 || (o.turns == 0 && !(o.t_end > t0))) {
     throw std::invalid_argument("run_planar_mechanism: expected turns, or a t_end after the start's time");
@@ -561,18 +547,44 @@ Clock steady_period(const PlanarMechanism& m, const State& s) {
 }
 
 // One channel's change between two periods relative to its swing (its
-// largest distance from its mean over the later one, at least `floor`).
-double relative_change(const Eigen::VectorXd& before, const Eigen::VectorXd& now, bool angle, double floor) {
+// largest distance from its mean over `swing`, at least `floor`).
+double relative_change(const Eigen::VectorXd& before, const Eigen::VectorXd& now, const Eigen::VectorXd& swing,
+                       bool angle, double floor) {
   Eigen::VectorXd d = now - before;
   if (angle)
     for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::remainder(d(i), 2 * M_PI);
-  const double swing = (now.array() - now.mean()).abs().maxCoeff();
-  return d.cwiseAbs().maxCoeff() / std::max(swing, floor);
+  const double most = (swing.array() - swing.mean()).abs().maxCoeff();
+  return d.cwiseAbs().maxCoeff() / std::max(most, floor);
 }
 
-// The largest relative change over the channels (run_planar_steady).
-double period_change(const PlanarMechanism& m, const PlanarRun& before, const PlanarRun& now, double period) {
+}  // namespace
+
+namespace internal {
+
+CoordinateScales coordinate_scales(const PlanarMechanism& m, const State& s) {
+  CoordinateScales c{std::vector<double>(static_cast<size_t>(s.getNQ()), 1.0),
+                     std::vector<bool>(static_cast<size_t>(s.getNQ()), false)};
+  for (size_t j = 0; j < m.spec().joints.size(); ++j) {
+    if (m.spec().joints[j].kind != PlanarJointKind::pin) continue;
+    const size_t i = static_cast<size_t>(m.y_index(s, j));
+    c.weight[i] = m.spec().size;
+    c.angle[i] = true;
+  }
+  const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
+  for (const std::unique_ptr<CorotationalBeam>& b : m.beams()) {
+    for (int n = 0; n < b->nodes(); ++n) {
+      const size_t i = static_cast<size_t>(q0 + b->node(n).getFirstQIndex(s));
+      c.weight[i] = b->layout().sub_length;
+      c.angle[i] = true;
+    }
+  }
+  return c;
+}
+
+double channel_change(const PlanarMechanism& m, const PlanarRun& before, const PlanarRun& now,
+                      const PlanarRun& swings) {
   const model::PlanarMechanismSpec& spec = m.spec();
+  const double period = swings.t(swings.t.size() - 1) - swings.t(0);
   double change = 0;
   for (size_t j = 0; j < spec.joints.size(); ++j) {
     const model::PlanarJoint& J = spec.joints[j];
@@ -582,17 +594,37 @@ double period_change(const PlanarMechanism& m, const PlanarRun& before, const Pl
     // Floors far below any motion: 1e-9 of a half turn or of the size.
     const double q_floor = 1e-9 * (pin ? M_PI : spec.size), u_floor = q_floor / period;
     const Eigen::Index c = static_cast<Eigen::Index>(j);
-    change = std::max(change, relative_change(before.q.col(c), now.q.col(c), pin, q_floor));
-    change = std::max(change, relative_change(before.u.col(c), now.u.col(c), false, u_floor));
+    change = std::max(change, relative_change(before.q.col(c), now.q.col(c), swings.q.col(c), pin, q_floor));
+    change = std::max(change, relative_change(before.u.col(c), now.u.col(c), swings.u.col(c), false, u_floor));
   }
   for (Eigen::Index b = 0; b < now.deflection.cols(); ++b) {
-    change =
-        std::max(change, relative_change(before.deflection.col(b), now.deflection.col(b), false, 1e-12 * spec.size));
+    change = std::max(change, relative_change(before.deflection.col(b), now.deflection.col(b), swings.deflection.col(b),
+                                              false, 1e-12 * spec.size));
   }
   return change;
 }
 
-}  // namespace
+PlanarRun state_sample(const PlanarMechanism& m, const State& s) {
+  m.system().realize(s, SimTK::Stage::Acceleration);
+  PlanarRun r;
+  size_samples(m, 1, r);
+  record(m, s, 0, r);
+  r.final_state = s;
+  return r;
+}
+
+PlanarRun steady_period_from(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s, double cpu0) {
+  const Clock c = steady_period(m, s);
+  Integration in(m, o, s, cpu0, c, o.samples);
+  PlanarRun r;
+  r.steady.by_angle = c.by_angle;
+  sample(m, in, c, o.samples, r);
+  r.steady.period = r.t(r.t.size() - 1) - r.t(0);
+  in.finish(r);
+  return r;
+}
+
+}  // namespace internal
 
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so) {
   return run_planar_steady(m, o, so, m.assembled_state());
@@ -601,8 +633,14 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so,
                             const State& s0) {
   check_options(o);
+  m.system().realize(s0, SimTK::Stage::Acceleration);  // a copied State may have dropped its realization
   if (!(so.tolerance > 0) || so.max_periods < 2) {
     throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
+  }
+  if (so.shooting) {
+    PlanarRun r = internal::planar_shooting(m, o, so, s0);
+    m.system().realize(r.final_state, SimTK::Stage::Acceleration);  // assigned from a period's, unrealized
+    return r;
   }
   const Clock c = steady_period(m, s0);
   const double cpu0 = cpu_seconds();
@@ -616,7 +654,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);
     if (k > 0) {
-      d.push_back(period_change(m, before, r, r.steady.period));
+      d.push_back(internal::channel_change(m, before, r, r));
       PlanarRun::Steady& st = r.steady;
       st.change = d.back();
       st.multiplier = d.size() >= 2 ? internal::observed_contraction(d) : 0.0;

@@ -57,6 +57,8 @@ struct IntegratorStats {
 };
 /// Adds a Simbody integrator's counts since its initialize() to st.
 void add_stats(IntegratorStats& st, const SimTK::Integrator& integrator);
+/// Adds another run's counts to st (the first warning kept).
+void add_stats(IntegratorStats& st, const IntegratorStats& more);
 
 /// Keeps what the process writes on stderr (file descriptor 2) while
 /// capturing: CPodes prints its warnings there and Simbody offers no hook

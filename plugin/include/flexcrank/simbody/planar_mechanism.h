@@ -170,7 +170,7 @@ class PlanarMechanism {
   std::vector<SimTK::MobilizedBody> joint_bodies_;      // per spec_.joints: the child's
   std::vector<std::vector<SimTK::Constraint>> loops_;   // per spec_.loops
   std::vector<SimTK::MobilizedBodyIndex> loop_bodies_;  // per spec_.loops: link2's body
-  std::vector<SimTK::Constraint> chords_;               // per beam, with loops: enabled while assembling
+  std::vector<SimTK::Constraint> chords_;               // three per beam, with loops: enabled while assembling
   // Per joint with a friction coefficient: the group's mass (the rigid
   // child's and the nodes'), the guide's normal and the beams' nodes in the
   // group (beam, node).
@@ -275,6 +275,15 @@ struct PlanarRun {
     double change = 0;          ///< the last period's change (see run_planar_steady)
     double multiplier = 0;      ///< mu, the observed contraction of the changes
     double error_estimate = 0;  ///< change mu / (1 - mu), or see run_planar_steady
+    bool shooting = false;      ///< reached by shooting (PlanarSteadyOptions::shooting)
+    int newton_iterations = 0;  ///< shooting: its corrections
+    /// shooting: finished by periods from its last iterate (the change,
+    /// error estimate and observed multiplier are then theirs).
+    bool polished = false;
+    /// shooting: the largest eigenvalue modulus of the steady state's
+    /// monodromy (its Floquet multiplier; stable below 1); polished: the
+    /// periods' observed contraction.
+    double monodromy_multiplier = 0;
   } steady;
 };
 
@@ -296,7 +305,11 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
 
 struct PlanarSteadyOptions {
   double tolerance = 1e-6;  ///< the steady-state error estimate to reach
-  int max_periods = 500;    ///< give up after this many periods
+  int max_periods = 500;    ///< give up after this many periods (shooting: all it integrates)
+  /// Newton on the periodicity of the state at the period's start (the
+  /// section) instead of period after period; see run_planar_steady.
+  bool shooting = false;
+  int max_newton = 8;  ///< shooting: corrections at most before periods polish
 };
 
 /// The periodic steady state of a mechanism periodic in time
@@ -320,6 +333,28 @@ struct PlanarSteadyOptions {
 /// std::runtime_error as run_planar_mechanism, and when the estimate does
 /// not reach the tolerance in max_periods periods or the changes stop
 /// falling (over 16 periods) above it.
+///
+/// Shooting (so.shooting): x, the state's coordinates and speeds but the
+/// driving joint's coordinate (and a speed drive's speed), on the section
+/// at the start's time (periodic in time) or its motor's angle (the phase
+/// condition: a turn takes what it takes); P(x), x one period later; Newton
+/// on x = P(x), a pin's and a beam node's angle taken modulo 2 pi. Every
+/// x is projected onto the loops (Simbody's projection) and its period
+/// starts at the start's time. The Jacobian I - dP/dx comes by differences
+/// at the start (one period per entry of x, each perturbed by 1e-6 of
+/// spec().size, or of size / period for a speed; an angle counts over
+/// spec().size or its beam's sub-element) and is Broyden-updated after every correction (in
+/// that scaled norm). The error estimate is the next correction's change
+/// of the channels (as the periods' change, at the section) relative to
+/// their swing over the period. At the tolerance the steady state's own
+/// monodromy is taken by differences (as many periods again), for its
+/// multiplier. Corrections that stop shrinking to half (or after
+/// max_newton) hand over to periods from the last iterate, as above
+/// (polished). Under generalized-alpha's fixed iterations a period is a
+/// smooth map; CPodes' error control makes it one only to its accuracy.
+/// Returns the last period integrated (its times from the start's).
+/// @throws std::runtime_error also when I - dP/dx is singular (a
+/// coordinate nothing holds, e.g. a free slider periodic in time).
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so);
 /// The same from `start` (as run_planar_mechanism's): the periods from its
 /// time, or its motor's turns from its angle.
