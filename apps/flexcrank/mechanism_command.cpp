@@ -261,10 +261,11 @@ Eigen::VectorXd work_over_samples(const simbody::PlanarRun& r) {
   return (r.ledger.row(r.ledger.rows() - 1) - r.ledger.row(0)).transpose();
 }
 
-// Whether the steady state is stable: reached by periods it attracts them;
-// by shooting, its monodromy's largest multiplier is below 1.
+// Whether the steady state is stable: reached by periods (polished
+// shooting's too) it attracts them; by shooting, its monodromy's largest
+// multiplier is below 1.
 bool steady_stable(const simbody::PlanarRun::Steady& st) {
-  return !st.shooting || st.monodromy_multiplier < 1;
+  return !st.shooting || st.polished || st.monodromy_multiplier < 1;
 }
 
 Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarSteadyOptions& o) {

@@ -609,7 +609,6 @@ PlanarRun state_sample(const PlanarMechanism& m, const State& s) {
   PlanarRun r;
   size_samples(m, 1, r);
   record(m, s, 0, r);
-  r.final_state = s;
   return r;
 }
 
