@@ -31,6 +31,9 @@ PlanarRun steady_period_from(const PlanarMechanism& m, const PlanarRunOptions& o
 // samples of `swings`.
 double channel_change(const PlanarMechanism& m, const PlanarRun& before, const PlanarRun& now, const PlanarRun& swings);
 
+// The largest of s's loop residuals [m] (Position stage).
+double largest_loop_residual(const PlanarMechanism& m, const SimTK::State& s);
+
 // s as a one-sample run (the channels of one state; s through Acceleration).
 PlanarRun state_sample(const PlanarMechanism& m, const SimTK::State& s);
 

@@ -215,7 +215,7 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
   const PlanarMechanism::Powers w = m.work(s);
   r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
   record_beams(m, s, i, r);
-  for (double e : m.loop_residuals(s)) r.max_loop_residual = std::max(r.max_loop_residual, e);
+  r.max_loop_residual = std::max(r.max_loop_residual, internal::largest_loop_residual(m, s));
   if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
       !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
       !r.reaction_y.row(i).allFinite() || !r.loop_reaction_x.row(i).allFinite() ||
@@ -516,7 +516,7 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
   const double cpu0 = cpu_seconds();
   Integration in(m, o, start, cpu0, c, o.samples);
   PlanarRun r;
-  for (double e : m.loop_residuals(start)) r.assembly_residual = std::max(r.assembly_residual, e);
+  r.assembly_residual = internal::largest_loop_residual(m, start);
   sample(m, in, c, o.samples, r);
   in.finish(r);
   return r;
@@ -604,6 +604,12 @@ double channel_change(const PlanarMechanism& m, const PlanarRun& before, const P
   return change;
 }
 
+double largest_loop_residual(const PlanarMechanism& m, const State& s) {
+  double most = 0;
+  for (double e : m.loop_residuals(s)) most = std::max(most, e);
+  return most;
+}
+
 PlanarRun state_sample(const PlanarMechanism& m, const State& s) {
   m.system().realize(s, SimTK::Stage::Acceleration);
   PlanarRun r;
@@ -645,7 +651,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   const double cpu0 = cpu_seconds();
   Integration in(m, o, s0, cpu0, c, o.samples);
   PlanarRun r, before;
-  for (double e : m.loop_residuals(s0)) r.assembly_residual = std::max(r.assembly_residual, e);
+  r.assembly_residual = internal::largest_loop_residual(m, s0);
   r.steady.by_angle = c.by_angle;
   std::vector<double> d;
   for (int k = 0; k < so.max_periods; ++k) {

@@ -84,16 +84,13 @@ class Section {
     }
     const SimTK::MultibodySystem& sys = m_.system();
     const double tolerance = 1e-12 * m_.spec().size;
+    const double speed = drive_ ? s.getU()[drive_index_] : 0.0;
+    if (drive_) drive_->lock(s, SimTK::Motion::Position);
+    sys.realize(s, SimTK::Stage::Instance);
+    sys.projectQ(s, tolerance);
     if (drive_) {
-      const double speed = s.getU()[drive_index_];
-      drive_->lock(s, SimTK::Motion::Position);
-      sys.realize(s, SimTK::Stage::Instance);
-      sys.projectQ(s, tolerance);
       drive_->unlock(s);
       s.updU()[drive_index_] = speed;
-    } else {
-      sys.realize(s, SimTK::Stage::Instance);
-      sys.projectQ(s, tolerance);
     }
     sys.realize(s, SimTK::Stage::Instance);
     sys.prescribe(s);
@@ -236,8 +233,7 @@ PlanarRun planar_shooting(const PlanarMechanism& m, const PlanarRunOptions& o, c
   // A ~ I - dP/dx, Broyden-updated after every correction.
   Eigen::MatrixXd A = Eigen::MatrixXd::Identity(x.size(), x.size()) - psi;
   const Eigen::VectorXd metric = section.metric(r.steady.period);
-  double assembly = 0;
-  for (double e : m.loop_residuals(s0)) assembly = std::max(assembly, e);
+  const double assembly = largest_loop_residual(m, s0);
   double previous = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
