@@ -41,6 +41,7 @@ flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque
   simbody/planar_steady_test.cpp
   simbody/planar_state_test.cpp
   simbody/planar_alpha_test.cpp
+  simbody/planar_slider_crank_test.cpp
   LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.

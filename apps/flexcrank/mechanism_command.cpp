@@ -96,8 +96,11 @@ void parse_state_files(const MechanismOptions& o, MechanismRequest& q) {
   if (!o.start.empty()) {
     q.has_start = true;
     q.start_file = o.start;
-    q.start = from_input_file("--start", o.start,
-                              [&](const std::string& text) { return model::parse_mechanism_state(text, o.start); });
+    // A corotational state file carries on a slider-crank file's run.
+    q.start = from_input_file("--start", o.start, [&](const std::string& text) {
+      if (!model::is_corotational_state(text)) return model::parse_mechanism_state(text, o.start);
+      return model::slider_crank_state(model::parse_start(text, o.start), q.spec);
+    });
   }
   if (o.save_state.empty()) return;
   refuse_directory("--save-state", o.save_state);

@@ -376,6 +376,41 @@ TEST(MechanismCli, CompressorsSteadyTurnIsTheCorotationalOne) {
     EXPECT_NEAR(std::remainder(a.at("q_crank_drive")[i] - b.at("theta_rad")[i], 2 * M_PI), 0, 1e-10) << i;
 }
 
+// A corotational state file carries a slider-crank file's run on under
+// mechanism (its crank, node 0's pin, the slider and the rod's nodes
+// mapped onto the planar names): from the same deformed state a tenth of a
+// turn each, the same numbers to the integrations' error (measured 1.3e-11
+// speed to 1e-7 axial force of each channel's largest; 1e-5 allowed, as
+// above); another mechanism, or the seed
+// without the compressor's slider, is refused in one line.
+TEST(MechanismCli, CorotationalStateFileStartsTheSliderCrank) {
+  const std::string file = model("fung_chen_1997_compressor"), state = temp_dir() + "/corotational_state.csv";
+  ASSERT_EQ(run("corotational " + file + " --t-end 0.004 --save-state " + state).status, 0);
+  const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
+  const std::string tenth = " --start " + state + " --t-end 0.010283185307179587";
+  const Outcome o = run("mechanism " + file + tenth + " --samples 10 --json --out " + mech);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["run"]["t_start_s"].get<double>(), 0.004);
+  ASSERT_EQ(run("corotational " + file + tenth + " --samples 100 --out " + coro).status, 0);
+  expect_same_channels(mech, coro, kCompressorChannels, 11, 1e-5);
+  const std::string never = temp_dir() + "/never.csv";
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"mechanism " + model("four_bar_flexible") + " --start " + state + " --t-end 1",
+       state + ": " + model("four_bar_flexible") + ": a corotational state needs the slider-crank's joint 'crank_pin'"},
+      {"mechanism " + model("fung_chen_1997") + " --start " + state + " --t-end 1",
+       state + ": start state: a slider, which " + model("fung_chen_1997") + " has not"},
+  };
+  for (const auto& k : cases) {
+    const Outcome e = run(k.args + " --out " + never);
+    EXPECT_EQ(e.status, 2) << k.args << ": " << e.err;
+    EXPECT_EQ(count_lines(e.err), 1) << e.err;
+    EXPECT_NE(e.err.find(k.message), std::string::npos) << e.err;
+    EXPECT_FALSE(std::ifstream(never).good()) << k.args;
+  }
+}
+
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
 // so its second turn is its steady state (the change between the turns is
 // the integrator's error); a lightly damped pendulum is not steady after 3

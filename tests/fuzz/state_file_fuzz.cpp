@@ -3,7 +3,8 @@
 // a start state (at least two nodes per beam, every number finite, every
 // name writable) or a one-line InputError; nothing else may escape (no
 // crash, no other exception, no sanitizer report, no hang). And what
-// parses, formats and parses back to the same numbers.
+// parses, formats and parses back to the same numbers, and is told apart by
+// is_corotational_state (which picks the parser `mechanism --start` uses).
 //   build and run: tests/fuzz/README.md (CI: a seeded run)
 #include <cmath>
 #include <cstddef>
@@ -49,7 +50,7 @@ void corotational(const std::string& text) {
   using namespace flexcrank::model;
   try {
     const CorotationalStart s = parse_start(text, "fuzz.csv");
-    if (s.nodes.size() < 2 || !finite(s)) __builtin_trap();
+    if (s.nodes.size() < 2 || !finite(s) || !is_corotational_state(text)) __builtin_trap();
     const CorotationalStart r = parse_start(format_start(s), "again.csv");
     if (r.nodes.size() != s.nodes.size() || r.t != s.t || r.nodes.back().x != s.nodes.back().x) __builtin_trap();
   } catch (const InputError& e) {
@@ -61,7 +62,7 @@ void mechanism(const std::string& text) {
   using namespace flexcrank::model;
   try {
     const MechanismState s = parse_mechanism_state(text, "fuzz.csv");
-    if (!well_formed(s)) __builtin_trap();
+    if (!well_formed(s) || is_corotational_state(text)) __builtin_trap();
     const MechanismState r = parse_mechanism_state(format_mechanism_state(s), "again.csv");
     if (r.t != s.t || r.joints.size() != s.joints.size() || r.beams.size() != s.beams.size()) __builtin_trap();
     for (size_t k = 0; k < s.joints.size(); ++k) {

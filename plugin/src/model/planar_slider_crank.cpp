@@ -6,6 +6,7 @@
 
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/model/state_file.h"
 
 namespace flexcrank::model {
 namespace {
@@ -66,7 +67,81 @@ void piston_loads(const MechanismSpec& s, PlanarMechanismSpec& p) {
   p.efforts.push_back(t);
 }
 
+// The joint called name of kind `kind` from parent to child with its
+// origin on the x axis, yaw 0 and no flip; `what` of it otherwise.
+const PlanarJoint& slider_crank_joint(const PlanarMechanismSpec& p, const std::string& name, PlanarJointKind kind,
+                                      const std::string& parent, const std::string& child) {
+  const PlanarJoint* j = p.find_joint(name);
+  const std::string head = p.source + ": a corotational state needs the slider-crank's joint '" + name + "'";
+  if (j == nullptr) throw InputError(head + " (from " + parent + " to " + child + "): it is missing");
+  if (j->kind != kind || j->parent != parent || j->child != child) {
+    throw InputError(head + " to be a " + (kind == PlanarJointKind::pin ? "pin" : "slider") + " from " + parent +
+                     " to " + child);
+  }
+  if (j->y != 0 || j->yaw != 0 || j->sign != 1 || j->axis_x != 1 || j->axis_y != 0) {
+    throw InputError(head + " on the x axis, unturned, along +x");
+  }
+  return *j;
+}
+
 }  // namespace
+
+SliderCrankJoints slider_crank_joints(const PlanarMechanismSpec& p) {
+  SliderCrankJoints k;
+  if (slider_crank_joint(p, "crank_drive", PlanarJointKind::pin, p.root, "crank").x != 0) {
+    throw InputError(p.source + ": a corotational state needs the slider-crank's joint 'crank_drive' at the origin");
+  }
+  k.r = slider_crank_joint(p, "crank_pin", PlanarJointKind::pin, "crank", "rod").x;
+  const PlanarLink* rod = p.find_link("rod");
+  if (rod == nullptr || !rod->flexible) {
+    throw InputError(p.source + ": a corotational state needs the slider-crank's flexible link 'rod'");
+  }
+  k.has_slider = p.find_joint("slider_guide") != nullptr;
+  if (k.has_slider) k.x_guide = slider_crank_joint(p, "slider_guide", PlanarJointKind::slider, p.root, "slider").x;
+  return k;
+}
+
+MechanismState slider_crank_state(const CorotationalStart& c, const PlanarMechanismSpec& p) {
+  const SliderCrankJoints k = slider_crank_joints(p);
+  if (c.has_slider != k.has_slider) {
+    throw InputError(k.has_slider ? "start state: slider missing (" + p.source + " has a slider body)"
+                                  : "start state: a slider, which " + p.source + " has not");
+  }
+  if (c.nodes.empty()) throw InputError("start state: no rod nodes");
+  MechanismState m;
+  m.t = c.t;
+  m.joints.push_back({"crank_drive", c.theta, c.omega});
+  m.joints.push_back({"crank_pin", c.nodes.front().angle - c.theta, c.nodes.front().angular_velocity - c.omega});
+  if (k.has_slider) m.joints.push_back({"slider_guide", c.slider_x - k.x_guide, c.slider_v});
+  m.beams.push_back({"rod", c.nodes});
+  return m;
+}
+
+CorotationalStart corotational_start(const MechanismState& m, const PlanarMechanismSpec& p) {
+  const SliderCrankJoints k = slider_crank_joints(p);
+  auto joint = [&](const std::string& name) {
+    for (const MechanismState::Joint& j : m.joints) {
+      if (j.name == name) return j;
+    }
+    throw InputError("start state: joint '" + name + "' missing");
+  };
+  CorotationalStart c;
+  c.t = m.t;
+  const MechanismState::Joint crank = joint("crank_drive");
+  c.theta = crank.q;
+  c.omega = crank.u;
+  for (const MechanismState::Beam& b : m.beams) {
+    if (b.link == "rod") c.nodes = b.nodes;
+  }
+  if (c.nodes.empty()) throw InputError("start state: flexible link 'rod' missing");
+  c.has_slider = k.has_slider;
+  if (k.has_slider) {
+    const MechanismState::Joint guide = joint("slider_guide");
+    c.slider_x = guide.q + k.x_guide;
+    c.slider_v = guide.u;
+  }
+  return c;
+}
 
 PlanarMechanismSpec planar_slider_crank(const MechanismSpec& s, const std::string& name, bool two_node) {
   if (s.bc != fe::BoundaryCondition::slider) {

@@ -154,6 +154,17 @@ CorotationalStart parse_start(const std::string& text, const std::string& source
   return s;
 }
 
+bool is_corotational_state(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line.substr(0, line.find('#')));
+    if (f.empty() || (f.size() == 1 && f[0].empty())) continue;
+    return f[0] == "flexcrank-corotational-state";
+  }
+  return false;
+}
+
 bool state_file_name(const std::string& name) {
   if (name.empty() || name.front() == ' ' || name.back() == ' ') return false;
   for (const char c : name) {

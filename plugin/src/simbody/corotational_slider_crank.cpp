@@ -165,13 +165,16 @@ const MobilizedBody& CorotationalSliderCrank::piston() const {
   return has_slider_body() ? matter_.getMobilizedBody(slider_) : rod_->node(rod_->nodes() - 1);
 }
 
+RodOutputs CorotationalSliderCrank::rod_outputs() const {
+  RodOutputs o;
+  o.r = o_.r;
+  if (o_.gravity) o.gravity = Vec2(0, -o_.g);
+  o.slider_mass = o_.slider_mass;
+  return o;
+}
+
 double CorotationalSliderCrank::normal_force(const State& s) const {
-  // Node B and the slider have no y-acceleration on the line: the guide's
-  // normal force balances every other y-force on them.
-  const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
-  double Fy = rod_->node_force(s, rod_->nodes() - 1)[1][1];
-  if (o_.gravity) Fy -= (B.getBodyMass(s) + o_.slider_mass) * o_.g;
-  return -Fy;
+  return guide_normal_force(*rod_, s, rod_outputs());
 }
 
 double CorotationalSliderCrank::prescribed_torque(const State& s) const {
@@ -228,50 +231,8 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   } else {
     r.crank_torque = prescribed_torque(s);
   }
-  // Reactions from Newton on the end nodes (lumped, centre at the origin):
-  // R = m a - (the beam's force + gravity).
-  auto reaction = [&](int i) {
-    const MobilizedBody& b = rod_->node(i);
-    Vec3 R = b.getBodyMass(s) * b.getBodyOriginAcceleration(s) - rod_->node_force(s, i)[1];
-    if (o_.gravity) R[1] += b.getBodyMass(s) * o_.g;
-    return Vec2(R[0], R[1]);
-  };
-  r.reaction_A = reaction(0);
-  r.reaction_B = reaction(rod_->nodes() - 1);
-  const MobilizedBody& B = rod_->node(rod_->nodes() - 1);
-  r.slider_x = B.getBodyOriginLocation(s)[0];
-  r.slider_v = B.getBodyOriginVelocity(s)[0];
-  r.normal_force = normal_force(s);
-  r.resultants = rod_->resultants(s);
-  r.midspan_deflection = rod_->deflection_from_chord(s, o_.L / 2);
-  rigid_frame_outputs(s, r);
-  const PeakStress peak = peak_stress(section_, r.resultants);
-  r.peak_stress = peak.stress;
-  r.peak_element = peak.element;
-  r.peak_strain = peak.strain;
+  set_rod_outputs(*rod_, section_, s, rod_outputs(), r);
   return r;
-}
-
-void CorotationalSliderCrank::rigid_frame_outputs(const State& s, Sample& r) const {
-  const std::vector<fe::PlanarNode> p = rod_->planar_nodes(s, false);
-  const fe::CorotationalLayout& lay = rod_->layout();
-  const double phi = std::asin(o_.r / o_.L * std::sin(r.theta)), a = -phi;  // the rigid rod's angle
-  r.rod_angle = std::atan2(p.back().y - p.front().y, p.back().x - p.front().x);
-  const std::array<double, 2> mid = fe::point_at(lay, p, o_.L / 2);
-  r.midspan_deflection_rigid = (mid[0] - p[0].x) * std::sin(phi) + (mid[1] - p[0].y) * std::cos(phi);
-  // u_i, v_i: sums over the chords up to node i of their turn d = beta - a.
-  r.node_displacement.assign(p.size(), Vec2(0, 0));
-  double u = 0, v = 0;
-  for (size_t k = 0; k + 1 < p.size(); ++k) {
-    const double dx = p[k + 1].x - p[k].x, dy = p[k + 1].y - p[k].y;
-    const double ell = std::hypot(dx, dy), d = std::remainder(std::atan2(dy, dx) - a, 2 * Pi);
-    const double half = std::sin(d / 2);
-    u += (ell - lay.sub_length) * std::cos(d) - 2 * lay.sub_length * half * half;
-    v += ell * std::sin(d);
-    r.node_displacement[k + 1] = Vec2(u, v);
-  }
-  // B moved by u e_i + v e_j from its rigid place: its X component.
-  r.D_B = u * std::cos(phi) + v * std::sin(phi);
 }
 
 CorotationalSliderCrank::RigidFrame CorotationalSliderCrank::rigid_frame(double theta, double w) const {

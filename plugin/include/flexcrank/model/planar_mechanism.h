@@ -10,6 +10,8 @@
 namespace flexcrank::model {
 
 struct MechanismSpec;
+struct CorotationalStart;
+struct MechanismState;
 
 /// A flexible link's beam (<flexible>): a corotational Timoshenko beam
 /// along the link's x axis from its origin (the parent joint) to (length, 0).
@@ -179,6 +181,32 @@ GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& 
 /// this format". @throws InputError for the pinned end, or a piston load
 /// on a massless slider.
 PlanarMechanismSpec planar_slider_crank(const MechanismSpec& s, const std::string& name, bool two_node = false);
+
+/// The slider-crank of planar_slider_crank in p: the crank's pivot at the
+/// origin (joint crank_drive, world to crank), the rod's pin at (r, 0) on
+/// the crank (joint crank_pin, crank to the flexible link rod), and with a
+/// slider body its guide along x through (x_guide, 0) (joint slider_guide,
+/// world to slider). @throws InputError naming the first joint or link
+/// that p lacks or places otherwise.
+struct SliderCrankJoints {
+  double r = 0;             ///< the crank pin's radius [m]
+  bool has_slider = false;  ///< a slider body on slider_guide
+  double x_guide = 0;       ///< slider_guide's origin x: its travel counts from there [m]
+};
+SliderCrankJoints slider_crank_joints(const PlanarMechanismSpec& p);
+
+/// A corotational state file's record as the state of p (a mechanism
+/// planar_slider_crank made, or a file with its joints and links): the
+/// crank's angle and speed to crank_drive, node 0's angle and angular
+/// velocity relative to the crank to crank_pin, the slider's x and speed to
+/// slider_guide's travel from x_guide, every node to link rod's.
+/// @throws InputError as slider_crank_joints, and "start state: ..." for a
+/// slider the mechanism has not, or one it has and the record lacks.
+MechanismState slider_crank_state(const CorotationalStart& c, const PlanarMechanismSpec& p);
+/// The inverse: p's state as a corotational state file's record.
+/// @throws InputError as slider_crank_joints, and "start state: ..." for a
+/// joint or the rod missing from m.
+CorotationalStart corotational_start(const MechanismState& m, const PlanarMechanismSpec& p);
 
 /// Loads and validates a model file for `flexcrank mechanism` (a
 /// slider-crank file, with <loop_joint type="slider_end">, through

@@ -41,6 +41,10 @@ std::string format_start(const CorotationalStart& start);
 /// @throws InputError "source: line N: ..." (one line) for anything malformed.
 CorotationalStart parse_start(const std::string& text, const std::string& source);
 
+/// Whether the text's first line that is not blank or a comment is the
+/// corotational state file's header (else it is taken for a mechanism's).
+bool is_corotational_state(const std::string& text);
+
 /// Any planar mechanism's state (docs/mechanism_file.md, "State files"): the
 /// same conventions, joints and flexible links by their names in the model
 /// file:

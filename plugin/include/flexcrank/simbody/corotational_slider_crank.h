@@ -35,6 +35,7 @@
 #include "flexcrank/fe/beam_section.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/corotational_beam.h"
+#include "flexcrank/simbody/slider_crank_sample.h"
 
 namespace flexcrank::simbody {
 
@@ -119,30 +120,8 @@ class CorotationalSliderCrank {
   /// Motor torque at crank speed w (torque-driven), else 0.
   double motor_torque(double w) const;
 
-  struct Sample {
-    double t, theta, omega;                                ///< crank angle (unwrapped) and speed
-    double crank_torque;                                   ///< motor or prescribed-motion torque [N m]
-    SimTK::Vec2 reaction_A;                                ///< crank's force on the rod at A (Ground) [N]
-    SimTK::Vec2 reaction_B;                                ///< guide's and slider's force on the rod at B [N]
-    double normal_force;                                   ///< guide's normal force N (+Y on the piston) [N]
-    double slider_x, slider_v;                             ///< B along X [m], [m/s]
-    std::vector<CorotationalBeam::Resultants> resultants;  ///< per sub-element, from A
-    double midspan_deflection;                             ///< at L / 2 from the chord AB, to its left [m]
-    /// In the rigid rod frame (origin A, e_i = (cos phi, -sin phi) towards
-    /// the rigid B, e_j = (sin phi, cos phi); sin phi = lambda sin theta of
-    /// the crank angle): the midspan point's v [m], each node's (u, v)
-    /// displacement from its rigid place [m], summed from the chords so
-    /// that no two rod-length numbers are subtracted.
-    double midspan_deflection_rigid;
-    std::vector<SimTK::Vec2> node_displacement;
-    double rod_angle;  ///< of the chord AB in Ground [rad]
-    /// Slider displacement from its rigid position, x_B - (r cos theta + L
-    /// cos phi): the X component of B's (u, v) above [m].
-    double D_B;
-    double peak_stress;  ///< max over the rod's sub-element ends [Pa]
-    double peak_strain;  ///< the same for |N| / (E A) + |M| c / (E I)
-    int peak_element;    ///< where (1-based sub-element)
-  };
+  /// The slider-crank's outputs (slider_crank_sample.h).
+  using Sample = SliderCrankSample;
   /// Everything above at a state realized through Acceleration.
   Sample sample(const SimTK::State& s) const;
 
@@ -172,8 +151,8 @@ class CorotationalSliderCrank {
   SimTK::GeneralForceSubsystem forces_;
   SimTK::MobilizedBodyIndex crank_, slider_;
   std::unique_ptr<CorotationalBeam> rod_;
-  double prescribed_torque(const SimTK::State& s) const;             ///< through Acceleration
-  void rigid_frame_outputs(const SimTK::State& s, Sample& r) const;  ///< the rigid-frame fields of r
+  double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
+  RodOutputs rod_outputs() const;                         ///< the crank radius, gravity and slider mass
   /// The rigid rod frame at crank angle theta and speed w: A, its velocity,
   /// the frame's angle -phi and rate.
   struct RigidFrame {

@@ -1,0 +1,184 @@
+// The slider-crank of `corotational` as a planar mechanism
+// (model::planar_slider_crank): a corotational state maps onto the planar
+// mechanism's and back (model::slider_crank_state, corotational_start),
+// and at the same state both systems report the same sample to rounding
+// (slider_crank_sample against CorotationalSliderCrank::sample), their
+// accelerations solved through different coordinates.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
+#include "flexcrank/model/state_file.h"
+#include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/corotational_start.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+#include "flexcrank/simbody/slider_crank_sample.h"
+
+namespace flexcrank::simbody {
+namespace {
+
+model::MechanismSpec bundled(const std::string& name) {
+  return model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
+}
+
+// The corotational mechanism's state after `t` s from its rigid start
+// (deformed, and its crank turning: every output away from zero).
+SimTK::State deformed(const CorotationalSliderCrank& m, double t) {
+  TransientOptions o;
+  o.t_end = t;
+  o.dt = t;
+  TransientRun run = run_transient(m, m.rest_state(0), o);
+  EXPECT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  return run.final_state;
+}
+
+// a and b field by field: each to `relative` of its scale.
+void expect_same_sample(const SliderCrankSample& a, const SliderCrankSample& b, double relative) {
+  auto near = [&](double x, double y, double scale, const char* what) { EXPECT_NEAR(x, y, relative * scale) << what; };
+  const double force = std::max(a.reaction_A.norm(), a.reaction_B.norm());
+  near(a.t, b.t, 1, "t");
+  near(a.theta, b.theta, 1, "theta");
+  near(a.omega, b.omega, std::abs(a.omega), "omega");
+  near(a.crank_torque, b.crank_torque, std::abs(a.crank_torque), "crank torque");
+  for (int k = 0; k < 2; ++k) {
+    near(a.reaction_A[k], b.reaction_A[k], force, "R_A");
+    near(a.reaction_B[k], b.reaction_B[k], force, "R_B");
+  }
+  near(a.normal_force, b.normal_force, force, "guide normal force");
+  near(a.slider_x, b.slider_x, std::abs(a.slider_x), "slider x");
+  near(a.slider_v, b.slider_v, std::abs(a.slider_v), "slider v");
+  near(a.midspan_deflection, b.midspan_deflection, std::abs(a.midspan_deflection), "midspan deflection");
+  near(a.midspan_deflection_rigid, b.midspan_deflection_rigid, std::abs(a.midspan_deflection_rigid),
+       "midspan deflection, rigid frame");
+  near(a.D_B, b.D_B, std::abs(a.D_B), "D_B");
+  near(a.peak_stress, b.peak_stress, a.peak_stress, "peak stress");
+  EXPECT_EQ(a.peak_element, b.peak_element);
+  ASSERT_EQ(a.resultants.size(), b.resultants.size());
+  double N = 0, M = 0;
+  for (const CorotationalBeam::Resultants& r : a.resultants) {
+    N = std::max({N, std::abs(r.N), std::abs(r.Q)});
+    M = std::max({M, std::abs(r.M_a), std::abs(r.M_b)});
+  }
+  for (size_t e = 0; e < a.resultants.size(); ++e) {
+    near(a.resultants[e].N, b.resultants[e].N, N, "N");
+    near(a.resultants[e].Q, b.resultants[e].Q, N, "Q");
+    near(a.resultants[e].M_a, b.resultants[e].M_a, M, "M_a");
+    near(a.resultants[e].M_b, b.resultants[e].M_b, M, "M_b");
+  }
+  ASSERT_EQ(a.node_displacement.size(), b.node_displacement.size());
+  const double u = a.node_displacement.back().norm();
+  for (size_t i = 0; i < a.node_displacement.size(); ++i) {
+    near(a.node_displacement[i][0], b.node_displacement[i][0], u, "node u");
+    near(a.node_displacement[i][1], b.node_displacement[i][1], u, "node v");
+  }
+}
+
+struct Case {
+  std::string model;
+  double t;  // into the run: deformed and turning
+};
+
+class SameState : public ::testing::TestWithParam<Case> {};
+
+// The compressor (a motor, the slider body, the gas table, friction on the
+// guide, gravity) and the seed (a prescribed crank, the rod's tip on the
+// axis without a slider body): the corotational state after a few
+// milliseconds, mapped onto the planar mechanism, gives the same sample.
+// Positions and speeds are copied (node 0's angular velocity as the
+// crank's plus its pin's), the accelerations (reactions, the prescribed
+// crank's torque) solved through different coordinates: they agree to
+// rounding (measured: positions exactly, reactions and resultants to
+// 1.5e-13 of each field's largest, the torque to 4e-14; 1e-12 allowed).
+// The planar mechanism's own reactions (Simbody's, from its mobilizers and
+// loop multipliers) are the sample's Newton on the end nodes to rounding
+// too.
+TEST_P(SameState, CorotationalStateGivesTheCorotationalSample) {
+  const model::MechanismSpec spec = bundled(GetParam().model);
+  const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
+  const SimTK::State sc = deformed(c, GetParam().t);
+  c.system().realize(sc, SimTK::Stage::Acceleration);  // a copy keeps no realization
+  c.system().realize(sc, SimTK::Stage::Acceleration);  // a copy keeps no realization
+  const PlanarMechanism p(model::planar_slider_crank(spec, "slider_crank"));
+  const SimTK::State sp = p.state_from(model::slider_crank_state(start_of(c, sc), p.spec()));
+  const SliderCrankSample a = c.sample(sc), b = slider_crank_sample(p, sp);
+  EXPECT_GT(std::abs(a.D_B), 1e-9);
+  expect_same_sample(a, b, 1e-12);
+  const double force = std::max(a.reaction_A.norm(), a.reaction_B.norm());
+  const SimTK::Vec2 R_A = p.joint_reaction(sp, 1), R_B = p.loop_reaction(sp, 0);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(R_A[k], b.reaction_A[k], 1e-12 * force);
+    EXPECT_NEAR(R_B[k], b.reaction_B[k], 1e-12 * force);
+  }
+  const double guide = p.spec().find_joint("slider_guide") ? p.joint_reaction(sp, 2)[1] : R_B[1];
+  EXPECT_NEAR(guide, b.normal_force, 1e-12 * force);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlanarSliderCrank, SameState,
+                         ::testing::Values(Case{"fung_chen_1997_compressor", 0.004}, Case{"fung_chen_1997", 0.002}),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           return i.param.model == "fung_chen_1997" ? std::string("Seed") : std::string("Compressor");
+                         });
+
+// And back: a state of the planar mechanism, as a corotational state, is
+// the corotational mechanism's, and maps onto the planar one again
+// unchanged (its slider's travel to rounding).
+TEST(PlanarSliderCrank, PlanarStateMapsBackToTheCorotationalOne) {
+  const model::MechanismSpec spec = bundled("fung_chen_1997_compressor");
+  const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
+  const PlanarMechanism p(model::planar_slider_crank(spec, "slider_crank"));
+  PlanarRunOptions o;
+  o.t_end = 0.004;
+  o.samples = 1;
+  const SimTK::State sp = run_planar_mechanism(p, o).final_state;
+  p.system().realize(sp, SimTK::Stage::Acceleration);  // a copy keeps no realization
+  p.system().realize(sp, SimTK::Stage::Acceleration);  // a copy keeps no realization
+  const model::MechanismState record = p.state_record(sp);
+  const model::CorotationalStart start = model::corotational_start(record, p.spec());
+  const SimTK::State sc = state_from(c, start);
+  c.system().realize(sc, SimTK::Stage::Acceleration);
+  expect_same_sample(slider_crank_sample(p, sp), c.sample(sc), 1e-12);
+  const model::MechanismState again = model::slider_crank_state(start, p.spec());
+  ASSERT_EQ(again.joints.size(), record.joints.size());
+  for (size_t j = 0; j < record.joints.size(); ++j) {
+    EXPECT_EQ(again.joints[j].name, record.joints[j].name);
+    EXPECT_NEAR(again.joints[j].q, record.joints[j].q, 1e-15) << record.joints[j].name;
+    EXPECT_NEAR(again.joints[j].u, record.joints[j].u, 1e-13) << record.joints[j].name;
+  }
+}
+
+// What does not map is named: a mechanism without the slider-crank's
+// joints, and a slider the other side lacks.
+TEST(PlanarSliderCrank, WhatDoesNotMapIsNamed) {
+  const model::PlanarMechanismSpec four_bar =
+      model::load_planar_mechanism(std::string(FLEXCRANK_MODELS_DIR) + "/four_bar_flexible.urdf");
+  model::CorotationalStart start;
+  start.nodes.resize(9);
+  try {
+    model::slider_crank_state(start, four_bar);
+    ADD_FAILURE() << "no error";
+  } catch (const model::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("four_bar_flexible.urdf: a corotational state needs the slider-crank's "
+                                         "joint 'crank_pin'"),
+              std::string::npos)
+        << e.what();
+  }
+  const model::PlanarMechanismSpec seed = model::planar_slider_crank(bundled("fung_chen_1997"), "seed");
+  start.has_slider = true;
+  EXPECT_THROW(model::slider_crank_state(start, seed), model::InputError);
+  const model::PlanarMechanismSpec compressor =
+      model::planar_slider_crank(bundled("fung_chen_1997_compressor"), "compressor");
+  start.has_slider = false;
+  try {
+    model::slider_crank_state(start, compressor);
+    ADD_FAILURE() << "no error";
+  } catch (const model::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("start state: slider missing"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flexcrank::simbody
