@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     ts.stepTo(2 * T + T * i / 16);  // the third period: the start-up transient has died out
     State s = integ.getState();
     system.realize(s, Stage::Acceleration);
-    Eigen::VectorXd q, qd;
+    ::Eigen::VectorXd q, qd;  // SimTK has a class Eigen too
     rod.nodal_state(s, q, qd);
     std::printf("%8.3f %16.6e %14.6e %14.6f\n", spec.Omega * s.getTime() - 4 * Pi, q(flexcrank::fe::RodMesh::v(mid)),
                 rod.slider_displacement(s), rod.crank_torque(s));

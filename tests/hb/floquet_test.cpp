@@ -1,7 +1,9 @@
 // Floquet multipliers: constant coefficients (closed form), a stiff decaying
 // mode, the damped Mathieu equation's first tongue, and the mechanism.
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -78,20 +80,35 @@ TEST(Floquet, MechanismFundamentalDecaysAtItsModalDamping) {
 }
 
 TEST(Floquet, MonodromyWhoseRealSchurFailsStillGetsMultipliers) {
-  // Eigen's real QR iteration does not converge on this monodromy matrix
-  // (found by a stability map); the complex Schur fallback answers, and the
-  // answer agrees with the neighbouring speeds' (no jump in max |mu|).
+  // Eigen's real QR iteration did not converge on this monodromy matrix
+  // under one compiler (found by a stability map; under another it does):
+  // the complex Schur fallback answers. Reached here for sure by capping
+  // the real iteration at one sweep: the fallback's multipliers are the
+  // real solver's (their moduli, sorted, measured to 3e-6 of the largest,
+  // the sensitivity of this non-normal matrix's eigenvalues; 1e-5 allowed),
+  // and its largest agrees with the neighbouring speed's (no jump in max |mu|).
   model::MechanismSpec s = light();
   s.bc = fe::BoundaryCondition::pinned;
   s.r = 0.05 * s.L;
   const mechanism::PeriodicModel m = model::make_periodic_model(s);
   const double W = 100 * std::pow(200.0, 46 / 59.0);  // 6223.3 rad/s
   const mechanism::PeriodicModelAtSpeed sys(m, W, mechanism::Kinematics::exact);
-  // Precondition: the real solver fails on the first monodromy of the step
-  // doubling (the initial step count).
   const int steps = default_floquet_steps(m, W);
-  Eigen::EigenSolver<Eigen::MatrixXd> real(monodromy(sys.homogeneous(), steps), false);
-  ASSERT_NE(real.info(), Eigen::Success) << "this matrix no longer exercises the fallback";
+  const Eigen::MatrixXd Phi = monodromy(sys.homogeneous(), steps);
+  Eigen::EigenSolver<Eigen::MatrixXd> capped;
+  capped.setMaxIterations(1);
+  capped.compute(Phi, false);
+  ASSERT_NE(capped.info(), Eigen::Success) << "one sweep converged: the cap no longer reaches the fallback";
+  auto moduli = [](const Eigen::VectorXcd& mu) {
+    std::vector<double> a(static_cast<size_t>(mu.size()));
+    for (Eigen::Index i = 0; i < mu.size(); ++i) a[static_cast<size_t>(i)] = std::abs(mu(i));
+    std::sort(a.begin(), a.end());
+    return a;
+  };
+  const std::vector<double> fallback = moduli(monodromy_multipliers(Phi, 1));
+  const std::vector<double> plain = moduli(monodromy_multipliers(Phi));
+  ASSERT_EQ(fallback.size(), plain.size());
+  for (size_t i = 0; i < plain.size(); ++i) EXPECT_NEAR(fallback[i], plain[i], 1e-5 * plain.back()) << i;
   const FloquetResult f = floquet(sys.homogeneous(), steps);
   EXPECT_TRUE(std::isfinite(f.max_multiplier));
   const mechanism::PeriodicModelAtSpeed near(m, W * 1.001, mechanism::Kinematics::exact);

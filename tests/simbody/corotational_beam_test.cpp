@@ -176,14 +176,14 @@ double corotational_bending_frequency(int n, double P) {
     Vector_<Vec3> pf(rig.matter.getNumParticles(), Vec3(0));
     Vector mf(st.getNU(), 0.0);
     rig.beam.force().calcForceContribution(st, bf, pf, mf);
-    Eigen::VectorXd Q(N);
+    ::Eigen::VectorXd Q(N);
     for (int k = 0; k < N; ++k) {
       const SpatialVec& F = bf[rig.beam.node(dofs[static_cast<size_t>(k)].node).getMobilizedBodyIndex()];
       Q(k) = dofs[static_cast<size_t>(k)].q == 0 ? F[0][2] : F[1][1];
     }
     return Q;
   };
-  Eigen::MatrixXd K(N, N), M = Eigen::MatrixXd::Zero(N, N);
+  ::Eigen::MatrixXd K(N, N), M = ::Eigen::MatrixXd::Zero(N, N);
   for (int k = 0; k < N; ++k) {
     const Dof d = dofs[static_cast<size_t>(k)];
     const double h = d.q == 0 ? 1e-7 : 1e-7 * l;
@@ -195,8 +195,8 @@ double corotational_bending_frequency(int n, double P) {
     const double share = (d.node == 0 || d.node == n) ? 0.5 : 1.0;
     M(k, k) = d.q == 0 ? share * sec.rhoI() * l : share * sec.rhoA() * l;
   }
-  const Eigen::MatrixXd Ks = 0.5 * (K + K.transpose());
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Ks, M);
+  const ::Eigen::MatrixXd Ks = 0.5 * (K + K.transpose());
+  ::Eigen::GeneralizedSelfAdjointEigenSolver<::Eigen::MatrixXd> es(Ks, M);
   return std::sqrt(es.eigenvalues()(0));
 }
 
@@ -211,14 +211,14 @@ double consistent_bending_frequency(int n, double P) {
     keep.push_back(fe::RodMesh::psi(i));
   }
   const int N = static_cast<int>(keep.size());
-  Eigen::MatrixXd K(N, N), M(N, N);
+  ::Eigen::MatrixXd K(N, N), M(N, N);
   for (int a = 0; a < N; ++a) {
     for (int b = 0; b < N; ++b) {
       K(a, b) = rod.K(keep[size_t(a)], keep[size_t(b)]) + P * rod.G[0](keep[size_t(a)], keep[size_t(b)]);
       M(a, b) = rod.M(keep[size_t(a)], keep[size_t(b)]);
     }
   }
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+  ::Eigen::GeneralizedSelfAdjointEigenSolver<::Eigen::MatrixXd> es(K, M);
   return std::sqrt(es.eigenvalues()(0));
 }
 

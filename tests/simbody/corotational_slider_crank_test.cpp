@@ -46,13 +46,13 @@ void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0,
 // The corotational rod's nodal deformation in the rigid rod frame (origin
 // A, e_i along the rigid AB): u_i, v_i, psi_i per node, as the
 // prescribed-frame model's nodal vector.
-Eigen::VectorXd rigid_frame_dofs(const CorotationalSliderCrank& m, const State& s) {
+::Eigen::VectorXd rigid_frame_dofs(const CorotationalSliderCrank& m, const State& s) {
   const double r = m.options().r, L = m.options().L, th = m.crank().getOneQ(s, 0);
   const double phi = std::asin(r / L * std::sin(th)), a = -phi;
   const Vec3 A(r * std::cos(th), r * std::sin(th), 0), ei(std::cos(a), std::sin(a), 0),
       ej(-std::sin(a), std::cos(a), 0);
   const int n = m.rod().nodes();
-  Eigen::VectorXd q(3 * n);
+  ::Eigen::VectorXd q(3 * n);
   for (int i = 0; i < n; ++i) {
     const MobilizedBody& b = m.rod().node(i);
     const Vec3 d = b.getBodyOriginLocation(s) - A;
@@ -94,7 +94,7 @@ Comparison compare_with_prescribed_frame(int n, double E_factor, double alpha_co
   const NodeBodySliderCrank prescribed(pm, s.Omega);
   const double T = 2 * Pi / s.Omega, l = s.L / n;
   const int samples = 32;
-  std::vector<Eigen::VectorXd> qc, qp;
+  std::vector<::Eigen::VectorXd> qc, qp;
   std::vector<double> tc, tp, dc, dp, dl;  // torques; D_B corotational, D_B_total and D_B prescribed frame
   integrate(corot.system(), corot.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
     qc.push_back(rigid_frame_dofs(corot, st));
@@ -103,7 +103,7 @@ Comparison compare_with_prescribed_frame(int n, double E_factor, double alpha_co
     dc.push_back(x.D_B);
   });
   integrate(prescribed.system(), prescribed.initial_state(), 1e-10, 2 * T, T / samples, samples, [&](const State& st) {
-    Eigen::VectorXd q, qd;
+    ::Eigen::VectorXd q, qd;
     prescribed.nodal_state(st, q, qd);
     qp.push_back(q);
     tp.push_back(prescribed.crank_torque(st));
@@ -582,7 +582,7 @@ TEST(CorotationalSliderCrank, IndependentCoordinatesRoundTripOnTheConstraints) {
     }
     const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
     ASSERT_EQ(m.independent_size(), 2 * (3 * m.rod().nodes() - 3) + (motor ? 1 : 0));
-    const Eigen::VectorXd rest = m.independent_state(m.rest_state(0.7 / s.Omega));
+    const ::Eigen::VectorXd rest = m.independent_state(m.rest_state(0.7 / s.Omega));
     EXPECT_LT(rest.head(rest.size() - (motor ? 1 : 0)).cwiseAbs().maxCoeff(), 1e-13) << motor;
     TransientOptions o;
     o.t_end = 1.1 / s.Omega;
@@ -591,7 +591,7 @@ TEST(CorotationalSliderCrank, IndependentCoordinatesRoundTripOnTheConstraints) {
     ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
     const State& a = run.final_state;
     const double theta = m.crank().getOneQ(a, 0);
-    const Eigen::VectorXd z = m.independent_state(a);
+    const ::Eigen::VectorXd z = m.independent_state(a);
     EXPECT_GT(z.head(3 * m.rod().nodes() - 3).cwiseAbs().maxCoeff(), 1e-6);  // deformed
     const State b = m.state_at(theta, z);
     EXPECT_LT(b.getQErr().normInf(), 1e-15);
@@ -608,7 +608,7 @@ TEST(CorotationalSliderCrank, IndependentCoordinatesRoundTripOnTheConstraints) {
       EXPECT_NEAR(q[i].angular_velocity, p[i].angular_velocity, 1e-9) << i;
     }
     EXPECT_LT((m.independent_state(b) - z).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_THROW(m.state_at(0, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+    EXPECT_THROW(m.state_at(0, ::Eigen::VectorXd::Zero(3)), std::invalid_argument);
   }
 }
 

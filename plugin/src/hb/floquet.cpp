@@ -21,23 +21,23 @@ FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, in
   const Eigen::MatrixXd Phi = monodromy(sys, steps);
   FloquetResult r;
   r.steps = steps;
-  // The real Schur QR iteration occasionally fails to converge on a
-  // monodromy matrix (seen: pinned, light damping, lambda 0.05, 6223 rad/s);
-  // the complex Schur form is the fallback.
-  Eigen::EigenSolver<Eigen::MatrixXd> es(Phi, false);
-  if (es.info() == Eigen::Success) {
-    r.multipliers = es.eigenvalues();
-  } else {
-    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> ces(Phi.cast<std::complex<double>>(), false);
-    if (ces.info() != Eigen::Success) {
-      throw std::runtime_error("floquet: the eigenvalues of the monodromy matrix did not converge");
-    }
-    r.multipliers = ces.eigenvalues();
-  }
+  r.multipliers = monodromy_multipliers(Phi);
   r.max_multiplier = r.multipliers.cwiseAbs().maxCoeff();
   r.exponent = std::log(r.max_multiplier) / sys.period();
   r.stable = r.max_multiplier < 1.0;
   return r;
+}
+
+Eigen::VectorXcd monodromy_multipliers(const Eigen::MatrixXd& Phi, int real_iterations) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es;
+  if (real_iterations > 0) es.setMaxIterations(real_iterations);
+  es.compute(Phi, false);
+  if (es.info() == Eigen::Success) return es.eigenvalues();
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> ces(Phi.cast<std::complex<double>>(), false);
+  if (ces.info() != Eigen::Success) {
+    throw std::runtime_error("floquet: the eigenvalues of the monodromy matrix did not converge");
+  }
+  return ces.eigenvalues();
 }
 
 int initial_floquet_steps(double omega, double T) {

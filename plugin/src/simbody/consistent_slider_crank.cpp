@@ -240,7 +240,8 @@ ConsistentSliderCrank::ConsistentSliderCrank(const mechanism::PeriodicModel& mod
       for (int a = 0; a < d.size(); ++a) {
         if (d.full_index[static_cast<size_t>(a)] != full) continue;
         B0.row(i).head(nd) = model.basis().row(a).head(nd);
-        quasi_static_.row(i) = model.basis().row(a).tail(ns);
+        // Not a row of an empty matrix: its data is null (an offset on it is undefined).
+        if (ns > 0) quasi_static_.row(i) = model.basis().row(a).tail(ns);
       }
       if (slider_end_ && full == d.tip_v_full) B0(i, nd) = 1;
     }

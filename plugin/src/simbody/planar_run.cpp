@@ -216,10 +216,12 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
   r.ledger.row(i) << w.drive, w.effort, w.damping, w.friction, w.structural;
   record_beams(m, s, i, r);
   r.max_loop_residual = std::max(r.max_loop_residual, internal::largest_loop_residual(m, s));
-  if (!r.q.row(i).allFinite() || !r.u.row(i).allFinite() || !std::isfinite(r.drive_force(i)) ||
-      !std::isfinite(r.energy(i)) || !r.ledger.row(i).allFinite() || !r.reaction_x.row(i).allFinite() ||
-      !r.reaction_y.row(i).allFinite() || !r.loop_reaction_x.row(i).allFinite() ||
-      !r.loop_reaction_y.row(i).allFinite()) {
+  // A mechanism without loops has empty loop columns: no row of those (its
+  // data is null, an offset on it undefined).
+  auto finite = [i](const Eigen::MatrixXd& x) { return x.cols() == 0 || x.row(i).allFinite(); };
+  if (!finite(r.q) || !finite(r.u) || !std::isfinite(r.drive_force(i)) || !std::isfinite(r.energy(i)) ||
+      !finite(r.ledger) || !finite(r.reaction_x) || !finite(r.reaction_y) || !finite(r.loop_reaction_x) ||
+      !finite(r.loop_reaction_y)) {
     std::ostringstream os;
     os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
     throw std::runtime_error(os.str());

@@ -43,4 +43,12 @@ int initial_floquet_steps(double omega, double T);
 /// One monodromy with exactly `steps` steps (no refinement).
 FloquetResult floquet_fixed_steps(const mechanism::LinearPeriodicSystem& sys, int steps);
 
+/// The eigenvalues of a monodromy matrix: Eigen's real Schur form, or the
+/// complex Schur form where the real QR iteration does not converge (seen
+/// once: pinned, light damping, lambda 0.05, 6223 rad/s, under one compiler
+/// and not another). real_iterations > 0 caps the real iteration's total
+/// (a test reaches the fallback with it); 0 leaves Eigen's default.
+/// @throws std::runtime_error when neither converges.
+Eigen::VectorXcd monodromy_multipliers(const Eigen::MatrixXd& Phi, int real_iterations = 0);
+
 }  // namespace flexcrank::hb
