@@ -67,8 +67,9 @@ void piston_loads(const MechanismSpec& s, PlanarMechanismSpec& p) {
   p.efforts.push_back(t);
 }
 
-// The joint called name of kind `kind` from parent to child with its
-// origin on the x axis, yaw 0 and no flip; `what` of it otherwise.
+// The joint called name of kind `kind` from parent to child, its origin on
+// the parent's x axis, unturned, along +x; an InputError naming it
+// otherwise.
 const PlanarJoint& slider_crank_joint(const PlanarMechanismSpec& p, const std::string& name, PlanarJointKind kind,
                                       const std::string& parent, const std::string& child) {
   const PlanarJoint* j = p.find_joint(name);

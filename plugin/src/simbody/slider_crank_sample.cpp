@@ -80,13 +80,14 @@ SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const State& s) 
   const model::PlanarMechanismSpec& spec = m.spec();
   const model::SliderCrankJoints k = model::slider_crank_joints(spec);
   const model::PlanarBeam& b = spec.find_link("rod")->beam;
-  size_t beam = 0;
+  size_t beam = 0, crank = 0;
   while (spec.links[m.beam_links()[beam]].name != "rod") ++beam;
+  while (spec.joints[crank].name != "crank_drive") ++crank;
   SliderCrankSample r;
   r.t = s.getTime();
-  r.theta = m.q(s, 0);
-  r.omega = m.u(s, 0);
-  r.crank_torque = m.drive_force(s);
+  r.theta = m.q(s, crank);
+  r.omega = m.u(s, crank);
+  r.crank_torque = spec.driven && spec.drive.joint == "crank_drive" ? m.drive_force(s) : 0.0;  // the crank's drive
   RodOutputs o;
   o.r = k.r;
   if (spec.gravity) o.gravity = spec.g * Vec2(spec.gx, spec.gy);

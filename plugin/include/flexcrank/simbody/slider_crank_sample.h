@@ -64,8 +64,8 @@ double guide_normal_force(const CorotationalBeam& rod, const SimTK::State& s, co
 
 /// The sample of m at s (realized through Acceleration), for m with
 /// model::planar_slider_crank's joints (model::slider_crank_joints): the
-/// crank's joint crank_drive and the torque its drive applies, the rest
-/// set_rod_outputs'.
+/// crank's joint crank_drive and the torque its drive applies (0 without
+/// one), the rest set_rod_outputs'.
 /// @throws model::InputError for another mechanism.
 SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const SimTK::State& s);
 
