@@ -148,6 +148,10 @@ double time_period(const PlanarMechanismSpec& s, std::string& why) {
   return period;
 }
 
+fe::BeamSection make_section(const PlanarBeam& b) {
+  return fe::BeamSection(b.E, b.nu, b.kappa, b.rho, b.A, b.I);
+}
+
 void make_flexible(PlanarLink& l, const PlanarBeam& b) {
   l.beam = b;
   l.flexible = true;

@@ -92,6 +92,13 @@ void parse_record(const std::vector<std::string>& f, const std::string& where, C
   }
 }
 
+// A line's fields without its comment: none for a blank or comment line.
+std::vector<std::string> record_fields(const std::string& line) {
+  std::vector<std::string> f = split(line.substr(0, line.find('#')));
+  if (f.size() == 1 && f[0].empty()) f.clear();
+  return f;
+}
+
 // Calls record(fields, where) for every record after the header
 // `<header>,1`; returns whether the header was there.
 template <class Record>
@@ -101,9 +108,8 @@ bool for_each_record(const std::string& text, const std::string& source, const s
   bool has_header = false;
   for (int row = 1; std::getline(in, line); ++row) {
     const std::string where = source + ": line " + std::to_string(row);
-    line = line.substr(0, line.find('#'));
-    const std::vector<std::string> f = split(line);
-    if (f.empty() || (f.size() == 1 && f[0].empty())) continue;
+    const std::vector<std::string> f = record_fields(line);
+    if (f.empty()) continue;
     if (!has_header) {
       if (f.size() != 2 || f[0] != header || f[1] != "1") {
         throw InputError(where + ": expected the header '" + header + ",1'");
@@ -158,9 +164,8 @@ bool is_corotational_state(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    const std::vector<std::string> f = split(line.substr(0, line.find('#')));
-    if (f.empty() || (f.size() == 1 && f[0].empty())) continue;
-    return f[0] == "flexcrank-corotational-state";
+    const std::vector<std::string> f = record_fields(line);
+    if (!f.empty()) return f[0] == "flexcrank-corotational-state";
   }
   return false;
 }

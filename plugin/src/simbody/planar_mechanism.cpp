@@ -209,7 +209,7 @@ MobilizedBody& PlanarMechanism::point_body(size_t link, double x, double y, Vec3
 
 MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, MobilizedBody& parent, size_t link) {
   const model::PlanarBeam& b = spec_.links[link].beam;
-  const fe::BeamSection section(b.E, b.nu, b.kappa, b.rho, b.A, b.I);
+  const fe::BeamSection section = model::make_section(b);
   const Transform X_PJ = planar(j.x, j.y, j.yaw);
   // Node 0 at the joint on the parent, the beam along the joint frame's x.
   const BeamAttachment attachment = j.kind == PlanarJointKind::weld     ? BeamAttachment::weld

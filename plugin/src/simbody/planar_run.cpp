@@ -169,7 +169,7 @@ void record_beams(const PlanarMechanism& m, const State& s, Eigen::Index i, Plan
     const CorotationalBeam& b = *m.beams()[k];
     const model::PlanarBeam& spec = m.spec().links[m.beam_links()[k]].beam;
     const std::vector<CorotationalBeam::Resultants> x = b.resultants(s);
-    const PeakStress peak = peak_stress(fe::BeamSection(spec.E, spec.nu, spec.kappa, spec.rho, spec.A, spec.I), x);
+    const PeakStress peak = peak_stress(model::make_section(spec), x);
     PlanarRun::BeamSamples& at = r.sections[k];
     for (size_t e = 0; e < x.size(); ++e) {
       const Eigen::Index c = static_cast<Eigen::Index>(e);

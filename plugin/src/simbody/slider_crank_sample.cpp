@@ -79,7 +79,6 @@ void set_rod_outputs(const CorotationalBeam& rod, const fe::BeamSection& section
 SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const State& s) {
   const model::PlanarMechanismSpec& spec = m.spec();
   const model::SliderCrankJoints k = model::slider_crank_joints(spec);
-  const model::PlanarBeam& b = spec.find_link("rod")->beam;
   size_t beam = 0, crank = 0;
   while (spec.links[m.beam_links()[beam]].name != "rod") ++beam;
   while (spec.joints[crank].name != "crank_drive") ++crank;
@@ -92,7 +91,7 @@ SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const State& s) 
   o.r = k.r;
   if (spec.gravity) o.gravity = spec.g * Vec2(spec.gx, spec.gy);
   if (k.has_slider) o.slider_mass = spec.find_link("slider")->mass;
-  set_rod_outputs(*m.beams()[beam], fe::BeamSection(b.E, b.nu, b.kappa, b.rho, b.A, b.I), s, o, r);
+  set_rod_outputs(*m.beams()[beam], model::make_section(spec.find_link("rod")->beam), s, o, r);
   return r;
 }
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "flexcrank/fe/beam_section.h"
+
 namespace flexcrank::model {
 
 struct MechanismSpec;
@@ -41,6 +43,8 @@ struct PlanarLink {
 /// Makes l the flexible link of beam b: its mass, centre of mass and izz
 /// are the uniform beam's (rho A L at L / 2, m L^2 / 12).
 void make_flexible(PlanarLink& l, const PlanarBeam& b);
+/// The beam's cross-section (its E, nu, kappa, rho, A and I).
+fe::BeamSection make_section(const PlanarBeam& b);
 
 enum class PlanarJointKind { pin, slider, weld };
 
