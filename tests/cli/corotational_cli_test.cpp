@@ -189,6 +189,25 @@ TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {
   EXPECT_NE(b.err.find("strain_limit: expected in (0, 1], got 2"), std::string::npos) << b.err;
 }
 
+// The slider-crank runs as a planar mechanism, whose piston loads act on
+// the slider's guide: a gas table on a massless slider is refused, naming
+// the file and the element, one line, exit 2, no output file.
+TEST(CorotationalCli, RefusesAPistonLoadOnAMasslessSlider) {
+  std::string s = slurp(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997_compressor.urdf");
+  const std::string mass = "<mass value=\"0.5\"/>";
+  const size_t p = s.find(mass, s.find("<link name=\"slider\">"));
+  ASSERT_NE(p, std::string::npos);
+  s.replace(p, mass.size(), "<mass value=\"0\"/>");
+  const std::string path = temp_dir() + "/massless_piston.urdf", out = temp_dir() + "/massless_piston.csv";
+  std::ofstream(path) << s;
+  const Outcome o = run("corotational " + path + " --periods 1 --out " + out);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "flexcrank: " + path +
+                       ": <piston_load> on a massless slider: as a planar mechanism its gas force and friction act on "
+                       "the slider's guide, which needs the slider's mass\n");
+  EXPECT_FALSE(std::ifstream(out).good());
+}
+
 TEST(CorotationalCli, CapsAndDivergenceAreNumericalFailures) {
   // Stopped by its cap before the tolerance: exit 3, one line, no output file.
   const std::string csv = temp_dir() + "/never.csv";

@@ -2,7 +2,7 @@
 // (model::planar_slider_crank): a corotational state maps onto the planar
 // mechanism's and back (model::slider_crank_state, corotational_start),
 // and at the same state both systems report the same sample to rounding
-// (slider_crank_sample against CorotationalSliderCrank::sample), their
+// (PlanarSliderCrank::sample against CorotationalSliderCrank::sample), their
 // accelerations solved through different coordinates.
 #include <cmath>
 #include <string>
@@ -16,6 +16,7 @@
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/corotational_start.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 #include "flexcrank/simbody/slider_crank_sample.h"
 
 namespace flexcrank::simbody {
@@ -101,10 +102,10 @@ TEST_P(SameState, CorotationalStateGivesTheCorotationalSample) {
   const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
   const SimTK::State sc = deformed(c, GetParam().t);
   c.system().realize(sc, SimTK::Stage::Acceleration);  // a copy keeps no realization
-  c.system().realize(sc, SimTK::Stage::Acceleration);  // a copy keeps no realization
-  const PlanarMechanism p(model::planar_slider_crank(spec, "slider_crank"));
+  const PlanarSliderCrank planar(model::planar_slider_crank(spec, "slider_crank"));
+  const PlanarMechanism& p = planar.mechanism();
   const SimTK::State sp = p.state_from(model::slider_crank_state(start_of(c, sc), p.spec()));
-  const SliderCrankSample a = c.sample(sc), b = slider_crank_sample(p, sp);
+  const SliderCrankSample a = c.sample(sc), b = planar.sample(sp);
   EXPECT_GT(std::abs(a.D_B), 1e-9);
   expect_same_sample(a, b, 1e-12);
   const double force = std::max(a.reaction_A.norm(), a.reaction_B.norm());
@@ -123,24 +124,106 @@ INSTANTIATE_TEST_SUITE_P(PlanarSliderCrank, SameState,
                            return i.param.model == "fung_chen_1997" ? std::string("Seed") : std::string("Compressor");
                          });
 
+// The rigid-frame coordinates on the planar system: state_at and
+// independent_state are each other's inverse to rounding, and the state
+// they make is the corotational mechanism's (the same sample to rounding,
+// 1e-12 as above), for the compressor's motor (the crank speed one of the
+// coordinates) and the seed's prescribed crank.
+TEST_P(SameState, IndependentCoordinatesMakeTheSameState) {
+  const model::MechanismSpec spec = bundled(GetParam().model);
+  const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
+  const PlanarSliderCrank planar(model::planar_slider_crank(spec, "slider_crank"));
+  const SimTK::State deformed_state = deformed(c, GetParam().t);
+  c.system().realize(deformed_state, SimTK::Stage::Acceleration);  // a copy keeps no realization
+  const Eigen::VectorXd z = c.independent_state(deformed_state);
+  ASSERT_EQ(planar.independent_size(), c.independent_size());
+  const double theta = 1.3;
+  const SimTK::State sc = c.state_at(theta, z), sp = planar.state_at(theta, z);
+  c.system().realize(sc, SimTK::Stage::Acceleration);
+  planar.system().realize(sp, SimTK::Stage::Acceleration);
+  const Eigen::VectorXd back = planar.independent_state(sp);
+  EXPECT_LE((back - z).cwiseAbs().maxCoeff(), 1e-12 * z.cwiseAbs().maxCoeff());
+  expect_same_sample(planar.sample(sp), c.sample(sc), 1e-12);
+  const SimTK::State rc = c.initial_state(), rp = planar.initial_state();
+  c.system().realize(rc, SimTK::Stage::Acceleration);
+  planar.system().realize(rp, SimTK::Stage::Acceleration);
+  Eigen::VectorXd rigid = Eigen::VectorXd::Zero(z.size());
+  if (spec.motor.torque_driven) rigid[z.size() - 1] = spec.Omega;  // the crank's speed, last
+  EXPECT_LE((planar.independent_state(rp) - rigid).cwiseAbs().maxCoeff(), 1e-12 * spec.Omega);
+  EXPECT_NEAR(planar.mechanical_energy(rp), c.mechanical_energy(rc), 1e-12 * c.mechanical_energy(rc));
+}
+
+// The largest change of field f between two revolutions' samples, relative
+// to its largest magnitude over a's.
+template <class F>
+double revolution_gap(const std::vector<SliderCrankSample>& a, const std::vector<SliderCrankSample>& b, F f) {
+  double gap = 0, big = 0;
+  for (size_t j = 0; j < a.size(); ++j) {
+    gap = std::max(gap, std::abs(f(a[j]) - f(b[j])));
+    big = std::max(big, std::abs(f(a[j])));
+  }
+  return gap / big;
+}
+
+// The same revolutions on either system: both integrate the same
+// equations in different coordinates (the slider's guide a loop of the
+// planar mechanism, the crank's motor one force of it), so that their
+// revolutions agree to the integrator's error, not to rounding. Measured
+// on the compressor's second revolution (the rod's axial vibration from
+// the rigid start still ringing), the largest gap of the reactions, the
+// axial force and D_B relative to their peaks: 2e-4 at accuracy 1e-8,
+// 5e-5 at 1e-9, 4e-6 at 1e-10, 1.5e-7 at 1e-11 (there the crank speed 1e-10,
+// the node displacements' Fourier coefficients, revolution_difference,
+// 4.5e-10, the mean speed 8e-11); at 1e-11, 2e-6 allowed.
+TEST(PlanarSliderCrank, RevolutionsAgreeWithTheCorotationalMechanism) {
+  const model::MechanismSpec spec = bundled("fung_chen_1997_compressor");
+  const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
+  const PlanarSliderCrank planar(model::planar_slider_crank(spec, "slider_crank"));
+  CorotationalRunOptions o;
+  o.periods = 2;
+  o.accuracy = 1e-11;
+  o.samples = 40;
+  const CorotationalRun a = run_corotational(c, o), b = run_corotational(planar, o);
+  ASSERT_EQ(a.status, CorotationalRun::Status::ok) << a.message;
+  ASSERT_EQ(b.status, CorotationalRun::Status::ok) << b.message;
+  const std::vector<SliderCrankSample>&x = a.last_revolution, &y = b.last_revolution;
+  ASSERT_EQ(x.size(), y.size());
+  constexpr double kAllowed = 2e-6;
+  EXPECT_LE(revolution_difference(x, y, true), kAllowed);
+  EXPECT_NEAR(b.mean_speed, a.mean_speed, kAllowed * a.mean_speed);
+  using S = const SliderCrankSample&;
+  const double gaps[] = {
+      revolution_gap(x, y, [](S v) { return v.omega; }),
+      revolution_gap(x, y, [](S v) { return v.crank_torque; }),
+      revolution_gap(x, y, [](S v) { return v.reaction_A.norm(); }),
+      revolution_gap(x, y, [](S v) { return v.reaction_B.norm(); }),
+      revolution_gap(x, y, [](S v) { return v.resultants.front().N; }),
+      revolution_gap(x, y, [](S v) { return v.peak_stress; }),
+      revolution_gap(x, y, [](S v) { return v.D_B; }),
+  };
+  for (double g : gaps) EXPECT_LE(g, kAllowed);
+  // Each balances its energy to its own integration's error.
+  EXPECT_LE(b.energy_balance_residual, 1e-5 * b.gross_work);
+}
+
 // And back: a state of the planar mechanism, as a corotational state, is
 // the corotational mechanism's, and maps onto the planar one again
 // unchanged (its slider's travel to rounding).
 TEST(PlanarSliderCrank, PlanarStateMapsBackToTheCorotationalOne) {
   const model::MechanismSpec spec = bundled("fung_chen_1997_compressor");
   const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
-  const PlanarMechanism p(model::planar_slider_crank(spec, "slider_crank"));
+  const PlanarSliderCrank planar(model::planar_slider_crank(spec, "slider_crank"));
+  const PlanarMechanism& p = planar.mechanism();
   PlanarRunOptions o;
   o.t_end = 0.004;
   o.samples = 1;
   const SimTK::State sp = run_planar_mechanism(p, o).final_state;
   p.system().realize(sp, SimTK::Stage::Acceleration);  // a copy keeps no realization
-  p.system().realize(sp, SimTK::Stage::Acceleration);  // a copy keeps no realization
   const model::MechanismState record = p.state_record(sp);
   const model::CorotationalStart start = model::corotational_start(record, p.spec());
   const SimTK::State sc = state_from(c, start);
   c.system().realize(sc, SimTK::Stage::Acceleration);
-  expect_same_sample(slider_crank_sample(p, sp), c.sample(sc), 1e-12);
+  expect_same_sample(planar.sample(sp), c.sample(sc), 1e-12);
   const model::MechanismState again = model::slider_crank_state(start, p.spec());
   ASSERT_EQ(again.joints.size(), record.joints.size());
   for (size_t j = 0; j < record.joints.size(); ++j) {

@@ -20,7 +20,7 @@ namespace flexcrank::simbody {
 
 namespace {
 
-using Sample = CorotationalSliderCrank::Sample;
+using Sample = FlexibleSliderCrank::Sample;
 using Status = CorotationalRun::Status;
 
 using internal::cpu_seconds;
@@ -69,12 +69,12 @@ bool finite(const SimTK::Vector& y) {
 
 // Newton's weights: a node's angle counts as the displacement it makes
 // over a sub-element, the crank's over the crank; lengths as they are.
-std::vector<double> angle_weights(const CorotationalSliderCrank& m, const SimTK::State& s) {
+std::vector<double> angle_weights(const FlexibleSliderCrank& m, const SimTK::State& s) {
   std::vector<double> w(s.getNQ(), 1.0);
   const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
   const CorotationalBeam& rod = m.rod();
   for (int i = 0; i < rod.nodes(); ++i) w[q0 + rod.node(i).getFirstQIndex(s)] = rod.layout().sub_length;
-  w[q0 + m.crank().getFirstQIndex(s)] = m.options().r;
+  w[q0 + m.crank().getFirstQIndex(s)] = m.nominal().r;
   return w;
 }
 
@@ -82,7 +82,7 @@ std::vector<double> angle_weights(const CorotationalSliderCrank& m, const SimTK:
 // crank's before node 0, the slider's after node B), the beam's element
 // reaching its nodes. Only with a prescribed crank: a torque-driven one
 // moves the gas force on the far end.
-void node_blocks(const CorotationalSliderCrank& m, const SimTK::State& s, GeneralizedAlphaOptions& go) {
+void node_blocks(const FlexibleSliderCrank& m, const SimTK::State& s, GeneralizedAlphaOptions& go) {
   const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
   const CorotationalBeam& rod = m.rod();
   go.blocks.assign(s.getNQ(), -1);
@@ -90,7 +90,7 @@ void node_blocks(const CorotationalSliderCrank& m, const SimTK::State& s, Genera
     for (int k = 0; k < b.getNumQ(s); ++k) go.blocks[q0 + b.getFirstQIndex(s) + k] = block;
   };
   for (int i = 0; i < rod.nodes(); ++i) assign(rod.node(i), i);
-  if (m.has_slider_body()) assign(m.slider_body(), rod.nodes());
+  if (const SimTK::MobilizedBody* slider = m.slider()) assign(*slider, rod.nodes());
   go.bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
 }
 
@@ -98,11 +98,11 @@ void node_blocks(const CorotationalSliderCrank& m, const SimTK::State& s, Genera
 // (the file comment of the header).
 class Stepper {
  public:
-  Stepper(const CorotationalSliderCrank& m, double accuracy, const CorotationalIntegration& integration, int samples,
+  Stepper(const FlexibleSliderCrank& m, double accuracy, const CorotationalIntegration& integration, int samples,
           const SimTK::State& start, RunLog& log)
       : m_(m), log_(log) {
     if (integration.method == CorotationalIntegrator::generalized_alpha) {
-      const CorotationalSliderCrankOptions& mo = m.options();
+      const FlexibleSliderCrank::Nominal& mo = m.nominal();
       const double period = 2 * M_PI / mo.Omega;
       AlphaPlan plan = alpha_plan(integration, mo.L, period, period / samples);
       GeneralizedAlphaOptions& go = plan.options;
@@ -150,7 +150,7 @@ class Stepper {
   }
 
   bool to_angle(double target) {
-    const CorotationalSliderCrankOptions& o = m_.options();
+    const FlexibleSliderCrank::Nominal& o = m_.nominal();
     if (!o.torque_driven) return to_time(target / o.Omega);
     const double tol = 1e-12 * std::max(1.0, std::abs(target));
     // generalized-alpha takes whole steps and interpolates (its
@@ -226,7 +226,7 @@ class Stepper {
     if (now_.getNumSubsystems() > 0) trail_.push(now_, alpha_ != nullptr);
   }
 
-  const CorotationalSliderCrank& m_;
+  const FlexibleSliderCrank& m_;
   RunLog& log_;
   std::unique_ptr<SimTK::CPodesIntegrator> integ_;  // one of the two
   std::unique_ptr<GeneralizedAlpha> alpha_;
@@ -239,7 +239,7 @@ class Stepper {
 
 // A sample checked for what ends a run: non-finite values, a stalled crank,
 // a node further than L from its rigid place.
-bool usable(const CorotationalSliderCrank& m, const Sample& x, RunLog& log) {
+bool usable(const FlexibleSliderCrank& m, const Sample& x, RunLog& log) {
   if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
     return log.fail(Status::non_finite, "NaN or Inf in the state", x.t);
   }
@@ -248,7 +248,7 @@ bool usable(const CorotationalSliderCrank& m, const Sample& x, RunLog& log) {
     return log.fail(Status::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)", x.t);
   }
   for (size_t i = 0; i < x.node_displacement.size(); ++i) {
-    if (!(x.node_displacement[i].norm() <= m.options().L)) {
+    if (!(x.node_displacement[i].norm() <= m.nominal().L)) {
       return log.fail(Status::diverged,
                       "the motion diverged (node " + std::to_string(i) + " is " + fmt(x.node_displacement[i].norm()) +
                           " m from its rigid place, more than the rod's length)",
@@ -269,27 +269,21 @@ struct Revolution {
 // slider-crank: W is drive + gas + friction - dissipation.
 class EnergyAccount {
  public:
-  EnergyAccount(const CorotationalSliderCrank& m, const SimTK::State& s0)
-      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), work(s0), power(s0)) {}
-  void add(const SimTK::State& s) { balance_.add(s.getTime(), m_.mechanical_energy(s), work(s), power(s)); }
+  EnergyAccount(const FlexibleSliderCrank& m, const SimTK::State& s0)
+      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), m.net_work(s0), m.gross_power(s0)) {}
+  void add(const SimTK::State& s) {
+    balance_.add(s.getTime(), m_.mechanical_energy(s), m_.net_work(s), m_.gross_power(s));
+  }
   double residual() const { return balance_.residual(); }
   double gross() const { return balance_.gross(); }
 
  private:
-  double work(const SimTK::State& s) const {
-    const CorotationalSliderCrank::Work w = m_.work(s);
-    return w.drive + w.gas + w.friction - w.dissipation;
-  }
-  double power(const SimTK::State& s) const {
-    const CorotationalSliderCrank::Powers p = m_.powers(s);
-    return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
-  }
-  const CorotationalSliderCrank& m_;
+  const FlexibleSliderCrank& m_;
   internal::EnergyBalance balance_;
 };
 
 // Revolution k from where the stepper stands (theta = 2 pi k).
-bool revolution(const CorotationalSliderCrank& m, Stepper& st, int k, int S, RunLog& log, Revolution& rev) {
+bool revolution(const FlexibleSliderCrank& m, Stepper& st, int k, int S, RunLog& log, Revolution& rev) {
   rev.samples.clear();
   const double t0 = st.state().getTime();
   EnergyAccount energy(m, st.state());
@@ -367,9 +361,9 @@ void report(const Revolution& rev, CorotationalRun& run) {
 
 // Revolutions from `start` (at theta = 0) until the estimate meets the
 // tolerance; mu observed, or the given one (shooting's monodromy).
-void by_revolutions(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
-                    CorotationalRun& run, const SimTK::State& start, double known_mu) {
-  const bool torque = m.options().torque_driven, observe = !std::isfinite(known_mu);
+void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+                    const SimTK::State& start, double known_mu) {
+  const bool torque = m.nominal().torque_driven, observe = !std::isfinite(known_mu);
   if (observe) run.multiplier_source = "observed contraction";
   const int most = o.periods > 0 ? o.periods : o.max_periods;
   Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
@@ -429,7 +423,7 @@ struct Groups {
 
 // One revolution from the section state z (theta = 0): P(z), the samples
 // kept in rev.
-bool propagate(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z, Revolution& rev, Eigen::VectorXd& zT) {
   Stepper st(m, o.accuracy, o.integration, o.samples, m.state_at(0, z), log);
   if (!revolution(m, st, 0, o.samples, log, rev)) return false;
@@ -446,12 +440,12 @@ bool propagate(const CorotationalSliderCrank& m, const CorotationalRunOptions& o
 }
 
 // The monodromy by differences around z0 (b = P(z0)).
-bool monodromy(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
   const Eigen::VectorXd response = b - z0;
-  const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.options().L),
-                       std::max(g.norm(response, 1), 1e-9 * m.options().L * m.options().Omega),
-                       std::max(g.norm(response, 2), 1e-6 * m.options().Omega)};
+  const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.nominal().L),
+                       std::max(g.norm(response, 1), 1e-9 * m.nominal().L * m.nominal().Omega),
+                       std::max(g.norm(response, 2), 1e-6 * m.nominal().Omega)};
   const int n = static_cast<int>(z0.size());
   Psi.resize(n, n);
   Revolution rev;
@@ -466,11 +460,11 @@ bool monodromy(const CorotationalSliderCrank& m, const CorotationalRunOptions& o
   return true;
 }
 
-void by_shooting(const CorotationalSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
+void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
   run.multiplier_source = "monodromy";
   const Eigen::VectorXd z0 = m.independent_state(m.initial_state());
   const int n = static_cast<int>(z0.size());
-  const Groups g{(n - (m.options().torque_driven ? 1 : 0)) / 2, m.options().torque_driven};
+  const Groups g{(n - (m.nominal().torque_driven ? 1 : 0)) / 2, m.nominal().torque_driven};
   Revolution rev;
   Eigen::VectorXd b, zT;
   Eigen::MatrixXd Psi;
@@ -531,7 +525,7 @@ const char* to_string(CorotationalSteady m) {
   return m == CorotationalSteady::shooting ? "shooting" : "revolutions";
 }
 
-CorotationalRun run_corotational(const CorotationalSliderCrank& m, const CorotationalRunOptions& o) {
+CorotationalRun run_corotational(const FlexibleSliderCrank& m, const CorotationalRunOptions& o) {
   check(o);
   CorotationalRun run;
   run.method = o.steady;
@@ -548,7 +542,7 @@ CorotationalRun run_corotational(const CorotationalSliderCrank& m, const Corotat
   return run;
 }
 
-TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State& start, const TransientOptions& o) {
+TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& start, const TransientOptions& o) {
   if (!(o.t_end > start.getTime()) || !(o.dt > 0) || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
     throw std::invalid_argument(
         "run_transient: expected t_end after the start, and positive dt, accuracy and CPU limit");
@@ -557,7 +551,7 @@ TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State&
   RunLog log;
   log.max_cpu_s = o.max_cpu_s;
   {
-    const int samples = std::max(1, static_cast<int>(std::lround(2 * M_PI / m.options().Omega / o.dt)));
+    const int samples = std::max(1, static_cast<int>(std::lround(2 * M_PI / m.nominal().Omega / o.dt)));
     Stepper st(m, o.accuracy, o.integration, samples, start, log);
     const double t0 = start.getTime();
     EnergyAccount energy(m, st.state());
@@ -581,7 +575,7 @@ TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State&
   return run;
 }
 
-RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank::Sample>& samples) {
+RevolutionSummary summarize_revolution(const std::vector<Sample>& samples) {
   if (samples.empty()) throw std::invalid_argument("summarize_revolution: no samples");
   RevolutionSummary r;
   r.speed_min = INFINITY;

@@ -61,11 +61,6 @@ class WorkLedger : public Force::Custom::Implementation {
 
 namespace {
 
-// v turned by angle a about Z.
-Vec2 turned(double a, const Vec2& v) {
-  return Vec2(std::cos(a) * v[0] - std::sin(a) * v[1], std::sin(a) * v[0] + std::cos(a) * v[1]);
-}
-
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("corotational slider-crank: " + what);
 }
@@ -75,6 +70,7 @@ void require(bool ok, const std::string& what) {
 CorotationalSliderCrank::CorotationalSliderCrank(const fe::BeamSection& section,
                                                  const CorotationalSliderCrankOptions& o)
     : o_(o), section_(section), matter_(system_), forces_(system_) {
+  nominal_ = {o.r, o.L, o.Omega, o.torque_driven};
   require(std::isfinite(o.r) && std::isfinite(o.L) && o.r > 0 && o.L > 0 && o.r / o.L <= 0.95,
           "expected 0 < r <= 0.95 L");
   require(std::isfinite(o.Omega) && o.Omega > 0, "expected Omega > 0");
@@ -235,95 +231,6 @@ CorotationalSliderCrank::Sample CorotationalSliderCrank::sample(const State& s) 
   return r;
 }
 
-CorotationalSliderCrank::RigidFrame CorotationalSliderCrank::rigid_frame(double theta, double w) const {
-  RigidFrame f;
-  const double lambda = o_.r / o_.L;
-  f.phi = std::asin(lambda * std::sin(theta));
-  f.angle = -f.phi;
-  f.rate = -lambda * std::cos(theta) * w / std::cos(f.phi);
-  f.A = Vec2(o_.r * std::cos(theta), o_.r * std::sin(theta));
-  f.A_dot = Vec2(-o_.r * std::sin(theta) * w, o_.r * std::cos(theta) * w);
-  return f;
-}
-
-int CorotationalSliderCrank::independent_size() const {
-  return 2 * (3 * rod_->nodes() - 3) + (o_.torque_driven ? 1 : 0);
-}
-
-// Per node i (rigid frame): q = (u, v, delta), dq their rates; node 0
-// contributes delta only, node B (u, delta).
-::Eigen::VectorXd CorotationalSliderCrank::independent_state(const State& s) const {
-  const double theta = crank().getOneQ(s, 0), w = crank().getOneU(s, 0);
-  const RigidFrame f = rigid_frame(theta, w);
-  const std::vector<fe::PlanarNode> p = rod_->planar_nodes(s, true);
-  const int n = rod_->nodes(), half = 3 * n - 3;
-  ::Eigen::VectorXd z(independent_size());
-  int k = 0;
-  for (int i = 0; i < n; ++i) {
-    const Vec2 rel = turned(-f.angle, Vec2(p[i].x, p[i].y) - f.A);
-    const Vec2 vel =
-        turned(-f.angle, Vec2(p[i].vx, p[i].vy) - f.A_dot - f.rate * Vec2(-(p[i].y - f.A[1]), p[i].x - f.A[0]));
-    const double q[3] = {rel[0] - rod_->layout().station[i], rel[1], p[i].angle - f.angle};
-    const double dq[3] = {vel[0], vel[1], p[i].angular_velocity - f.rate};
-    for (int c = 0; c < 3; ++c) {
-      if ((i == 0 && c < 2) || (i == n - 1 && c == 1)) continue;
-      z[k] = q[c];
-      z[half + k] = dq[c];
-      ++k;
-    }
-  }
-  if (o_.torque_driven) z[2 * half] = w;
-  return z;
-}
-
-State CorotationalSliderCrank::state_at(double theta, const ::Eigen::VectorXd& z) const {
-  if (z.size() != independent_size()) throw std::invalid_argument("state_at: wrong number of coordinates");
-  const int n = rod_->nodes(), half = 3 * n - 3;
-  const double w = o_.torque_driven ? z[2 * half] : o_.Omega;
-  const RigidFrame f = rigid_frame(theta, w);
-  State s = system_.getDefaultState();
-  s.updTime() = theta / o_.Omega;
-  crank().setOneQ(s, 0, theta);
-  crank().setOneU(s, 0, w);
-  system_.realize(s, Stage::Velocity);
-  int k = 0;
-  Vec2 pB, vB;
-  for (int i = 0; i < n; ++i) {
-    double q[3] = {0, 0, 0}, dq[3] = {0, 0, 0};
-    for (int c = 0; c < 3; ++c) {
-      if ((i == 0 && c < 2) || (i == n - 1 && c == 1)) continue;
-      q[c] = z[k];
-      dq[c] = z[half + k];
-      ++k;
-    }
-    if (i == n - 1) {
-      // On the slider axis: y_B = 0 and its rate (the time-dependent condition).
-      const double t = std::tan(f.phi), phi_t = -f.rate;
-      q[1] = q[0] * t;
-      dq[1] = (dq[0] * std::sin(f.phi) + (q[0] * std::cos(f.phi) + q[1] * std::sin(f.phi)) * phi_t) / std::cos(f.phi);
-    }
-    const Vec2 rel(rod_->layout().station[i] + q[0], q[1]);
-    const Vec2 p = f.A + turned(f.angle, rel);
-    const Vec2 v = f.A_dot + f.rate * Vec2(-(p[1] - f.A[1]), p[0] - f.A[0]) + turned(f.angle, Vec2(dq[0], dq[1]));
-    fe::PlanarNode node;
-    node.x = p[0];
-    node.y = p[1];
-    node.angle = f.angle + q[2];
-    node.vx = v[0];
-    node.vy = v[1];
-    node.angular_velocity = f.rate + dq[2];
-    rod_->set_node_state(s, i, node);
-    pB = p;
-    vB = v;
-  }
-  if (has_slider_body()) {
-    slider_body().setOneQ(s, 0, pB[0]);
-    slider_body().setOneU(s, 0, vB[0]);
-  }
-  system_.realize(s, Stage::Velocity);
-  return s;
-}
-
 double CorotationalSliderCrank::mechanical_energy(const State& s) const {
   return system_.calcEnergy(s);
 }
@@ -332,6 +239,16 @@ CorotationalSliderCrank::Work CorotationalSliderCrank::work(const State& s) cons
   const Vector& z = forces_.getZ(s);
   const int i = ledger_;
   return {z[i], z[i + 1], z[i + 2], z[i + 3]};
+}
+
+double CorotationalSliderCrank::net_work(const State& s) const {
+  const Work w = work(s);
+  return w.drive + w.gas + w.friction - w.dissipation;
+}
+
+double CorotationalSliderCrank::gross_power(const State& s) const {
+  const Powers p = powers(s);
+  return std::abs(p.drive) + std::abs(p.gas) + std::abs(p.friction) + p.dissipation;
 }
 
 CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) const {

@@ -24,7 +24,7 @@ void require_near(double got, double want, double tolerance, const std::string& 
 }
 
 // Node 0 on the crank pin, B on the X axis, the slider at B: positions and speeds.
-void check_constraints(const CorotationalSliderCrank& m, const State& s, const CorotationalStart& start) {
+void check_constraints(const FlexibleSliderCrank& m, const State& s, const CorotationalStart& start) {
   const std::vector<fe::PlanarNode> p = m.rod().planar_nodes(s);
   const fe::PlanarNode &A = start.nodes.front(), &a = p.front(), &B = p.back();
   require_near(A.x, a.x, kPositionTolerance, "node 0's x (the crank pin's)");
@@ -41,33 +41,35 @@ void check_constraints(const CorotationalSliderCrank& m, const State& s, const C
 
 }  // namespace
 
-CorotationalStart start_of(const CorotationalSliderCrank& m, const State& s) {
+CorotationalStart start_of(const FlexibleSliderCrank& m, const State& s) {
   CorotationalStart r;
   r.t = s.getTime();
   r.theta = m.crank().getOneQ(s, 0);
   r.omega = m.crank().getOneU(s, 0);
   r.nodes = m.rod().planar_nodes(s);
-  r.has_slider = m.has_slider_body();
+  const MobilizedBody* slider = m.slider();
+  r.has_slider = slider != nullptr;
   if (r.has_slider) {
-    r.slider_x = m.slider_body().getOneQ(s, 0);
-    r.slider_v = m.slider_body().getOneU(s, 0);
+    r.slider_x = slider->getOneQ(s, 0) + m.slider_origin();
+    r.slider_v = slider->getOneU(s, 0);
   }
   return r;
 }
 
-State state_from(const CorotationalSliderCrank& m, const CorotationalStart& start) {
+State state_from(const FlexibleSliderCrank& m, const CorotationalStart& start) {
   const int n = m.rod().nodes();
   if (static_cast<int>(start.nodes.size()) != n) {
     throw InputError("start state: " + std::to_string(start.nodes.size()) + " nodes for a rod of " + std::to_string(n) +
                      " (" + fe::element_name(m.rod().element_kind()) + " elements)");
   }
-  if (start.has_slider != m.has_slider_body()) {
+  const MobilizedBody* slider = m.slider();
+  if (start.has_slider != (slider != nullptr)) {
     throw InputError(std::string("start state: ") +
                      (start.has_slider ? "a slider record, but" : "no slider record, but") + " the mechanism has " +
-                     (m.has_slider_body() ? "a slider body" : "none (slider mass 0)"));
+                     (slider != nullptr ? "a slider body" : "none (slider mass 0)"));
   }
-  if (!m.options().torque_driven) {
-    require_near(start.omega, m.options().Omega, 1e-12 * m.options().Omega, "the crank speed (prescribed Omega)");
+  if (!m.nominal().torque_driven) {
+    require_near(start.omega, m.nominal().Omega, 1e-12 * m.nominal().Omega, "the crank speed (prescribed Omega)");
   }
   State s = m.system().getDefaultState();
   s.updTime() = start.t;
@@ -75,8 +77,8 @@ State state_from(const CorotationalSliderCrank& m, const CorotationalStart& star
   m.crank().setOneU(s, 0, start.omega);
   for (int i = 0; i < n; ++i) m.rod().set_node_state(s, i, start.nodes[static_cast<size_t>(i)]);
   if (start.has_slider) {
-    m.slider_body().setOneQ(s, 0, start.slider_x);
-    m.slider_body().setOneU(s, 0, start.slider_v);
+    slider->setOneQ(s, 0, start.slider_x - m.slider_origin());
+    slider->setOneU(s, 0, start.slider_v);
   }
   m.system().realize(s, Stage::Velocity);
   check_constraints(m, s, start);

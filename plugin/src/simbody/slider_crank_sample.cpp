@@ -1,14 +1,9 @@
 // The flexible slider-crank's outputs at an instant, from the rod and the
-// state (SliderCrankSample), for the corotational slider-crank and for a
-// planar mechanism with its joints.
+// state (SliderCrankSample), for either FlexibleSliderCrank.
 #include "flexcrank/simbody/slider_crank_sample.h"
 
 #include <array>
 #include <cmath>
-
-#include "flexcrank/model/mechanism_spec.h"
-#include "flexcrank/model/planar_mechanism.h"
-#include "flexcrank/simbody/planar_mechanism.h"
 
 namespace flexcrank::simbody {
 
@@ -74,25 +69,6 @@ void set_rod_outputs(const CorotationalBeam& rod, const fe::BeamSection& section
   r.peak_stress = peak.stress;
   r.peak_element = peak.element;
   r.peak_strain = peak.strain;
-}
-
-SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const State& s) {
-  const model::PlanarMechanismSpec& spec = m.spec();
-  const model::SliderCrankJoints k = model::slider_crank_joints(spec);
-  size_t beam = 0, crank = 0;
-  while (spec.links[m.beam_links()[beam]].name != "rod") ++beam;
-  while (spec.joints[crank].name != "crank_drive") ++crank;
-  SliderCrankSample r;
-  r.t = s.getTime();
-  r.theta = m.q(s, crank);
-  r.omega = m.u(s, crank);
-  r.crank_torque = spec.driven && spec.drive.joint == "crank_drive" ? m.drive_force(s) : 0.0;  // the crank's drive
-  RodOutputs o;
-  o.r = k.r;
-  if (spec.gravity) o.gravity = spec.g * Vec2(spec.gx, spec.gy);
-  if (k.has_slider) o.slider_mass = spec.find_link("slider")->mass;
-  set_rod_outputs(*m.beams()[beam], model::make_section(spec.find_link("rod")->beam), s, o, r);
-  return r;
 }
 
 }  // namespace flexcrank::simbody

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The corotational slider-crank's periodic steady state, and transients.
+/// A flexible slider-crank's (flexible_slider_crank.h) periodic steady state,
+/// and transients.
 ///
 /// Samples by crank angle: every revolution k carries exactly `samples`
 /// samples S, at theta = 2 pi (k + j / S), j = 0 .. S - 1 (the next
@@ -23,7 +24,7 @@
 ///   last two ratios d_k / d_(k-1)), so the distance left is about
 ///   d mu / (1 - mu): the steady-state error estimate.
 /// - shooting: Newton on the periodicity of the independent coordinates
-///   (CorotationalSliderCrank::independent_state) on the section theta =
+///   (FlexibleSliderCrank::independent_state) on the section theta =
 ///   0 mod 2 pi, for either drive (torque-driven: the crank speed is one of
 ///   them and the period is whatever the revolution takes; the section is
 ///   the phase condition). The monodromy comes from Simbody's integration
@@ -48,6 +49,7 @@
 #include <vector>
 
 #include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/simbody/flexible_slider_crank.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 
@@ -123,24 +125,24 @@ struct CorotationalRun {
   IntegratorStats stats;
   /// The reported revolution's samples (realized through Acceleration),
   /// exactly `samples` of them at theta = 2 pi (k + j / S).
-  std::vector<CorotationalSliderCrank::Sample> last_revolution;
+  std::vector<FlexibleSliderCrank::Sample> last_revolution;
 };
 
 /// Runs the mechanism to its steady state. Never throws for a numerical
 /// failure: the status and message say what happened.
 /// @throws std::invalid_argument for impossible options.
-CorotationalRun run_corotational(const CorotationalSliderCrank& mechanism, const CorotationalRunOptions& options);
+CorotationalRun run_corotational(const FlexibleSliderCrank& mechanism, const CorotationalRunOptions& options);
 
 /// d between two revolutions sampled at the same crank angles: the largest
 /// change of the Fourier coefficients (mean, cos, sin up to (S - 1) / 2) of
 /// every node's (u, v), relative to the largest of a's; with_speed: also
 /// of the crank speed, relative to a's mean speed.
 /// @throws std::invalid_argument for different or empty sample sets.
-double revolution_difference(const std::vector<CorotationalSliderCrank::Sample>& a,
-                             const std::vector<CorotationalSliderCrank::Sample>& b, bool with_speed);
+double revolution_difference(const std::vector<FlexibleSliderCrank::Sample>& a,
+                             const std::vector<FlexibleSliderCrank::Sample>& b, bool with_speed);
 
 /// A transient: from `start` (any state of m, e.g. state_from() of a state
-/// file, or m.rest_state(t)) to t_end, a sample every `dt`.
+/// file, or m.initial_state()) to t_end, a sample every `dt`.
 struct TransientOptions {
   double t_end = 0;                     ///< > the start's time [s]
   double dt = 0;                        ///< sample spacing [s], > 0
@@ -154,7 +156,7 @@ struct TransientRun {
   double failure_time = 0, failure_speed = 0;
   /// Every sample from the start (included) to t_end, realized through
   /// Acceleration.
-  std::vector<CorotationalSliderCrank::Sample> history;
+  std::vector<FlexibleSliderCrank::Sample> history;
   double energy_balance_residual = 0, gross_work = 0;  ///< as in CorotationalRun, from the start
   double cpu_s = 0;
   IntegratorStats stats;
@@ -162,7 +164,7 @@ struct TransientRun {
 };
 /// Never throws for a numerical failure: the status says what happened.
 /// @throws std::invalid_argument for impossible options.
-TransientRun run_transient(const CorotationalSliderCrank& m, const SimTK::State& start, const TransientOptions& o);
+TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& start, const TransientOptions& o);
 
 /// Extremes and means over one revolution's samples.
 struct RevolutionSummary {
@@ -179,6 +181,6 @@ struct RevolutionSummary {
   int peak_stress_element = 0;                                          ///< 1-based sub-element
 };
 /// @throws std::invalid_argument for no samples.
-RevolutionSummary summarize_revolution(const std::vector<CorotationalSliderCrank::Sample>& samples);
+RevolutionSummary summarize_revolution(const std::vector<FlexibleSliderCrank::Sample>& samples);
 
 }  // namespace flexcrank::simbody

@@ -35,6 +35,7 @@
 #include "flexcrank/fe/beam_section.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/corotational_beam.h"
+#include "flexcrank/simbody/flexible_slider_crank.h"
 #include "flexcrank/simbody/slider_crank_sample.h"
 
 namespace flexcrank::simbody {
@@ -68,18 +69,21 @@ struct CorotationalSliderCrankOptions {
 /// have no counterpart here (the caller decides what to do about them).
 CorotationalSliderCrankOptions corotational_options(const model::MechanismSpec& spec);
 
-class CorotationalSliderCrank {
+class CorotationalSliderCrank final : public FlexibleSliderCrank {
  public:
   /// @throws std::invalid_argument for impossible options.
   CorotationalSliderCrank(const fe::BeamSection& section, const CorotationalSliderCrankOptions& options);
-  /// Its forces hold a reference to it: neither copyable nor movable.
-  CorotationalSliderCrank(const CorotationalSliderCrank&) = delete;
-  CorotationalSliderCrank& operator=(const CorotationalSliderCrank&) = delete;
+  /// Its forces hold a reference to it: neither copyable nor movable
+  /// (FlexibleSliderCrank).
 
-  const SimTK::MultibodySystem& system() const { return system_; }
-  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
-  const CorotationalBeam& rod() const { return *rod_; }
-  const SimTK::MobilizedBody& crank() const { return matter_.getMobilizedBody(crank_); }
+  const SimTK::MultibodySystem& system() const override { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const override { return matter_; }
+  const CorotationalBeam& rod() const override { return *rod_; }
+  const SimTK::MobilizedBody& crank() const override { return matter_.getMobilizedBody(crank_); }
+  const SimTK::MobilizedBody* slider() const override {
+    return has_slider_body() ? &matter_.getMobilizedBody(slider_) : nullptr;
+  }
+  double slider_origin() const override { return 0; }  ///< its q is B's x
   bool has_slider_body() const { return slider_.isValid(); }
   /// The slider (a Slider mobilizer along X, q = x of B [m]).
   /// @throws std::logic_error without one (slider_mass 0: node B carries
@@ -89,28 +93,13 @@ class CorotationalSliderCrank {
 
   /// The rigid mechanism at crank angle 0 and speed Omega, undeformed,
   /// exactly on the constraints (realized through Velocity): rest_state(0).
-  SimTK::State initial_state() const;
+  SimTK::State initial_state() const override;
   /// The same at time t: crank angle Omega t and speed Omega, the rod along
   /// its rigid position (angle -phi, sin phi = lambda sin theta) turning at
   /// -phi', every node on it undeformed and moving rigidly, the slider at
   /// x_B = r cos theta + L cos phi with its rigid speed. Then set node states
   /// (CorotationalBeam::set_node_state) for a deformed start.
   SimTK::State rest_state(double t) const;
-
-  /// The state's independent coordinates (s through Velocity): in the
-  /// rigid rod frame at its crank angle (origin A, axis towards the rigid
-  /// B), per node the displacement (u, v) from its rigid place and the
-  /// rotation delta of its tangent, then the rates of all of them (as seen
-  /// in that turning frame), and for a torque-driven crank its speed last.
-  /// The constraints fix node 0's (u, v) (pinned at A) and node B's v
-  /// (v_B = u_B tan phi on the slider axis): these are left out, so the
-  /// size is 2 (3 nodes - 3) (+ 1), and state_at() is its inverse.
-  Eigen::VectorXd independent_state(const SimTK::State& s) const;
-  int independent_size() const;
-  /// The state at crank angle theta (time theta / Omega) whose independent
-  /// coordinates are z (the slider body, if any, follows B), realized
-  /// through Velocity. @throws std::invalid_argument for a wrong size.
-  SimTK::State state_at(double theta, const Eigen::VectorXd& z) const;
 
   /// Gas force F(theta) [N] (periodic table; 0 without one).
   double gas_force(double theta) const;
@@ -120,13 +109,15 @@ class CorotationalSliderCrank {
   /// Motor torque at crank speed w (torque-driven), else 0.
   double motor_torque(double w) const;
 
-  /// The slider-crank's outputs (slider_crank_sample.h).
-  using Sample = SliderCrankSample;
-  /// Everything above at a state realized through Acceleration.
-  Sample sample(const SimTK::State& s) const;
+  /// The slider-crank's outputs (slider_crank_sample.h): everything above at a state realized through Acceleration.
+  Sample sample(const SimTK::State& s) const override;
 
   /// Kinetic + strain + gravity energy [J] (s through Velocity).
-  double mechanical_energy(const SimTK::State& s) const;
+  double mechanical_energy(const SimTK::State& s) const override;
+  /// work()'s drive + gas + friction - dissipation.
+  double net_work(const SimTK::State& s) const override;
+  /// powers()' |drive| + |gas| + |friction| + dissipation.
+  double gross_power(const SimTK::State& s) const override;
   /// Power into the mechanism from the motor or the prescribed motion,
   /// the gas force and the friction, and the beam's dissipation [W]
   /// (s through Acceleration).
@@ -153,13 +144,6 @@ class CorotationalSliderCrank {
   std::unique_ptr<CorotationalBeam> rod_;
   double prescribed_torque(const SimTK::State& s) const;  ///< through Acceleration
   RodOutputs rod_outputs() const;                         ///< the crank radius, gravity and slider mass
-  /// The rigid rod frame at crank angle theta and speed w: A, its velocity,
-  /// the frame's angle -phi and rate.
-  struct RigidFrame {
-    SimTK::Vec2 A, A_dot;
-    double angle, rate, phi;
-  };
-  RigidFrame rigid_frame(double theta, double w) const;
   /// The body the piston load acts on: the slider, or node B without one.
   const SimTK::MobilizedBody& piston() const;
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states

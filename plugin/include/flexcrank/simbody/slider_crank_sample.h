@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// What the flexible slider-crank reports at an instant, from either system
-/// that models it: the corotational slider-crank
+/// that models it (flexible_slider_crank.h): the corotational slider-crank
 /// (CorotationalSliderCrank::sample) and a planar mechanism of
-/// model::planar_slider_crank's joints (slider_crank_sample). At the same
-/// state (model::slider_crank_state maps one's state onto the other's) both
-/// give the same numbers to rounding.
+/// model::planar_slider_crank's joints (PlanarSliderCrank::sample). At the
+/// same state (model::slider_crank_state maps one's state onto the other's)
+/// both give the same numbers to rounding.
 
 #include <vector>
 
@@ -15,8 +15,6 @@
 #include "flexcrank/simbody/corotational_beam.h"
 
 namespace flexcrank::simbody {
-
-class PlanarMechanism;
 
 struct SliderCrankSample {
   double t, theta, omega;                                ///< crank angle (unwrapped) and speed
@@ -61,12 +59,5 @@ void set_rod_outputs(const CorotationalBeam& rod, const fe::BeamSection& section
 /// The guide's normal force alone, +Y on the piston [N] (s through
 /// Velocity).
 double guide_normal_force(const CorotationalBeam& rod, const SimTK::State& s, const RodOutputs& o);
-
-/// The sample of m at s (realized through Acceleration), for m with
-/// model::planar_slider_crank's joints (model::slider_crank_joints): the
-/// crank's joint crank_drive and the torque its drive applies (0 without
-/// one), the rest set_rod_outputs'.
-/// @throws model::InputError for another mechanism.
-SliderCrankSample slider_crank_sample(const PlanarMechanism& m, const SimTK::State& s);
 
 }  // namespace flexcrank::simbody
