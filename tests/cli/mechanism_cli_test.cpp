@@ -238,15 +238,39 @@ void expect_same_channels(const std::string& mechanism_csv, const std::string& c
 }
 
 // The rod of the seed (4 three-node elements) for `mechanism`, its
-// Rayleigh beta given; the crank carries it at (0.0508 0).
-std::string seed_rod(const char* beta) {
-  return std::string(
-             "<link name='rod'><flexible length='0.254' elements='4' youngs_modulus='2.0684e11' poisson_ratio='0.3' "
-             "shear_coefficient='0.85' density='7747.96' area='1.6129e-4' second_moment='1.35492e-10' "
-             "rayleigh_beta='") +
-         beta +
-         "'/></link><joint name='crank_pin' type='continuous'><parent link='crank'/><child link='rod'/><origin "
+// Rayleigh damping's attributes given; the crank carries it at (0.0508 0).
+std::string seed_rod(const std::string& damping) {
+  return "<link name='rod'><flexible length='0.254' elements='4' youngs_modulus='2.0684e11' poisson_ratio='0.3' "
+         "shear_coefficient='0.85' density='7747.96' area='1.6129e-4' second_moment='1.35492e-10' " +
+         damping +
+         "/></link><joint name='crank_pin' type='continuous'><parent link='crank'/><child link='rod'/><origin "
          "xyz='0.0508 0 0'/><axis xyz='0 0 1'/></joint>";
+}
+
+// The channels of one system read by both commands (corotational runs the
+// planar mechanism that mechanism builds from the same file), each with
+// what rounding leaves: from the same state, stopped at the same times,
+// both integrate the same steps, so that the crank's speed and torque
+// agree to rounding, the shapes to rounding amplified by the rod's
+// bending, the axial force by its axial stiffness (EA / N ~ 1e5), the
+// reactions also by their two formulas (mechanism: Simbody's mobilizer
+// reactions and loop multipliers; corotational: Newton on the end nodes).
+struct Channel {
+  std::string mechanism, corotational;
+  double rounding;
+};
+const std::vector<Channel> kSameSystemChannels = {
+    {"u_crank_drive", "omega_rad_s", 1e-12},     {"drive_force", "crank_torque_Nm", 1e-12},
+    {"defl_rod", "midspan_deflection_m", 1e-10}, {"M_a_rod_4", "M_a_4", 1e-10},
+    {"stress_rod", "peak_stress_Pa", 1e-9},      {"N_rod_1", "N_1", 1e-7},
+    {"Ry_slider_guide", "guide_normal_N", 1e-7}, {"Ry_slider_end", "R_By_N", 1e-7}};
+
+void expect_rounding_apart(const std::string& mechanism_csv, const std::string& corotational_csv, size_t rows,
+                           const std::vector<Channel>& channels = kSameSystemChannels) {
+  for (const Channel& c : channels) {
+    SCOPED_TRACE(c.mechanism);
+    expect_same_channels(mechanism_csv, corotational_csv, {{c.mechanism, c.corotational}}, rows, c.rounding);
+  }
 }
 
 // The seed's slider-crank written for `mechanism`: the rod a flexible link
@@ -263,7 +287,7 @@ TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
       "value='0.1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1e-4'/></inertial></link><joint "
       "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
       "speed='100'/></joint>" +
-      seed_rod("2e-5") +
+      seed_rod("rayleigh_beta='2e-5'") +
       "<loop_joint name='slider_end' type='slider' link1='world' point1='0 0' axis='1 0' link2='rod' "
       "point2='0.254 0'/></robot>";
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
@@ -285,33 +309,34 @@ TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
                        100, 1e-5);
   // The bundled file itself, read by both commands with the same options
   // (mechanism through planar_slider_crank; its gravity is off already),
-  // here with the 2-node element: the same agreement (measured 2.6e-9
-  // deflection to 5e-7 torque).
+  // here with the 2-node element: one system, the same numbers to
+  // rounding (measured: deflection 3e-14, M 4e-13, axial force 1.4e-10,
+  // the guide's force 2.8e-10, the prescribed crank's torque, from the
+  // motion's multipliers, 3.7e-10).
   const std::string options = " --damping 0,2e-5 --element 2-node --samples 100 --out ";
   ASSERT_EQ(run("mechanism " + model("fung_chen_1997") + options + mech).status, 0);
   ASSERT_EQ(run("corotational " + model("fung_chen_1997") + " --periods 1" + options + coro).status, 0);
-  expect_same_channels(mech, coro,
-                       {{"defl_rod", "midspan_deflection_m"},
-                        {"drive_force", "crank_torque_Nm"},
-                        {"Ry_slider_end", "guide_normal_N"},
-                        {"N_rod_1", "N_1"},
-                        {"M_a_rod_4", "M_a_4"}},
-                       100, 1e-5);
+  expect_rounding_apart(mech, coro, 100,
+                        {{"defl_rod", "midspan_deflection_m", 1e-10},
+                         {"M_a_rod_4", "M_a_4", 1e-10},
+                         {"drive_force", "crank_torque_Nm", 1e-8},
+                         {"Ry_slider_end", "guide_normal_N", 1e-7},
+                         {"N_rod_1", "N_1", 1e-7}});
 }
 
 // The bundled compressor written for `mechanism`: a motor with the
 // flywheel as the crank's inertia, the gas table as an effort table by
 // angle on the guide (towards the crank: negative), the piston's Coulomb
 // friction as the guide's friction coefficient, the 0.5 kg piston pinned
-// to the rod's tip by a loop, gravity. The rod's damping is the file's
-// Rayleigh beta: both corotational beams damp their deformation rates
-// only (the file's rayleigh_alpha is outside corotational's model).
+// to the rod's tip by a loop, gravity. The rod's damping is the file's:
+// Rayleigh alpha on the node velocities relative to the chord AB, beta on
+// the deformation rates.
 std::string compressor_xml() {
   return "<robot name='compressor'><gravity g='9.80665'/><link name='world'/><link name='crank'><inertial><mass "
          "value='1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.02'/></inertial></link><joint "
          "name='crank_drive' type='continuous'><parent link='world'/><child link='crank'/><axis xyz='0 0 1'/><drive "
          "speed='100' stall_torque='20' free_speed='110'/></joint>" +
-         seed_rod("0.002") +
+         seed_rod("rayleigh_alpha='0.002' rayleigh_beta='0.002'") +
          "<link name='slider'><inertial><mass value='0.5'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' "
          "izz='0'/></inertial></link><joint name='slider_guide' type='prismatic'><parent link='world'/><child "
          "link='slider'/><origin xyz='0.3048 0 0'/><axis xyz='1 0 0'/><limit lower='-1' upper='1' effort='0' "
@@ -331,9 +356,11 @@ const std::vector<std::pair<std::string, std::string>> kCompressorChannels = {{"
                                                                               {"M_a_rod_4", "M_a_4"}};
 
 // Over the first turn's time from the same rigid start, with
-// corotational's defaults, the same numbers to the integrations' error
-// (measured: speed 1.5e-10, torque 1.3e-9, deflection 9e-9, normal force
-// 5e-8, axial force 8e-7 of each channel's largest; 1e-5 allowed).
+// corotational's defaults, the same numbers to the integrations' error:
+// two files, two systems (their joints' frames and the crank's mass
+// differ), one mechanism (measured: speed 8.9e-10, torque 7.6e-9,
+// deflection 3.1e-8, normal force 1.2e-7, axial force 6.9e-7 of each
+// channel's largest; 1e-5 allowed).
 TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
   const std::string turn = " --t-end 0.06283185307179587 --samples 100 --out ";
@@ -343,45 +370,47 @@ TEST(MechanismCli, CompressorWrittenForMechanismIsTheCorotationalOne) {
 }
 
 // The bundled compressor's steady state, periodic in the crank's angle,
-// the same file read by both commands (mechanism through
-// planar_slider_crank): mechanism samples its last turn at the crank
-// angles 2 pi j / 100 as corotational does (whose CSV leaves out the
-// turn's end). Each reaches its own
-// estimate of 1e-6 (mechanism: of every channel's swing, 27 turns;
-// corotational: of the rod's Fourier coefficients and the mean speed, 22
-// turns), so the two last turns differ by about that: measured 4e-7 (speed)
-// to 2.4e-6 (torque) of each channel's largest; 1e-5 allowed.
+// the same file read by both commands, sampled at the crank angles
+// 2 pi j / 100 (corotational's CSV leaves out the turn's end). mechanism's
+// periods reach its estimate of 1e-6 (of every channel's swing) in 27
+// turns; corotational's estimate (of the rod's Fourier coefficients and
+// the mean speed) after those 27 turns is below it too. The two last turns
+// are the same numbers to rounding (measured: speed 2.8e-15, torque
+// 1.9e-14, deflection 1.7e-12, peak stress 4.9e-11, reactions 2.1e-9,
+// axial force 1.5e-8 of each channel's largest; kSameSystemChannels
+// allowed), where two systems of different coordinates differ by the
+// integrator's error (the compressor written for mechanism, above).
 TEST(MechanismCli, CompressorsSteadyTurnIsTheCorotationalOne) {
   const std::string mech = temp_dir() + "/mechanism.csv", coro = temp_dir() + "/corotational.csv";
-  const Outcome o = run("mechanism " + write_model("compressor.urdf", compressor_xml()) +
-                        " --steady --samples 100 --json --out " + mech);
+  const std::string file = model("fung_chen_1997_compressor");
+  const Outcome o = run("mechanism " + file + " --steady --samples 100 --json --out " + mech);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_LE(j["run"]["steady"]["error_estimate"].get<double>(), 1e-6);
-  const Outcome c = run("corotational " + model("fung_chen_1997_compressor") + " --samples 100 --json --out " + coro);
+  const int periods = j["run"]["steady"]["periods"];
+  const Outcome c =
+      run("corotational " + file + " --periods " + std::to_string(periods) + " --samples 100 --json --out " + coro);
   ASSERT_EQ(c.status, 0) << c.err;
-  expect_same_channels(mech, coro, kCompressorChannels, 100, 1e-5);
-  // The flywheel's answer: the mean speed 2 pi / T and the speed's
-  // fluctuation (max - min) / mean over the turn's samples (measured 2.8e-7
-  // and 1e-6 apart, relative).
   const nlohmann::json k = nlohmann::json::parse(c.out);
+  EXPECT_LE(k["steady"]["steady_error_estimate"].get<double>(), 1e-6);
+  expect_rounding_apart(mech, coro, 100);
+  // The flywheel's answer: the mean speed 2 pi / T and the speed's
+  // fluctuation (max - min) / mean over the turn's samples.
   const double mean = k["mean_speed_rad_s"], fluctuation = k["speed_fluctuation"];
-  EXPECT_NEAR(j["drive_speed"]["mean"].get<double>(), mean, 1e-5 * mean);
-  EXPECT_NEAR(j["drive_speed"]["fluctuation"].get<double>(), fluctuation, 1e-5 * fluctuation);
+  EXPECT_NEAR(j["drive_speed"]["mean"].get<double>(), mean, 1e-12 * mean);
+  EXPECT_NEAR(j["drive_speed"]["fluctuation"].get<double>(), fluctuation, 1e-10 * fluctuation);
   const auto a = columns(slurp(mech)), b = columns(slurp(coro));
-  // The crank's angle at every sample, both ways (the same angle, turns
-  // apart).
-  for (size_t i = 0; i < 100; ++i)
-    EXPECT_NEAR(std::remainder(a.at("q_crank_drive")[i] - b.at("theta_rad")[i], 2 * M_PI), 0, 1e-10) << i;
+  // The crank's angle at every sample, both ways.
+  for (size_t i = 0; i < 100; ++i) EXPECT_NEAR(a.at("q_crank_drive")[i], b.at("theta_rad")[i], 1e-12) << i;
 }
 
 // A corotational state file carries a slider-crank file's run on under
 // mechanism (its crank, node 0's pin, the slider and the rod's nodes
 // mapped onto the planar names): from the same deformed state a tenth of a
-// turn each, the same numbers to the integrations' error (measured 1.3e-11
-// speed to 1e-7 axial force of each channel's largest; 1e-5 allowed, as
-// above); another mechanism, or the seed
+// turn each, the same numbers to rounding (measured: speed 1.4e-16,
+// torque 2e-15, axial force 8e-11, reactions 2.3e-10 of each channel's
+// largest; kSameSystemChannels allowed); another mechanism, or the seed
 // without the compressor's slider, is refused in one line.
 TEST(MechanismCli, CorotationalStateFileStartsTheSliderCrank) {
   const std::string file = model("fung_chen_1997_compressor"), state = temp_dir() + "/corotational_state.csv";
@@ -392,7 +421,7 @@ TEST(MechanismCli, CorotationalStateFileStartsTheSliderCrank) {
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out)["run"]["t_start_s"].get<double>(), 0.004);
   ASSERT_EQ(run("corotational " + file + tenth + " --samples 100 --out " + coro).status, 0);
-  expect_same_channels(mech, coro, kCompressorChannels, 11, 1e-5);
+  expect_rounding_apart(mech, coro, 11);
   const std::string never = temp_dir() + "/never.csv";
   const struct {
     std::string args, message;

@@ -36,6 +36,11 @@ class PlanarSliderCrank final : public FlexibleSliderCrank {
   const SimTK::MobilizedBody* slider() const override { return slider_; }
   /// The slider's q is its travel from slider_guide's origin on the X axis.
   double slider_origin() const override { return origin_; }
+  /// The planar mechanism's own start (PlanarMechanism::assembled_state):
+  /// the file's pose assembled, at theta = 0, the rod straight and moving
+  /// rigidly, the speeds the drive's: the rigid start of the base class to
+  /// 1e-12, and the start of `mechanism`'s runs on the same file.
+  SimTK::State initial_state() const override { return m_.assembled_state(); }
 
   /// The crank's joint crank_drive and the torque its drive applies, the
   /// rest set_rod_outputs'.
