@@ -202,8 +202,11 @@ TEST(PlanarSliderCrank, RevolutionsAgreeWithTheCorotationalMechanism) {
       revolution_gap(x, y, [](S v) { return v.D_B; }),
   };
   for (double g : gaps) EXPECT_LE(g, kAllowed);
-  // Each balances its energy to its own integration's error.
-  EXPECT_LE(b.energy_balance_residual, 1e-5 * b.gross_work);
+  // The planar system's energy balance over the revolution, with the
+  // motor, the gas table, the guide's friction, gravity and the rod's
+  // damping, through run_corotational's ledger (net_work, gross_power):
+  // 5.5e-10 of the gross work (the reference's 2.6e-10); 1e-6 allowed.
+  EXPECT_LE(b.energy_balance_residual, 1e-6 * b.gross_work);
 }
 
 // And back: a state of the planar mechanism, as a corotational state, is
