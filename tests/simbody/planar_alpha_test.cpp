@@ -75,15 +75,15 @@ TEST(PlanarAlpha, FlexibleFourBarConvergesToCPodesAtSecondOrder) {
   EXPECT_GT(fine.stats.jacobians, 0);
 }
 
-// A motor's turn sampled in its angle: generalized-alpha keeps its whole
-// steps and interpolates at each sample's angle (positions cubic Hermite,
-// speeds the cubic through four steps: both below the method's h^2). The
-// differences between 800, 1600 and 3200 steps a turn: the rod's deflection
-// falls by 4 per halving (Richardson; measured 4.03, 3.3 .. 4.7 allowed).
-// The crank speed's fall by 2.5 (measured; more than 2 required): its
-// Jacobians come every so many steps, which the turns do not align with,
-// and two Newton iterations leave an error that depends on their age
-// (about 2e-6 of the speed at 800 steps a turn). Landing by Newton's steps
+// A motor's turn sampled in its angle: generalized-alpha takes its steps
+// per sample interval, equal, planned to end just past each sample's
+// angle, and interpolates there (positions cubic Hermite, speeds the cubic
+// through four steps: both below the method's h^2). The differences
+// between 800, 1600 and 3200 steps a turn: the rod's deflection falls by 4
+// per halving (Richardson; measured 3.95, 3.3 .. 4.7 allowed), the crank
+// speed's by 3.6 (measured; more than 2 required: 2.5 with steps of a
+// fixed length, which shift against the angle and the Jacobians' schedule
+// from turn to turn; about 2e-6 of the speed at 800 steps). Landing by Newton's steps
 // in time instead (steps a billionth of the others) broke the method's
 // acceleration-like variable: the rod's stress grew 700 times in three
 // turns of the bundled compressor.
@@ -107,6 +107,29 @@ TEST(PlanarAlpha, MotorsTurnsLandOnWholeStepsAtSecondOrder) {
   // Every sample at its angle: 2 pi j / 8 to 1e-12 rad (1e-10 allowed).
   for (Eigen::Index j = 0; j < c.q.rows(); ++j) EXPECT_NEAR(c.q(j, crank), 2 * M_PI * j / 8.0, 1e-10);
   EXPECT_EQ(c.stats.halvings, 0);
+}
+
+// The bundled compressor's steady state by periods under generalized-alpha
+// (its motor's turns sampled in the angle): the steps planned per sample
+// interval keep their places in the angle, so the change between turns
+// falls to the tolerance as under CPodes (measured 29 turns at 100 samples
+// a turn, CPodes 27; with steps of a fixed length it stopped at 8e-6,
+// above it). Its flywheel's mean speed is CPodes' 96.67500 rad/s to the
+// method's error at 800 steps a turn (measured 1.7e-6 of it; 1e-5
+// allowed), and the periods' observed contraction (the larger of the last
+// two ratios) is about CPodes' monodromy multiplier, 0.570 (measured
+// 0.606; CPodes' periods observe 0.595; 0.06 allowed).
+TEST(PlanarAlpha, CompressorsSteadyStateByPeriods) {
+  const PlanarMechanism m(
+      model::parse_planar_mechanism(bundled_text("fung_chen_1997_compressor"), "fung_chen_1997_compressor.urdf"));
+  PlanarRunOptions o;
+  o.integrator = kGeneralizedAlpha;
+  o.samples = 100;
+  const PlanarRun r = run_planar_steady(m, o, PlanarSteadyOptions{});
+  EXPECT_LE(r.steady.error_estimate, 1e-6);
+  EXPECT_LE(r.steady.periods, 35);
+  EXPECT_NEAR(2 * M_PI / r.steady.period, 96.67500, 1e-5 * 96.675);
+  EXPECT_NEAR(r.steady.multiplier, 0.570, 0.06);
 }
 
 // The largest change of a channel (column) from a's samples to b's,

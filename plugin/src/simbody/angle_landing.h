@@ -21,6 +21,27 @@ inline double time_to_turn(double w, double a, double dth) {
   return den > 0 ? 2 * dth / den : INFINITY;
 }
 
+// generalized-alpha's step towards a sample dth > 0 ahead in angle, at
+// speed w and acceleration a, planned where it starts: `steps` equal steps
+// (the run's steps per sample interval) across the time to turn dth and
+// kAlphaLandingMargin of it more, taken until the angle passes the sample,
+// which is interpolated between the last two (more of them if the plan
+// falls short, fewer if it overshoots: far from the steady state only). The
+// steps then keep their places in the angle turn after turn and a period
+// is a smooth function of its start; steps of a fixed length shift
+// against the angle from turn to turn as the speed does, and so does their
+// discretization error (measured on the bundled compressor: the change
+// between turns stopped at 8e-6 of a channel's swing at 800 steps a turn,
+// above a steady state's tolerance), as does a step count per interval
+// rounded from the span (4 or 5 there). 0 when dth is within a quarter of
+// a step of the sample (the caller takes a whole step of h_max rather than
+// a sliver).
+inline constexpr double kAlphaLandingMargin = 1e-4;
+inline double alpha_landing_step(double w, double a, double dth, int steps, double h_max) {
+  if (!(dth > 0.25 * h_max * w)) return 0;
+  return time_to_turn(w, a, dth * (1 + kAlphaLandingMargin)) / steps;
+}
+
 // An integrator report kept for the interpolation: time, Y, Y'.
 struct Report {
   double t = 0;

@@ -108,7 +108,8 @@ class Stepper {
       GeneralizedAlphaOptions& go = plan.options;
       go.weights = angle_weights(m, start);
       if (!mo.torque_driven) node_blocks(m, start, go);
-      h_max_ = plan.h_max;
+      h_max_ = h_step_ = plan.h_max;
+      steps_per_sample_ = whole_steps(period / samples, h_max_);
       alpha_ = std::make_unique<GeneralizedAlpha>(m.system(), go);
       alpha_->initialize(start);
       now_ = alpha_->realized_state();
@@ -153,7 +154,9 @@ class Stepper {
     const FlexibleSliderCrank::Nominal& o = m_.nominal();
     if (!o.torque_driven) return to_time(target / o.Omega);
     const double tol = 1e-12 * std::max(1.0, std::abs(target));
-    // generalized-alpha takes whole steps and interpolates (its
+    double h_alpha = 0;  // generalized-alpha's step towards this target, planned from where it starts
+    // generalized-alpha takes equal steps across each sample interval
+    // (internal::alpha_landing_step) and interpolates (its
     // acceleration-like variable and predictor do not survive steps of a
     // billionth of the others; the interpolation's error is O(h^4)).
     for (int it = 0; alpha_ || it < 50; ++it) {
@@ -166,8 +169,19 @@ class Stepper {
       }
       if (dth < 0) return interpolate(target);
       if (!(w > 0)) return log_.fail(Status::stalled, "the crank stalled", now_.getTime());
-      const double tau = alpha_ ? h_max_ : internal::time_to_turn(w, crank.getOneUDot(now_, 0), dth);
-      if (!to_time(now_.getTime() + tau)) return false;
+      const double a = crank.getOneUDot(now_, 0);
+      if (alpha_) {
+        if (!(h_alpha > 0)) {
+          h_alpha = internal::alpha_landing_step(w, a, dth, steps_per_sample_, h_max_);
+          if (!(h_alpha > 0)) h_alpha = h_max_;
+        }
+        h_step_ = h_alpha * (1 + 1e-9);  // to_time's whole steps of at most this: one of h_alpha
+        const bool ok = to_time(now_.getTime() + h_alpha);
+        h_step_ = h_max_;
+        if (!ok) return false;
+        continue;
+      }
+      if (!to_time(now_.getTime() + internal::time_to_turn(w, a, dth))) return false;
     }
     return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad not reached", now_.getTime());
   }
@@ -200,7 +214,7 @@ class Stepper {
     if (log_.cpu() > log_.max_cpu_s) {
       return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", alpha_->time());
     }
-    if (!alpha_->step_to(t, h_max_)) {
+    if (!alpha_->step_to(t, h_step_)) {
       return log_.fail(Status::integrator_failed, alpha_->message(), alpha_->time());
     }
     return true;
@@ -230,7 +244,9 @@ class Stepper {
   RunLog& log_;
   std::unique_ptr<SimTK::CPodesIntegrator> integ_;  // one of the two
   std::unique_ptr<GeneralizedAlpha> alpha_;
-  double h_max_ = 0;      // generalized-alpha's step
+  double h_max_ = 0;   // generalized-alpha's step
+  double h_step_ = 0;  // the most a step of to_time may take (h_max_ but towards an angle)
+  int steps_per_sample_ = 1;
   SimTK::State now_;      // the integrator's last report, realized through Acceleration
   SimTK::State between_;  // interpolated at the caller's target, when interpolated_
   bool interpolated_ = false;

@@ -282,11 +282,14 @@ class Integration {
   // Integrates until tree joint j's coordinate reaches `target` from below
   // (to 1e-12 rad): Newton's steps in time to report times, an overshoot
   // interpolated between the last two reports; the state there.
-  // generalized-alpha takes whole steps instead (its acceleration-like
-  // variable and predictor do not survive steps of a billionth of the
-  // others; the interpolation's error, O(h^4), is below the method's).
+  // generalized-alpha takes equal steps across each sample interval instead
+  // (internal::alpha_landing_step) and interpolates the sample: its
+  // acceleration-like variable and predictor do not survive steps of a
+  // billionth of the others, and the interpolation's error, O(h^4), is
+  // below the method's.
   const State& to_angle(size_t j, double target) {
     const double tolerance = 1e-12 * std::max(1.0, std::abs(target));
+    double h_alpha = 0;  // generalized-alpha's step towards this target, planned from where it starts
     for (int it = 0; alpha_ || it < 50; ++it) {
       const State& s = present();
       const double dth = target - m_.q(s, j);
@@ -303,7 +306,11 @@ class Integration {
         throw std::runtime_error(os.str());
       }
       if (alpha_) {
-        alpha_step(h_max_);
+        if (!(h_alpha > 0)) {
+          h_alpha = internal::alpha_landing_step(m_.u(s, j), m_.udot(s, j), dth, steps_per_sample_, h_max_);
+          if (!(h_alpha > 0)) h_alpha = h_max_;
+        }
+        alpha_step(h_alpha);
       } else {
         to(s.getTime() + tau);
       }
@@ -338,6 +345,7 @@ class Integration {
     AlphaPlan plan = alpha_plan(o_.alpha, m_.spec().size, period, span / samples);
     plan.options.weights = internal::coordinate_scales(m_, s0).weight;
     h_max_ = plan.h_max;
+    steps_per_sample_ = whole_steps(span / samples, h_max_);
     alpha_ = std::make_unique<GeneralizedAlpha>(m_.system(), plan.options);
     alpha_->initialize(s0);
   }
@@ -425,8 +433,9 @@ class Integration {
   EnergyAccount energy_;
   std::unique_ptr<SimTK::Integrator> integ_;  // one of the two
   std::unique_ptr<GeneralizedAlpha> alpha_;
-  double h_max_ = 0;  // generalized-alpha's step
-  State between_;     // interpolated, when interpolated_
+  double h_max_ = 0;          // generalized-alpha's step
+  int steps_per_sample_ = 1;  // generalized-alpha's steps a sample interval
+  State between_;             // interpolated, when interpolated_
   bool interpolated_ = false;
   internal::ReportTrail trail_;  // the integrator's reports before its present one
 };
