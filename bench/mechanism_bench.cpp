@@ -58,6 +58,23 @@ BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, four_bar, "four_bar")->Unit(benchmark
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, offset_slider_crank, "offset_slider_crank")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RigidMechanismPeriod, two_link_arm, "two_link_arm")->Unit(benchmark::kMillisecond);
 
+// The offset slider-crank with Coulomb friction on its piston's guide,
+// proportional to the normal force (coefficient 0.3, regularised at
+// 0.01 m/s): the rigid rod makes that force the guide's reaction, found
+// by realizing a trial state twice per evaluation. Against the same turn
+// with a constant friction of 1 N (coefficient 0).
+void BM_RigidGuideFrictionPeriod(benchmark::State& st) {
+  PlanarMechanismSpec spec = flexcrank::model::load_planar_mechanism(models("offset_slider_crank"));
+  for (flexcrank::model::PlanarJoint& guide : spec.joints) {
+    if (guide.name != "piston_guide") continue;
+    guide.friction = 1;
+    guide.friction_coefficient = st.range(0) ? 0.3 : 0.0;
+    guide.friction_speed = 0.01;
+  }
+  run_periods(st, spec, 2 * M_PI / std::abs(spec.drive.speed), 1e-10);
+}
+BENCHMARK(BM_RigidGuideFrictionPeriod)->ArgName("by_reaction")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The bundled model `name` with its flexible link of `elements` elements,
 // or rigid with the same mass and inertia (0).
 PlanarMechanismSpec with_elements(const char* name, long elements) {

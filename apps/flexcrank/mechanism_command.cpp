@@ -21,7 +21,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/8";
+const char* kSchemaMechanism = "flexcrank.mechanism/9";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
@@ -191,7 +191,8 @@ Json beam_json(const model::PlanarBeam& b) {
           {"rayleigh_beta_s", b.rayleigh_beta}};
 }
 
-Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
+Json spec_json(const simbody::PlanarMechanism& mechanism) {
+  const model::PlanarMechanismSpec& s = mechanism.spec();
   Json m;
   m["source"] = s.source;
   m["name"] = s.name;
@@ -207,7 +208,8 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
     if (l.flexible) jl["flexible"] = beam_json(l.beam);
     links.push_back(jl);
   }
-  for (const model::PlanarJoint& j : s.joints) {
+  for (size_t k = 0; k < s.joints.size(); ++k) {
+    const model::PlanarJoint& j = s.joints[k];
     Json jj = {{"name", j.name},   {"kind", kind_name(j.kind)}, {"parent", j.parent},
                {"child", j.child}, {"origin_m", {j.x, j.y}},    {"yaw_rad", j.yaw}};
     if (j.kind == model::PlanarJointKind::pin) jj["axis_sign"] = j.sign;
@@ -216,7 +218,9 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
     if (j.damping > 0) jj["damping"] = j.damping;
     if (j.friction > 0) jj["friction"] = {{"value", j.friction}, {"friction_speed", j.friction_speed}};
     if (j.friction_coefficient > 0) {
-      jj["friction_coefficient"] = {{"value", j.friction_coefficient}, {"friction_speed", j.friction_speed}};
+      jj["friction_coefficient"] = {{"value", j.friction_coefficient},
+                                    {"friction_speed", j.friction_speed},
+                                    {"normal_force", mechanism.guide_by_reaction(k) ? "reaction" : "balance"}};
     }
     joints.push_back(jj);
   }
@@ -242,7 +246,7 @@ Json spec_json(const model::PlanarMechanismSpec& s, int dof) {
   }
   m["effort_tables"] = efforts;
   m["gravity"] = s.gravity ? Json{{"g_m_s2", s.g}, {"direction", {s.gx, s.gy}}} : Json();
-  m["degrees_of_freedom"] = dof;
+  m["degrees_of_freedom"] = mechanism.degrees_of_freedom();
   m["ignored"] = s.ignored.empty() ? Json() : Json(join(s.ignored, "; "));
   return m;
 }
@@ -367,7 +371,7 @@ DriveSpeed drive_speed(const simbody::PlanarMechanism& m, const simbody::PlanarR
 void write_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, const simbody::PlanarRun& r) {
   Json j;
   j["schema"] = kSchemaMechanism;
-  j["model"] = spec_json(q.spec, m.degrees_of_freedom());
+  j["model"] = spec_json(m);
   j["run"] = run_json(q, m, r);
   j["joints"] = joints_json(q.spec, r);
   Json loops = Json::array();

@@ -16,6 +16,7 @@
 #include "cli_support.h"
 #include "support/four_bar.h"
 #include "support/incline.h"
+#include "support/rigid_slider_crank.h"
 
 namespace flexcrank::testing {
 namespace {
@@ -69,7 +70,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -197,9 +198,27 @@ TEST(MechanismCli, GuideFrictionCoefficientReachesTheOutputs) {
   const nlohmann::json j = nlohmann::json::parse(o.out);
   EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["value"], 0.2);
   EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["friction_speed"], 1e-5);
+  EXPECT_EQ(j["model"]["joints"][0]["friction_coefficient"]["normal_force"], "balance");
   const double slid = -j["joints"][0]["q_min"].get<double>();
   const double friction = 0.2 * 2 * 9.81 * std::sqrt(0.75) * slid;
   EXPECT_NEAR(j["run"]["energy"]["friction_dissipation_J"].get<double>(), friction, 1e-4 * friction);
+}
+
+// A rigid rod on the piston: its guide's normal force is the reaction, said
+// so in the JSON, and the ledger balances with the friction it scales over
+// a turn (rk-merson at the default 1e-10: measured 2e-10 of the gross work).
+TEST(MechanismCli, RigidRodsGuideRubsByItsReaction) {
+  const Outcome o =
+      run("mechanism " + write_model("rigid_slider_crank.urdf", flexcrank::testing::rigid_slider_crank_xml()) +
+          " --samples 36 --json");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  const nlohmann::json& guide = j["model"]["joints"][1];
+  ASSERT_EQ(guide["name"], "guide");
+  EXPECT_EQ(guide["friction_coefficient"]["normal_force"], "reaction");
+  const nlohmann::json& e = j["run"]["energy"];
+  EXPECT_GT(e["friction_dissipation_J"].get<double>(), 0);
+  EXPECT_LE(e["balance_residual_J"].get<double>(), 1e-6 * e["gross_work_J"].get<double>());
 }
 
 // A CSV's columns by name.
@@ -449,7 +468,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -498,7 +517,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/8");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_EQ(j["run"]["periods"], 2);
   const auto c = columns(slurp(csv));
@@ -580,7 +599,7 @@ TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
   ASSERT_EQ(c.status, 0) << c.err;
   const nlohmann::json ja = nlohmann::json::parse(a.out), jc = nlohmann::json::parse(c.out);
   const nlohmann::json& r = ja["run"];
-  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/8");
+  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/9");
   EXPECT_EQ(r["integrator"], "generalized-alpha");
   EXPECT_TRUE(r["accuracy"].is_null());
   EXPECT_EQ(r["steps_per_period"], 400);

@@ -87,6 +87,25 @@ TEST(PlanarLoader, BaseModelLoads) {
   EXPECT_EQ(s.loops[0].x2, 1);
 }
 
+// Friction on the base model's guide, whose block carries the rigid arm by
+// the pin loop: accepted, its normal force the guide's reaction (the arm's
+// accelerations act across the guide), and said why.
+TEST(PlanarLoader, GuideCarryingARigidLinkRubsByItsReaction) {
+  const PlanarMechanismSpec s = parse_planar_mechanism(
+      model_text("velocity=\"0\"/></joint>",
+                 "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>"),
+      "t.urdf");
+  const auto index = [&](const char* name) { return static_cast<size_t>(s.find_joint(name) - s.joints.data()); };
+  std::string why;
+  const GuideGroup g = guide_group(s, index("guide"), why);
+  EXPECT_EQ(why, "");
+  EXPECT_TRUE(g.by_reaction);
+  EXPECT_TRUE(g.beam_ends.empty());
+  EXPECT_EQ(g.why_reaction, "loop_joint 'pin' joins rigid link 'arm' to link 'block' on the guide");
+  EXPECT_FALSE(guide_group(s, index("pivot"), why).by_reaction);
+  EXPECT_EQ(why, "joint 'pivot' is not a slider");
+}
+
 // Elements and attributes that cannot act on planar motion: accepted, and
 // the mechanism read is the same.
 TEST(PlanarLoader, ElementsWithoutEffectChangeNothing) {
@@ -394,9 +413,6 @@ TEST(PlanarLoader, BadInputsAreRefusedWithOneLine) {
        "name: a joint is called 'pivot' too: name the loop apart"},
       {"EXTRA", "<loop_joint type=\"pin\" link1=\"world\" point1=\"0 0\" link2=\"arm\" point2=\"0 0\"/>",
        "missing required attribute name"},
-      {"velocity=\"0\"/></joint>", "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>",
-       "joint 'guide' <dynamics> friction_coefficient: loop_joint 'pin' joins rigid link 'arm' to link 'block' on the "
-       "guide (only flexible links' ends, pinned or welded)"},
       {"velocity=\"0\"/></joint>", "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"11\"/></joint>",
        "friction_coefficient: expected in [0, 10], got 11"},
       {"DRIVE</joint>", "DRIVE<dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>",

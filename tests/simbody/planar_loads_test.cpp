@@ -12,6 +12,7 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "support/four_bar.h"
 #include "support/incline.h"
+#include "support/rigid_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -145,6 +146,53 @@ TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
   const double N = m.guide_normal_force(r.final_state, guide);
   EXPECT_GT(std::abs(N), 1);  // N: the rod pushes the piston across the guide
   EXPECT_NEAR(m.joint_reaction(r.final_state, guide)[1], N, 1e-8 * std::abs(N));
+  const Eigen::Index last = r.t.size() - 1;
+  EXPECT_GT(r.ledger(last, 3), 0);
+  EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);
+
+  // The same guide's normal force as its reaction, solved with the friction
+  // it scales (GuideNormal::reaction), at the same state (the two systems
+  // have the same layout): equal to rounding (measured 2e-16 of N);
+  // and over the same run, equal to the integrator's error (CPodes at
+  // 1e-10: 5.7e-10 of N, two more steps of 1,240; the friction's work
+  // 1e-11 relative).
+  const PlanarMechanism by_reaction(model::parse_planar_mechanism(xml, "slider_crank.urdf"), GuideNormal::reaction);
+  SimTK::State same = by_reaction.system().getDefaultState();
+  same.setTime(r.final_state.getTime());
+  same.updY() = r.final_state.getY();
+  by_reaction.system().realize(same, SimTK::Stage::Acceleration);
+  EXPECT_NEAR(by_reaction.guide_normal_force(same, guide), N, 1e-13 * std::abs(N));
+  const PlanarRun rr = run_planar_mechanism(by_reaction, o);
+  EXPECT_NEAR(by_reaction.guide_normal_force(rr.final_state, guide), N, 1e-8 * std::abs(N));
+  EXPECT_NEAR(rr.ledger(last, 3), r.ledger(last, 3), 1e-9 * r.ledger(last, 3));
+}
+
+// A rigid slider-crank under gravity whose piston rubs with 0.5 N plus 0.3
+// of its guide's normal force: the rod's force on the piston, which needs
+// the accelerations, and the friction changes it. The normal force the
+// friction law used equals the reaction Simbody finds across the guide
+// after the step (to rounding: the reaction is affine in the friction), and
+// the weight and the rod's pin force on the piston balance it (the piston
+// does not accelerate across the guide; the pin force from the loop's
+// multipliers, another path through Simbody): both measured 3e-16 of N.
+// Leaving out the friction's share of N (K = 0 in the solve) fails both by
+// 7% of N. The ledger balances with the friction's work (CPodes at 1e-10:
+// 1.1e-10 of the gross work).
+TEST(PlanarLoads, RigidRodsPistonRubsInProportionToItsGuidesReaction) {
+  const PlanarMechanism m(model::parse_planar_mechanism(testing::rigid_slider_crank_xml(), "rigid_slider_crank.urdf"));
+  PlanarRunOptions o;
+  o.t_end = 0.37 * 2 * M_PI / 30;
+  o.samples = 4;
+  const PlanarRun r = run_planar_mechanism(m, o);
+  const size_t guide = static_cast<size_t>(m.spec().find_joint("guide") - m.spec().joints.data());
+  const SimTK::State& s = r.final_state;
+  const double N = m.guide_normal_force(s, guide);
+  EXPECT_GT(std::abs(N), 1);
+  EXPECT_NEAR(m.joint_reaction(s, guide)[1], N, 1e-10 * std::abs(N));
+  const double weight = 0.3 * 9.81;
+  EXPECT_NEAR(N, weight - m.loop_reaction(s, 0)[1], 1e-10 * std::abs(N));
+  const PlanarMechanism::JointLoad l = m.joint_load(s, guide);
+  EXPECT_NEAR(l.friction, -(0.5 + 0.3 * std::abs(N)) * std::tanh(m.u(s, guide) / 0.01), 1e-12 * std::abs(N));
   const Eigen::Index last = r.t.size() - 1;
   EXPECT_GT(r.ledger(last, 3), 0);
   EXPECT_LE(r.energy_balance_residual, kBalanceTolerance * r.gross_work);

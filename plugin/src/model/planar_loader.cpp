@@ -82,6 +82,18 @@ std::vector<Attachment> attachments(const PlanarMechanismSpec& s, size_t l, bool
 
 }  // namespace
 
+namespace {
+
+// The group's bodies may accelerate across the guide: its normal force is
+// the joint's reaction.
+void by_reaction(GuideGroup& g, std::string why) {
+  g.by_reaction = true;
+  g.beam_ends.clear();
+  g.why_reaction = std::move(why);
+}
+
+}  // namespace
+
 bool at_tip(const PlanarLink& l, double x, double y) {
   return l.flexible && std::hypot(x, y) > 0.5 * l.beam.length;
 }
@@ -103,20 +115,20 @@ GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& 
   const std::vector<Attachment> at = attachments(s, c, false, joint);
   if (!g.rigid_child) {
     g.beam_ends.emplace_back(c, false);
-    if (!at.empty()) why = at.front().what + " joins the flexible link's node 0 on the guide";
+    if (!at.empty()) by_reaction(g, at.front().what + " joins the flexible link's node 0 on the guide");
     return g;
   }
   for (const Attachment& a : at) {
     const PlanarLink& o = s.links[a.other];
     if (!o.flexible || !a.pin_or_weld) {
-      why = a.what + " joins " + (o.flexible ? "by a slider" : "rigid link '" + o.name + "'") + " to link '" +
-            s.links[c].name + "' on the guide (only flexible links' ends, pinned or welded)";
+      by_reaction(g, a.what + " joins " + (o.flexible ? "by a slider" : "rigid link '" + o.name + "'") + " to link '" +
+                         s.links[c].name + "' on the guide");
       return g;
     }
     const std::vector<Attachment> more = attachments(s, a.other, a.other_tip, s.joints.size());
     if (more.size() != 1) {
-      why = "flexible link '" + o.name + "' has more than link '" + s.links[c].name +
-            "' joined at the end it joins it by";
+      by_reaction(g, "flexible link '" + o.name + "' has more than link '" + s.links[c].name +
+                         "' joined at the end it joins it by");
       return g;
     }
     g.beam_ends.emplace_back(a.other, a.other_tip);

@@ -75,6 +75,34 @@ int rank(const Eigen::MatrixXd& a, double tolerance = kRankTolerance) {
   return r;
 }
 
+// The normal forces N = N0 + K F across guides whose frictions F follow
+// F_i = -(f_i + mu_i |N_i|) t_i: the signs of N guessed from N0, the law
+// solved as linear for them, and a sign that comes out wrong flipped until
+// all agree. False when none do or the system is singular (the frictions
+// would lock or drive the guides: too large a coefficient for the pose).
+bool solve_friction_signs(const Eigen::VectorXd& N0, const Eigen::MatrixXd& K, const Eigen::VectorXd& t,
+                          const Eigen::VectorXd& f, const Eigen::VectorXd& mu, Eigen::VectorXd& N) {
+  const Eigen::Index n = N0.size();
+  Eigen::VectorXd sigma = N0.unaryExpr([](double v) { return v < 0 ? -1.0 : 1.0; });
+  for (int attempt = 0; attempt <= 4 * n; ++attempt) {
+    const Eigen::VectorXd d = t.cwiseProduct(mu).cwiseProduct(sigma);
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) + d.asDiagonal() * K;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+    if (!lu.isInvertible()) return false;
+    const Eigen::VectorXd F = lu.solve(-t.cwiseProduct(f + mu.cwiseProduct(sigma).cwiseProduct(N0)));
+    N = N0 + K * F;
+    bool agree = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (sigma(i) * N(i) < -1e-12 * (1 + std::abs(N0(i)))) {
+        sigma(i) = -sigma(i);
+        agree = false;
+      }
+    }
+    if (agree) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 namespace {
@@ -83,7 +111,15 @@ namespace {
 // forces (PlanarMechanism::joint_load).
 class JointLoads : public SimTK::Force::Custom::Implementation {
  public:
-  JointLoads(const PlanarMechanism& m, std::vector<MobilizedBody> bodies) : m_(m), bodies_(std::move(bodies)) {}
+  JointLoads(const PlanarMechanism& m, std::vector<MobilizedBody> bodies, const SimTK::GeneralForceSubsystem& forces,
+             SimTK::CacheEntryIndex& normals)
+      : m_(m), bodies_(std::move(bodies)), forces_(forces), normals_(normals) {}
+  void realizeTopology(State& s) const override {
+    normals_ = forces_.allocateLazyCacheEntry(s, SimTK::Stage::Velocity, new SimTK::Value<std::vector<double>>());
+  }
+  // Before Dynamics: the normal forces realize copies of the state, and the
+  // force subsystem's realization of Dynamics is not reentrant.
+  void realizeVelocity(const State& s) const override { m_.cache_guide_normals(s); }
   void calcForce(const State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobility) const override {
     for (size_t j = 0; j < bodies_.size(); ++j) {
@@ -97,6 +133,8 @@ class JointLoads : public SimTK::Force::Custom::Implementation {
  private:
   const PlanarMechanism& m_;
   std::vector<MobilizedBody> bodies_;
+  const SimTK::GeneralForceSubsystem& forces_;
+  SimTK::CacheEntryIndex& normals_;
 };
 
 // Integrates the powers into five z states with the integrator's own error
@@ -128,15 +166,15 @@ class WorkLedger : public SimTK::Force::Custom::Implementation {
 
 }  // namespace
 
-PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec)
+PlanarMechanism::PlanarMechanism(model::PlanarMechanismSpec spec, GuideNormal normal)
     : spec_(std::move(spec)), matter_(system_), forces_(system_) {
   add_bodies();
   add_loops();
-  add_guides();
+  add_guides(normal);
   if (spec_.gravity) {
     SimTK::Force::Gravity(forces_, matter_, SimTK::UnitVec3(spec_.gx, spec_.gy, 0), spec_.g);
   }
-  SimTK::Force::Custom(forces_, new JointLoads(*this, joint_bodies_));
+  SimTK::Force::Custom(forces_, new JointLoads(*this, joint_bodies_, forces_, normals_));
   SimTK::Force::Custom(forces_, new WorkLedger(*this, forces_, ledger_));
   system_.realizeTopology();
 }
@@ -260,7 +298,7 @@ void PlanarMechanism::add_loops() {
   for (SimTK::Constraint& c : chords_) c.setDisabledByDefault(true);
 }
 
-void PlanarMechanism::add_guides() {
+void PlanarMechanism::add_guides(GuideNormal normal) {
   guides_.resize(spec_.joints.size());
   for (size_t k = 0; k < spec_.joints.size(); ++k) {
     const model::PlanarJoint& j = spec_.joints[k];
@@ -269,6 +307,8 @@ void PlanarMechanism::add_guides() {
     const model::GuideGroup g = model::guide_group(spec_, k, why);
     if (!why.empty()) throw InputError(spec_.source + ": joint '" + j.name + "' friction_coefficient: " + why);
     Guide& G = guides_[k];
+    G.by_reaction = g.by_reaction || normal == GuideNormal::reaction;
+    if (G.by_reaction) reacting_.push_back(k);
     if (g.rigid_child) G.mass = spec_.links[link_index(j.child)].mass;
     // The axis in Ground: the joint frame's (the guide is on the root).
     const double c = std::cos(j.yaw), s = std::sin(j.yaw);
@@ -337,6 +377,7 @@ SimTK::Vec2 PlanarMechanism::loop_reaction(const State& s, size_t i) const {
 double PlanarMechanism::guide_normal_force(const State& s, size_t j) const {
   if (spec_.joints[j].friction_coefficient == 0) return 0;
   const Guide& g = guides_[j];
+  if (g.by_reaction) return reacting_normals(s)[j];
   Vec3 F(0);
   for (const auto& [b, i] : g.nodes) F += beams_[b]->node_force(s, i)[1];
   if (spec_.gravity) F += g.mass * spec_.g * Vec3(spec_.gx, spec_.gy, 0);
@@ -357,9 +398,93 @@ PlanarMechanism::JointLoad PlanarMechanism::joint_load(const State& s, size_t j)
     l.table = t.value(by_angle ? q(s, static_cast<size_t>(drive_joint_)) : s.getTime());
   }
   l.damping = -J.damping * w;
-  const double friction = J.friction + J.friction_coefficient * std::abs(guide_normal_force(s, j));
-  l.friction = friction > 0 ? -friction * std::tanh(w / J.friction_speed) : 0.0;
+  if (trial_ && guides_[j].by_reaction) {
+    l.friction = (*trial_)[j];
+  } else {
+    l.friction = friction_law(s, j, guide_normal_force(s, j));
+  }
   return l;
+}
+
+double PlanarMechanism::friction_law(const State& s, size_t j, double normal) const {
+  const model::PlanarJoint& J = spec_.joints[j];
+  const double friction = J.friction + J.friction_coefficient * std::abs(normal);
+  return friction > 0 ? -friction * std::tanh(u(s, j) / J.friction_speed) : 0.0;
+}
+
+double PlanarMechanism::reaction_across(const State& s, size_t j) const {
+  return SimTK::dot(joint_bodies_[j].findMobilizerReactionOnBodyAtMInGround(s)[1], guides_[j].normal);
+}
+
+void PlanarMechanism::cache_guide_normals(const State& s) const {
+  if (!reacting_.empty() && !trial_) (void)reacting_normals(s);
+}
+
+const std::vector<double>& PlanarMechanism::reacting_normals(const State& s) const {
+  using Normals = SimTK::Value<std::vector<double>>;
+  if (trial_) throw std::logic_error("PlanarMechanism: a reacting guide's normal force asked for on a trial state");
+  if (forces_.isCacheValueRealized(s, normals_)) return Normals::downcast(forces_.getCacheEntry(s, normals_)).get();
+  if (s.getSystemStage() >= SimTK::Stage::Velocity) {
+    throw std::logic_error("PlanarMechanism: the guides' normal forces were not cached while realizing Velocity");
+  }
+  // Below Velocity a cache entry that depends on it can be written, not read.
+  std::vector<double>& normals = Normals::updDowncast(forces_.updCacheEntry(s, normals_)).upd();
+  normals = solve_reacting_normals(s);
+  forces_.markCacheValueRealized(s, normals_);
+  return normals;
+}
+
+std::vector<double> PlanarMechanism::solve_reacting_normals(const State& s) const {
+  // The reactions across the reacting guides are affine in their frictions
+  // F: N = N0 + K F, measured on a trial state (realizing it runs
+  // JointLoads with the trial frictions). The regularised law
+  // F_i = -(f_i + mu_i sigma_i N_i) t_i, sigma_i the sign of N_i and
+  // t_i = tanh(u_i / friction_speed_i), is then linear in F for given signs.
+  const Eigen::Index n = static_cast<Eigen::Index>(reacting_.size());
+  std::vector<double> trial(spec_.joints.size(), 0.0);
+  struct Reset {
+    const std::vector<double>*& p;
+    ~Reset() { p = nullptr; }
+  } reset{trial_};
+  trial_ = &trial;
+  // The trial state: the system's default (its discrete variables, the
+  // constraints' switches, are the run's) with this time, q, u and z; kept
+  // between calls, which saves allocating a copy of the state each time
+  // (measured on a cart under a pendulum: the run's CPU from 0.40 to 0.19 s).
+  if (!scratch_) scratch_ = std::make_unique<State>(system_.getDefaultState());
+  State& c = *scratch_;
+  c.setTime(s.getTime());
+  c.updY() = s.getY();
+  system_.realize(c, SimTK::Stage::Acceleration);
+  Eigen::VectorXd N0(n), t(n), f(n), mu(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const size_t j = reacting_[static_cast<size_t>(i)];
+    const model::PlanarJoint& J = spec_.joints[j];
+    N0(i) = reaction_across(c, j);
+    t(i) = std::tanh(u(s, j) / J.friction_speed);
+    f(i) = J.friction;
+    mu(i) = J.friction_coefficient;
+  }
+  Eigen::MatrixXd K(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const size_t j = reacting_[static_cast<size_t>(k)];
+    const double unit = 1 + std::abs(N0(k));
+    trial[j] = unit;
+    c.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+    system_.realize(c, SimTK::Stage::Acceleration);
+    for (Eigen::Index i = 0; i < n; ++i)
+      K(i, k) = (reaction_across(c, reacting_[static_cast<size_t>(i)]) - N0(i)) / unit;
+    trial[j] = 0;
+  }
+  Eigen::VectorXd N;
+  if (!solve_friction_signs(N0, K, t, f, mu, N)) {
+    throw std::runtime_error("the guide of joint '" + spec_.joints[reacting_.front()].name +
+                             "': no normal force is consistent with its friction at t = " + fmt(s.getTime()) +
+                             " s (friction_coefficient too large for the mechanism's pose)");
+  }
+  std::vector<double> normals(spec_.joints.size(), 0.0);
+  for (Eigen::Index i = 0; i < n; ++i) normals[reacting_[static_cast<size_t>(i)]] = N(i);
+  return normals;
 }
 
 PlanarMechanism::Powers PlanarMechanism::powers(const State& s) const {

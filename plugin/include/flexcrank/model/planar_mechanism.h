@@ -156,19 +156,22 @@ bool at_tip(const PlanarLink& l, double x, double y);
 /// The bodies that move with a fixed guide across it, for friction
 /// proportional to its normal force: the slider joint's child link, and
 /// the flexible links' ends pinned or welded to a rigid child (by tree
-/// joints or pin loops). None of them accelerates across the guide, so the
-/// guide's normal force balances their weights and the beams' forces on
-/// those ends, all known from positions and speeds.
+/// joints or pin loops). When nothing else joins them, none of them
+/// accelerates across the guide, so the guide's normal force balances their
+/// weights and the beams' forces on those ends, all known from positions
+/// and speeds (`by_reaction` false). Otherwise (a rigid link, a slider or
+/// anything else joins the group's bodies) the normal force is the joint's
+/// reaction, which needs the accelerations (`by_reaction` true).
 struct GuideGroup {
   bool rigid_child = false;  ///< the child is rigid (else flexible, its node 0 on the guide)
   /// Flexible links' ends in the group: link index, and whether the end is
-  /// the tip (else node 0).
+  /// the tip (else node 0). Empty when by_reaction.
   std::vector<std::pair<size_t, bool>> beam_ends;
+  bool by_reaction = false;
+  std::string why_reaction;  ///< what joins the group, when by_reaction
 };
-/// joint's group; empty `why` when it qualifies, else the reason: the guide
-/// is not fixed to the root, or a rigid link, a slider or anything else
-/// joins the group's bodies (their accelerations across the guide would be
-/// needed).
+/// joint's group; empty `why` when it has one, else the reason: the joint
+/// is not a slider, or its guide is not fixed to the root.
 GuideGroup guide_group(const PlanarMechanismSpec& s, size_t joint, std::string& why);
 
 /// A slider-crank file (the seed's format: `corotational`'s) as a planar

@@ -25,11 +25,21 @@
 
 namespace flexcrank::simbody {
 
+/// How a guide's normal force, which its friction_coefficient scales, is
+/// found (PlanarMechanism::guide_normal_force).
+enum class GuideNormal {
+  /// From the group's weights and beam forces where model::guide_group
+  /// allows it (positions and speeds suffice), else from the reaction.
+  balance,
+  /// Always from the joint's reaction (tests compare the two).
+  reaction,
+};
+
 class PlanarMechanism {
  public:
   /// Builds the system. @throws model::InputError for a spec Simbody
   /// cannot take (it names the link or joint).
-  explicit PlanarMechanism(model::PlanarMechanismSpec spec);
+  explicit PlanarMechanism(model::PlanarMechanismSpec spec, GuideNormal normal = GuideNormal::balance);
   ~PlanarMechanism();
   PlanarMechanism(const PlanarMechanism&) = delete;
   PlanarMechanism& operator=(const PlanarMechanism&) = delete;
@@ -69,10 +79,23 @@ class PlanarMechanism {
 
   /// The normal force of slider joint j's guide on the bodies that move
   /// with it (model::guide_group), along the guide's left normal in Ground
-  /// [N]: minus their weights' and the beams' forces on their nodes'
-  /// component across the guide, none of them accelerating across it
-  /// (Velocity stage). 0 for a joint without a friction_coefficient.
+  /// [N] (Velocity stage); 0 for a joint without a friction_coefficient.
+  /// Balanced: minus their weights' and the beams' forces on their nodes'
+  /// component across the guide, none of them accelerating across it. By
+  /// reaction: the joint's reaction across the guide with every guide's
+  /// friction acting, which scales with the normal forces it changes: the
+  /// accelerations are affine in the frictions, so the normal forces are
+  /// found from realizations of a copy of the state with trial frictions
+  /// (one without, one per such guide) and the friction law is solved for
+  /// the signs of the normal forces (guide_frictions). Cached per state.
   double guide_normal_force(const SimTK::State& s, size_t j) const;
+  /// Finds the reacting guides' normal forces into the state's cache: its
+  /// force element calls it while Simbody realizes Velocity (Dynamics is
+  /// not reentrant). Nothing without reacting guides or on a trial state.
+  void cache_guide_normals(const SimTK::State& s) const;
+  /// Whether joint j's guide's normal force is its reaction (else its
+  /// group's balance, or the joint has no friction_coefficient).
+  bool guide_by_reaction(size_t j) const { return guides_[j].by_reaction; }
 
   /// The generalized forces on tree joint j other than a speed drive's and
   /// the loops' (Velocity stage) [N m or N].
@@ -151,7 +174,7 @@ class PlanarMechanism {
   // The body point (x, y) of a link sits on, and its station there.
   SimTK::MobilizedBody& point_body(size_t link, double x, double y, SimTK::Vec3& station);
   void add_loops();
-  void add_guides();
+  void add_guides(GuideNormal normal);
   int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
   int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
   bool prescribed() const;
@@ -178,8 +201,20 @@ class PlanarMechanism {
     double mass = 0;
     SimTK::Vec3 normal{0};
     std::vector<std::pair<size_t, int>> nodes;
+    bool by_reaction = false;
   };
-  std::vector<Guide> guides_;  // per spec_.joints
+  std::vector<Guide> guides_;     // per spec_.joints
+  std::vector<size_t> reacting_;  // the joints whose guides' normal forces are reactions
+  // The reacting guides' normal forces, per state (Velocity stage).
+  SimTK::CacheEntryIndex normals_;
+  // While set, the reacting guides' frictions (per spec_.joints) that
+  // realizations of a trial state apply.
+  mutable const std::vector<double>* trial_ = nullptr;
+  mutable std::unique_ptr<SimTK::State> scratch_;  // the trial state
+  const std::vector<double>& reacting_normals(const SimTK::State& s) const;
+  std::vector<double> solve_reacting_normals(const SimTK::State& s) const;
+  double reaction_across(const SimTK::State& s, size_t j) const;  // Acceleration stage
+  double friction_law(const SimTK::State& s, size_t j, double normal) const;
   int drive_joint_ = -1;
   SimTK::ZIndex ledger_;  // first of the five work z states
   std::vector<std::unique_ptr<CorotationalBeam>> beams_;
