@@ -134,6 +134,41 @@ TEST(MechanismCli, ChangePointIsANumericalFailureWithTheTime) {
   EXPECT_FALSE(std::ifstream(csv).good());
 }
 
+// Painleve's paradox: a cart of 10 g on a rough rail (coefficient 10)
+// carrying a 1 kg pole pinned at its base, leaning 0.5 rad above the rail.
+// With the cart nearly massless the pin pushes along the pole, so a
+// friction F on the cart adds F tan(0.5) to the rail's normal force N:
+// moving backwards at 1 m/s (tanh(-100) = -1) the law asks
+// N = N0 + 10 tan(0.5) |N| with N0 > 0, which no N meets (10 tan(0.5) =
+// 5.5 > 1). A numerical failure, named, with nothing written.
+TEST(MechanismCli, FrictionNoNormalForceMeetsIsANumericalFailure) {
+  const std::string path = write_model(
+      "cart.urdf",
+      "<robot name='cart'><link name='world'/><gravity g='9.81'/><link name='cart'><inertial><mass value='0.01'/>"
+      "<inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0'/></inertial></link><joint name='rail' "
+      "type='prismatic'><parent link='world'/><child link='cart'/><axis xyz='1 0 0'/><limit lower='-100' "
+      "upper='100' effort='0' velocity='0'/><dynamics friction='0' friction_coefficient='10' "
+      "friction_speed='0.01'/></joint><link name='pole'><inertial><origin xyz='1 0 0'/><mass value='1'/><inertia "
+      "ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='0.01'/></inertial></link><joint name='hinge' "
+      "type='continuous'><parent link='cart'/><child link='pole'/><origin rpy='0 0 0.5'/><axis xyz='0 0 "
+      "1'/></joint></robot>");
+  const std::string start =
+      write_model("cart_backwards.state", "flexcrank-mechanism-state,1\nt,0\njoint,rail,0,-1\njoint,hinge,0,0\n");
+  const std::string csv = temp_dir() + "/painleve.csv";
+  const Outcome o = run("mechanism " + path + " --start " + start + " --t-end 0.01 --out " + csv);
+  EXPECT_EQ(o.status, 3) << o.err;
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("numerical failure: the guide of joint 'rail': no normal force is consistent with its "
+                       "friction at t = 0 s"),
+            std::string::npos)
+      << o.err;
+  EXPECT_FALSE(std::ifstream(csv).good());
+  // Forwards the friction takes from N instead: the same start runs.
+  const std::string forwards =
+      write_model("cart_forwards.state", "flexcrank-mechanism-state,1\nt,0\njoint,rail,0,1\njoint,hinge,0,0\n");
+  EXPECT_EQ(run("mechanism " + path + " --start " + forwards + " --t-end 0.01").status, 0);
+}
+
 // A pendulum under gravity and a torque table by time (period 0.5 s), its
 // pivot's <dynamics> given.
 std::string torqued_pendulum(const std::string& dynamics) {
