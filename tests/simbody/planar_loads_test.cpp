@@ -176,8 +176,8 @@ TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
 // does not accelerate across the guide; the pin force from the loop's
 // multipliers, another path through Simbody): both measured 3e-16 of N.
 // Leaving out the friction's share of N (K = 0 in the solve) fails both by
-// 7% of N. The ledger balances with the friction's work (CPodes at 1e-10:
-// 1.1e-10 of the gross work).
+// 7% of N. The ledger balances with the friction's work (RK-Merson, the
+// default for rigid links, at 1e-10: 1.1e-10 of the gross work).
 TEST(PlanarLoads, RigidRodsPistonRubsInProportionToItsGuidesReaction) {
   const PlanarMechanism m(model::parse_planar_mechanism(testing::rigid_slider_crank_xml(), "rigid_slider_crank.urdf"));
   PlanarRunOptions o;

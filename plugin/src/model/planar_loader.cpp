@@ -80,10 +80,6 @@ std::vector<Attachment> attachments(const PlanarMechanismSpec& s, size_t l, bool
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // The group's bodies may accelerate across the guide: its normal force is
 // the joint's reaction.
 void by_reaction(GuideGroup& g, std::string why) {

@@ -85,9 +85,10 @@ class PlanarMechanism {
   /// reaction: the joint's reaction across the guide with every guide's
   /// friction acting, which scales with the normal forces it changes: the
   /// accelerations are affine in the frictions, so the normal forces are
-  /// found from realizations of a copy of the state with trial frictions
-  /// (one without, one per such guide) and the friction law is solved for
-  /// the signs of the normal forces (guide_frictions). Cached per state.
+  /// found from realizations of a trial state with this one's time, q, u
+  /// and z and trial frictions (one without, one per such guide), and the
+  /// friction law is solved for the signs of the normal forces. Cached per
+  /// state.
   double guide_normal_force(const SimTK::State& s, size_t j) const;
   /// Finds the reacting guides' normal forces into the state's cache: its
   /// force element calls it while Simbody realizes Velocity (Dynamics is
@@ -175,6 +176,10 @@ class PlanarMechanism {
   SimTK::MobilizedBody& point_body(size_t link, double x, double y, SimTK::Vec3& station);
   void add_loops();
   void add_guides(GuideNormal normal);
+  const std::vector<double>& reacting_normals(const SimTK::State& s) const;
+  std::vector<double> solve_reacting_normals(const SimTK::State& s) const;
+  double reaction_across(const SimTK::State& s, size_t j) const;  // Acceleration stage
+  double friction_law(const SimTK::State& s, size_t j, double normal) const;
   int drive_u_index(const SimTK::State& s) const;       // -1 without a drive
   int prescribed_u_index(const SimTK::State& s) const;  // -1 without a speed drive
   bool prescribed() const;
@@ -211,10 +216,6 @@ class PlanarMechanism {
   // realizations of a trial state apply.
   mutable const std::vector<double>* trial_ = nullptr;
   mutable std::unique_ptr<SimTK::State> scratch_;  // the trial state
-  const std::vector<double>& reacting_normals(const SimTK::State& s) const;
-  std::vector<double> solve_reacting_normals(const SimTK::State& s) const;
-  double reaction_across(const SimTK::State& s, size_t j) const;  // Acceleration stage
-  double friction_law(const SimTK::State& s, size_t j, double normal) const;
   int drive_joint_ = -1;
   SimTK::ZIndex ledger_;  // first of the five work z states
   std::vector<std::unique_ptr<CorotationalBeam>> beams_;
