@@ -8,13 +8,14 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "angle_landing.h"
 #include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
+#include "flexcrank/simbody/planar_mechanism.h"
 #include "steady_estimate.h"
+#include "stepping.h"
 
 namespace flexcrank::simbody {
 
@@ -60,13 +61,6 @@ struct RunLog {
   }
 };
 
-bool finite(const SimTK::Vector& y) {
-  for (int i = 0; i < y.size(); ++i) {
-    if (!std::isfinite(y[i])) return false;
-  }
-  return true;
-}
-
 // Newton's weights: a node's angle counts as the displacement it makes
 // over a sub-element, the crank's over the crank; lengths as they are.
 std::vector<double> angle_weights(const FlexibleSliderCrank& m, const SimTK::State& s) {
@@ -94,163 +88,84 @@ void node_blocks(const FlexibleSliderCrank& m, const SimTK::State& s, Generalize
   go.bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
 }
 
-// One integration from a start state: to a time, or to a crank angle
-// (the file comment of the header).
+// One integration from a start state (internal::Stepping): to a time, or
+// to a crank angle (the file comment of the header), its failures into the
+// log.
 class Stepper {
  public:
   Stepper(const FlexibleSliderCrank& m, double accuracy, const CorotationalIntegration& integration, int samples,
           const SimTK::State& start, RunLog& log)
-      : m_(m), log_(log) {
-    if (integration.method == CorotationalIntegrator::generalized_alpha) {
-      const FlexibleSliderCrank::Nominal& mo = m.nominal();
-      const double period = 2 * M_PI / mo.Omega;
-      AlphaPlan plan = alpha_plan(integration, mo.L, period, period / samples);
-      GeneralizedAlphaOptions& go = plan.options;
-      go.weights = angle_weights(m, start);
-      if (!mo.torque_driven) node_blocks(m, start, go);
-      h_max_ = h_step_ = plan.h_max;
-      steps_per_sample_ = whole_steps(period / samples, h_max_);
-      alpha_ = std::make_unique<GeneralizedAlpha>(m.system(), go);
-      alpha_->initialize(start);
-      now_ = alpha_->realized_state();
-    } else {
-      integ_ = make_cpodes(m.system(), accuracy);
-      integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
-      log_.capture.start();
-      integ_->initialize(start);
-      log_.capture.stop();
-      now_ = integ_->getState();
-    }
-    m_.system().realize(now_, SimTK::Stage::Acceleration);
-    keep_before();
-  }
+      : m_(m), log_(log), stepping_(m.system(), setup(m, accuracy, integration, samples, start, log), start) {}
   ~Stepper() {
-    IntegratorStats& st = log_.stats;
-    if (alpha_) {
-      add_stats(st, alpha_->stats());
-      return;
-    }
-    add_stats(st, *integ_);
-    st.warnings = log_.capture.lines();
-    st.first_warning = log_.capture.first_line();
+    stepping_.add_stats_to(log_.stats);
+    log_.stats.warnings = log_.capture.lines();
+    log_.stats.first_warning = log_.capture.first_line();
   }
   Stepper(const Stepper&) = delete;
   Stepper& operator=(const Stepper&) = delete;
 
   /// The last target reached, realized through Acceleration.
-  const SimTK::State& state() const { return interpolated_ ? between_ : now_; }
+  const SimTK::State& state() const { return stepping_.state(); }
 
   bool to_time(double t) {
-    if (!(alpha_ ? alpha_step_to(t) : cpodes_step_to(t))) return false;
-    keep_before();
-    interpolated_ = false;
-    now_ = alpha_ ? alpha_->realized_state() : integ_->getState();
-    if (!finite(now_.getY())) return log_.fail(Status::non_finite, "NaN or Inf in the state", now_.getTime());
-    m_.system().realize(now_, SimTK::Stage::Acceleration);
-    return true;
+    return guarded([&] { stepping_.to_time(t); });
   }
 
   bool to_angle(double target) {
     const FlexibleSliderCrank::Nominal& o = m_.nominal();
     if (!o.torque_driven) return to_time(target / o.Omega);
-    const double tol = 1e-12 * std::max(1.0, std::abs(target));
-    double h_alpha = 0;  // generalized-alpha's step towards this target, planned from where it starts
-    // generalized-alpha takes equal steps across each sample interval
-    // (internal::alpha_landing_step) and interpolates (its
-    // acceleration-like variable and predictor do not survive steps of a
-    // billionth of the others; the interpolation's error is O(h^4)).
-    for (int it = 0; alpha_ || it < 50; ++it) {
-      const SimTK::MobilizedBody& crank = m_.crank();
-      const double theta = crank.getOneQ(now_, 0), w = crank.getOneU(now_, 0);
-      const double dth = target - theta;
-      if (std::abs(dth) <= tol) {
-        interpolated_ = false;
-        return true;
-      }
-      if (dth < 0) return interpolate(target);
-      if (!(w > 0)) return log_.fail(Status::stalled, "the crank stalled", now_.getTime());
-      const double a = crank.getOneUDot(now_, 0);
-      if (alpha_) {
-        if (!(h_alpha > 0)) {
-          h_alpha = internal::alpha_landing_step(w, a, dth, steps_per_sample_, h_max_);
-          if (!(h_alpha > 0)) h_alpha = h_max_;
-        }
-        h_step_ = h_alpha * (1 + 1e-9);  // to_time's whole steps of at most this: one of h_alpha
-        const bool ok = to_time(now_.getTime() + h_alpha);
-        h_step_ = h_max_;
-        if (!ok) return false;
-        continue;
-      }
-      if (!to_time(now_.getTime() + internal::time_to_turn(w, a, dth))) return false;
-    }
-    return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad not reached", now_.getTime());
+    return guarded([&] { stepping_.to_angle(m_.crank(), "crank", target); });
   }
 
  private:
-  bool cpodes_step_to(double t) {
-    while (integ_->getTime() < t) {
-      if (log_.cpu() > log_.max_cpu_s) {
-        return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", integ_->getTime());
-      }
-      SimTK::Integrator::SuccessfulStepStatus st{};
-      log_.capture.start();
-      try {
-        st = integ_->stepTo(t);
-      } catch (const std::exception& e) {
-        log_.capture.stop();
-        std::string w = e.what();
-        for (char& c : w) c = c == '\n' ? ' ' : c;
-        return log_.fail(Status::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")", integ_->getTime());
-      }
-      log_.capture.stop();
-      if (st == SimTK::Integrator::EndOfSimulation) {
-        return log_.fail(Status::integrator_failed, "CPodes ended the simulation", integ_->getTime());
-      }
-    }
-    return true;
+  static internal::SteppingSetup setup(const FlexibleSliderCrank& m, double accuracy,
+                                       const CorotationalIntegration& integration, int samples,
+                                       const SimTK::State& start, RunLog& log) {
+    internal::SteppingSetup su;
+    su.accuracy = accuracy;
+    su.cpu0 = log.cpu0;
+    su.max_cpu_s = log.max_cpu_s;
+    su.capture = &log.capture;
+    if (integration.method != CorotationalIntegrator::generalized_alpha) return su;
+    const FlexibleSliderCrank::Nominal& mo = m.nominal();
+    const double period = 2 * M_PI / mo.Omega;
+    su.integrator = kGeneralizedAlpha;
+    su.alpha = alpha_plan(integration, mo.L, period, period / samples);
+    su.alpha.options.weights = angle_weights(m, start);
+    if (!mo.torque_driven) node_blocks(m, start, su.alpha.options);
+    su.alpha_steps_per_sample = whole_steps(period / samples, su.alpha.h_max);
+    return su;
   }
 
-  bool alpha_step_to(double t) {
-    if (log_.cpu() > log_.max_cpu_s) {
-      return log_.fail(Status::cpu_limit, "CPU limit of " + fmt(log_.max_cpu_s) + " s reached", alpha_->time());
+  // Runs f, a failure into the log: false.
+  template <class F>
+  bool guarded(F f) {
+    try {
+      f();
+      return true;
+    } catch (const internal::StepFailure& e) {
+      if (e.kind == internal::StepFailureKind::stalled) log_.failure_speed = e.speed;
+      return log_.fail(status_of(e.kind), e.reason, e.t);
     }
-    if (!alpha_->step_to(t, h_step_)) {
-      return log_.fail(Status::integrator_failed, alpha_->message(), alpha_->time());
-    }
-    return true;
   }
 
-  // The state where theta = target between the last two integrator
-  // reports (internal::hermite_between).
-  bool interpolate(double target) {
-    // Y = (q, u, z): the crank angle's place in it.
-    const int iq = now_.getQStart(m_.matter().getMySubsystemIndex()) + m_.crank().getFirstQIndex(now_);
-    // A fresh copy of the integrator's state: a copy of a copy has untrusted caches.
-    const SimTK::State& fresh = alpha_ ? alpha_->state() : integ_->getState();
-    if (!internal::hermite_between(trail_, now_, iq, target, fresh, between_, alpha_ != nullptr)) {
-      return log_.fail(Status::integrator_failed, "crank angle " + fmt(target) + " rad overshot", now_.getTime());
+  static Status status_of(internal::StepFailureKind k) {
+    switch (k) {
+      case internal::StepFailureKind::cpu_limit:
+        return Status::cpu_limit;
+      case internal::StepFailureKind::non_finite:
+        return Status::non_finite;
+      case internal::StepFailureKind::stalled:
+        return Status::stalled;
+      case internal::StepFailureKind::integrator_failed:
+        break;
     }
-    m_.system().realize(between_, SimTK::Stage::Acceleration);
-    interpolated_ = true;
-    return true;
-  }
-
-  // The integrator's last report, for the interpolation.
-  void keep_before() {
-    if (now_.getNumSubsystems() > 0) trail_.push(now_, alpha_ != nullptr);
+    return Status::integrator_failed;
   }
 
   const FlexibleSliderCrank& m_;
   RunLog& log_;
-  std::unique_ptr<SimTK::CPodesIntegrator> integ_;  // one of the two
-  std::unique_ptr<GeneralizedAlpha> alpha_;
-  double h_max_ = 0;   // generalized-alpha's step
-  double h_step_ = 0;  // the most a step of to_time may take (h_max_ but towards an angle)
-  int steps_per_sample_ = 1;
-  SimTK::State now_;      // the integrator's last report, realized through Acceleration
-  SimTK::State between_;  // interpolated at the caller's target, when interpolated_
-  bool interpolated_ = false;
-  internal::ReportTrail trail_;  // the reports before now_
+  internal::Stepping stepping_;
 };
 
 // A sample checked for what ends a run: non-finite values, a stalled crank,

@@ -14,6 +14,7 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "planar_period.h"
 #include "steady_estimate.h"
+#include "stepping.h"
 
 namespace flexcrank::simbody {
 
@@ -72,14 +73,11 @@ class RankWatch {
     z_ = z;
   }
 
-  // An integrator failure at t: a lost degree of freedom when the last step
-  // came close to one (the step onto the singular pose is what fails).
-  [[noreturn]] void integrator_failed(double t, const std::string& what) const {
+  // An integrator failure at t is a lost degree of freedom when the last
+  // step came close to one (the step onto the singular pose is what
+  // fails): throws that.
+  void integrator_failed(double t) const {
     if (active_ && last_ < kNearSingularDet) fail(t, ", where the integrator failed");
-    std::string line = "mechanism: the integrator failed at t = " + std::to_string(t) + " s: " + what;
-    for (char& c : line)
-      if (c == '\n') c = ' ';
-    throw std::runtime_error(line);
   }
 
  private:
@@ -241,84 +239,31 @@ struct Clock {
   double start = 0, span = 0;  // [s] or [rad]
 };
 
-// The run's integrator with the checks of every internal step (the rank
-// watch, the energy account, the CPU cap), stopping at report times or at
-// a joint's angles.
+// The run's integration (internal::Stepping) with the checks of every
+// internal step (the rank watch, the energy account), stopping at report
+// times or at a joint's angles; its failures one line each.
 class Integration {
  public:
   // c and samples: where the run's samples fall (generalized-alpha's steps
   // per sample interval).
   Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0, const Clock& c,
               int samples)
-      : m_(m), o_(o), cpu0_(cpu0), watch_(m, s0), energy_(m, s0) {
-    if (o.integrator == kGeneralizedAlpha) {
-      start_alpha(s0, c, samples);
-      return;
-    }
-    const std::string name = planar_integrator(m, o);
-    integ_ = name == "cpodes" ? make_cpodes(m.system(), o.accuracy) : make_integrator(name, m.system());
-    if (name != "cpodes") set_accuracy(*integ_, o.accuracy);
-    integ_->setReturnEveryInternalStep(true);
-    integ_->initialize(s0);
-  }
+      : m_(m), cpu0_(cpu0), watch_(m, s0), energy_(m, s0), stepping_(m.system(), setup(o, s0, c, samples), s0) {}
 
-  // The last target reached, through Acceleration: the integrator's report,
-  // or a state interpolated between its last two reports.
-  const State& state() const { return interpolated_ ? between_ : present(); }
+  // The last target reached, through Acceleration.
+  const State& state() const { return stepping_.state(); }
 
   // Integrates to the report time `target`; the state there.
   const State& to(double target) {
-    interpolated_ = false;
-    if (alpha_) return alpha_to(target);
-    trail_.push(present(), false);
-    for (;;) {
-      const SimTK::Integrator::SuccessfulStepStatus status = step(target);
-      const State& s = integ_->getState();
-      check_step(s);
-      if (status == SimTK::Integrator::ReachedReportTime) return s;
-    }
+    guarded([&] { stepping_.to_time(target); });
+    return state();
   }
 
   // Integrates until tree joint j's coordinate reaches `target` from below
-  // (to 1e-12 rad): Newton's steps in time to report times, an overshoot
-  // interpolated between the last two reports; the state there.
-  // generalized-alpha takes equal steps across each sample interval instead
-  // (internal::alpha_landing_step) and interpolates the sample: its
-  // acceleration-like variable and predictor do not survive steps of a
-  // billionth of the others, and the interpolation's error, O(h^4), is
-  // below the method's.
+  // (internal::Stepping::to_angle); the state there.
   const State& to_angle(size_t j, double target) {
-    const double tolerance = 1e-12 * std::max(1.0, std::abs(target));
-    double h_alpha = 0;  // generalized-alpha's step towards this target, planned from where it starts
-    for (int it = 0; alpha_ || it < 50; ++it) {
-      const State& s = present();
-      const double dth = target - m_.q(s, j);
-      if (std::abs(dth) <= tolerance) {
-        interpolated_ = false;
-        return s;
-      }
-      if (dth < 0) return interpolate(j, target);
-      const double tau = internal::time_to_turn(m_.u(s, j), m_.udot(s, j), dth);
-      if (!std::isfinite(tau)) {
-        std::ostringstream os;
-        os << "mechanism: joint '" << m_.spec().joints[j].name << "' stalled at t = " << s.getTime() << " s (speed "
-           << m_.u(s, j) << ", acceleration " << m_.udot(s, j) << ")";
-        throw std::runtime_error(os.str());
-      }
-      if (alpha_) {
-        if (!(h_alpha > 0)) {
-          h_alpha = internal::alpha_landing_step(m_.u(s, j), m_.udot(s, j), dth, steps_per_sample_, h_max_);
-          if (!(h_alpha > 0)) h_alpha = h_max_;
-        }
-        alpha_step(h_alpha);
-      } else {
-        to(s.getTime() + tau);
-      }
-    }
-    std::ostringstream os;
-    os << "mechanism: joint '" << m_.spec().joints[j].name << "' did not reach " << target
-       << " rad by t = " << present().getTime() << " s";
-    throw std::runtime_error(os.str());
+    guarded([&] { stepping_.to_angle(m_.joint_body(j), m_.spec().joints[j].name, target); });
+    return state();
   }
 
   // The run's totals into r.
@@ -327,27 +272,33 @@ class Integration {
     m_.system().realize(r.final_state, SimTK::Stage::Acceleration);
     r.energy_balance_residual = energy_.residual();
     r.gross_work = energy_.gross();
-    if (alpha_) {
-      add_stats(r.stats, alpha_->stats());
-    } else {
-      add_stats(r.stats, *integ_);
-    }
+    stepping_.add_stats_to(r.stats);
     r.cpu_s = cpu_seconds() - cpu0_;
   }
 
  private:
-  // generalized-alpha from s0, its steps and Jacobians per sample interval
-  // (PlanarRunOptions::alpha).
-  void start_alpha(const State& s0, const Clock& c, int samples) {
+  // The integrator (PlanarRunOptions::integrator): generalized-alpha's
+  // steps and Jacobians per sample interval (PlanarRunOptions::alpha); every
+  // internal step checked.
+  internal::SteppingSetup setup(const PlanarRunOptions& o, const State& s0, const Clock& c, int samples) {
+    internal::SteppingSetup su;
+    su.integrator = o.integrator == kGeneralizedAlpha ? kGeneralizedAlpha : planar_integrator(m_, o);
+    su.accuracy = o.accuracy;
+    su.every_step = true;
+    su.cpu0 = cpu0_;
+    su.max_cpu_s = o.max_cpu_s;
+    su.on_step = [this](const State& s) {
+      watch_.check(s);
+      energy_.add(s);
+    };
+    if (su.integrator != kGeneralizedAlpha) return su;
     const double period = alpha_period(c, s0);
     // The clock's span in time (a motor's turns at the period's speed).
     const double span = c.by_angle ? c.span / (2 * M_PI) * period : c.span;
-    AlphaPlan plan = alpha_plan(o_.alpha, m_.spec().size, period, span / samples);
-    plan.options.weights = internal::coordinate_scales(m_, s0).weight;
-    h_max_ = plan.h_max;
-    steps_per_sample_ = whole_steps(span / samples, h_max_);
-    alpha_ = std::make_unique<GeneralizedAlpha>(m_.system(), plan.options);
-    alpha_->initialize(s0);
+    su.alpha = alpha_plan(o.alpha, m_.spec().size, period, span / samples);
+    su.alpha.options.weights = internal::coordinate_scales(m_, s0).weight;
+    su.alpha_steps_per_sample = whole_steps(span / samples, su.alpha.h_max);
+    return su;
   }
 
   // generalized-alpha's period (PlanarRunOptions::alpha).
@@ -364,80 +315,23 @@ class Integration {
     return T > 0 ? T : c.span;
   }
 
-  // Equal generalized-alpha steps of at most h_max_ to `target`.
-  const State& alpha_to(double target) {
-    const double t0 = alpha_->time(), span = target - t0;
-    const int n = whole_steps(span, h_max_);
-    for (int k = 0; k < n; ++k) alpha_step(k + 1 == n ? target - alpha_->time() : span / n);
-    return alpha_->realized_state();
-  }
-
-  // One generalized-alpha step of h, checked; the reports before it kept.
-  void alpha_step(double h) {
-    trail_.push(alpha_->state(), true);
-    if (!alpha_->step(h)) watch_.integrator_failed(alpha_->time(), alpha_->message());
-    check_step(alpha_->realized_state());
-  }
-
-  // Every internal step's checks: the rank watch, the energy account, the
-  // CPU cap.
-  void check_step(const State& s) {
-    m_.system().realize(s, SimTK::Stage::Acceleration);
-    watch_.check(s);
-    energy_.add(s);
-    if (cpu_seconds() - cpu0_ > o_.max_cpu_s) {
-      std::ostringstream os;
-      os << "mechanism: CPU limit of " << o_.max_cpu_s << " s reached at t = " << s.getTime() << " s";
-      throw std::runtime_error(os.str());
-    }
-  }
-
-  // The integrator's present state (through Acceleration).
-  const State& present() const { return alpha_ ? alpha_->state() : integ_->getState(); }
-
-  SimTK::Integrator::SuccessfulStepStatus step(double target) {
-    SimTK::Integrator::SuccessfulStepStatus status{};
+  // Runs f; a failure becomes one line (an integrator's failure near a
+  // singular pose: the lost degree of freedom).
+  template <class F>
+  void guarded(F f) {
     try {
-      status = integ_->stepTo(target);
-    } catch (const std::exception& e) {
-      watch_.integrator_failed(integ_->getTime(), e.what());
+      f();
+    } catch (const internal::StepFailure& e) {
+      if (e.kind == internal::StepFailureKind::integrator_failed) watch_.integrator_failed(e.t);
+      throw std::runtime_error(std::string("mechanism: ") + e.what());
     }
-    if (status == SimTK::Integrator::EndOfSimulation) {
-      std::ostringstream os;
-      os << "mechanism: the integrator stopped at t = " << integ_->getTime()
-         << " s: " << SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason());
-      throw std::runtime_error(os.str());
-    }
-    return status;
-  }
-
-  // The state where joint j's coordinate is `target` between the last two
-  // reports (internal::hermite_between).
-  const State& interpolate(size_t j, double target) {
-    const State& now = present();
-    if (!internal::hermite_between(trail_, now, m_.y_index(now, j), target, now, between_, alpha_ != nullptr)) {
-      std::ostringstream os;
-      os << "mechanism: joint '" << m_.spec().joints[j].name << "' passed " << target
-         << " rad before t = " << trail_.before.t << " s";
-      throw std::runtime_error(os.str());
-    }
-    m_.system().realize(between_, SimTK::Stage::Acceleration);
-    interpolated_ = true;
-    return between_;
   }
 
   const PlanarMechanism& m_;
-  const PlanarRunOptions& o_;
   double cpu0_;
   RankWatch watch_;
   EnergyAccount energy_;
-  std::unique_ptr<SimTK::Integrator> integ_;  // one of the two
-  std::unique_ptr<GeneralizedAlpha> alpha_;
-  double h_max_ = 0;          // generalized-alpha's step
-  int steps_per_sample_ = 1;  // generalized-alpha's steps a sample interval
-  State between_;             // interpolated, when interpolated_
-  bool interpolated_ = false;
-  internal::ReportTrail trail_;  // the integrator's reports before its present one
+  internal::Stepping stepping_;  // after the checks its on_step calls
 };
 
 // Sizes r's per-sample outputs for n samples. The beams' peaks start again.

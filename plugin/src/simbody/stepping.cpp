@@ -1,0 +1,181 @@
+#include "stepping.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cpu_clock.h"
+#include "flexcrank/model/mechanism_spec.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+
+namespace flexcrank::simbody::internal {
+
+namespace {
+
+std::string fmt(double v) {
+  return model::format_significant(v, 6);
+}
+
+bool finite(const SimTK::Vector& y) {
+  for (int i = 0; i < y.size(); ++i) {
+    if (!std::isfinite(y[i])) return false;
+  }
+  return true;
+}
+
+// The place of joint's first q in the state's Y = (q, u, z).
+int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {
+  return s.getQStart(joint.getMatterSubsystem().getMySubsystemIndex()) + joint.getFirstQIndex(s);
+}
+
+}  // namespace
+
+StepFailure::StepFailure(StepFailureKind k, const std::string& why, double at, double v)
+    : std::runtime_error(why + " at t = " + fmt(at) + " s"), kind(k), reason(why), t(at), speed(v) {}
+
+Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& setup, const SimTK::State& start)
+    : system_(system), setup_(setup) {
+  if (setup_.integrator == kGeneralizedAlpha) {
+    alpha_ = std::make_unique<GeneralizedAlpha>(system_, setup_.alpha.options);
+    alpha_->initialize(start);
+  } else {
+    if (setup_.integrator == "cpodes") {
+      integ_ = make_cpodes(system_, setup_.accuracy);
+    } else {
+      integ_ = make_integrator(setup_.integrator, system_);
+      set_accuracy(*integ_, setup_.accuracy);
+    }
+    if (setup_.every_step) {
+      integ_->setReturnEveryInternalStep(true);
+    } else {
+      integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
+    }
+    if (setup_.capture) setup_.capture->start();
+    integ_->initialize(start);
+    if (setup_.capture) setup_.capture->stop();
+  }
+  system_.realize(present(), SimTK::Stage::Acceleration);
+}
+
+Stepping::~Stepping() = default;
+
+const SimTK::State& Stepping::present() const {
+  return alpha_ ? alpha_->realized_state() : integ_->getState();
+}
+
+void Stepping::add_stats_to(IntegratorStats& st) const {
+  if (alpha_) {
+    add_stats(st, alpha_->stats());
+  } else {
+    add_stats(st, *integ_);
+  }
+}
+
+void Stepping::check_cpu(double t) const {
+  if (cpu_seconds() - setup_.cpu0 > setup_.max_cpu_s) {
+    throw StepFailure(StepFailureKind::cpu_limit, "CPU limit of " + fmt(setup_.max_cpu_s) + " s reached", t);
+  }
+}
+
+void Stepping::to_time(double t) {
+  interpolated_ = false;
+  if (alpha_) {
+    const double span = t - alpha_->time();
+    const int n = span > 0 ? whole_steps(span, setup_.alpha.h_max) : 0;
+    for (int k = 0; k < n; ++k) alpha_step(k + 1 == n ? t - alpha_->time() : span / n);
+  } else {
+    trail_.push(present(), false);
+    cpodes_to(t);
+  }
+  const SimTK::State& s = present();
+  if (!finite(s.getY())) throw StepFailure(StepFailureKind::non_finite, "NaN or Inf in the state", s.getTime());
+}
+
+// The error-controlled integrator to t, every report passed to on_step.
+void Stepping::cpodes_to(double t) {
+  const std::string who = setup_.integrator == "cpodes" ? "CPodes" : setup_.integrator;
+  while (integ_->getTime() < t) {
+    check_cpu(integ_->getTime());
+    SimTK::Integrator::SuccessfulStepStatus status{};
+    if (setup_.capture) setup_.capture->start();
+    try {
+      status = integ_->stepTo(t);
+    } catch (const std::exception& e) {
+      if (setup_.capture) setup_.capture->stop();
+      std::string w = e.what();
+      std::replace(w.begin(), w.end(), '\n', ' ');
+      throw StepFailure(StepFailureKind::integrator_failed, who + " failed (" + w.substr(0, 160) + ")",
+                        integ_->getTime());
+    }
+    if (setup_.capture) setup_.capture->stop();
+    if (status == SimTK::Integrator::EndOfSimulation) {
+      throw StepFailure(
+          StepFailureKind::integrator_failed,
+          who + " stopped (" + SimTK::Integrator::getTerminationReasonString(integ_->getTerminationReason()) + ")",
+          integ_->getTime());
+    }
+    if (setup_.every_step || integ_->getTime() >= t) reported(integ_->getState());
+  }
+}
+
+// One generalized-alpha step of h, reported; the reports before it kept.
+void Stepping::alpha_step(double h) {
+  check_cpu(alpha_->time());
+  trail_.push(alpha_->state(), true);
+  if (!alpha_->step(h)) throw StepFailure(StepFailureKind::integrator_failed, alpha_->message(), alpha_->time());
+  reported(alpha_->realized_state());
+}
+
+void Stepping::reported(const SimTK::State& s) {
+  system_.realize(s, SimTK::Stage::Acceleration);
+  if (setup_.on_step) setup_.on_step(s);
+}
+
+void Stepping::to_angle(const SimTK::MobilizedBody& joint, const std::string& name, double target) {
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(target));
+  double h_alpha = 0;  // generalized-alpha's step towards this target, planned from where it starts
+  for (int it = 0; alpha_ || it < 50; ++it) {
+    const SimTK::State& s = present();
+    const double q = joint.getOneQ(s, 0), w = joint.getOneU(s, 0), a = joint.getOneUDot(s, 0);
+    const double dth = target - q;
+    if (std::abs(dth) <= tolerance) {
+      interpolated_ = false;
+      return;
+    }
+    if (dth < 0) return interpolate(joint, name, target);
+    const double tau = time_to_turn(w, a, dth);
+    if (!std::isfinite(tau)) {
+      throw StepFailure(StepFailureKind::stalled,
+                        "joint '" + name + "' stalled (speed " + fmt(w) + ", acceleration " + fmt(a) + ")", s.getTime(),
+                        w);
+    }
+    if (alpha_) {
+      if (!(h_alpha > 0)) {
+        h_alpha = alpha_landing_step(w, a, dth, setup_.alpha_steps_per_sample, setup_.alpha.h_max);
+        if (!(h_alpha > 0)) h_alpha = setup_.alpha.h_max;
+      }
+      interpolated_ = false;
+      alpha_step(h_alpha);
+      if (!finite(present().getY())) {
+        throw StepFailure(StepFailureKind::non_finite, "NaN or Inf in the state", present().getTime());
+      }
+    } else {
+      to_time(s.getTime() + tau);
+    }
+  }
+  throw StepFailure(StepFailureKind::integrator_failed, "joint '" + name + "' did not reach " + fmt(target) + " rad",
+                    present().getTime());
+}
+
+// The state where joint's coordinate is `target` between the last two
+// reports (internal::hermite_between).
+void Stepping::interpolate(const SimTK::MobilizedBody& joint, const std::string& name, double target) {
+  const SimTK::State& now = present();
+  if (!hermite_between(trail_, now, y_index(joint, now), target, now, between_, alpha_ != nullptr)) {
+    throw StepFailure(StepFailureKind::integrator_failed,
+                      "joint '" + name + "' passed " + fmt(target) + " rad before the report", trail_.before.t);
+  }
+  system_.realize(between_, SimTK::Stage::Acceleration);
+  interpolated_ = true;
+}
+
+}  // namespace flexcrank::simbody::internal
