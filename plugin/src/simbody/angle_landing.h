@@ -1,7 +1,7 @@
 #pragma once
 // Landing a run's sample on a coordinate's value, a motor's crank angle,
-// between two integrator reports (not installed: shared by the corotational
-// slider-crank's run and the planar mechanism's run).
+// between two integrator reports (not installed: internal::Stepping's,
+// stepping.h, which every run steps with).
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "angle_landing.h"
 #include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
