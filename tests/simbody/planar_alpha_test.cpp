@@ -132,6 +132,51 @@ TEST(PlanarAlpha, CompressorsSteadyStateByPeriods) {
   EXPECT_NEAR(r.steady.multiplier, 0.570, 0.06);
 }
 
+// The turn's end (q and u) from the compressor's assembled start with the
+// crank's speed raised by e of it (then the loop's speeds projected).
+Eigen::VectorXd turn_end(const PlanarMechanism& m, const PlanarRunOptions& o, double e) {
+  SimTK::State s = m.assembled_state();
+  const size_t crank = static_cast<size_t>(m.drive_joint());
+  const int iu = m.y_index(s, crank);  // its q's place in Y, and in u (qdot = u, q first)
+  s.updU()[iu] += e * m.u(s, crank);
+  m.system().realize(s, SimTK::Stage::Velocity);
+  m.system().projectU(s, 1e-14);
+  PlanarRunOptions one = o;
+  one.turns = 1;
+  const PlanarRun r = run_planar_mechanism(m, one, s);
+  const SimTK::Vector y = r.final_state.getY();
+  Eigen::VectorXd x(r.final_state.getNQ() + r.final_state.getNU());
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = y[static_cast<int>(i)];
+  return x;
+}
+
+// Smooth steps (AlphaStepping::smooth, what shooting's monodromy
+// integrates): on the compressor with two 3-node elements, whose Newton
+// iteration would be redone about 200 times a turn, a turn's end moves in
+// proportion to a change of the start. The difference quotients for a
+// change of the crank's speed by 1e-6 and by 1e-7 of it agree to 1e-3 of
+// their size (measured 6.9e-5: the second-order term, and the projection
+// after each step, which also acts only above its tolerance). Without
+// smooth steps they differ by 2.5 times their size (measured): a perturbed turn that crosses
+// a redo threshold jumps by up to a hundred Newton tolerances, as much as
+// the perturbation moves it, which made shooting report a multiplier of 2.69
+// for this stable orbit (CPodes: 0.570; with smooth steps 0.572).
+TEST(PlanarAlpha, SmoothStepsMakeATurnASmoothFunctionOfItsStart) {
+  model::PlanarMechanismSpec spec =
+      model::parse_planar_mechanism(bundled_text("fung_chen_1997_compressor"), "fung_chen_1997_compressor.urdf");
+  for (model::PlanarLink& l : spec.links)
+    if (l.flexible) l.beam.elements = 2;
+  const PlanarMechanism m(spec);
+  PlanarRunOptions o;
+  o.integrator = kGeneralizedAlpha;
+  o.alpha.smooth = true;
+  const Eigen::VectorXd x0 = turn_end(m, o, 0);
+  const Eigen::VectorXd d6 = (turn_end(m, o, 1e-6) - x0) / 1e-6, d7 = (turn_end(m, o, 1e-7) - x0) / 1e-7;
+  const double mismatch = (d6 - d7).cwiseAbs().maxCoeff() / d6.cwiseAbs().maxCoeff();
+  std::printf("  difference quotients at 1e-6 and 1e-7 differ by %.3g of their size\n", mismatch);
+  EXPECT_LT(mismatch, 1e-3);
+}
+
 // The largest change of a channel (column) from a's samples to b's,
 // relative to its swing over b.
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index c) {
@@ -142,13 +187,13 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index
 // Shooting under generalized-alpha (a smooth period map) on the flexible
 // four-bar with two 2-node elements: x has 16 entries (the coupler's free
 // node and its node 0's pin, the rocker; angles and speeds), so the run is
-// 1 + 16 periods for the start's monodromy, its corrections, and 16 for
-// the steady state's (39 measured, 6 corrections; periods take 53 to 1e-6
-// here). A further period from its end changes the rocker's angle and
-// speed and the coupler's deflection by less than 10 times the tolerance
-// of their swings (measured 1.3e-8 against the estimate 4.4e-9), and its
-// multiplier is below 1 (measured 0.705; the periods' observed
-// contraction is 0.80).
+// 1 + 1 + 16 periods for the start's monodromy (its base period again with
+// smooth steps), its corrections, and 1 + 16 for the steady state's (39
+// measured, 4 corrections; periods take 53 to 1e-6 here). A further period
+// from its end changes the rocker's angle and speed and the coupler's
+// deflection by less than 10 times the tolerance of their swings (measured
+// 4.7e-8 against the estimate 1.6e-8), and its multiplier is below 1
+// (measured 0.701; the periods' observed contraction is 0.80).
 TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
   const model::PlanarMechanismSpec spec = testing::two_node_four_bar(2);
   const PlanarMechanism m(spec);
@@ -168,7 +213,7 @@ TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
               change);
   ASSERT_EQ(m.spec().joints[1].name, "rocker_pivot");
   EXPECT_FALSE(r.steady.polished);
-  EXPECT_EQ(r.steady.periods, 1 + 16 + r.steady.newton_iterations + 16);
+  EXPECT_EQ(r.steady.periods, 1 + 1 + 16 + r.steady.newton_iterations + 1 + 16);
   EXPECT_LE(r.steady.error_estimate, 1e-7);
   EXPECT_LT(change, 10 * so.tolerance);
   EXPECT_LT(r.steady.monodromy_multiplier, 1);

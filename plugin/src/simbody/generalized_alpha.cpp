@@ -57,6 +57,7 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
   go.position_tolerance = a.newton_tolerance * length;
   go.constraint_tolerance = std::max(kConstraintToleranceFactor * a.newton_tolerance, 1e-12) * length;
   go.fixed_iterations = a.iterations;
+  go.smooth = a.smooth && a.iterations > 0;
   // Whole steps per sample interval (the ratio's rounding error spared).
   const int per_sample = std::max(1, static_cast<int>(std::ceil(a.steps_per_period * interval / period * (1 - 1e-12))));
   plan.h_max = interval / per_sample;
@@ -69,6 +70,10 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
     }
     go.jacobian_interval = d * per_sample;
   }
+  // Smooth steps are never redone, so their Jacobian must stay good
+  // without the refreshes of slow iterations: one every sample interval
+  // (8 a period failed a step on the bundled compressor).
+  if (go.smooth) go.jacobian_interval = per_sample;
   return plan;
 }
 
@@ -287,6 +292,11 @@ bool GeneralizedAlpha::iterate(double h) {
     if (!std::isfinite(norm)) return false;
     const double theta = it == 1 ? 0 : norm / previous;
     const bool converged = it == 1 ? norm <= 1 : theta < 1 && theta / (1 - theta) * norm <= 1;
+    if (fixed && o_.smooth) {
+      if (it == o_.fixed_iterations) return true;
+      previous = norm;
+      continue;
+    }
     if (it > 1 && !(theta < o_.max_contraction)) return false;
     if (fixed && it == o_.fixed_iterations) {
       // The step is the method's: done after exactly these iterations

@@ -138,17 +138,22 @@ class Section {
 class PeriodMap {
  public:
   PeriodMap(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so, const Section& x)
-      : m_(m), o_(o), so_(so), x_(x), cpu0_(cpu_seconds()) {}
+      : m_(m), o_(o), smooth_(o), so_(so), x_(x), cpu0_(cpu_seconds()) {
+    smooth_.alpha.smooth = true;
+  }
 
   // One period from the section state s; x one period later into xT.
-  PlanarRun from(const State& s, Eigen::VectorXd& xT) {
+  PlanarRun from(const State& s, Eigen::VectorXd& xT) { return from(s, xT, o_); }
+
+  // The same with the run options o.
+  PlanarRun from(const State& s, Eigen::VectorXd& xT, const PlanarRunOptions& o) {
     if (periods_ >= so_.max_periods) {
       std::ostringstream os;
       os << "mechanism: steady state not reached by shooting in " << periods_ << " periods (--max-periods)";
       throw std::runtime_error(os.str());
     }
     m_.system().realize(s, SimTK::Stage::Acceleration);  // a State's assignment drops its realization
-    PlanarRun r = steady_period_from(m_, o_, s, cpu0_);
+    PlanarRun r = steady_period_from(m_, o, s, cpu0_);
     ++periods_;
     add_stats(stats_, r.stats);
     xT = x_.x(r.final_state);
@@ -156,14 +161,21 @@ class PeriodMap {
   }
 
   // The monodromy dP/dx by differences around x0, b = P(x0).
-  Eigen::MatrixXd monodromy(const Eigen::VectorXd& x0, const Eigen::VectorXd& b, double period) {
+  // generalized-alpha's periods are smooth ones (AlphaStepping::smooth):
+  // its Newton iteration's redo thresholds make the map only piecewise
+  // smooth, and a perturbed period that crosses one jumps by as much as
+  // the perturbation does; b is then that map's too.
+  Eigen::MatrixXd monodromy(const Eigen::VectorXd& x0, Eigen::VectorXd b, double period) {
+    const bool alpha = o_.integrator == kGeneralizedAlpha;
+    const PlanarRunOptions& o = alpha ? smooth_ : o_;
+    if (alpha) from(x_.state(x0), b, o);
     const Eigen::VectorXd h = x_.perturbations(period);
     Eigen::MatrixXd psi(x0.size(), x0.size());
     Eigen::VectorXd xT;
     for (Eigen::Index j = 0; j < x0.size(); ++j) {
       Eigen::VectorXd x = x0;
       x(j) += h(j);
-      from(x_.state(x), xT);
+      from(x_.state(x), xT, o);
       psi.col(j) = x_.difference(b, xT) / h(j);
     }
     return psi;
@@ -183,6 +195,7 @@ class PeriodMap {
  private:
   const PlanarMechanism& m_;
   const PlanarRunOptions& o_;
+  PlanarRunOptions smooth_;  // o_ with generalized-alpha's smooth steps
   const PlanarSteadyOptions& so_;
   const Section& x_;
   double cpu0_;

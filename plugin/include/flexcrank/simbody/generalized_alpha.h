@@ -80,6 +80,12 @@ struct GeneralizedAlphaOptions {
   /// shooting's monodromy by differences) needs. 0: iterate to the
   /// tolerance, refresh when slow.
   int fixed_iterations = 0, jacobian_interval = 0;
+  /// With fixed_iterations: never redo a step (no contraction or slack
+  /// test; only a non-finite iterate fails it), so that a step is a smooth
+  /// function of its start also where a nearby start would have crossed
+  /// one of those thresholds: what a monodromy by differences needs, whose
+  /// perturbed periods must be the same map as the unperturbed one.
+  bool smooth = false;
   int max_halvings = 8;                 ///< of a step before giving up
   double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
 };
@@ -176,6 +182,8 @@ struct AlphaStepping {
   /// Newton's position tolerance relative to the characteristic length
   /// (GeneralizedAlphaOptions::position_tolerance).
   double newton_tolerance = 1e-8;
+  /// GeneralizedAlphaOptions::smooth (set by shooting for its monodromy).
+  bool smooth = false;
 };
 
 /// Whether steps a and b are the same to rounding (1e-12 of b): a matrix

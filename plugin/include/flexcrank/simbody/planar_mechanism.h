@@ -389,8 +389,10 @@ struct PlanarSteadyOptions {
 /// monodromy is taken by differences (as many periods again), for its
 /// multiplier. Corrections that stop shrinking to half (or after
 /// max_newton) hand over to periods from the last iterate, as above
-/// (polished). Under generalized-alpha's fixed iterations a period is a
-/// smooth map; CPodes' error control makes it one only to its accuracy.
+/// (polished). Under generalized-alpha a monodromy's periods (and the one
+/// it is taken around) take smooth steps (AlphaStepping::smooth: never
+/// redone, a Jacobian every sample interval), so that the map is smooth;
+/// CPodes' error control makes it one only to its accuracy.
 /// Returns the last period integrated (its times from the start's).
 /// @throws std::runtime_error also when I - dP/dx is singular (a
 /// coordinate nothing holds, e.g. a free slider periodic in time).
