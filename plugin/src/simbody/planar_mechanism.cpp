@@ -79,26 +79,33 @@ int rank(const Eigen::MatrixXd& a, double tolerance = kRankTolerance) {
 // F_i = -(f_i + mu_i |N_i|) t_i: the signs of N guessed from N0, the law
 // solved as linear for them, and a sign that comes out wrong flipped until
 // all agree. False when none do or the system is singular (the frictions
-// would lock or drive the guides: too large a coefficient for the pose).
+// would lock or drive the guides: too large a coefficient for the pose);
+// `failing` is then the first guide whose sign disagreed last, or -1 for a
+// singular system (no one guide to name).
 bool solve_friction_signs(const Eigen::VectorXd& N0, const Eigen::MatrixXd& K, const Eigen::VectorXd& t,
-                          const Eigen::VectorXd& f, const Eigen::VectorXd& mu, Eigen::VectorXd& N) {
+                          const Eigen::VectorXd& f, const Eigen::VectorXd& mu, Eigen::VectorXd& N,
+                          Eigen::Index& failing) {
   const Eigen::Index n = N0.size();
   Eigen::VectorXd sigma = N0.unaryExpr([](double v) { return v < 0 ? -1.0 : 1.0; });
+  failing = -1;
   for (int attempt = 0; attempt <= 4 * n; ++attempt) {
     const Eigen::VectorXd d = t.cwiseProduct(mu).cwiseProduct(sigma);
     const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) + d.asDiagonal() * K;
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-    if (!lu.isInvertible()) return false;
+    if (!lu.isInvertible()) {
+      failing = -1;
+      return false;
+    }
     const Eigen::VectorXd F = lu.solve(-t.cwiseProduct(f + mu.cwiseProduct(sigma).cwiseProduct(N0)));
     N = N0 + K * F;
-    bool agree = true;
+    failing = -1;
     for (Eigen::Index i = 0; i < n; ++i) {
       if (sigma(i) * N(i) < -1e-12 * (1 + std::abs(N0(i)))) {
         sigma(i) = -sigma(i);
-        agree = false;
+        if (failing < 0) failing = i;
       }
     }
-    if (agree) return true;
+    if (failing < 0) return true;
   }
   return false;
 }
@@ -477,9 +484,18 @@ std::vector<double> PlanarMechanism::solve_reacting_normals(const State& s) cons
     trial[j] = 0;
   }
   Eigen::VectorXd N;
-  if (!solve_friction_signs(N0, K, t, f, mu, N)) {
-    throw std::runtime_error("the guide of joint '" + spec_.joints[reacting_.front()].name +
-                             "': no normal force is consistent with its friction at t = " + fmt(s.getTime()) +
+  Eigen::Index failing = -1;
+  if (!solve_friction_signs(N0, K, t, f, mu, N, failing)) {
+    std::string who;
+    if (reacting_.size() == 1) failing = 0;
+    if (failing >= 0) {
+      who = "the guide of joint '" + spec_.joints[reacting_[static_cast<size_t>(failing)]].name + "'";
+    } else {
+      for (size_t j : reacting_) who += (who.empty() ? "the guides of joints '" : "', '") + spec_.joints[j].name;
+      who += "'";
+    }
+    throw std::runtime_error(who + ": no normal force is consistent with " + (failing >= 0 ? "its" : "their") +
+                             " friction at t = " + fmt(s.getTime()) +
                              " s (friction_coefficient too large for the mechanism's pose)");
   }
   std::vector<double> normals(spec_.joints.size(), 0.0);
