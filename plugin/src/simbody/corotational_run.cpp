@@ -300,7 +300,7 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
   Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
   Revolution rev;
   Coefficients previous;
-  std::vector<double> d;
+  internal::PeriodChanges d(known_mu);
   bool stalled = false;  // the differences stopped falling
   for (int k = 0; run.revolutions < most; ++k) {
     if (!revolution(m, st, k, o.samples, log, rev)) return;
@@ -308,22 +308,16 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
     report(rev, run);
     if (o.on_revolution) o.on_revolution(run.revolutions, most);
     Coefficients c = coefficients(rev.samples);
-    if (k > 0) d.push_back(difference(c, previous, torque));
+    if (k > 0) d.add(difference(c, previous, torque));
     previous = std::move(c);
-    const size_t n = d.size();
-    if (n == 0) continue;
-    run.difference = d.back();
-    if (!observe) {
-      run.floquet_multiplier = known_mu;
-    } else if (n >= 2) {
-      run.floquet_multiplier = internal::observed_contraction(d);
-    }
-    const double mu = run.floquet_multiplier;
-    if (std::isfinite(mu)) run.steady_error_estimate = internal::steady_error_estimate(run.difference, mu);
+    if (d.size() == 0) continue;
+    run.difference = d.change();
+    if (!observe || d.size() >= 2) run.floquet_multiplier = d.multiplier();
+    if (std::isfinite(run.floquet_multiplier)) run.steady_error_estimate = d.estimate();
     if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
     // No fall over internal::kStallWindow revolutions: the integrator's
     // floor, which more revolutions cannot pass.
-    if (o.periods == 0 && internal::stalled(d)) {
+    if (o.periods == 0 && d.stalled()) {
       stalled = true;
       break;
     }

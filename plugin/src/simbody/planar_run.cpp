@@ -557,21 +557,21 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   PlanarRun r, before;
   r.assembly_residual = internal::largest_loop_residual(m, s0);
   r.steady.by_angle = c.by_angle;
-  std::vector<double> d;
+  internal::PeriodChanges d;
   for (int k = 0; k < so.max_periods; ++k) {
     sample(m, in, {c.by_angle, c.joint, c.start + k * c.span, c.span}, o.samples, r);
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);
     if (k > 0) {
-      d.push_back(internal::channel_change(m, before, r, r));
+      d.add(internal::channel_change(m, before, r, r));
       PlanarRun::Steady& st = r.steady;
-      st.change = d.back();
-      st.multiplier = d.size() >= 2 ? internal::observed_contraction(d) : 0.0;
+      st.change = d.change();
+      st.multiplier = d.size() >= 2 ? d.multiplier() : 0.0;
+      // A change at the integrator's accuracy, or a mechanism without
+      // degrees of freedom: the change is the distance.
       const bool floor = m.degrees_of_freedom() == 0 || st.change <= 100 * o.accuracy;
-      st.error_estimate = floor           ? st.change
-                          : d.size() >= 2 ? internal::steady_error_estimate(st.change, st.multiplier)
-                                          : INFINITY;
-      if (st.error_estimate <= so.tolerance || internal::stalled(d)) break;
+      st.error_estimate = floor ? st.change : d.estimate();
+      if (st.error_estimate <= so.tolerance || d.stalled()) break;
     }
     before.q = r.q;
     before.u = r.u;
@@ -583,9 +583,9 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
        << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change
        << " per period, contraction " << r.steady.multiplier
-       << (internal::stalled(d) ? std::string("; the change stopped falling, at the integrator's error: ") +
-                                      (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
-                                : ")");
+       << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
+                             (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
+                       : ")");
     throw std::runtime_error(os.str());
   }
   return r;
