@@ -1,6 +1,7 @@
 // The model file of any planar mechanism: the bundled four-bar's values,
 // and a table of bad inputs, each refused with its one-line message.
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -95,7 +96,8 @@ TEST(PlanarLoader, GuideCarryingARigidLinkRubsByItsReaction) {
       model_text("velocity=\"0\"/></joint>",
                  "velocity=\"0\"/><dynamics friction=\"0\" friction_coefficient=\"0.1\"/></joint>"),
       "t.urdf");
-  const auto index = [&](const char* name) { return static_cast<size_t>(s.find_joint(name) - s.joints.data()); };
+  const auto index = [&](const char* name) { return s.joint_index(name); };
+  EXPECT_THROW(index("no_such_joint"), std::out_of_range);
   std::string why;
   const GuideGroup g = guide_group(s, index("guide"), why);
   EXPECT_EQ(why, "");

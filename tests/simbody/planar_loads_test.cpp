@@ -142,7 +142,7 @@ TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
   o.t_end = 0.37 * 2 * M_PI / 30;
   o.samples = 4;
   const PlanarRun r = run_planar_mechanism(m, o);
-  const size_t guide = static_cast<size_t>(m.spec().find_joint("guide") - m.spec().joints.data());
+  const size_t guide = m.spec().joint_index("guide");
   const double N = m.guide_normal_force(r.final_state, guide);
   EXPECT_GT(std::abs(N), 1);  // N: the rod pushes the piston across the guide
   EXPECT_NEAR(m.joint_reaction(r.final_state, guide)[1], N, 1e-8 * std::abs(N));
@@ -184,7 +184,7 @@ TEST(PlanarLoads, RigidRodsPistonRubsInProportionToItsGuidesReaction) {
   o.t_end = 0.37 * 2 * M_PI / 30;
   o.samples = 4;
   const PlanarRun r = run_planar_mechanism(m, o);
-  const size_t guide = static_cast<size_t>(m.spec().find_joint("guide") - m.spec().joints.data());
+  const size_t guide = m.spec().joint_index("guide");
   const SimTK::State& s = r.final_state;
   const double N = m.guide_normal_force(s, guide);
   EXPECT_GT(std::abs(N), 1);

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/model/model_loader.h"
@@ -189,6 +190,12 @@ const PlanarJoint* PlanarMechanismSpec::find_joint(const std::string& n) const {
   for (const PlanarJoint& j : joints)
     if (j.name == n) return &j;
   return nullptr;
+}
+
+size_t PlanarMechanismSpec::joint_index(const std::string& n) const {
+  const PlanarJoint* j = find_joint(n);
+  if (!j) throw std::out_of_range(source + ": no joint '" + n + "'");
+  return static_cast<size_t>(j - joints.data());
 }
 
 namespace {

@@ -134,6 +134,10 @@ struct PlanarMechanismSpec {
   /// The link or joint called name; nullptr if there is none.
   const PlanarLink* find_link(const std::string& name) const;
   const PlanarJoint* find_joint(const std::string& name) const;
+  /// The index in `joints` of the joint called name (what the runs' per-joint
+  /// outputs and PlanarMechanism's joint methods take).
+  /// @throws std::out_of_range if there is none.
+  size_t joint_index(const std::string& name) const;
 };
 
 /// The period in time of a mechanism periodic in time [s]: a speed drive's
