@@ -312,7 +312,7 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
     previous = std::move(c);
     if (d.size() == 0) continue;
     run.difference = d.change();
-    if (!observe || d.size() >= 2) run.floquet_multiplier = d.multiplier();
+    run.floquet_multiplier = d.multiplier();  // NaN while observing before two changes
     if (std::isfinite(run.floquet_multiplier)) run.steady_error_estimate = d.estimate();
     if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
     // No fall over internal::kStallWindow revolutions: the integrator's

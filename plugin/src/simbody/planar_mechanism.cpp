@@ -87,18 +87,14 @@ bool solve_friction_signs(const Eigen::VectorXd& N0, const Eigen::MatrixXd& K, c
                           Eigen::Index& failing) {
   const Eigen::Index n = N0.size();
   Eigen::VectorXd sigma = N0.unaryExpr([](double v) { return v < 0 ? -1.0 : 1.0; });
-  failing = -1;
   for (int attempt = 0; attempt <= 4 * n; ++attempt) {
+    failing = -1;
     const Eigen::VectorXd d = t.cwiseProduct(mu).cwiseProduct(sigma);
     const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) + d.asDiagonal() * K;
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-    if (!lu.isInvertible()) {
-      failing = -1;
-      return false;
-    }
+    if (!lu.isInvertible()) return false;
     const Eigen::VectorXd F = lu.solve(-t.cwiseProduct(f + mu.cwiseProduct(sigma).cwiseProduct(N0)));
     N = N0 + K * F;
-    failing = -1;
     for (Eigen::Index i = 0; i < n; ++i) {
       if (sigma(i) * N(i) < -1e-12 * (1 + std::abs(N0(i)))) {
         sigma(i) = -sigma(i);

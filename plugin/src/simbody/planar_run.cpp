@@ -261,7 +261,7 @@ class Integration {
   // Integrates until tree joint j's coordinate reaches `target` from below
   // (internal::Stepping::to_angle); the state there.
   const State& to_angle(size_t j, double target) {
-    guarded([&] { stepping_.to_angle(m_.joint_body(j), m_.spec().joints[j].name, target); });
+    guarded([&] { stepping_.to_angle(m_.body(m_.spec().joints[j].child), m_.spec().joints[j].name, target); });
     return state();
   }
 
@@ -281,7 +281,7 @@ class Integration {
   // internal step checked.
   internal::SteppingSetup setup(const PlanarRunOptions& o, const State& s0, const Clock& c, int samples) {
     internal::SteppingSetup su;
-    su.integrator = o.integrator == kGeneralizedAlpha ? kGeneralizedAlpha : planar_integrator(m_, o);
+    su.integrator = planar_integrator(m_, o);
     su.accuracy = o.accuracy;
     su.every_step = true;
     su.cpu0 = cpu0_;

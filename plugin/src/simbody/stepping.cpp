@@ -86,6 +86,10 @@ void Stepping::to_time(double t) {
     trail_.push(present(), false);
     cpodes_to(t);
   }
+  check_finite();
+}
+
+void Stepping::check_finite() const {
   const SimTK::State& s = present();
   if (!finite(s.getY())) throw StepFailure(StepFailureKind::non_finite, "NaN or Inf in the state", s.getTime());
 }
@@ -155,9 +159,7 @@ void Stepping::to_angle(const SimTK::MobilizedBody& joint, const std::string& na
       }
       interpolated_ = false;
       alpha_step(h_alpha);
-      if (!finite(present().getY())) {
-        throw StepFailure(StepFailureKind::non_finite, "NaN or Inf in the state", present().getTime());
-      }
+      check_finite();
     } else {
       to_time(s.getTime() + tau);
     }

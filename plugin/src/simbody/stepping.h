@@ -90,6 +90,7 @@ class Stepping {
  private:
   const SimTK::State& present() const;
   void check_cpu(double t) const;
+  void check_finite() const;
   void cpodes_to(double t);
   void alpha_step(double h);
   void reported(const SimTK::State& s);

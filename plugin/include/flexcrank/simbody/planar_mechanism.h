@@ -55,9 +55,6 @@ class PlanarMechanism {
   /// links, and each one's link index.
   const std::vector<std::unique_ptr<CorotationalBeam>>& beams() const { return beams_; }
   const std::vector<size_t>& beam_links() const { return beam_links_; }
-  /// Tree joint j's mobilized body (its child link's; a flexible child's
-  /// beam node 0).
-  const SimTK::MobilizedBody& joint_body(size_t j) const { return joint_bodies_[j]; }
   /// The coordinate and speed of tree joint j (spec().joints[j]; 0 for a
   /// weld): the pin's angle about its axis [rad], the slider's travel [m].
   double q(const SimTK::State& s, size_t j) const;
