@@ -8,12 +8,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "run_support.h"
 #include "steady_estimate.h"
 #include "stepping.h"
 
@@ -25,10 +25,7 @@ using Sample = FlexibleSliderCrank::Sample;
 using Status = CorotationalRun::Status;
 
 using internal::cpu_seconds;
-
-std::string fmt(double v) {
-  return model::format_significant(v, 6);  // as time_domain.cpp's messages
-}
+using internal::fmt;
 
 // Caps, integrator statistics, captured warnings and the first failure of
 // a run over one or more integrations.

@@ -6,16 +6,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "run_support.h"
+
 namespace flexcrank::simbody {
 
 namespace {
 
-bool finite(const SimTK::Vector& v) {
-  for (int i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) return false;
-  }
-  return true;
-}
+using internal::finite;
 
 // With fixed iterations, how far above the tolerance the estimated error
 // after the last iteration may be before the step is redone.

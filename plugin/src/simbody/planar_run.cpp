@@ -6,12 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cpu_clock.h"
 #include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "planar_period.h"
+#include "run_support.h"
 #include "steady_estimate.h"
 #include "stepping.h"
 

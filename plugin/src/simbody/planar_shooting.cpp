@@ -12,8 +12,8 @@
 
 #include <Eigen/Dense>
 
-#include "cpu_clock.h"
 #include "planar_period.h"
+#include "run_support.h"
 
 namespace flexcrank::simbody::internal {
 

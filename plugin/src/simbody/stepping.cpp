@@ -3,24 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cpu_clock.h"
-#include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "run_support.h"
 
 namespace flexcrank::simbody::internal {
 
 namespace {
-
-std::string fmt(double v) {
-  return model::format_significant(v, 6);
-}
-
-bool finite(const SimTK::Vector& y) {
-  for (int i = 0; i < y.size(); ++i) {
-    if (!std::isfinite(y[i])) return false;
-  }
-  return true;
-}
 
 // The place of joint's first q in the state's Y = (q, u, z).
 int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {

@@ -10,21 +10,17 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "cpu_clock.h"
 #include "flexcrank/hb/floquet.h"
 #include "flexcrank/hb/steady_state.h"
-#include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
+#include "run_support.h"
 
 namespace flexcrank::simbody {
 namespace {
 
 using internal::cpu_seconds;
-
-std::string fmt(double v) {
-  return model::format_significant(v, 6);
-}
+using internal::fmt;
 
 // One time-domain run: integrators (one per start, for shooting), the caps
 // on CPU time and steps over all of them, sampling, failure reports.
