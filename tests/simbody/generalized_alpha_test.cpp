@@ -157,6 +157,28 @@ TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
   }
 }
 
+TEST(GeneralizedAlpha, ShootingConvergesByNewtonAtFourElements) {
+  // At 4 two-node elements the monodromy's perturbations must stay within
+  // the map's linear range: with the whole first revolution's response as
+  // perturbation, Newton's corrections grew (1.2e-2, then 4.0e-2) and the
+  // revolutions that took over stalled near 1e-6; with a tenth of it the
+  // corrections alone meet 1e-8 (5 of them, measured), above the map's
+  // floor near 4e-9.
+  CorotationalSliderCrankOptions mo = light_rod();
+  mo.elements = 4;
+  const CorotationalSliderCrank m(model::make_section(seed_model()), mo);
+  CorotationalRunOptions o;
+  o.steady = CorotationalSteady::shooting;
+  o.samples = 50;
+  o.tolerance = 1e-8;
+  o.integration.method = CorotationalIntegrator::generalized_alpha;
+  const CorotationalRun r = run_corotational(m, o);
+  ASSERT_EQ(r.status, CorotationalRun::Status::ok) << r.message;
+  EXPECT_FALSE(r.polished);
+  EXPECT_LE(r.steady_error_estimate, 1e-8);
+  EXPECT_LE(r.newton_iterations, o.max_newton);
+}
+
 TEST(GeneralizedAlpha, BandedJacobianIsTheDenseOnesAtFewerRealizations) {
   // The corotational rod's nodes as blocks, bandwidth 1 (2-node elements):
   // 2 x 9 + 1 realizations a Jacobian instead of 2 x 25 + 1 at n = 8, and

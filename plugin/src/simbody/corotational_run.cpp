@@ -361,10 +361,20 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
   return true;
 }
 
+// The monodromy's perturbations under generalized-alpha, as a fraction of
+// the first revolution's response (the rigid start's distance from the
+// orbit). Its map is smooth on a finer scale than CPodes' (whose restarts'
+// noise wants the whole response), and the whole response is beyond its
+// linearisation: at 4 two-node elements of the seed's rod (damping
+// 0, 2e-5) Newton's corrections grew from 1.2e-2 to 4.0e-2 with it; with a
+// tenth they fall to 4e-9 in 5.
+constexpr double kAlphaResponseFraction = 0.1;
+
 // The monodromy by differences around z0 (b = P(z0)).
 bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
-  const Eigen::VectorXd response = b - z0;
+  const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
+  const Eigen::VectorXd response = (alpha ? kAlphaResponseFraction : 1.0) * (b - z0);
   const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.nominal().L),
                        std::max(g.norm(response, 1), 1e-9 * m.nominal().L * m.nominal().Omega),
                        std::max(g.norm(response, 2), 1e-6 * m.nominal().Omega)};
