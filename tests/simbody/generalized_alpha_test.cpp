@@ -161,8 +161,8 @@ TEST(GeneralizedAlpha, ShootingConvergesByNewtonAtFourElements) {
   // At 4 two-node elements the monodromy's perturbations must stay within
   // the map's linear range: with the whole first revolution's response as
   // perturbation, Newton's corrections grew (1.2e-2, then 4.0e-2) and the
-  // revolutions that took over stalled near 1e-6; with a tenth of it the
-  // corrections alone meet 1e-8 (5 of them, measured), above the map's
+  // revolutions that took over stalled near 1e-6; with a hundredth of it
+  // the corrections alone meet 1e-8 (6 of them, measured), above the map's
   // floor near 4e-9.
   CorotationalSliderCrankOptions mo = light_rod();
   mo.elements = 4;
@@ -174,6 +174,8 @@ TEST(GeneralizedAlpha, ShootingConvergesByNewtonAtFourElements) {
   o.integration.method = CorotationalIntegrator::generalized_alpha;
   const CorotationalRun r = run_corotational(m, o);
   ASSERT_EQ(r.status, CorotationalRun::Status::ok) << r.message;
+  std::printf("shooting at 4 elements: %d corrections, estimate %.3g, multiplier %.4f\n", r.newton_iterations,
+              r.steady_error_estimate, r.floquet_multiplier);
   EXPECT_FALSE(r.polished);
   EXPECT_LE(r.steady_error_estimate, 1e-8);
   EXPECT_LE(r.newton_iterations, o.max_newton);

@@ -365,10 +365,14 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
 // the first revolution's response (the rigid start's distance from the
 // orbit). Its map is smooth on a finer scale than CPodes' (whose restarts'
 // noise wants the whole response), and the whole response is beyond its
-// linearisation: at 4 two-node elements of the seed's rod (damping
-// 0, 2e-5) Newton's corrections grew from 1.2e-2 to 4.0e-2 with it; with a
-// tenth they fall to 4e-9 in 5.
-constexpr double kAlphaResponseFraction = 0.1;
+// linearisation: on the seed's rod (damping 0, 2e-5) at 4 two-node
+// elements Newton's corrections grew from 1.2e-2 to 4.0e-2 with it. A
+// hundredth converges to 1e-8 at 2, 4 and 8 two-node and 4 three-node
+// elements. A tenth fails at 8 two-node and 4 three-node elements: there
+// its transverse node perturbations make revolutions that end at 1e5 m/s.
+// At 16 two-node or 8 three-node elements no fraction from 0.1 to 3e-4
+// gave a monodromy that is not singular.
+constexpr double kAlphaResponseFraction = 0.01;
 
 // The monodromy by differences around z0 (b = P(z0)).
 bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
