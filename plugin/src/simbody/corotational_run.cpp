@@ -410,7 +410,7 @@ void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, 
   if (!(lu.rcond() > 1e-13)) {
     log.fail(Status::singular,
              "shooting: I - monodromy is singular (largest multiplier " + fmt(run.floquet_multiplier) + ", rcond " +
-                 fmt(lu.rcond()) + ")",
+                 fmt(lu.rcond()) + "; --steady revolutions needs no monodromy)",
              rev.end.getTime());
     return;
   }
