@@ -368,10 +368,10 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
 // linearisation: on the seed's rod (damping 0, 2e-5) at 4 two-node
 // elements Newton's corrections grew from 1.2e-2 to 4.0e-2 with it. A
 // hundredth converges to 1e-8 at 2, 4 and 8 two-node and 4 three-node
-// elements. A tenth fails at 8 two-node and 4 three-node elements: there
-// its transverse node perturbations make revolutions that end at 1e5 m/s.
-// At 16 two-node or 8 three-node elements no fraction from 0.1 to 3e-4
-// gave a monodromy that is not singular.
+// elements; a tenth leaves the monodromy singular at 8 two-node and 4
+// three-node elements. At 16 two-node or 8 three-node elements no fraction
+// from 0.1 to 3e-4 gave a monodromy that is not singular
+// (docs/benchmarks.md, "Steady state needs a smooth step").
 constexpr double kAlphaResponseFraction = 0.01;
 
 // The monodromy by differences around z0 (b = P(z0)).
