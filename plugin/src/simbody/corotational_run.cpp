@@ -370,7 +370,8 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
 // hundredth converges to 1e-8 at 2, 4 and 8 two-node and 4 three-node
 // elements; a tenth leaves the monodromy singular at 8 two-node and 4
 // three-node elements. At 16 two-node or 8 three-node elements no fraction
-// from 0.1 to 3e-4 gave a monodromy that is not singular
+// from 0.1 to 3e-4 gave a usable monodromy: singular, or (a hundredth at
+// 16 two-node elements) corrections that never converge
 // (docs/benchmarks.md, "Steady state needs a smooth step").
 constexpr double kAlphaResponseFraction = 0.01;
 

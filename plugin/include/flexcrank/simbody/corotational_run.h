@@ -31,8 +31,9 @@
 ///   by differences (one revolution per coordinate, perturbations the size
 ///   of the first revolution's response, a hundredth of it under
 ///   generalized-alpha, whose map is smooth on a finer scale; at 16
-///   two-node or 8 three-node elements its monodromy comes out singular:
-///   use revolutions there), once at the rigid start; later
+///   two-node or 8 three-node elements its monodromy is not usable, singular
+///   or with corrections that never converge: use revolutions there), once
+///   at the rigid start; later
 ///   Newton steps reuse it (chord iterations: the beam is geometrically
 ///   nonlinear but its strains are small). The error estimate is the size
 ///   of the last correction relative to the coordinates' size; mu is the
