@@ -158,12 +158,13 @@ TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
 }
 
 TEST(GeneralizedAlpha, ShootingConvergesByNewtonAtFourElements) {
-  // At 4 two-node elements the monodromy's perturbations must stay within
-  // the map's linear range: with the whole first revolution's response as
-  // perturbation, Newton's corrections grew (1.2e-2, then 4.0e-2) and the
-  // revolutions that took over stalled near 1e-6; with a hundredth of it
-  // the corrections alone meet 1e-8 (6 of them, measured), above the map's
-  // floor near 4e-9.
+  // At 4 two-node elements the monodromy's revolutions must iterate Newton
+  // to convergence: with the fixed two iterations of the other revolutions
+  // a difference quotient sees their Newton error, and with the first
+  // revolution's response as perturbation Newton's corrections grew
+  // (1.2e-2, then 4.0e-2) and the revolutions that took over stalled near
+  // 1e-6. Converged to 1e-3 of the tolerance, the corrections alone meet
+  // 1e-8 (5 of them, measured), above the map's floor near 4e-9.
   CorotationalSliderCrankOptions mo = light_rod();
   mo.elements = 4;
   const CorotationalSliderCrank m(model::make_section(seed_model()), mo);

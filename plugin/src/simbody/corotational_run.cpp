@@ -352,7 +352,7 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
   zT = m.independent_state(rev.end);
   ++run.revolutions;
   if (o.on_revolution)
-    o.on_revolution(run.revolutions, std::min(o.max_periods, static_cast<int>(z.size()) + 1 + o.max_newton));
+    o.on_revolution(run.revolutions, std::min(o.max_periods, static_cast<int>(z.size()) + 2 + o.max_newton));
   if (run.revolutions >= o.max_periods) {
     return log.fail(Status::not_converged,
                     "shooting: " + std::to_string(run.revolutions) + " revolutions (the cap) before the tolerance",
@@ -361,38 +361,53 @@ bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
   return true;
 }
 
-// The monodromy's perturbations under generalized-alpha, as a fraction of
-// the first revolution's response (the rigid start's distance from the
-// orbit). Its map is smooth on a finer scale than CPodes' (whose restarts'
-// noise wants the whole response), and the whole response is beyond its
-// linearisation: on the seed's rod (damping 0, 2e-5) at 4 two-node
-// elements Newton's corrections grew from 1.2e-2 to 4.0e-2 with it. A
-// hundredth converges to 1e-8 at 2, 4 and 8 two-node and 4 three-node
-// elements; a tenth leaves the monodromy singular at 8 two-node and 4
-// three-node elements. At 16 two-node or 8 three-node elements no fraction
-// from 0.1 to 3e-4 gave a usable monodromy: singular, or (a hundredth at
-// 16 two-node elements) corrections that never converge
-// (docs/benchmarks.md, "Steady state needs a smooth step").
-constexpr double kAlphaResponseFraction = 0.01;
+// Under generalized-alpha the monodromy's revolutions iterate Newton to
+// this fraction of its tolerance instead of taking the fixed iterations.
+// A fixed-iteration step's result depends on the Newton matrix it used, and
+// a perturbed revolution refreshes that matrix at other steps than the
+// unperturbed one (a slow iteration is redone with a fresh matrix): a
+// difference quotient then measures that unconverged error, not the map's
+// derivative (on the seed's rod at 16 two-node elements a multiplier of 85
+// against the 0.73 that revolutions observe; at 4 two-node elements
+// Newton's corrections grew). Converged to 1e-3 of the tolerance the
+// steps' error is far below the perturbations, which are then the first
+// revolution's response as under CPodes (measured at 16 two-node elements
+// with a hundredth of it: 1e-1 of the tolerance gives a multiplier of 0.60,
+// 1e-2 0.726, 1e-3 0.722; docs/benchmarks.md, "Steady state needs a smooth
+// step").
+constexpr double kMonodromyNewtonFactor = 1e-3;
 
-// The monodromy by differences around z0 (b = P(z0)).
+// o with the integration the monodromy's revolutions take.
+CorotationalRunOptions monodromy_options(const CorotationalRunOptions& o) {
+  CorotationalRunOptions mo = o;
+  if (o.integration.method == CorotationalIntegrator::generalized_alpha) {
+    mo.integration.iterations = 0;
+    mo.integration.newton_tolerance *= kMonodromyNewtonFactor;
+  }
+  return mo;
+}
+
+// The monodromy by differences around z0 (b = P(z0), with the run's
+// integration; the differences are taken with monodromy_options').
 bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
   const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
-  const Eigen::VectorXd response = (alpha ? kAlphaResponseFraction : 1.0) * (b - z0);
+  const CorotationalRunOptions mo = monodromy_options(o);
+  const Eigen::VectorXd response = b - z0;
   const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.nominal().L),
                        std::max(g.norm(response, 1), 1e-9 * m.nominal().L * m.nominal().Omega),
                        std::max(g.norm(response, 2), 1e-6 * m.nominal().Omega)};
   const int n = static_cast<int>(z0.size());
   Psi.resize(n, n);
   Revolution rev;
-  Eigen::VectorXd zT;
+  Eigen::VectorXd base = b, zT;
+  if (alpha && !propagate(m, mo, log, run, z0, rev, base)) return false;  // P(z0) of the converged steps
   for (int j = 0; j < n; ++j) {
     const double hj = h[std::min(j / g.half, 2)];
     Eigen::VectorXd z = z0;
     z(j) += hj;
-    if (!propagate(m, o, log, run, z, rev, zT)) return false;
-    Psi.col(j) = (zT - b) / hj;
+    if (!propagate(m, mo, log, run, z, rev, zT)) return false;
+    Psi.col(j) = (zT - base) / hj;
   }
   return true;
 }

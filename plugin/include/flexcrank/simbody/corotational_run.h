@@ -29,11 +29,11 @@
 ///   them and the period is whatever the revolution takes; the section is
 ///   the phase condition). The monodromy comes from Simbody's integration
 ///   by differences (one revolution per coordinate, perturbations the size
-///   of the first revolution's response, a hundredth of it under
-///   generalized-alpha, whose map is smooth on a finer scale; at 16
-///   two-node or 8 three-node elements its monodromy is not usable, singular
-///   or with corrections that never converge: use revolutions there), once
-///   at the rigid start; later
+///   of the first revolution's response; under generalized-alpha these
+///   revolutions, and one more from the unperturbed start, iterate Newton
+///   to 1e-3 of its tolerance instead of taking its fixed iterations,
+///   whose error a difference quotient would see), once at the rigid
+///   start; later
 ///   Newton steps reuse it (chord iterations: the beam is geometrically
 ///   nonlinear but its strains are small). The error estimate is the size
 ///   of the last correction relative to the coordinates' size; mu is the
