@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "flexcrank/model/model_loader.h"
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "support.h"
@@ -215,6 +216,42 @@ TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
   EXPECT_FALSE(r.steady.polished);
   EXPECT_EQ(r.steady.periods, 1 + 1 + 16 + r.steady.newton_iterations + 1 + 16);
   EXPECT_LE(r.steady.error_estimate, 1e-7);
+  EXPECT_LT(change, 10 * so.tolerance);
+  EXPECT_LT(r.steady.monodromy_multiplier, 1);
+}
+
+// Where a smooth period fails, shooting takes its monodromy again with
+// Newton iterated to convergence. The seed's slider-crank with four 2-node
+// elements (damping 0, 2e-5) sampled 8 times a turn has a smooth Jacobian
+// only every 100 steps, and a smooth period diverges (NaN at t = 0.048 s,
+// measured before the fallback). With it: 3 corrections to an estimate of
+// 4.6e-9, multiplier 0.718 (CPodes' monodromy on the same rod: 0.719). A
+// further turn from its end changes the crank pin's speed and the rod's
+// deflection by less than 10 times the tolerance of their swings.
+TEST(PlanarAlpha, ShootingTakesConvergedStepsWhereSmoothOnesFail) {
+  model::MechanismSpec seed = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
+  seed.elements = 4;
+  seed.rayleigh_alpha = 0;
+  seed.rayleigh_beta = 2e-5;
+  const PlanarMechanism m(model::planar_slider_crank(seed, "slider_crank", true));
+  PlanarRunOptions o;
+  o.integrator = kGeneralizedAlpha;
+  o.samples = 8;
+  PlanarSteadyOptions so;
+  so.tolerance = 1e-8;
+  so.shooting = true;
+  const PlanarRun r = run_planar_steady(m, o, so);
+  o.t_end = r.final_state.getTime() + r.steady.period;
+  const PlanarRun next = run_planar_mechanism(m, o, r.final_state);
+  // The angles grow by a turn; the crank pin's speed and the deflection
+  // are periodic (the prescribed crank's speed has no swing).
+  const double change = std::max(relative(r.deflection, next.deflection, 0), relative(r.u, next.u, 1));
+  std::printf("  slider-crank by shooting: %d converged monodromies, %d corrections, estimate %.3g, multiplier %.4f; "
+              "a turn on: %.3g\n",
+              r.steady.converged_monodromies, r.steady.newton_iterations, r.steady.error_estimate,
+              r.steady.monodromy_multiplier, change);
+  EXPECT_GE(r.steady.converged_monodromies, 1);
+  EXPECT_LE(r.steady.error_estimate, 1e-8);
   EXPECT_LT(change, 10 * so.tolerance);
   EXPECT_LT(r.steady.monodromy_multiplier, 1);
 }

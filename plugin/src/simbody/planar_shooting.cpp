@@ -28,6 +28,13 @@ constexpr double kSingular = 1e-13;
 // respond nonlinearly to it), 1e-6 0.69; 1e-9 is CPodes' noise (accuracy
 // 1e-10) on the pendulum's.
 constexpr double kPerturbation = 1e-6;
+// Generalized-alpha's Newton tolerance in the monodromy's periods where
+// smooth steps fail, as a fraction of the run's. Its error must stay far
+// below the perturbations of kPerturbation: on the seed's slider-crank
+// file with 2-node beams (damping 0, 2e-5; 50 samples) 1e-3 gave a
+// multiplier of 0.679 at 16 elements and 0.736 at 8, 1e-5 0.730 and
+// 0.7184 (smooth steps at 8: 0.7195).
+constexpr double kConvergedFactor = 1e-5;
 
 // x: the section state's coordinates and speeds but the driving joint's
 // coordinate (and a speed drive's speed), as places in the state's q and
@@ -138,8 +145,10 @@ class Section {
 class PeriodMap {
  public:
   PeriodMap(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so, const Section& x)
-      : m_(m), o_(o), smooth_(o), so_(so), x_(x), cpu0_(cpu_seconds()) {
+      : m_(m), o_(o), smooth_(o), converged_(o), so_(so), x_(x), cpu0_(cpu_seconds()) {
     smooth_.alpha.smooth = true;
+    converged_.alpha.iterations = 0;
+    converged_.alpha.newton_tolerance *= kConvergedFactor;
   }
 
   // One period from the section state s; x one period later into xT.
@@ -164,11 +173,39 @@ class PeriodMap {
   // generalized-alpha's periods are smooth ones (AlphaStepping::smooth):
   // its Newton iteration's redo thresholds make the map only piecewise
   // smooth, and a perturbed period that crosses one jumps by as much as
-  // the perturbation does; b is then that map's too.
-  Eigen::MatrixXd monodromy(const Eigen::VectorXd& x0, Eigen::VectorXd b, double period) {
-    const bool alpha = o_.integrator == kGeneralizedAlpha;
-    const PlanarRunOptions& o = alpha ? smooth_ : o_;
-    if (alpha) from(x_.state(x0), b, o);
+  // the perturbation does; b is then that map's too. A smooth step is
+  // never redone, and where Newton diverges without a redo (a smooth
+  // period fails: beams of 16 elements, or few samples and so few
+  // Jacobians) the monodromy is taken again with periods whose Newton
+  // iterates to kConvergedFactor of its tolerance.
+  Eigen::MatrixXd monodromy(const Eigen::VectorXd& x0, const Eigen::VectorXd& b, double period) {
+    if (o_.integrator != kGeneralizedAlpha) return differences(x0, b, period, o_, false);
+    try {
+      return differences(x0, b, period, smooth_, true);
+    } catch (const std::runtime_error&) {
+      if (periods_ >= so_.max_periods || cpu_seconds() - cpu0_ >= o_.max_cpu_s) throw;  // a cap, not the steps
+      ++converged_monodromies_;
+      return differences(x0, b, period, converged_, true);
+    }
+  }
+
+  // r, one of its periods, as the run's result: every period's count and
+  // work, the CPU since the start.
+  void finish(PlanarRun& r) const {
+    r.steady.periods = periods_;
+    r.steady.converged_monodromies = converged_monodromies_;
+    r.steady.shooting = true;
+    r.stats = stats_;
+    r.cpu_s = cpu_seconds() - cpu0_;
+  }
+
+  int periods() const { return periods_; }
+
+ private:
+  // The differences with the run options o; rebase: b again with o.
+  Eigen::MatrixXd differences(const Eigen::VectorXd& x0, Eigen::VectorXd b, double period, const PlanarRunOptions& o,
+                              bool rebase) {
+    if (rebase) from(x_.state(x0), b, o);
     const Eigen::VectorXd h = x_.perturbations(period);
     Eigen::MatrixXd psi(x0.size(), x0.size());
     Eigen::VectorXd xT;
@@ -181,25 +218,14 @@ class PeriodMap {
     return psi;
   }
 
-  // r, one of its periods, as the run's result: every period's count and
-  // work, the CPU since the start.
-  void finish(PlanarRun& r) const {
-    r.steady.periods = periods_;
-    r.steady.shooting = true;
-    r.stats = stats_;
-    r.cpu_s = cpu_seconds() - cpu0_;
-  }
-
-  int periods() const { return periods_; }
-
- private:
   const PlanarMechanism& m_;
   const PlanarRunOptions& o_;
-  PlanarRunOptions smooth_;  // o_ with generalized-alpha's smooth steps
+  PlanarRunOptions smooth_;     // o_ with generalized-alpha's smooth steps
+  PlanarRunOptions converged_;  // o_ with Newton iterated to kConvergedFactor of its tolerance
   const PlanarSteadyOptions& so_;
   const Section& x_;
   double cpu0_;
-  int periods_ = 0;
+  int periods_ = 0, converged_monodromies_ = 0;
   IntegratorStats stats_;
 };
 

@@ -320,6 +320,10 @@ struct PlanarRun {
     /// monodromy (its Floquet multiplier; stable below 1); polished: the
     /// periods' observed contraction.
     double monodromy_multiplier = 0;
+    /// shooting under generalized-alpha: monodromies taken again with
+    /// Newton iterated to convergence because a smooth period failed
+    /// (run_planar_steady).
+    int converged_monodromies = 0;
   } steady;
 };
 
@@ -389,7 +393,12 @@ struct PlanarSteadyOptions {
 /// (polished). Under generalized-alpha a monodromy's periods (and the one
 /// it is taken around) take smooth steps (AlphaStepping::smooth: never
 /// redone, a Jacobian every sample interval), so that the map is smooth;
-/// CPodes' error control makes it one only to its accuracy.
+/// where one of those fails (Newton diverges on a step it may not redo:
+/// beams of 16 elements, or few samples), the monodromy is taken again
+/// with periods whose Newton iterates to 1e-5 of its tolerance (slower:
+/// 58 s against smooth steps' 33 s for a whole run on the seed's
+/// slider-crank at 8 elements, measured; docs/mechanism_file.md).
+/// CPodes' error control makes the map smooth only to its accuracy.
 /// Returns the last period integrated (its times from the start's).
 /// @throws std::runtime_error also when I - dP/dx is singular (a
 /// coordinate nothing holds, e.g. a free slider periodic in time).
