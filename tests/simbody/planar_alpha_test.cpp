@@ -246,10 +246,11 @@ TEST(PlanarAlpha, ShootingTakesConvergedStepsWhereSmoothOnesFail) {
   // The angles grow by a turn; the crank pin's speed and the deflection
   // are periodic (the prescribed crank's speed has no swing).
   const double change = std::max(relative(r.deflection, next.deflection, 0), relative(r.u, next.u, 1));
-  std::printf("  slider-crank by shooting: %d converged monodromies, %d corrections, estimate %.3g, multiplier %.4f; "
-              "a turn on: %.3g\n",
-              r.steady.converged_monodromies, r.steady.newton_iterations, r.steady.error_estimate,
-              r.steady.monodromy_multiplier, change);
+  std::printf(
+      "  slider-crank by shooting: %d converged monodromies, %d corrections, estimate %.3g, multiplier %.4f; "
+      "a turn on: %.3g\n",
+      r.steady.converged_monodromies, r.steady.newton_iterations, r.steady.error_estimate,
+      r.steady.monodromy_multiplier, change);
   EXPECT_GE(r.steady.converged_monodromies, 1);
   EXPECT_LE(r.steady.error_estimate, 1e-8);
   EXPECT_LT(change, 10 * so.tolerance);
