@@ -21,7 +21,7 @@
 namespace flexcrank::cli {
 namespace {
 
-const char* kSchemaMechanism = "flexcrank.mechanism/9";
+const char* kSchemaMechanism = "flexcrank.mechanism/10";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
@@ -286,6 +286,7 @@ Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarStea
           {"newton_iterations", st.shooting ? Json(st.newton_iterations) : Json()},
           {"polished", st.shooting ? Json(st.polished) : Json()},
           {"monodromy_multiplier", st.shooting ? Json(st.monodromy_multiplier) : Json()},
+          {"converged_monodromies", st.shooting ? Json(st.converged_monodromies) : Json()},
           {"stable", steady_stable(st)}};
 }
 
@@ -433,6 +434,11 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
       std::cout << " by shooting, " << count(static_cast<size_t>(r.steady.newton_iterations), "Newton correction")
                 << ", monodromy multiplier " << r.steady.monodromy_multiplier
                 << (r.steady.polished ? ", polished by periods" : "");
+      if (r.steady.converged_monodromies > 0) {
+        const int n = r.steady.converged_monodromies;
+        std::cout << ", " << n << (n == 1 ? " monodromy" : " monodromies")
+                  << " by Newton steps to convergence (smooth ones failed)";
+      }
     }
     std::cout << ": estimated error " << r.steady.error_estimate << ", change " << r.steady.change << " per " << period
               << ", contraction " << r.steady.multiplier << "; the last " << period << " reported, " << r.steady.period

@@ -70,7 +70,7 @@ TEST(MechanismCli, RunsEveryBundledMechanism) {
     const Outcome o = run("mechanism " + model(name) + " --json --samples 90 --out " + csv);
     ASSERT_EQ(o.status, 0) << name << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
-    EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
+    EXPECT_EQ(j["schema"], "flexcrank.mechanism/10");
     EXPECT_EQ(j["model"]["name"], name);
     EXPECT_TRUE(j["valid"].get<bool>()) << name;
     EXPECT_EQ(j["run"]["periods"], 1);
@@ -503,7 +503,7 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/10");
   const nlohmann::json& st = j["run"]["steady"];
   EXPECT_EQ(st["periods"], 2);
   EXPECT_DOUBLE_EQ(st["period_s"].get<double>(), 2 * M_PI / 20);
@@ -552,7 +552,7 @@ TEST(MechanismCli, MotorsPeriodsAreTurnsSampledInItsAngle) {
   const Outcome o = run("mechanism " + crank + " --periods 2 --samples 8 --json --out " + csv);
   ASSERT_EQ(o.status, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
-  EXPECT_EQ(j["schema"], "flexcrank.mechanism/9");
+  EXPECT_EQ(j["schema"], "flexcrank.mechanism/10");
   EXPECT_EQ(j["run"]["periodic_in"], "angle");
   EXPECT_EQ(j["run"]["periods"], 2);
   const auto c = columns(slurp(csv));
@@ -634,7 +634,7 @@ TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
   ASSERT_EQ(c.status, 0) << c.err;
   const nlohmann::json ja = nlohmann::json::parse(a.out), jc = nlohmann::json::parse(c.out);
   const nlohmann::json& r = ja["run"];
-  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/9");
+  EXPECT_EQ(ja["schema"], "flexcrank.mechanism/10");
   EXPECT_EQ(r["integrator"], "generalized-alpha");
   EXPECT_TRUE(r["accuracy"].is_null());
   EXPECT_EQ(r["steps_per_period"], 400);
@@ -683,6 +683,7 @@ TEST(MechanismCli, ShootingReportsItsMultiplierAndAnUnstableSteadyState) {
   EXPECT_GT(ju["newton_iterations"].get<int>(), 0);
   EXPECT_EQ(ju["polished"], false);
   EXPECT_GT(ju["monodromy_multiplier"].get<double>(), 1000);  // 1.6e3 (planar_steady_test.cpp)
+  EXPECT_EQ(ju["converged_monodromies"], 0);                  // CPodes: no smooth steps to fail
   EXPECT_EQ(ju["stable"], false);
   EXPECT_NE(u.err.find("warning: the steady state is unstable (monodromy multiplier"), std::string::npos) << u.err;
   EXPECT_EQ(count_lines(u.err), 1);
@@ -695,6 +696,7 @@ TEST(MechanismCli, ShootingReportsItsMultiplierAndAnUnstableSteadyState) {
   EXPECT_EQ(jp["method"], "periods");
   EXPECT_TRUE(jp["newton_iterations"].is_null());
   EXPECT_TRUE(jp["monodromy_multiplier"].is_null());
+  EXPECT_TRUE(jp["converged_monodromies"].is_null());
   EXPECT_EQ(jp["stable"], true);
 }
 
