@@ -185,6 +185,25 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index
   return (now - a.col(c)).cwiseAbs().maxCoeff() / (now.array() - now.mean()).abs().maxCoeff();
 }
 
+// The steady state by shooting under generalized-alpha (samples a period,
+// to the tolerance), and one more period from its end.
+struct Shot {
+  PlanarRun steady, next;
+};
+Shot shoot_and_go_on(const PlanarMechanism& m, int samples, double tolerance) {
+  PlanarRunOptions o;
+  o.integrator = kGeneralizedAlpha;
+  o.samples = samples;
+  PlanarSteadyOptions so;
+  so.tolerance = tolerance;
+  so.shooting = true;
+  Shot shot;
+  shot.steady = run_planar_steady(m, o, so);
+  o.t_end = shot.steady.final_state.getTime() + shot.steady.steady.period;
+  shot.next = run_planar_mechanism(m, o, shot.steady.final_state);
+  return shot;
+}
+
 // Shooting under generalized-alpha (a smooth period map) on the flexible
 // four-bar with two 2-node elements: x has 16 entries (the coupler's free
 // node and its node 0's pin, the rocker; angles and speeds), so the run is
@@ -198,15 +217,9 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Index
 TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
   const model::PlanarMechanismSpec spec = testing::two_node_four_bar(2);
   const PlanarMechanism m(spec);
-  PlanarRunOptions o;
-  o.integrator = kGeneralizedAlpha;
-  o.samples = 90;
-  PlanarSteadyOptions so;
-  so.tolerance = 1e-7;
-  so.shooting = true;
-  const PlanarRun r = run_planar_steady(m, o, so);
-  o.t_end = r.final_state.getTime() + r.steady.period;
-  const PlanarRun next = run_planar_mechanism(m, o, r.final_state);
+  const double tolerance = 1e-7;
+  const Shot shot = shoot_and_go_on(m, 90, tolerance);
+  const PlanarRun &r = shot.steady, &next = shot.next;
   const double change =
       std::max({relative(r.q, next.q, 1), relative(r.u, next.u, 1), relative(r.deflection, next.deflection, 0)});
   std::printf("  four-bar by shooting: %d periods, %d corrections, estimate %.3g, multiplier %.4f; a period on: %.3g\n",
@@ -215,8 +228,8 @@ TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
   ASSERT_EQ(m.spec().joints[1].name, "rocker_pivot");
   EXPECT_FALSE(r.steady.polished);
   EXPECT_EQ(r.steady.periods, 1 + 1 + 16 + r.steady.newton_iterations + 1 + 16);
-  EXPECT_LE(r.steady.error_estimate, 1e-7);
-  EXPECT_LT(change, 10 * so.tolerance);
+  EXPECT_LE(r.steady.error_estimate, tolerance);
+  EXPECT_LT(change, 10 * tolerance);
   EXPECT_LT(r.steady.monodromy_multiplier, 1);
 }
 
@@ -234,15 +247,9 @@ TEST(PlanarAlpha, ShootingTakesConvergedStepsWhereSmoothOnesFail) {
   seed.rayleigh_alpha = 0;
   seed.rayleigh_beta = 2e-5;
   const PlanarMechanism m(model::planar_slider_crank(seed, "slider_crank", true));
-  PlanarRunOptions o;
-  o.integrator = kGeneralizedAlpha;
-  o.samples = 8;
-  PlanarSteadyOptions so;
-  so.tolerance = 1e-8;
-  so.shooting = true;
-  const PlanarRun r = run_planar_steady(m, o, so);
-  o.t_end = r.final_state.getTime() + r.steady.period;
-  const PlanarRun next = run_planar_mechanism(m, o, r.final_state);
+  const double tolerance = 1e-8;
+  const Shot shot = shoot_and_go_on(m, 8, tolerance);
+  const PlanarRun &r = shot.steady, &next = shot.next;
   // The angles grow by a turn; the crank pin's speed and the deflection
   // are periodic (the prescribed crank's speed has no swing).
   const double change = std::max(relative(r.deflection, next.deflection, 0), relative(r.u, next.u, 1));
@@ -252,8 +259,8 @@ TEST(PlanarAlpha, ShootingTakesConvergedStepsWhereSmoothOnesFail) {
       r.steady.converged_monodromies, r.steady.newton_iterations, r.steady.error_estimate,
       r.steady.monodromy_multiplier, change);
   EXPECT_GE(r.steady.converged_monodromies, 1);
-  EXPECT_LE(r.steady.error_estimate, 1e-8);
-  EXPECT_LT(change, 10 * so.tolerance);
+  EXPECT_LE(r.steady.error_estimate, tolerance);
+  EXPECT_LT(change, 10 * tolerance);
   EXPECT_LT(r.steady.monodromy_multiplier, 1);
 }
 
