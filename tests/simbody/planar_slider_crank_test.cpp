@@ -209,6 +209,69 @@ TEST(PlanarSliderCrank, RevolutionsAgreeWithTheCorotationalMechanism) {
   EXPECT_LE(b.energy_balance_residual, 1e-6 * b.gross_work);
 }
 
+// The rod's nodes in its rigid frame and the crank's speed: run_corotational's
+// steady-state measure, as a planar run's measure (PlanarRunOptions::measure).
+Eigen::VectorXd rod_measure(const PlanarSliderCrank& m, const SimTK::State& s) {
+  const SliderCrankSample x = m.sample(s);
+  Eigen::VectorXd v(2 * static_cast<Eigen::Index>(x.node_displacement.size()) + 1);
+  for (size_t i = 0; i < x.node_displacement.size(); ++i) {
+    v(2 * static_cast<Eigen::Index>(i)) = x.node_displacement[i][0];
+    v(2 * static_cast<Eigen::Index>(i) + 1) = x.node_displacement[i][1];
+  }
+  v(v.size() - 1) = x.omega;
+  return v;
+}
+
+// The planar run's steady state by run_corotational's measure (the Fourier
+// coefficients of the rod's nodes in its rigid frame, and of the crank's
+// speed) is run_corotational's on the same system: one integration sampled
+// at the same crank angles, one estimate. On the compressor, 20 samples a
+// turn, to 1e-4: the same turns (13), the same change (6.95e-5),
+// multiplier (0.572) and estimate (9.29e-5) to rounding (measured: 1.8e-16,
+// 3e-14 and 2.5e-16 apart), and the same last turn (the nodes' largest gap
+// 2.3e-12 of the largest displacement; 1e-10 allowed).
+TEST(PlanarSliderCrank, SteadyStateByTheRodsMeasureIsTheCorotationalRuns) {
+  const PlanarSliderCrank planar(model::planar_slider_crank(bundled("fung_chen_1997_compressor"), "slider_crank"));
+  CorotationalRunOptions co;
+  co.samples = 20;
+  co.tolerance = 1e-4;
+  const CorotationalRun a = run_corotational(planar, co);
+  ASSERT_EQ(a.status, CorotationalRun::Status::ok) << a.message;
+  PlanarRunOptions po;
+  po.samples = co.samples;
+  po.accuracy = co.accuracy;
+  po.measure = [&planar](const SimTK::State& s) { return rod_measure(planar, s); };
+  PlanarSteadyOptions so;
+  so.tolerance = co.tolerance;
+  so.by_measure = true;
+  so.measure_speeds = 1;
+  const PlanarRun b = run_planar_steady(planar.mechanism(), po, so);
+  ASSERT_TRUE(b.steady.by_angle);
+  EXPECT_EQ(b.steady.periods, a.revolutions);
+  // The change is a difference of coefficients in units of the largest:
+  // the two integrations' rounding (the nodes' 3e-12 of the largest
+  // displacement, below) is 1e-13 of it; 1e-11 allowed for the change and
+  // the estimate, 1e-8 for the multiplier, a ratio of two changes.
+  EXPECT_NEAR(b.steady.change, a.difference, 1e-11);
+  EXPECT_NEAR(b.steady.multiplier, a.floquet_multiplier, 1e-8);
+  EXPECT_NEAR(b.steady.error_estimate, a.steady_error_estimate, 1e-11);
+  EXPECT_LE(b.steady.error_estimate, co.tolerance);
+  ASSERT_EQ(b.measured.rows(), co.samples + 1);
+  ASSERT_EQ(b.measured.cols(), 2 * planar.rod().nodes() + 1);
+  double gap = 0, big = 0;
+  for (Eigen::Index j = 0; j < co.samples; ++j) {
+    const Eigen::VectorXd v = b.measured.row(j).transpose();
+    const SliderCrankSample& x = a.last_revolution[static_cast<size_t>(j)];
+    for (size_t i = 0; i < x.node_displacement.size(); ++i) {
+      for (int k = 0; k < 2; ++k) {
+        gap = std::max(gap, std::abs(v(2 * static_cast<Eigen::Index>(i) + k) - x.node_displacement[i][k]));
+        big = std::max(big, std::abs(x.node_displacement[i][k]));
+      }
+    }
+  }
+  EXPECT_LE(gap, 1e-10 * big);
+}
+
 // And back: a state of the planar mechanism, as a corotational state, is
 // the corotational mechanism's, and maps onto the planar one again
 // unchanged (its slider's travel to rounding).

@@ -72,6 +72,46 @@ TEST(PlanarSteady, TransientDecaysByTheOscillatorsMultiplier) {
   EXPECT_NEAR(r.t(0), 0.25 * (r.steady.periods - 1), 1e-12);
 }
 
+// A measure of the caller's (PlanarRunOptions::measure) in place of the
+// channels (PlanarSteadyOptions::by_measure): the bob's angle, whose
+// Fourier coefficients' change decays by the same multiplier, exp(-1/2),
+// within 4% (measured 0.6182, 1.9% above: the transient oscillates at no
+// harmonic of the period, so the largest coefficient's change beats from
+// period to period, and the observed contraction takes the slowest
+// window; the channels' 0.2%). The measure is kept at every sample. A measure the
+// steady state cannot use is refused: none, more speeds than values, or
+// values whose count changes.
+TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
+  PlanarRunOptions o;
+  o.samples = 90;
+  o.measure = [&m](const SimTK::State& s) { return Eigen::VectorXd::Constant(1, m.q(s, 1)); };
+  PlanarSteadyOptions so;
+  so.tolerance = 1e-6;
+  so.by_measure = true;
+  const PlanarRun r = run_planar_steady(m, o, so);
+  const double mu = std::exp(-0.5);
+  EXPECT_NEAR(r.steady.multiplier, mu, 0.04 * mu);
+  EXPECT_LE(r.steady.error_estimate, 1e-6);
+  ASSERT_EQ(r.measured.rows(), r.q.rows());
+  ASSERT_EQ(r.measured.cols(), 1);
+  EXPECT_EQ(r.measured.col(0), r.q.col(1));
+  so.measure_speeds = 2;
+  EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
+  so.measure_speeds = 0;
+  int calls = 0;
+  o.measure = [&calls](const SimTK::State&) { return Eigen::VectorXd::Zero(++calls < 5 ? 1 : 2); };
+  try {
+    run_planar_steady(m, o, so);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the run's measure gave 2 values (1 expected)"), std::string::npos)
+        << e.what();
+  }
+  o.measure = nullptr;
+  EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
+}
+
 // The estimate is honest: the distance from the steady state at 1e-6 to one
 // converged to 1e-9, measured the same way (the largest change of the
 // angle or speed relative to its swing), is within the estimate (measured

@@ -13,6 +13,7 @@
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "fourier_change.h"
 #include "run_support.h"
 #include "steady_estimate.h"
 #include "stepping.h"
@@ -231,44 +232,28 @@ bool revolution(const FlexibleSliderCrank& m, Stepper& st, int k, int S, RunLog&
   return true;
 }
 
-// Per-revolution Fourier coefficients (mean, cos, sin up to (S - 1) / 2)
-// of every node's (u, v), and of the crank speed.
-struct Coefficients {
-  Eigen::MatrixXd displacement;
-  Eigen::VectorXd speed;
-};
-
-Coefficients coefficients(const std::vector<Sample>& samples) {
-  const int S = static_cast<int>(samples.size()), H = (S - 1) / 2;
-  const int nodes = static_cast<int>(samples.front().node_displacement.size());
-  Eigen::MatrixXd X(S, 2 * nodes + 1);
-  for (int j = 0; j < S; ++j) {
-    for (int i = 0; i < nodes; ++i) {
-      X(j, 2 * i) = samples[j].node_displacement[i][0];
-      X(j, 2 * i + 1) = samples[j].node_displacement[i][1];
+// Per-revolution Fourier coefficients (internal::period_coefficients) of
+// every node's (u, v), and with_speed of the crank speed last.
+Eigen::MatrixXd coefficients(const std::vector<Sample>& samples, bool with_speed) {
+  const Eigen::Index S = static_cast<Eigen::Index>(samples.size());
+  const Eigen::Index nodes = static_cast<Eigen::Index>(samples.front().node_displacement.size());
+  Eigen::MatrixXd X(S, 2 * nodes + (with_speed ? 1 : 0));
+  for (Eigen::Index j = 0; j < S; ++j) {
+    const Sample& x = samples[static_cast<size_t>(j)];
+    for (Eigen::Index i = 0; i < nodes; ++i) {
+      X(j, 2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
+      X(j, 2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
     }
-    X(j, 2 * nodes) = samples[j].omega;
+    if (with_speed) X(j, 2 * nodes) = x.omega;
   }
-  Eigen::MatrixXd F(2 * H + 1, S);
-  for (int j = 0; j < S; ++j) {
-    F(0, j) = 1.0 / S;
-    for (int h = 1; h <= H; ++h) {
-      const double a = 2 * M_PI * h * j / S;
-      F(2 * h - 1, j) = 2.0 / S * std::cos(a);
-      F(2 * h, j) = 2.0 / S * std::sin(a);
-    }
-  }
-  const Eigen::MatrixXd C = F * X;
-  return {C.leftCols(2 * nodes), C.col(2 * nodes)};
+  return internal::period_coefficients(X);
 }
 
 // d: the relative change of the coefficients, displacements against their
-// largest, the crank speed (torque-driven) against the mean speed.
-double difference(const Coefficients& a, const Coefficients& b, bool with_speed) {
-  const double big = std::max(a.displacement.cwiseAbs().maxCoeff(), 1e-300);
-  double d = (a.displacement - b.displacement).cwiseAbs().maxCoeff() / big;
-  if (with_speed) d = std::max(d, (a.speed - b.speed).cwiseAbs().maxCoeff() / std::abs(a.speed(0)));
-  return d;
+// largest, the crank speed (with_speed: the last column) against the mean
+// speed.
+double difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, bool with_speed) {
+  return internal::coefficient_change(a, b, with_speed ? 1 : 0);
 }
 
 void check(const CorotationalRunOptions& o) {
@@ -296,7 +281,7 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
   const int most = o.periods > 0 ? o.periods : o.max_periods;
   Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
   Revolution rev;
-  Coefficients previous;
+  Eigen::MatrixXd previous;
   internal::PeriodChanges d(known_mu);
   bool stalled = false;  // the differences stopped falling
   for (int k = 0; run.revolutions < most; ++k) {
@@ -304,7 +289,7 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
     ++run.revolutions;
     report(rev, run);
     if (o.on_revolution) o.on_revolution(run.revolutions, most);
-    Coefficients c = coefficients(rev.samples);
+    Eigen::MatrixXd c = coefficients(rev.samples, torque);
     if (k > 0) d.add(difference(c, previous, torque));
     previous = std::move(c);
     if (d.size() == 0) continue;
@@ -466,7 +451,7 @@ double revolution_difference(const std::vector<Sample>& a, const std::vector<Sam
   if (a.empty() || a.size() != b.size() || a.front().node_displacement.size() != b.front().node_displacement.size()) {
     throw std::invalid_argument("revolution_difference: expected two revolutions of the same samples");
   }
-  return difference(coefficients(a), coefficients(b), with_speed);
+  return difference(coefficients(a, with_speed), coefficients(b, with_speed), with_speed);
 }
 
 const char* to_string(CorotationalIntegrator m) {

@@ -10,6 +10,7 @@
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "fourier_change.h"
 #include "planar_period.h"
 #include "run_support.h"
 #include "steady_estimate.h"
@@ -247,7 +248,27 @@ class Integration {
   // per sample interval).
   Integration(const PlanarMechanism& m, const PlanarRunOptions& o, const State& s0, double cpu0, const Clock& c,
               int samples)
-      : m_(m), cpu0_(cpu0), watch_(m, s0), energy_(m, s0), stepping_(m.system(), setup(o, s0, c, samples), s0) {}
+      : m_(m),
+        cpu0_(cpu0),
+        measure_(o.measure),
+        watch_(m, s0),
+        energy_(m, s0),
+        stepping_(m.system(), setup(o, s0, c, samples), s0) {}
+
+  // PlanarRunOptions::measure at sample i of n into r.measured (sized at
+  // the first); nothing without a measure.
+  void measure(const State& s, Eigen::Index i, Eigen::Index n, PlanarRun& r) const {
+    if (!measure_) return;
+    const Eigen::VectorXd v = measure_(s);
+    if (i == 0) r.measured.resize(n, v.size());
+    if (v.size() != r.measured.cols() || !v.allFinite()) {
+      std::ostringstream os;
+      os << "mechanism: the run's measure gave " << v.size() << " values (" << r.measured.cols()
+         << " expected), or one not finite, at t = " << s.getTime() << " s";
+      throw std::runtime_error(os.str());
+    }
+    r.measured.row(i) = v.transpose();
+  }
 
   // The last target reached, through Acceleration.
   const State& state() const { return stepping_.state(); }
@@ -328,6 +349,7 @@ class Integration {
 
   const PlanarMechanism& m_;
   double cpu0_;
+  std::function<Eigen::VectorXd(const State&)> measure_;
   RankWatch watch_;
   EnergyAccount energy_;
   internal::Stepping stepping_;  // after the checks its on_step calls
@@ -361,11 +383,15 @@ void size_samples(const PlanarMechanism& m, Eigen::Index n, PlanarRun& r) {
 // integration's present state. The beams' peaks start again; crossings and
 // the largest loop residual carry on.
 void sample(const PlanarMechanism& m, Integration& in, const Clock& c, int samples, PlanarRun& r) {
-  size_samples(m, samples + 1, r);
+  const Eigen::Index n = samples + 1;
+  size_samples(m, n, r);
   record(m, in.state(), 0, r);
-  for (Eigen::Index i = 1; i <= samples; ++i) {
+  in.measure(in.state(), 0, n, r);
+  for (Eigen::Index i = 1; i < n; ++i) {
     const double at = c.start + c.span * static_cast<double>(i) / static_cast<double>(samples);
-    record(m, c.by_angle ? in.to_angle(c.joint, at) : in.to(at), i, r);
+    const State& s = c.by_angle ? in.to_angle(c.joint, at) : in.to(at);
+    record(m, s, i, r);
+    in.measure(s, i, n, r);
   }
 }
 
@@ -461,6 +487,21 @@ double relative_change(const Eigen::VectorXd& before, const Eigen::VectorXd& now
   return d.cwiseAbs().maxCoeff() / std::max(most, floor);
 }
 
+// A period's change from the one before (run_planar_steady): the channels',
+// or so.by_measure the measure's Fourier coefficients over the period's
+// samples but its end.
+double period_change(const PlanarMechanism& m, const PlanarSteadyOptions& so, const PlanarRun& before,
+                     const PlanarRun& now) {
+  if (!so.by_measure) return internal::channel_change(m, before, now, now);
+  if (so.measure_speeds > now.measured.cols()) {
+    throw std::invalid_argument("run_planar_steady: measure_speeds " + std::to_string(so.measure_speeds) +
+                                " exceeds the measure's " + std::to_string(now.measured.cols()) + " values");
+  }
+  const Eigen::Index S = now.measured.rows() - 1;
+  return internal::coefficient_change(internal::period_coefficients(now.measured.topRows(S)),
+                                      internal::period_coefficients(before.measured.topRows(S)), so.measure_speeds);
+}
+
 }  // namespace
 
 namespace internal {
@@ -546,6 +587,9 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   if (!(so.tolerance > 0) || so.max_periods < 2) {
     throw std::invalid_argument("run_planar_steady: expected a positive tolerance and max_periods >= 2");
   }
+  if (so.by_measure && (!o.measure || so.measure_speeds < 0)) {
+    throw std::invalid_argument("run_planar_steady: by_measure needs a measure and measure_speeds >= 0");
+  }
   if (so.shooting) {
     PlanarRun r = internal::planar_shooting(m, o, so, s0);
     m.system().realize(r.final_state, SimTK::Stage::Acceleration);  // assigned from a period's, unrealized
@@ -563,7 +607,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);
     if (k > 0) {
-      d.add(internal::channel_change(m, before, r, r));
+      d.add(period_change(m, so, before, r));
       PlanarRun::Steady& st = r.steady;
       st.change = d.change();
       st.multiplier = d.size() >= 2 ? d.multiplier() : 0.0;
@@ -576,6 +620,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     before.q = r.q;
     before.u = r.u;
     before.deflection = r.deflection;
+    before.measured = r.measured;
   }
   in.finish(r);
   if (!(r.steady.error_estimate <= so.tolerance)) {

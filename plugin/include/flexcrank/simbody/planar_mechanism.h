@@ -10,6 +10,7 @@
 /// joint. Assembly and the checks before a run are
 /// docs/mechanism_file.md's "Checks before anything runs".
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -247,6 +248,12 @@ struct PlanarRunOptions {
   /// sub-element). The Jacobian is dense (the loops couple every body).
   AlphaStepping alpha;
   double max_cpu_s = 600;
+  /// A measure of the caller's, evaluated at every sample (its state
+  /// realized through Acceleration), equally long each time, into
+  /// PlanarRun::measured; e.g. the slider-crank's rod in its rigid frame
+  /// for the steady state's change (PlanarSteadyOptions::by_measure). May
+  /// be empty.
+  std::function<Eigen::VectorXd(const SimTK::State&)> measure;
 };
 
 /// The integrator a run with options o uses: o.integrator, or its default.
@@ -281,6 +288,9 @@ struct PlanarRun {
   /// Per sample (rows) and flexible link (columns): the midspan deflection
   /// from the chord [m].
   Eigen::MatrixXd deflection;
+  /// Per sample (rows): PlanarRunOptions::measure's values (no columns
+  /// without a measure).
+  Eigen::MatrixXd measured;
   /// Per flexible link, per sample (rows) and sub-element (columns, from
   /// node 0; a 3-node element has two): CorotationalBeam::Resultants, the
   /// axial force N (tension > 0) and shear force Q [N] and the end moments
@@ -350,6 +360,16 @@ struct PlanarSteadyOptions {
   /// section) instead of period after period; see run_planar_steady.
   bool shooting = false;
   int max_newton = 8;  ///< shooting: corrections at most before periods polish
+  /// The periods' change from PlanarRunOptions::measure instead of the
+  /// channels: the Fourier coefficients (mean, cos and sin up to harmonic
+  /// (S - 1) / 2) of its values at a period's S samples (its end left out),
+  /// their largest change from the period before, the first columns
+  /// (displacements) relative to the largest of the period's coefficients
+  /// over them, each of the last measure_speeds columns relative to its
+  /// mean. Shooting's corrections keep the channels; its polishing periods
+  /// take the measure.
+  bool by_measure = false;
+  int measure_speeds = 0;
 };
 
 /// The periodic steady state of a mechanism periodic in time
