@@ -17,6 +17,7 @@
 #include "json_writer.h"
 #include "options.h"
 #include "output_files.h"
+#include "parallel.h"
 
 namespace flexcrank::cli {
 namespace {
@@ -46,6 +47,26 @@ const char* kind_name(model::PlanarJointKind k) {
   return k == model::PlanarJointKind::pin ? "pin" : k == model::PlanarJointKind::slider ? "slider" : "weld";
 }
 
+// --steady: until --tolerance (periods or shooting), or exactly --periods
+// periods with the estimate reported.
+void parse_steady(const MechanismOptions& o, MechanismRequest& q) {
+  if (!o.t_end.empty()) {
+    throw model::InputError("options --steady and --t-end conflict: the steady state runs whole periods");
+  }
+  if (!o.periods.empty() && (!o.tolerance.empty() || !o.max_periods.empty())) {
+    throw model::InputError("options --periods and --tolerance/--max-periods conflict: give a count or a tolerance");
+  }
+  if (!o.periods.empty() && o.shooting) {
+    throw model::InputError("option --periods: not with --shooting (Newton runs to the tolerance), got " + o.periods);
+  }
+  q.steady = true;
+  q.steady_options.shooting = o.shooting;
+  if (!o.tolerance.empty()) q.steady_options.tolerance = parse_positive("--tolerance", o.tolerance, 1);
+  q.steady_options.max_periods = parse_int_in("--max-periods", o.max_periods, 2, 1000000, 500);
+  if (!o.periods.empty()) q.steady_options.periods = parse_int_in("--periods", o.periods, 1, 1000000);
+  q.run.t_end = 0;
+}
+
 // --periods needs a period: in time (model::time_period) or a motor's turn
 // (model::turn_periodic); --t-end works for any mechanism.
 void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
@@ -53,15 +74,7 @@ void parse_duration(const MechanismOptions& o, MechanismRequest& q) {
     throw model::InputError("options --periods and --t-end conflict: give one");
   }
   if (o.steady) {
-    if (!o.periods.empty() || !o.t_end.empty()) {
-      throw model::InputError(std::string("options --steady and ") + (o.t_end.empty() ? "--periods" : "--t-end") +
-                              " conflict: the steady state runs as many periods as it takes");
-    }
-    q.steady = true;
-    q.steady_options.shooting = o.shooting;
-    if (!o.tolerance.empty()) q.steady_options.tolerance = parse_positive("--tolerance", o.tolerance, 1);
-    q.steady_options.max_periods = parse_int_in("--max-periods", o.max_periods, 2, 1000000, 500);
-    q.run.t_end = 0;
+    parse_steady(o, q);
     return;
   }
   for (const auto& [name, value] : {std::pair{"--tolerance", &o.tolerance}, {"--max-periods", &o.max_periods}}) {
@@ -281,7 +294,7 @@ Json steady_json(const simbody::PlanarRun::Steady& st, const simbody::PlanarStea
           {"change", st.change},
           {"multiplier", st.multiplier},
           {"error_estimate", st.error_estimate},
-          {"tolerance", o.tolerance},
+          {"tolerance", o.periods > 0 ? Json() : Json(o.tolerance)},
           {"method", st.shooting ? "shooting" : "periods"},
           {"newton_iterations", st.shooting ? Json(st.newton_iterations) : Json()},
           {"polished", st.shooting ? Json(st.polished) : Json()},
@@ -429,7 +442,8 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
   if (q.has_start) std::cout << " from " << q.start_file;
   if (q.steady) {
     const char* period = r.steady.by_angle ? "turn" : "period";
-    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period) << " to the steady state";
+    std::cout << " (" << count(static_cast<size_t>(r.steady.periods), period)
+              << (q.steady_options.periods > 0 ? ", as --periods asks" : " to the steady state");
     if (r.steady.shooting) {
       std::cout << " by shooting, " << count(static_cast<size_t>(r.steady.newton_iterations), "Newton correction")
                 << ", monodromy multiplier " << r.steady.monodromy_multiplier
@@ -544,19 +558,30 @@ SimTK::State start_state(const MechanismRequest& q, const simbody::PlanarMechani
   }
 }
 
-void run_mechanism(const MechanismOptions& o) {
-  const MechanismRequest q = parse_mechanism(o);
-  const simbody::PlanarMechanism m(q.spec);
-  const SimTK::State start = start_state(q, m);
-  simbody::PlanarRun r;
+// The run q asks for, a progress bar on a terminal over a steady state's
+// periods; a numerical failure is one line.
+simbody::PlanarRun run_or_fail(const MechanismRequest& q, const simbody::PlanarMechanism& m,
+                               const SimTK::State& start) {
   try {
-    r = q.steady ? simbody::run_planar_steady(m, q.run, q.steady_options, start)
-                 : simbody::run_planar_mechanism(m, q.run, start);
+    if (!q.steady) return simbody::run_planar_mechanism(m, q.run, start);
+    simbody::PlanarSteadyOptions so = q.steady_options;
+    Progress progress(so.periods > 0 ? so.periods : so.max_periods, "periods");
+    so.on_period = [&progress](int done, int most) { progress.set(done, most); };
+    simbody::PlanarRun r = simbody::run_planar_steady(m, q.run, so, start);
+    progress.finish();
+    return r;
   } catch (const model::InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw NumericalFailure(e.what());
   }
+}
+
+void run_mechanism(const MechanismOptions& o) {
+  const MechanismRequest q = parse_mechanism(o);
+  const simbody::PlanarMechanism m(q.spec);
+  const SimTK::State start = start_state(q, m);
+  const simbody::PlanarRun r = run_or_fail(q, m, start);
   if (!o.out.empty()) write_file_atomic(o.out, samples_csv(q.spec, m, r));
   if (!o.save_state.empty())
     write_file_atomic(o.save_state, model::format_mechanism_state(m.state_record(r.final_state)));
@@ -568,6 +593,12 @@ void run_mechanism(const MechanismOptions& o) {
     if (!o.save_state.empty()) std::cout << "wrote " << o.save_state << "\n";
   }
   for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
+  const simbody::PlanarSteadyOptions& so = q.steady_options;
+  if (q.steady && so.periods > 0 && !(r.steady.error_estimate <= so.tolerance)) {
+    std::cerr << "flexcrank: warning: after " << r.steady.periods << (r.steady.by_angle ? " turns" : " periods")
+              << " (--periods) the steady-state error estimate is " << r.steady.error_estimate << " (> " << so.tolerance
+              << "): not yet the steady state\n";
+  }
   if (q.steady && !steady_stable(r.steady)) {
     std::cerr << "flexcrank: warning: the steady state is unstable (monodromy multiplier "
               << r.steady.monodromy_multiplier << " >= 1): a small disturbance grows\n";
@@ -585,7 +616,7 @@ void register_mechanism(CLI::App& app) {
   c->add_option(
       "--periods", o->periods,
       "periods: turns of the drive (a motor's sampled in its angle), or of the effort tables by time (default "
-      "1)");
+      "1); with --steady exactly this many, the last reported with its steady-state error estimate");
   c->add_option("--t-end", o->t_end, "run to this time [s] instead (any mechanism)");
   c->add_flag("--steady", o->steady,
               "run period after period to the periodic steady state and report its last period (a turn of the "

@@ -497,7 +497,8 @@ TEST(MechanismCli, CorotationalStateFileStartsTheSliderCrank) {
 // --steady: the rigid four-bar has no degree of freedom besides its drive,
 // so its second turn is its steady state (the change between the turns is
 // the integrator's error); a lightly damped pendulum is not steady after 3
-// periods, a numerical failure (exit 3) with no output file.
+// periods, a numerical failure (exit 3) with no output file, unless the 3
+// periods are what was asked for (--periods).
 TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   const std::string csv = temp_dir() + "/steady.csv";
   const Outcome o = run("mechanism " + model("four_bar") + " --steady --samples 36 --json --out " + csv);
@@ -520,6 +521,21 @@ TEST(MechanismCli, SteadyStateReportsItsLastPeriodAndEstimate) {
   EXPECT_NE(f.err.find("mechanism: steady state not reached in 3 periods (estimated error "), std::string::npos)
       << f.err;
   EXPECT_FALSE(std::ifstream(never).good());
+  // Exactly 3 periods (--periods): the same integration, its estimate
+  // reported (the JSON's tolerance null) and a warning that it is not yet
+  // steady, exit 0 and the last period written.
+  const std::string three = temp_dir() + "/three_periods.csv";
+  const Outcome p = run("mechanism " + pendulum + " --steady --periods 3 --json --out " + three);
+  ASSERT_EQ(p.status, 0) << p.err;
+  const nlohmann::json k = nlohmann::json::parse(p.out);
+  EXPECT_EQ(k["run"]["steady"]["periods"], 3);
+  EXPECT_TRUE(k["run"]["steady"]["tolerance"].is_null());
+  EXPECT_GT(k["run"]["steady"]["error_estimate"].get<double>(), 1e-6);
+  EXPECT_EQ(count_lines(p.err), 1) << p.err;
+  EXPECT_NE(p.err.find("warning: after 3 periods (--periods) the steady-state error estimate is "), std::string::npos)
+      << p.err;
+  EXPECT_NE(p.err.find("not yet the steady state"), std::string::npos) << p.err;
+  EXPECT_TRUE(std::ifstream(three).good());
 }
 
 // An unbalanced crank (1 kg at 0.1 m) under a motor and gravity, with
@@ -727,8 +743,12 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
       {"mechanism " + pinned,
        "pinned.urdf: a slider-crank file (its loop_joint is type slider_end): the corotational mechanism has the "
        "slider end only (got boundary pinned)"},
-      {"mechanism " + model("four_bar") + " --steady --periods 2",
-       "options --steady and --periods conflict: the steady state runs as many periods as it takes"},
+      {"mechanism " + model("four_bar") + " --steady --t-end 2",
+       "options --steady and --t-end conflict: the steady state runs whole periods"},
+      {"mechanism " + model("four_bar") + " --steady --periods 2 --tolerance 1e-3",
+       "options --periods and --tolerance/--max-periods conflict: give a count or a tolerance"},
+      {"mechanism " + model("four_bar") + " --steady --shooting --periods 2",
+       "option --periods: not with --shooting (Newton runs to the tolerance), got 2"},
       {"mechanism " + model("four_bar") + " --tolerance 1e-6", "option --tolerance needs --steady"},
       {"mechanism " + model("four_bar") + " --shooting", "option --shooting needs --steady"},
       {"mechanism " + model("four_bar") + " --steady --max-periods 1",

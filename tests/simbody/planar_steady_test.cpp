@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +111,38 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
         << e.what();
   }
   o.measure = nullptr;
+  EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
+}
+
+// Exactly so.periods periods: as many as the tolerance takes are the same
+// integration, the same estimate (equal: the same operations); fewer
+// report their estimate, above the tolerance, without throwing; one
+// period has no estimate (Inf). on_period counts every period against the
+// most the run makes.
+TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
+  PlanarRunOptions o;
+  o.samples = 90;
+  PlanarSteadyOptions so;
+  so.tolerance = 1e-6;
+  const PlanarRun until = run_planar_steady(m, o, so);
+  std::vector<std::pair<int, int>> calls;
+  so.on_period = [&calls](int done, int most) { calls.emplace_back(done, most); };
+  so.periods = until.steady.periods;
+  const PlanarRun exactly = run_planar_steady(m, o, so);
+  EXPECT_EQ(exactly.steady.periods, until.steady.periods);
+  EXPECT_EQ(exactly.steady.error_estimate, until.steady.error_estimate);
+  EXPECT_EQ(exactly.q, until.q);
+  ASSERT_EQ(calls.size(), static_cast<size_t>(so.periods));
+  EXPECT_EQ(calls.back(), std::make_pair(so.periods, so.periods));
+  so.periods = 4;
+  const PlanarRun four = run_planar_steady(m, o, so);
+  EXPECT_EQ(four.steady.periods, 4);
+  EXPECT_GT(four.steady.error_estimate, so.tolerance);
+  EXPECT_TRUE(std::isfinite(four.steady.error_estimate));
+  so.periods = 1;
+  EXPECT_TRUE(std::isinf(run_planar_steady(m, o, so).steady.error_estimate));
+  so.shooting = true;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }
 

@@ -590,6 +590,9 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   if (so.by_measure && (!o.measure || so.measure_speeds < 0)) {
     throw std::invalid_argument("run_planar_steady: by_measure needs a measure and measure_speeds >= 0");
   }
+  if (so.periods < 0 || (so.periods > 0 && so.shooting)) {
+    throw std::invalid_argument("run_planar_steady: expected periods >= 0, and 0 with shooting");
+  }
   if (so.shooting) {
     PlanarRun r = internal::planar_shooting(m, o, so, s0);
     m.system().realize(r.final_state, SimTK::Stage::Acceleration);  // assigned from a period's, unrealized
@@ -602,7 +605,10 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   r.assembly_residual = internal::largest_loop_residual(m, s0);
   r.steady.by_angle = c.by_angle;
   internal::PeriodChanges d;
-  for (int k = 0; k < so.max_periods; ++k) {
+  r.steady.change = NAN;  // until a second period
+  r.steady.error_estimate = INFINITY;
+  const int most = so.periods > 0 ? so.periods : so.max_periods;
+  for (int k = 0; k < most; ++k) {
     sample(m, in, {c.by_angle, c.joint, c.start + k * c.span, c.span}, o.samples, r);
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);
@@ -615,15 +621,16 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
       // degrees of freedom: the change is the distance.
       const bool floor = m.degrees_of_freedom() == 0 || st.change <= 100 * o.accuracy;
       st.error_estimate = floor ? st.change : d.estimate();
-      if (st.error_estimate <= so.tolerance || d.stalled()) break;
     }
+    if (so.on_period) so.on_period(k + 1, most);
+    if (so.periods == 0 && k > 0 && (r.steady.error_estimate <= so.tolerance || d.stalled())) break;
     before.q = r.q;
     before.u = r.u;
     before.deflection = r.deflection;
     before.measured = r.measured;
   }
   in.finish(r);
-  if (!(r.steady.error_estimate <= so.tolerance)) {
+  if (so.periods == 0 && !(r.steady.error_estimate <= so.tolerance)) {
     std::ostringstream os;
     os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
        << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change

@@ -356,6 +356,13 @@ PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions&
 struct PlanarSteadyOptions {
   double tolerance = 1e-6;  ///< the steady-state error estimate to reach
   int max_periods = 500;    ///< give up after this many periods (shooting: all it integrates)
+  /// > 0: exactly this many periods, the estimate reported, not required
+  /// (Inf with a single period); not with shooting. 0: until the tolerance.
+  int periods = 0;
+  /// Called after every period with the periods so far and the most the run
+  /// makes (periods, or max_periods), e.g. for a progress bar; not by
+  /// shooting. May be empty.
+  std::function<void(int done, int most)> on_period;
   /// Newton on the periodicity of the state at the period's start (the
   /// section) instead of period after period; see run_planar_steady.
   bool shooting = false;
