@@ -146,6 +146,33 @@ TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }
 
+// A steady run's energy balance is its last period's, the one it reports:
+// its gross work is what 4 periods from the start take more than 3 (the
+// same integration, sampled at the same times: measured 8e-15 apart, 1e-9
+// allowed), and its residual, measured from the period's start, is at
+// most twice the whole run's (each is the largest drift of E - W from its
+// value at its own start; measured 1.2e-9 J against 3.4e-9 J).
+TEST(PlanarSteady, EnergyBalanceIsTheLastPeriods) {
+  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
+  PlanarRunOptions o;
+  o.samples = 90;
+  PlanarSteadyOptions so;
+  so.periods = 4;
+  const PlanarRun steady4 = run_planar_steady(m, o, so);
+  PlanarRunOptions t = o;
+  t.samples = 4 * o.samples;
+  t.t_end = 4 * 0.25;
+  const PlanarRun four = run_planar_mechanism(m, t);
+  t.samples = 3 * o.samples;
+  t.t_end = 3 * 0.25;
+  const PlanarRun three = run_planar_mechanism(m, t);
+  const double last = four.gross_work - three.gross_work;
+  EXPECT_GT(last, 0.1 * four.gross_work);
+  EXPECT_NEAR(steady4.gross_work, last, 1e-9 * last);
+  EXPECT_LE(steady4.energy_balance_residual, 2 * four.energy_balance_residual);
+  EXPECT_LE(steady4.energy_balance_residual, 1e-6 * steady4.gross_work);
+}
+
 // The estimate is honest: the distance from the steady state at 1e-6 to one
 // converged to 1e-9, measured the same way (the largest change of the
 // angle or speed relative to its swing), is within the estimate (measured

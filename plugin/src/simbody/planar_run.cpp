@@ -122,6 +122,8 @@ class EnergyAccount {
   void add(const State& s) { balance_.add(s.getTime(), m_.mechanical_energy(s), work(s), power(s)); }
   double residual() const { return balance_.residual(); }
   double gross() const { return balance_.gross(); }
+  // Starts the balance again from s.
+  void restart(const State& s) { balance_ = {s.getTime(), m_.mechanical_energy(s), work(s), power(s)}; }
 
  private:
   double work(const State& s) const {
@@ -285,6 +287,10 @@ class Integration {
     guarded([&] { stepping_.to_angle(m_.body(m_.spec().joints[j].child), m_.spec().joints[j].name, target); });
     return state();
   }
+
+  // The energy balance from the present state on (a steady run's last
+  // period's).
+  void restart_energy() { energy_.restart(state()); }
 
   // The run's totals into r.
   void finish(PlanarRun& r) const {
@@ -609,6 +615,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   r.steady.error_estimate = INFINITY;
   const int most = so.periods > 0 ? so.periods : so.max_periods;
   for (int k = 0; k < most; ++k) {
+    in.restart_energy();  // the balance over the period (the last one's reported)
     sample(m, in, {c.by_angle, c.joint, c.start + k * c.span, c.span}, o.samples, r);
     r.steady.periods = k + 1;
     r.steady.period = r.t(r.t.size() - 1) - r.t(0);

@@ -304,7 +304,8 @@ struct PlanarRun {
   SimTK::State final_state;  ///< at t_end, realized through Acceleration
   /// Largest |E(t) - E(0) - (W_drive + W_effort - D_damping - D_friction)|
   /// over every internal step, and the gross work: the integral of the
-  /// powers' magnitudes (trapezoidal over the steps) [J].
+  /// powers' magnitudes (trapezoidal over the steps) [J]. A steady state's
+  /// (run_planar_steady): over its last period, from that period's start.
   double energy_balance_residual = 0, gross_work = 0;
   double assembly_residual = 0;  ///< largest loop residual after assembly [m]
   double max_loop_residual = 0;  ///< largest over the samples [m]
@@ -395,7 +396,8 @@ struct PlanarSteadyOptions {
 /// with a change below 100 times o.accuracy (the integrator's own error,
 /// where mu is noise; generalized-alpha's fixed iterations make a smooth
 /// map whose changes fall to round-off, and it keeps the default's 1e-8), the estimate is the change itself. Returns
-/// the last period's samples; energy balance, steps and CPU over the whole run.
+/// the last period's samples and its energy balance (every step of it);
+/// steps and CPU over the whole run.
 /// @throws model::InputError when the mechanism is periodic in neither,
 /// std::runtime_error as run_planar_mechanism, and when the estimate does
 /// not reach the tolerance in max_periods periods or the changes stop
