@@ -370,11 +370,13 @@ void expect_lost_dof_near(const PlanarMechanism& m, const PlanarRunOptions& o, d
   try {
     (void)run_planar_mechanism(m, o);
     ADD_FAILURE() << "ran through the position where a degree of freedom is lost";
-  } catch (const std::runtime_error& failure) {
+  } catch (const PlanarRunFailure& failure) {
     const std::string what = failure.what();
+    EXPECT_EQ(failure.kind, PlanarRunFailure::Kind::lost_freedom) << what;
     const size_t at = what.find("loses a degree of freedom at t = ");
     ASSERT_NE(at, std::string::npos) << what;
     EXPECT_NEAR(std::stod(what.substr(what.find("t = ", at) + 4)), t, tolerance) << what;
+    EXPECT_NEAR(failure.t, t, tolerance) << what;
   }
 }
 

@@ -106,9 +106,10 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
   try {
     run_planar_steady(m, o, so);
     ADD_FAILURE() << "no error";
-  } catch (const std::runtime_error& e) {
+  } catch (const PlanarRunFailure& e) {
     EXPECT_NE(std::string(e.what()).find("the run's measure gave 2 values (1 expected)"), std::string::npos)
         << e.what();
+    EXPECT_EQ(e.kind, PlanarRunFailure::Kind::non_finite);
   }
   o.measure = nullptr;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
@@ -142,6 +143,19 @@ TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
   EXPECT_TRUE(std::isfinite(four.steady.error_estimate));
   so.periods = 1;
   EXPECT_TRUE(std::isinf(run_planar_steady(m, o, so).steady.error_estimate));
+  // The same 4 periods asked to reach the tolerance: not converged, when
+  // the fourth period ends.
+  so.periods = 0;
+  so.max_periods = 4;
+  try {
+    run_planar_steady(m, o, so);
+    ADD_FAILURE() << "no error";
+  } catch (const PlanarRunFailure& e) {
+    EXPECT_EQ(e.kind, PlanarRunFailure::Kind::not_converged) << e.what();
+    EXPECT_NEAR(e.t, 4 * 0.25, 1e-12) << e.what();
+  }
+  so.max_periods = 500;
+  so.periods = 1;
   so.shooting = true;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }

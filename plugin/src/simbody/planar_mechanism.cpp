@@ -490,9 +490,11 @@ std::vector<double> PlanarMechanism::solve_reacting_normals(const State& s) cons
       for (size_t j : reacting_) who += (who.empty() ? "the guides of joints '" : "', '") + spec_.joints[j].name;
       who += "'";
     }
-    throw std::runtime_error(who + ": no normal force is consistent with " + (failing >= 0 ? "its" : "their") +
-                             " friction at t = " + fmt(s.getTime()) +
-                             " s (friction_coefficient too large for the mechanism's pose)");
+    throw PlanarRunFailure(PlanarRunFailure::Kind::friction_locked,
+                           who + ": no normal force is consistent with " + (failing >= 0 ? "its" : "their") +
+                               " friction at t = " + fmt(s.getTime()) +
+                               " s (friction_coefficient too large for the mechanism's pose)",
+                           s.getTime());
   }
   std::vector<double> normals(spec_.joints.size(), 0.0);
   for (Eigen::Index i = 0; i < n; ++i) normals[reacting_[static_cast<size_t>(i)]] = N(i);

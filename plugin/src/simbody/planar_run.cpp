@@ -89,7 +89,7 @@ class RankWatch {
     os << ": the loops' Jacobian became singular (a change point or a toggle position driven through), "
           "reciprocal condition number "
        << last_ << how;
-    throw std::runtime_error(os.str());
+    throw PlanarRunFailure(PlanarRunFailure::Kind::lost_freedom, os.str(), t);
   }
 
   // The free Jacobian's reciprocal condition number, with the sign of the
@@ -224,7 +224,7 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
       !finite(r.loop_reaction_y)) {
     std::ostringstream os;
     os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
-    throw std::runtime_error(os.str());
+    throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), s.getTime());
   }
   check_limits(m, s, r.drive_force(i), r);
 }
@@ -267,7 +267,7 @@ class Integration {
       std::ostringstream os;
       os << "mechanism: the run's measure gave " << v.size() << " values (" << r.measured.cols()
          << " expected), or one not finite, at t = " << s.getTime() << " s";
-      throw std::runtime_error(os.str());
+      throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), s.getTime());
     }
     r.measured.row(i) = v.transpose();
   }
@@ -349,8 +349,22 @@ class Integration {
       f();
     } catch (const internal::StepFailure& e) {
       if (e.kind == internal::StepFailureKind::integrator_failed) watch_.integrator_failed(e.t);
-      throw std::runtime_error(std::string("mechanism: ") + e.what());
+      throw PlanarRunFailure(kind_of(e.kind), std::string("mechanism: ") + e.what(), e.t);
     }
+  }
+
+  static PlanarRunFailure::Kind kind_of(internal::StepFailureKind k) {
+    switch (k) {
+      case internal::StepFailureKind::cpu_limit:
+        return PlanarRunFailure::Kind::cpu_limit;
+      case internal::StepFailureKind::non_finite:
+        return PlanarRunFailure::Kind::non_finite;
+      case internal::StepFailureKind::stalled:
+        return PlanarRunFailure::Kind::stalled;
+      case internal::StepFailureKind::integrator_failed:
+        break;
+    }
+    return PlanarRunFailure::Kind::integrator_failed;
   }
 
   const PlanarMechanism& m_;
@@ -645,7 +659,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
        << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
                              (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
                        : ")");
-    throw std::runtime_error(os.str());
+    throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), r.final_state.getTime());
   }
   return r;
 }

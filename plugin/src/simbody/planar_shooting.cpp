@@ -159,7 +159,7 @@ class PeriodMap {
     if (periods_ >= so_.max_periods) {
       std::ostringstream os;
       os << "mechanism: steady state not reached by shooting in " << periods_ << " periods (--max-periods)";
-      throw std::runtime_error(os.str());
+      throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), s.getTime());
     }
     m_.system().realize(s, SimTK::Stage::Acceleration);  // a State's assignment drops its realization
     PlanarRun r = steady_period_from(m_, o, s, cpu0_);
@@ -182,8 +182,9 @@ class PeriodMap {
     if (o_.integrator != kGeneralizedAlpha) return differences(x0, b, period, o_, false);
     try {
       return differences(x0, b, period, smooth_, true);
-    } catch (const std::runtime_error&) {
-      if (periods_ >= so_.max_periods || cpu_seconds() - cpu0_ >= o_.max_cpu_s) throw;  // a cap, not the steps
+    } catch (const PlanarRunFailure& e) {
+      using Kind = PlanarRunFailure::Kind;
+      if (e.kind == Kind::not_converged || e.kind == Kind::cpu_limit) throw;  // a cap, not the steps
       ++converged_monodromies_;
       return differences(x0, b, period, converged_, true);
     }
@@ -243,7 +244,7 @@ PlanarRun polish(const PlanarMechanism& m, const PlanarRunOptions& o, const Plan
     std::ostringstream os;
     os << "mechanism: steady state not reached by shooting in " << map.periods()
        << " periods (--max-periods): estimated error " << last.steady.error_estimate << " > tolerance " << so.tolerance;
-    throw std::runtime_error(os.str());
+    throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), s.getTime());
   }
   PlanarRun r = run_planar_steady(m, o, p, s);
   const int periods = r.steady.periods;
@@ -280,7 +281,7 @@ PlanarRun planar_shooting(const PlanarMechanism& m, const PlanarRunOptions& o, c
       std::ostringstream os;
       os << "mechanism: shooting: I - monodromy is singular (largest multiplier " << mu << ", reciprocal condition "
          << lu.rcond() << "): a coordinate that nothing holds to a period";
-      throw std::runtime_error(os.str());
+      throw PlanarRunFailure(PlanarRunFailure::Kind::singular, os.str(), r.final_state.getTime());
     }
     const State s = section.state(x + lu.solve(F));  // P(x + dx) ~ P(x) + (I - A) dx = x + dx
     x_before = x;
@@ -299,7 +300,7 @@ PlanarRun planar_shooting(const PlanarMechanism& m, const PlanarRunOptions& o, c
     if (!std::isfinite(err)) {
       std::ostringstream os;
       os << "mechanism: shooting: NaN or Inf in the periodicity residual at t = " << r.final_state.getTime() << " s";
-      throw std::runtime_error(os.str());
+      throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), r.final_state.getTime());
     }
     if (err <= so.tolerance) {
       // The steady state's own multiplier: its monodromy by differences.

@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -256,6 +257,26 @@ struct PlanarRunOptions {
   std::function<Eigen::VectorXd(const SimTK::State&)> measure;
 };
 
+/// A planar run's numerical failure (run_planar_mechanism,
+/// run_planar_steady): what() is its one line, `kind` what happened and
+/// `t` when.
+class PlanarRunFailure : public std::runtime_error {
+ public:
+  enum class Kind {
+    lost_freedom,       ///< the loops' Jacobian became singular (a change point or toggle driven through)
+    integrator_failed,  ///< the integrator gave up
+    non_finite,         ///< NaN or Inf in the state, or in PlanarRunOptions::measure's values
+    stalled,            ///< the motor's joint neither turns nor accelerates forwards
+    cpu_limit,          ///< PlanarRunOptions::max_cpu_s reached
+    friction_locked,    ///< no guide normal force is consistent with its friction (Painleve)
+    not_converged,      ///< the steady state's tolerance not met within its periods
+    singular,           ///< shooting: I - dP/dx singular
+  };
+  PlanarRunFailure(Kind k, const std::string& what, double at) : std::runtime_error(what), kind(k), t(at) {}
+  Kind kind;
+  double t;  ///< [s]: when (not_converged, singular: the last period's end)
+};
+
 /// The integrator a run with options o uses: o.integrator, or its default.
 std::string planar_integrator(const PlanarMechanism& m, const PlanarRunOptions& o);
 
@@ -344,10 +365,11 @@ struct PlanarRun {
 /// steps in time bring the angle to 1e-12 rad, and an overshoot is
 /// interpolated by cubic Hermite between the last two).
 /// @throws model::InputError for turns without a motor on a pin,
-/// std::runtime_error naming the time reached when the mechanism loses a
+/// PlanarRunFailure naming the time reached when the mechanism loses a
 /// degree of freedom (the loops' Jacobian becomes singular: a change point
 /// or a toggle driven through), the integrator fails, a value is not
-/// finite, the motor's joint stalls, or the CPU cap is reached.
+/// finite, the motor's joint stalls, a guide's friction has no consistent
+/// normal force, or the CPU cap is reached.
 PlanarRun run_planar_mechanism(const PlanarMechanism& m, const PlanarRunOptions& o);
 /// The same from `start` (a state of m through Acceleration, such as
 /// PlanarMechanism::state_from's) instead of the assembled state at t = 0.
@@ -399,7 +421,7 @@ struct PlanarSteadyOptions {
 /// the last period's samples and its energy balance (every step of it);
 /// steps and CPU over the whole run.
 /// @throws model::InputError when the mechanism is periodic in neither,
-/// std::runtime_error as run_planar_mechanism, and when the estimate does
+/// PlanarRunFailure as run_planar_mechanism, and when the estimate does
 /// not reach the tolerance in max_periods periods or the changes stop
 /// falling (over 16 periods) above it.
 ///
@@ -429,7 +451,7 @@ struct PlanarSteadyOptions {
 /// slider-crank at 8 elements, measured; docs/mechanism_file.md).
 /// CPodes' error control makes the map smooth only to its accuracy.
 /// Returns the last period integrated (its times from the start's).
-/// @throws std::runtime_error also when I - dP/dx is singular (a
+/// @throws PlanarRunFailure also when I - dP/dx is singular (a
 /// coordinate nothing holds, e.g. a free slider periodic in time).
 PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o, const PlanarSteadyOptions& so);
 /// The same from `start` (as run_planar_mechanism's): the periods from its
