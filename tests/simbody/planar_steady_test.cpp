@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -74,6 +75,26 @@ TEST(PlanarSteady, TransientDecaysByTheOscillatorsMultiplier) {
   EXPECT_NEAR(r.t(0), 0.25 * (r.steady.periods - 1), 1e-12);
 }
 
+// The pendulum, and the options of a run of 90 samples a period to its
+// steady state.
+struct PendulumSteady {
+  PlanarMechanism m{model::parse_planar_mechanism(kPendulum, "pendulum.urdf")};
+  PlanarRunOptions o;
+  PlanarSteadyOptions so;
+  PendulumSteady() { o.samples = 90; }
+};
+
+// The failure run_planar_steady ends in, or none.
+std::optional<PlanarRunFailure> failure_of(const PlanarMechanism& m, const PlanarRunOptions& o,
+                                           const PlanarSteadyOptions& so) {
+  try {
+    run_planar_steady(m, o, so);
+  } catch (const PlanarRunFailure& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
 // A measure of the caller's (PlanarRunOptions::measure) in place of the
 // channels (PlanarSteadyOptions::by_measure): the bob's angle, whose
 // Fourier coefficients' change decays by the same multiplier, exp(-1/2),
@@ -103,14 +124,11 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
   so.measure_speeds = 0;
   int calls = 0;
   o.measure = [&calls](const SimTK::State&) { return Eigen::VectorXd::Zero(++calls < 5 ? 1 : 2); };
-  try {
-    run_planar_steady(m, o, so);
-    ADD_FAILURE() << "no error";
-  } catch (const PlanarRunFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("the run's measure gave 2 values (1 expected)"), std::string::npos)
-        << e.what();
-    EXPECT_EQ(e.kind, PlanarRunFailure::Kind::non_finite);
-  }
+  const std::optional<PlanarRunFailure> sized = failure_of(m, o, so);
+  ASSERT_TRUE(sized.has_value());
+  EXPECT_NE(std::string(sized->what()).find("the run's measure gave 2 values (1 expected)"), std::string::npos)
+      << sized->what();
+  EXPECT_EQ(sized->kind, PlanarRunFailure::Kind::non_finite);
   o.measure = nullptr;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }
@@ -121,10 +139,8 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
 // period has no estimate (Inf). on_period counts every period against the
 // most the run makes.
 TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
-  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
-  PlanarRunOptions o;
-  o.samples = 90;
-  PlanarSteadyOptions so;
+  PendulumSteady pendulum;
+  auto& [m, o, so] = pendulum;
   so.tolerance = 1e-6;
   const PlanarRun until = run_planar_steady(m, o, so);
   std::vector<std::pair<int, int>> calls;
@@ -147,13 +163,10 @@ TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
   // the fourth period ends.
   so.periods = 0;
   so.max_periods = 4;
-  try {
-    run_planar_steady(m, o, so);
-    ADD_FAILURE() << "no error";
-  } catch (const PlanarRunFailure& e) {
-    EXPECT_EQ(e.kind, PlanarRunFailure::Kind::not_converged) << e.what();
-    EXPECT_NEAR(e.t, 4 * 0.25, 1e-12) << e.what();
-  }
+  const std::optional<PlanarRunFailure> short_of = failure_of(m, o, so);
+  ASSERT_TRUE(short_of.has_value());
+  EXPECT_EQ(short_of->kind, PlanarRunFailure::Kind::not_converged) << short_of->what();
+  EXPECT_NEAR(short_of->t, 4 * 0.25, 1e-12) << short_of->what();
   so.max_periods = 500;
   so.periods = 1;
   so.shooting = true;
@@ -167,10 +180,8 @@ TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
 // most twice the whole run's (each is the largest drift of E - W from its
 // value at its own start; measured 1.2e-9 J against 3.4e-9 J).
 TEST(PlanarSteady, EnergyBalanceIsTheLastPeriods) {
-  const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
-  PlanarRunOptions o;
-  o.samples = 90;
-  PlanarSteadyOptions so;
+  PendulumSteady pendulum;
+  auto& [m, o, so] = pendulum;
   so.periods = 4;
   const PlanarRun steady4 = run_planar_steady(m, o, so);
   PlanarRunOptions t = o;
