@@ -454,9 +454,13 @@ void write_text(const MechanismRequest& q, const simbody::PlanarMechanism& m, co
                   << " by Newton steps to convergence (smooth ones failed)";
       }
     }
-    std::cout << ": estimated error " << r.steady.error_estimate << ", change " << r.steady.change << " per " << period
-              << ", contraction " << r.steady.multiplier << "; the last " << period << " reported, " << r.steady.period
-              << " s)";
+    if (std::isfinite(r.steady.change)) {
+      std::cout << ": estimated error " << r.steady.error_estimate << ", change " << r.steady.change << " per "
+                << period << ", contraction " << r.steady.multiplier;
+    } else {
+      std::cout << ": no estimate from a single " << period;
+    }
+    std::cout << "; the last " << period << " reported, " << r.steady.period << " s)";
   } else if (q.periods > 0) {
     std::cout << " (" << count(static_cast<size_t>(q.periods), q.spec.driven ? "turn" : "period")
               << (q.spec.driven ? " of the drive)" : " of the effort tables)");
@@ -595,9 +599,14 @@ void run_mechanism(const MechanismOptions& o) {
   for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
   const simbody::PlanarSteadyOptions& so = q.steady_options;
   if (q.steady && so.periods > 0 && !(r.steady.error_estimate <= so.tolerance)) {
-    std::cerr << "flexcrank: warning: after " << r.steady.periods << (r.steady.by_angle ? " turns" : " periods")
-              << " (--periods) the steady-state error estimate is " << r.steady.error_estimate << " (> " << so.tolerance
-              << "): not yet the steady state\n";
+    std::cerr << "flexcrank: warning: after "
+              << count(static_cast<size_t>(r.steady.periods), r.steady.by_angle ? "turn" : "period")
+              << " (--periods) the steady-state error estimate is ";
+    if (std::isfinite(r.steady.error_estimate)) {
+      std::cerr << r.steady.error_estimate << " (> " << so.tolerance << "): not yet the steady state\n";
+    } else {
+      std::cerr << "unknown (it needs two periods)\n";
+    }
   }
   if (q.steady && !steady_stable(r.steady)) {
     std::cerr << "flexcrank: warning: the steady state is unstable (monodromy multiplier "

@@ -103,7 +103,7 @@ std::optional<PlanarRunFailure> failure_of(const PlanarMechanism& m, const Plana
 // period to period, and the observed contraction takes the slowest
 // window; the channels' 0.2%). The measure is kept at every sample. A measure the
 // steady state cannot use is refused: none, more speeds than values, or
-// values whose count changes.
+// values whose count changes; one not finite fails the run.
 TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
   const PlanarMechanism m(model::parse_planar_mechanism(kPendulum, "pendulum.urdf"));
   PlanarRunOptions o;
@@ -124,11 +124,20 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
   so.measure_speeds = 0;
   int calls = 0;
   o.measure = [&calls](const SimTK::State&) { return Eigen::VectorXd::Zero(++calls < 5 ? 1 : 2); };
-  const std::optional<PlanarRunFailure> sized = failure_of(m, o, so);
-  ASSERT_TRUE(sized.has_value());
-  EXPECT_NE(std::string(sized->what()).find("the run's measure gave 2 values (1 expected)"), std::string::npos)
-      << sized->what();
-  EXPECT_EQ(sized->kind, PlanarRunFailure::Kind::non_finite);
+  try {
+    run_planar_steady(m, o, so);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the run's measure gave 2 values at t = "), std::string::npos) << e.what();
+  }
+  // A value not finite is the run's numerical failure.
+  calls = 0;
+  o.measure = [&calls](const SimTK::State&) { return Eigen::VectorXd::Constant(1, ++calls < 5 ? 0.0 : NAN); };
+  const std::optional<PlanarRunFailure> nan = failure_of(m, o, so);
+  ASSERT_TRUE(nan.has_value());
+  EXPECT_EQ(nan->kind, PlanarRunFailure::Kind::non_finite);
+  EXPECT_NE(std::string(nan->what()).find("mechanism: NaN or Inf in the run's measure at t = "), std::string::npos)
+      << nan->what();
   o.measure = nullptr;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }
