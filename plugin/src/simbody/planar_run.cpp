@@ -263,13 +263,14 @@ class Integration {
     if (!measure_) return;
     const Eigen::VectorXd v = measure_(s);
     if (i == 0) r.measured.resize(n, v.size());
-    std::ostringstream os;
     if (v.size() != r.measured.cols()) {
+      std::ostringstream os;
       os << "run_planar_mechanism: the run's measure gave " << v.size() << " values at t = " << s.getTime() << " s, "
          << r.measured.cols() << " at the period's start";
       throw std::invalid_argument(os.str());
     }
     if (!v.allFinite()) {
+      std::ostringstream os;
       os << "mechanism: NaN or Inf in the run's measure at t = " << s.getTime() << " s";
       throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), s.getTime());
     }
