@@ -222,24 +222,28 @@ Eigen::VectorXd rod_measure(const PlanarSliderCrank& m, const SimTK::State& s) {
   return v;
 }
 
-// The planar run's steady state by run_corotational's measure (the Fourier
-// coefficients of the rod's nodes in its rigid frame, and of the crank's
-// speed) is run_corotational's on the same system: one integration sampled
-// at the same crank angles, one estimate. On the compressor, 20 samples a
-// turn, to 1e-4: the same turns (13), the same change (6.95e-5),
-// multiplier (0.572) and estimate (9.29e-5) to rounding (measured: 1.8e-16,
-// 3e-14 and 2.5e-16 apart), and the same last turn (the nodes' largest gap
-// 2.3e-12 of the largest displacement; 1e-10 allowed).
-TEST(PlanarSliderCrank, SteadyStateByTheRodsMeasureIsTheCorotationalRuns) {
+// run_corotational's revolutions of a PlanarSliderCrank are the planar
+// run's steady state by the rod's measure (the Fourier coefficients of the
+// rod's nodes in its rigid frame, and of the crank's speed): one
+// integration, so the same turns, change, multiplier and estimate, and its
+// last revolution the measured period, exactly. On the compressor, 20
+// samples a turn, to 1e-4: 13 turns, change 6.95e-5, multiplier 0.572,
+// estimate 9.29e-5 (before the revolutions ran on the planar path their own
+// loop gave these to 1.8e-16, 3e-14 and 2.5e-16).
+TEST(PlanarSliderCrank, RevolutionsAreThePlanarSteadyStateByTheRodsMeasure) {
   const PlanarSliderCrank planar(model::planar_slider_crank(bundled("fung_chen_1997_compressor"), "slider_crank"));
   CorotationalRunOptions co;
   co.samples = 20;
   co.tolerance = 1e-4;
+  int calls = 0;
+  co.on_revolution = [&calls](int, int) { ++calls; };
   const CorotationalRun a = run_corotational(planar, co);
   ASSERT_EQ(a.status, CorotationalRun::Status::ok) << a.message;
   PlanarRunOptions po;
   po.samples = co.samples;
   po.accuracy = co.accuracy;
+  po.integrator = "cpodes";
+  po.every_step = false;
   po.measure = [&planar](const SimTK::State& s) { return rod_measure(planar, s); };
   PlanarSteadyOptions so;
   so.tolerance = co.tolerance;
@@ -248,28 +252,27 @@ TEST(PlanarSliderCrank, SteadyStateByTheRodsMeasureIsTheCorotationalRuns) {
   const PlanarRun b = run_planar_steady(planar.mechanism(), po, so);
   ASSERT_TRUE(b.steady.by_angle);
   EXPECT_EQ(b.steady.periods, a.revolutions);
-  // The change is a difference of coefficients in units of the largest:
-  // the two integrations' rounding (the nodes' 3e-12 of the largest
-  // displacement, below) is 1e-13 of it; 1e-11 allowed for the change and
-  // the estimate, 1e-8 for the multiplier, a ratio of two changes.
-  EXPECT_NEAR(b.steady.change, a.difference, 1e-11);
-  EXPECT_NEAR(b.steady.multiplier, a.floquet_multiplier, 1e-8);
-  EXPECT_NEAR(b.steady.error_estimate, a.steady_error_estimate, 1e-11);
-  EXPECT_LE(b.steady.error_estimate, co.tolerance);
+  EXPECT_EQ(calls, a.revolutions);
+  EXPECT_GE(a.revolutions, 3);
+  EXPECT_EQ(b.steady.change, a.difference);
+  EXPECT_EQ(b.steady.multiplier, a.floquet_multiplier);
+  EXPECT_EQ(b.steady.error_estimate, a.steady_error_estimate);
+  EXPECT_LE(a.steady_error_estimate, co.tolerance);
+  EXPECT_EQ(a.mean_speed, 2 * M_PI / b.steady.period);
+  EXPECT_EQ(a.energy_balance_residual, b.energy_balance_residual);
+  EXPECT_EQ(a.gross_work, b.gross_work);
   ASSERT_EQ(b.measured.rows(), co.samples + 1);
   ASSERT_EQ(b.measured.cols(), 2 * planar.rod().nodes() + 1);
-  double gap = 0, big = 0;
+  ASSERT_EQ(a.last_revolution.size(), static_cast<size_t>(co.samples));
   for (Eigen::Index j = 0; j < co.samples; ++j) {
-    const Eigen::VectorXd v = b.measured.row(j).transpose();
     const SliderCrankSample& x = a.last_revolution[static_cast<size_t>(j)];
+    EXPECT_EQ(x.t, b.t(j)) << j;
     for (size_t i = 0; i < x.node_displacement.size(); ++i) {
-      for (int k = 0; k < 2; ++k) {
-        gap = std::max(gap, std::abs(v(2 * static_cast<Eigen::Index>(i) + k) - x.node_displacement[i][k]));
-        big = std::max(big, std::abs(x.node_displacement[i][k]));
-      }
+      for (int k = 0; k < 2; ++k)
+        EXPECT_EQ(x.node_displacement[i][k], b.measured(j, 2 * static_cast<Eigen::Index>(i) + k));
     }
+    EXPECT_EQ(x.omega, b.measured(j, b.measured.cols() - 1)) << j;
   }
-  EXPECT_LE(gap, 1e-10 * big);
 }
 
 // And back: a state of the planar mechanism, as a corotational state, is

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 #include "fourier_change.h"
 #include "run_support.h"
 #include "steady_estimate.h"
@@ -38,11 +40,13 @@ struct RunLog {
   IntegratorStats stats;
   StderrCapture capture;
 
-  bool fail(Status s, const std::string& why, double t) {
+  bool fail(Status s, const std::string& why, double t) { return fail_line(s, why + " at t = " + fmt(t) + " s", t); }
+  /// The same with a line that says when itself.
+  bool fail_line(Status s, const std::string& line, double t) {
     if (status == Status::ok) {
       status = s;
       failure_time = t;
-      message = why + " at t = " + fmt(t) + " s";
+      message = line;
     }
     return false;
   }
@@ -166,25 +170,33 @@ class Stepper {
   internal::Stepping stepping_;
 };
 
-// A sample checked for what ends a run: non-finite values, a stalled crank,
-// a node further than L from its rigid place.
-bool usable(const FlexibleSliderCrank& m, const Sample& x, RunLog& log) {
+// What ends a run in a sample: non-finite values, a stalled crank, a node
+// further than L from its rigid place. Status ok: nothing.
+struct Unusable {
+  Status status = Status::ok;
+  std::string why;
+};
+Unusable unusable(const FlexibleSliderCrank& m, const Sample& x) {
   if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
-    return log.fail(Status::non_finite, "NaN or Inf in the state", x.t);
+    return {Status::non_finite, "NaN or Inf in the state"};
   }
-  if (x.omega <= 0) {
-    log.failure_speed = x.omega;
-    return log.fail(Status::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)", x.t);
-  }
+  if (x.omega <= 0) return {Status::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)"};
   for (size_t i = 0; i < x.node_displacement.size(); ++i) {
     if (!(x.node_displacement[i].norm() <= m.nominal().L)) {
-      return log.fail(Status::diverged,
-                      "the motion diverged (node " + std::to_string(i) + " is " + fmt(x.node_displacement[i].norm()) +
-                          " m from its rigid place, more than the rod's length)",
-                      x.t);
+      return {Status::diverged, "the motion diverged (node " + std::to_string(i) + " is " +
+                                    fmt(x.node_displacement[i].norm()) +
+                                    " m from its rigid place, more than the rod's length)"};
     }
   }
-  return true;
+  return {};
+}
+
+// A sample checked (unusable): false and the failure in the log.
+bool usable(const FlexibleSliderCrank& m, const Sample& x, RunLog& log) {
+  const Unusable u = unusable(m, x);
+  if (u.status == Status::ok) return true;
+  if (u.status == Status::stalled) log.failure_speed = x.omega;
+  return log.fail(u.status, u.why, x.t);
 }
 
 // One revolution's samples and its energy ledger.
@@ -445,6 +457,138 @@ void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, 
   }
 }
 
+// The planar path (run_planar_steady) for revolutions of a
+// PlanarSliderCrank: its measure is the rod's (every node's (u, v) in the
+// rigid rod frame, and torque-driven the crank speed), each sample checked
+// (unusable: a PlanarRunFailure from the measure) and kept.
+class RodMeasure {
+ public:
+  RodMeasure(const FlexibleSliderCrank& m, RunLog& log) : m_(m), log_(log) {}
+
+  Eigen::VectorXd operator()(const SimTK::State& s) {
+    Sample x = m_.sample(s);
+    const Unusable u = unusable(m_, x);
+    if (u.status != Status::ok) {
+      if (u.status == Status::stalled) log_.failure_speed = x.omega;
+      throw PlanarRunFailure(kind_of(u.status), u.why + " at t = " + fmt(x.t) + " s", x.t);
+    }
+    const bool speed = m_.nominal().torque_driven;
+    const Eigen::Index nodes = static_cast<Eigen::Index>(x.node_displacement.size());
+    Eigen::VectorXd v(2 * nodes + (speed ? 1 : 0));
+    for (Eigen::Index i = 0; i < nodes; ++i) {
+      v(2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
+      v(2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
+    }
+    if (speed) v(2 * nodes) = x.omega;
+    period_.push_back(std::move(x));
+    return v;
+  }
+
+  /// After a period (S + 1 samples, its end the next one's start): its
+  /// first S samples are the last revolution.
+  void end_period(int S) {
+    last.assign(std::make_move_iterator(period_.begin()), std::make_move_iterator(period_.begin() + S));
+    period_.clear();
+  }
+
+  std::vector<Sample> last;
+
+ private:
+  static PlanarRunFailure::Kind kind_of(Status s) {
+    if (s == Status::stalled) return PlanarRunFailure::Kind::stalled;
+    if (s == Status::diverged) return PlanarRunFailure::Kind::diverged;
+    return PlanarRunFailure::Kind::non_finite;
+  }
+
+  const FlexibleSliderCrank& m_;
+  RunLog& log_;
+  std::vector<Sample> period_;
+};
+
+Status status_of(PlanarRunFailure::Kind k) {
+  using K = PlanarRunFailure::Kind;
+  switch (k) {
+    case K::lost_freedom:
+      return Status::lost_freedom;
+    case K::non_finite:
+      return Status::non_finite;
+    case K::stalled:
+      return Status::stalled;
+    case K::cpu_limit:
+      return Status::cpu_limit;
+    case K::friction_locked:
+      return Status::friction_locked;
+    case K::not_converged:
+      return Status::not_converged;
+    case K::singular:
+      return Status::singular;
+    case K::diverged:
+      return Status::diverged;
+    case K::integrator_failed:
+      break;
+  }
+  return Status::integrator_failed;
+}
+
+// The planar run's options for o's revolutions of m (the measure set
+// apart): generalized-alpha's Jacobian in the rod's node blocks, as the
+// Stepper's.
+PlanarRunOptions planar_options(const FlexibleSliderCrank& m, const CorotationalRunOptions& o) {
+  PlanarRunOptions po;
+  po.samples = o.samples;
+  po.accuracy = o.accuracy;
+  po.max_cpu_s = o.max_cpu_s;
+  po.capture_warnings = true;
+  po.every_step = false;  // the balance over the samples, as the rod's other runs
+  if (o.integration.method == CorotationalIntegrator::generalized_alpha) {
+    po.integrator = kGeneralizedAlpha;
+    po.alpha = o.integration;
+    if (!m.nominal().torque_driven) {
+      GeneralizedAlphaOptions go;
+      node_blocks(m, m.initial_state(), go);
+      po.alpha_blocks = std::move(go.blocks);
+      po.alpha_bandwidth = go.bandwidth;
+    }
+  } else {
+    po.integrator = "cpodes";
+  }
+  return po;
+}
+
+// Revolutions of a PlanarSliderCrank by run_planar_steady (its periods are
+// the crank's turns); its result and failures into run and log.
+void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
+  run.multiplier_source = "observed contraction";
+  RodMeasure rod(m, log);
+  PlanarRunOptions po = planar_options(m, o);
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
+  PlanarSteadyOptions so;
+  so.tolerance = o.tolerance;
+  so.max_periods = std::max(o.max_periods, 2);
+  so.periods = o.periods;
+  so.by_measure = true;
+  so.measure_speeds = m.nominal().torque_driven ? 1 : 0;
+  so.period_noun = "revolutions";
+  so.on_period = [&](int done, int most) {
+    rod.end_period(o.samples);
+    run.revolutions = done;
+    if (o.on_revolution) o.on_revolution(done, most);
+  };
+  try {
+    const PlanarRun r = run_planar_steady(m.mechanism(), po, so);
+    run.mean_speed = 2 * M_PI / r.steady.period;
+    run.energy_balance_residual = r.energy_balance_residual;
+    run.gross_work = r.gross_work;
+    run.last_revolution = std::move(rod.last);
+    if (r.steady.periods >= 2) run.difference = r.steady.change;
+    run.floquet_multiplier = r.steady.periods >= 3 ? r.steady.multiplier : NAN;  // observed from two changes
+    run.steady_error_estimate = r.steady.error_estimate;
+    log.stats = r.stats;
+  } catch (const PlanarRunFailure& e) {
+    const std::string prefix = "mechanism: ", what = e.what();
+    log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
+  }
+}
 }  // namespace
 
 double revolution_difference(const std::vector<Sample>& a, const std::vector<Sample>& b, bool with_speed) {
@@ -472,6 +616,8 @@ CorotationalRun run_corotational(const FlexibleSliderCrank& m, const Corotationa
   log.max_cpu_s = o.max_cpu_s;
   if (o.steady == CorotationalSteady::shooting) {
     by_shooting(m, o, log, run);
+  } else if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
+    by_planar_periods(*planar, o, log, run);
   } else {
     by_revolutions(m, o, log, run, m.initial_state(), NAN);
   }

@@ -3,6 +3,7 @@
 // periodic steady state.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -253,6 +254,7 @@ class Integration {
       : m_(m),
         cpu0_(cpu0),
         measure_(o.measure),
+        capture_(o.capture_warnings ? std::make_unique<StderrCapture>() : nullptr),
         watch_(m, s0),
         energy_(m, s0),
         stepping_(m.system(), setup(o, s0, c, samples), s0) {}
@@ -304,6 +306,10 @@ class Integration {
     r.energy_balance_residual = energy_.residual();
     r.gross_work = energy_.gross();
     stepping_.add_stats_to(r.stats);
+    if (capture_) {
+      r.stats.warnings = capture_->lines();
+      r.stats.first_warning = capture_->first_line();
+    }
     r.cpu_s = cpu_seconds() - cpu0_;
   }
 
@@ -315,9 +321,10 @@ class Integration {
     internal::SteppingSetup su;
     su.integrator = planar_integrator(m_, o);
     su.accuracy = o.accuracy;
-    su.every_step = true;
+    su.every_step = o.every_step;
     su.cpu0 = cpu0_;
     su.max_cpu_s = o.max_cpu_s;
+    su.capture = capture_.get();
     su.on_step = [this](const State& s) {
       watch_.check(s);
       energy_.add(s);
@@ -328,6 +335,8 @@ class Integration {
     const double span = c.by_angle ? c.span / (2 * M_PI) * period : c.span;
     su.alpha = alpha_plan(o.alpha, m_.spec().size, period, span / samples);
     su.alpha.options.weights = internal::coordinate_scales(m_, s0).weight;
+    su.alpha.options.blocks = o.alpha_blocks;
+    su.alpha.options.bandwidth = o.alpha_bandwidth;
     su.alpha_steps_per_sample = whole_steps(span / samples, su.alpha.h_max);
     return su;
   }
@@ -375,6 +384,7 @@ class Integration {
   const PlanarMechanism& m_;
   double cpu0_;
   std::function<Eigen::VectorXd(const State&)> measure_;
+  std::unique_ptr<StderrCapture> capture_;  // PlanarRunOptions::capture_warnings
   RankWatch watch_;
   EnergyAccount energy_;
   internal::Stepping stepping_;  // after the checks its on_step calls
@@ -658,10 +668,10 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   in.finish(r);
   if (so.periods == 0 && !(r.steady.error_estimate <= so.tolerance)) {
     std::ostringstream os;
-    os << "mechanism: steady state not reached in " << r.steady.periods << " periods (estimated error "
-       << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change
-       << " per period, contraction " << r.steady.multiplier
-       << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
+    os << "mechanism: steady state not reached in " << r.steady.periods << " " << so.period_noun << " (estimated error "
+       << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change << " per period";
+    if (d.size() >= 2) os << ", contraction " << r.steady.multiplier;
+    os << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
                              (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
                        : ")");
     throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), r.final_state.getTime());

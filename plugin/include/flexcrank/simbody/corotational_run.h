@@ -45,6 +45,20 @@
 ///   iterate, in one continued integration, take it the rest of the way,
 ///   with the estimate d mu / (1 - mu) and the monodromy's mu (polished).
 ///
+/// On a PlanarSliderCrank (what `flexcrank corotational` runs) revolutions
+/// are the planar mechanism's steady state (run_planar_steady): its periods
+/// are the crank's turns, its change the measure above
+/// (PlanarSteadyOptions::by_measure), every sample checked as here (a
+/// diverged node, a stalled crank: PlanarRunFailure from the measure), the
+/// energy balance over the samples (PlanarRunOptions::every_step false),
+/// generalized-alpha's Jacobian in the rod's node blocks. From that path
+/// come two differences to the loop above, which the other
+/// FlexibleSliderCranks keep: a change at most 100 times the accuracy is
+/// taken as the distance itself (the integrator's own error, where the
+/// observed contraction is noise), and generalized-alpha's weights and
+/// Newton tolerance are the planar mechanism's (relative to its size, not
+/// L). Its failures add lost_freedom and friction_locked.
+///
 /// Integrator warnings that CPodes prints on stderr are captured (Simbody
 /// has no hook for them) and counted, never shown.
 
@@ -106,6 +120,8 @@ struct CorotationalRun {
     not_converged,      ///< the tolerance not met within max_periods / max_newton
     integrator_failed,  ///< CPodes gave up
     singular,           ///< shooting: I - monodromy singular
+    lost_freedom,       ///< PlanarSliderCrank: the loop's Jacobian became singular (PlanarRunFailure)
+    friction_locked,    ///< PlanarSliderCrank: no guide normal force consistent with its friction
   } status = Status::ok;
   std::string message;       ///< one line for every status but ok
   double failure_time = 0;   ///< when the run stopped [s]

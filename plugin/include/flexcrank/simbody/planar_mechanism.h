@@ -248,6 +248,12 @@ struct PlanarRunOptions {
   /// displacement it makes over spec().size (a beam node's: over its
   /// sub-element). The Jacobian is dense (the loops couple every body).
   AlphaStepping alpha;
+  /// generalized-alpha's Jacobian sparsity (GeneralizedAlphaOptions::blocks
+  /// and bandwidth, over the state's q), for a caller who knows which
+  /// coordinates couple (the slider-crank's rod nodes: run_corotational);
+  /// empty: dense.
+  std::vector<int> alpha_blocks;
+  int alpha_bandwidth = 0;
   double max_cpu_s = 600;
   /// A measure of the caller's, evaluated at every sample (its state
   /// realized through Acceleration), equally long each time, into
@@ -255,6 +261,18 @@ struct PlanarRunOptions {
   /// for the steady state's change (PlanarSteadyOptions::by_measure). May
   /// be empty.
   std::function<Eigen::VectorXd(const SimTK::State&)> measure;
+  /// Keep what CPodes prints on stderr during the integrator's calls
+  /// (StderrCapture), counted in PlanarRun::stats (warnings, first_warning)
+  /// instead of shown.
+  bool capture_warnings = false;
+  /// Check an error-controlled integrator's every internal step (the rank
+  /// watch for a lost degree of freedom, the energy balance's residual and
+  /// its trapezoidal gross work), each realized through Acceleration; false:
+  /// only the samples, one realization a step cheaper (a fifth of CPodes'
+  /// cost on the bundled slider-crank, measured), the residual then the
+  /// samples' and the gross work trapezoidal over them. Generalized-alpha's
+  /// steps are always checked.
+  bool every_step = true;
 };
 
 /// A planar run's numerical failure (run_planar_mechanism,
@@ -271,6 +289,7 @@ class PlanarRunFailure : public std::runtime_error {
     friction_locked,    ///< no guide normal force is consistent with its friction (Painleve)
     not_converged,      ///< the steady state's tolerance not met within its periods
     singular,           ///< shooting: I - dP/dx singular
+    diverged,           ///< the caller's measure found the motion diverged (thrown by PlanarRunOptions::measure)
   };
   PlanarRunFailure(Kind k, const std::string& what, double at) : std::runtime_error(what), kind(k), t(at) {}
   Kind kind;
@@ -400,6 +419,9 @@ struct PlanarSteadyOptions {
   /// take the measure.
   bool by_measure = false;
   int measure_speeds = 0;
+  /// What the failures' lines call a period ("revolutions": the
+  /// slider-crank's runs).
+  std::string period_noun = "periods";
 };
 
 /// The periodic steady state of a mechanism periodic in time
