@@ -133,7 +133,7 @@ std::string validity(const model::MechanismSpec& spec, const simbody::Corotation
 }
 
 void warn_invalid(const std::string& why) {
-  if (!why.empty()) std::cerr << "warning: outside the model: " << why << "\n";
+  if (!why.empty()) std::cerr << "flexcrank: warning: outside the model: " << why << "\n";
 }
 
 // N, Q, M_a, M_b per sub-element (the rod's nodes from A: 2-node elements
@@ -511,10 +511,7 @@ void run_corotational(const CommonOptions& common, const CorotationalOptions& op
   if (!options.out.empty()) write_file_atomic(options.out, corotational_csv(run.last_revolution));
   if (!options.chart.empty()) write_file_atomic(options.chart, corotational_chart(spec, m, run, sum));
   warn_invalid(validity(spec, ro.integration, sum.peak_strain, run.energy_balance_residual, run.gross_work));
-  if (ro.periods > 0 && !(run.steady_error_estimate <= ro.tolerance)) {
-    std::cerr << "warning: after " << run.revolutions << " revolutions (--periods) the steady-state error estimate is "
-              << run.steady_error_estimate << " (> " << ro.tolerance << "): not yet the steady state\n";
-  }
+  if (ro.periods > 0) warn_if_short_of_steady(run.revolutions, "revolution", run.steady_error_estimate, ro.tolerance);
   if (common.json) {
     write_corotational_json(spec, m, run, sum, ro);
     return;

@@ -48,6 +48,17 @@ void warn_if_large_slope(double max_slope, double Omega) {
   }
 }
 
+void warn_if_short_of_steady(int periods, const char* unit, double estimate, double tolerance) {
+  if (estimate <= tolerance) return;
+  std::cerr << "flexcrank: warning: after " << periods << " " << unit << (periods == 1 ? "" : "s")
+            << " (--periods) the steady-state error estimate is ";
+  if (std::isfinite(estimate)) {
+    std::cerr << estimate << " (> " << tolerance << "): not yet the steady state\n";
+  } else {
+    std::cerr << "unknown (it needs two periods)\n";
+  }
+}
+
 hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,
                                    const std::string& command) {
   const hb::HbResult r = hb::HarmonicBalance(m, k, H).solve(Omega);

@@ -26,6 +26,10 @@ void warn_if_unstable(const hb::SteadyState& s);
 /// speed Omega is above hb::kMaxSlopeForSecondOrder: D_B_total is then
 /// outside its range.
 void warn_if_large_slope(double max_slope, double Omega);
+/// A warning line when exactly `periods` periods (--periods) end above the
+/// steady state's tolerance: the estimate, or that one period has none
+/// (estimate not finite). `unit` names one period ("revolution", "turn").
+void warn_if_short_of_steady(int periods, const char* unit, double estimate, double tolerance);
 /// Harmonic balance with H harmonics at Omega; NumericalFailure naming the
 /// subcommand and H when it fails.
 hb::PeriodicSolution solve_or_fail(const mechanism::PeriodicModel& m, mechanism::Kinematics k, int H, double Omega,

@@ -598,16 +598,11 @@ void run_mechanism(const MechanismOptions& o) {
   }
   for (const simbody::LimitCrossing& c : r.crossings) std::cerr << "flexcrank: warning: " << crossing_text(c) << "\n";
   const simbody::PlanarSteadyOptions& so = q.steady_options;
-  if (q.steady && so.periods > 0 && !(r.steady.error_estimate <= so.tolerance)) {
-    std::cerr << "flexcrank: warning: after "
-              << count(static_cast<size_t>(r.steady.periods), r.steady.by_angle ? "turn" : "period")
-              << " (--periods) the steady-state error estimate is ";
-    if (std::isfinite(r.steady.error_estimate)) {
-      std::cerr << r.steady.error_estimate << " (> " << so.tolerance << "): not yet the steady state\n";
-    } else {
-      std::cerr << "unknown (it needs two periods)\n";
-    }
+  if (q.steady && so.periods > 0) {
+    warn_if_short_of_steady(r.steady.periods, r.steady.by_angle ? "turn" : "period", r.steady.error_estimate,
+                            so.tolerance);
   }
+
   if (q.steady && !steady_stable(r.steady)) {
     std::cerr << "flexcrank: warning: the steady state is unstable (monodromy multiplier "
               << r.steady.monodromy_multiplier << " >= 1): a small disturbance grows\n";

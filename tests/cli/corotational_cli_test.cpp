@@ -125,7 +125,8 @@ TEST(CorotationalCli, ReportsTheSteadyStateAndItsEstimate) {
   const Outcome c = run("corotational " + kModel + " --element 2-node --damping 0,2e-5 --periods 3 --json");
   ASSERT_EQ(c.status, 0) << c.err;
   EXPECT_EQ(count_lines(c.err), 1);
-  EXPECT_EQ(c.err.rfind("warning: after 3 revolutions (--periods) the steady-state error estimate is ", 0), 0u)
+  EXPECT_EQ(c.err.rfind("flexcrank: warning: after 3 revolutions (--periods) the steady-state error estimate is ", 0),
+            0u)
       << c.err;
   EXPECT_GT(nlohmann::json::parse(c.out)["steady"]["steady_error_estimate"].get<double>(), 1e-6);
 }
@@ -172,7 +173,7 @@ TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {
   const Outcome s = run("corotational " + model_with_flexible("strain_limit=\"1e-4\"") + " --element 2-node --json");
   ASSERT_EQ(s.status, 0) << s.err;
   EXPECT_EQ(count_lines(s.err), 1);
-  EXPECT_EQ(s.err.rfind("warning: outside the model: peak strain ", 0), 0u) << s.err;
+  EXPECT_EQ(s.err.rfind("flexcrank: warning: outside the model: peak strain ", 0), 0u) << s.err;
   const nlohmann::json j = nlohmann::json::parse(s.out);
   EXPECT_EQ(j["valid"], false);
   EXPECT_NE(j["outside_model"].get<std::string>().find("strain_limit 0.0001"), std::string::npos);

@@ -491,6 +491,9 @@ class RodMeasure {
     period_.clear();
   }
 
+  /// Every sample since the last period's end (a transient's all).
+  std::vector<Sample> take() { return std::move(period_); }
+
   std::vector<Sample> last;
 
  private:
@@ -530,19 +533,19 @@ Status status_of(PlanarRunFailure::Kind k) {
   return Status::integrator_failed;
 }
 
-// The planar run's options for o's revolutions of m (the measure set
-// apart): generalized-alpha's Jacobian in the rod's node blocks, as the
-// Stepper's.
-PlanarRunOptions planar_options(const FlexibleSliderCrank& m, const CorotationalRunOptions& o) {
+// The planar run's options for a run of m at `accuracy` (CPodes) or
+// under generalized-alpha (the measure set apart): generalized-alpha's
+// Jacobian in the rod's node blocks, as the Stepper's.
+PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
+                                const CorotationalIntegration& integration, double max_cpu_s) {
   PlanarRunOptions po;
-  po.samples = o.samples;
-  po.accuracy = o.accuracy;
-  po.max_cpu_s = o.max_cpu_s;
+  po.accuracy = accuracy;
+  po.max_cpu_s = max_cpu_s;
   po.capture_warnings = true;
   po.every_step = false;  // the balance over the samples, as the rod's other runs
-  if (o.integration.method == CorotationalIntegrator::generalized_alpha) {
+  if (integration.method == CorotationalIntegrator::generalized_alpha) {
     po.integrator = kGeneralizedAlpha;
-    po.alpha = o.integration;
+    po.alpha = integration;
     if (!m.nominal().torque_driven) {
       GeneralizedAlphaOptions go;
       node_blocks(m, m.initial_state(), go);
@@ -555,12 +558,20 @@ PlanarRunOptions planar_options(const FlexibleSliderCrank& m, const Corotational
   return po;
 }
 
+// A planar run's failure into the log, its line without the planar
+// commands' prefix.
+void fail(RunLog& log, const PlanarRunFailure& e) {
+  const std::string prefix = "mechanism: ", what = e.what();
+  log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
+}
+
 // Revolutions of a PlanarSliderCrank by run_planar_steady (its periods are
 // the crank's turns); its result and failures into run and log.
 void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
   run.multiplier_source = "observed contraction";
   RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
+  po.samples = o.samples;
   po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   PlanarSteadyOptions so;
   so.tolerance = o.tolerance;
@@ -585,8 +596,30 @@ void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions&
     run.steady_error_estimate = r.steady.error_estimate;
     log.stats = r.stats;
   } catch (const PlanarRunFailure& e) {
-    const std::string prefix = "mechanism: ", what = e.what();
-    log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
+    fail(log, e);
+  }
+}
+
+// A transient of a PlanarSliderCrank by run_planar_mechanism: its samples
+// equally spaced from the start to t_end, at most dt apart.
+void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o, RunLog& log,
+                         TransientRun& run) {
+  RodMeasure rod(m, log);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
+  po.t_end = o.t_end;
+  po.samples = static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9));
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
+  try {
+    const PlanarRun r = run_planar_mechanism(m.mechanism(), po, start);
+    run.history = rod.take();
+    run.final_state = r.final_state;
+    m.system().realize(run.final_state, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
+    run.energy_balance_residual = r.energy_balance_residual;
+    run.gross_work = r.gross_work;
+    log.stats = r.stats;
+  } catch (const PlanarRunFailure& e) {
+    fail(log, e);
+    run.history = rod.take();  // up to the failure, as the own loop's
   }
 }
 }  // namespace
@@ -633,6 +666,11 @@ TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& sta
   TransientRun run;
   RunLog log;
   log.max_cpu_s = o.max_cpu_s;
+  if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
+    by_planar_transient(*planar, start, o, log, run);
+    log.copy_to(run);
+    return run;
+  }
   {
     const int samples = std::max(1, static_cast<int>(std::lround(2 * M_PI / m.nominal().Omega / o.dt)));
     Stepper st(m, o.accuracy, o.integration, samples, start, log);

@@ -57,7 +57,9 @@
 /// taken as the distance itself (the integrator's own error, where the
 /// observed contraction is noise), and generalized-alpha's weights and
 /// Newton tolerance are the planar mechanism's (relative to its size, not
-/// L). Its failures add lost_freedom and friction_locked.
+/// L). Its failures add lost_freedom and friction_locked. Its transients
+/// (run_transient) are the planar run's (run_planar_mechanism) to t_end,
+/// with the same checks.
 ///
 /// Integrator warnings that CPodes prints on stderr are captured (Simbody
 /// has no hook for them) and counted, never shown.
@@ -162,7 +164,10 @@ double revolution_difference(const std::vector<FlexibleSliderCrank::Sample>& a,
                              const std::vector<FlexibleSliderCrank::Sample>& b, bool with_speed);
 
 /// A transient: from `start` (any state of m, e.g. state_from() of a state
-/// file, or m.initial_state()) to t_end, a sample every `dt`.
+/// file, or m.initial_state()) to t_end, a sample every `dt` (the last one
+/// at t_end, closer when the span is no whole number of dt; on a
+/// PlanarSliderCrank the samples are equally spaced instead, at most dt
+/// apart).
 struct TransientOptions {
   double t_end = 0;                     ///< > the start's time [s]
   double dt = 0;                        ///< sample spacing [s], > 0
