@@ -63,6 +63,32 @@ struct RunLog {
   }
 };
 
+// A planar run's failure as a status.
+Status status_of(PlanarRunFailure::Kind k) {
+  using K = PlanarRunFailure::Kind;
+  switch (k) {
+    case K::lost_freedom:
+      return Status::lost_freedom;
+    case K::non_finite:
+      return Status::non_finite;
+    case K::stalled:
+      return Status::stalled;
+    case K::cpu_limit:
+      return Status::cpu_limit;
+    case K::friction_locked:
+      return Status::friction_locked;
+    case K::not_converged:
+      return Status::not_converged;
+    case K::singular:
+      return Status::singular;
+    case K::diverged:
+      return Status::diverged;
+    case K::integrator_failed:
+      break;
+  }
+  return Status::integrator_failed;
+}
+
 // Newton's weights: a node's angle counts as the displacement it makes
 // over a sub-element, the crank's over the crank; lengths as they are.
 std::vector<double> angle_weights(const FlexibleSliderCrank& m, const SimTK::State& s) {
@@ -147,22 +173,8 @@ class Stepper {
       return true;
     } catch (const internal::StepFailure& e) {
       if (e.kind == internal::StepFailureKind::stalled) log_.failure_speed = e.speed;
-      return log_.fail(status_of(e.kind), e.reason, e.t);
+      return log_.fail(status_of(internal::failure_kind(e.kind)), e.reason, e.t);
     }
-  }
-
-  static Status status_of(internal::StepFailureKind k) {
-    switch (k) {
-      case internal::StepFailureKind::cpu_limit:
-        return Status::cpu_limit;
-      case internal::StepFailureKind::non_finite:
-        return Status::non_finite;
-      case internal::StepFailureKind::stalled:
-        return Status::stalled;
-      case internal::StepFailureKind::integrator_failed:
-        break;
-    }
-    return Status::integrator_failed;
   }
 
   const FlexibleSliderCrank& m_;
@@ -329,6 +341,200 @@ void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& 
   }
 }
 
+// The planar path (run_planar_steady) for revolutions of a
+// PlanarSliderCrank: its measure is the rod's (every node's (u, v) in the
+// rigid rod frame, and torque-driven the crank speed), each sample checked
+// (unusable: a PlanarRunFailure from the measure) and kept.
+class RodMeasure {
+ public:
+  RodMeasure(const FlexibleSliderCrank& m, RunLog& log) : m_(m), log_(log) {}
+
+  Eigen::VectorXd operator()(const SimTK::State& s) {
+    Sample x = m_.sample(s);
+    const Unusable u = unusable(m_, x);
+    if (u.status != Status::ok) {
+      if (u.status == Status::stalled) log_.failure_speed = x.omega;
+      throw PlanarRunFailure(kind_of(u.status), u.why + " at t = " + fmt(x.t) + " s", x.t);
+    }
+    const bool speed = m_.nominal().torque_driven;
+    const Eigen::Index nodes = static_cast<Eigen::Index>(x.node_displacement.size());
+    Eigen::VectorXd v(2 * nodes + (speed ? 1 : 0));
+    for (Eigen::Index i = 0; i < nodes; ++i) {
+      v(2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
+      v(2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
+    }
+    if (speed) v(2 * nodes) = x.omega;
+    period_.push_back(std::move(x));
+    return v;
+  }
+
+  /// After a period (S + 1 samples, its end the next one's start): its
+  /// first S samples are the last revolution.
+  void end_period(int S) {
+    last.assign(std::make_move_iterator(period_.begin()), std::make_move_iterator(period_.begin() + S));
+    period_.clear();
+  }
+
+  /// Every sample since the last period's end (a transient's all).
+  std::vector<Sample> take() { return std::move(period_); }
+
+  std::vector<Sample> last;
+
+ private:
+  static PlanarRunFailure::Kind kind_of(Status s) {
+    if (s == Status::stalled) return PlanarRunFailure::Kind::stalled;
+    if (s == Status::diverged) return PlanarRunFailure::Kind::diverged;
+    return PlanarRunFailure::Kind::non_finite;
+  }
+
+  const FlexibleSliderCrank& m_;
+  RunLog& log_;
+  std::vector<Sample> period_;
+};
+
+// The planar run's options for a run of m at `accuracy` (CPodes) or
+// under generalized-alpha (the measure set apart): generalized-alpha's
+// Jacobian in the rod's node blocks, as the Stepper's.
+PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
+                                const CorotationalIntegration& integration, double max_cpu_s) {
+  PlanarRunOptions po;
+  po.accuracy = accuracy;
+  po.max_cpu_s = max_cpu_s;
+  po.capture_warnings = true;
+  po.every_step = false;  // the balance over the samples, as the rod's other runs
+  if (integration.method == CorotationalIntegrator::generalized_alpha) {
+    po.integrator = kGeneralizedAlpha;
+    po.alpha = integration;
+    if (!m.nominal().torque_driven) {
+      GeneralizedAlphaOptions go;
+      node_blocks(m, m.initial_state(), go);
+      po.alpha_blocks = std::move(go.blocks);
+      po.alpha_bandwidth = go.bandwidth;
+    }
+  } else {
+    po.integrator = "cpodes";
+  }
+  return po;
+}
+
+// A planar run's failure into the log, its line without the planar
+// commands' prefix.
+bool fail(RunLog& log, const PlanarRunFailure& e) {
+  if (e.kind == PlanarRunFailure::Kind::cpu_limit) {  // its cap was what the run had left
+    return log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", e.t);
+  }
+  const std::string prefix = "mechanism: ", what = e.what();
+  return log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
+}
+
+// What a planar run may still spend of the run's CPU cap; false and the
+// failure in the log when nothing is left.
+bool cpu_left(RunLog& log, double t, double& left) {
+  left = log.max_cpu_s - log.cpu();
+  return left > 0 || log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", t);
+}
+
+// The rod's measure as the planar steady state's change (by_measure), its
+// failures in revolutions.
+PlanarSteadyOptions rod_steady_options(const FlexibleSliderCrank& m) {
+  PlanarSteadyOptions so;
+  so.by_measure = true;
+  so.measure_speeds = m.nominal().torque_driven ? 1 : 0;
+  so.period_noun = "revolutions";
+  return so;
+}
+
+// Revolutions of a PlanarSliderCrank by run_planar_steady (its periods are
+// the crank's turns) from `start` (at theta = 0), until the estimate meets
+// the tolerance; mu observed, or the given one (shooting's monodromy). Its
+// revolutions add to run's, its result and failures into run and log.
+void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+                       const SimTK::State& start, double known_mu) {
+  const bool observe = !std::isfinite(known_mu);
+  if (observe) run.multiplier_source = "observed contraction";
+  double left = 0;
+  if (!cpu_left(log, start.getTime(), left)) return;
+  RodMeasure rod(m, log);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left);
+  po.samples = o.samples;
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
+  PlanarSteadyOptions so = rod_steady_options(m);
+  const int before = run.revolutions;
+  so.tolerance = o.tolerance;
+  so.max_periods = std::max(o.max_periods - before, 2);
+  so.periods = o.periods;
+  so.known_multiplier = known_mu;
+  so.on_period = [&](int done, int most) {
+    rod.end_period(o.samples);
+    run.revolutions = before + done;
+    if (o.on_revolution) o.on_revolution(before + done, before + most);
+  };
+  try {
+    const PlanarRun r = run_planar_steady(m.mechanism(), po, so, start);
+    run.mean_speed = 2 * M_PI / r.steady.period;
+    run.energy_balance_residual = r.energy_balance_residual;
+    run.gross_work = r.gross_work;
+    run.last_revolution = std::move(rod.last);
+    if (r.steady.periods >= 2) run.difference = r.steady.change;
+    // Observed from two changes.
+    run.floquet_multiplier = !observe ? known_mu : r.steady.periods >= 3 ? r.steady.multiplier : NAN;
+    run.steady_error_estimate = r.steady.error_estimate;
+    add_stats(log.stats, r.stats);
+  } catch (const PlanarRunFailure& e) {
+    fail(log, e);
+  }
+}
+
+// One revolution of a PlanarSliderCrank from `start` (theta = 0) by
+// run_planar_steady, its samples and ledger into rev.
+bool planar_revolution(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
+                       const SimTK::State& start, Revolution& rev) {
+  double left = 0;
+  if (!cpu_left(log, start.getTime(), left)) return false;
+  RodMeasure rod(m, log);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left);
+  po.samples = o.samples;
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
+  PlanarSteadyOptions so = rod_steady_options(m);
+  so.periods = 1;
+  so.on_period = [&](int, int) { rod.end_period(o.samples); };
+  try {
+    const PlanarRun r = run_planar_steady(m.mechanism(), po, so, start);
+    add_stats(log.stats, r.stats);
+    rev.samples = std::move(rod.last);
+    rev.residual = r.energy_balance_residual;
+    rev.gross = r.gross_work;
+    rev.duration = r.steady.period;
+    rev.end = r.final_state;
+    m.system().realize(rev.end, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
+    return true;
+  } catch (const PlanarRunFailure& e) {
+    return fail(log, e);
+  }
+}
+
+// A transient of a PlanarSliderCrank by run_planar_mechanism: its samples
+// equally spaced from the start to t_end, at most dt apart.
+void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o, RunLog& log,
+                         TransientRun& run) {
+  RodMeasure rod(m, log);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
+  po.t_end = o.t_end;
+  po.samples = static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9));
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
+  try {
+    const PlanarRun r = run_planar_mechanism(m.mechanism(), po, start);
+    run.history = rod.take();
+    run.final_state = r.final_state;
+    m.system().realize(run.final_state, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
+    run.energy_balance_residual = r.energy_balance_residual;
+    run.gross_work = r.gross_work;
+    log.stats = r.stats;
+  } catch (const PlanarRunFailure& e) {
+    fail(log, e);
+    run.history = rod.take();  // up to the failure, as the own loop's
+  }
+}
 // The size of the position, rate and crank-speed groups of z (shooting's
 // perturbations and its error measure).
 struct Groups {
@@ -340,12 +546,21 @@ struct Groups {
   }
 };
 
+// One revolution from `start` (theta = 0): the planar run's on a
+// PlanarSliderCrank, else the Stepper's.
+bool one_revolution(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
+                    const SimTK::State& start, Revolution& rev) {
+  if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m))
+    return planar_revolution(*planar, o, log, start, rev);
+  Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
+  return revolution(m, st, 0, o.samples, log, rev);
+}
+
 // One revolution from the section state z (theta = 0): P(z), the samples
 // kept in rev.
 bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z, Revolution& rev, Eigen::VectorXd& zT) {
-  Stepper st(m, o.accuracy, o.integration, o.samples, m.state_at(0, z), log);
-  if (!revolution(m, st, 0, o.samples, log, rev)) return false;
+  if (!one_revolution(m, o, log, m.state_at(0, z), rev)) return false;
   zT = m.independent_state(rev.end);
   ++run.revolutions;
   if (o.on_revolution)
@@ -450,178 +665,17 @@ void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, 
     if (it + 1 >= o.max_newton || (it > 0 && err > 0.5 * previous)) {
       z += dz;
       run.polished = true;
-      by_revolutions(m, o, log, run, m.state_at(0, z), run.floquet_multiplier);
+      if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
+        by_planar_periods(*planar, o, log, run, m.state_at(0, z), run.floquet_multiplier);
+      } else {
+        by_revolutions(m, o, log, run, m.state_at(0, z), run.floquet_multiplier);
+      }
       return;
     }
     z += dz;
   }
 }
 
-// The planar path (run_planar_steady) for revolutions of a
-// PlanarSliderCrank: its measure is the rod's (every node's (u, v) in the
-// rigid rod frame, and torque-driven the crank speed), each sample checked
-// (unusable: a PlanarRunFailure from the measure) and kept.
-class RodMeasure {
- public:
-  RodMeasure(const FlexibleSliderCrank& m, RunLog& log) : m_(m), log_(log) {}
-
-  Eigen::VectorXd operator()(const SimTK::State& s) {
-    Sample x = m_.sample(s);
-    const Unusable u = unusable(m_, x);
-    if (u.status != Status::ok) {
-      if (u.status == Status::stalled) log_.failure_speed = x.omega;
-      throw PlanarRunFailure(kind_of(u.status), u.why + " at t = " + fmt(x.t) + " s", x.t);
-    }
-    const bool speed = m_.nominal().torque_driven;
-    const Eigen::Index nodes = static_cast<Eigen::Index>(x.node_displacement.size());
-    Eigen::VectorXd v(2 * nodes + (speed ? 1 : 0));
-    for (Eigen::Index i = 0; i < nodes; ++i) {
-      v(2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
-      v(2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
-    }
-    if (speed) v(2 * nodes) = x.omega;
-    period_.push_back(std::move(x));
-    return v;
-  }
-
-  /// After a period (S + 1 samples, its end the next one's start): its
-  /// first S samples are the last revolution.
-  void end_period(int S) {
-    last.assign(std::make_move_iterator(period_.begin()), std::make_move_iterator(period_.begin() + S));
-    period_.clear();
-  }
-
-  /// Every sample since the last period's end (a transient's all).
-  std::vector<Sample> take() { return std::move(period_); }
-
-  std::vector<Sample> last;
-
- private:
-  static PlanarRunFailure::Kind kind_of(Status s) {
-    if (s == Status::stalled) return PlanarRunFailure::Kind::stalled;
-    if (s == Status::diverged) return PlanarRunFailure::Kind::diverged;
-    return PlanarRunFailure::Kind::non_finite;
-  }
-
-  const FlexibleSliderCrank& m_;
-  RunLog& log_;
-  std::vector<Sample> period_;
-};
-
-Status status_of(PlanarRunFailure::Kind k) {
-  using K = PlanarRunFailure::Kind;
-  switch (k) {
-    case K::lost_freedom:
-      return Status::lost_freedom;
-    case K::non_finite:
-      return Status::non_finite;
-    case K::stalled:
-      return Status::stalled;
-    case K::cpu_limit:
-      return Status::cpu_limit;
-    case K::friction_locked:
-      return Status::friction_locked;
-    case K::not_converged:
-      return Status::not_converged;
-    case K::singular:
-      return Status::singular;
-    case K::diverged:
-      return Status::diverged;
-    case K::integrator_failed:
-      break;
-  }
-  return Status::integrator_failed;
-}
-
-// The planar run's options for a run of m at `accuracy` (CPodes) or
-// under generalized-alpha (the measure set apart): generalized-alpha's
-// Jacobian in the rod's node blocks, as the Stepper's.
-PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
-                                const CorotationalIntegration& integration, double max_cpu_s) {
-  PlanarRunOptions po;
-  po.accuracy = accuracy;
-  po.max_cpu_s = max_cpu_s;
-  po.capture_warnings = true;
-  po.every_step = false;  // the balance over the samples, as the rod's other runs
-  if (integration.method == CorotationalIntegrator::generalized_alpha) {
-    po.integrator = kGeneralizedAlpha;
-    po.alpha = integration;
-    if (!m.nominal().torque_driven) {
-      GeneralizedAlphaOptions go;
-      node_blocks(m, m.initial_state(), go);
-      po.alpha_blocks = std::move(go.blocks);
-      po.alpha_bandwidth = go.bandwidth;
-    }
-  } else {
-    po.integrator = "cpodes";
-  }
-  return po;
-}
-
-// A planar run's failure into the log, its line without the planar
-// commands' prefix.
-void fail(RunLog& log, const PlanarRunFailure& e) {
-  const std::string prefix = "mechanism: ", what = e.what();
-  log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
-}
-
-// Revolutions of a PlanarSliderCrank by run_planar_steady (its periods are
-// the crank's turns); its result and failures into run and log.
-void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
-  run.multiplier_source = "observed contraction";
-  RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
-  po.samples = o.samples;
-  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
-  PlanarSteadyOptions so;
-  so.tolerance = o.tolerance;
-  so.max_periods = std::max(o.max_periods, 2);
-  so.periods = o.periods;
-  so.by_measure = true;
-  so.measure_speeds = m.nominal().torque_driven ? 1 : 0;
-  so.period_noun = "revolutions";
-  so.on_period = [&](int done, int most) {
-    rod.end_period(o.samples);
-    run.revolutions = done;
-    if (o.on_revolution) o.on_revolution(done, most);
-  };
-  try {
-    const PlanarRun r = run_planar_steady(m.mechanism(), po, so);
-    run.mean_speed = 2 * M_PI / r.steady.period;
-    run.energy_balance_residual = r.energy_balance_residual;
-    run.gross_work = r.gross_work;
-    run.last_revolution = std::move(rod.last);
-    if (r.steady.periods >= 2) run.difference = r.steady.change;
-    run.floquet_multiplier = r.steady.periods >= 3 ? r.steady.multiplier : NAN;  // observed from two changes
-    run.steady_error_estimate = r.steady.error_estimate;
-    log.stats = r.stats;
-  } catch (const PlanarRunFailure& e) {
-    fail(log, e);
-  }
-}
-
-// A transient of a PlanarSliderCrank by run_planar_mechanism: its samples
-// equally spaced from the start to t_end, at most dt apart.
-void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o, RunLog& log,
-                         TransientRun& run) {
-  RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
-  po.t_end = o.t_end;
-  po.samples = static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9));
-  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
-  try {
-    const PlanarRun r = run_planar_mechanism(m.mechanism(), po, start);
-    run.history = rod.take();
-    run.final_state = r.final_state;
-    m.system().realize(run.final_state, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
-    run.energy_balance_residual = r.energy_balance_residual;
-    run.gross_work = r.gross_work;
-    log.stats = r.stats;
-  } catch (const PlanarRunFailure& e) {
-    fail(log, e);
-    run.history = rod.take();  // up to the failure, as the own loop's
-  }
-}
 }  // namespace
 
 double revolution_difference(const std::vector<Sample>& a, const std::vector<Sample>& b, bool with_speed) {
@@ -650,7 +704,7 @@ CorotationalRun run_corotational(const FlexibleSliderCrank& m, const Corotationa
   if (o.steady == CorotationalSteady::shooting) {
     by_shooting(m, o, log, run);
   } else if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
-    by_planar_periods(*planar, o, log, run);
+    by_planar_periods(*planar, o, log, run, m.initial_state(), NAN);
   } else {
     by_revolutions(m, o, log, run, m.initial_state(), NAN);
   }

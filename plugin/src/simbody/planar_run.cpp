@@ -363,22 +363,8 @@ class Integration {
       f();
     } catch (const internal::StepFailure& e) {
       if (e.kind == internal::StepFailureKind::integrator_failed) watch_.integrator_failed(e.t);
-      throw PlanarRunFailure(kind_of(e.kind), std::string("mechanism: ") + e.what(), e.t);
+      throw PlanarRunFailure(internal::failure_kind(e.kind), std::string("mechanism: ") + e.what(), e.t);
     }
-  }
-
-  static PlanarRunFailure::Kind kind_of(internal::StepFailureKind k) {
-    switch (k) {
-      case internal::StepFailureKind::cpu_limit:
-        return PlanarRunFailure::Kind::cpu_limit;
-      case internal::StepFailureKind::non_finite:
-        return PlanarRunFailure::Kind::non_finite;
-      case internal::StepFailureKind::stalled:
-        return PlanarRunFailure::Kind::stalled;
-      case internal::StepFailureKind::integrator_failed:
-        break;
-    }
-    return PlanarRunFailure::Kind::integrator_failed;
   }
 
   const PlanarMechanism& m_;
@@ -639,7 +625,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   PlanarRun r, before;
   r.assembly_residual = internal::largest_loop_residual(m, s0);
   r.steady.by_angle = c.by_angle;
-  internal::PeriodChanges d;
+  internal::PeriodChanges d(so.known_multiplier);
   r.steady.change = NAN;  // until a second period
   r.steady.error_estimate = INFINITY;
   const int most = so.periods > 0 ? so.periods : so.max_periods;
@@ -652,7 +638,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
       d.add(period_change(m, so, before, r));
       PlanarRun::Steady& st = r.steady;
       st.change = d.change();
-      st.multiplier = d.size() >= 2 ? d.multiplier() : 0.0;
+      st.multiplier = d.size() >= 2 || std::isfinite(so.known_multiplier) ? d.multiplier() : 0.0;
       // A change at the integrator's accuracy, or a mechanism without
       // degrees of freedom: the change is the distance.
       const bool floor = m.degrees_of_freedom() == 0 || st.change <= 100 * o.accuracy;

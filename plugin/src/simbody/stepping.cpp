@@ -20,6 +20,20 @@ int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {
 StepFailure::StepFailure(StepFailureKind k, const std::string& why, double at, double v)
     : std::runtime_error(why + " at t = " + fmt(at) + " s"), kind(k), reason(why), t(at), speed(v) {}
 
+PlanarRunFailure::Kind failure_kind(StepFailureKind k) {
+  switch (k) {
+    case StepFailureKind::cpu_limit:
+      return PlanarRunFailure::Kind::cpu_limit;
+    case StepFailureKind::non_finite:
+      return PlanarRunFailure::Kind::non_finite;
+    case StepFailureKind::stalled:
+      return PlanarRunFailure::Kind::stalled;
+    case StepFailureKind::integrator_failed:
+      break;
+  }
+  return PlanarRunFailure::Kind::integrator_failed;
+}
+
 Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& setup, const SimTK::State& start)
     : system_(system), setup_(setup) {
   if (setup_.integrator == kGeneralizedAlpha) {

@@ -16,6 +16,7 @@
 #include "angle_landing.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
+#include "flexcrank/simbody/planar_mechanism.h"
 
 namespace flexcrank::simbody::internal {
 
@@ -37,6 +38,10 @@ class StepFailure : public std::runtime_error {
   double t;
   double speed;  ///< stalled: the joint's speed then
 };
+
+/// The planar runs' failure kind of a stepping's failure (the slider-crank's
+/// statuses follow it too).
+PlanarRunFailure::Kind failure_kind(StepFailureKind k);
 
 /// How to step: the integrator and its settings.
 struct SteppingSetup {

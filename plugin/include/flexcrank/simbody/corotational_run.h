@@ -57,9 +57,12 @@
 /// taken as the distance itself (the integrator's own error, where the
 /// observed contraction is noise), and generalized-alpha's weights and
 /// Newton tolerance are the planar mechanism's (relative to its size, not
-/// L). Its failures add lost_freedom and friction_locked. Its transients
-/// (run_transient) are the planar run's (run_planar_mechanism) to t_end,
-/// with the same checks.
+/// L). Its failures add lost_freedom and friction_locked. Shooting's
+/// revolutions are one planar period each (and its polishing revolutions
+/// the planar steady state with the monodromy's mu,
+/// PlanarSteadyOptions::known_multiplier); its Newton stays the one above.
+/// Its transients (run_transient) are the planar run's
+/// (run_planar_mechanism) to t_end, with the same checks.
 ///
 /// Integrator warnings that CPodes prints on stderr are captured (Simbody
 /// has no hook for them) and counted, never shown.

@@ -10,6 +10,7 @@
 /// joint. Assembly and the checks before a run are
 /// docs/mechanism_file.md's "Checks before anything runs".
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -422,6 +423,10 @@ struct PlanarSteadyOptions {
   /// What the failures' lines call a period ("revolutions": the
   /// slider-crank's runs).
   std::string period_noun = "periods";
+  /// A contraction known beforehand (a monodromy's largest multiplier) for
+  /// the estimate change mu / (1 - mu) instead of the observed one; NaN:
+  /// observed. Not with shooting.
+  double known_multiplier = NAN;
 };
 
 /// The periodic steady state of a mechanism periodic in time
