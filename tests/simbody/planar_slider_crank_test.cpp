@@ -275,6 +275,38 @@ TEST(PlanarSliderCrank, RevolutionsAreThePlanarSteadyStateByTheRodsMeasure) {
   }
 }
 
+// run_transient on a PlanarSliderCrank is the planar run to t_end with the
+// rod's checks: its samples equally spaced from the start, at most dt
+// apart, the last at t_end (a span of 2.5 dt: 3 intervals of 5/6 dt), each the
+// sample of the planar run's state there (the crank speed and the nodes'
+// displacements equal to the rod's measure of it, exactly).
+TEST(PlanarSliderCrank, TransientIsThePlanarRunToTheEnd) {
+  const PlanarSliderCrank planar(model::planar_slider_crank(bundled("fung_chen_1997_compressor"), "slider_crank"));
+  TransientOptions o;
+  o.dt = 2e-4;
+  o.t_end = 2.5 * o.dt;
+  const TransientRun run = run_transient(planar, planar.initial_state(), o);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  ASSERT_EQ(run.history.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) EXPECT_NEAR(run.history[k].t, o.t_end * static_cast<double>(k) / 3, 1e-15) << k;
+  EXPECT_EQ(run.history.back().t, o.t_end);
+  EXPECT_EQ(run.final_state.getTime(), o.t_end);
+  PlanarRunOptions po;
+  po.t_end = o.t_end;
+  po.samples = 3;
+  po.integrator = "cpodes";
+  po.every_step = false;
+  po.measure = [&planar](const SimTK::State& s) { return rod_measure(planar, s); };
+  const PlanarRun b = run_planar_mechanism(planar.mechanism(), po);
+  for (size_t k = 0; k < 4; ++k) {
+    const Eigen::VectorXd v = b.measured.row(static_cast<Eigen::Index>(k)).transpose();
+    EXPECT_EQ(v(v.size() - 1), run.history[k].omega) << k;
+    EXPECT_EQ(v(v.size() - 2), run.history[k].node_displacement.back()[1]) << k;
+  }
+  EXPECT_EQ(run.energy_balance_residual, b.energy_balance_residual);
+  EXPECT_GT(run.gross_work, 0);
+}
+
 // And back: a state of the planar mechanism, as a corotational state, is
 // the corotational mechanism's, and maps onto the planar one again
 // unchanged (its slider's travel to rounding).

@@ -182,6 +182,34 @@ TEST(PlanarSteady, PeriodsRunsExactlyThatManyAndReportsTheEstimate) {
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }
 
+// A contraction known beforehand (shooting's monodromy, handed to its
+// polishing periods) replaces the observed one in the estimate, even after
+// a single change; the changes are the same integration's. A failure's
+// line calls the periods what the caller names them.
+TEST(PlanarSteady, KnownMultiplierGivesTheEstimateAndTheFailureNamesThePeriods) {
+  PendulumSteady pendulum;
+  auto& [m, o, so] = pendulum;
+  so.periods = 4;
+  const PlanarRun observed = run_planar_steady(m, o, so);
+  so.known_multiplier = 0.25;
+  const PlanarRun known = run_planar_steady(m, o, so);
+  EXPECT_EQ(known.steady.change, observed.steady.change);
+  EXPECT_NE(observed.steady.multiplier, 0.25);
+  EXPECT_EQ(known.steady.multiplier, 0.25);
+  EXPECT_DOUBLE_EQ(known.steady.error_estimate, known.steady.change * 0.25 / 0.75);
+  so.periods = 2;
+  EXPECT_DOUBLE_EQ(run_planar_steady(m, o, so).steady.error_estimate,
+                   run_planar_steady(m, o, so).steady.change * 0.25 / 0.75);
+  so.periods = 0;
+  so.known_multiplier = NAN;
+  so.max_periods = 3;
+  so.tolerance = 1e-12;
+  so.period_noun = "swings";
+  const std::optional<PlanarRunFailure> short_of = failure_of(m, o, so);
+  ASSERT_TRUE(short_of.has_value());
+  EXPECT_NE(std::string(short_of->what()).find("not reached in 3 swings ("), std::string::npos) << short_of->what();
+}
+
 // A steady run's energy balance is its last period's, the one it reports:
 // its gross work is what 4 periods from the start take more than 3 (the
 // same integration, sampled at the same times: measured 8e-15 apart, 1e-9

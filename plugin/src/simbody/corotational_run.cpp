@@ -520,7 +520,7 @@ void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, 
   RodMeasure rod(m, log);
   PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
   po.t_end = o.t_end;
-  po.samples = static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9));
+  po.samples = std::max(1, static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9)));
   po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   try {
     const PlanarRun r = run_planar_mechanism(m.mechanism(), po, start);
