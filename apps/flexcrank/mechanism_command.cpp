@@ -602,7 +602,6 @@ void run_mechanism(const MechanismOptions& o) {
     warn_if_short_of_steady(r.steady.periods, r.steady.by_angle ? "turn" : "period", r.steady.error_estimate,
                             so.tolerance);
   }
-
   if (q.steady && !steady_stable(r.steady)) {
     std::cerr << "flexcrank: warning: the steady state is unstable (monodromy multiplier "
               << r.steady.monodromy_multiplier << " >= 1): a small disturbance grows\n";

@@ -247,7 +247,8 @@ struct PlanarRunOptions {
   /// free speed from rest), else model::time_period, else the run's span.
   /// Newton's tolerance is relative to spec().size; an angle counts as the
   /// displacement it makes over spec().size (a beam node's: over its
-  /// sub-element). The Jacobian is dense (the loops couple every body).
+  /// sub-element). The Jacobian is dense (the loops couple every body)
+  /// unless alpha_blocks says otherwise.
   AlphaStepping alpha;
   /// generalized-alpha's Jacobian sparsity (GeneralizedAlphaOptions::blocks
   /// and bandwidth, over the state's q), for a caller who knows which
@@ -269,10 +270,10 @@ struct PlanarRunOptions {
   /// Check an error-controlled integrator's every internal step (the rank
   /// watch for a lost degree of freedom, the energy balance's residual and
   /// its trapezoidal gross work), each realized through Acceleration; false:
-  /// only the samples, one realization a step cheaper (a fifth of CPodes'
-  /// cost on the bundled slider-crank, measured), the residual then the
-  /// samples' and the gross work trapezoidal over them. Generalized-alpha's
-  /// steps are always checked.
+  /// only the samples, one realization a step cheaper (checking every step
+  /// took 21% more realizations and 24% more CPU on the bundled compressor,
+  /// measured), the residual then the samples' and the gross work
+  /// trapezoidal over them. Generalized-alpha's steps are always checked.
   bool every_step = true;
 };
 
@@ -425,7 +426,7 @@ struct PlanarSteadyOptions {
   std::string period_noun = "periods";
   /// A contraction known beforehand (a monodromy's largest multiplier) for
   /// the estimate change mu / (1 - mu) instead of the observed one; NaN:
-  /// observed. Not with shooting.
+  /// observed. Shooting ignores it.
   double known_multiplier = NAN;
 };
 
