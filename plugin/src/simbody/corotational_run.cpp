@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -38,7 +39,7 @@ struct RunLog {
   std::string message;
   double failure_time = 0, failure_speed = 0;
   IntegratorStats stats;
-  StderrCapture capture;
+  std::optional<StderrCapture> capture;  // the Stepper's (the planar runs capture their own)
 
   bool fail(Status s, const std::string& why, double t) { return fail_line(s, why + " at t = " + fmt(t) + " s", t); }
   /// The same with a line that says when itself.
@@ -126,8 +127,8 @@ class Stepper {
       : m_(m), log_(log), stepping_(m.system(), setup(m, accuracy, integration, samples, start, log), start) {}
   ~Stepper() {
     stepping_.add_stats_to(log_.stats);
-    log_.stats.warnings = log_.capture.lines();
-    log_.stats.first_warning = log_.capture.first_line();
+    log_.stats.warnings = log_.capture->lines();
+    log_.stats.first_warning = log_.capture->first_line();
   }
   Stepper(const Stepper&) = delete;
   Stepper& operator=(const Stepper&) = delete;
@@ -153,7 +154,8 @@ class Stepper {
     su.accuracy = accuracy;
     su.cpu0 = log.cpu0;
     su.max_cpu_s = log.max_cpu_s;
-    su.capture = &log.capture;
+    if (!log.capture) log.capture.emplace();
+    su.capture = &*log.capture;
     if (integration.method != CorotationalIntegrator::generalized_alpha) return su;
     const FlexibleSliderCrank::Nominal& mo = m.nominal();
     const double period = 2 * M_PI / mo.Omega;
@@ -256,20 +258,25 @@ bool revolution(const FlexibleSliderCrank& m, Stepper& st, int k, int S, RunLog&
   return true;
 }
 
+// The steady state's measure of a sample: every node's (u, v) in the rigid
+// rod frame, and with_speed the crank speed last.
+Eigen::VectorXd rod_values(const Sample& x, bool with_speed) {
+  const Eigen::Index nodes = static_cast<Eigen::Index>(x.node_displacement.size());
+  Eigen::VectorXd v(2 * nodes + (with_speed ? 1 : 0));
+  for (Eigen::Index i = 0; i < nodes; ++i) {
+    v(2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
+    v(2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
+  }
+  if (with_speed) v(2 * nodes) = x.omega;
+  return v;
+}
+
 // Per-revolution Fourier coefficients (internal::period_coefficients) of
-// every node's (u, v), and with_speed of the crank speed last.
+// the samples' rod_values.
 Eigen::MatrixXd coefficients(const std::vector<Sample>& samples, bool with_speed) {
   const Eigen::Index S = static_cast<Eigen::Index>(samples.size());
-  const Eigen::Index nodes = static_cast<Eigen::Index>(samples.front().node_displacement.size());
-  Eigen::MatrixXd X(S, 2 * nodes + (with_speed ? 1 : 0));
-  for (Eigen::Index j = 0; j < S; ++j) {
-    const Sample& x = samples[static_cast<size_t>(j)];
-    for (Eigen::Index i = 0; i < nodes; ++i) {
-      X(j, 2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
-      X(j, 2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
-    }
-    if (with_speed) X(j, 2 * nodes) = x.omega;
-  }
+  Eigen::MatrixXd X(S, rod_values(samples.front(), with_speed).size());
+  for (Eigen::Index j = 0; j < S; ++j) X.row(j) = rod_values(samples[static_cast<size_t>(j)], with_speed).transpose();
   return internal::period_coefficients(X);
 }
 
@@ -356,14 +363,7 @@ class RodMeasure {
       if (u.status == Status::stalled) log_.failure_speed = x.omega;
       throw PlanarRunFailure(kind_of(u.status), u.why + " at t = " + fmt(x.t) + " s", x.t);
     }
-    const bool speed = m_.nominal().torque_driven;
-    const Eigen::Index nodes = static_cast<Eigen::Index>(x.node_displacement.size());
-    Eigen::VectorXd v(2 * nodes + (speed ? 1 : 0));
-    for (Eigen::Index i = 0; i < nodes; ++i) {
-      v(2 * i) = x.node_displacement[static_cast<size_t>(i)][0];
-      v(2 * i + 1) = x.node_displacement[static_cast<size_t>(i)][1];
-    }
-    if (speed) v(2 * nodes) = x.omega;
+    Eigen::VectorXd v = rod_values(x, m_.nominal().torque_driven);
     period_.push_back(std::move(x));
     return v;
   }
@@ -393,11 +393,12 @@ class RodMeasure {
 };
 
 // The planar run's options for a run of m at `accuracy` (CPodes) or
-// under generalized-alpha (the measure set apart): generalized-alpha's
-// Jacobian in the rod's node blocks, as the Stepper's.
+// under generalized-alpha, measured by `rod` (which must outlive the run):
+// generalized-alpha's Jacobian in the rod's node blocks, as the Stepper's.
 PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
-                                const CorotationalIntegration& integration, double max_cpu_s) {
+                                const CorotationalIntegration& integration, double max_cpu_s, RodMeasure& rod) {
   PlanarRunOptions po;
+  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   po.accuracy = accuracy;
   po.max_cpu_s = max_cpu_s;
   po.capture_warnings = true;
@@ -417,12 +418,15 @@ PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
   return po;
 }
 
+// The run's CPU cap reached at t, into the log: false.
+bool capped(RunLog& log, double t) {
+  return log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", t);
+}
+
 // A planar run's failure into the log, its line without the planar
 // commands' prefix.
 bool fail(RunLog& log, const PlanarRunFailure& e) {
-  if (e.kind == PlanarRunFailure::Kind::cpu_limit) {  // its cap was what the run had left
-    return log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", e.t);
-  }
+  if (e.kind == PlanarRunFailure::Kind::cpu_limit) return capped(log, e.t);  // its cap was what the run had left
   const std::string prefix = "mechanism: ", what = e.what();
   return log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
 }
@@ -431,7 +435,7 @@ bool fail(RunLog& log, const PlanarRunFailure& e) {
 // failure in the log when nothing is left.
 bool cpu_left(RunLog& log, double t, double& left) {
   left = log.max_cpu_s - log.cpu();
-  return left > 0 || log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", t);
+  return left > 0 || capped(log, t);
 }
 
 // The rod's measure as the planar steady state's change (by_measure), its
@@ -455,9 +459,8 @@ void by_planar_periods(const PlanarSliderCrank& m, const CorotationalRunOptions&
   double left = 0;
   if (!cpu_left(log, start.getTime(), left)) return;
   RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left, rod);
   po.samples = o.samples;
-  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   PlanarSteadyOptions so = rod_steady_options(m);
   const int before = run.revolutions;
   so.tolerance = o.tolerance;
@@ -492,9 +495,8 @@ bool planar_revolution(const PlanarSliderCrank& m, const CorotationalRunOptions&
   double left = 0;
   if (!cpu_left(log, start.getTime(), left)) return false;
   RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, left, rod);
   po.samples = o.samples;
-  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   PlanarSteadyOptions so = rod_steady_options(m);
   so.periods = 1;
   so.on_period = [&](int, int) { rod.end_period(o.samples); };
@@ -518,10 +520,9 @@ bool planar_revolution(const PlanarSliderCrank& m, const CorotationalRunOptions&
 void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o, RunLog& log,
                          TransientRun& run) {
   RodMeasure rod(m, log);
-  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s);
+  PlanarRunOptions po = planar_options(m, o.accuracy, o.integration, o.max_cpu_s, rod);
   po.t_end = o.t_end;
   po.samples = std::max(1, static_cast<int>(std::ceil((o.t_end - start.getTime()) / o.dt - 1e-9)));
-  po.measure = [&rod](const SimTK::State& s) { return rod(s); };
   try {
     const PlanarRun r = run_planar_mechanism(m.mechanism(), po, start);
     run.history = rod.take();
@@ -535,6 +536,7 @@ void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, 
     run.history = rod.take();  // up to the failure, as the own loop's
   }
 }
+
 // The size of the position, rate and crank-speed groups of z (shooting's
 // perturbations and its error measure).
 struct Groups {
