@@ -1,7 +1,8 @@
-// Cost per simulated period: the slider-crank on the corotational
-// beam against the prescribed-frame node-body representation, equal element
-// count and CPodes accuracy, default model at 100 rad/s (prescribed crank,
-// no load: the case both can run). Periods 2 and 3 from the rigid start are
+// Cost per simulated period: the slider-crank on the corotational beam
+// (the planar mechanism that `flexcrank corotational` runs) against the
+// prescribed-frame node-body representation, equal element count and
+// CPodes accuracy, default model at 100 rad/s (prescribed crank, no load:
+// the case both can run). Periods 2 and 3 from the rigid start are
 // timed (the first carries the start-up transient).
 //   ./build/bin/bench_corotational
 #include <cstdio>
@@ -10,9 +11,10 @@
 #include <string>
 
 #include "flexcrank/model/model_loader.h"
-#include "flexcrank/simbody/corotational_slider_crank.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace {
 
@@ -46,14 +48,8 @@ int main() {
       s.mass = fe::MassModel::lumped;
       s.rayleigh_alpha = 0;  // the corotational beam has stiffness-proportional damping only
       s.geometric_stiffness = true;
-      simbody::CorotationalSliderCrankOptions o;
-      o.r = s.r;
-      o.L = s.L;
-      o.elements = n;
-      o.element = fe::CorotationalElementKind::two_node_lumped;  // the node-body model's masses
-      o.rayleigh_beta = s.rayleigh_beta;
-      o.Omega = s.Omega;
-      const simbody::CorotationalSliderCrank corot(model::make_section(s), o);
+      // 2-node elements: the node-body model's lumped masses.
+      const simbody::PlanarSliderCrank corot(model::planar_slider_crank(s, "slider_crank", true));
       const mechanism::PeriodicModel pm = model::make_periodic_model(s);
       const simbody::NodeBodySliderCrank nb(pm, s.Omega);
       const double T = 2 * SimTK::Pi / s.Omega;

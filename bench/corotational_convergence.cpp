@@ -22,7 +22,9 @@
 
 #include "flexcrank/hb/harmonic_balance.h"
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 #include "light_case.h"
 #include "svg_chart.h"
 
@@ -41,9 +43,7 @@ struct Case {
 
 void run_case(Case& c) {
   const model::MechanismSpec s = bench::light_case(c.elements, c.E_factor);
-  simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
-  o.element = c.kind;
-  const simbody::CorotationalSliderCrank m(model::make_section(s), o);
+  const simbody::PlanarSliderCrank m(model::planar_slider_crank(s, "slider_crank", c.kind == Kind::two_node_lumped));
   simbody::CorotationalRunOptions ro;
   ro.periods = c.E_factor > 1 ? 12 : 40;
   ro.accuracy = 1e-10;

@@ -1,7 +1,6 @@
-// CPU per simulated period of the corotational slider-crank, on the planar
-// mechanism that `flexcrank corotational` runs (planar/) and on the
-// reference system of its own (reference/), the case the
-// peer's figures are for (docs/benchmarks.md, "Corotational
+// CPU per simulated period of the corotational slider-crank, the planar
+// mechanism that `flexcrank corotational` runs, in the case the peer's
+// figures are for (docs/benchmarks.md, "Corotational
 // work-precision"): the default model with beta_R = 2e-5 s and no alpha,
 // 100 rad/s, lambda 0.2, a prescribed crank. Each iteration integrates one
 // revolution (200 samples) from the state 3 revolutions after the rigid
@@ -34,7 +33,7 @@ using Method = simbody::CorotationalIntegrator;
 constexpr double kSamples = 200;
 
 struct Scene {
-  std::unique_ptr<simbody::FlexibleSliderCrank> mechanism;
+  std::unique_ptr<simbody::PlanarSliderCrank> mechanism;
   SimTK::State start;  // 3 revolutions from the rigid start
 };
 
@@ -53,21 +52,15 @@ simbody::TransientOptions options(Method method, double setting, double Omega, d
 }
 
 // The scene of a mesh and integrator setting, made once.
-const Scene& scene(bool planar, Kind kind, int n, Method method, double setting) {
-  static std::map<std::tuple<bool, int, int, int, double>, Scene> scenes;
-  const auto key = std::make_tuple(planar, static_cast<int>(kind), n, static_cast<int>(method), setting);
+const Scene& scene(Kind kind, int n, Method method, double setting) {
+  static std::map<std::tuple<int, int, int, double>, Scene> scenes;
+  const auto key = std::make_tuple(static_cast<int>(kind), n, static_cast<int>(method), setting);
   auto it = scenes.find(key);
   if (it != scenes.end()) return it->second;
   const model::MechanismSpec s = bench::light_case(n);
   Scene sc;
-  if (planar) {
-    sc.mechanism = std::make_unique<simbody::PlanarSliderCrank>(
-        model::planar_slider_crank(s, "slider_crank", kind == Kind::two_node_lumped));
-  } else {
-    simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
-    o.element = kind;
-    sc.mechanism = std::make_unique<simbody::CorotationalSliderCrank>(model::make_section(s), o);
-  }
+  sc.mechanism = std::make_unique<simbody::PlanarSliderCrank>(
+      model::planar_slider_crank(s, "slider_crank", kind == Kind::two_node_lumped));
   const SimTK::State rigid = sc.mechanism->initial_state();
   const simbody::TransientRun warm =
       simbody::run_transient(*sc.mechanism, rigid, options(method, setting, s.Omega, 0, 3));
@@ -76,8 +69,8 @@ const Scene& scene(bool planar, Kind kind, int n, Method method, double setting)
   return scenes.emplace(key, std::move(sc)).first->second;
 }
 
-void BM_CorotationalPeriod(benchmark::State& state, bool planar, Kind kind, int n, Method method, double setting) {
-  const Scene& sc = scene(planar, kind, n, method, setting);
+void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
+  const Scene& sc = scene(kind, n, method, setting);
   const simbody::TransientOptions o = options(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), 1);
   long steps = 0, realizations = 0, jacobians = 0;
   for (auto _ : state) {
@@ -103,20 +96,17 @@ void register_all() {
                                          {Kind::two_node_lumped, 16},
                                          {Kind::three_node_lobatto, 2},
                                          {Kind::three_node_lobatto, 8}};
-  for (bool planar : {true, false}) {
-    for (const auto& [kind, n] : meshes) {
-      const std::string name = std::string("corotational_period/") + (planar ? "planar/" : "reference/") +
-                               fe::element_name(kind) + "/n:" + std::to_string(n);
-      for (double a : {1e-7, 1e-8}) {
-        benchmark::RegisterBenchmark((name + "/cpodes:" + (a == 1e-7 ? "1e-7" : "1e-8")).c_str(), BM_CorotationalPeriod,
-                                     planar, kind, n, Method::cpodes, a)
-            ->Unit(benchmark::kMillisecond);
-      }
-      for (int steps : {800, 3200}) {
-        benchmark::RegisterBenchmark((name + "/generalized_alpha:" + std::to_string(steps)).c_str(),
-                                     BM_CorotationalPeriod, planar, kind, n, Method::generalized_alpha, steps)
-            ->Unit(benchmark::kMillisecond);
-      }
+  for (const auto& [kind, n] : meshes) {
+    const std::string name = std::string("corotational_period/") + fe::element_name(kind) + "/n:" + std::to_string(n);
+    for (double a : {1e-7, 1e-8}) {
+      benchmark::RegisterBenchmark((name + "/cpodes:" + (a == 1e-7 ? "1e-7" : "1e-8")).c_str(), BM_CorotationalPeriod,
+                                   kind, n, Method::cpodes, a)
+          ->Unit(benchmark::kMillisecond);
+    }
+    for (int steps : {800, 3200}) {
+      benchmark::RegisterBenchmark((name + "/generalized_alpha:" + std::to_string(steps)).c_str(),
+                                   BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps)
+          ->Unit(benchmark::kMillisecond);
     }
   }
 }

@@ -24,7 +24,9 @@
 #include <vector>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 #include "light_case.h"
 #include "svg_chart.h"
 
@@ -47,7 +49,7 @@ struct Case {
   double cpu_per_revolution = NAN, error = NAN;
   long realizations = 0;  // per revolution
   std::string status = "ok";
-  std::vector<simbody::CorotationalSliderCrank::Sample> last;
+  std::vector<simbody::FlexibleSliderCrank::Sample> last;
 };
 
 double thread_cpu_seconds() {
@@ -58,9 +60,7 @@ double thread_cpu_seconds() {
 
 void run_case(Case& c) {
   const model::MechanismSpec s = bench::light_case(c.elements);
-  simbody::CorotationalSliderCrankOptions o = simbody::corotational_options(s);
-  o.element = c.kind;
-  const simbody::CorotationalSliderCrank m(model::make_section(s), o);
+  const simbody::PlanarSliderCrank m(model::planar_slider_crank(s, "slider_crank", c.kind == Kind::two_node_lumped));
   simbody::CorotationalRunOptions ro;
   ro.periods = kRevolutions;
   ro.max_cpu_s = 120;  // process CPU, two threads: about 60 s of this case's

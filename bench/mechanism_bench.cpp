@@ -18,6 +18,7 @@
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/planar_mechanism.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace {
 
@@ -133,7 +134,9 @@ BENCHMARK(BM_FlexibleFourBarPeriod)
 
 // A bundled slider-crank file's first 2 pi / Omega seconds from the rigid
 // start (a motor's first turn takes about that), CPodes at 1e-10, 100
-// samples: through `mechanism`'s path (planar) or `corotational`'s.
+// samples: through `mechanism`'s run (planar) or `corotational`'s transient
+// of the same planar mechanism (run_transient on a PlanarSliderCrank, the
+// rod's checks on every sample).
 void BM_SliderCrankFirstTurn(benchmark::State& st, const char* name, bool planar) {
   const flexcrank::model::MechanismSpec spec = flexcrank::model::load_model(models(name));
   const double T = 2 * M_PI / spec.Omega;
@@ -145,13 +148,12 @@ void BM_SliderCrankFirstTurn(benchmark::State& st, const char* name, bool planar
     o.samples = 100;
     for (auto _ : st) steps += flexcrank::simbody::run_planar_mechanism(m, o).stats.steps;
   } else {
-    const flexcrank::simbody::CorotationalSliderCrank m(flexcrank::model::make_section(spec),
-                                                        flexcrank::simbody::corotational_options(spec));
+    const flexcrank::simbody::PlanarSliderCrank m(flexcrank::model::planar_slider_crank(spec, name));
     flexcrank::simbody::TransientOptions o;
     o.t_end = T;
     o.dt = T / 100;
     for (auto _ : st) {
-      const flexcrank::simbody::TransientRun r = flexcrank::simbody::run_transient(m, m.rest_state(0), o);
+      const flexcrank::simbody::TransientRun r = flexcrank::simbody::run_transient(m, m.initial_state(), o);
       if (r.status != flexcrank::simbody::CorotationalRun::Status::ok) {
         st.SkipWithError(r.message.c_str());
         return;

@@ -9,8 +9,10 @@
 
 #include "analytic/timoshenko_beam.h"
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/corotational_start.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -26,7 +28,7 @@ TEST(CorotationalRun, PrescribedSpeedSamplesExactlyByCrankAngle) {
   model::MechanismSpec spec = load("/fung_chen_1997.urdf");
   for (const double W : {77.0, 199.0, 1000.0}) {
     spec.Omega = W;
-    const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+    const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank"));
     CorotationalRunOptions o;
     o.periods = 2;
     o.samples = 64;
@@ -49,10 +51,8 @@ TEST(CorotationalRun, PrescribedSpeedSamplesExactlyByCrankAngle) {
 
 // The bundled compressor (torque-driven) with 2-node elements, cheaper to
 // run to a steady state.
-CorotationalSliderCrankOptions two_node_compressor(const model::MechanismSpec& spec) {
-  CorotationalSliderCrankOptions mo = corotational_options(spec);
-  mo.element = fe::CorotationalElementKind::two_node_lumped;
-  return mo;
+model::PlanarMechanismSpec two_node_compressor(const model::MechanismSpec& spec) {
+  return model::planar_slider_crank(spec, "slider_crank", true);
 }
 
 // The last revolution's S samples at theta = 2 pi (k + j / S), k the last
@@ -70,7 +70,7 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
   // prediction and Hermite interpolation, to 1e-12 of the angle.
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
   ASSERT_TRUE(spec.motor.torque_driven);
-  const CorotationalSliderCrank m(model::make_section(spec), two_node_compressor(spec));
+  const PlanarSliderCrank m(two_node_compressor(spec));
   CorotationalRunOptions o;
   o.tolerance = 1e-5;
   o.samples = 50;
@@ -107,7 +107,7 @@ TEST(CorotationalRun, TorqueDrivenCrankSamplesAtItsAnglesAndReachesTheTolerance)
 // 3e-6 of them; 5e-6 and 3e-5 allowed.
 TEST(CorotationalRun, GeneralizedAlphaReachesATorqueDrivenCranksSteadyState) {
   const model::MechanismSpec spec = load("/fung_chen_1997_compressor.urdf");
-  const CorotationalSliderCrank m(model::make_section(spec), two_node_compressor(spec));
+  const PlanarSliderCrank m(two_node_compressor(spec));
   CorotationalRunOptions o;
   o.tolerance = 1e-5;
   o.samples = 50;
@@ -130,7 +130,7 @@ TEST(CorotationalRun, GeneralizedAlphaReachesATorqueDrivenCranksSteadyState) {
 
 TEST(CorotationalRun, CpuLimitIsAStatusAndBadOptionsThrow) {
   const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
-  const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank"));
   CorotationalRunOptions o;
   o.periods = 100000;
   o.max_cpu_s = 1e-3;
@@ -140,7 +140,7 @@ TEST(CorotationalRun, CpuLimitIsAStatusAndBadOptionsThrow) {
 }
 
 TEST(CorotationalRun, SummaryTakesExtremesAndMeans) {
-  CorotationalSliderCrank::Sample a{}, b{};
+  FlexibleSliderCrank::Sample a{}, b{};
   a.omega = 99;
   b.omega = 101;
   a.crank_torque = -1;
@@ -194,8 +194,8 @@ TEST(CorotationalTransient, FreeVibrationFromAStateFileHasTheBeamsFrequency) {
   spec.rayleigh_beta = 1e-7;  // damps the axial and high bending modes, not the first (zeta 4e-5)
   spec.elements = 4;
   const fe::BeamSection section = model::make_section(spec);
-  const CorotationalSliderCrank m(section, corotational_options(spec));
-  CorotationalStart start = start_of(m, m.rest_state(0));
+  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank"));
+  CorotationalStart start = start_of(m, m.initial_state());
   const double a = 1e-5, L = spec.L;
   for (size_t i = 0; i < start.nodes.size(); ++i) {
     const double s = m.rod().layout().station[i];
@@ -233,7 +233,7 @@ TEST(CorotationalTransient, FreeVibrationFromAStateFileHasTheBeamsFrequency) {
 
 TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
   const model::MechanismSpec spec = load("/fung_chen_1997.urdf");
-  const CorotationalSliderCrank m(model::make_section(spec), corotational_options(spec));
+  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank"));
   auto error = [&](const std::string& text) {
     try {
       state_from(m, model::parse_start(text, "s.csv"));
@@ -251,7 +251,7 @@ TEST(CorotationalTransient, StateFileErrorsNameTheLine) {
   EXPECT_EQ(error(head + "node,0,0,0,0,0,0,0\nnode,1,0,0,0,0,0,0\n"),
             "start state: 2 nodes for a rod of 9 (3-node elements)");
   // The rest state with B lifted off the axis.
-  CorotationalStart s = start_of(m, m.rest_state(0));
+  CorotationalStart s = start_of(m, m.initial_state());
   s.nodes.back().y = 1e-6;
   EXPECT_EQ(error(model::format_start(s)),
             "start state: node B's y (the slider axis is y = 0) is off by 1e-06 (tolerance 1e-09)");
@@ -275,16 +275,12 @@ model::MechanismSpec two_elements(model::MechanismSpec s) {
 // (mu ~0.57 per revolution), the rod's damping is heavy.
 struct Compressor {
   model::MechanismSpec spec = two_elements(load("/fung_chen_1997_compressor.urdf"));
-  CorotationalSliderCrankOptions options() const {
-    CorotationalSliderCrankOptions o = corotational_options(spec);
-    o.element = fe::CorotationalElementKind::two_node_lumped;
-    return o;
-  }
+  model::PlanarMechanismSpec planar() const { return model::planar_slider_crank(spec, "slider_crank", true); }
 };
 
 TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameState) {
   const Compressor c;
-  const CorotationalSliderCrank m(model::make_section(c.spec), c.options());
+  const PlanarSliderCrank m(c.planar());
   CorotationalRunOptions o;
   o.samples = 64;
   o.tolerance = 1e-7;  // the reference: ~10 times the accuracy's noise floor (corotational_run.h)
@@ -324,9 +320,7 @@ TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   model::MechanismSpec spec = two_elements(load("/fung_chen_1997.urdf"));
   spec.rayleigh_alpha = 0;
   spec.rayleigh_beta = 2e-5;
-  CorotationalSliderCrankOptions mo = corotational_options(spec);
-  mo.element = fe::CorotationalElementKind::two_node_lumped;
-  const CorotationalSliderCrank m(model::make_section(spec), mo);
+  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank", true));
   CorotationalRunOptions o;
   o.samples = 64;
   o.tolerance = 1e-7;

@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/generalized_alpha.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -107,20 +109,27 @@ model::MechanismSpec seed_model() {
 }
 
 // The seed's rod, lightly damped (beta 2e-5 s: the seed's 2e-3 s makes
-// Newton contract slowly at these steps), 2 two-node elements.
-CorotationalSliderCrankOptions light_rod() {
+// Newton contract slowly at these steps), on `elements` two-node elements.
+model::MechanismSpec light_spec(int elements) {
   model::MechanismSpec spec = seed_model();
   spec.rayleigh_alpha = 0;
   spec.rayleigh_beta = 2e-5;
-  CorotationalSliderCrankOptions mo = corotational_options(spec);
+  spec.elements = elements;
+  return spec;
+}
+CorotationalSliderCrankOptions light_rod() {
+  CorotationalSliderCrankOptions mo = corotational_options(light_spec(2));
   mo.element = fe::CorotationalElementKind::two_node_lumped;
-  mo.elements = 2;
   return mo;
+}
+// The same as the planar slider-crank that `flexcrank corotational` runs.
+model::PlanarMechanismSpec light_planar(int elements) {
+  return model::planar_slider_crank(light_spec(elements), "slider_crank", true);
 }
 
 // Its steady state by shooting: CPodes at 1e-10 (steps = 0) to 1e-7 (its
 // restarts' noise is above 1e-8 here), generalized-alpha to 1e-9.
-CorotationalRun shoot(const CorotationalSliderCrank& m, int steps) {
+CorotationalRun shoot(const FlexibleSliderCrank& m, int steps) {
   CorotationalRunOptions o;
   o.steady = CorotationalSteady::shooting;
   o.samples = 50;
@@ -139,7 +148,7 @@ TEST(GeneralizedAlpha, ConvergesToCPodesSteadyStateAtSecondOrder) {
   // change (e_400 >= 4 e_800); asserted below 0.45 of it. Measured: 1e-5
   // against a change of 5.6e-5 (e_400 / e_800 ~ 7: the steady state's
   // error falls faster than the method's order here).
-  const CorotationalSliderCrank m(model::make_section(seed_model()), light_rod());
+  const PlanarSliderCrank m(light_planar(2));
   const CorotationalRun ref = shoot(m, 0), a = shoot(m, 400), b = shoot(m, 800);
   for (const CorotationalRun* r : {&ref, &a, &b}) ASSERT_EQ(r->status, CorotationalRun::Status::ok) << r->message;
   const double change = revolution_difference(a.last_revolution, b.last_revolution, false);
@@ -165,9 +174,7 @@ TEST(GeneralizedAlpha, ShootingConvergesByNewtonAtFourElements) {
   // (1.2e-2, then 4.0e-2) and the revolutions that took over stalled near
   // 1e-6. Converged to 1e-3 of the tolerance, the corrections alone meet
   // 1e-8 (5 of them, measured), above the map's floor near 4e-9.
-  CorotationalSliderCrankOptions mo = light_rod();
-  mo.elements = 4;
-  const CorotationalSliderCrank m(model::make_section(seed_model()), mo);
+  const PlanarSliderCrank m(light_planar(4));
   CorotationalRunOptions o;
   o.steady = CorotationalSteady::shooting;
   o.samples = 50;
