@@ -45,7 +45,7 @@ flexcrank_library(model
 # Simbody adapters (built without NDEBUG: see cmake/FlexcrankTargets.cmake).
 flexcrank_library(simbody
   SOURCES src/simbody/slider_crank_system.cpp src/simbody/node_body_slider_crank.cpp
-          src/simbody/corotational_beam.cpp src/simbody/corotational_slider_crank.cpp src/simbody/consistent_slider_crank.cpp
+          src/simbody/corotational_beam.cpp src/simbody/consistent_slider_crank.cpp
           src/simbody/time_domain.cpp src/simbody/integrators.cpp src/simbody/corotational_run.cpp
           src/simbody/corotational_start.cpp src/simbody/generalized_alpha.cpp
           src/simbody/planar_mechanism.cpp src/simbody/planar_run.cpp src/simbody/planar_shooting.cpp src/simbody/planar_state.cpp

@@ -32,6 +32,13 @@ add_test(NAME install_consumer
           ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
+# The slider-crank's reference system (support/corotational_slider_crank.h),
+# which the product's PlanarSliderCrank is tested against.
+add_library(flexcrank_reference_slider_crank STATIC support/corotational_slider_crank.cpp)
+target_link_libraries(flexcrank_reference_slider_crank PUBLIC flexcrank::simbody flexcrank::model)
+target_include_directories(flexcrank_reference_slider_crank PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+flexcrank_warnings(flexcrank_reference_slider_crank)
+
 flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque_energy_test.cpp
   simbody/stability_limits_test.cpp simbody/corotational_beam_test.cpp simbody/corotational_slider_crank_test.cpp
   simbody/corotational_run_test.cpp simbody/lifetime_test.cpp simbody/generalized_alpha_test.cpp
@@ -42,7 +49,7 @@ flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque
   simbody/planar_state_test.cpp
   simbody/planar_alpha_test.cpp
   simbody/planar_slider_crank_test.cpp
-  LIBS flexcrank::simbody flexcrank::hb flexcrank::model)
+  LIBS flexcrank_reference_slider_crank flexcrank::simbody flexcrank::hb flexcrank::model)
 
 # The examples run as tests: they must keep working, not only compile.
 add_test(NAME example_flexible_rod_in_your_system

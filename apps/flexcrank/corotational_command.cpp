@@ -138,7 +138,7 @@ void warn_invalid(const std::string& why) {
 
 // N, Q, M_a, M_b per sub-element (the rod's nodes from A: 2-node elements
 // have one sub-element each, 3-node elements two).
-std::string corotational_csv(const std::vector<simbody::FlexibleSliderCrank::Sample>& samples) {
+std::string corotational_csv(const std::vector<simbody::SliderCrankSample>& samples) {
   std::ostringstream csv;
   csv.precision(17);
   csv << "t_s,theta_rad,omega_rad_s,crank_torque_Nm,R_Ax_N,R_Ay_N,R_Bx_N,R_By_N,guide_normal_N,slider_x_m,"
@@ -177,7 +177,7 @@ chart::Panel angle_panel(const std::string& title, const std::string& ylabel) {
 }
 
 // N, Q and M along the rod at one instant.
-chart::Panel rod_panel(const simbody::FlexibleSliderCrank::Sample& x, double L) {
+chart::Panel rod_panel(const simbody::SliderCrankSample& x, double L) {
   chart::Panel rod = angle_panel("along the rod at the peak stress", "");
   rod.xlabel = "s [m]";
   rod.series = {{"N / 100 [N]", {}, {}}, {"Q [N]", {}, {}}, {"M x 10 [N m]", {}, {}}};
@@ -199,7 +199,7 @@ chart::Panel rod_panel(const simbody::FlexibleSliderCrank::Sample& x, double L) 
 
 // Over the last revolution against the crank angle; along the rod at the
 // instant of the peak stress.
-std::string corotational_chart(const model::MechanismSpec& spec, const simbody::FlexibleSliderCrank& m,
+std::string corotational_chart(const model::MechanismSpec& spec, const simbody::PlanarSliderCrank& m,
                                const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
   chart::Panel speed = angle_panel("crank speed", "rad/s"), torque = angle_panel("crank torque", "N m"),
                forces = angle_panel("pin reactions and guide force", "N");
@@ -207,7 +207,7 @@ std::string corotational_chart(const model::MechanismSpec& spec, const simbody::
   torque.series.push_back({spec.motor.torque_driven ? "motor" : "prescribed motion", {}, {}});
   forces.series = {{"|R_A|", {}, {}}, {"|R_B|", {}, {}}, {"guide N", {}, {}}};
   const double turn = run.last_revolution.front().theta;  // 2 pi k: the reported revolution starts there
-  const simbody::FlexibleSliderCrank::Sample* at_peak = &run.last_revolution.front();
+  const simbody::SliderCrankSample* at_peak = &run.last_revolution.front();
   for (const auto& x : run.last_revolution) {
     const double deg = (x.theta - turn) * 180 / M_PI;
     speed.series[0].x.push_back(deg);
@@ -262,7 +262,7 @@ Json rod_json(const model::MechanismSpec& spec, const simbody::CorotationalBeam&
 }
 
 // What every corotational JSON opens with: schema, the rod as it runs, the drive.
-Json corotational_json_head(const model::MechanismSpec& spec, const simbody::FlexibleSliderCrank& m) {
+Json corotational_json_head(const model::MechanismSpec& spec, const simbody::PlanarSliderCrank& m) {
   Json j;
   j["schema"] = kSchemaCorotational;
   j["model"] = rod_json(spec, m.rod());
@@ -333,7 +333,7 @@ Json steady_json(const simbody::CorotationalRun& run, const simbody::Corotationa
               {"samples_per_revolution", o.samples}};
 }
 
-void write_corotational_json(const model::MechanismSpec& spec, const simbody::FlexibleSliderCrank& m,
+void write_corotational_json(const model::MechanismSpec& spec, const simbody::PlanarSliderCrank& m,
                              const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum,
                              const simbody::CorotationalRunOptions& o) {
   Json j = corotational_json_head(spec, m);
@@ -380,7 +380,7 @@ std::string steady_line(const simbody::CorotationalRun& run) {
   return o.str() + "\n";
 }
 
-void write_corotational_text(const model::MechanismSpec& spec, const simbody::FlexibleSliderCrank& m,
+void write_corotational_text(const model::MechanismSpec& spec, const simbody::PlanarSliderCrank& m,
                              const simbody::CorotationalRun& run, const simbody::RevolutionSummary& sum) {
   const double mean = run.mean_speed;
   const simbody::CorotationalBeam& rod = m.rod();
@@ -439,13 +439,13 @@ Transient transient_options(const CorotationalOptions& options, const model::Mec
   return t;
 }
 
-SimTK::State transient_start(const simbody::FlexibleSliderCrank& m, const std::string& file) {
+SimTK::State transient_start(const simbody::PlanarSliderCrank& m, const std::string& file) {
   if (file.empty()) return m.initial_state();
   return from_input_file(
       "--start", file, [&](const std::string& text) { return simbody::state_from(m, model::parse_start(text, file)); });
 }
 
-void write_transient_json(const model::MechanismSpec& spec, const simbody::FlexibleSliderCrank& m,
+void write_transient_json(const model::MechanismSpec& spec, const simbody::PlanarSliderCrank& m,
                           const simbody::TransientRun& run, const Transient& t) {
   const simbody::RevolutionSummary sum = simbody::summarize_revolution(run.history);
   Json j = corotational_json_head(spec, m);
@@ -466,7 +466,7 @@ void write_transient_json(const model::MechanismSpec& spec, const simbody::Flexi
 }
 
 void run_transient(const CommonOptions& common, const CorotationalOptions& options, const model::MechanismSpec& spec,
-                   const simbody::FlexibleSliderCrank& m) {
+                   const simbody::PlanarSliderCrank& m) {
   const Transient t = transient_options(options, spec);
   const simbody::TransientRun run = simbody::run_transient(m, transient_start(m, options.start), t.options);
   require_ok(run);

@@ -335,7 +335,7 @@ void expect_rounding_apart(const std::string& mechanism_csv, const std::string& 
 // same numbers to the two integrations' error (CPodes at 1e-10 on
 // different coordinates; measured 1e-8 to 3e-7 of each channel's largest
 // value, 1e-5 allowed).
-TEST(MechanismCli, SliderLoopAtTheRodsTipIsTheCorotationalSliderCrank) {
+TEST(MechanismCli, SliderLoopAtTheRodsTipIsCorotationalsMechanism) {
   const std::string xml =
       "<robot name='seed'><link name='world'/><link name='crank'><inertial><origin xyz='0.0254 0 0'/><mass "
       "value='0.1'/><inertia ixx='0' ixy='0' ixz='0' iyy='0' iyz='0' izz='1e-4'/></inertial></link><joint "

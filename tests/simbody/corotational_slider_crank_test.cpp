@@ -11,11 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "flexcrank/model/model_loader.h"
-#include "flexcrank/simbody/corotational_run.h"
-#include "flexcrank/simbody/corotational_slider_crank.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
 #include "support/bundled_models.h"
+#include "support/corotational_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -544,12 +543,7 @@ TEST(CorotationalSliderCrank, RigidFrameOutputsAgreeWithTheirDefinitions) {
   // (|v_B| |v| / L ~ 1e-13 m; measured 6e-14).
   const model::MechanismSpec s = seed();
   const CorotationalSliderCrank m(model::make_section(s), corotational_options(s));
-  TransientOptions o;
-  o.t_end = 0.01;
-  o.dt = 0.005;
-  const TransientRun run = run_transient(m, m.rest_state(0), o);
-  ASSERT_EQ(run.status, CorotationalRun::Status::ok);
-  const CorotationalSliderCrank::Sample& x = run.history.back();
+  const CorotationalSliderCrank::Sample x = m.sample(integrate_to(m, m.rest_state(0), {0.01}, 1e-10).back());
   const double phi = std::asin(s.lambda() * std::sin(x.theta));
   const double rigid = s.r * std::cos(x.theta) + s.L * std::cos(phi);
   EXPECT_GT(std::abs(x.D_B), 1e-8);
@@ -584,12 +578,8 @@ TEST(CorotationalSliderCrank, IndependentCoordinatesRoundTripOnTheConstraints) {
     ASSERT_EQ(m.independent_size(), 2 * (3 * m.rod().nodes() - 3) + (motor ? 1 : 0));
     const ::Eigen::VectorXd rest = m.independent_state(m.rest_state(0.7 / s.Omega));
     EXPECT_LT(rest.head(rest.size() - (motor ? 1 : 0)).cwiseAbs().maxCoeff(), 1e-13) << motor;
-    TransientOptions o;
-    o.t_end = 1.1 / s.Omega;
-    o.dt = o.t_end / 4;
-    const TransientRun run = run_transient(m, m.initial_state(), o);
-    ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
-    const State& a = run.final_state;
+    const std::vector<State> run = integrate_to(m, m.initial_state(), {1.1 / s.Omega}, 1e-10);
+    const State& a = run.back();
     const double theta = m.crank().getOneQ(a, 0);
     const ::Eigen::VectorXd z = m.independent_state(a);
     EXPECT_GT(z.head(3 * m.rod().nodes() - 3).cwiseAbs().maxCoeff(), 1e-6);  // deformed

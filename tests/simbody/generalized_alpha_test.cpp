@@ -12,6 +12,7 @@
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
+#include "support/corotational_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -129,7 +130,7 @@ model::PlanarMechanismSpec light_planar(int elements) {
 
 // Its steady state by shooting: CPodes at 1e-10 (steps = 0) to 1e-7 (its
 // restarts' noise is above 1e-8 here), generalized-alpha to 1e-9.
-CorotationalRun shoot(const FlexibleSliderCrank& m, int steps) {
+CorotationalRun shoot(const PlanarSliderCrank& m, int steps) {
   CorotationalRunOptions o;
   o.steady = CorotationalSteady::shooting;
   o.samples = 50;

@@ -6,8 +6,8 @@
 #include <utility>
 
 #include "flexcrank/simbody/consistent_slider_crank.h"
-#include "flexcrank/simbody/corotational_slider_crank.h"
 #include "flexcrank/simbody/node_body_slider_crank.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -28,10 +28,10 @@ struct MakesSystemFrom<T, std::void_t<decltype(make_slider_crank_system(std::dec
 static_assert(MakesSystemFrom<const PeriodicModel&>::value);
 static_assert(!MakesSystemFrom<PeriodicModel>::value);
 
-static_assert(!std::is_copy_constructible_v<CorotationalSliderCrank>);
-static_assert(!std::is_move_constructible_v<CorotationalSliderCrank>);
-static_assert(!std::is_copy_assignable_v<CorotationalSliderCrank>);
-static_assert(!std::is_move_assignable_v<CorotationalSliderCrank>);
+static_assert(!std::is_copy_constructible_v<PlanarSliderCrank>);
+static_assert(!std::is_move_constructible_v<PlanarSliderCrank>);
+static_assert(!std::is_copy_assignable_v<PlanarSliderCrank>);
+static_assert(!std::is_move_assignable_v<PlanarSliderCrank>);
 static_assert(!std::is_copy_constructible_v<SliderCrankSystem>);
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "flexcrank/simbody/slider_crank_sample.h"
+#include "support/corotational_slider_crank.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -27,14 +28,10 @@ model::MechanismSpec bundled(const std::string& name) {
 }
 
 // The corotational mechanism's state after `t` s from its rigid start
-// (deformed, and its crank turning: every output away from zero).
+// (deformed, and its crank turning: every output away from zero), by its
+// own integration; a copy, which its caller realizes.
 SimTK::State deformed(const CorotationalSliderCrank& m, double t) {
-  TransientOptions o;
-  o.t_end = t;
-  o.dt = t;
-  TransientRun run = run_transient(m, m.rest_state(0), o);
-  EXPECT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
-  return run.final_state;
+  return integrate_to(m, m.rest_state(0), {t}, 1e-10).back();
 }
 
 // a and b field by field: each to `relative` of its scale.
@@ -165,34 +162,49 @@ double revolution_gap(const std::vector<SliderCrankSample>& a, const std::vector
   return gap / big;
 }
 
-// The same revolutions on either system: both integrate the same
-// equations in different coordinates (the slider's guide a loop of the
-// planar mechanism, the crank's motor one force of it), so that their
-// revolutions agree to the integrator's error, not to rounding. Measured
-// on the compressor's second revolution (the rod's axial vibration from
-// the rigid start still ringing), the largest gap of the reactions, the
-// axial force and D_B relative to their peaks: 2e-4 at accuracy 1e-8,
-// 5e-5 at 1e-9, 4e-6 at 1e-10, 1.5e-7 at 1e-11 (there the crank speed 1e-10,
-// the node displacements' Fourier coefficients, revolution_difference,
-// 4.5e-10, the mean speed 8e-11); at 1e-11, 2e-6 allowed.
-TEST(PlanarSliderCrank, RevolutionsAgreeWithTheCorotationalMechanism) {
+// The same motion on either system: both integrate the same equations in
+// different coordinates (the slider's guide a loop of the planar
+// mechanism, the crank's motor one force of it), so that they agree to the
+// integrator's error, not to rounding. The planar one is run_transient's
+// (`corotational --t-end`), the reference is integrated by its own CPodes
+// loop (integrate_to) to the same times: two turns of the compressor from
+// the rigid start, 40 samples a turn, compared over the second (the rod's
+// axial vibration from the start still ringing). Every field's largest gap
+// relative to its largest value, at accuracy 1e-11: measured 1.2e-11 for
+// the crank angle, 6e-11 the speed, 5e-10 the torque, 5e-9 to 1.6e-8 the
+// reactions and the axial force, 1.7e-9 the stress, 2.3e-7 D_B (the
+// slider's small departure from its rigid travel), 4e-10 the node
+// displacements' Fourier coefficients (revolution_difference); 2e-6
+// allowed, nearly ten times D_B's. (Samples landed on crank angles
+// are a different state: at the dead center the slider's speed, 1e-4 m/s,
+// is inside the friction's tanh width of 1e-3 m/s, where a landing's
+// 5e-9 m/s moves the guide's reaction by 2.4 N in 308 N; that landing is
+// tested on its own, by RevolutionsAreThePlanarSteadyStateByTheRodsMeasure
+// and run_corotational's tests.)
+TEST(PlanarSliderCrank, MotionAgreesWithTheCorotationalMechanism) {
   const model::MechanismSpec spec = bundled("fung_chen_1997_compressor");
   const CorotationalSliderCrank c(model::make_section(spec), corotational_options(spec));
   const PlanarSliderCrank planar(model::planar_slider_crank(spec, "slider_crank"));
-  CorotationalRunOptions o;
-  o.periods = 2;
+  constexpr int kSamples = 40;
+  const double T = 2 * M_PI / spec.Omega;
+  TransientOptions o;
+  o.t_end = 2 * T;
+  o.dt = T / kSamples;
   o.accuracy = 1e-11;
-  o.samples = 40;
-  const CorotationalRun a = run_corotational(c, o), b = run_corotational(planar, o);
-  ASSERT_EQ(a.status, CorotationalRun::Status::ok) << a.message;
-  ASSERT_EQ(b.status, CorotationalRun::Status::ok) << b.message;
-  const std::vector<SliderCrankSample>&x = a.last_revolution, &y = b.last_revolution;
-  ASSERT_EQ(x.size(), y.size());
+  const TransientRun run = run_transient(planar, planar.initial_state(), o);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  ASSERT_EQ(run.history.size(), 2u * kSamples + 1);
+  const std::vector<SliderCrankSample> y(run.history.begin() + kSamples, run.history.end() - 1);
+  std::vector<double> times;
+  for (const SliderCrankSample& v : y) times.push_back(v.t);
+  const std::vector<SimTK::State> states = integrate_to(c, c.initial_state(), times, o.accuracy);
+  std::vector<SliderCrankSample> x;
+  for (const SimTK::State& s : states) x.push_back(c.sample(s));
   constexpr double kAllowed = 2e-6;
   EXPECT_LE(revolution_difference(x, y, true), kAllowed);
-  EXPECT_NEAR(b.mean_speed, a.mean_speed, kAllowed * a.mean_speed);
   using S = const SliderCrankSample&;
   const double gaps[] = {
+      revolution_gap(x, y, [](S v) { return v.theta; }),
       revolution_gap(x, y, [](S v) { return v.omega; }),
       revolution_gap(x, y, [](S v) { return v.crank_torque; }),
       revolution_gap(x, y, [](S v) { return v.reaction_A.norm(); }),
@@ -201,12 +213,17 @@ TEST(PlanarSliderCrank, RevolutionsAgreeWithTheCorotationalMechanism) {
       revolution_gap(x, y, [](S v) { return v.peak_stress; }),
       revolution_gap(x, y, [](S v) { return v.D_B; }),
   };
+  std::printf("gaps: revolution_difference %.2g; theta, speed, torque, R_A, R_B, N, stress, D_B:",
+              revolution_difference(x, y, true));
+  for (double g : gaps) std::printf(" %.2g", g);
+  std::printf("\n");
   for (double g : gaps) EXPECT_LE(g, kAllowed);
-  // The planar system's energy balance over the revolution, with the
-  // motor, the gas table, the guide's friction, gravity and the rod's
-  // damping, through run_corotational's ledger (net_work, gross_power):
-  // 5.5e-10 of the gross work (the reference's 2.6e-10); 1e-6 allowed.
-  EXPECT_LE(b.energy_balance_residual, 1e-6 * b.gross_work);
+  // The planar system's energy balance over the two turns, with the motor,
+  // the gas table, the guide's friction, gravity and the rod's damping,
+  // through the slider-crank's ledger (net_work, gross_power): measured
+  // 1.8e-8 J of 66 J of gross work, 1e-6 of it allowed.
+  std::printf("energy balance: %.2g J of %.3g J\n", run.energy_balance_residual, run.gross_work);
+  EXPECT_LE(run.energy_balance_residual, 1e-6 * run.gross_work);
 }
 
 // The rod's nodes in its rigid frame and the crank's speed: run_corotational's

@@ -3,14 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <memory>
-#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "energy_balance.h"
 #include "flexcrank/model/mechanism_spec.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
@@ -18,8 +15,6 @@
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "fourier_change.h"
 #include "run_support.h"
-#include "steady_estimate.h"
-#include "stepping.h"
 
 namespace flexcrank::simbody {
 
@@ -39,7 +34,6 @@ struct RunLog {
   std::string message;
   double failure_time = 0, failure_speed = 0;
   IntegratorStats stats;
-  std::optional<StderrCapture> capture;  // the Stepper's (the planar runs capture their own)
 
   bool fail(Status s, const std::string& why, double t) { return fail_line(s, why + " at t = " + fmt(t) + " s", t); }
   /// The same with a line that says when itself.
@@ -90,17 +84,6 @@ Status status_of(PlanarRunFailure::Kind k) {
   return Status::integrator_failed;
 }
 
-// Newton's weights: a node's angle counts as the displacement it makes
-// over a sub-element, the crank's over the crank; lengths as they are.
-std::vector<double> angle_weights(const FlexibleSliderCrank& m, const SimTK::State& s) {
-  std::vector<double> w(s.getNQ(), 1.0);
-  const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
-  const CorotationalBeam& rod = m.rod();
-  for (int i = 0; i < rod.nodes(); ++i) w[q0 + rod.node(i).getFirstQIndex(s)] = rod.layout().sub_length;
-  w[q0 + m.crank().getFirstQIndex(s)] = m.nominal().r;
-  return w;
-}
-
 // The Jacobian's sparsity: each coordinate in its node's block (the
 // crank's before node 0, the slider's after node B), the beam's element
 // reaching its nodes. Only with a prescribed crank: a torque-driven one
@@ -116,73 +99,6 @@ void node_blocks(const FlexibleSliderCrank& m, const SimTK::State& s, Generalize
   if (const SimTK::MobilizedBody* slider = m.slider()) assign(*slider, rod.nodes());
   go.bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
 }
-
-// One integration from a start state (internal::Stepping): to a time, or
-// to a crank angle (the file comment of the header), its failures into the
-// log.
-class Stepper {
- public:
-  Stepper(const FlexibleSliderCrank& m, double accuracy, const CorotationalIntegration& integration, int samples,
-          const SimTK::State& start, RunLog& log)
-      : m_(m), log_(log), stepping_(m.system(), setup(m, accuracy, integration, samples, start, log), start) {}
-  ~Stepper() {
-    stepping_.add_stats_to(log_.stats);
-    log_.stats.warnings = log_.capture->lines();
-    log_.stats.first_warning = log_.capture->first_line();
-  }
-  Stepper(const Stepper&) = delete;
-  Stepper& operator=(const Stepper&) = delete;
-
-  /// The last target reached, realized through Acceleration.
-  const SimTK::State& state() const { return stepping_.state(); }
-
-  bool to_time(double t) {
-    return guarded([&] { stepping_.to_time(t); });
-  }
-
-  bool to_angle(double target) {
-    const FlexibleSliderCrank::Nominal& o = m_.nominal();
-    if (!o.torque_driven) return to_time(target / o.Omega);
-    return guarded([&] { stepping_.to_angle(m_.crank(), "crank", target); });
-  }
-
- private:
-  static internal::SteppingSetup setup(const FlexibleSliderCrank& m, double accuracy,
-                                       const CorotationalIntegration& integration, int samples,
-                                       const SimTK::State& start, RunLog& log) {
-    internal::SteppingSetup su;
-    su.accuracy = accuracy;
-    su.cpu0 = log.cpu0;
-    su.max_cpu_s = log.max_cpu_s;
-    if (!log.capture) log.capture.emplace();
-    su.capture = &*log.capture;
-    if (integration.method != CorotationalIntegrator::generalized_alpha) return su;
-    const FlexibleSliderCrank::Nominal& mo = m.nominal();
-    const double period = 2 * M_PI / mo.Omega;
-    su.integrator = kGeneralizedAlpha;
-    su.alpha = alpha_plan(integration, mo.L, period, period / samples);
-    su.alpha.options.weights = angle_weights(m, start);
-    if (!mo.torque_driven) node_blocks(m, start, su.alpha.options);
-    su.alpha_steps_per_sample = whole_steps(period / samples, su.alpha.h_max);
-    return su;
-  }
-
-  // Runs f, a failure into the log: false.
-  template <class F>
-  bool guarded(F f) {
-    try {
-      f();
-      return true;
-    } catch (const internal::StepFailure& e) {
-      if (e.kind == internal::StepFailureKind::stalled) log_.failure_speed = e.speed;
-      return log_.fail(status_of(internal::failure_kind(e.kind)), e.reason, e.t);
-    }
-  }
-
-  const FlexibleSliderCrank& m_;
-  RunLog& log_;
-  internal::Stepping stepping_;
-};
 
 // What ends a run in a sample: non-finite values, a stalled crank, a node
 // further than L from its rigid place. Status ok: nothing.
@@ -205,58 +121,12 @@ Unusable unusable(const FlexibleSliderCrank& m, const Sample& x) {
   return {};
 }
 
-// A sample checked (unusable): false and the failure in the log.
-bool usable(const FlexibleSliderCrank& m, const Sample& x, RunLog& log) {
-  const Unusable u = unusable(m, x);
-  if (u.status == Status::ok) return true;
-  if (u.status == Status::stalled) log.failure_speed = x.omega;
-  return log.fail(u.status, u.why, x.t);
-}
-
 // One revolution's samples and its energy ledger.
 struct Revolution {
   std::vector<Sample> samples;
   double residual = 0, gross = 0, duration = 0;
   SimTK::State end;  // at theta = 2 pi (k + 1), realized through Acceleration
 };
-
-// The energy balance (internal::EnergyBalance) of the corotational
-// slider-crank: W is drive + gas + friction - dissipation.
-class EnergyAccount {
- public:
-  EnergyAccount(const FlexibleSliderCrank& m, const SimTK::State& s0)
-      : m_(m), balance_(s0.getTime(), m.mechanical_energy(s0), m.net_work(s0), m.gross_power(s0)) {}
-  void add(const SimTK::State& s) {
-    balance_.add(s.getTime(), m_.mechanical_energy(s), m_.net_work(s), m_.gross_power(s));
-  }
-  double residual() const { return balance_.residual(); }
-  double gross() const { return balance_.gross(); }
-
- private:
-  const FlexibleSliderCrank& m_;
-  internal::EnergyBalance balance_;
-};
-
-// Revolution k from where the stepper stands (theta = 2 pi k).
-bool revolution(const FlexibleSliderCrank& m, Stepper& st, int k, int S, RunLog& log, Revolution& rev) {
-  rev.samples.clear();
-  const double t0 = st.state().getTime();
-  EnergyAccount energy(m, st.state());
-  for (int j = 0; j <= S; ++j) {
-    if (j > 0 && !st.to_angle(2 * M_PI * (k + static_cast<double>(j) / S))) return false;
-    const SimTK::State& s = st.state();
-    Sample x = m.sample(s);
-    if (!usable(m, x, log)) return false;
-    energy.add(s);
-    if (j < S) rev.samples.push_back(std::move(x));
-  }
-  rev.residual = energy.residual();
-  rev.gross = energy.gross();
-  rev.end = st.state();
-  m.system().realize(rev.end, SimTK::Stage::Acceleration);  // a copy's caches are not trusted
-  rev.duration = rev.end.getTime() - t0;
-  return true;
-}
 
 // The steady state's measure of a sample: every node's (u, v) in the rigid
 // rod frame, and with_speed the crank speed last.
@@ -301,51 +171,6 @@ void report(const Revolution& rev, CorotationalRun& run) {
   run.energy_balance_residual = rev.residual;
   run.gross_work = rev.gross;
   run.last_revolution = rev.samples;
-}
-
-// Revolutions from `start` (at theta = 0) until the estimate meets the
-// tolerance; mu observed, or the given one (shooting's monodromy).
-void by_revolutions(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
-                    const SimTK::State& start, double known_mu) {
-  const bool torque = m.nominal().torque_driven, observe = !std::isfinite(known_mu);
-  if (observe) run.multiplier_source = "observed contraction";
-  const int most = o.periods > 0 ? o.periods : o.max_periods;
-  Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
-  Revolution rev;
-  Eigen::MatrixXd previous;
-  internal::PeriodChanges d(known_mu);
-  bool stalled = false;  // the differences stopped falling
-  for (int k = 0; run.revolutions < most; ++k) {
-    if (!revolution(m, st, k, o.samples, log, rev)) return;
-    ++run.revolutions;
-    report(rev, run);
-    if (o.on_revolution) o.on_revolution(run.revolutions, most);
-    Eigen::MatrixXd c = coefficients(rev.samples, torque);
-    if (k > 0) d.add(difference(c, previous, torque));
-    previous = std::move(c);
-    if (d.size() == 0) continue;
-    run.difference = d.change();
-    run.floquet_multiplier = d.multiplier();  // NaN while observing before two changes
-    if (std::isfinite(run.floquet_multiplier)) run.steady_error_estimate = d.estimate();
-    if (o.periods == 0 && run.steady_error_estimate <= o.tolerance) return;
-    // No fall over internal::kStallWindow revolutions: the integrator's
-    // floor, which more revolutions cannot pass.
-    if (o.periods == 0 && d.stalled()) {
-      stalled = true;
-      break;
-    }
-  }
-  if (o.periods == 0) {
-    const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
-    log.fail(Status::not_converged,
-             "steady state not reached in " + std::to_string(run.revolutions) + " revolutions (estimated error " +
-                 fmt(run.steady_error_estimate) + " > tolerance " + fmt(o.tolerance) +
-                 (stalled ? std::string("; the change between revolutions stopped falling, at the integrator's "
-                                        "error: ") +
-                                (alpha ? "more --steps)" : "lower --accuracy)")
-                          : std::string(")")),
-             rev.end.getTime());
-  }
 }
 
 // The planar path (run_planar_steady) for revolutions of a
@@ -548,21 +373,11 @@ struct Groups {
   }
 };
 
-// One revolution from `start` (theta = 0): the planar run's on a
-// PlanarSliderCrank, else the Stepper's.
-bool one_revolution(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log,
-                    const SimTK::State& start, Revolution& rev) {
-  if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m))
-    return planar_revolution(*planar, o, log, start, rev);
-  Stepper st(m, o.accuracy, o.integration, o.samples, start, log);
-  return revolution(m, st, 0, o.samples, log, rev);
-}
-
 // One revolution from the section state z (theta = 0): P(z), the samples
 // kept in rev.
-bool propagate(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+bool propagate(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z, Revolution& rev, Eigen::VectorXd& zT) {
-  if (!one_revolution(m, o, log, m.state_at(0, z), rev)) return false;
+  if (!planar_revolution(m, o, log, m.state_at(0, z), rev)) return false;
   zT = m.independent_state(rev.end);
   ++run.revolutions;
   if (o.on_revolution)
@@ -603,7 +418,7 @@ CorotationalRunOptions monodromy_options(const CorotationalRunOptions& o) {
 
 // The monodromy by differences around z0 (b = P(z0), with the run's
 // integration; the differences are taken with monodromy_options').
-bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
+bool monodromy(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
   const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
   const CorotationalRunOptions mo = monodromy_options(o);
@@ -626,7 +441,7 @@ bool monodromy(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, Ru
   return true;
 }
 
-void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
+void by_shooting(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run) {
   run.multiplier_source = "monodromy";
   const Eigen::VectorXd z0 = m.independent_state(m.initial_state());
   const int n = static_cast<int>(z0.size());
@@ -667,11 +482,7 @@ void by_shooting(const FlexibleSliderCrank& m, const CorotationalRunOptions& o, 
     if (it + 1 >= o.max_newton || (it > 0 && err > 0.5 * previous)) {
       z += dz;
       run.polished = true;
-      if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
-        by_planar_periods(*planar, o, log, run, m.state_at(0, z), run.floquet_multiplier);
-      } else {
-        by_revolutions(m, o, log, run, m.state_at(0, z), run.floquet_multiplier);
-      }
+      by_planar_periods(m, o, log, run, m.state_at(0, z), run.floquet_multiplier);
       return;
     }
     z += dz;
@@ -695,7 +506,7 @@ const char* to_string(CorotationalSteady m) {
   return m == CorotationalSteady::shooting ? "shooting" : "revolutions";
 }
 
-CorotationalRun run_corotational(const FlexibleSliderCrank& m, const CorotationalRunOptions& o) {
+CorotationalRun run_corotational(const PlanarSliderCrank& m, const CorotationalRunOptions& o) {
   check(o);
   CorotationalRun run;
   run.method = o.steady;
@@ -705,16 +516,14 @@ CorotationalRun run_corotational(const FlexibleSliderCrank& m, const Corotationa
   log.max_cpu_s = o.max_cpu_s;
   if (o.steady == CorotationalSteady::shooting) {
     by_shooting(m, o, log, run);
-  } else if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
-    by_planar_periods(*planar, o, log, run, m.initial_state(), NAN);
   } else {
-    by_revolutions(m, o, log, run, m.initial_state(), NAN);
+    by_planar_periods(m, o, log, run, m.initial_state(), NAN);
   }
   log.copy_to(run);
   return run;
 }
 
-TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& start, const TransientOptions& o) {
+TransientRun run_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o) {
   if (!(o.t_end > start.getTime()) || !(o.dt > 0) || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
     throw std::invalid_argument(
         "run_transient: expected t_end after the start, and positive dt, accuracy and CPU limit");
@@ -722,32 +531,7 @@ TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& sta
   TransientRun run;
   RunLog log;
   log.max_cpu_s = o.max_cpu_s;
-  if (const auto* planar = dynamic_cast<const PlanarSliderCrank*>(&m)) {
-    by_planar_transient(*planar, start, o, log, run);
-    log.copy_to(run);
-    return run;
-  }
-  {
-    const int samples = std::max(1, static_cast<int>(std::lround(2 * M_PI / m.nominal().Omega / o.dt)));
-    Stepper st(m, o.accuracy, o.integration, samples, start, log);
-    const double t0 = start.getTime();
-    EnergyAccount energy(m, st.state());
-    const long steps = static_cast<long>(std::ceil((o.t_end - t0) / o.dt - 1e-9));
-    for (long k = 0; k <= steps; ++k) {
-      if (k > 0 && !st.to_time(std::min(t0 + k * o.dt, o.t_end))) break;
-      const SimTK::State& s = st.state();
-      Sample x = m.sample(s);
-      if (!usable(m, x, log)) break;
-      energy.add(s);
-      run.history.push_back(std::move(x));
-      run.final_state = s;
-    }
-    run.energy_balance_residual = energy.residual();
-    run.gross_work = energy.gross();
-  }
-  // A copied State's cache is not trusted (its explicit prerequisites):
-  // realize the kept one again.
-  if (!run.history.empty()) m.system().realize(run.final_state, SimTK::Stage::Acceleration);
+  by_planar_transient(m, start, o, log, run);
   log.copy_to(run);
   return run;
 }

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
-/// A flexible slider-crank's (flexible_slider_crank.h) periodic steady state,
-/// and transients.
+/// The periodic steady state and transients of the flexible slider-crank
+/// that `flexcrank corotational` runs (PlanarSliderCrank: the planar
+/// mechanism of the slider-crank's joints, seen as a FlexibleSliderCrank).
+/// Every integration is the planar mechanism's own (planar_mechanism.h),
+/// measured and checked by the rod.
 ///
 /// Samples by crank angle: every revolution k carries exactly `samples`
 /// samples S, at theta = 2 pi (k + j / S), j = 0 .. S - 1 (the next
@@ -12,12 +15,15 @@
 /// Hermite interpolation of the whole state between the integrator's last
 /// two reports (the overshoot is ~1e-9 of a sample spacing). Generalized-
 /// alpha keeps its whole steps and interpolates between the two that
-/// bracket the target.
+/// bracket the target (the planar mechanism's landing, by the crank's
+/// joint angle).
 ///
 /// Two ways to the steady state (CorotationalRunOptions::steady):
-/// - revolutions: from the rigid start, revolution after revolution. The
-///   per-revolution Fourier coefficients of every node's displacement
-///   (u, v) in the rigid rod frame (and of the crank speed when
+/// - revolutions: from the rigid start, revolution after revolution: the
+///   planar mechanism's steady state (run_planar_steady), its periods the
+///   crank's turns, its change this measure (PlanarSteadyOptions::
+///   by_measure). The per-revolution Fourier coefficients of every node's
+///   displacement (u, v) in the rigid rod frame (and of the crank speed when
 ///   torque-driven, relative to the mean speed) change by d from one
 ///   revolution to the next; transients decay like mu^k, mu taken from the
 ///   observed contraction of successive differences (the larger of the
@@ -45,24 +51,26 @@
 ///   iterate, in one continued integration, take it the rest of the way,
 ///   with the estimate d mu / (1 - mu) and the monodromy's mu (polished).
 ///
-/// On a PlanarSliderCrank (what `flexcrank corotational` runs) revolutions
-/// are the planar mechanism's steady state (run_planar_steady): its periods
-/// are the crank's turns, its change the measure above
-/// (PlanarSteadyOptions::by_measure), every sample checked as here (a
-/// diverged node, a stalled crank: PlanarRunFailure from the measure), the
-/// energy balance over the samples (PlanarRunOptions::every_step false),
-/// generalized-alpha's Jacobian in the rod's node blocks. From that path
-/// come two differences to the loop above, which the other
-/// FlexibleSliderCranks keep: a change at most 100 times the accuracy is
-/// taken as the distance itself (the integrator's own error, where the
-/// observed contraction is noise), and generalized-alpha's weights and
-/// Newton tolerance are the planar mechanism's (relative to its size, not
-/// L). Its failures add lost_freedom and friction_locked. Shooting's
-/// revolutions are one planar period each (and its polishing revolutions
-/// the planar steady state with the monodromy's mu,
-/// PlanarSteadyOptions::known_multiplier); its Newton stays the one above.
-/// Its transients (run_transient) are the planar run's
+/// Every sample is checked (a node further than L from its rigid place:
+/// diverged; the crank stopped: stalled; NaN or Inf: non_finite), the
+/// energy balance is kept over the samples (PlanarRunOptions::every_step
+/// false), and generalized-alpha's Jacobian keeps the rod's node blocks
+/// (prescribed crank), its weights and Newton tolerance the planar
+/// mechanism's (relative to its size). A change at most 100 times the
+/// accuracy is taken as the distance itself (the integrator's own error,
+/// where the observed contraction is noise). Shooting's revolutions are one
+/// planar period each, its polishing revolutions the planar steady state
+/// with the monodromy's mu (PlanarSteadyOptions::known_multiplier); its
+/// Newton is the one above, on the rod's independent coordinates: the
+/// planar mechanism's own shooting perturbs every coordinate and speed of
+/// the system, the loop's dependent ones included, and takes the monodromy
+/// again at the end (under generalized-alpha at 16 elements 196 s against
+/// this one's 43 s, measured). Transients (run_transient) are the planar run's
 /// (run_planar_mechanism) to t_end, with the same checks.
+///
+/// The same slider-crank as a Simbody system of its own (crank, rod and
+/// slider as mobilizers with the slider end's constraint) is kept among the
+/// tests as the reference this one is checked against.
 ///
 /// Integrator warnings that CPodes prints on stderr are captured (Simbody
 /// has no hook for them) and counted, never shown.
@@ -71,10 +79,10 @@
 #include <string>
 #include <vector>
 
-#include "flexcrank/simbody/corotational_slider_crank.h"
 #include "flexcrank/simbody/flexible_slider_crank.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
+#include "flexcrank/simbody/planar_slider_crank.h"
 
 namespace flexcrank::simbody {
 
@@ -125,8 +133,8 @@ struct CorotationalRun {
     not_converged,      ///< the tolerance not met within max_periods / max_newton
     integrator_failed,  ///< CPodes gave up
     singular,           ///< shooting: I - monodromy singular
-    lost_freedom,       ///< PlanarSliderCrank: the loop's Jacobian became singular (PlanarRunFailure)
-    friction_locked,    ///< PlanarSliderCrank: no guide normal force consistent with its friction
+    lost_freedom,       ///< the loop's Jacobian became singular (PlanarRunFailure)
+    friction_locked,    ///< no guide normal force consistent with its friction
   } status = Status::ok;
   std::string message;       ///< one line for every status but ok
   double failure_time = 0;   ///< when the run stopped [s]
@@ -156,7 +164,7 @@ struct CorotationalRun {
 /// Runs the mechanism to its steady state. Never throws for a numerical
 /// failure: the status and message say what happened.
 /// @throws std::invalid_argument for impossible options.
-CorotationalRun run_corotational(const FlexibleSliderCrank& mechanism, const CorotationalRunOptions& options);
+CorotationalRun run_corotational(const PlanarSliderCrank& mechanism, const CorotationalRunOptions& options);
 
 /// d between two revolutions sampled at the same crank angles: the largest
 /// change of the Fourier coefficients (mean, cos, sin up to (S - 1) / 2) of
@@ -167,10 +175,8 @@ double revolution_difference(const std::vector<FlexibleSliderCrank::Sample>& a,
                              const std::vector<FlexibleSliderCrank::Sample>& b, bool with_speed);
 
 /// A transient: from `start` (any state of m, e.g. state_from() of a state
-/// file, or m.initial_state()) to t_end, a sample every `dt` (the last one
-/// at t_end, closer when the span is no whole number of dt; on a
-/// PlanarSliderCrank the samples are equally spaced instead, at most dt
-/// apart).
+/// file, or m.initial_state()) to t_end, its samples equally spaced, at
+/// most `dt` apart, the last at t_end.
 struct TransientOptions {
   double t_end = 0;                     ///< > the start's time [s]
   double dt = 0;                        ///< sample spacing [s], > 0
@@ -192,7 +198,7 @@ struct TransientRun {
 };
 /// Never throws for a numerical failure: the status says what happened.
 /// @throws std::invalid_argument for impossible options.
-TransientRun run_transient(const FlexibleSliderCrank& m, const SimTK::State& start, const TransientOptions& o);
+TransientRun run_transient(const PlanarSliderCrank& m, const SimTK::State& start, const TransientOptions& o);
 
 /// Extremes and means over one revolution's samples.
 struct RevolutionSummary {

@@ -10,9 +10,11 @@
 ///   the X axis;
 /// - a slider body on a Slider along X that follows B, or none.
 ///
-/// Two systems implement it: CorotationalSliderCrank (a system of its own)
-/// and PlanarSliderCrank (a planar mechanism of model::planar_slider_crank's
-/// joints, the path every mechanism file takes). This class gives both the
+/// PlanarSliderCrank implements it (a planar mechanism of
+/// model::planar_slider_crank's joints, the path every mechanism file
+/// takes, and what the runs of corotational_run.h take); the tests keep a
+/// second implementation, the same slider-crank as a Simbody system of its
+/// own, as the reference it is checked against. This class gives both the
 /// rod's independent coordinates in its rigid frame and their inverse.
 
 #include <Simbody.h>

@@ -1,11 +1,11 @@
 #pragma once
 /// @file
-/// What the flexible slider-crank reports at an instant, from either system
-/// that models it (flexible_slider_crank.h): the corotational slider-crank
-/// (CorotationalSliderCrank::sample) and a planar mechanism of
-/// model::planar_slider_crank's joints (PlanarSliderCrank::sample). At the
-/// same state (model::slider_crank_state maps one's state onto the other's)
-/// both give the same numbers to rounding.
+/// What the flexible slider-crank reports at an instant, from a system that
+/// models it (flexible_slider_crank.h): the planar mechanism of
+/// model::planar_slider_crank's joints (PlanarSliderCrank::sample), and the
+/// tests' reference system of its own. At the same state
+/// (model::slider_crank_state maps one's state onto the other's) both give
+/// the same numbers to rounding.
 
 #include <vector>
 

@@ -1,7 +1,12 @@
 #pragma once
 /// @file
 /// The slider-crank rebuilt on the corotational beam: no
-/// prescribed rod frame, forces flow both ways.
+/// prescribed rod frame, forces flow both ways. A Simbody system of its own
+/// (crank, rod and slider as mobilizers, the slider end as its own
+/// constraint), kept among the tests as the reference the product's
+/// slider-crank (PlanarSliderCrank, the planar mechanism that `flexcrank
+/// corotational` runs) is checked against: the same sample at the same
+/// state, the same motion from the same start (integrate_to).
 ///
 /// - Crank: a Pin on Ground at O carrying the flywheel inertia J about Z;
 ///   either at a prescribed constant speed (Motion::Steady) or driven by a
@@ -148,5 +153,13 @@ class CorotationalSliderCrank final : public FlexibleSliderCrank {
   const SimTK::MobilizedBody& piston() const;
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
 };
+
+/// CPodes (integrators.h, at `accuracy`) from `start` through each of
+/// `times` (increasing, none before the start), stepping to each exactly
+/// (no interpolation): the states there, each realized through
+/// Acceleration. The reference's own integration, which
+/// shares no stepping, landing or checks with the product's runs.
+std::vector<SimTK::State> integrate_to(const FlexibleSliderCrank& m, const SimTK::State& start,
+                                       const std::vector<double>& times, double accuracy);
 
 }  // namespace flexcrank::simbody

@@ -1,9 +1,12 @@
-#include "flexcrank/simbody/corotational_slider_crank.h"
+#include "support/corotational_slider_crank.h"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "flexcrank/simbody/integrators.h"
 
 namespace flexcrank::simbody {
 
@@ -264,6 +267,23 @@ CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) 
   if (o_.friction > 0) p.friction = -o_.friction * std::abs(normal_force(s)) * std::tanh(v / o_.friction_speed) * v;
   p.dissipation = rod_->dissipation_rate(s);
   return p;
+}
+
+std::vector<SimTK::State> integrate_to(const FlexibleSliderCrank& m, const SimTK::State& start,
+                                       const std::vector<double>& times, double accuracy) {
+  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = make_cpodes(m.system(), accuracy);
+  cpodes->setInternalStepLimit(1000000);
+  cpodes->setAllowInterpolation(false);  // each time a step's end, not an interpolant
+  SimTK::TimeStepper ts(m.system(), *cpodes);
+  ts.initialize(start);
+  std::vector<SimTK::State> states;
+  states.reserve(times.size());
+  for (const double t : times) {
+    if (t > cpodes->getTime()) ts.stepTo(t);
+    states.push_back(cpodes->getState());
+  }
+  for (SimTK::State& s : states) m.system().realize(s, SimTK::Stage::Acceleration);  // copies: realized again
+  return states;
 }
 
 }  // namespace flexcrank::simbody
