@@ -577,7 +577,7 @@ simbody::PlanarRun run_or_fail(const MechanismRequest& q, const simbody::PlanarM
   } catch (const model::InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
-    throw NumericalFailure(e.what());
+    throw NumericalFailure(std::string("mechanism: ") + e.what());
   }
 }
 

@@ -136,8 +136,8 @@ TEST(PlanarSteady, ByMeasureTakesTheFourierChangeOfTheCallersValues) {
   const std::optional<PlanarRunFailure> nan = failure_of(m, o, so);
   ASSERT_TRUE(nan.has_value());
   EXPECT_EQ(nan->kind, PlanarRunFailure::Kind::non_finite);
-  EXPECT_NE(std::string(nan->what()).find("mechanism: NaN or Inf in the run's measure at t = "), std::string::npos)
-      << nan->what();
+  // The line itself, no command's name before it (each command adds its own).
+  EXPECT_EQ(std::string(nan->what()).rfind("NaN or Inf in the run's measure at t = ", 0), 0u) << nan->what();
   o.measure = nullptr;
   EXPECT_THROW(run_planar_steady(m, o, so), std::invalid_argument);
 }

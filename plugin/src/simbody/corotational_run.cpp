@@ -248,12 +248,10 @@ bool capped(RunLog& log, double t) {
   return log.fail(Status::cpu_limit, "CPU limit of " + fmt(log.max_cpu_s) + " s reached", t);
 }
 
-// A planar run's failure into the log, its line without the planar
-// commands' prefix.
+// A planar run's failure into the log.
 bool fail(RunLog& log, const PlanarRunFailure& e) {
   if (e.kind == PlanarRunFailure::Kind::cpu_limit) return capped(log, e.t);  // its cap was what the run had left
-  const std::string prefix = "mechanism: ", what = e.what();
-  return log.fail_line(status_of(e.kind), what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what, e.t);
+  return log.fail_line(status_of(e.kind), e.what(), e.t);
 }
 
 // What a planar run may still spend of the run's CPU cap; false and the

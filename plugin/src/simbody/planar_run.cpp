@@ -84,7 +84,7 @@ class RankWatch {
  private:
   [[noreturn]] void fail(double t, const char* how) const {
     std::ostringstream os;
-    os << "mechanism: loses a degree of freedom at t = " << t << " s";
+    os << "loses a degree of freedom at t = " << t << " s";
     const model::PlanarMechanismSpec& spec = m_.spec();
     if (spec.driven) os << " (joint '" << spec.drive.joint << "' driven to " << drive_q_ << ")";
     os << ": the loops' Jacobian became singular (a change point or a toggle position driven through), "
@@ -224,7 +224,7 @@ void record(const PlanarMechanism& m, const State& s, Eigen::Index i, PlanarRun&
       !finite(r.ledger) || !finite(r.reaction_x) || !finite(r.reaction_y) || !finite(r.loop_reaction_x) ||
       !finite(r.loop_reaction_y)) {
     std::ostringstream os;
-    os << "mechanism: NaN or Inf in the state at t = " << s.getTime() << " s";
+    os << "NaN or Inf in the state at t = " << s.getTime() << " s";
     throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), s.getTime());
   }
   check_limits(m, s, r.drive_force(i), r);
@@ -273,7 +273,7 @@ class Integration {
     }
     if (!v.allFinite()) {
       std::ostringstream os;
-      os << "mechanism: NaN or Inf in the run's measure at t = " << s.getTime() << " s";
+      os << "NaN or Inf in the run's measure at t = " << s.getTime() << " s";
       throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), s.getTime());
     }
     r.measured.row(i) = v.transpose();
@@ -363,7 +363,7 @@ class Integration {
       f();
     } catch (const internal::StepFailure& e) {
       if (e.kind == internal::StepFailureKind::integrator_failed) watch_.integrator_failed(e.t);
-      throw PlanarRunFailure(internal::failure_kind(e.kind), std::string("mechanism: ") + e.what(), e.t);
+      throw PlanarRunFailure(internal::failure_kind(e.kind), e.what(), e.t);
     }
   }
 
@@ -654,7 +654,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   in.finish(r);
   if (so.periods == 0 && !(r.steady.error_estimate <= so.tolerance)) {
     std::ostringstream os;
-    os << "mechanism: steady state not reached in " << r.steady.periods << " " << so.period_noun << " (estimated error "
+    os << "steady state not reached in " << r.steady.periods << " " << so.period_noun << " (estimated error "
        << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change << " per period";
     if (d.size() >= 2) os << ", contraction " << r.steady.multiplier;
     os << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +

@@ -158,7 +158,7 @@ class PeriodMap {
   PlanarRun from(const State& s, Eigen::VectorXd& xT, const PlanarRunOptions& o) {
     if (periods_ >= so_.max_periods) {
       std::ostringstream os;
-      os << "mechanism: steady state not reached by shooting in " << periods_ << " periods (--max-periods)";
+      os << "steady state not reached by shooting in " << periods_ << " periods (--max-periods)";
       throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), s.getTime());
     }
     m_.system().realize(s, SimTK::Stage::Acceleration);  // a State's assignment drops its realization
@@ -242,8 +242,8 @@ PlanarRun polish(const PlanarMechanism& m, const PlanarRunOptions& o, const Plan
   p.max_periods = so.max_periods - map.periods();
   if (p.max_periods < 2) {
     std::ostringstream os;
-    os << "mechanism: steady state not reached by shooting in " << map.periods()
-       << " periods (--max-periods): estimated error " << last.steady.error_estimate << " > tolerance " << so.tolerance;
+    os << "steady state not reached by shooting in " << map.periods() << " periods (--max-periods): estimated error "
+       << last.steady.error_estimate << " > tolerance " << so.tolerance;
     throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), s.getTime());
   }
   PlanarRun r = run_planar_steady(m, o, p, s);
@@ -279,8 +279,8 @@ PlanarRun planar_shooting(const PlanarMechanism& m, const PlanarRunOptions& o, c
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
     if (x.size() > 0 && !(lu.rcond() > kSingular)) {
       std::ostringstream os;
-      os << "mechanism: shooting: I - monodromy is singular (largest multiplier " << mu << ", reciprocal condition "
-         << lu.rcond() << "): a coordinate that nothing holds to a period";
+      os << "shooting: I - monodromy is singular (largest multiplier " << mu << ", reciprocal condition " << lu.rcond()
+         << "): a coordinate that nothing holds to a period";
       throw PlanarRunFailure(PlanarRunFailure::Kind::singular, os.str(), r.final_state.getTime());
     }
     const State s = section.state(x + lu.solve(F));  // P(x + dx) ~ P(x) + (I - A) dx = x + dx
@@ -299,7 +299,7 @@ PlanarRun planar_shooting(const PlanarMechanism& m, const PlanarRunOptions& o, c
     r.assembly_residual = assembly;
     if (!std::isfinite(err)) {
       std::ostringstream os;
-      os << "mechanism: shooting: NaN or Inf in the periodicity residual at t = " << r.final_state.getTime() << " s";
+      os << "shooting: NaN or Inf in the periodicity residual at t = " << r.final_state.getTime() << " s";
       throw PlanarRunFailure(PlanarRunFailure::Kind::non_finite, os.str(), r.final_state.getTime());
     }
     if (err <= so.tolerance) {

@@ -278,8 +278,9 @@ struct PlanarRunOptions {
 };
 
 /// A planar run's numerical failure (run_planar_mechanism,
-/// run_planar_steady): what() is its one line, `kind` what happened and
-/// `t` when.
+/// run_planar_steady): what() is its one line (no command's name before it:
+/// each command that runs it adds its own), `kind` what happened and `t`
+/// when.
 class PlanarRunFailure : public std::runtime_error {
  public:
   enum class Kind {
