@@ -215,7 +215,11 @@ TEST(CorotationalCli, CapsAndDivergenceAreNumericalFailures) {
   const Outcome cap = run("corotational " + kModel + " --element 2-node --max-periods 2 --tolerance 1e-9 --out " + csv);
   EXPECT_EQ(cap.status, 3);
   EXPECT_EQ(count_lines(cap.err), 1);
-  EXPECT_EQ(cap.err.rfind("flexcrank: numerical failure: corotational: steady state not reached in 2 revolutions", 0),
+  // Two revolutions give one change and no contraction: the estimate is
+  // unknown, said in words, not printed as inf.
+  EXPECT_EQ(cap.err.rfind("flexcrank: numerical failure: corotational: steady state not reached in 2 revolutions "
+                          "(estimated error unknown: it needs two changes, change ",
+                          0),
             0u)
       << cap.err;
   EXPECT_FALSE(std::ifstream(csv).good());

@@ -654,8 +654,13 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
   in.finish(r);
   if (so.periods == 0 && !(r.steady.error_estimate <= so.tolerance)) {
     std::ostringstream os;
-    os << "steady state not reached in " << r.steady.periods << " " << so.period_noun << " (estimated error "
-       << r.steady.error_estimate << " > tolerance " << so.tolerance << ", change " << r.steady.change << " per period";
+    os << "steady state not reached in " << r.steady.periods << " " << so.period_noun << " (estimated error ";
+    if (std::isfinite(r.steady.error_estimate)) {
+      os << r.steady.error_estimate << " > tolerance " << so.tolerance;
+    } else {
+      os << "unknown: it needs two changes";  // one change gives no contraction
+    }
+    os << ", change " << r.steady.change << " per period";
     if (d.size() >= 2) os << ", contraction " << r.steady.multiplier;
     os << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
                              (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
