@@ -219,7 +219,7 @@ class RodMeasure {
 
 // The planar run's options for a run of m at `accuracy` (CPodes) or
 // under generalized-alpha, measured by `rod` (which must outlive the run):
-// generalized-alpha's Jacobian in the rod's node blocks, as the Stepper's.
+// generalized-alpha's Jacobian in the rod's node blocks.
 PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
                                 const CorotationalIntegration& integration, double max_cpu_s, RodMeasure& rod) {
   PlanarRunOptions po;
@@ -356,7 +356,7 @@ void by_planar_transient(const PlanarSliderCrank& m, const SimTK::State& start, 
     log.stats = r.stats;
   } catch (const PlanarRunFailure& e) {
     fail(log, e);
-    run.history = rod.take();  // up to the failure, as the own loop's
+    run.history = rod.take();  // up to the failure
   }
 }
 
