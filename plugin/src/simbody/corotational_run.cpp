@@ -9,7 +9,6 @@
 #include <Eigen/LU>
 
 #include "flexcrank/model/mechanism_spec.h"
-#include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
@@ -88,37 +87,40 @@ Status status_of(PlanarRunFailure::Kind k) {
 // crank's before node 0, the slider's after node B), the beam's element
 // reaching its nodes. Only with a prescribed crank: a torque-driven one
 // moves the gas force on the far end.
-void node_blocks(const FlexibleSliderCrank& m, const SimTK::State& s, GeneralizedAlphaOptions& go) {
+void node_blocks(const FlexibleSliderCrank& m, const SimTK::State& s, PlanarRunOptions& po) {
   const int q0 = s.getQStart(m.matter().getMySubsystemIndex());
   const CorotationalBeam& rod = m.rod();
-  go.blocks.assign(s.getNQ(), -1);
+  po.alpha_blocks.assign(s.getNQ(), -1);
   auto assign = [&](const SimTK::MobilizedBody& b, int block) {
-    for (int k = 0; k < b.getNumQ(s); ++k) go.blocks[q0 + b.getFirstQIndex(s) + k] = block;
+    for (int k = 0; k < b.getNumQ(s); ++k) po.alpha_blocks[q0 + b.getFirstQIndex(s) + k] = block;
   };
   for (int i = 0; i < rod.nodes(); ++i) assign(rod.node(i), i);
   if (const SimTK::MobilizedBody* slider = m.slider()) assign(*slider, rod.nodes());
-  go.bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
+  po.alpha_bandwidth = rod.element_kind() == fe::CorotationalElementKind::two_node_lumped ? 1 : 2;
 }
 
-// What ends a run in a sample: non-finite values, a stalled crank, a node
-// further than L from its rigid place. Status ok: nothing.
-struct Unusable {
-  Status status = Status::ok;
-  std::string why;
-};
-Unusable unusable(const FlexibleSliderCrank& m, const Sample& x) {
+// What ends a run in a sample, thrown as the planar run's failure:
+// non-finite values, a stalled crank (its speed into the log), a node
+// further than L from its rigid place.
+void check_sample(const FlexibleSliderCrank& m, const Sample& x, RunLog& log) {
+  using K = PlanarRunFailure::Kind;
+  const std::string at = " at t = " + fmt(x.t) + " s";
   if (!std::isfinite(x.omega) || !std::isfinite(x.peak_stress) || !std::isfinite(x.crank_torque)) {
-    return {Status::non_finite, "NaN or Inf in the state"};
+    throw PlanarRunFailure(K::non_finite, "NaN or Inf in the state" + at, x.t);
   }
-  if (x.omega <= 0) return {Status::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)"};
+  if (x.omega <= 0) {
+    log.failure_speed = x.omega;
+    throw PlanarRunFailure(K::stalled, "the crank stalled (speed " + fmt(x.omega) + " rad/s)" + at, x.t);
+  }
   for (size_t i = 0; i < x.node_displacement.size(); ++i) {
     if (!(x.node_displacement[i].norm() <= m.nominal().L)) {
-      return {Status::diverged, "the motion diverged (node " + std::to_string(i) + " is " +
-                                    fmt(x.node_displacement[i].norm()) +
-                                    " m from its rigid place, more than the rod's length)"};
+      throw PlanarRunFailure(K::diverged,
+                             "the motion diverged (node " + std::to_string(i) + " is " +
+                                 fmt(x.node_displacement[i].norm()) +
+                                 " m from its rigid place, more than the rod's length)" + at,
+                             x.t);
     }
   }
-  return {};
 }
 
 // One revolution's samples and its energy ledger.
@@ -176,18 +178,14 @@ void report(const Revolution& rev, CorotationalRun& run) {
 // The planar path (run_planar_steady) for revolutions of a
 // PlanarSliderCrank: its measure is the rod's (every node's (u, v) in the
 // rigid rod frame, and torque-driven the crank speed), each sample checked
-// (unusable: a PlanarRunFailure from the measure) and kept.
+// (check_sample: a PlanarRunFailure from the measure) and kept.
 class RodMeasure {
  public:
   RodMeasure(const FlexibleSliderCrank& m, RunLog& log) : m_(m), log_(log) {}
 
   Eigen::VectorXd operator()(const SimTK::State& s) {
     Sample x = m_.sample(s);
-    const Unusable u = unusable(m_, x);
-    if (u.status != Status::ok) {
-      if (u.status == Status::stalled) log_.failure_speed = x.omega;
-      throw PlanarRunFailure(kind_of(u.status), u.why + " at t = " + fmt(x.t) + " s", x.t);
-    }
+    check_sample(m_, x, log_);
     Eigen::VectorXd v = rod_values(x, m_.nominal().torque_driven);
     period_.push_back(std::move(x));
     return v;
@@ -206,12 +204,6 @@ class RodMeasure {
   std::vector<Sample> last;
 
  private:
-  static PlanarRunFailure::Kind kind_of(Status s) {
-    if (s == Status::stalled) return PlanarRunFailure::Kind::stalled;
-    if (s == Status::diverged) return PlanarRunFailure::Kind::diverged;
-    return PlanarRunFailure::Kind::non_finite;
-  }
-
   const FlexibleSliderCrank& m_;
   RunLog& log_;
   std::vector<Sample> period_;
@@ -227,16 +219,11 @@ PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
   po.accuracy = accuracy;
   po.max_cpu_s = max_cpu_s;
   po.capture_warnings = true;
-  po.every_step = false;  // the balance over the samples, as the rod's other runs
+  po.every_step = false;  // the balance over the samples (planar_mechanism.h: 24% cheaper)
   if (integration.method == CorotationalIntegrator::generalized_alpha) {
     po.integrator = kGeneralizedAlpha;
     po.alpha = integration;
-    if (!m.nominal().torque_driven) {
-      GeneralizedAlphaOptions go;
-      node_blocks(m, m.initial_state(), go);
-      po.alpha_blocks = std::move(go.blocks);
-      po.alpha_bandwidth = go.bandwidth;
-    }
+    if (!m.nominal().torque_driven) node_blocks(m, m.initial_state(), po);
   } else {
     po.integrator = "cpodes";
   }
