@@ -26,20 +26,11 @@ model::MechanismSpec seed() {
 }
 
 // CPodes from the system's initial state, calling visit at t_i = t0 + i dt.
-void integrate(const MultibodySystem& sys, State s0, double accuracy, double t0, double dt, int samples,
+void integrate(const MultibodySystem& sys, const State& s0, double accuracy, double t0, double dt, int samples,
                const std::function<void(const State&)>& visit) {
-  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = flexcrank::simbody::make_cpodes(sys, accuracy);
-  SimTK::CPodesIntegrator& integ = *cpodes;
-  integ.setInternalStepLimit(1000000);
-  TimeStepper ts(sys, integ);
-  ts.initialize(s0);
-  for (int i = 0; i < samples; ++i) {
-    const double t = t0 + i * dt;
-    if (t > 0) ts.stepTo(t);
-    State s = integ.getState();
-    sys.realize(s, Stage::Acceleration);
-    visit(s);
-  }
+  std::vector<double> times;
+  for (int i = 0; i < samples; ++i) times.push_back(t0 + i * dt);
+  visit_times(sys, s0, times, accuracy, visit);
 }
 
 // The corotational rod's nodal deformation in the rigid rod frame (origin

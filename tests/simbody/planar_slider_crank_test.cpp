@@ -170,12 +170,12 @@ double revolution_gap(const std::vector<SliderCrankSample>& a, const std::vector
 // loop (integrate_to) to the same times: two turns of the compressor from
 // the rigid start, 40 samples a turn, compared over the second (the rod's
 // axial vibration from the start still ringing). Every field's largest gap
-// relative to its largest value, at accuracy 1e-11: measured 1.2e-11 for
-// the crank angle, 6e-11 the speed, 5e-10 the torque, 5e-9 to 1.6e-8 the
-// reactions and the axial force, 1.7e-9 the stress, 2.3e-7 D_B (the
-// slider's small departure from its rigid travel), 4e-10 the node
+// relative to its largest value, at accuracy 1e-11: measured 4e-12 for the
+// crank angle, 3e-11 the speed, 2.4e-10 the torque, 1.1e-8 to 4.5e-8 the
+// reactions and the axial force, 2.2e-9 the stress, 3.3e-7 D_B (the
+// slider's small departure from its rigid travel), 8e-10 the node
 // displacements' Fourier coefficients (revolution_difference); 2e-6
-// allowed, nearly ten times D_B's. (Samples landed on crank angles
+// allowed, six times D_B's. (Samples landed on crank angles
 // are a different state: at the dead center the slider's speed, 1e-4 m/s,
 // is inside the friction's tanh width of 1e-3 m/s, where a landing's
 // 5e-9 m/s moves the guide's reaction by 2.4 N in 308 N; that landing is

@@ -269,19 +269,25 @@ CorotationalSliderCrank::Powers CorotationalSliderCrank::powers(const State& s) 
   return p;
 }
 
-std::vector<SimTK::State> integrate_to(const FlexibleSliderCrank& m, const SimTK::State& start,
-                                       const std::vector<double>& times, double accuracy) {
-  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = make_cpodes(m.system(), accuracy);
+void visit_times(const SimTK::MultibodySystem& sys, const SimTK::State& start, const std::vector<double>& times,
+                 double accuracy, const std::function<void(const SimTK::State&)>& visit) {
+  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = make_cpodes(sys, accuracy);
   cpodes->setInternalStepLimit(1000000);
-  cpodes->setAllowInterpolation(false);  // each time a step's end, not an interpolant
-  SimTK::TimeStepper ts(m.system(), *cpodes);
+  SimTK::TimeStepper ts(sys, *cpodes);
   ts.initialize(start);
-  std::vector<SimTK::State> states;
-  states.reserve(times.size());
   for (const double t : times) {
     if (t > cpodes->getTime()) ts.stepTo(t);
-    states.push_back(cpodes->getState());
+    SimTK::State s = cpodes->getState();
+    sys.realize(s, SimTK::Stage::Acceleration);
+    visit(s);
   }
+}
+
+std::vector<SimTK::State> integrate_to(const FlexibleSliderCrank& m, const SimTK::State& start,
+                                       const std::vector<double>& times, double accuracy) {
+  std::vector<SimTK::State> states;
+  states.reserve(times.size());
+  visit_times(m.system(), start, times, accuracy, [&](const SimTK::State& s) { states.push_back(s); });
   for (SimTK::State& s : states) m.system().realize(s, SimTK::Stage::Acceleration);  // copies: realized again
   return states;
 }

@@ -31,6 +31,7 @@
 /// the peak normal stress |N| / A + |M| c / I (c = h / 2 of the
 /// rectangle with this A and I: h = sqrt(12 I / A)).
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -154,11 +155,15 @@ class CorotationalSliderCrank final : public FlexibleSliderCrank {
   SimTK::ZIndex ledger_;  ///< first of the 4 work z states
 };
 
-/// CPodes (integrators.h, at `accuracy`) from `start` through each of
-/// `times` (increasing, none before the start), stepping to each exactly
-/// (no interpolation): the states there, each realized through
-/// Acceleration. The reference's own integration, which
-/// shares no stepping, landing or checks with the product's runs.
+/// CPodes (integrators.h, at `accuracy`) on sys from `start` through each
+/// of `times` (increasing, none before the start; Simbody's TimeStepper,
+/// its reports interpolated), calling visit with the state there realized
+/// through Acceleration. A plain loop of its own, which shares no stepping,
+/// landing or checks with the product's runs.
+void visit_times(const SimTK::MultibodySystem& sys, const SimTK::State& start, const std::vector<double>& times,
+                 double accuracy, const std::function<void(const SimTK::State&)>& visit);
+/// The same on a slider-crank, its states kept (each realized through
+/// Acceleration): the reference's own integration.
 std::vector<SimTK::State> integrate_to(const FlexibleSliderCrank& m, const SimTK::State& start,
                                        const std::vector<double>& times, double accuracy);
 
