@@ -83,7 +83,13 @@ void Stepping::to_time(double t) {
   if (alpha_) {
     const double span = t - alpha_->time();
     const int n = span > 0 ? whole_steps(span, setup_.alpha.h_max) : 0;
-    for (int k = 0; k < n; ++k) alpha_step(k + 1 == n ? t - alpha_->time() : span / n);
+    // Without every_step only the last step is realized and reported: the
+    // method needs no realization of the accepted state (a step's udot is
+    // its own unknown), and one would cost a third of its realizations.
+    for (int k = 0; k < n; ++k) {
+      const bool last = k + 1 == n;
+      alpha_step(last ? t - alpha_->time() : span / n, false, last || setup_.every_step);
+    }
   } else {
     trail_.push(present(), false);
     cpodes_to(t);
@@ -123,12 +129,11 @@ void Stepping::cpodes_to(double t) {
   }
 }
 
-// One generalized-alpha step of h, reported; the reports before it kept.
-void Stepping::alpha_step(double h) {
+void Stepping::alpha_step(double h, bool landing, bool report) {
   check_cpu(alpha_->time());
-  trail_.push(alpha_->state(), true);
+  if (landing) trail_.push(alpha_->realized_state(), true);
   if (!alpha_->step(h)) throw StepFailure(StepFailureKind::integrator_failed, alpha_->message(), alpha_->time());
-  reported(alpha_->realized_state());
+  if (report) reported(alpha_->realized_state());
 }
 
 void Stepping::reported(const SimTK::State& s) {
@@ -160,7 +165,7 @@ void Stepping::to_angle(const SimTK::MobilizedBody& joint, const std::string& na
         if (!(h_alpha > 0)) h_alpha = setup_.alpha.h_max;
       }
       interpolated_ = false;
-      alpha_step(h_alpha);
+      alpha_step(h_alpha, true, true);
       check_finite();
     } else {
       to_time(s.getTime() + tau);

@@ -51,9 +51,10 @@ struct SteppingSetup {
   double accuracy = 1e-10;         ///< the error-controlled integrators' (set_accuracy)
   AlphaPlan alpha;                 ///< generalized-alpha's options and step
   int alpha_steps_per_sample = 1;  ///< generalized-alpha's steps per sample interval, for landings
-  /// The error-controlled integrators report every internal step to
-  /// on_step; else only report times are seen (and every 20,000 internal
-  /// steps, for the CPU cap). generalized-alpha reports every step.
+  /// The integrators report every internal step to on_step; else only
+  /// report times are seen (and every 20,000 internal steps of the
+  /// error-controlled ones, for the CPU cap). generalized-alpha landing on a
+  /// joint's angle reports every step (its landing needs them).
   bool every_step = false;
   double cpu0 = 0, max_cpu_s = 600;  ///< the CPU cap: process CPU time from cpu0 [s]
   StderrCapture* capture = nullptr;  ///< where CPodes' warnings go (none: they are shown)
@@ -97,7 +98,9 @@ class Stepping {
   void check_cpu(double t) const;
   void check_finite() const;
   void cpodes_to(double t);
-  void alpha_step(double h);
+  // One generalized-alpha step of h; with `landing` its start is kept in
+  // the trail, and with `report` its end is realized and reported.
+  void alpha_step(double h, bool landing, bool report);
   void reported(const SimTK::State& s);
   void interpolate(const SimTK::MobilizedBody& joint, const std::string& name, double target);
 
