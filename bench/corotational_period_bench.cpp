@@ -4,10 +4,14 @@
 // work-precision"): the default model with beta_R = 2e-5 s and no alpha,
 // 100 rad/s, lambda 0.2, a prescribed crank. Each iteration integrates one
 // revolution (200 samples) from the state 3 revolutions after the rigid
-// start; the counters are per revolution. The settings are those that
-// reach the peer's error class, 7.5e-6 (CPodes 1e-7 or 1e-8 and
-// generalized-alpha at 3200 steps; 800 is the peer's step): the errors are
-// bench_corotational_workprecision's.
+// start; the counters are per revolution. The settings are those near the
+// peer's error class, 7.5e-6, by the steady state's error that
+// bench_corotational_workprecision measures (CPodes 1e-7 or 1e-8;
+// generalized-alpha at 800 steps, the peer's step, and at 1000, the
+// fewest a revolution of 200 samples takes that reach the class).
+// corotational_realization/... is what one realization costs, from new
+// coordinates through each stage (a Newton iterate's is through
+// Acceleration), on the same scene.
 //   ./build/bin/bench_corotational_period
 #include <benchmark/benchmark.h>
 
@@ -91,6 +95,24 @@ void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method met
   }
 }
 
+// From a state whose q just changed (as a Newton iterate's do) through
+// `stage`.
+void BM_Realization(benchmark::State& state, Kind kind, int n, SimTK::Stage stage) {
+  const Scene& sc = scene(kind, n, Method::cpodes, 1e-8);
+  const SimTK::MultibodySystem& system = sc.mechanism->system();
+  SimTK::State s = sc.start;
+  system.realize(s, SimTK::Stage::Acceleration);
+  const SimTK::Vector q = s.getQ();
+  double sign = 1;
+  for (auto _ : state) {
+    SimTK::Vector& uq = s.updQ();
+    for (int i = 0; i < uq.size(); ++i) uq[i] = q[i] * (1 + sign * 1e-12);
+    sign = -sign;
+    system.realize(s, stage);
+    benchmark::DoNotOptimize(s.getSystemStage());
+  }
+}
+
 void register_all() {
   const std::pair<Kind, int> meshes[] = {{Kind::two_node_lumped, 4},
                                          {Kind::two_node_lumped, 16},
@@ -103,10 +125,21 @@ void register_all() {
                                    kind, n, Method::cpodes, a)
           ->Unit(benchmark::kMillisecond);
     }
-    for (int steps : {800, 3200}) {
+    for (int steps : {800, 1000}) {
       benchmark::RegisterBenchmark((name + "/generalized_alpha:" + std::to_string(steps)).c_str(),
                                    BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps)
           ->Unit(benchmark::kMillisecond);
+    }
+    if (kind != Kind::two_node_lumped) continue;
+    const std::pair<const char*, SimTK::Stage> stages[] = {{"position", SimTK::Stage::Position},
+                                                           {"velocity", SimTK::Stage::Velocity},
+                                                           {"dynamics", SimTK::Stage::Dynamics},
+                                                           {"acceleration", SimTK::Stage::Acceleration}};
+    for (const auto& [stage_name, stage] : stages) {
+      benchmark::RegisterBenchmark(
+          (std::string("corotational_realization/2-node/n:") + std::to_string(n) + "/" + stage_name).c_str(),
+          BM_Realization, kind, n, stage)
+          ->Unit(benchmark::kMicrosecond);
     }
   }
 }

@@ -267,13 +267,16 @@ struct PlanarRunOptions {
   /// (StderrCapture), counted in PlanarRun::stats (warnings, first_warning)
   /// instead of shown.
   bool capture_warnings = false;
-  /// Check an error-controlled integrator's every internal step (the rank
-  /// watch for a lost degree of freedom, the energy balance's residual and
-  /// its trapezoidal gross work), each realized through Acceleration; false:
-  /// only the samples, one realization a step cheaper (checking every step
-  /// took 21% more realizations and 24% more CPU on the bundled compressor,
-  /// measured), the residual then the samples' and the gross work
-  /// trapezoidal over them. Generalized-alpha's steps are always checked.
+  /// Check the integrator's every internal step (the rank watch for a lost
+  /// degree of freedom, the energy balance's residual and its trapezoidal
+  /// gross work), each realized through Acceleration; false: only the
+  /// samples, one realization a step cheaper (checking every step took 21%
+  /// more realizations and 24% more CPU on the bundled compressor under
+  /// CPodes; under generalized-alpha at 1,000 steps a revolution, 32% more
+  /// realizations on the slider-crank, measured), the residual then the
+  /// samples' and the gross work trapezoidal over them. Generalized-alpha
+  /// landing on a motor's angles checks every step either way (its landing
+  /// realizes them).
   bool every_step = true;
 };
 
