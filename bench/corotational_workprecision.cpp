@@ -2,22 +2,29 @@
 // (docs/benchmarks.md, "Corotational work-precision"): the default model
 // with beta_R = 2e-5 s and no alpha, 100 rad/s, lambda 0.2, a prescribed
 // crank; 2-node elements at n = 4 and 16, 3-node ones at n = 2 and 8 (the
-// same node bodies). Every case runs R = 20 revolutions from the rigid
-// start; its error is the difference of its last revolution from the same
-// mesh's reference (CPodes 1e-10, the same 20 revolutions, so that what is
-// left of the start-up transient is common and cancels), measured by
-// revolution_difference (the largest change of the nodes' Fourier
-// coefficients relative to the largest). Its cost is the thread's CPU time
-// over the 20 revolutions, per revolution. Writes
-// corotational_workprecision.csv and .svg to the directory given (default
-// .); with --chart-only, redraws the chart from that directory's CSV.
-//   ./build/bin/bench_corotational_workprecision [dir [--chart-only]]   (about 10 min on 2 cores)
+// same node bodies). The error is that of the steady state: every mesh is
+// first settled, 40 revolutions from the rigid start under CPodes 1e-8
+// (the slowest transient decays like 0.72 a revolution: 2e-6 of it is
+// left); then every case runs R = 20 revolutions from that state, which
+// takes it to its own periodic state (what is left of the start's
+// distance to it: 0.72^20 = 1.4e-3 of that distance, which is the case's
+// own error or the settling's 2e-6, whichever is larger). Its error is the
+// difference of its last revolution from the same mesh's reference (CPodes
+// 1e-10 from the same state, or generalized-alpha at kStandInSteps where
+// that does not finish), measured by revolution_difference (the
+// largest change of the nodes' Fourier coefficients relative to the
+// largest). Its cost is the thread's CPU time over the 20 revolutions, per
+// revolution. Writes corotational_workprecision.csv and .svg to the
+// directory given (default .); with --chart-only, redraws the chart from
+// that directory's CSV.
+//   ./build/bin/bench_corotational_workprecision [dir [--chart-only]]   (about 14 min on 2 cores)
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -26,6 +33,7 @@
 #include "flexcrank/model/model_loader.h"
 #include "flexcrank/model/planar_mechanism.h"
 #include "flexcrank/simbody/corotational_run.h"
+#include "flexcrank/simbody/corotational_start.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "light_case.h"
 #include "svg_chart.h"
@@ -36,8 +44,13 @@ using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
 using Method = simbody::CorotationalIntegrator;
 
-constexpr int kRevolutions = 20;
-constexpr double kReferenceAccuracy = 1e-10;
+constexpr int kRevolutions = 20, kSettle = 40, kSamples = 200;
+constexpr double kReferenceAccuracy = 1e-10, kSettleAccuracy = 1e-8;
+// The reference where CPodes 1e-10 does not finish (17 node bodies: its
+// step collapses, docs/benchmarks.md): generalized-alpha at this many steps,
+// its error ~4e-8 by its h^2 law (1.6e-7 at 6400 steps on the other
+// meshes), checked there against CPodes 1e-10.
+constexpr int kStandInSteps = 12800;
 
 struct Case {
   Case() = default;
@@ -49,6 +62,7 @@ struct Case {
   double cpu_per_revolution = NAN, error = NAN;
   long realizations = 0;  // per revolution
   std::string status = "ok";
+  bool reference = false;  // its mesh's reference (status "reference")
   std::vector<simbody::FlexibleSliderCrank::Sample> last;
 };
 
@@ -58,39 +72,99 @@ double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-void run_case(Case& c) {
-  const model::MechanismSpec s = bench::light_case(c.elements);
-  const simbody::PlanarSliderCrank m(model::planar_slider_crank(s, "slider_crank", c.kind == Kind::two_node_lumped));
-  simbody::CorotationalRunOptions ro;
-  ro.periods = kRevolutions;
-  ro.max_cpu_s = 120;  // process CPU, two threads: about 60 s of this case's
-  ro.integration.method = c.method;
+// A mesh and its settled state (as the state file's numbers: each case
+// builds its own system, as the two threads must not share one).
+struct Mesh {
+  Mesh(Kind k, int n) : kind(k), elements(n) {}
+  Kind kind;
+  int elements;
+  simbody::CorotationalStart start;
+};
+
+std::unique_ptr<simbody::PlanarSliderCrank> make_mechanism(Kind kind, int n) {
+  return std::make_unique<simbody::PlanarSliderCrank>(
+      model::planar_slider_crank(bench::light_case(n), "slider_crank", kind == Kind::two_node_lumped));
+}
+
+// revolutions of the prescribed crank from `start`, sampled kSamples times a
+// revolution (the last sample a hair short of a whole count of intervals
+// would round up to one more).
+simbody::TransientOptions revolutions(const Case& c, const SimTK::State& start, int count) {
+  const double T = 2 * M_PI / bench::light_case(c.elements).Omega;
+  simbody::TransientOptions o;
+  o.t_end = start.getTime() + count * T;
+  o.dt = T / kSamples * (1 + 1e-9);
+  // Process CPU, two threads: about 120 s of this case's (600 s for the
+  // reference's candidates).
+  const bool candidate = c.method == Method::cpodes ? c.setting == kReferenceAccuracy : c.setting == kStandInSteps;
+  o.max_cpu_s = candidate ? 1200 : 240;
+  o.integration.method = c.method;
   if (c.method == Method::cpodes) {
-    ro.accuracy = c.setting;
+    o.accuracy = c.setting;
   } else {
-    ro.integration.steps_per_period = static_cast<int>(c.setting);
+    o.integration.steps_per_period = static_cast<int>(c.setting);
   }
+  return o;
+}
+
+void settle(Mesh& mesh) {
+  const auto m = make_mechanism(mesh.kind, mesh.elements);
+  const Case settling(mesh.kind, mesh.elements, Method::cpodes, kSettleAccuracy);
+  const SimTK::State rigid = m->initial_state();
+  simbody::TransientOptions o = revolutions(settling, rigid, kSettle);
+  o.dt = o.t_end - rigid.getTime();  // only the end is needed
+  o.max_cpu_s = 1200;
+  const simbody::TransientRun run = simbody::run_transient(*m, rigid, o);
+  if (run.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error("settling: " + run.message);
+  mesh.start = simbody::start_of(*m, run.final_state);
+}
+
+void run_case(Case& c, const Mesh& mesh) {
+  const auto m = make_mechanism(c.kind, c.elements);
+  const SimTK::State start = simbody::state_from(*m, mesh.start);
   const double t0 = thread_cpu_seconds();
-  const simbody::CorotationalRun run = simbody::run_corotational(m, ro);
-  c.cpu_per_revolution = (thread_cpu_seconds() - t0) / std::max(run.revolutions, 1);
-  c.realizations = run.stats.realizations / std::max(run.revolutions, 1);
+  const simbody::TransientRun run = simbody::run_transient(*m, start, revolutions(c, start, kRevolutions));
+  c.cpu_per_revolution = (thread_cpu_seconds() - t0) / kRevolutions;
+  c.realizations = run.stats.realizations / kRevolutions;
   if (run.status != simbody::CorotationalRun::Status::ok) {
     c.status = run.message;
     return;
   }
-  c.last = run.last_revolution;
+  if (run.history.size() != static_cast<size_t>(kRevolutions * kSamples + 1)) {
+    throw std::runtime_error("expected " + std::to_string(kRevolutions * kSamples + 1) + " samples, got " +
+                             std::to_string(run.history.size()));
+  }
+  const auto end = run.history.end() - 1;  // the next revolution's first sample closes the last
+  c.last.assign(end - kSamples, end);
 }
 
-bool is_reference(const Case& c) {
-  return c.method == Method::cpodes && c.setting == kReferenceAccuracy;
+std::string label(const Case& c) {
+  return fe::element_name(c.kind) + " n=" + std::to_string(c.elements) +
+         (c.method == Method::cpodes ? ", CPodes" : ", generalized-alpha");
 }
 
-// Every case's error against its mesh's reference (the reference's own: 0).
+// Every case's error against its mesh's reference: CPodes 1e-10, or where
+// that did not finish generalized-alpha at kStandInSteps.
 void measure_errors(std::vector<Case>& cases) {
-  for (const Case& r : cases) {
-    if (!is_reference(r) || r.last.empty()) continue;
+  auto find = [&](const Case& mesh, Method method, double setting) -> Case* {
     for (Case& c : cases) {
-      if (c.kind == r.kind && c.elements == r.elements && !is_reference(c) && !c.last.empty()) {
+      if (c.kind == mesh.kind && c.elements == mesh.elements && c.method == method && c.setting == setting &&
+          !c.last.empty()) {
+        return &c;
+      }
+    }
+    return nullptr;
+  };
+  for (const Case& mesh : cases) {
+    Case* r = find(mesh, Method::cpodes, kReferenceAccuracy);
+    if (r == nullptr) r = find(mesh, Method::generalized_alpha, kStandInSteps);
+    if (r == nullptr) throw std::runtime_error(label(mesh) + ": no reference finished");
+    r->reference = true;
+    r->status = "reference";
+  }
+  for (Case& c : cases) {
+    for (const Case& r : cases) {
+      if (r.reference && c.kind == r.kind && c.elements == r.elements && !c.reference && !c.last.empty()) {
         c.error = simbody::revolution_difference(r.last, c.last, false);
       }
     }
@@ -105,14 +179,10 @@ std::vector<Case> grid() {
                                          {Kind::three_node_lobatto, 2}};
   for (const auto& [kind, n] : meshes) {
     for (double a : {kReferenceAccuracy, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5}) cases.emplace_back(kind, n, Method::cpodes, a);
-    for (double steps : {400, 800, 1600, 3200, 6400}) cases.emplace_back(kind, n, Method::generalized_alpha, steps);
+    for (double steps : {400, 800, 1000, 1600, 3200, 6400, 12800})
+      cases.emplace_back(kind, n, Method::generalized_alpha, steps);
   }
   return cases;
-}
-
-std::string label(const Case& c) {
-  return fe::element_name(c.kind) + " n=" + std::to_string(c.elements) +
-         (c.method == Method::cpodes ? ", CPodes" : ", generalized-alpha");
 }
 
 void read_csv(const std::string& path, std::vector<Case>& cases) {
@@ -135,6 +205,7 @@ void read_csv(const std::string& path, std::vector<Case>& cases) {
     c.realizations = std::stol(f[5]);
     c.error = std::stod(f[6]);
     c.status = f[7];
+    c.reference = c.status == "reference";
     cases.push_back(c);
   }
 }
@@ -170,11 +241,11 @@ chart::Panel panel(const std::vector<Case>& cases, int node_bodies, double exudy
   chart::Panel p;
   p.title = std::to_string(node_bodies) + " node bodies";
   p.xlabel = "CPU per revolution [s]";
-  p.ylabel = "error (relative, against CPodes 1e-10)";
+  p.ylabel = "steady-state error (relative, against the reference)";
   int style = 0;
   for (const Case& c : cases) {
     const int nodes = c.kind == Kind::two_node_lumped ? c.elements + 1 : 2 * c.elements + 1;
-    if (nodes != node_bodies || is_reference(c) || !(c.error > 0)) continue;
+    if (nodes != node_bodies || c.reference || !(c.error > 0)) continue;
     const std::string l = label(c);
     auto it = std::find_if(p.series.begin(), p.series.end(), [&](const chart::Series& s) { return s.label == l; });
     if (it == p.series.end()) it = p.series.insert(p.series.end(), chart::Series{l, {}, {}, style++});
@@ -191,9 +262,11 @@ void report(const std::string& dir, const std::vector<Case>& cases) {
   std::ofstream(dir + "/corotational_workprecision.svg") << chart::svg_chart(
       "The corotational slider-crank: work against precision (default model, beta 2e-5 s, 100 rad/s, lambda 0.2)",
       {panel(cases, 5, 0.0115), panel(cases, 17, 0.040)}, 2,
-      "flexcrank: 20 revolutions from the rigid start, thread CPU per revolution, 2-core VM; CPodes at "
-      "1e-5 ... 1e-9 (1e-6 at 17 node bodies: step collapse, off the chart), generalized-alpha at 400 ... 6400 "
-      "steps. Exudyn 1.11 (frozen, same machine class): T/800, its time error 7.5e-6.");
+      "flexcrank: the steady state (20 revolutions from the settled state), thread CPU per revolution, 2-core VM; "
+      "CPodes at "
+      "1e-5 ... 1e-9 (a collapsed step is off the chart), generalized-alpha at 400 ... 12800 steps (the "
+      "reference where CPodes 1e-10 collapses). The VM's CPU drifts up to 2x (the CSV has the realizations). Exudyn "
+      "1.11 (frozen, same machine class): T/800, its time error 7.5e-6.");
 }
 
 }  // namespace
@@ -206,7 +279,18 @@ int main(int argc, char** argv) {
     read_csv(dir + "/corotational_workprecision.csv", cases);
   } else {
     cases = grid();
-    bench::run_on_two_threads(cases, run_case);
+    std::vector<Mesh> meshes;
+    for (const Case& c : cases) {
+      const bool known = std::any_of(meshes.begin(), meshes.end(),
+                                     [&](const Mesh& m) { return m.kind == c.kind && m.elements == c.elements; });
+      if (!known) meshes.emplace_back(c.kind, c.elements);
+    }
+    bench::run_on_two_threads(meshes, settle);
+    bench::run_on_two_threads(cases, [&](Case& c) {
+      for (const Mesh& m : meshes) {
+        if (m.kind == c.kind && m.elements == c.elements) run_case(c, m);
+      }
+    });
     measure_errors(cases);
     write_csv(dir + "/corotational_workprecision.csv", cases);
   }
