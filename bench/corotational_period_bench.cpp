@@ -34,26 +34,10 @@ using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
 using Method = simbody::CorotationalIntegrator;
 
-constexpr double kSamples = 200;
-
 struct Scene {
   std::unique_ptr<simbody::PlanarSliderCrank> mechanism;
   SimTK::State start;  // 3 revolutions from the rigid start
 };
-
-simbody::TransientOptions options(Method method, double setting, double Omega, double t0, double revolutions) {
-  simbody::TransientOptions o;
-  const double T = 2 * M_PI / Omega;
-  o.t_end = t0 + revolutions * T;
-  o.dt = T / kSamples;
-  o.integration.method = method;
-  if (method == Method::cpodes) {
-    o.accuracy = setting;
-  } else {
-    o.integration.steps_per_period = static_cast<int>(setting);
-  }
-  return o;
-}
 
 // The scene of a mesh and integrator setting, made once.
 const Scene& scene(Kind kind, int n, Method method, double setting) {
@@ -67,7 +51,7 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
       model::planar_slider_crank(s, "slider_crank", kind == Kind::two_node_lumped));
   const SimTK::State rigid = sc.mechanism->initial_state();
   const simbody::TransientRun warm =
-      simbody::run_transient(*sc.mechanism, rigid, options(method, setting, s.Omega, 0, 3));
+      simbody::run_transient(*sc.mechanism, rigid, bench::revolutions(method, setting, s.Omega, 0, 3));
   if (warm.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error(warm.message);
   sc.start = warm.final_state;
   return scenes.emplace(key, std::move(sc)).first->second;
@@ -75,7 +59,8 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
 
 void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
   const Scene& sc = scene(kind, n, method, setting);
-  const simbody::TransientOptions o = options(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), 1);
+  const simbody::TransientOptions o =
+      bench::revolutions(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), 1);
   long steps = 0, realizations = 0, jacobians = 0;
   for (auto _ : state) {
     const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);

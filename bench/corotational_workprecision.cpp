@@ -44,13 +44,19 @@ using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
 using Method = simbody::CorotationalIntegrator;
 
-constexpr int kRevolutions = 20, kSettle = 40, kSamples = 200;
+constexpr int kRevolutions = 20, kSettle = 40, kSamples = bench::kSamplesPerRevolution;
 constexpr double kReferenceAccuracy = 1e-10, kSettleAccuracy = 1e-8;
 // The reference where CPodes 1e-10 does not finish (17 node bodies: its
 // step collapses, docs/benchmarks.md): generalized-alpha at this many steps,
 // its error ~4e-8 by its h^2 law (1.6e-7 at 6400 steps on the other
 // meshes), checked there against CPodes 1e-10.
 constexpr int kStandInSteps = 12800;
+
+// The meshes, the slowest first (run_on_two_threads takes them in order).
+const std::pair<Kind, int> kMeshes[] = {{Kind::two_node_lumped, 16},
+                                        {Kind::three_node_lobatto, 8},
+                                        {Kind::two_node_lumped, 4},
+                                        {Kind::three_node_lobatto, 2}};
 
 struct Case {
   Case() = default;
@@ -86,32 +92,22 @@ std::unique_ptr<simbody::PlanarSliderCrank> make_mechanism(Kind kind, int n) {
       model::planar_slider_crank(bench::light_case(n), "slider_crank", kind == Kind::two_node_lumped));
 }
 
-// revolutions of the prescribed crank from `start`, sampled kSamples times a
-// revolution (the last sample a hair short of a whole count of intervals
-// would round up to one more).
-simbody::TransientOptions revolutions(const Case& c, const SimTK::State& start, int count) {
-  const double T = 2 * M_PI / bench::light_case(c.elements).Omega;
-  simbody::TransientOptions o;
-  o.t_end = start.getTime() + count * T;
-  o.dt = T / kSamples * (1 + 1e-9);
-  // Process CPU, two threads: about 120 s of this case's (600 s for the
-  // reference's candidates).
+// The case's revolutions from `start`, under a CPU cap: process CPU, two
+// threads, so about 120 s of this case's (600 s for the reference's
+// candidates).
+simbody::TransientOptions revolutions(const Case& c, const simbody::PlanarSliderCrank& m, const SimTK::State& start,
+                                      int count) {
+  simbody::TransientOptions o = bench::revolutions(c.method, c.setting, m.nominal().Omega, start.getTime(), count);
   const bool candidate = c.method == Method::cpodes ? c.setting == kReferenceAccuracy : c.setting == kStandInSteps;
   o.max_cpu_s = candidate ? 1200 : 240;
-  o.integration.method = c.method;
-  if (c.method == Method::cpodes) {
-    o.accuracy = c.setting;
-  } else {
-    o.integration.steps_per_period = static_cast<int>(c.setting);
-  }
   return o;
 }
 
 void settle(Mesh& mesh) {
   const auto m = make_mechanism(mesh.kind, mesh.elements);
-  const Case settling(mesh.kind, mesh.elements, Method::cpodes, kSettleAccuracy);
   const SimTK::State rigid = m->initial_state();
-  simbody::TransientOptions o = revolutions(settling, rigid, kSettle);
+  simbody::TransientOptions o =
+      bench::revolutions(Method::cpodes, kSettleAccuracy, m->nominal().Omega, rigid.getTime(), kSettle);
   o.dt = o.t_end - rigid.getTime();  // only the end is needed
   o.max_cpu_s = 1200;
   const simbody::TransientRun run = simbody::run_transient(*m, rigid, o);
@@ -123,7 +119,7 @@ void run_case(Case& c, const Mesh& mesh) {
   const auto m = make_mechanism(c.kind, c.elements);
   const SimTK::State start = simbody::state_from(*m, mesh.start);
   const double t0 = thread_cpu_seconds();
-  const simbody::TransientRun run = simbody::run_transient(*m, start, revolutions(c, start, kRevolutions));
+  const simbody::TransientRun run = simbody::run_transient(*m, start, revolutions(c, *m, start, kRevolutions));
   c.cpu_per_revolution = (thread_cpu_seconds() - t0) / kRevolutions;
   c.realizations = run.stats.realizations / kRevolutions;
   if (run.status != simbody::CorotationalRun::Status::ok) {
@@ -146,26 +142,24 @@ std::string label(const Case& c) {
 // Every case's error against its mesh's reference: CPodes 1e-10, or where
 // that did not finish generalized-alpha at kStandInSteps.
 void measure_errors(std::vector<Case>& cases) {
-  auto find = [&](const Case& mesh, Method method, double setting) -> Case* {
-    for (Case& c : cases) {
-      if (c.kind == mesh.kind && c.elements == mesh.elements && c.method == method && c.setting == setting &&
-          !c.last.empty()) {
-        return &c;
+  for (const auto& [kind, n] : kMeshes) {
+    auto find = [&, kind = kind, n = n](Method method, double setting) -> Case* {
+      for (Case& c : cases) {
+        if (c.kind == kind && c.elements == n && c.method == method && c.setting == setting && !c.last.empty()) {
+          return &c;
+        }
       }
-    }
-    return nullptr;
-  };
-  for (const Case& mesh : cases) {
-    Case* r = find(mesh, Method::cpodes, kReferenceAccuracy);
-    if (r == nullptr) r = find(mesh, Method::generalized_alpha, kStandInSteps);
-    if (r == nullptr) throw std::runtime_error(label(mesh) + ": no reference finished");
+      return nullptr;
+    };
+    Case* r = find(Method::cpodes, kReferenceAccuracy);
+    if (r == nullptr) r = find(Method::generalized_alpha, kStandInSteps);
+    if (r == nullptr)
+      throw std::runtime_error(fe::element_name(kind) + " n=" + std::to_string(n) + ": no reference finished");
     r->reference = true;
     r->status = "reference";
-  }
-  for (Case& c : cases) {
-    for (const Case& r : cases) {
-      if (r.reference && c.kind == r.kind && c.elements == r.elements && !c.reference && !c.last.empty()) {
-        c.error = simbody::revolution_difference(r.last, c.last, false);
+    for (Case& c : cases) {
+      if (c.kind == kind && c.elements == n && !c.reference && !c.last.empty()) {
+        c.error = simbody::revolution_difference(r->last, c.last, false);
       }
     }
   }
@@ -173,13 +167,9 @@ void measure_errors(std::vector<Case>& cases) {
 
 std::vector<Case> grid() {
   std::vector<Case> cases;
-  const std::pair<Kind, int> meshes[] = {{Kind::two_node_lumped, 16},
-                                         {Kind::three_node_lobatto, 8},
-                                         {Kind::two_node_lumped, 4},
-                                         {Kind::three_node_lobatto, 2}};
-  for (const auto& [kind, n] : meshes) {
+  for (const auto& [kind, n] : kMeshes) {
     for (double a : {kReferenceAccuracy, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5}) cases.emplace_back(kind, n, Method::cpodes, a);
-    for (double steps : {400, 800, 1000, 1600, 3200, 6400, 12800})
+    for (double steps : {400, 800, 1000, 1600, 3200, 6400, kStandInSteps})
       cases.emplace_back(kind, n, Method::generalized_alpha, steps);
   }
   return cases;
@@ -280,11 +270,7 @@ int main(int argc, char** argv) {
   } else {
     cases = grid();
     std::vector<Mesh> meshes;
-    for (const Case& c : cases) {
-      const bool known = std::any_of(meshes.begin(), meshes.end(),
-                                     [&](const Mesh& m) { return m.kind == c.kind && m.elements == c.elements; });
-      if (!known) meshes.emplace_back(c.kind, c.elements);
-    }
+    for (const auto& [kind, n] : kMeshes) meshes.emplace_back(kind, n);
     bench::run_on_two_threads(meshes, settle);
     bench::run_on_two_threads(cases, [&](Case& c) {
       for (const Mesh& m : meshes) {

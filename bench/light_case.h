@@ -1,16 +1,19 @@
 #pragma once
 // What the corotational bench programs share: the light-damping case that
 // the peer's figures and the accuracy-per-node chart are for (the default
-// model with beta_R = 2e-5 s and no alpha, 100 rad/s, lambda 0.2), and a
-// runner of independent cases on the VM's two cores.
+// model with beta_R = 2e-5 s and no alpha, 100 rad/s, lambda 0.2), the
+// options of whole revolutions of its prescribed crank, and a runner of
+// independent cases on the VM's two cores.
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/corotational_run.h"
 
 namespace flexcrank::bench {
 
@@ -23,6 +26,26 @@ inline model::MechanismSpec light_case(int elements, double E_factor = 1) {
   s.rayleigh_alpha = 0;
   s.rayleigh_beta = 2e-5;
   return s;
+}
+
+constexpr int kSamplesPerRevolution = 200;
+
+/// `revolutions` revolutions at the crank speed Omega from t0, sampled
+/// kSamplesPerRevolution times a revolution, under CPodes at accuracy
+/// `setting` or generalized-alpha at `setting` steps a revolution.
+inline simbody::TransientOptions revolutions(simbody::CorotationalIntegrator method, double setting, double Omega,
+                                             double t0, double revolutions) {
+  simbody::TransientOptions o;
+  const double T = 2 * M_PI / Omega;
+  o.t_end = t0 + revolutions * T;
+  o.dt = T / kSamplesPerRevolution;
+  o.integration.method = method;
+  if (method == simbody::CorotationalIntegrator::cpodes) {
+    o.accuracy = setting;
+  } else {
+    o.integration.steps_per_period = static_cast<int>(setting);
+  }
+  return o;
 }
 
 /// run(case) for every case, on this thread and one more, each taking the
