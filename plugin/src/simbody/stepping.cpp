@@ -85,7 +85,8 @@ void Stepping::to_time(double t) {
     const int n = span > 0 ? whole_steps(span, setup_.alpha.h_max) : 0;
     // Without every_step only the last step is realized and reported: the
     // method needs no realization of the accepted state (a step's udot is
-    // its own unknown), and one would cost a third of its realizations.
+    // its own unknown), and one would cost a quarter of its realizations
+    // (n = 4 at 1,000 steps a revolution: 800 of 3,273).
     for (int k = 0; k < n; ++k) {
       const bool last = k + 1 == n;
       alpha_step(last ? t - alpha_->time() : span / n, false, last || setup_.every_step);
