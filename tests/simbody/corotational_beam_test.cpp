@@ -4,6 +4,7 @@
 // centrifugal load.
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -260,18 +261,24 @@ namespace {
 
 // Midspan deflection under its own weight, both ends attached to Ground by
 // attach_end's point on a line (a roller: no membrane tension) or weld,
-// settled by the beam's damping.
-double midspan_sag(EndAttachment kind, int n, fe::CorotationalElementKind element) {
+// settled by the beam's damping. With `mobilized` the roller is the tip's
+// mobilizer on the line (TipLine) instead of attach_end's constraint.
+double midspan_sag(EndAttachment kind, int n, fe::CorotationalElementKind element, bool mobilized = false) {
   MultibodySystem system;
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
   Force::Gravity(forces, matter, -YAxis, 9.81);
   const double L = 0.254;
+  std::optional<TipLine> line;
+  if (mobilized) line = TipLine{Vec3(L, 0, 0), 0.0};
   CorotationalBeam beam(matter, forces, strip(), L, n, matter.Ground(), Vec3(0),
-                        kind == EndAttachment::weld ? BeamAttachment::weld : BeamAttachment::pin, 0.0, 2e-3, element);
-  EXPECT_EQ(beam.attach_end(matter.updGround(), Vec3(L, 0, 0), kind), kind == EndAttachment::weld  ? 3
-                                                                      : kind == EndAttachment::pin ? 2
-                                                                                                   : 1);
+                        kind == EndAttachment::weld ? BeamAttachment::weld : BeamAttachment::pin, 0.0, 2e-3, element,
+                        0.0, 0.0, line);
+  if (!mobilized) {
+    EXPECT_EQ(beam.attach_end(matter.updGround(), Vec3(L, 0, 0), kind), kind == EndAttachment::weld  ? 3
+                                                                        : kind == EndAttachment::pin ? 2
+                                                                                                     : 1);
+  }
   system.realizeTopology();
   State s = system.getDefaultState();
   beam.set_rigid(s);
@@ -318,6 +325,60 @@ TEST(CorotationalBeam, EndAttachmentsGiveTheBeamDeflections) {
     EXPECT_NEAR(lumped, exact + trapezoid, 1e-5 * exact);
     EXPECT_NEAR(lobatto, exact, 1e-5 * exact);
   }
+}
+
+TEST(CorotationalBeam, TipOnALineIsTheRollerWithoutAConstraint) {
+  // The roller as the tip's mobilizer (TipLine) is the same mechanics as
+  // attach_end's point-in-plane constraint: the same sag to the settling's
+  // and CPodes' error (1e-7 relative, as above; asserted 1e-6).
+  const double constrained = midspan_sag(EndAttachment::point_on_line, 8, fe::CorotationalElementKind::two_node_lumped);
+  const double mobilized =
+      midspan_sag(EndAttachment::point_on_line, 8, fe::CorotationalElementKind::two_node_lumped, true);
+  std::printf("roller end: midspan sag %.9g m constrained, %.9g m mobilized\n", constrained, mobilized);
+  EXPECT_NEAR(mobilized, constrained, 1e-6 * constrained);
+}
+
+TEST(CorotationalBeam, TipOnALineTakesItsStateInGround) {
+  // set_node_state on the tip's two coordinates (the line through (0.3, 0.1)
+  // at 30 degrees): a state on the line reads back to rounding, whatever
+  // the angle; off the line only the normal offset and rate are dropped.
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const double a = M_PI / 6;
+  const Vec3 P(0.3, 0.1, 0);
+  CorotationalBeam beam(matter, forces, strip(), 0.254, 2, matter.Ground(), Vec3(0), BeamAttachment::pin, 0.0, 0,
+                        fe::CorotationalElementKind::two_node_lumped, 0.0, 0.0, TipLine{P, a});
+  system.realizeTopology();
+  State s = system.getDefaultState();
+  EXPECT_EQ(beam.last_node().getNumQ(s), 2);
+  const double c = std::cos(a), sn = std::sin(a);
+  fe::PlanarNode p;
+  p.x = P[0] + 0.2 * c;
+  p.y = P[1] + 0.2 * sn;
+  p.angle = 2.5;
+  p.vx = -1.5 * c;
+  p.vy = -1.5 * sn;
+  p.angular_velocity = -7;
+  beam.set_node_state(s, beam.nodes() - 1, p);
+  CorotationalBeam::NodeState got = beam.node_state(s, beam.nodes() - 1);
+  const double tol = 1e-15 * 8;  // a few roundings of unit-size numbers
+  EXPECT_NEAR(got.position[0], p.x, tol);
+  EXPECT_NEAR(got.position[1], p.y, tol);
+  EXPECT_NEAR(std::remainder(got.angle - p.angle, 2 * M_PI), 0, tol);
+  EXPECT_NEAR(got.velocity[0], p.vx, tol);
+  EXPECT_NEAR(got.velocity[1], p.vy, tol);
+  EXPECT_NEAR(got.angular_velocity, p.angular_velocity, tol);
+  p.x -= 0.01 * sn;  // 0.01 off the line, moving off it at 0.5
+  p.y += 0.01 * c;
+  p.vx -= 0.5 * sn;
+  p.vy += 0.5 * c;
+  beam.set_node_state(s, beam.nodes() - 1, p);
+  got = beam.node_state(s, beam.nodes() - 1);
+  EXPECT_NEAR(got.position[0], P[0] + 0.2 * c, tol);
+  EXPECT_NEAR(got.position[1], P[1] + 0.2 * sn, tol);
+  EXPECT_NEAR(got.velocity[0], -1.5 * c, tol);
+  EXPECT_NEAR(got.velocity[1], -1.5 * sn, tol);
 }
 
 }  // namespace

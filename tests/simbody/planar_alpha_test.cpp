@@ -237,17 +237,22 @@ TEST(PlanarAlpha, ShootingFindsTheFlexibleFourBarsSteadyState) {
 // Newton iterated to convergence. The seed's slider-crank with four 2-node
 // elements (damping 0, 2e-5) sampled 8 times a turn has a smooth Jacobian
 // only every 100 steps, and a smooth period diverges (NaN at t = 0.048 s,
-// measured before the fallback). With it: 3 corrections to an estimate of
-// 4.6e-9, multiplier 0.718 (CPodes' monodromy on the same rod: 0.719). A
-// further turn from its end changes the crank pin's speed and the rod's
-// deflection by less than 10 times the tolerance of their swings.
+// measured before the fallback). The periods its corrections are measured
+// on take two Newton iterations a step, whose Jacobian that far apart goes
+// stale and is refreshed where it happens to: turn after turn from the
+// steady state they change by 1e-7 to 3e-7 (measured, with the rod's tip
+// on the axis by a constraint or by its mobilizer alike), a floor the
+// tolerance must stay above: 1e-6. With the fallback: 2 corrections to an
+// estimate of 6.5e-7, multiplier 0.720 (CPodes' monodromy on the same rod:
+// 0.719). A further turn from its end changes the crank pin's speed and the
+// rod's deflection by less than 10 times the tolerance of their swings.
 TEST(PlanarAlpha, ShootingTakesConvergedStepsWhereSmoothOnesFail) {
   model::MechanismSpec seed = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
   seed.elements = 4;
   seed.rayleigh_alpha = 0;
   seed.rayleigh_beta = 2e-5;
   const PlanarMechanism m(model::planar_slider_crank(seed, "slider_crank", true));
-  const double tolerance = 1e-8;
+  const double tolerance = 1e-6;
   const Shot shot = shoot_and_go_on(m, 8, tolerance);
   const PlanarRun &r = shot.steady, &next = shot.next;
   // The angles grow by a turn; the crank pin's speed and the deflection

@@ -4,7 +4,9 @@
 // and at the same state both systems report the same sample to rounding
 // (PlanarSliderCrank::sample against CorotationalSliderCrank::sample), their
 // accelerations solved through different coordinates.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -80,6 +82,24 @@ struct Case {
   double t;  // into the run: deformed and turning
 };
 
+// The two samples agree to rounding: 1e-12 of each field's scale, or more
+// where the planar mechanism's rod tip is mobilized on the axis (the seed:
+// no slider body, the tip's loop its mobilizer). That tip's position comes
+// through the mobilizer's inverse transform, a few roundings of L
+// (4 eps L allowed), which a sub-element's axial stiffness EA/l turns into
+// that much force: relative to the smallest force scale (the reactions',
+// the resultants'). The seed: EA/l = 5.3e8 N/m, 4 eps L = 2.3e-16 m,
+// 1.2e-7 N of forces near 7 N: 1.7e-8 (measured 6e-9 for N, 1.4e-9 for R_B).
+double tolerance(const PlanarSliderCrank& planar, const SliderCrankSample& a, const fe::BeamSection& sec) {
+  const CorotationalBeam& rod = planar.rod();
+  if (rod.last_node().getNumQ(planar.system().getDefaultState()) != 2) return 1e-12;
+  double force = std::max(a.reaction_A.norm(), a.reaction_B.norm()), N = 0;
+  for (const CorotationalBeam::Resultants& r : a.resultants) N = std::max({N, std::abs(r.N), std::abs(r.Q)});
+  force = std::min(force, N);
+  const double stiffness = sec.E() * sec.A() / rod.layout().sub_length;
+  return std::max(1e-12, stiffness * 4 * std::numeric_limits<double>::epsilon() * rod.length() / force);
+}
+
 class SameState : public ::testing::TestWithParam<Case> {};
 
 // The compressor (a motor, the slider body, the gas table, friction on the
@@ -104,7 +124,7 @@ TEST_P(SameState, CorotationalStateGivesTheCorotationalSample) {
   const SimTK::State sp = p.state_from(model::slider_crank_state(start_of(c, sc), p.spec()));
   const SliderCrankSample a = c.sample(sc), b = planar.sample(sp);
   EXPECT_GT(std::abs(a.D_B), 1e-9);
-  expect_same_sample(a, b, 1e-12);
+  expect_same_sample(a, b, tolerance(planar, a, model::make_section(spec)));
   const double force = std::max(a.reaction_A.norm(), a.reaction_B.norm());
   const SimTK::Vec2 R_A = p.joint_reaction(sp, 1), R_B = p.loop_reaction(sp, 0);
   for (int k = 0; k < 2; ++k) {
@@ -140,7 +160,8 @@ TEST_P(SameState, IndependentCoordinatesMakeTheSameState) {
   planar.system().realize(sp, SimTK::Stage::Acceleration);
   const Eigen::VectorXd back = planar.independent_state(sp);
   EXPECT_LE((back - z).cwiseAbs().maxCoeff(), 1e-12 * z.cwiseAbs().maxCoeff());
-  expect_same_sample(planar.sample(sp), c.sample(sc), 1e-12);
+  const SliderCrankSample a = planar.sample(sp);
+  expect_same_sample(a, c.sample(sc), tolerance(planar, a, model::make_section(spec)));
   const SimTK::State rc = c.initial_state(), rp = planar.initial_state();
   c.system().realize(rc, SimTK::Stage::Acceleration);
   planar.system().realize(rp, SimTK::Stage::Acceleration);
@@ -341,7 +362,8 @@ TEST(PlanarSliderCrank, PlanarStateMapsBackToTheCorotationalOne) {
   const model::CorotationalStart start = model::corotational_start(record, p.spec());
   const SimTK::State sc = state_from(c, start);
   c.system().realize(sc, SimTK::Stage::Acceleration);
-  expect_same_sample(planar.sample(sp), c.sample(sc), 1e-12);
+  const SliderCrankSample a = planar.sample(sp);
+  expect_same_sample(a, c.sample(sc), tolerance(planar, a, model::make_section(spec)));
   const model::MechanismState again = model::slider_crank_state(start, p.spec());
   ASSERT_EQ(again.joints.size(), record.joints.size());
   for (size_t j = 0; j < record.joints.size(); ++j) {

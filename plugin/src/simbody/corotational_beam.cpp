@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -40,9 +41,21 @@ std::vector<fe::PlanarNode> gather_all(const SimbodyMatterSubsystem& matter,
   return p;
 }
 
-// A Planar node's q = (angle, x, y) and u = q' from its state in Ground
-// (invalidates s's Position stage).
+// A node's q and u from its state in Ground (invalidates s's Position
+// stage): a Planar node's q = (angle, x, y), u = q'; the tip on its line
+// (a reversed BendStretch on the line's frame F) q = (line angle - angle,
+// -s) for the point F + s d, u = q' (the normal offset and rate are the
+// line's: zero).
 void set_planar(const MobilizedBody& b, State& s, const fe::PlanarNode& p) {
+  if (b.getNumQ(s) == 2) {
+    const Transform& F = b.getDefaultInboardFrame();
+    const Vec3 d = F.R().x();
+    b.setOneQ(s, 0, std::atan2(d[1], d[0]) - p.angle);
+    b.setOneQ(s, 1, -(d[0] * (p.x - F.p()[0]) + d[1] * (p.y - F.p()[1])));
+    b.setOneU(s, 0, -p.angular_velocity);
+    b.setOneU(s, 1, -(d[0] * p.vx + d[1] * p.vy));
+    return;
+  }
   b.setOneQ(s, 0, p.angle);
   b.setOneQ(s, 1, p.x);
   b.setOneQ(s, 2, p.y);
@@ -115,7 +128,8 @@ MobilizedBodyIndex attach_root(MobilizedBody& parent, const Transform& X_PF, con
 CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
                                    const fe::BeamSection& section, double L, int elements, const MobilizedBody& base,
                                    const Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta,
-                                   fe::CorotationalElementKind element, double slider_angle, double rayleigh_alpha)
+                                   fe::CorotationalElementKind element, double slider_angle, double rayleigh_alpha,
+                                   const std::optional<TipLine>& tip_line)
     : matter_(matter),
       forces_(forces),
       layout_(fe::corotational_layout(section, L, elements, element)),
@@ -130,6 +144,17 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
   for (int i = 0; i < layout_.nodes(); ++i) {
     const double m = layout_.mass[static_cast<size_t>(i)], J = layout_.rotary_inertia[static_cast<size_t>(i)];
     Body::Rigid body(MassProperties(m, Vec3(0), Inertia(J, J, J)));
+    if (i > 0 && i + 1 == layout_.nodes() && tip_line) {
+      // On the line: the line's frame F (x along it) turned by q0 about z,
+      // then moved by -q1 along F's x (BendStretch reversed: its polar
+      // coordinates read from the node back to F).
+      Transform F;
+      F.updR().setRotationFromAngleAboutZ(tip_line->angle);
+      F.updP() = tip_line->point;
+      nodes_.push_back(MobilizedBody::BendStretch(matter.Ground(), F, body, Transform(), MobilizedBody::Reverse)
+                           .getMobilizedBodyIndex());
+      continue;
+    }
     if (i > 0) {
       nodes_.push_back(MobilizedBody::Planar(matter.Ground(), Transform(), body, Transform()).getMobilizedBodyIndex());
       continue;

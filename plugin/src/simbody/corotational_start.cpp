@@ -23,10 +23,11 @@ void require_near(double got, double want, double tolerance, const std::string& 
   }
 }
 
-// Node 0 on the crank pin, B on the X axis, the slider at B: positions and speeds.
+// Node 0 on the crank pin, B on the X axis, the slider at B: positions and
+// speeds. B's are the file's (a tip mobilized on the axis was put on it).
 void check_constraints(const FlexibleSliderCrank& m, const State& s, const CorotationalStart& start) {
   const std::vector<fe::PlanarNode> p = m.rod().planar_nodes(s);
-  const fe::PlanarNode &A = start.nodes.front(), &a = p.front(), &B = p.back();
+  const fe::PlanarNode &A = start.nodes.front(), &a = p.front(), &B = start.nodes.back();
   require_near(A.x, a.x, kPositionTolerance, "node 0's x (the crank pin's)");
   require_near(A.y, a.y, kPositionTolerance, "node 0's y (the crank pin's)");
   require_near(A.vx, a.vx, kSpeedTolerance, "node 0's vx (the crank pin's)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -196,6 +197,7 @@ size_t PlanarMechanism::link_index(const std::string& link) const {
 
 void PlanarMechanism::add_bodies() {
   bodies_.resize(spec_.links.size());
+  mobilized_loops_.assign(spec_.loops.size(), false);
   bodies_[link_index(spec_.root)] = matter_.Ground();
   for (size_t k = 0; k < spec_.joints.size(); ++k) {
     const model::PlanarJoint& j = spec_.joints[k];
@@ -257,22 +259,37 @@ MobilizedBody PlanarMechanism::add_flexible(const model::PlanarJoint& j, Mobiliz
                                     : j.kind == PlanarJointKind::slider ? BeamAttachment::slider
                                     : j.sign > 0                        ? BeamAttachment::pin
                                                                         : BeamAttachment::pin_about_minus_z;
+  // The first slider loop holding the tip on a line of the root (Ground)
+  // is the tip's mobilizer instead of a constraint.
+  std::optional<TipLine> tip;
+  for (size_t i = 0; i < spec_.loops.size() && !tip; ++i) {
+    const model::PlanarLoop& l = spec_.loops[i];
+    if (l.kind != model::PlanarLoopKind::slider || l.link1 != spec_.root || l.link2 != spec_.links[link].name ||
+        !model::at_tip(spec_.links[link], l.x2, l.y2)) {
+      continue;
+    }
+    tip = TipLine{Vec3(l.x1, l.y1, 0), std::atan2(l.axis_y, l.axis_x)};
+    mobilized_loops_[i] = true;
+  }
   // A slider's axis is in the joint frame, along whose x the beam lies.
   beams_.push_back(std::make_unique<CorotationalBeam>(
       matter_, forces_, section, b.length, b.elements, parent, X_PJ.p(), attachment, j.yaw, b.rayleigh_beta,
       b.two_node ? fe::CorotationalElementKind::two_node_lumped : fe::CorotationalElementKind::three_node_lobatto,
-      std::atan2(j.axis_y, j.axis_x), b.rayleigh_alpha));
+      std::atan2(j.axis_y, j.axis_x), b.rayleigh_alpha, tip));
   beam_links_.push_back(link);
   return beams_.back()->node(0);
 }
 
 void PlanarMechanism::add_loops() {
-  for (const model::PlanarLoop& l : spec_.loops) {
+  for (size_t i = 0; i < spec_.loops.size(); ++i) {
+    const model::PlanarLoop& l = spec_.loops[i];
     Vec3 p1, p2;
     MobilizedBody& b1 = point_body(link_index(l.link1), l.x1, l.y1, p1);
     MobilizedBody& b2 = point_body(link_index(l.link2), l.x2, l.y2, p2);
     std::vector<SimTK::Constraint> c;
-    if (l.kind == model::PlanarLoopKind::pin) {
+    if (mobilized_loops_[i]) {
+      // The beam tip's mobilizer keeps it on the line: no constraint.
+    } else if (l.kind == model::PlanarLoopKind::pin) {
       c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(1, 0, 0), p1[0], b2, p2));
       c.push_back(SimTK::Constraint::PointInPlane(b1, SimTK::UnitVec3(0, 1, 0), p1[1], b2, p2));
     } else {
@@ -366,6 +383,12 @@ SimTK::Vec2 PlanarMechanism::joint_reaction(const State& s, size_t j) const {
 }
 
 SimTK::Vec2 PlanarMechanism::loop_reaction(const State& s, size_t i) const {
+  if (mobilized_loops_[i]) {
+    // The tip's mobilizer on the line: what it applies to the node (the
+    // node's origin is the loop's point).
+    const SimTK::SpatialVec R = matter_.getMobilizedBody(loop_bodies_[i]).findMobilizerReactionOnBodyAtMInGround(s);
+    return SimTK::Vec2(R[1][0], R[1][1]);
+  }
   // Constraint forces carry the sign opposite to applied forces'.
   Vec3 f(0);
   for (const SimTK::Constraint& c : loops_[i]) {
@@ -648,12 +671,13 @@ void PlanarMechanism::check_ranks(const State& s) const {
     }
     reached = now;
   }
-  // A loop through a beam moves its free nodes (node 0 is a joint's).
-  flexible_loops_ = false;
+  // A loop through a beam moves its free nodes (node 0 is a joint's); a
+  // beam tip mobilized on its loop's line closes that loop through the beam.
+  flexible_loops_ = std::find(mobilized_loops_.begin(), mobilized_loops_.end(), true) != mobilized_loops_.end();
   for (const std::unique_ptr<CorotationalBeam>& b : beams_) {
     for (int i = 1; i < b->nodes(); ++i) {
       const int k = b->node(i).getFirstUIndex(s);
-      flexible_loops_ = flexible_loops_ || g.middleCols(k, 3).norm() > 0;
+      flexible_loops_ = flexible_loops_ || g.middleCols(k, b->node(i).getNumU(s)).norm() > 0;
     }
   }
   const Eigen::MatrixXd free = free_jacobian(s);

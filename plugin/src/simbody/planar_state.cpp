@@ -138,6 +138,17 @@ void PlanarMechanism::check_closed(const State& s, const MechanismState& r) cons
   }
   const std::vector<double> residual = loop_residuals(s);
   for (size_t i = 0; i < loops_.size(); ++i) {
+    if (mobilized_loops_[i]) {
+      // The tip was set on its line (set_node_state): the file's tip must
+      // have been there, at the line's speed.
+      const std::string& link = spec_.loops[i].link2;
+      const fe::PlanarNode want = beams_[beam_of(link_index(link))]->planar_nodes(s).back(),
+                           got = find_beam(r, link)->nodes.back();
+      const std::string name = "loop_joint '" + spec_.loops[i].name + "''s ";
+      require_near(std::hypot(got.x - want.x, got.y - want.y), 0, at, name + "closure");
+      require_near(std::hypot(got.vx - want.vx, got.vy - want.vy), 0, v, name + "velocity error");
+      continue;
+    }
     require_near(residual[i], 0, at, "loop_joint '" + spec_.loops[i].name + "''s closure");
     double sum = 0;
     for (const SimTK::Constraint& c : loops_[i]) sum += c.getVelocityErrorsAsVector(s).normSqr();

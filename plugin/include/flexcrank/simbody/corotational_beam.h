@@ -10,7 +10,9 @@
 /// Ground). Coordinates: node 0's one q is its angle relative to the base's
 /// mobilizer frame (the base frame turned by `angle`; none when welded);
 /// node i > 0 has Simbody's Planar order q = (angle, x, y) in Ground, u = q'
-/// (angular velocity, vx, vy). The node states below (NodeState,
+/// (angular velocity, vx, vy), except a last node kept on a line of Ground
+/// (TipLine): q = (line angle - angle, -s) at the line's point + s along
+/// it, u = q'. The node states below (NodeState,
 /// fe::PlanarNode, set_node_state) are in Ground whatever the node. Attach the last
 /// node with ordinary Simbody constraints (attach_end: a pin to a body is
 /// two PointInPlane; a point on a line, one).
@@ -27,6 +29,7 @@
 /// stiffness). This class gathers the node bodies' states, calls the
 /// element math and scatters the node loads onto the bodies.
 
+#include <optional>
 #include <vector>
 
 #include <Simbody.h>
@@ -44,6 +47,13 @@ enum class BeamAttachment { pin, pin_about_minus_z, weld, slider };
 /// welded to it (the pin plus a constant angle), or kept on a line of the
 /// body through the station (a slider end: the node slides and turns).
 enum class EndAttachment { pin, weld, point_on_line };
+
+/// A line fixed in Ground that the beam's last node stays on (a slider
+/// end): through `point`, along the direction `angle` [rad] about Z.
+struct TipLine {
+  SimTK::Vec3 point{0};
+  double angle = 0;
+};
 
 class CorotationalBeam {
  public:
@@ -63,13 +73,19 @@ class CorotationalBeam {
   /// velocities relative to the beam's rigid frame, in proportion to the
   /// node masses (fe::mass_damping_loads: the root node's frame for a weld,
   /// else the chord from node 0 to the last node). A slider's line is
-  /// turned by slider_angle [rad] about Z from the beam's direction.
+  /// turned by slider_angle [rad] about Z from the beam's direction. With
+  /// tip_line the last node is mobilized on that line of Ground (two
+  /// coordinates: it slides and turns) instead of a free Planar body: the
+  /// slider end with no constraint, so that Simbody's forward dynamics has
+  /// no multiplier to solve for (a realization through Acceleration costs
+  /// a third of the one with attach_end's constraint at four elements).
   /// @throws std::invalid_argument for bad sizes or values.
   CorotationalBeam(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                    const fe::BeamSection& section, double L, int elements, const SimTK::MobilizedBody& base,
                    const SimTK::Vec3& station, BeamAttachment attachment, double angle, double rayleigh_beta = 0,
                    fe::CorotationalElementKind element = fe::CorotationalElementKind::three_node_lobatto,
-                   double slider_angle = 0, double rayleigh_alpha = 0);
+                   double slider_angle = 0, double rayleigh_alpha = 0,
+                   const std::optional<TipLine>& tip_line = std::nullopt);
 
   /// Attaches the last node to `body` at `station` (body frame) with
   /// ordinary Simbody constraints (PointInPlane, ConstantAngle).

@@ -3,7 +3,9 @@
 /// Any planar mechanism (model::PlanarMechanismSpec) as a
 /// Simbody system: a mobilized body per link of the tree (Pin about z,
 /// Slider in the plane, Weld), the loops as point-in-plane constraints
-/// (two for a pin, one for a slider), a speed drive as Motion::Steady, a
+/// (two for a pin, one for a slider; a slider loop holding a beam's tip on
+/// a line of the root is instead the tip node's mobilizer, TipLine: the
+/// same motion with no multiplier to solve for), a speed drive as Motion::Steady, a
 /// motor, effort tables, joint damping and friction as one custom force,
 /// gravity as Force::Gravity, and an energy ledger in five z states.
 /// A flexible link is a CorotationalBeam whose node 0 hangs from the parent
@@ -76,8 +78,9 @@ class PlanarMechanism {
   /// For a flexible child, on its beam's node 0.
   SimTK::Vec2 joint_reaction(const SimTK::State& s, size_t j) const;
   /// The force loop i's link1 applies to its link2 at the loop's point,
-  /// (x, y) in Ground [N] (from the loop's multipliers; Acceleration
-  /// stage). A slider loop's is normal to its line.
+  /// (x, y) in Ground [N] (from the loop's multipliers, or a mobilized
+  /// tip's mobilizer reaction; Acceleration stage). A slider loop's is
+  /// normal to its line.
   SimTK::Vec2 loop_reaction(const SimTK::State& s, size_t i) const;
 
   /// The normal force of slider joint j's guide on the bodies that move
@@ -201,6 +204,7 @@ class PlanarMechanism {
   std::vector<SimTK::MobilizedBody> joint_bodies_;      // per spec_.joints: the child's
   std::vector<std::vector<SimTK::Constraint>> loops_;   // per spec_.loops
   std::vector<SimTK::MobilizedBodyIndex> loop_bodies_;  // per spec_.loops: link2's body
+  std::vector<bool> mobilized_loops_;                   // per spec_.loops: a beam tip's mobilizer, no constraint
   std::vector<SimTK::Constraint> chords_;               // three per beam, with loops: enabled while assembling
   // Per joint with a friction coefficient: the group's mass (the rigid
   // child's and the nodes'), the guide's normal and the beams' nodes in the
