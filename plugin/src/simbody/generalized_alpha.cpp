@@ -127,6 +127,8 @@ void GeneralizedAlpha::initialize(const SimTK::State& start) {
     if (!o_.weights.empty()) weight_[k] = o_.weights[free[k]];
   }
   make_groups(nu);
+  constrained_ = s_.getNQErr() + s_.getNUErr() > 0;
+  pending_ = false;
   system_.realize(s_, SimTK::Stage::Acceleration);
   t0_ = s_.getTime();
   q0_ = s_.getQ();
@@ -323,15 +325,22 @@ void GeneralizedAlpha::accept(double h) {
   SimTK::Vector& z = s_.updZ();
   for (int i = 0; i < z.size(); ++i) z[i] = z0_[i] + 0.5 * h * (zd0_[i] + zd[i]);
   s_.updTime() = t0_ + h;
-  system_.prescribe(s_);
-  SimTK::ProjectOptions options(o_.constraint_tolerance);
-  options.setOption(SimTK::ProjectOptions::LocalOnly);
-  SimTK::ProjectResults rq, ru;
-  SimTK::Vector no_estimate;
-  system_.projectQ(s_, no_estimate, options, rq);
-  system_.realize(s_, SimTK::Stage::Velocity);
-  system_.projectU(s_, no_estimate, options, ru);
-  if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
+  if (constrained_) {
+    system_.prescribe(s_);
+    SimTK::ProjectOptions options(o_.constraint_tolerance);
+    options.setOption(SimTK::ProjectOptions::LocalOnly);
+    SimTK::ProjectResults rq, ru;
+    SimTK::Vector no_estimate;
+    system_.projectQ(s_, no_estimate, options, rq);
+    system_.realize(s_, SimTK::Stage::Velocity);
+    system_.projectU(s_, no_estimate, options, ru);
+    if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
+  } else {
+    // Nothing to project: the prescribed motion waits for the state's
+    // next reader (finish()), since the next step's place() sets it again
+    // and the free coordinates' update never reads the prescribed ones'.
+    pending_ = true;
+  }
   t0_ = s_.getTime();
   q0_ = s_.getQ();
   u0_ = s_.getU();
@@ -406,10 +415,23 @@ void GeneralizedAlpha::restore() {
   s_.updZ() = z0_;
   system_.prescribe(s_);
   system_.realize(s_, SimTK::Stage::Velocity);
-  realized_ = false;
+  realized_ = pending_ = false;
+}
+
+void GeneralizedAlpha::finish() {
+  if (!pending_) return;
+  system_.prescribe(s_);
+  system_.realize(s_, SimTK::Stage::Velocity);
+  pending_ = false;
+}
+
+const SimTK::State& GeneralizedAlpha::state() {
+  finish();
+  return s_;
 }
 
 const SimTK::State& GeneralizedAlpha::realized_state() {
+  finish();
   if (!realized_) {
     system_.realize(s_, SimTK::Stage::Acceleration);
     ++stats_.realizations;

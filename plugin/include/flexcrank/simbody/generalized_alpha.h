@@ -31,7 +31,10 @@
 /// not help the step is halved. z states
 /// (work ledgers, say) follow the trapezoidal rule. After each step the
 /// prescribed q and u are set and the position and velocity constraints
-/// projected (Simbody's project, only where they exceed the tolerance).
+/// projected (Simbody's project, only where they exceed the tolerance); a
+/// system with no constraint equations in use sets its prescribed motion
+/// only when the state is read (state(), realized_state()), since the next
+/// step sets it anyway.
 ///
 /// Needs qdot = u (every mobilizer with as many q as u and N = I: Pin,
 /// Slider, Planar, Translation, ...); initialize() refuses other systems.
@@ -119,7 +122,7 @@ class GeneralizedAlpha {
   bool step_to(double t, double h_max);
 
   /// The last accepted state (time, q, u, z), realized through Velocity.
-  const SimTK::State& state() const { return s_; }
+  const SimTK::State& state();
   /// The same, realized through Acceleration (one more realization when
   /// the last Newton iterate was not exactly this state).
   const SimTK::State& realized_state();
@@ -142,6 +145,7 @@ class GeneralizedAlpha {
   void factor(double h);
   void accept(double h);  // the step to xall_: projected, the new step n
   void restore();         // s_ back at the accepted state
+  void finish();          // a pending accepted state's prescribed motion set, realized through Velocity
   double udot_free(int k) const;
 
   const SimTK::MultibodySystem& system_;
@@ -149,6 +153,8 @@ class GeneralizedAlpha {
   Coefficients c_{};
   SimTK::State s_;                               // the working state: the accepted one between steps
   bool realized_ = false;                        // s_ realized through Acceleration at the accepted q, u
+  bool constrained_ = false;                     // constraint equations in use: project after every step
+  bool pending_ = false;                         // accepted, its prescribed motion not yet set
   SimTK::Vector q0_, u0_, z0_, a0_, ud0_, zd0_;  // accepted step n
   double t0_ = 0;
   SimTK::Vector ud_previous_;  // udot at step n - 1, h_previous_ before n (0: none)
