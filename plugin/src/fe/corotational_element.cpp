@@ -62,7 +62,12 @@ double CorotationalElement::strain_energy(const PlanarNode& a, const PlanarNode&
 
 double CorotationalElement::dissipation_rate(const PlanarNode& a, const PlanarNode& b) const {
   if (beta_ == 0) return 0;
-  const Eigen::Vector3d dd = evaluate(a, b, true).d_rate;
+  return dissipation_rate(evaluate(a, b, true));
+}
+
+double CorotationalElement::dissipation_rate(const CorotationalEvaluation& e) const {
+  if (beta_ == 0) return 0;
+  const Eigen::Vector3d& dd = e.d_rate;
   return beta_ * dd.dot(Kn_ * dd);
 }
 
@@ -119,10 +124,11 @@ CorotationalLayout corotational_layout(const BeamSection& section, double L, int
 }
 
 std::vector<PlanarLoad> beam_loads(const CorotationalElement& sub, const std::vector<PlanarNode>& nodes,
-                                   bool with_rates) {
+                                   bool with_rates, double* dissipation) {
   std::vector<PlanarLoad> loads(nodes.size());
   for (size_t i = 0; i + 1 < nodes.size(); ++i) {
     const CorotationalEvaluation E = sub.evaluate(nodes[i], nodes[i + 1], with_rates);
+    if (dissipation != nullptr && with_rates) *dissipation += sub.dissipation_rate(E);
     loads[i].fx += E.on_a.fx;
     loads[i].fy += E.on_a.fy;
     loads[i].torque += E.on_a.torque;

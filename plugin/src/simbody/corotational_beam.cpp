@@ -69,22 +69,50 @@ SpatialVec spatial(const fe::PlanarLoad& f) {
 }
 
 // Gathers the node states, evaluates the beam on plain numbers, scatters
-// the node loads.
+// the node loads. The power its damping dissipates comes from the same
+// evaluations, kept for dissipation() (a lazy cache entry of the state's
+// q and u).
 class BeamForce : public Force::Custom::Implementation {
  public:
-  BeamForce(const SimbodyMatterSubsystem& matter, std::vector<MobilizedBodyIndex> nodes,
-            const fe::CorotationalElement& sub, const fe::CorotationalLayout& layout, double alpha,
-            fe::DampingFrame frame)
-      : matter_(matter), nodes_(std::move(nodes)), sub_(sub), layout_(layout), alpha_(alpha), frame_(frame) {}
+  BeamForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
+            std::vector<MobilizedBodyIndex> nodes, const fe::CorotationalElement& sub,
+            const fe::CorotationalLayout& layout, double alpha, fe::DampingFrame frame)
+      : matter_(matter),
+        forces_(forces),
+        nodes_(std::move(nodes)),
+        sub_(sub),
+        layout_(layout),
+        alpha_(alpha),
+        frame_(frame) {}
+
+  void realizeTopology(State& s) const override {
+    dissipation_ = forces_.allocateLazyCacheEntry(s, Stage::Velocity, new Value<double>(0.0));
+  }
 
   void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
     const bool rates = sub_.rayleigh_beta() > 0 || alpha_ > 0;
     const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, rates);
-    const std::vector<fe::PlanarLoad> f = fe::beam_loads(sub_, p, sub_.rayleigh_beta() > 0);
+    double P = 0;
+    const std::vector<fe::PlanarLoad> f = fe::beam_loads(sub_, p, sub_.rayleigh_beta() > 0, &P);
     for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(f[i]);
-    if (alpha_ == 0) return;
-    const std::vector<fe::PlanarLoad> d = fe::mass_damping_loads(layout_, p, alpha_, frame_);
-    for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(d[i]);
+    if (alpha_ > 0) {
+      const std::vector<fe::PlanarLoad> d = fe::mass_damping_loads(layout_, p, alpha_, frame_);
+      for (size_t i = 0; i < nodes_.size(); ++i) bodyForces[nodes_[i]] += spatial(d[i]);
+      P += fe::mass_damping_power(layout_, p, alpha_, frame_);
+    }
+    Value<double>::updDowncast(forces_.updCacheEntry(s, dissipation_)) = P;
+    forces_.markCacheValueRealized(s, dissipation_);
+  }
+
+  // The damping's power at s (through Velocity): calcForce's, or computed.
+  double dissipation(const State& s) const {
+    if (forces_.isCacheValueRealized(s, dissipation_)) {
+      return Value<double>::downcast(forces_.getCacheEntry(s, dissipation_));
+    }
+    const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, true);
+    double P = alpha_ > 0 ? fe::mass_damping_power(layout_, p, alpha_, frame_) : 0;
+    for (size_t i = 0; i + 1 < p.size(); ++i) P += sub_.dissipation_rate(p[i], p[i + 1]);
+    return P;
   }
   Real calcPotentialEnergy(const State& s) const override {
     const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, false);
@@ -95,11 +123,13 @@ class BeamForce : public Force::Custom::Implementation {
 
  private:
   const SimbodyMatterSubsystem& matter_;
+  const GeneralForceSubsystem& forces_;
   std::vector<MobilizedBodyIndex> nodes_;
   fe::CorotationalElement sub_;
   fe::CorotationalLayout layout_;
   double alpha_;
   fe::DampingFrame frame_;
+  mutable CacheEntryIndex dissipation_;
 };
 
 // Node 0's mobilizer on `parent`'s frame X_PF. The pin about -z turns
@@ -167,7 +197,9 @@ CorotationalBeam::CorotationalBeam(SimbodyMatterSubsystem& matter, GeneralForceS
     nodes_.push_back(
         attach_root(matter.updMobilizedBody(base.getMobilizedBodyIndex()), X_PF, body, attachment, slider_angle));
   }
-  force_ = Force::Custom(forces, new BeamForce(matter, nodes_, sub_, layout_, alpha_, frame_)).getForceIndex();
+  auto* impl = new BeamForce(matter, forces, nodes_, sub_, layout_, alpha_, frame_);
+  beam_force_ = impl;
+  force_ = Force::Custom(forces, impl).getForceIndex();  // which owns impl
 }
 
 int CorotationalBeam::attach_end(MobilizedBody& body, const Vec3& station, EndAttachment kind,
@@ -280,11 +312,7 @@ SpatialVec CorotationalBeam::node_force(const State& s, int i) const {
 
 double CorotationalBeam::dissipation_rate(const State& s) const {
   if (sub_.rayleigh_beta() == 0 && alpha_ == 0) return 0;
-  const std::vector<fe::PlanarNode> p = planar_nodes(s, true);
-  double P = alpha_ > 0 ? fe::mass_damping_power(layout_, p, alpha_, frame_) : 0;
-  if (sub_.rayleigh_beta() == 0) return P;
-  for (size_t i = 0; i + 1 < p.size(); ++i) P += sub_.dissipation_rate(p[i], p[i + 1]);
-  return P;
+  return static_cast<const BeamForce*>(beam_force_)->dissipation(s);
 }
 
 PeakStress peak_stress(const fe::BeamSection& section, const std::vector<CorotationalBeam::Resultants>& r) {

@@ -78,6 +78,8 @@ class CorotationalElement {
   double strain_energy(const PlanarNode& a, const PlanarNode& b) const;
   /// beta_R d'^T K_n d' >= 0 [W].
   double dissipation_rate(const PlanarNode& a, const PlanarNode& b) const;
+  /// The same from an evaluation with rates (0 without them).
+  double dissipation_rate(const CorotationalEvaluation& e) const;
 
  private:
   double l_, beta_;
@@ -132,8 +134,10 @@ double mass_damping_power(const CorotationalLayout& layout, const std::vector<Pl
 
 /// The beam's loads on every node (size nodes.size()): the sum of its
 /// sub-elements' (node i to i + 1, each `sub`). Rates when `with_rates`.
+/// With `dissipation` (and with_rates), the sub-elements' dissipation_rate
+/// summed into it from the same evaluations.
 std::vector<PlanarLoad> beam_loads(const CorotationalElement& sub, const std::vector<PlanarNode>& nodes,
-                                   bool with_rates);
+                                   bool with_rates, double* dissipation = nullptr);
 
 /// The deflection at arc length `at` [m] from node 0, measured from the
 /// chord through the first and the last node (positive to its left, i.e.

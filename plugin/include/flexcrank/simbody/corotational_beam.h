@@ -156,6 +156,7 @@ class CorotationalBeam {
   fe::DampingFrame frame_;
   std::vector<SimTK::MobilizedBodyIndex> nodes_;
   SimTK::ForceIndex force_;
+  const SimTK::Force::Custom::Implementation* beam_force_ = nullptr;  // force_'s, owned by it
 };
 
 /// The largest stress and strain over a beam's elements from their
