@@ -104,14 +104,16 @@ class BeamForce : public Force::Custom::Implementation {
     forces_.markCacheValueRealized(s, dissipation_);
   }
 
-  // The damping's power at s (through Velocity): calcForce's, or computed.
+  // The damping's power at s (through Velocity): calcForce's, or computed
+  // in calcForce's order (the sub-elements', then alpha's) to the same bits.
   double dissipation(const State& s) const {
     if (forces_.isCacheValueRealized(s, dissipation_)) {
       return Value<double>::downcast(forces_.getCacheEntry(s, dissipation_));
     }
     const std::vector<fe::PlanarNode> p = gather_all(matter_, nodes_, s, true);
-    double P = alpha_ > 0 ? fe::mass_damping_power(layout_, p, alpha_, frame_) : 0;
+    double P = 0;
     for (size_t i = 0; i + 1 < p.size(); ++i) P += sub_.dissipation_rate(p[i], p[i + 1]);
+    if (alpha_ > 0) P += fe::mass_damping_power(layout_, p, alpha_, frame_);
     return P;
   }
   Real calcPotentialEnergy(const State& s) const override {

@@ -413,9 +413,9 @@ void GeneralizedAlpha::restore() {
   s_.updQ() = q0_;
   s_.updU() = u0_;
   s_.updZ() = z0_;
-  system_.prescribe(s_);
-  system_.realize(s_, SimTK::Stage::Velocity);
-  realized_ = pending_ = false;
+  pending_ = true;
+  finish();
+  realized_ = false;
 }
 
 void GeneralizedAlpha::finish() {
