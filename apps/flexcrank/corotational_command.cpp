@@ -281,11 +281,12 @@ Json stats_json(const simbody::IntegratorStats& st, const simbody::CorotationalI
                 double revolutions) {
   const bool alpha = in.method == simbody::CorotationalIntegrator::generalized_alpha;
   auto count = [alpha](long n) { return alpha ? Json(n) : Json(nullptr); };
+  auto known = [](long n) { return n >= 0 ? Json(n) : Json(nullptr); };  // both integrators count Jacobians
   Json j{{"method", simbody::to_string(in.method)},
          {"accuracy", alpha ? Json(nullptr) : Json(accuracy)},
          {"steps_per_revolution", alpha ? Json(in.steps_per_period) : Json(nullptr)},
          {"rho_infinity", alpha ? Json(in.rho_infinity) : Json(nullptr)},
-         {"jacobians", count(st.jacobians)},
+         {"jacobians", known(st.jacobians)},
          {"factorizations", count(st.factorizations)},
          {"halved_steps", count(st.halvings)},
          {"steps", st.steps},
@@ -304,7 +305,7 @@ Json stats_json(const simbody::IntegratorStats& st, const simbody::CorotationalI
                                {"error_test_failures", per(st.error_test_failures)},
                                {"convergence_test_failures", per(st.convergence_failures)},
                                {"corrector_iterations", per(st.iterations)},
-                               {"jacobians", alpha ? Json(per(st.jacobians)) : Json(nullptr)}};
+                               {"jacobians", st.jacobians >= 0 ? Json(per(st.jacobians)) : Json(nullptr)}};
   } else {
     j["per_revolution"] = nullptr;
   }

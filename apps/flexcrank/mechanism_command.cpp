@@ -323,7 +323,8 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, cons
   j["steps"] = r.stats.steps;
   j["attempts"] = r.stats.attempts;
   j["realizations"] = r.stats.realizations;
-  j["jacobians"] = alpha_only(r.stats.jacobians);
+  j["jacobians"] =
+      r.stats.jacobians >= 0 ? Json(r.stats.jacobians) : Json();  // both generalized-alpha and CPodes count them
   j["factorizations"] = alpha_only(r.stats.factorizations);
   j["halved_steps"] = alpha_only(r.stats.halvings);
   j["cpu_s"] = r.cpu_s;

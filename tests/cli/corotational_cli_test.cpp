@@ -148,11 +148,15 @@ TEST(CorotationalCli, OffersGeneralizedAlphaWithItsOwnOptions) {
   EXPECT_EQ(in["steps"].get<long>(), 2 * 320 + in["halved_steps"].get<long>());
   EXPECT_GT(in["jacobians"].get<long>(), 0);
   EXPECT_GE(in["corrector_iterations"].get<long>(), 2 * in["attempts"].get<long>());  // two a step, and redone ones
-  // CPodes' JSON has no such counts.
+  // CPodes' JSON counts its Jacobians too, but has no factorizations or
+  // halved steps.
   const nlohmann::json c =
       nlohmann::json::parse(run("corotational " + kModel + " --element 2-node --elements 2 --periods 1 --json").out);
   EXPECT_EQ(c["integrator"]["method"], "cpodes");
-  EXPECT_TRUE(c["integrator"]["jacobians"].is_null());
+  EXPECT_GT(c["integrator"]["jacobians"].get<long>(), 0);
+  EXPECT_GT(c["integrator"]["per_revolution"]["jacobians"].get<double>(), 0);
+  EXPECT_TRUE(c["integrator"]["factorizations"].is_null());
+  EXPECT_TRUE(c["integrator"]["halved_steps"].is_null());
   // Each integrator refuses the other's options, one line, exit 2.
   const std::pair<const char*, const char*> refused[] = {
       {" --integrator generalized-alpha --accuracy 1e-6",

@@ -659,7 +659,8 @@ TEST(MechanismCli, GeneralizedAlphaReportsItsStepsAndJacobians) {
   EXPECT_GT(r["jacobians"].get<long>(), 0);
   EXPECT_EQ(r["halved_steps"], 0);
   EXPECT_EQ(jc["run"]["integrator"], "cpodes");
-  EXPECT_TRUE(jc["run"]["jacobians"].is_null());
+  EXPECT_GT(jc["run"]["jacobians"].get<long>(), 0);  // CPodes counts its Jacobians
+  EXPECT_TRUE(jc["run"]["halved_steps"].is_null());
   for (const char* end : {"q_min", "q_max"}) {
     EXPECT_NEAR(ja["joints"][1][end].get<double>(), jc["joints"][1][end].get<double>(), 1e-5) << end;
   }

@@ -335,5 +335,33 @@ TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   EXPECT_THROW(revolution_difference(rev.last_revolution, {}, false), std::invalid_argument);
 }
 
+// CPodes on the finest light-damping mesh of the work-precision chart
+// (2-node elements, 16 of them: 17 node bodies; beta = 2e-5 s and no
+// alpha, as `corotational --damping 0,2e-5 --element 2-node --elements 16
+// --accuracy 1e-6`) for 14 revolutions from the rigid start. Simbody's
+// CPodesIntegrator fell into its order-1 trap here after 11.8 revolutions
+// and spent the CPU cap on it (some 500,000 realizations a revolution;
+// docs/benchmarks.md, "The CPodes collapse"). The planar runs' own CPodes
+// driver, whose tolerances do not tighten as a component passes through
+// zero, measured 10,700 a revolution over the same 14 (6 s). Asserted:
+// the run ends under a cap of 120 s, at no more than 40,000 a revolution.
+TEST(CorotationalRun, CPodesDoesNotCollapseOnAFineLightlyDampedMesh) {
+  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  spec.elements = 16;
+  spec.rayleigh_alpha = 0;
+  spec.rayleigh_beta = 2e-5;
+  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank", true));
+  CorotationalRunOptions o;
+  o.periods = 14;
+  o.accuracy = 1e-6;
+  o.max_cpu_s = 120;
+  const CorotationalRun run = run_corotational(m, o);
+  ASSERT_EQ(run.status, CorotationalRun::Status::ok) << run.message;
+  EXPECT_EQ(run.revolutions, 14);
+  const double per_revolution = static_cast<double>(run.stats.realizations) / run.revolutions;
+  std::printf("CPodes 1e-6, 17 node bodies: %.0f realizations a revolution\n", per_revolution);
+  EXPECT_LT(per_revolution, 40000);
+}
+
 }  // namespace
 }  // namespace flexcrank::simbody

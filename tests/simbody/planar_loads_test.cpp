@@ -154,8 +154,9 @@ TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
   // it scales (GuideNormal::reaction), at the same state (the two systems
   // have the same layout): equal to rounding (measured 2e-16 of N);
   // and over the same run, equal to the integrator's error (CPodes at
-  // 1e-10: 5.7e-10 of N, two more steps of 1,240; the friction's work
-  // 1e-11 relative).
+  // 1e-10, each component held to 1e-10 of its largest value: 1.9e-8 of
+  // N, which is an acceleration-level quantity; the friction's work 1e-11
+  // relative).
   const PlanarMechanism by_reaction(model::parse_planar_mechanism(xml, "slider_crank.urdf"), GuideNormal::reaction);
   SimTK::State same = by_reaction.system().getDefaultState();
   same.setTime(r.final_state.getTime());
@@ -163,7 +164,7 @@ TEST(PlanarLoads, FlexibleRodsPistonRubsInProportionToItsGuidesNormalForce) {
   by_reaction.system().realize(same, SimTK::Stage::Acceleration);
   EXPECT_NEAR(by_reaction.guide_normal_force(same, guide), N, 1e-13 * std::abs(N));
   const PlanarRun rr = run_planar_mechanism(by_reaction, o);
-  EXPECT_NEAR(by_reaction.guide_normal_force(rr.final_state, guide), N, 1e-8 * std::abs(N));
+  EXPECT_NEAR(by_reaction.guide_normal_force(rr.final_state, guide), N, 1e-7 * std::abs(N));
   EXPECT_NEAR(rr.ledger(last, 3), r.ledger(last, 3), 1e-9 * r.ledger(last, 3));
 }
 

@@ -15,6 +15,9 @@ int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {
   return s.getQStart(joint.getMatterSubsystem().getMySubsystemIndex()) + joint.getFirstQIndex(s);
 }
 
+// Internal steps between two checks of the CPU cap.
+constexpr int kStepsBetweenChecks = 20000;
+
 }  // namespace
 
 StepFailure::StepFailure(StepFailureKind k, const std::string& why, double at, double v)
@@ -39,17 +42,23 @@ Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& se
   if (setup_.integrator == kGeneralizedAlpha) {
     alpha_ = std::make_unique<GeneralizedAlpha>(system_, setup_.alpha.options);
     alpha_->initialize(start);
-  } else {
-    if (setup_.integrator == "cpodes") {
-      integ_ = make_cpodes(system_, setup_.accuracy);
-    } else {
-      integ_ = make_integrator(setup_.integrator, system_);
-      set_accuracy(*integ_, setup_.accuracy);
+  } else if (setup_.integrator == "cpodes") {
+    cpodes_ = std::make_unique<CpodesStepper>(system_, setup_.accuracy);
+    if (setup_.capture) setup_.capture->start();
+    try {
+      cpodes_->initialize(start);
+    } catch (const std::exception& e) {
+      if (setup_.capture) setup_.capture->stop();
+      throw StepFailure(StepFailureKind::integrator_failed, e.what(), start.getTime());
     }
+    if (setup_.capture) setup_.capture->stop();
+  } else {
+    integ_ = make_integrator(setup_.integrator, system_);
+    set_accuracy(*integ_, setup_.accuracy);
     if (setup_.every_step) {
       integ_->setReturnEveryInternalStep(true);
     } else {
-      integ_->setInternalStepLimit(20000);  // return often enough to check the CPU cap
+      integ_->setInternalStepLimit(kStepsBetweenChecks);  // return often enough to check the CPU cap
     }
     if (setup_.capture) setup_.capture->start();
     integ_->initialize(start);
@@ -61,12 +70,15 @@ Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& se
 Stepping::~Stepping() = default;
 
 const SimTK::State& Stepping::present() const {
-  return alpha_ ? alpha_->realized_state() : integ_->getState();
+  if (alpha_) return alpha_->realized_state();
+  return cpodes_ ? cpodes_->state() : integ_->getState();
 }
 
 void Stepping::add_stats_to(IntegratorStats& st) const {
   if (alpha_) {
     add_stats(st, alpha_->stats());
+  } else if (cpodes_) {
+    cpodes_->add_stats_to(st);
   } else {
     add_stats(st, *integ_);
   }
@@ -103,8 +115,29 @@ void Stepping::check_finite() const {
   if (!finite(s.getY())) throw StepFailure(StepFailureKind::non_finite, "NaN or Inf in the state", s.getTime());
 }
 
+// CPodes (CpodesStepper) to t, every report passed to on_step.
+void Stepping::own_cpodes_to(double t) {
+  while (cpodes_->time() < t) {
+    check_cpu(cpodes_->time());
+    bool there = false;
+    if (setup_.capture) setup_.capture->start();
+    try {
+      there = cpodes_->step_to(t, setup_.every_step ? 1 : kStepsBetweenChecks);
+    } catch (const std::exception& e) {
+      if (setup_.capture) setup_.capture->stop();
+      std::string w = e.what();
+      std::replace(w.begin(), w.end(), '\n', ' ');
+      throw StepFailure(StepFailureKind::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")",
+                        cpodes_->time());
+    }
+    if (setup_.capture) setup_.capture->stop();
+    if (setup_.every_step || there) reported(cpodes_->state());
+  }
+}
+
 // The error-controlled integrator to t, every report passed to on_step.
 void Stepping::cpodes_to(double t) {
+  if (cpodes_) return own_cpodes_to(t);
   const std::string who = setup_.integrator == "cpodes" ? "CPodes" : setup_.integrator;
   while (integ_->getTime() < t) {
     check_cpu(integ_->getTime());

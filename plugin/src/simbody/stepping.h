@@ -14,6 +14,7 @@
 #include <Simbody.h>
 
 #include "angle_landing.h"
+#include "cpodes_stepper.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/planar_mechanism.h"
@@ -45,8 +46,9 @@ PlanarRunFailure::Kind failure_kind(StepFailureKind k);
 
 /// How to step: the integrator and its settings.
 struct SteppingSetup {
-  /// kGeneralizedAlpha ("generalized-alpha"), "cpodes", or a
-  /// make_integrator() name.
+  /// kGeneralizedAlpha ("generalized-alpha"), "cpodes" (CpodesStepper:
+  /// CPodes with flexcrank's error weights), or another make_integrator()
+  /// name.
   std::string integrator = "cpodes";
   double accuracy = 1e-10;         ///< the error-controlled integrators' (set_accuracy)
   AlphaPlan alpha;                 ///< generalized-alpha's options and step
@@ -98,6 +100,7 @@ class Stepping {
   void check_cpu(double t) const;
   void check_finite() const;
   void cpodes_to(double t);
+  void own_cpodes_to(double t);
   // One generalized-alpha step of h; with `landing` its start is kept in
   // the trail, and with `report` its end is realized and reported.
   void alpha_step(double h, bool landing, bool report);
@@ -106,11 +109,13 @@ class Stepping {
 
   const SimTK::MultibodySystem& system_;
   SteppingSetup setup_;
-  std::unique_ptr<SimTK::Integrator> integ_;  // one of the two
+  // one of the three
+  std::unique_ptr<SimTK::Integrator> integ_;
+  std::unique_ptr<CpodesStepper> cpodes_;
   std::unique_ptr<GeneralizedAlpha> alpha_;
   SimTK::State between_;  // interpolated, when interpolated_
   bool interpolated_ = false;
-  ReportTrail trail_;  // the integrator's reports before its present one
+  ReportTrail trail_;     // the integrator's reports before its present one
 };
 
 }  // namespace flexcrank::simbody::internal

@@ -48,9 +48,10 @@ struct IntegratorStats {
   /// corrector failed to converge on (Simbody does not expose CPodes'
   /// Jacobian evaluations; rejected steps are attempts - steps).
   long iterations = 0, convergence_failures = 0;
-  /// generalized-alpha only: its finite-difference Jacobians, Newton-matrix
-  /// factorizations and halved steps (-1 for Simbody's integrators, which
-  /// do not say).
+  /// Finite-difference Jacobians (generalized-alpha's, and CPodes' in the
+  /// planar runs, which drive it directly); generalized-alpha only: its
+  /// Newton-matrix factorizations and halved steps. -1 where the integrator
+  /// does not say (Simbody's integrators).
   long jacobians = -1, factorizations = -1, halvings = -1;
   int warnings = 0;           ///< lines CPodes printed (captured)
   std::string first_warning;  ///< the first of them, if any
