@@ -223,7 +223,7 @@ PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
   if (integration.method == CorotationalIntegrator::generalized_alpha) {
     po.integrator = kGeneralizedAlpha;
     po.alpha = integration;
-    if (!m.nominal().torque_driven) node_blocks(m, m.initial_state(), po);
+    if (!m.nominal().torque_driven) node_blocks(m, m.system().getDefaultState(), po);  // the layout only
   } else {
     po.integrator = "cpodes";
   }

@@ -116,7 +116,7 @@ class CpodesStepper::Equations : public SimTK::CPodesSystem {
 
   const SimTK::MultibodySystem& system_;
   double accuracy_;
-  mutable SimTK::State s_;  // the working state
+  mutable SimTK::State s_;         // the working state
   mutable SimTK::Vector largest_;  // per component of Y, the largest |y_i| so far
   int nq_ = 0, nu_ = 0;
   bool constrained_ = false;
@@ -134,7 +134,8 @@ CpodesStepper::~CpodesStepper() = default;
 void CpodesStepper::initialize(const SimTK::State& start) {
   equations_ = std::make_unique<Equations>(system_, accuracy_, start);
   SimTK::State& s = equations_->state();
-  if (!equations_->project_state(nullptr)) throw std::runtime_error("CPodes: the start's constraints failed to project");
+  if (!equations_->project_state(nullptr))
+    throw std::runtime_error("CPodes: the start's constraints failed to project");
   system_.realize(s, SimTK::Stage::Acceleration);
   ++equations_->realizations;
   state_ = s;
@@ -148,7 +149,8 @@ void CpodesStepper::initialize(const SimTK::State& start) {
   if (flag == CPodes::Success) flag = cpodes_->lapackDense(y_.size());
   if (flag == CPodes::Success) flag = cpodes_->setNonlinConvCoef(0.01);
   if (flag == CPodes::Success) flag = cpodes_->projDefine();
-  if (flag != CPodes::Success) throw std::runtime_error("CPodes: initialization failed (" + flag_name(*cpodes_, flag) + ")");
+  if (flag != CPodes::Success)
+    throw std::runtime_error("CPodes: initialization failed (" + flag_name(*cpodes_, flag) + ")");
 }
 
 void CpodesStepper::set_state(double t, const SimTK::Vector& y) {

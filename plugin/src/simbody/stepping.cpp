@@ -15,8 +15,9 @@ int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {
   return s.getQStart(joint.getMatterSubsystem().getMySubsystemIndex()) + joint.getFirstQIndex(s);
 }
 
-// Internal steps between two checks of the CPU cap.
-constexpr int kStepsBetweenChecks = 20000;
+// Internal steps between two checks of the CPU cap: CPodes', and
+// generalized-alpha's (whose steps cost 50 us to a few ms).
+constexpr int kStepsBetweenChecks = 20000, kAlphaStepsPerCheck = 16;
 
 }  // namespace
 
@@ -164,7 +165,9 @@ void Stepping::cpodes_to(double t) {
 }
 
 void Stepping::alpha_step(double h, bool landing, bool report) {
-  check_cpu(alpha_->time());
+  // The process's CPU clock is a system call, 2% of a step at 5 node
+  // bodies: read every kAlphaStepsPerCheck steps.
+  if (alpha_steps_++ % kAlphaStepsPerCheck == 0) check_cpu(alpha_->time());
   if (landing) trail_.push(alpha_->realized_state(), true);
   if (!alpha_->step(h)) throw StepFailure(StepFailureKind::integrator_failed, alpha_->message(), alpha_->time());
   if (report) reported(alpha_->realized_state());

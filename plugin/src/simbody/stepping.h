@@ -115,6 +115,7 @@ class Stepping {
   std::unique_ptr<GeneralizedAlpha> alpha_;
   SimTK::State between_;  // interpolated, when interpolated_
   bool interpolated_ = false;
+  long alpha_steps_ = 0;  // generalized-alpha steps taken, for the CPU checks
   ReportTrail trail_;     // the integrator's reports before its present one
 };
 
