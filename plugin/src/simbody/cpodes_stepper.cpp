@@ -50,7 +50,7 @@ class CpodesStepper::Equations : public SimTK::CPodesSystem {
     try {
       s_.updTime() = t;
       s_.updY() = y;
-      if (!project_state(&error)) return CPodes::RecoverableError;
+      if (!project_state(s_, &error)) return CPodes::RecoverableError;
     } catch (...) {
       return CPodes::RecoverableError;
     }
@@ -73,15 +73,15 @@ class CpodesStepper::Equations : public SimTK::CPodesSystem {
     return 0;
   }
 
-  // s_ (time and Y set) with its prescribed motion and, with constraints,
+  // s (time and Y set) with its prescribed motion and, with constraints,
   // projected; false when the projection fails. error: an estimate to
   // project too (nullptr: none).
-  bool project_state(SimTK::Vector* error) const {
-    system_.realize(s_, SimTK::Stage::Time);
-    system_.prescribeQ(s_);
-    system_.realize(s_, SimTK::Stage::Position);
+  bool project_state(SimTK::State& s, SimTK::Vector* error) const {
+    system_.realize(s, SimTK::Stage::Time);
+    system_.prescribeQ(s);
+    system_.realize(s, SimTK::Stage::Position);
     if (!constrained_) {
-      system_.prescribeU(s_);
+      system_.prescribeU(s);
       return true;
     }
     SimTK::ProjectOptions options(kConstraintToleranceFactor * accuracy_);
@@ -89,12 +89,12 @@ class CpodesStepper::Equations : public SimTK::CPodesSystem {
     SimTK::ProjectResults rq, ru;
     SimTK::Vector qerr, uerr;
     if (error) qerr = (*error)(0, nq_);
-    system_.projectQ(s_, qerr, options, rq);
+    system_.projectQ(s, qerr, options, rq);
     if (rq.getExitStatus() == SimTK::ProjectResults::FailedToConverge) return false;
-    system_.prescribeU(s_);
-    system_.realize(s_, SimTK::Stage::Velocity);
+    system_.prescribeU(s);
+    system_.realize(s, SimTK::Stage::Velocity);
     if (error) uerr = (*error)(nq_, nu_);
-    system_.projectU(s_, uerr, options, ru);
+    system_.projectU(s, uerr, options, ru);
     if (ru.getExitStatus() == SimTK::ProjectResults::FailedToConverge) return false;
     if (error) {
       (*error)(0, nq_) = qerr;
@@ -104,7 +104,6 @@ class CpodesStepper::Equations : public SimTK::CPodesSystem {
     return true;
   }
 
-  SimTK::State& state() const { return s_; }
   mutable long realizations = 0, projections = 0;
 
  private:
@@ -133,12 +132,12 @@ CpodesStepper::~CpodesStepper() = default;
 
 void CpodesStepper::initialize(const SimTK::State& start) {
   equations_ = std::make_unique<Equations>(system_, accuracy_, start);
-  SimTK::State& s = equations_->state();
-  if (!equations_->project_state(nullptr))
+  state_ = start;
+  if (!equations_->project_state(state_, nullptr))
     throw std::runtime_error("CPodes: the start's constraints failed to project");
-  system_.realize(s, SimTK::Stage::Acceleration);
+  system_.realize(state_, SimTK::Stage::Acceleration);
   ++equations_->realizations;
-  state_ = s;
+  const SimTK::State& s = state_;
   y_ = s.getY();
   yp_ = s.getYDot();
   t_internal_ = s.getTime();
@@ -153,14 +152,15 @@ void CpodesStepper::initialize(const SimTK::State& start) {
     throw std::runtime_error("CPodes: initialization failed (" + flag_name(*cpodes_, flag) + ")");
 }
 
+// The reported state at (t, y), in place (a copied State would lose its
+// realization).
 void CpodesStepper::set_state(double t, const SimTK::Vector& y) {
-  SimTK::State& s = equations_->state();
-  s.updTime() = t;
-  s.updY() = y;
-  if (!equations_->project_state(nullptr)) throw std::runtime_error("CPodes: a state's constraints failed to project");
-  system_.realize(s, SimTK::Stage::Acceleration);
+  state_.updTime() = t;
+  state_.updY() = y;
+  if (!equations_->project_state(state_, nullptr))
+    throw std::runtime_error("CPodes: a state's constraints failed to project");
+  system_.realize(state_, SimTK::Stage::Acceleration);
   ++equations_->realizations;
-  state_ = s;
 }
 
 bool CpodesStepper::step_to(double t, int max_steps) {
