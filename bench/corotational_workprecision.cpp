@@ -17,7 +17,7 @@
 // revolution. Writes corotational_workprecision.csv and .svg to the
 // directory given (default .); with --chart-only, redraws the chart from
 // that directory's CSV.
-//   ./build/bin/bench_corotational_workprecision [dir [--chart-only]]   (about 14 min on 2 cores)
+//   ./build/bin/bench_corotational_workprecision [dir [--chart-only]]   (about 3 min on 2 cores)
 #include <time.h>
 
 #include <algorithm>
@@ -46,10 +46,11 @@ using Method = simbody::CorotationalIntegrator;
 
 constexpr int kRevolutions = 20, kSettle = 40, kSamples = bench::kSamplesPerRevolution;
 constexpr double kReferenceAccuracy = 1e-10, kSettleAccuracy = 1e-8;
-// The reference where CPodes 1e-10 does not finish (17 node bodies: its
-// step collapses, docs/benchmarks.md): generalized-alpha at this many steps,
-// its error ~4e-8 by its h^2 law (1.6e-7 at 6400 steps on the other
-// meshes), checked there against CPodes 1e-10.
+// The reference should CPodes 1e-10 not finish (it did not on 17 node
+// bodies before the planar runs drove CPodes with their own error
+// weights: docs/benchmarks.md, "The CPodes collapse"): generalized-alpha
+// at this many steps, its error ~4e-8 by its h^2 law, checked against
+// CPodes 1e-10 (4.1e-8 to 6.1e-8 on the four meshes, 2026-12-25).
 constexpr int kStandInSteps = 12800;
 
 // The meshes, the slowest first (run_on_two_threads takes them in order).
@@ -254,8 +255,9 @@ void report(const std::string& dir, const std::vector<Case>& cases) {
       {panel(cases, 5, 0.0115), panel(cases, 17, 0.040)}, 2,
       "flexcrank: the steady state (20 revolutions from the settled state), thread CPU per revolution, 2-core VM; "
       "CPodes at "
-      "1e-5 ... 1e-9 (a collapsed step is off the chart), generalized-alpha at 400 ... 12800 steps (the "
-      "reference where CPodes 1e-10 collapses). The VM's CPU drifts up to 2x (the CSV has the realizations). Exudyn "
+      "1e-5 ... 1e-9 (a setting that does not finish is off the chart), generalized-alpha at 400 ... 12800 steps "
+      "(the reference should CPodes 1e-10 not finish). The VM's CPU drifts up to 2x (the CSV has the realizations). "
+      "Exudyn "
       "1.11 (frozen, same machine class): T/800, its time error 7.5e-6.");
 }
 

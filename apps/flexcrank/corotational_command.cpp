@@ -547,7 +547,7 @@ void register_corotational(CLI::App& app) {
   c->add_option("--save-state", options->save_state, "with --t-end: write the final state as a state file");
   c->add_option(
       "--accuracy", options->accuracy,
-      "CPodes accuracy (default 1e-10: its noise in the steady state stays 100 times below the default tolerance)");
+      "CPodes accuracy (default 1e-10: its noise in the steady state stays 50 times below the default tolerance)");
   c->add_option("--integrator", options->integrator,
                 "cpodes (default: BDF, error-controlled by --accuracy) or generalized-alpha (fixed steps, reused "
                 "Newton matrix)");

@@ -89,9 +89,9 @@ namespace flexcrank::simbody {
 enum class CorotationalSteady { revolutions, shooting };
 const char* to_string(CorotationalSteady m);
 
-/// The time integrator: Simbody's CPodes (BDF, Newton, error-controlled by
-/// `accuracy`) or generalized-alpha (generalized_alpha.h: fixed equal
-/// steps, a Newton matrix reused across steps).
+/// The time integrator: CPodes (BDF, Newton, error-controlled by
+/// `accuracy`; SimTK::CPodes driven with flexcrank's error weights) or generalized-alpha (generalized_alpha.h: fixed
+/// equal steps, a Newton matrix reused across steps).
 enum class CorotationalIntegrator { cpodes, generalized_alpha };
 const char* to_string(CorotationalIntegrator m);
 /// The integrator and generalized-alpha's settings (AlphaStepping): its
@@ -109,11 +109,11 @@ struct CorotationalRunOptions {
   int max_periods = 500;    ///< cap on the revolutions integrated (either method)
   double tolerance = 1e-6;  ///< steady-state error estimate to reach (relative)
   int max_newton = 8;       ///< shooting: Newton corrections at most
-  /// CPodes accuracy (integrators.h). Simbody's CPodes measures it on the
-  /// raw state (relative, absolute accuracy / 10), whose node positions are
-  /// ~L while the deformation is ~1e-3 L: the change between revolutions
-  /// stops falling at ~1e-6 (1e-8), ~7e-8 (1e-9), ~8e-9 (1e-10), measured
-  /// on the compressor; 1e-10 costs 1.3 times 1e-8.
+  /// CPodes accuracy. CPodes measures it on the raw state, each component
+  /// against the largest value it has had (docs/model.md, "Accuracy"),
+  /// whose node positions are ~L while the deformation is ~1e-3 L: the
+  /// change between revolutions stops falling at 9.7e-7 (1e-8), 7.0e-8
+  /// (1e-9), 2.1e-8 (1e-10), measured on the compressor.
   double accuracy = 1e-10;
   CorotationalIntegration integration;  ///< CPodes (default) or generalized-alpha
   int samples = 200;                    ///< S samples per revolution, >= 4

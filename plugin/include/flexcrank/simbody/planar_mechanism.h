@@ -244,7 +244,8 @@ struct PlanarRunOptions {
   double accuracy = 1e-10;  ///< the integrator's relative accuracy
   /// An integrator name (integrators.h) or kGeneralizedAlpha; empty:
   /// RK-Merson for rigid links, CPodes (BDF, for the beams' stiff axial and
-  /// high bending modes) when a link is flexible.
+  /// high bending modes; driven with flexcrank's own error weights,
+  /// docs/mechanism_file.md) when a link is flexible.
   std::string integrator;
   /// generalized-alpha's settings (accuracy unused). Its period is the
   /// mechanism's: a turn of a motor on a pin at the start's speed (at its
