@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Simbody.h>
 
@@ -13,6 +14,7 @@
 #include "flexcrank/simbody/integrators.h"
 #include "flexcrank/simbody/slider_crank_system.h"
 #include "support/bundled_models.h"
+#include "support/corotational_slider_crank.h"
 
 namespace flexcrank::simbody::testing {
 
@@ -20,21 +22,12 @@ using flexcrank::testing::seed;
 
 /// Integrates sys from its initial state with CPodes (BDF, Newton) at the
 /// given accuracy and calls visit(state realized through Acceleration) at
-/// t = t0 + i (t1 - t0) / samples, i = 0..samples.
+/// t = t0 + i (t1 - t0) / samples, i = 0..samples (visit_times).
 inline void visit_samples(const SliderCrankSystem& sys, double accuracy, double t0, double t1, int samples,
                           const std::function<void(const SimTK::State&)>& visit) {
-  const std::unique_ptr<SimTK::CPodesIntegrator> cpodes = flexcrank::simbody::make_cpodes(sys.system(), accuracy);
-  SimTK::CPodesIntegrator& integ = *cpodes;
-  integ.setInternalStepLimit(1000000);
-  SimTK::TimeStepper ts(sys.system(), integ);
-  ts.initialize(sys.rest_state());
-  for (int i = 0; i <= samples; ++i) {
-    const double t = t0 + (t1 - t0) * i / samples;
-    if (t > 0) ts.stepTo(t);
-    SimTK::State s = integ.getState();
-    sys.system().realize(s, SimTK::Stage::Acceleration);
-    visit(s);
-  }
+  std::vector<double> times;
+  for (int i = 0; i <= samples; ++i) times.push_back(t0 + (t1 - t0) * i / samples);
+  visit_times(sys.system(), sys.rest_state(), times, accuracy, visit);
 }
 
 /// models/four_bar_flexible.urdf with its coupler as `elements` 2-node
