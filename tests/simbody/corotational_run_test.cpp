@@ -312,15 +312,20 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
   EXPECT_NEAR(shot.last_revolution[10].theta, 2 * M_PI * 10 / 64, 1e-12);
 }
 
+// The light damping of the peer's comparison: beta_R = 2e-5 s, no alpha.
+model::MechanismSpec lightly_damped(model::MechanismSpec spec) {
+  spec.rayleigh_alpha = 0;
+  spec.rayleigh_beta = 2e-5;
+  return spec;
+}
+
 TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   // Prescribed speed, beta = 2e-5 s (the rod's first mode decays by ~0.7
   // per revolution): revolutions and shooting to 1e-7 agree to the two
   // tolerances plus the noise floor (on four elements: 49 revolutions
   // against 31, 1.5e-8 apart); the monodromy's largest multiplier is below 1.
-  model::MechanismSpec spec = two_elements(load("/fung_chen_1997.urdf"));
-  spec.rayleigh_alpha = 0;
-  spec.rayleigh_beta = 2e-5;
-  const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank", true));
+  const PlanarSliderCrank m(
+      model::planar_slider_crank(lightly_damped(two_elements(load("/fung_chen_1997.urdf"))), "slider_crank", true));
   CorotationalRunOptions o;
   o.samples = 64;
   o.tolerance = 1e-7;
@@ -343,13 +348,11 @@ TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
 // and spent the CPU cap on it (some 500,000 realizations a revolution;
 // docs/benchmarks.md, "The CPodes collapse"). The planar runs' own CPodes
 // driver, whose tolerances do not tighten as a component passes through
-// zero, measured 10,700 a revolution over the same 14 (6 s). Asserted:
+// zero, measured 10,700 a revolution over the same 14 (4.5 s). Asserted:
 // the run ends under a cap of 120 s, at no more than 40,000 a revolution.
 TEST(CorotationalRun, CPodesDoesNotCollapseOnAFineLightlyDampedMesh) {
-  model::MechanismSpec spec = load("/fung_chen_1997.urdf");
+  model::MechanismSpec spec = lightly_damped(load("/fung_chen_1997.urdf"));
   spec.elements = 16;
-  spec.rayleigh_alpha = 0;
-  spec.rayleigh_beta = 2e-5;
   const PlanarSliderCrank m(model::planar_slider_crank(spec, "slider_crank", true));
   CorotationalRunOptions o;
   o.periods = 14;
