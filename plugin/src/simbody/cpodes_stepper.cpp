@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace flexcrank::simbody::internal {
 
@@ -12,11 +13,23 @@ namespace {
 
 using SimTK::CPodes;
 
-// CPodes' name for a return flag (its string is the caller's to free).
+// CPodes' name for a return flag (its string is the caller's to free),
+// with the common failures in words.
 std::string flag_name(CPodes& cpodes, int flag) {
   char* name = cpodes.getReturnFlagName(flag);
   std::string s = name ? name : "flag " + std::to_string(flag);
   std::free(name);
+  const std::pair<const char*, const char*> words[] = {
+      {"CP_ERR_FAILURE", "the error test failed repeatedly"},
+      {"CP_CONV_FAILURE", "Newton's iteration failed repeatedly"},
+      {"CP_TOO_MUCH_ACC", "the accuracy asked is below rounding"},
+      {"CP_RHSFUNC_FAIL", "the equations could not be evaluated"},
+      {"CP_FIRST_RHSFUNC_ERR", "the equations could not be evaluated"},
+      {"CP_REPTD_RHSFUNC_ERR", "the equations could not be evaluated"},
+  };
+  for (const auto& [code, what] : words) {
+    if (s == code) return s + ": " + what;
+  }
   return s;
 }
 
