@@ -150,13 +150,12 @@ void CpodesStepper::initialize(const SimTK::State& start) {
     throw std::runtime_error("CPodes: the start's constraints failed to project");
   system_.realize(state_, SimTK::Stage::Acceleration);
   ++equations_->realizations;
-  const SimTK::State& s = state_;
-  y_ = s.getY();
-  yp_ = s.getYDot();
-  t_internal_ = s.getTime();
+  y_ = state_.getY();
+  yp_ = state_.getYDot();
+  t_internal_ = state_.getTime();
   cpodes_ = std::make_unique<SimTK::CPodes>(CPodes::ExplicitODE, CPodes::BDF, CPodes::Newton);
   double unused = accuracy_;
-  int flag = cpodes_->init(*equations_, s.getTime(), y_, yp_, CPodes::WeightFunction, accuracy_, &unused);
+  int flag = cpodes_->init(*equations_, t_internal_, y_, yp_, CPodes::WeightFunction, accuracy_, &unused);
   if (flag == CPodes::Success) flag = cpodes_->setEwtFn();
   if (flag == CPodes::Success) flag = cpodes_->lapackDense(y_.size());
   if (flag == CPodes::Success) flag = cpodes_->setNonlinConvCoef(0.01);

@@ -19,6 +19,24 @@ int y_index(const SimTK::MobilizedBody& joint, const SimTK::State& s) {
 // generalized-alpha's (whose steps cost 50 us to a few ms).
 constexpr int kStepsBetweenChecks = 20000, kAlphaStepsPerCheck = 16;
 
+// step() with the integrator's printing captured (capture may be null);
+// what it throws becomes an integrator failure, "who failed (what)", at the
+// time at() gives then.
+template <class Step, class At>
+auto captured(StderrCapture* capture, const std::string& who, Step step, At at) -> decltype(step()) {
+  if (capture) capture->start();
+  try {
+    auto result = step();
+    if (capture) capture->stop();
+    return result;
+  } catch (const std::exception& e) {
+    if (capture) capture->stop();
+    std::string w = e.what();
+    std::replace(w.begin(), w.end(), '\n', ' ');
+    throw StepFailure(StepFailureKind::integrator_failed, who + " failed (" + w.substr(0, 160) + ")", at());
+  }
+}
+
 }  // namespace
 
 StepFailure::StepFailure(StepFailureKind k, const std::string& why, double at, double v)
@@ -120,18 +138,9 @@ void Stepping::check_finite() const {
 void Stepping::own_cpodes_to(double t) {
   while (cpodes_->time() < t) {
     check_cpu(cpodes_->time());
-    bool there = false;
-    if (setup_.capture) setup_.capture->start();
-    try {
-      there = cpodes_->step_to(t, setup_.every_step ? 1 : kStepsBetweenChecks);
-    } catch (const std::exception& e) {
-      if (setup_.capture) setup_.capture->stop();
-      std::string w = e.what();
-      std::replace(w.begin(), w.end(), '\n', ' ');
-      throw StepFailure(StepFailureKind::integrator_failed, "CPodes failed (" + w.substr(0, 160) + ")",
-                        cpodes_->time());
-    }
-    if (setup_.capture) setup_.capture->stop();
+    const bool there = captured(
+        setup_.capture, "CPodes", [&] { return cpodes_->step_to(t, setup_.every_step ? 1 : kStepsBetweenChecks); },
+        [&] { return cpodes_->time(); });
     if (setup_.every_step || there) reported(cpodes_->state());
   }
 }
@@ -142,18 +151,8 @@ void Stepping::cpodes_to(double t) {
   const std::string who = setup_.integrator == "cpodes" ? "CPodes" : setup_.integrator;
   while (integ_->getTime() < t) {
     check_cpu(integ_->getTime());
-    SimTK::Integrator::SuccessfulStepStatus status{};
-    if (setup_.capture) setup_.capture->start();
-    try {
-      status = integ_->stepTo(t);
-    } catch (const std::exception& e) {
-      if (setup_.capture) setup_.capture->stop();
-      std::string w = e.what();
-      std::replace(w.begin(), w.end(), '\n', ' ');
-      throw StepFailure(StepFailureKind::integrator_failed, who + " failed (" + w.substr(0, 160) + ")",
-                        integ_->getTime());
-    }
-    if (setup_.capture) setup_.capture->stop();
+    const SimTK::Integrator::SuccessfulStepStatus status = captured(
+        setup_.capture, who, [&] { return integ_->stepTo(t); }, [&] { return integ_->getTime(); });
     if (status == SimTK::Integrator::EndOfSimulation) {
       throw StepFailure(
           StepFailureKind::integrator_failed,

@@ -45,8 +45,7 @@ std::unique_ptr<SimTK::CPodesIntegrator> make_cpodes(const SimTK::System& sys, d
 struct IntegratorStats {
   long steps = 0, attempts = 0, realizations = 0, error_test_failures = 0, projections = 0;
   /// The integrator's corrector (Newton) iterations and the steps its
-  /// corrector failed to converge on (Simbody does not expose CPodes'
-  /// Jacobian evaluations; rejected steps are attempts - steps).
+  /// corrector failed to converge on (rejected steps are attempts - steps).
   long iterations = 0, convergence_failures = 0;
   /// Finite-difference Jacobians (generalized-alpha's, and CPodes' in the
   /// planar runs, which drive it directly); generalized-alpha only: its
