@@ -8,12 +8,18 @@
 // peer's error class, 7.5e-6, by the steady state's error that
 // bench_corotational_workprecision measures (CPodes 1e-7 or 1e-8;
 // generalized-alpha at 800 steps, the peer's step, and at 1000, the
-// fewest a revolution of 200 samples takes that reach the class).
+// fewest a revolution of 200 samples takes that reach the class), and
+// Radau IIA at 200 steps, 70 times below the class. Radau IIA makes a
+// Newton matrix for each step of a revolution in its first and keeps them
+// for the next (radau_iia.h), so its rows integrate kRadauRevolutions
+// revolutions an iteration, what a steady-state run from a settled state
+// takes, and report the time per revolution as well (s_per_revolution).
 // corotational_realization/... is what one realization costs, from new
 // coordinates through each stage (a Newton iterate's is through
 // Acceleration), on the same scene.
 //   ./build/bin/bench_corotational_period
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <cmath>
 #include <map>
@@ -57,11 +63,21 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
   return scenes.emplace(key, std::move(sc)).first->second;
 }
 
+constexpr int kRadauRevolutions = 20;
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
   const Scene& sc = scene(kind, n, method, setting);
+  const int revolutions = method == Method::radau ? kRadauRevolutions : 1;
   const simbody::TransientOptions o =
-      bench::revolutions(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), 1);
+      bench::revolutions(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), revolutions);
   long steps = 0, realizations = 0, jacobians = 0;
+  const double cpu0 = thread_cpu_seconds();
   for (auto _ : state) {
     const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);
     if (run.status != simbody::CorotationalRun::Status::ok) {
@@ -72,12 +88,11 @@ void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method met
     realizations += run.stats.realizations;
     jacobians += run.stats.jacobians;
   }
-  const auto per = benchmark::Counter::kAvgIterations;
-  state.counters["steps"] = benchmark::Counter(static_cast<double>(steps), per);
-  state.counters["realizations"] = benchmark::Counter(static_cast<double>(realizations), per);
-  if (method == Method::generalized_alpha) {
-    state.counters["jacobians"] = benchmark::Counter(static_cast<double>(jacobians), per);
-  }
+  const double runs = static_cast<double>(state.iterations()) * revolutions;
+  state.counters["steps"] = static_cast<double>(steps) / runs;
+  state.counters["realizations"] = static_cast<double>(realizations) / runs;
+  if (simbody::is_fixed_step(method)) state.counters["jacobians"] = static_cast<double>(jacobians) / runs;
+  state.counters["s_per_revolution"] = (thread_cpu_seconds() - cpu0) / runs;
 }
 
 // From a state whose q just changed (as a Newton iterate's do) through
@@ -115,6 +130,9 @@ void register_all() {
                                    BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps)
           ->Unit(benchmark::kMillisecond);
     }
+    benchmark::RegisterBenchmark((name + "/radau:" + std::to_string(simbody::kRadauSteps)).c_str(),
+                                 BM_CorotationalPeriod, kind, n, Method::radau, simbody::kRadauSteps)
+        ->Unit(benchmark::kMillisecond);
     if (kind != Kind::two_node_lumped) continue;
     const std::pair<const char*, SimTK::Stage> stages[] = {{"position", SimTK::Stage::Position},
                                                            {"velocity", SimTK::Stage::Velocity},

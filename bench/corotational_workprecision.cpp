@@ -65,7 +65,7 @@ struct Case {
   Kind kind{};
   int elements = 0;
   Method method{};
-  double setting = 0;  // CPodes accuracy, or generalized-alpha steps per revolution
+  double setting = 0;  // CPodes accuracy, or a fixed-step method's steps per revolution
   double cpu_per_revolution = NAN, error = NAN;
   long realizations = 0;  // per revolution
   std::string status = "ok";
@@ -99,7 +99,9 @@ std::unique_ptr<simbody::PlanarSliderCrank> make_mechanism(Kind kind, int n) {
 simbody::TransientOptions revolutions(const Case& c, const simbody::PlanarSliderCrank& m, const SimTK::State& start,
                                       int count) {
   simbody::TransientOptions o = bench::revolutions(c.method, c.setting, m.nominal().Omega, start.getTime(), count);
-  const bool candidate = c.method == Method::cpodes ? c.setting == kReferenceAccuracy : c.setting == kStandInSteps;
+  const bool candidate = c.method == Method::cpodes              ? c.setting == kReferenceAccuracy
+                         : c.method == Method::generalized_alpha ? c.setting == kStandInSteps
+                                                                 : false;
   o.max_cpu_s = candidate ? 1200 : 240;
   return o;
 }
@@ -135,9 +137,34 @@ void run_case(Case& c, const Mesh& mesh) {
   c.last.assign(end - kSamples, end);
 }
 
+// The method's name in the chart's legend.
+const char* method_label(Method m) {
+  switch (m) {
+    case Method::cpodes:
+      return "CPodes";
+    case Method::generalized_alpha:
+      return "generalized-alpha";
+    case Method::radau:
+      break;
+  }
+  return "Radau IIA";
+}
+
+// The method's name in the CSV (underscores), and back.
+std::string csv_name(Method m) {
+  std::string name = simbody::to_string(m);
+  for (char& ch : name) ch = ch == '-' ? '_' : ch;
+  return name;
+}
+Method from_csv_name(const std::string& name) {
+  for (const Method m : {Method::cpodes, Method::generalized_alpha, Method::radau}) {
+    if (csv_name(m) == name) return m;
+  }
+  throw std::runtime_error("bad method " + name);
+}
+
 std::string label(const Case& c) {
-  return fe::element_name(c.kind) + " n=" + std::to_string(c.elements) +
-         (c.method == Method::cpodes ? ", CPodes" : ", generalized-alpha");
+  return fe::element_name(c.kind) + " n=" + std::to_string(c.elements) + ", " + method_label(c.method);
 }
 
 // Every case's error against its mesh's reference: CPodes 1e-10, or where
@@ -172,6 +199,7 @@ std::vector<Case> grid() {
     for (double a : {kReferenceAccuracy, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5}) cases.emplace_back(kind, n, Method::cpodes, a);
     for (double steps : {400, 800, 1000, 1600, 3200, 6400, kStandInSteps})
       cases.emplace_back(kind, n, Method::generalized_alpha, steps);
+    for (double steps : {200, 400, 800}) cases.emplace_back(kind, n, Method::radau, steps);
   }
   return cases;
 }
@@ -190,7 +218,7 @@ void read_csv(const std::string& path, std::vector<Case>& cases) {
     Case c;
     if (!fe::parse_element_kind(f[0], c.kind)) throw std::runtime_error(path + ": bad element " + f[0]);
     c.elements = std::stoi(f[1]);
-    c.method = f[2] == "cpodes" ? Method::cpodes : Method::generalized_alpha;
+    c.method = from_csv_name(f[2]);
     c.setting = std::stod(f[3]);
     c.cpu_per_revolution = std::stod(f[4]);
     c.realizations = std::stol(f[5]);
@@ -208,8 +236,7 @@ void write_csv(const std::string& path, const std::vector<Case>& cases) {
   for (const Case& c : cases) {
     std::string status = c.status;
     for (char& ch : status) ch = ch == ',' ? ';' : ch;
-    csv << fe::element_name(c.kind) << "," << c.elements << ","
-        << (c.method == Method::cpodes ? "cpodes" : "generalized_alpha") << "," << c.setting << ","
+    csv << fe::element_name(c.kind) << "," << c.elements << "," << csv_name(c.method) << "," << c.setting << ","
         << c.cpu_per_revolution << "," << c.realizations << "," << c.error << "," << status << "\n";
   }
 }
@@ -220,8 +247,8 @@ void print_table(const std::vector<Case>& cases) {
               "realizations", "error", "status");
   for (const Case& c : cases) {
     std::printf("%-7s %3d %-18s %9g %12.4f %13ld %10.2e  %s\n", fe::element_name(c.kind).c_str(), c.elements,
-                c.method == Method::cpodes ? "cpodes" : "generalized-alpha", c.setting, c.cpu_per_revolution,
-                c.realizations, c.error, c.status.c_str());
+                simbody::to_string(c.method), c.setting, c.cpu_per_revolution, c.realizations, c.error,
+                c.status.c_str());
   }
 }
 
@@ -243,8 +270,9 @@ chart::Panel panel(const std::vector<Case>& cases, int node_bodies, double exudy
     it->x.push_back(c.cpu_per_revolution);
     it->y.push_back(c.error);
   }
-  p.series.push_back({"Exudyn 2-node, T/800 (frozen)", {exudyn_s}, {7.5e-6}, 4});
-  p.series.push_back({"goal: 3 x Exudyn's CPU", {3 * exudyn_s}, {7.5e-6}, 5});
+  // The peer and the goal after the six series (two meshes, three methods).
+  p.series.push_back({"Exudyn 2-node, T/800 (frozen)", {exudyn_s}, {7.5e-6}, 6});
+  p.series.push_back({"goal: 3 x Exudyn's CPU", {3 * exudyn_s}, {7.5e-6}, 7});
   return p;
 }
 
@@ -256,7 +284,8 @@ void report(const std::string& dir, const std::vector<Case>& cases) {
       "flexcrank: the steady state (20 revolutions from the settled state), thread CPU per revolution, 2-core VM; "
       "CPodes at "
       "1e-5 ... 1e-9 (a setting that does not finish is off the chart), generalized-alpha at 400 ... 12800 steps "
-      "(the reference should CPodes 1e-10 not finish). The VM's CPU drifts up to 2x (the CSV has the realizations). "
+      "(the reference should CPodes 1e-10 not finish), Radau IIA at 200, 400 and 800 steps. The VM's CPU drifts up to "
+      "2x (the CSV has the realizations). "
       "Exudyn "
       "1.11 (frozen, same machine class): T/800, its time error 7.5e-6.");
 }

@@ -32,7 +32,7 @@ constexpr int kSamplesPerRevolution = 200;
 
 /// `revolutions` revolutions at the crank speed Omega from t0, sampled
 /// kSamplesPerRevolution times a revolution, under CPodes at accuracy
-/// `setting` or generalized-alpha at `setting` steps a revolution.
+/// `setting` or a fixed-step method at `setting` steps a revolution.
 inline simbody::TransientOptions revolutions(simbody::CorotationalIntegrator method, double setting, double Omega,
                                              double t0, double revolutions) {
   simbody::TransientOptions o;
@@ -40,10 +40,10 @@ inline simbody::TransientOptions revolutions(simbody::CorotationalIntegrator met
   o.t_end = t0 + revolutions * T;
   o.dt = T / kSamplesPerRevolution;
   o.integration.method = method;
-  if (method == simbody::CorotationalIntegrator::cpodes) {
-    o.accuracy = setting;
-  } else {
+  if (simbody::is_fixed_step(method)) {
     o.integration.steps_per_period = static_cast<int>(setting);
+  } else {
+    o.accuracy = setting;
   }
   return o;
 }

@@ -50,7 +50,7 @@ flexcrank_library(simbody
           src/simbody/corotational_start.cpp src/simbody/generalized_alpha.cpp
           src/simbody/planar_mechanism.cpp src/simbody/planar_run.cpp src/simbody/planar_shooting.cpp src/simbody/planar_state.cpp
           src/simbody/stepping.cpp
-          src/simbody/cpodes_stepper.cpp
+          src/simbody/cpodes_stepper.cpp src/simbody/fixed_step.cpp src/simbody/radau_iia.cpp
           src/simbody/slider_crank_sample.cpp src/simbody/flexible_slider_crank.cpp src/simbody/planar_slider_crank.cpp
   PUBLIC flexcrank::hb flexcrank::model SimTKsimbody SimTKmath SimTKcommon)
 target_include_directories(flexcrank_simbody SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})

@@ -47,7 +47,7 @@ flexcrank_test(simbody_test SOURCES simbody/slider_crank_test.cpp simbody/torque
   simbody/planar_flexible_test.cpp
   simbody/planar_steady_test.cpp
   simbody/planar_state_test.cpp
-  simbody/planar_alpha_test.cpp
+  simbody/planar_alpha_test.cpp simbody/radau_iia_test.cpp
   simbody/planar_slider_crank_test.cpp
   LIBS flexcrank_reference_slider_crank flexcrank::simbody flexcrank::hb flexcrank::model)
 

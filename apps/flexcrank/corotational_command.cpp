@@ -63,17 +63,20 @@ double peak_stress_degrees(const simbody::RevolutionSummary& sum) {
   return std::fmod(sum.peak_stress_theta, 2 * M_PI) * 180 / M_PI;
 }
 
-// CPodes with its --accuracy, or generalized-alpha with its steps a
+// CPodes with its --accuracy, or a fixed-step method with its steps a
 // revolution and spectral radius; each refuses the other's options.
 simbody::CorotationalIntegration integration_options(const CorotationalOptions& options) {
   simbody::CorotationalIntegration in;
-  if (options.integrator == "generalized-alpha") {
+  if (options.integrator == simbody::kGeneralizedAlpha) {
     in.method = simbody::CorotationalIntegrator::generalized_alpha;
+  } else if (options.integrator == simbody::kRadau) {
+    in.method = simbody::CorotationalIntegrator::radau;
   } else if (!options.integrator.empty() && options.integrator != "cpodes") {
-    throw model::InputError("option --integrator: expected cpodes or generalized-alpha, got " + options.integrator);
+    throw model::InputError("option --integrator: expected cpodes, generalized-alpha or radau, got " +
+                            options.integrator);
   }
-  parse_alpha_options(in.method == simbody::CorotationalIntegrator::generalized_alpha, options.accuracy, options.steps,
-                      options.rho_inf, in.steps_per_period, in.rho_infinity);
+  parse_fixed_step_options(simbody::to_string(in.method), options.accuracy, options.steps, options.rho_inf,
+                           in.steps_per_period, in.rho_infinity);
   return in;
 }
 
@@ -117,8 +120,7 @@ void require_ok(const Run& run) {
 // kEnergyTolerance of the gross work. Empty: valid.
 std::string validity(const model::MechanismSpec& spec, const simbody::CorotationalIntegration& in, double peak_strain,
                      double residual, double gross) {
-  const char* finer =
-      in.method == simbody::CorotationalIntegrator::generalized_alpha ? "more --steps" : "lower --accuracy";
+  const char* finer = simbody::is_fixed_step(in.method) ? "more --steps" : "lower --accuracy";
   std::ostringstream why;
   why.precision(3);
   if (peak_strain > spec.strain_limit) {
@@ -280,11 +282,12 @@ Json number_or_null(double v) {
 Json stats_json(const simbody::IntegratorStats& st, const simbody::CorotationalIntegration& in, double accuracy,
                 double revolutions) {
   const bool alpha = in.method == simbody::CorotationalIntegrator::generalized_alpha;
-  auto count = [alpha](long n) { return alpha ? Json(n) : Json(nullptr); };
+  const bool fixed = simbody::is_fixed_step(in.method);
+  auto count = [fixed](long n) { return fixed ? Json(n) : Json(nullptr); };
   auto known = [](long n) { return n >= 0 ? Json(n) : Json(nullptr); };  // both integrators count Jacobians
   Json j{{"method", simbody::to_string(in.method)},
-         {"accuracy", alpha ? Json(nullptr) : Json(accuracy)},
-         {"steps_per_revolution", alpha ? Json(in.steps_per_period) : Json(nullptr)},
+         {"accuracy", fixed ? Json(nullptr) : Json(accuracy)},
+         {"steps_per_revolution", fixed ? Json(in.steps_per_period) : Json(nullptr)},
          {"rho_infinity", alpha ? Json(in.rho_infinity) : Json(nullptr)},
          {"jacobians", known(st.jacobians)},
          {"factorizations", count(st.factorizations)},
@@ -549,10 +552,12 @@ void register_corotational(CLI::App& app) {
       "--accuracy", options->accuracy,
       "CPodes accuracy (default 1e-10: its noise in the steady state stays 50 times below the default tolerance)");
   c->add_option("--integrator", options->integrator,
-                "cpodes (default: BDF, error-controlled by --accuracy) or generalized-alpha (fixed steps, reused "
-                "Newton matrix)");
+                "cpodes (default: BDF, error-controlled by --accuracy), generalized-alpha (fixed steps, second "
+                "order, reused Newton matrix) or radau (fixed steps, Radau IIA of fifth order, a Newton matrix per "
+                "step of the revolution)");
   c->add_option("--steps", options->steps,
-                "generalized-alpha: steps per revolution (default 800; rounded up to a whole number per sample)");
+                "generalized-alpha and radau: steps per revolution (default 800 and 200; rounded up to a whole "
+                "number per sample)");
   c->add_option("--rho-inf", options->rho_inf,
                 "generalized-alpha: spectral radius at high frequency, [0, 1] (default 0.8; 1: no numerical damping)");
   c->add_option("--samples", options->samples,

@@ -26,7 +26,7 @@ const char* kSchemaMechanism = "flexcrank.mechanism/10";
 
 struct MechanismOptions {
   std::string model, periods, t_end, samples, accuracy, max_cpu, out, integrator, tolerance, max_periods;
-  std::string steps, rho_inf;                       // generalized-alpha's
+  std::string steps, rho_inf;                       // the fixed-step methods'
   std::string elements, element, damping, gravity;  // overrides of the file's
   std::string start, save_state;                    // state files
   bool json = false, steady = false, shooting = false;
@@ -168,12 +168,12 @@ MechanismRequest parse_mechanism(const MechanismOptions& o) {
   const int per = q.periods > 0 || q.steady ? 360 : 1000;
   q.run.samples =
       parse_int_in("--samples", o.samples, 1, 10000000, q.periods > 0 ? static_cast<int>(per * q.periods) : per);
-  const bool alpha = o.integrator == simbody::kGeneralizedAlpha;
-  if (!o.integrator.empty() && !alpha && !simbody::is_integrator(o.integrator)) {
+  if (!o.integrator.empty() && !simbody::is_fixed_step(o.integrator) && !simbody::is_integrator(o.integrator)) {
     throw model::InputError("option --integrator: expected one of " + simbody::integrator_names(", ") + ", " +
-                            simbody::kGeneralizedAlpha + ", got '" + o.integrator + "'");
+                            simbody::kGeneralizedAlpha + ", " + simbody::kRadau + ", got '" + o.integrator + "'");
   }
-  parse_alpha_options(alpha, o.accuracy, o.steps, o.rho_inf, q.run.alpha.steps_per_period, q.run.alpha.rho_infinity);
+  parse_fixed_step_options(o.integrator, o.accuracy, o.steps, o.rho_inf, q.run.alpha.steps_per_period,
+                           q.run.alpha.rho_infinity);
   if (!o.accuracy.empty()) q.run.accuracy = parse_positive("--accuracy", o.accuracy, 0.1);
   q.run.integrator = o.integrator;
   q.run.max_cpu_s = parse_limit("--max-cpu", o.max_cpu, 600, 1e6);
@@ -315,18 +315,18 @@ Json run_json(const MechanismRequest& q, const simbody::PlanarMechanism& m, cons
   j["periodic_in"] = q.periods > 0 || q.steady ? Json(by_angle ? "angle" : "time") : Json();
   j["samples"] = q.run.samples;
   const bool alpha = q.run.integrator == simbody::kGeneralizedAlpha;
-  auto alpha_only = [alpha](Json v) { return alpha ? v : Json(); };
+  const bool fixed = simbody::is_fixed_step(q.run.integrator);
   j["integrator"] = simbody::planar_integrator(m, q.run);
-  j["accuracy"] = alpha ? Json() : Json(q.run.accuracy);
-  j["steps_per_period"] = alpha_only(q.run.alpha.steps_per_period);
-  j["rho_infinity"] = alpha_only(q.run.alpha.rho_infinity);
+  j["accuracy"] = fixed ? Json() : Json(q.run.accuracy);
+  j["steps_per_period"] = fixed ? Json(q.run.alpha.steps_per_period) : Json();
+  j["rho_infinity"] = alpha ? Json(q.run.alpha.rho_infinity) : Json();
   j["steps"] = r.stats.steps;
   j["attempts"] = r.stats.attempts;
   j["realizations"] = r.stats.realizations;
   j["jacobians"] =
       r.stats.jacobians >= 0 ? Json(r.stats.jacobians) : Json();  // both generalized-alpha and CPodes count them
-  j["factorizations"] = alpha_only(r.stats.factorizations);
-  j["halved_steps"] = alpha_only(r.stats.halvings);
+  j["factorizations"] = fixed ? Json(r.stats.factorizations) : Json();
+  j["halved_steps"] = fixed ? Json(r.stats.halvings) : Json();
   j["cpu_s"] = r.cpu_s;
   j["assembly_residual_m"] = r.assembly_residual;
   j["max_loop_residual_m"] = r.max_loop_residual;
@@ -638,13 +638,15 @@ void register_mechanism(CLI::App& app) {
                 "ALPHA,BETA: every flexible link's Rayleigh alpha [1/s] and beta [s] (default the file's)");
   c->add_option("--gravity", o->gravity, "on|off (default: the model file's <gravity>; on: 9.80665 along -y)");
   c->add_option("--accuracy", o->accuracy,
-                "the integrator's relative accuracy (default 1e-10; not generalized-alpha's)");
+                "the integrator's relative accuracy (default 1e-10; not the fixed-step methods')");
   c->add_option("--integrator", o->integrator,
                 "integrator (default rk-merson, or cpodes with a flexible link): " + simbody::integrator_names(", ") +
-                    ", or " + simbody::kGeneralizedAlpha + " (fixed steps, reused Newton matrix)");
+                    ", " + simbody::kGeneralizedAlpha + " (fixed steps, second order, reused Newton matrix) or " +
+                    simbody::kRadau +
+                    " (fixed steps, Radau IIA of fifth order, a Newton matrix per step of the period)");
   c->add_option("--steps", o->steps,
-                "generalized-alpha: steps per period (a motor's turn at its start speed, the drive's turn or the "
-                "tables' period, else the run; default 800; rounded up to a whole number per sample)");
+                "generalized-alpha and radau: steps per period (a motor's turn at its start speed, the drive's turn "
+                "or the tables' period, else the run; default 800 and 200; rounded up to a whole number per sample)");
   c->add_option("--rho-inf", o->rho_inf,
                 "generalized-alpha: spectral radius at high frequency, [0, 1] (default 0.8; 1: no numerical damping)");
   c->add_option("--max-cpu", o->max_cpu, "CPU-time cap [s] (default 600)");

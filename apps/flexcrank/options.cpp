@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "flexcrank/model/model_loader.h"
+#include "flexcrank/simbody/planar_mechanism.h"
+#include "flexcrank/simbody/radau_iia.h"
 
 namespace flexcrank::cli {
 
@@ -209,21 +211,20 @@ void refuse_directory(const std::string& option, const std::string& path) {
   }
 }
 
-void parse_alpha_options(bool alpha, const std::string& accuracy, const std::string& steps_text,
-                         const std::string& rho_text, int& steps, double& rho) {
-  if (alpha && !accuracy.empty()) {
-    throw InputError("option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got " + accuracy);
+void parse_fixed_step_options(const std::string& method, const std::string& accuracy, const std::string& steps_text,
+                              const std::string& rho_text, int& steps, double& rho) {
+  const bool fixed = simbody::is_fixed_step(method), alpha = method == simbody::kGeneralizedAlpha;
+  if (fixed && !accuracy.empty()) {
+    throw InputError("option --accuracy: not with " + method + " (it takes fixed steps: --steps), got " + accuracy);
   }
-  if (!alpha) {
-    for (const auto& [name, text] :
-         {std::pair<const char*, const std::string&>{"--steps", steps_text}, {"--rho-inf", rho_text}}) {
-      if (!text.empty()) {
-        throw InputError(std::string("option ") + name +
-                         ": generalized-alpha's (--integrator generalized-alpha), got " + text);
-      }
-    }
+  if (!fixed && !steps_text.empty()) {
+    throw InputError("option --steps: generalized-alpha's or radau's (--integrator generalized-alpha|radau), got " +
+                     steps_text);
   }
-  steps = parse_int_in("--steps", steps_text, 16, 10000000, steps);
+  if (!alpha && !rho_text.empty()) {
+    throw InputError("option --rho-inf: generalized-alpha's (--integrator generalized-alpha), got " + rho_text);
+  }
+  steps = parse_int_in("--steps", steps_text, 16, 10000000, method == simbody::kRadau ? simbody::kRadauSteps : steps);
   if (!rho_text.empty()) {
     rho = parse_double("--rho-inf", rho_text);
     if (!(rho >= 0 && rho <= 1)) throw InputError("option --rho-inf: expected a number in [0, 1], got " + rho_text);

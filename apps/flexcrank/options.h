@@ -71,11 +71,13 @@ bool parse_on_off(const std::string& option, const std::string& text);
 /// Refuses an output file path that names a directory.
 void refuse_directory(const std::string& option, const std::string& path);
 
-/// generalized-alpha's --steps (16..1e7, steps a period) and --rho-inf
-/// ([0, 1]) into steps and rho (unchanged when not given) when `alpha`,
-/// which refuses --accuracy (CPodes'); without it, refuses them.
-void parse_alpha_options(bool alpha, const std::string& accuracy, const std::string& steps_text,
-                         const std::string& rho_text, int& steps, double& rho);
+/// The fixed-step methods' --steps (16..1e7, steps a period; radau's
+/// default simbody::kRadauSteps, generalized-alpha's `steps` unchanged) and
+/// generalized-alpha's --rho-inf ([0, 1]) into steps and rho when `method`
+/// names one of them (simbody::is_fixed_step), which refuses --accuracy
+/// (CPodes'); another method refuses them.
+void parse_fixed_step_options(const std::string& method, const std::string& accuracy, const std::string& steps_text,
+                              const std::string& rho_text, int& steps, double& rho);
 
 /// Process CPU time [s].
 double cpu_now();

@@ -161,8 +161,13 @@ TEST(CorotationalCli, OffersGeneralizedAlphaWithItsOwnOptions) {
   const std::pair<const char*, const char*> refused[] = {
       {" --integrator generalized-alpha --accuracy 1e-6",
        "option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got 1e-6"},
-      {" --steps 800", "option --steps: generalized-alpha's (--integrator generalized-alpha), got 800"},
-      {" --integrator ga", "option --integrator: expected cpodes or generalized-alpha, got ga"},
+      {" --steps 800",
+       "option --steps: generalized-alpha's or radau's (--integrator generalized-alpha|radau), got 800"},
+      {" --integrator ga", "option --integrator: expected cpodes, generalized-alpha or radau, got ga"},
+      {" --integrator radau --accuracy 1e-6",
+       "option --accuracy: not with radau (it takes fixed steps: --steps), got 1e-6"},
+      {" --integrator radau --rho-inf 0.5",
+       "option --rho-inf: generalized-alpha's (--integrator generalized-alpha), got 0.5"},
       {" --integrator generalized-alpha --rho-inf 1.5", "option --rho-inf: expected a number in [0, 1], got 1.5"},
       {" --integrator generalized-alpha --steps 8", "option --steps: expected an integer in 16..10000000, got 8"}};
   for (const auto& [args, message] : refused) {
@@ -170,6 +175,29 @@ TEST(CorotationalCli, OffersGeneralizedAlphaWithItsOwnOptions) {
     EXPECT_EQ(b.status, 2) << args;
     EXPECT_EQ(b.err, std::string("flexcrank: ") + message + "\n") << args;
   }
+}
+
+TEST(CorotationalCli, OffersRadauWithAMatrixPerStepOfTheRevolution) {
+  // Radau IIA: its default 200 steps a revolution over the 200 samples,
+  // one a sample; its Newton matrices made in the first revolution (one a
+  // step) and kept for the second, so at most 200 plus any made again; no
+  // spectral radius; three realizations an iteration, two iterations a
+  // step.
+  const Outcome r = run("corotational " + kModel +
+                        " --element 2-node --elements 2 --periods 2 --json --damping 0,2e-5 --integrator radau");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto& in = j["integrator"];
+  EXPECT_EQ(in["method"], "radau");
+  EXPECT_EQ(in["steps_per_revolution"], 200);
+  EXPECT_TRUE(in["rho_infinity"].is_null());
+  EXPECT_TRUE(in["accuracy"].is_null());
+  EXPECT_EQ(in["steps"].get<long>(), 2 * 200 + in["halved_steps"].get<long>());
+  EXPECT_GE(in["jacobians"].get<long>(), 200);
+  EXPECT_LT(in["jacobians"].get<long>(), 2 * 200);
+  EXPECT_GE(in["corrector_iterations"].get<long>(), 2 * in["attempts"].get<long>());
+  EXPECT_GE(in["realizations"].get<long>(), 3 * in["corrector_iterations"].get<long>());
+  EXPECT_EQ(j["valid"], true);
 }
 
 TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {

@@ -763,14 +763,14 @@ TEST(MechanismCli, BadInputIsOneLineAndExitTwo) {
        "motor_by_time.urdf: the effort table on joint 'pivot' is by time, and the motor's turn takes no fixed time: "
        "give the run's length with --t-end"},
       {"mechanism " + model("four_bar") + " --steps 400",
-       "option --steps: generalized-alpha's (--integrator generalized-alpha), got 400"},
+       "option --steps: generalized-alpha's or radau's (--integrator generalized-alpha|radau), got 400"},
       {"mechanism " + model("four_bar") + " --integrator generalized-alpha --accuracy 1e-6",
        "option --accuracy: not with generalized-alpha (it takes fixed steps: --steps), got 1e-6"},
       {"mechanism " + model("four_bar") + " --integrator generalized-alpha --rho-inf 2",
        "option --rho-inf: expected a number in [0, 1], got 2"},
       {"mechanism " + model("four_bar") + " --integrator euler",
        "option --integrator: expected one of rk-merson, rk3, rk-feldberg, rk2, cpodes, verlet, semi-explicit-euler2, "
-       "explicit-euler, generalized-alpha, got 'euler'"},
+       "explicit-euler, generalized-alpha, radau, got 'euler'"},
   };
   for (const auto& c : cases) {
     const Outcome o = run(c.args);

@@ -13,50 +13,28 @@
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "support/corotational_slider_crank.h"
+#include "support/oscillator.h"
 
 namespace flexcrank::simbody {
 namespace {
 
-// A mass m on a slider with a spring k, x(0) = 1, v(0) = 0: x = cos(w t).
-struct Oscillator {
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter{system};
-  SimTK::GeneralForceSubsystem forces{system};
-  SimTK::MobilizedBody::Slider body;
-  static constexpr double m = 2, k = 800;  // w = 20 rad/s
-  Oscillator()
-      : body(matter.Ground(), SimTK::Transform(),
-             SimTK::Body::Rigid(SimTK::MassProperties(m, SimTK::Vec3(0), SimTK::Inertia(1))), SimTK::Transform()) {
-    SimTK::Force::MobilityLinearSpring(forces, body, SimTK::MobilizerQIndex(0), k, 0);
-    system.realizeTopology();
-  }
-  SimTK::State start() const {
-    SimTK::State s = system.getDefaultState();
-    body.setOneQ(s, 0, 1);
-    return s;
-  }
-  // The state's error at t = 5 T / 4 (x = 0: the phase error shows), n
-  // steps a period: |(x, v / w) - (cos w t, -sin w t)|.
-  double error_after_a_period(int n, double rho) const {
-    GeneralizedAlphaOptions o;
-    o.rho_infinity = rho;
-    o.position_tolerance = 1e-14;
-    GeneralizedAlpha ga(system, o);
-    ga.initialize(start());
-    const double w = std::sqrt(k / m), T = 2 * M_PI / w;
-    EXPECT_TRUE(ga.step_to(1.25 * T, T / n)) << ga.message();
-    EXPECT_EQ(ga.stats().steps, 5 * n / 4);
-    const double x = body.getOneQ(ga.state(), 0), v = body.getOneU(ga.state(), 0);
-    return std::hypot(x - 0, v / w + 1);
-  }
-};
+using testing::Oscillator;
+
+// The state's error at t = 5 T / 4, n steps a period, spectral radius rho.
+double error_after_a_period(const Oscillator& osc, int n, double rho) {
+  GeneralizedAlphaOptions o;
+  o.rho_infinity = rho;
+  o.position_tolerance = 1e-14;
+  GeneralizedAlpha ga(osc.system, o);
+  return osc.error_after_a_period(ga, n);
+}
 
 TEST(GeneralizedAlpha, IsSecondOrderOnAnOscillator) {
   // Halving the step quarters the error: the ratio is 4 up to the next
   // term, (w h)^2 ~ 1.6e-3 relative at 200 steps; asserted 3.8 .. 4.2.
   const Oscillator osc;
   for (const double rho : {0.0, 0.5, 0.8}) {
-    const double e1 = osc.error_after_a_period(200, rho), e2 = osc.error_after_a_period(400, rho);
+    const double e1 = error_after_a_period(osc, 200, rho), e2 = error_after_a_period(osc, 400, rho);
     EXPECT_GT(e1 / e2, 3.8) << rho;
     EXPECT_LT(e1 / e2, 4.2) << rho;
     EXPECT_LT(e1, 0.05) << rho;
@@ -73,19 +51,19 @@ TEST(GeneralizedAlpha, WithoutNumericalDampingKeepsTheOscillatorsEnergy) {
   o.position_tolerance = 1e-14;
   GeneralizedAlpha ga(osc.system, o);
   ga.initialize(osc.start());
-  const double w = std::sqrt(Oscillator::k / Oscillator::m), T = 2 * M_PI / w;
+  const double T = osc.period();
   ASSERT_TRUE(ga.step_to(20 * T, T / 50)) << ga.message();
   const SimTK::State& s = ga.state();
   const double x = osc.body.getOneQ(s, 0), v = osc.body.getOneU(s, 0);
-  const double energy = 0.5 * Oscillator::k * x * x + 0.5 * Oscillator::m * v * v;
-  EXPECT_NEAR(energy, 0.5 * Oscillator::k, 1e-10 * 0.5 * Oscillator::k);
+  const double energy = 0.5 * osc.k * x * x + 0.5 * osc.m * v * v;
+  EXPECT_NEAR(energy, 0.5 * osc.k, 1e-10 * 0.5 * osc.k);
   // With rho < 1 the same run loses energy (the numerical damping).
   o.rho_infinity = 0.5;
   GeneralizedAlpha damped(osc.system, o);
   damped.initialize(osc.start());
   ASSERT_TRUE(damped.step_to(20 * T, T / 50)) << damped.message();
   const double xd = osc.body.getOneQ(damped.state(), 0), vd = osc.body.getOneU(damped.state(), 0);
-  EXPECT_LT(0.5 * Oscillator::k * xd * xd + 0.5 * Oscillator::m * vd * vd, 0.999 * 0.5 * Oscillator::k);
+  EXPECT_LT(0.5 * osc.k * xd * xd + 0.5 * osc.m * vd * vd, 0.999 * 0.5 * osc.k);
 }
 
 TEST(GeneralizedAlpha, RefusesWhatItCannotIntegrate) {

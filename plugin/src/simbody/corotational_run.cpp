@@ -220,8 +220,8 @@ PlanarRunOptions planar_options(const FlexibleSliderCrank& m, double accuracy,
   po.max_cpu_s = max_cpu_s;
   po.capture_warnings = true;
   po.every_step = false;  // the balance over the samples (planar_mechanism.h: 24% cheaper)
-  if (integration.method == CorotationalIntegrator::generalized_alpha) {
-    po.integrator = kGeneralizedAlpha;
+  if (is_fixed_step(integration.method)) {
+    po.integrator = integration.method == CorotationalIntegrator::radau ? kRadau : kGeneralizedAlpha;
     po.alpha = integration;
     if (!m.nominal().torque_driven) node_blocks(m, m.system().getDefaultState(), po);  // the layout only
   } else {
@@ -394,7 +394,7 @@ constexpr double kMonodromyNewtonFactor = 1e-3;
 // o with the integration the monodromy's revolutions take.
 CorotationalRunOptions monodromy_options(const CorotationalRunOptions& o) {
   CorotationalRunOptions mo = o;
-  if (o.integration.method == CorotationalIntegrator::generalized_alpha) {
+  if (is_fixed_step(o.integration.method)) {
     mo.integration.iterations = 0;
     mo.integration.newton_tolerance *= kMonodromyNewtonFactor;
   }
@@ -405,7 +405,7 @@ CorotationalRunOptions monodromy_options(const CorotationalRunOptions& o) {
 // integration; the differences are taken with monodromy_options').
 bool monodromy(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
-  const bool alpha = o.integration.method == CorotationalIntegrator::generalized_alpha;
+  const bool alpha = is_fixed_step(o.integration.method);
   const CorotationalRunOptions mo = monodromy_options(o);
   const Eigen::VectorXd response = b - z0;
   const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.nominal().L),
@@ -484,7 +484,19 @@ double revolution_difference(const std::vector<Sample>& a, const std::vector<Sam
 }
 
 const char* to_string(CorotationalIntegrator m) {
-  return m == CorotationalIntegrator::generalized_alpha ? "generalized-alpha" : "cpodes";
+  switch (m) {
+    case CorotationalIntegrator::generalized_alpha:
+      return kGeneralizedAlpha;
+    case CorotationalIntegrator::radau:
+      return kRadau;
+    case CorotationalIntegrator::cpodes:
+      break;
+  }
+  return "cpodes";
+}
+
+bool is_fixed_step(CorotationalIntegrator m) {
+  return m != CorotationalIntegrator::cpodes;
 }
 
 const char* to_string(CorotationalSteady m) {

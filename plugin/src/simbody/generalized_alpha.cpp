@@ -18,31 +18,7 @@ using internal::finite;
 // after the last iteration may be before the step is redone.
 constexpr double kFixedSlack = 100;
 
-// Finite-difference step for a coordinate or speed of size v.
-double difference_step(double v) {
-  return 1e-7 * (1 + std::abs(v));
-}
-
 }  // namespace
-
-bool same_step(double a, double b) {
-  return std::abs(a - b) <= 1e-12 * std::abs(b);
-}
-
-int whole_steps(double span, double h_max) {
-  return std::max(1, static_cast<int>(std::ceil(span / h_max - 1e-6)));
-}
-
-void add_stats(IntegratorStats& st, const GeneralizedAlpha::Stats& a) {
-  st.steps += a.steps;
-  st.attempts += a.steps + a.halvings;
-  st.realizations += a.realizations;
-  st.projections += a.projections;
-  st.iterations += a.iterations;
-  st.jacobians = std::max(st.jacobians, 0L) + a.jacobians;
-  st.factorizations = std::max(st.factorizations, 0L) + a.factorizations;
-  st.halvings = std::max(st.halvings, 0L) + a.halvings;
-}
 
 AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, double interval) {
   if (a.steps_per_period < 1 || !(length > 0) || !(period > 0) || !(interval > 0) || a.jacobians_per_period < 0) {
@@ -67,11 +43,32 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
     }
     go.jacobian_interval = d * per_sample;
   }
+  const double samples = period / interval;
+  if (std::abs(samples - std::round(samples)) <= 1e-9 * samples) {
+    plan.period_steps = per_sample * static_cast<int>(std::lround(samples));
+  }
   // Smooth steps are never redone, so their Jacobian must stay good
   // without the refreshes of slow iterations: one every sample interval
   // (8 a period failed a step on the bundled compressor).
   if (go.smooth) go.jacobian_interval = per_sample;
   return plan;
+}
+
+RadauOptions radau_options(const AlphaPlan& plan) {
+  const GeneralizedAlphaOptions& go = plan.options;
+  RadauOptions ro;
+  ro.position_tolerance = go.position_tolerance;
+  ro.weights = go.weights;
+  ro.blocks = go.blocks;
+  ro.bandwidth = go.bandwidth;
+  ro.max_contraction = go.max_contraction;
+  ro.max_iterations = go.max_iterations;
+  ro.fixed_iterations = go.fixed_iterations;
+  ro.smooth = go.smooth;
+  ro.period_steps = plan.period_steps;
+  ro.max_halvings = go.max_halvings;
+  ro.constraint_tolerance = go.constraint_tolerance;
+  return ro;
 }
 
 GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options)
@@ -93,40 +90,9 @@ GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const G
 void GeneralizedAlpha::initialize(const SimTK::State& start) {
   s_ = start;
   system_.realize(s_, SimTK::Stage::Instance);
-  const int nu = s_.getNU();
-  if (s_.getNQ() != nu) {
-    throw std::invalid_argument("GeneralizedAlpha: needs qdot = u, but the system has " + std::to_string(s_.getNQ()) +
-                                " q and " + std::to_string(nu) + " u");
-  }
   system_.prescribe(s_);
   system_.project(s_, o_.constraint_tolerance);
-  SimTK::Vector e(nu, 0.0), qdot;
-  for (int i = 0; i < nu; ++i) {
-    e[i] = 1;
-    system_.getMatterSubsystem().multiplyByN(s_, false, e, qdot);
-    for (int k = 0; k < nu; ++k) {
-      if (qdot[k] != e[k]) {
-        throw std::invalid_argument("GeneralizedAlpha: needs qdot = u, but speed " + std::to_string(i) +
-                                    " is not the rate of coordinate " + std::to_string(i));
-      }
-    }
-    e[i] = 0;
-  }
-  SimTK::Array_<SimTK::SystemUIndex> free;
-  system_.getFreeUIndex(s_, free);
-  free_.resize(static_cast<int>(free.size()));
-  if (!o_.weights.empty() && static_cast<int>(o_.weights.size()) != nu) {
-    throw std::invalid_argument("GeneralizedAlpha: expected " + std::to_string(nu) + " weights, got " +
-                                std::to_string(o_.weights.size()));
-  }
-  is_free_.assign(nu, false);
-  weight_.assign(free_.size(), 1.0);
-  for (int k = 0; k < free_.size(); ++k) {
-    free_[k] = free[k];
-    is_free_[free[k]] = true;
-    if (!o_.weights.empty()) weight_[k] = o_.weights[free[k]];
-  }
-  make_groups(nu);
+  jacobian_.setup(system_, s_, o_.weights, o_.blocks, o_.bandwidth, "GeneralizedAlpha");
   constrained_ = s_.getNQErr() + s_.getNUErr() > 0;
   pending_ = false;
   system_.realize(s_, SimTK::Stage::Acceleration);
@@ -143,43 +109,6 @@ void GeneralizedAlpha::initialize(const SimTK::State& start) {
   have_jacobian_ = jacobian_fresh_ = false;
   factored_h_ = 0;
   message_.clear();
-}
-
-void GeneralizedAlpha::make_groups(int nu) {
-  const int nf = static_cast<int>(free_.size());
-  groups_.clear();
-  if (o_.blocks.empty()) {
-    for (int j = 0; j < nf; ++j) groups_.push_back({j});
-    return;
-  }
-  if (static_cast<int>(o_.blocks.size()) != nu || o_.bandwidth < 0) {
-    throw std::invalid_argument("GeneralizedAlpha: expected a block per coordinate (" + std::to_string(nu) +
-                                ") and a bandwidth >= 0");
-  }
-  // Columns of blocks 2 bandwidth + 1 apart reach disjoint rows: colour a
-  // column by its block modulo that and its place among its block's.
-  const int period = 2 * o_.bandwidth + 1;
-  std::map<int, int> seen;                    // block -> free columns so far
-  std::map<std::pair<int, int>, int> colour;  // (block mod period, place) -> group
-  for (int j = 0; j < nf; ++j) {
-    const int b = o_.blocks[free_[j]];
-    const std::pair<int, int> key{((b % period) + period) % period, seen[b]++};
-    auto it = colour.find(key);
-    if (it == colour.end()) {
-      it = colour.emplace(key, static_cast<int>(groups_.size())).first;
-      groups_.emplace_back();
-    }
-    groups_[it->second].push_back(j);
-  }
-}
-
-bool GeneralizedAlpha::reaches(int j, int k) const {
-  if (o_.blocks.empty()) return true;
-  return std::abs(o_.blocks[free_[j]] - o_.blocks[free_[k]]) <= o_.bandwidth;
-}
-
-double GeneralizedAlpha::udot_free(int k) const {
-  return s_.getUDot()[free_[k]];
 }
 
 void GeneralizedAlpha::place(double h) {
@@ -212,36 +141,12 @@ void GeneralizedAlpha::predict(double h) {
 }
 
 void GeneralizedAlpha::refresh_jacobian(double h) {
-  const int nf = static_cast<int>(free_.size());
-  Jq_.resize(nf, nf);
-  Ju_.resize(nf, nf);
   // At the step's predicted end: the chords there are turned by the
   // predictor's error only, not by a whole step (in Ground, the stiff
   // directions turn with them).
   predict(h);
   place(h);
-  const SimTK::Vector q = s_.getQ(), u = s_.getU();
-  system_.realize(s_, SimTK::Stage::Acceleration);
-  Eigen::VectorXd base(nf);
-  for (int k = 0; k < nf; ++k) base[k] = udot_free(k);
-  // Every group's columns perturbed together (one realization per group
-  // and kind), each column read from the rows its block reaches.
-  for (const std::vector<int>& group : groups_) {
-    for (int which = 0; which < 2; ++which) {
-      SimTK::Vector& y = which == 0 ? s_.updQ() : s_.updU();
-      const SimTK::Vector& y0 = which == 0 ? q : u;
-      for (int j : group) y[free_[j]] += difference_step(y0[free_[j]]);
-      system_.realize(s_, SimTK::Stage::Acceleration);
-      Eigen::MatrixXd& J = which == 0 ? Jq_ : Ju_;
-      for (int j : group) {
-        const double d = difference_step(y0[free_[j]]);
-        for (int k = 0; k < nf; ++k) J(k, j) = reaches(j, k) ? (udot_free(k) - base[k]) / d : 0.0;
-      }
-      SimTK::Vector& back = which == 0 ? s_.updQ() : s_.updU();
-      for (int j : group) back[free_[j]] = y0[free_[j]];
-    }
-  }
-  stats_.realizations += 2 * static_cast<long>(groups_.size()) + 1;
+  stats_.realizations += jacobian_.compute(system_, s_, Jq_, Ju_);
   ++stats_.jacobians;
   have_jacobian_ = jacobian_fresh_ = true;
   jacobian_h_ = h;
@@ -252,7 +157,7 @@ void GeneralizedAlpha::refresh_jacobian(double h) {
 void GeneralizedAlpha::factor(double h) {
   const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
   const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
-  const int nf = static_cast<int>(free_.size());
+  const int nf = jacobian_.size();
   Eigen::MatrixXd M = Eigen::MatrixXd::Identity(nf, nf) - bq * Jq_ - gu * Ju_;
   lu_.compute(M);
   factored_h_ = h;
@@ -264,7 +169,7 @@ bool GeneralizedAlpha::iterate(double h) {
   if (!same_step(factored_h_, h)) factor(h);
   const double scale = (1 - c_.alpha_f) / (1 - c_.alpha_m);
   const double bq = c_.beta * scale * h * h, gu = c_.gamma * scale * h;
-  const int nf = static_cast<int>(free_.size());
+  const int nf = jacobian_.size();
   predict(h);
   Eigen::VectorXd r(nf);
   double previous = 0;
@@ -275,15 +180,15 @@ bool GeneralizedAlpha::iterate(double h) {
     ++stats_.iterations;
     const SimTK::Vector& ud = s_.getUDot();
     if (!finite(ud)) return false;
-    for (int k = 0; k < nf; ++k) r[k] = udot_free(k) - xall_[free_[k]];
+    for (int k = 0; k < nf; ++k) r[k] = ud[jacobian_.index(k)] - xall_[jacobian_.index(k)];
     const Eigen::VectorXd dx = lu_.solve(r);
     for (int i = 0; i < ud.size(); ++i) {
-      if (!is_free_[i]) xall_[i] = ud[i];  // prescribed speeds: their known udot
+      if (!jacobian_.is_free(i)) xall_[i] = ud[i];  // prescribed speeds: their known udot
     }
     double dmax = 0;
     for (int k = 0; k < nf; ++k) {
-      xall_[free_[k]] += dx[k];
-      dmax = std::max(dmax, std::abs(dx[k]) * weight_[k]);
+      xall_[jacobian_.index(k)] += dx[k];
+      dmax = std::max(dmax, std::abs(dx[k]) * jacobian_.weight(k));
     }
     // A speed error e adds h e to the next step's positions: it is held to
     // position_tolerance / h.
@@ -393,17 +298,6 @@ bool GeneralizedAlpha::step(double h) {
   if (!finite(s_.getY())) {
     message_ = "generalized-alpha: NaN or Inf in the state";
     return false;
-  }
-  return true;
-}
-
-bool GeneralizedAlpha::step_to(double t, double h_max) {
-  const double span = t - t0_;
-  if (!(span > 0)) return true;
-  const int n = whole_steps(span, h_max);
-  for (int k = 0; k < n; ++k) {
-    const double h = k + 1 == n ? t - t0_ : span / n;
-    if (!step(h)) return false;
   }
   return true;
 }

@@ -329,7 +329,7 @@ class Integration {
       watch_.check(s);
       energy_.add(s);
     };
-    if (su.integrator != kGeneralizedAlpha) return su;
+    if (!is_fixed_step(su.integrator)) return su;
     const double period = alpha_period(c, s0);
     // The clock's span in time (a motor's turns at the period's speed).
     const double span = c.by_angle ? c.span / (2 * M_PI) * period : c.span;
@@ -420,7 +420,7 @@ void check_options(const PlanarRunOptions& o) {
   if (o.samples < 1 || !(o.accuracy > 0) || !(o.max_cpu_s > 0)) {
     throw std::invalid_argument("run_planar_mechanism: samples, accuracy and max_cpu_s must be positive");
   }
-  if (!o.integrator.empty() && o.integrator != kGeneralizedAlpha && !is_integrator(o.integrator)) {
+  if (!o.integrator.empty() && !is_fixed_step(o.integrator) && !is_integrator(o.integrator)) {
     throw std::invalid_argument("run_planar_mechanism: no integrator '" + o.integrator + "'");
   }
 }
@@ -446,6 +446,10 @@ double drive_angle(const PlanarMechanism& m, const State& s) {
 }
 
 }  // namespace
+
+bool is_fixed_step(const std::string& integrator) {
+  return integrator == kGeneralizedAlpha || integrator == kRadau;
+}
 
 std::string planar_integrator(const PlanarMechanism& m, const PlanarRunOptions& o) {
   return !o.integrator.empty() ? o.integrator : m.beams().empty() ? "rk-merson" : "cpodes";
@@ -663,7 +667,7 @@ PlanarRun run_planar_steady(const PlanarMechanism& m, const PlanarRunOptions& o,
     os << ", change " << r.steady.change << " per period";
     if (d.size() >= 2) os << ", contraction " << r.steady.multiplier;
     os << (d.stalled() ? std::string("; the change stopped falling, at the integrator's error: ") +
-                             (o.integrator == kGeneralizedAlpha ? "more --steps)" : "lower --accuracy)")
+                             (is_fixed_step(o.integrator) ? "more --steps)" : "lower --accuracy)")
                        : ")");
     throw PlanarRunFailure(PlanarRunFailure::Kind::not_converged, os.str(), r.final_state.getTime());
   }

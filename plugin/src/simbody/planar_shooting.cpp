@@ -170,7 +170,7 @@ class PeriodMap {
   }
 
   // The monodromy dP/dx by differences around x0, b = P(x0).
-  // generalized-alpha's periods are smooth ones (AlphaStepping::smooth):
+  // A fixed-step method's periods are smooth ones (AlphaStepping::smooth):
   // its Newton iteration's redo thresholds make the map only piecewise
   // smooth, and a perturbed period that crosses one jumps by as much as
   // the perturbation does; b is then that map's too. A smooth step is
@@ -179,7 +179,7 @@ class PeriodMap {
   // Jacobians) the monodromy is taken again with periods whose Newton
   // iterates to kConvergedFactor of its tolerance.
   Eigen::MatrixXd monodromy(const Eigen::VectorXd& x0, const Eigen::VectorXd& b, double period) {
-    if (o_.integrator != kGeneralizedAlpha) return differences(x0, b, period, o_, false);
+    if (!is_fixed_step(o_.integrator)) return differences(x0, b, period, o_, false);
     try {
       return differences(x0, b, period, smooth_, true);
     } catch (const PlanarRunFailure& e) {

@@ -58,8 +58,12 @@ PlanarRunFailure::Kind failure_kind(StepFailureKind k) {
 
 Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& setup, const SimTK::State& start)
     : system_(system), setup_(setup) {
-  if (setup_.integrator == kGeneralizedAlpha) {
-    alpha_ = std::make_unique<GeneralizedAlpha>(system_, setup_.alpha.options);
+  if (setup_.integrator == kGeneralizedAlpha || setup_.integrator == kRadau) {
+    if (setup_.integrator == kRadau) {
+      alpha_ = std::make_unique<RadauIIA>(system_, radau_options(setup_.alpha));
+    } else {
+      alpha_ = std::make_unique<GeneralizedAlpha>(system_, setup_.alpha.options);
+    }
     alpha_->initialize(start);
   } else if (setup_.integrator == "cpodes") {
     cpodes_ = std::make_unique<CpodesStepper>(system_, setup_.accuracy);

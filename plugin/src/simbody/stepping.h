@@ -46,13 +46,13 @@ PlanarRunFailure::Kind failure_kind(StepFailureKind k);
 
 /// How to step: the integrator and its settings.
 struct SteppingSetup {
-  /// kGeneralizedAlpha ("generalized-alpha"), "cpodes" (CpodesStepper:
+  /// kGeneralizedAlpha ("generalized-alpha"), kRadau ("radau"), "cpodes" (CpodesStepper:
   /// CPodes with flexcrank's error weights), or another make_integrator()
   /// name.
   std::string integrator = "cpodes";
   double accuracy = 1e-10;         ///< the error-controlled integrators' (set_accuracy)
-  AlphaPlan alpha;                 ///< generalized-alpha's options and step
-  int alpha_steps_per_sample = 1;  ///< generalized-alpha's steps per sample interval, for landings
+  AlphaPlan alpha;                 ///< the fixed-step methods' options and step
+  int alpha_steps_per_sample = 1;  ///< the fixed-step methods' steps per sample interval, for landings
   /// The integrators report every internal step to on_step; else only
   /// report times are seen (and every 20,000 internal steps of the
   /// error-controlled ones, for the CPU cap). generalized-alpha landing on a
@@ -112,8 +112,8 @@ class Stepping {
   // one of the three
   std::unique_ptr<SimTK::Integrator> integ_;
   std::unique_ptr<CpodesStepper> cpodes_;
-  std::unique_ptr<GeneralizedAlpha> alpha_;
-  SimTK::State between_;  // interpolated, when interpolated_
+  std::unique_ptr<FixedStepIntegrator> alpha_;  // generalized-alpha or Radau IIA
+  SimTK::State between_;                        // interpolated, when interpolated_
   bool interpolated_ = false;
   long alpha_steps_ = 0;  // generalized-alpha steps taken, for the CPU checks
   ReportTrail trail_;     // the integrator's reports before its present one

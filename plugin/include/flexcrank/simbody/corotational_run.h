@@ -90,11 +90,15 @@ enum class CorotationalSteady { revolutions, shooting };
 const char* to_string(CorotationalSteady m);
 
 /// The time integrator: CPodes (BDF, Newton, error-controlled by
-/// `accuracy`; SimTK::CPodes driven with flexcrank's error weights) or generalized-alpha (generalized_alpha.h: fixed
-/// equal steps, a Newton matrix reused across steps).
-enum class CorotationalIntegrator { cpodes, generalized_alpha };
+/// `accuracy`; SimTK::CPodes driven with flexcrank's error weights),
+/// generalized-alpha (generalized_alpha.h: fixed equal steps, second order,
+/// a Newton matrix reused across steps) or Radau IIA (radau_iia.h: fixed
+/// equal steps, fifth order, a Newton matrix per step of the revolution).
+enum class CorotationalIntegrator { cpodes, generalized_alpha, radau };
 const char* to_string(CorotationalIntegrator m);
-/// The integrator and generalized-alpha's settings (AlphaStepping): its
+/// Whether m takes fixed steps (AlphaStepping's settings).
+bool is_fixed_step(CorotationalIntegrator m);
+/// The integrator and the fixed-step methods' settings (AlphaStepping): its
 /// period is a revolution at the speed Omega (torque-driven, at the initial
 /// speed), and Newton's tolerance is relative to the rod length L.
 struct CorotationalIntegration : AlphaStepping {

@@ -46,7 +46,9 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "flexcrank/simbody/fixed_step.h"
 #include "flexcrank/simbody/integrators.h"
+#include "flexcrank/simbody/radau_iia.h"
 
 namespace flexcrank::simbody {
 
@@ -93,60 +95,35 @@ struct GeneralizedAlphaOptions {
   double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
 };
 
-class GeneralizedAlpha {
+class GeneralizedAlpha : public FixedStepIntegrator {
  public:
-  struct Stats {
-    long steps = 0;           ///< accepted steps (halved ones count their halves)
-    long iterations = 0;      ///< Newton iterations (one realization each)
-    long realizations = 0;    ///< realize(Acceleration) calls, Jacobians included
-    long jacobians = 0;       ///< finite-difference Jacobians
-    long factorizations = 0;  ///< of the Newton matrix
-    long halvings = 0;        ///< steps halved (no convergence)
-    long projections = 0;     ///< steps after which Simbody projected q or u
-  };
-
+  using Stats = FixedStepStats;
   /// @throws std::invalid_argument for options out of range.
   GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options = {});
 
   /// Starts from `start` (prescribed motion applied, constraints
   /// projected, realized through Acceleration: a_0 = udot_0).
   /// @throws std::invalid_argument when qdot != u for some mobilizer.
-  void initialize(const SimTK::State& start);
-
-  /// One step of length h > 0 (halved internally if Newton does not
-  /// converge). False on failure (no convergence after max_halvings, a
-  /// non-finite state, or Simbody throwing): message() says why, and the
-  /// state stays at the last accepted step.
-  bool step(double h);
-  /// Steps of equal length, at most h_max, to time t exactly.
-  bool step_to(double t, double h_max);
-
-  /// The last accepted state (time, q, u, z), realized through Velocity.
-  const SimTK::State& state();
-  /// The same, realized through Acceleration (one more realization when
-  /// the last Newton iterate was not exactly this state).
-  const SimTK::State& realized_state();
-  const std::string& message() const { return message_; }
-  const Stats& stats() const { return stats_; }
-  double time() const { return s_.getTime(); }
+  void initialize(const SimTK::State& start) override;
+  bool step(double h) override;
+  const SimTK::State& state() override;
+  const SimTK::State& realized_state() override;
+  double time() const override { return s_.getTime(); }
 
  private:
   struct Coefficients {
     double alpha_m, alpha_f, beta, gamma;
   };
-  bool attempt(double h);            // one step of h from the accepted state
-  bool iterate(double h);            // Newton from the predictor; xall_ on success
-  void place(double h);              // s_ at the xall_ iterate: time, q, u, prescribed motion
-  void set_iterate(double h);        // the same, realized through Acceleration
-  void predict(double h);            // xall_: udot extrapolated from the last two steps
-  void refresh_jacobian(double h);   // at the predicted end of a step of h
-  void make_groups(int nu);          // groups_ from the options' blocks
-  bool reaches(int j, int k) const;  // column j can change row k
+  bool attempt(double h);           // one step of h from the accepted state
+  bool iterate(double h);           // Newton from the predictor; xall_ on success
+  void place(double h);             // s_ at the xall_ iterate: time, q, u, prescribed motion
+  void set_iterate(double h);       // the same, realized through Acceleration
+  void predict(double h);           // xall_: udot extrapolated from the last two steps
+  void refresh_jacobian(double h);  // at the predicted end of a step of h
   void factor(double h);
   void accept(double h);  // the step to xall_: projected, the new step n
   void restore();         // s_ back at the accepted state
   void finish();          // a pending accepted state's prescribed motion set, realized through Velocity
-  double udot_free(int k) const;
 
   const SimTK::MultibodySystem& system_;
   GeneralizedAlphaOptions o_;
@@ -159,18 +136,13 @@ class GeneralizedAlpha {
   double t0_ = 0;
   SimTK::Vector ud_previous_;  // udot at step n - 1, h_previous_ before n (0: none)
   double h_previous_ = 0;
-  long index_ = 0;                        // accepted steps since initialize()
-  Eigen::VectorXi free_;                  // free u indices (q index = u index)
-  std::vector<bool> is_free_;             // per u
-  std::vector<double> weight_;            // per free speed
-  std::vector<std::vector<int>> groups_;  // free columns perturbed together
-  SimTK::Vector xall_;                    // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
-  Eigen::MatrixXd Jq_, Ju_;               // d udot_free / d q_free, d u_free
+  long index_ = 0;           // accepted steps since initialize()
+  SpeedJacobian jacobian_;   // the free speeds, their weights and Jacobian
+  SimTK::Vector xall_;       // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
+  Eigen::MatrixXd Jq_, Ju_;  // d udot_free / d q_free, d u_free
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   double factored_h_ = 0, jacobian_h_ = 0;  // the step the matrix, the Jacobian were made for
   bool jacobian_fresh_ = false, have_jacobian_ = false;
-  Stats stats_;
-  std::string message_;
 };
 
 /// A run's generalized-alpha settings, as a user gives them: steps and
@@ -192,17 +164,6 @@ struct AlphaStepping {
   bool smooth = false;
 };
 
-/// Whether steps a and b are the same to rounding (1e-12 of b): a matrix
-/// made for one serves the other.
-bool same_step(double a, double b);
-/// The fewest equal steps of at most h_max that make `span` (at least 1):
-/// a ratio within 1e-6 of a whole number counts as that number, which spares
-/// the rounding of a span taken as a difference of two times.
-int whole_steps(double span, double h_max);
-
-/// Adds a's counts to st (its attempts: steps plus halvings).
-void add_stats(IntegratorStats& st, const GeneralizedAlpha::Stats& a);
-
 /// The options and step `a` gives for a mechanism of characteristic length `length`
 /// sampled `interval` apart over a period `period` (both in seconds): the
 /// tolerances (Newton's and the constraints', kConstraintToleranceFactor
@@ -213,7 +174,14 @@ void add_stats(IntegratorStats& st, const GeneralizedAlpha::Stats& a);
 struct AlphaPlan {
   GeneralizedAlphaOptions options;
   double h_max = 0;  ///< the step [s]
+  /// The steps a period when the period is a whole number of sample
+  /// intervals (to 1e-9), so that the steps fall at the same places every
+  /// period; else 0 (RadauOptions::period_steps).
+  int period_steps = 0;
 };
+/// Radau IIA's options for the same plan: its tolerances, iterations,
+/// smoothness, weights and sparsity, and its period's steps.
+RadauOptions radau_options(const AlphaPlan& plan);
 /// @throws std::invalid_argument for no steps or a length, period or
 /// interval that is not positive.
 AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, double interval);

@@ -233,6 +233,11 @@ class PlanarMechanism {
 
 /// PlanarRunOptions::integrator's name for GeneralizedAlpha.
 inline constexpr const char* kGeneralizedAlpha = "generalized-alpha";
+/// PlanarRunOptions::integrator's name for RadauIIA.
+inline constexpr const char* kRadau = "radau";
+/// Whether `integrator` names one of the fixed-step methods (kGeneralizedAlpha,
+/// kRadau), which take PlanarRunOptions::alpha's steps.
+bool is_fixed_step(const std::string& integrator);
 
 struct PlanarRunOptions {
   double t_end = 0;  ///< the end time [s], after the start's (unless turns)

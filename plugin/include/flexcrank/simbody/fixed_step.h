@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// What flexcrank's two fixed-step implicit integrators share
+/// (generalized_alpha.h, radau_iia.h): their counters, their interface to
+/// the time-stepping driver, and the finite-difference Jacobian of a Simbody
+/// system's accelerations over its free (non-prescribed) coordinates and
+/// speeds.
+
+#include <string>
+#include <vector>
+
+#include <Simbody.h>
+#include <Eigen/Core>
+
+#include "flexcrank/simbody/integrators.h"
+
+namespace flexcrank::simbody {
+
+/// A fixed-step integrator's counts since its initialize().
+struct FixedStepStats {
+  long steps = 0;           ///< accepted steps (halved ones count their halves)
+  long iterations = 0;      ///< Newton iterations
+  long realizations = 0;    ///< realize(Acceleration) calls, Jacobians included
+  long jacobians = 0;       ///< finite-difference Jacobians
+  long factorizations = 0;  ///< of the Newton matrix
+  long halvings = 0;        ///< steps halved (no convergence)
+  long projections = 0;     ///< steps after which Simbody projected q or u
+};
+
+/// Adds a's counts to st (its attempts: steps plus halvings).
+void add_stats(IntegratorStats& st, const FixedStepStats& a);
+
+/// Whether steps a and b are the same to rounding (1e-12 of b): a matrix
+/// made for one serves the other.
+bool same_step(double a, double b);
+
+/// The fewest equal steps of at most h_max that make `span` (at least 1):
+/// a ratio within 1e-6 of a whole number counts as that number, which spares
+/// the rounding of a span taken as a difference of two times.
+int whole_steps(double span, double h_max);
+
+/// A fixed-step integrator of a Simbody system, as the runs drive it.
+class FixedStepIntegrator {
+ public:
+  virtual ~FixedStepIntegrator() = default;
+  /// Starts from `start` (prescribed motion applied, constraints
+  /// projected, realized through Acceleration).
+  /// @throws std::invalid_argument for a system the method cannot take.
+  virtual void initialize(const SimTK::State& start) = 0;
+  /// One step of length h > 0 (halved internally if Newton does not
+  /// converge). False on failure (no convergence after the halvings allowed,
+  /// a non-finite state, or Simbody throwing): message() says why, and the
+  /// state stays at the last accepted step.
+  virtual bool step(double h) = 0;
+  /// Steps of equal length, at most h_max, to time t exactly.
+  bool step_to(double t, double h_max);
+  /// The last accepted state (time, q, u, z), realized through Velocity.
+  virtual const SimTK::State& state() = 0;
+  /// The same, realized through Acceleration (one more realization when
+  /// the last Newton iterate was not exactly this state).
+  virtual const SimTK::State& realized_state() = 0;
+  virtual double time() const = 0;
+  const std::string& message() const { return message_; }
+  const FixedStepStats& stats() const { return stats_; }
+
+ protected:
+  FixedStepStats stats_;
+  std::string message_;
+};
+
+/// The finite-difference Jacobian of udot over a system's free coordinates
+/// and speeds (those Simbody does not prescribe), for systems with qdot = u
+/// (every mobilizer with as many q as u and N = I: Pin, Slider, Planar,
+/// Translation, ...).
+class SpeedJacobian {
+ public:
+  /// Reads the free speeds from `s` (realized through Instance) and checks
+  /// qdot = u. `weights` (empty, or one per coordinate) says what a unit of
+  /// each coordinate weighs in a convergence test; `blocks` (empty, or one
+  /// per coordinate) with `bandwidth` says that udot of a block depends
+  /// only on the blocks at most `bandwidth` away, so that columns of blocks
+  /// 2 bandwidth + 1 apart are perturbed together. `who` names the
+  /// integrator in the messages.
+  /// @throws std::invalid_argument when qdot != u or the options do not fit.
+  void setup(const SimTK::MultibodySystem& system, const SimTK::State& s, const std::vector<double>& weights,
+             const std::vector<int>& blocks, int bandwidth, const std::string& who);
+  int size() const { return static_cast<int>(free_.size()); }
+  int index(int k) const { return free_[k]; }  ///< the k-th free speed's index in u (and q)
+  bool is_free(int i) const { return is_free_[i]; }
+  double weight(int k) const { return weight_[k]; }
+  /// Jq = d udot_free / d q_free and Ju = d udot_free / d u_free at `s`
+  /// (its time, q and u set, prescribed motion applied). Leaves `s` at the
+  /// same q and u (no longer realized); returns the realizations it made (2
+  /// per group of columns, plus the base).
+  int compute(const SimTK::MultibodySystem& system, SimTK::State& s, Eigen::MatrixXd& Jq, Eigen::MatrixXd& Ju) const;
+
+ private:
+  bool reaches(int j, int k) const;  // column j can change row k
+  std::vector<int> free_, blocks_;
+  std::vector<bool> is_free_;
+  std::vector<double> weight_;
+  std::vector<std::vector<int>> groups_;  // free columns perturbed together
+  int bandwidth_ = 0;
+};
+
+}  // namespace flexcrank::simbody

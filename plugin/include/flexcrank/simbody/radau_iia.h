@@ -1,0 +1,147 @@
+#pragma once
+/// @file
+/// A fixed-step implicit integrator of fifth order for Simbody multibody
+/// systems: the three-stage Radau IIA collocation method (Hairer and
+/// Wanner, Solving ODEs II, IV.5), L-stable and stiffly accurate, written
+/// for the second-order form q' = u, u' = udot(t, q, u), with a simplified
+/// Newton iteration whose matrices are kept for every step of a period.
+///
+/// Simbody computes everything mechanical: every stage of every iterate is
+/// a state whose accelerations come from realize(Acceleration). The
+/// unknowns are the free speeds' accelerations A_i at the stages
+/// t_n + c_i h (c = (4 - sqrt 6) / 10, (4 + sqrt 6) / 10, 1), and with the
+/// method's matrix a_ij
+///
+///     U_i = u_n + h sum_j a_ij A_j
+///     Q_i = q_n + c_i h u_n + h^2 sum_j (a^2)_ij A_j
+///     R_i(A) = A_i - udot(t_n + c_i h, Q_i, U_i) = 0
+///
+/// and the step ends at the last stage (c_3 = 1): q_(n+1) = Q_3,
+/// u_(n+1) = U_3. z states (work ledgers, say) follow the same quadrature,
+/// z_(n+1) = z_n + h sum_j a_3j zdot_j. Newton's matrix
+/// I - h^2 a^2 (x) J_q - h a (x) J_u (J = d udot / d(q, u) by finite
+/// differences, SpeedJacobian) is block-diagonalised by the eigenvectors
+/// of a into one real and one complex block of the size of the free
+/// speeds (Hairer and Wanner's transformation), each factored once. The
+/// iteration starts from the previous step's collocation polynomial of the
+/// speeds, extrapolated (as Hairer and Wanner's RADAU5 extrapolates its
+/// stage values).
+///
+/// A period's Newton matrices: when the steps repeat with a period of
+/// period_steps steps (a crank at a prescribed speed, or a motor's steps
+/// planned at the same angles every turn), the matrix of each step of the
+/// period is made once, at the step's middle stage, and reused at the same
+/// step of every later period; it is made again only when Newton contracts
+/// too slowly with it. A beam's stiff directions turn with its chords, so a
+/// matrix kept across steps ages with the turn; one kept per place in the
+/// period does not. The matrices take 3 N^2 doubles a step (N free speeds):
+/// 11 MB for 200 steps at 49 free speeds.
+///
+/// Needs qdot = u (as GeneralizedAlpha); initialize() refuses other
+/// systems.
+
+#include <string>
+#include <vector>
+
+#include <Simbody.h>
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "flexcrank/simbody/fixed_step.h"
+
+namespace flexcrank::simbody {
+
+/// The runs' default steps a period for Radau IIA: one a sample at their
+/// 200 samples a revolution, where its steady-state error on the default
+/// model is 1e-7 of the response (docs/benchmarks.md).
+inline constexpr int kRadauSteps = 200;
+
+struct RadauOptions {
+  /// Newton converged when its last correction (times the contraction
+  /// theta / (1 - theta) it shows) moves every q at the step's end by at
+  /// most position_tolerance (absolute, in the state's units) and every u
+  /// by at most position_tolerance / h.
+  double position_tolerance = 1e-11;
+  /// Per coordinate, empty, or as GeneralizedAlphaOptions::weights.
+  std::vector<double> weights;
+  /// Optional sparsity of the Jacobian, as GeneralizedAlphaOptions::blocks.
+  std::vector<int> blocks;
+  int bandwidth = 0;
+  /// A correction at most this fraction of the previous one counts as
+  /// contracting; a slower iteration makes the matrix again.
+  double max_contraction = 0.8;
+  int max_iterations = 6;  ///< per attempt, without fixed_iterations
+  /// > 0: exactly this many iterations a step (redone with a fresh matrix
+  /// only when a correction is not max_contraction of the one before, or
+  /// the estimated error is 100 times the tolerance): a step is then a
+  /// smooth function of its start. 0: iterate to the tolerance.
+  int fixed_iterations = 2;
+  /// With fixed_iterations: never redo a step (as
+  /// GeneralizedAlphaOptions::smooth).
+  bool smooth = false;
+  /// > 0: the steps repeat every this many steps, and each keeps its own
+  /// Newton matrix (see the file's comment). 0: one matrix, kept until
+  /// Newton is slow.
+  int period_steps = 0;
+  /// The most the period's matrices may take; initialize() refuses more.
+  double max_matrix_bytes = 1024.0 * 1024 * 1024;
+  int max_halvings = 8;                 ///< of a step before giving up
+  double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
+};
+
+class RadauIIA : public FixedStepIntegrator {
+ public:
+  /// @throws std::invalid_argument for options out of range.
+  RadauIIA(const SimTK::MultibodySystem& system, const RadauOptions& options = {});
+
+  /// Starts from `start` (prescribed motion applied, constraints
+  /// projected, realized through Acceleration).
+  /// @throws std::invalid_argument when qdot != u for some mobilizer, or
+  /// the period's matrices would take more than max_matrix_bytes.
+  void initialize(const SimTK::State& start) override;
+  bool step(double h) override;
+  const SimTK::State& state() override;
+  const SimTK::State& realized_state() override;
+  double time() const override { return s_.getTime(); }
+
+ private:
+  // Newton's matrix for a step of h: its real and complex blocks, factored.
+  struct NewtonMatrix {
+    double h = 0;  // 0: none yet
+    Eigen::PartialPivLU<Eigen::MatrixXd> real;
+    Eigen::PartialPivLU<Eigen::MatrixXcd> complex;
+    long attempt = -1;  // the attempt it was made in
+  };
+  bool attempt(double h, NewtonMatrix& m);
+  bool iterate(double h, const NewtonMatrix& m);  // Newton from the predictor; stages_ on success
+  void make(double h, NewtonMatrix& m);           // a fresh Jacobian at the predicted middle stage, factored
+  void solve(const NewtonMatrix& m, const Eigen::MatrixXd& r, Eigen::MatrixXd& d) const;
+  void set_stage(double h, int i);  // s_'s time, q, u at stage i of a step of h
+  void place(double h, int i);      // the same with the prescribed motion applied
+  void predict(double h);           // stages_ from the previous step's collocation polynomial of u
+  void accept(double h);            // the step to stage 3: projected, the new step n
+  void restore();                   // s_ back at the accepted state
+  void finish();                    // a pending accepted state's prescribed motion set, realized through Velocity
+
+  const SimTK::MultibodySystem& system_;
+  RadauOptions o_;
+  SimTK::State s_;         // the working state: the accepted one between steps
+  bool realized_ = false;  // s_ realized through Acceleration at the accepted q, u
+  bool constrained_ = false;
+  bool pending_ = false;  // accepted, its prescribed motion not yet set
+  SimTK::Vector q0_, u0_, z0_;
+  double t0_ = 0;
+  SpeedJacobian jacobian_;
+  Eigen::MatrixXd stages_;           // nu x 3: the accelerations at the stages (free: the unknowns)
+  Eigen::MatrixXd first_stages_;     // the first step's prediction: no acceleration (the prescribed ones' known)
+  Eigen::MatrixXd previous_speeds_;  // nu x 4: the previous step's u at its start and its stages
+  double h_previous_ = 0;            // the previous step (0: none)
+  Eigen::MatrixXd zdots_;            // nz x 3: zdot at the stages' last iterate
+  Eigen::MatrixXd Jq_, Ju_;
+  std::vector<NewtonMatrix> period_;  // per step of the period (period_steps)
+  NewtonMatrix loose_;                // halved steps', or every step's without a period
+  long planned_ = 0;                  // steps taken through step()
+  long attempts_ = 0;
+};
+
+}  // namespace flexcrank::simbody
