@@ -13,7 +13,7 @@
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "support/corotational_slider_crank.h"
-#include "support/oscillator.h"
+#include "support/fixed_step_systems.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -68,12 +68,8 @@ TEST(GeneralizedAlpha, WithoutNumericalDampingKeepsTheOscillatorsEnergy) {
 
 TEST(GeneralizedAlpha, RefusesWhatItCannotIntegrate) {
   // A ball joint's quaternion: 4 q for 3 u.
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter(system);
-  SimTK::MobilizedBody::Ball ball(
-      matter.Ground(), SimTK::Transform(),
-      SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0, -1, 0), SimTK::Inertia(2))), SimTK::Transform());
-  system.realizeTopology();
+  const testing::BallJoint ball;
+  const SimTK::MultibodySystem& system = ball.system;
   GeneralizedAlpha ga(system);
   EXPECT_THROW(ga.initialize(system.getDefaultState()), std::invalid_argument);
   GeneralizedAlphaOptions bad;

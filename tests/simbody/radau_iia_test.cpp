@@ -17,7 +17,7 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "flexcrank/simbody/radau_iia.h"
-#include "support/oscillator.h"
+#include "support/fixed_step_systems.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -90,12 +90,8 @@ TEST(RadauIIA, KeepsEachStepsNewtonMatrixForTheNextPeriods) {
 
 TEST(RadauIIA, RefusesWhatItCannotIntegrate) {
   // A ball joint's quaternion: 4 q for 3 u.
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter(system);
-  SimTK::MobilizedBody::Ball ball(
-      matter.Ground(), SimTK::Transform(),
-      SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0, -1, 0), SimTK::Inertia(2))), SimTK::Transform());
-  system.realizeTopology();
+  const testing::BallJoint ball;
+  const SimTK::MultibodySystem& system = ball.system;
   RadauIIA radau(system);
   EXPECT_THROW(radau.initialize(system.getDefaultState()), std::invalid_argument);
   RadauOptions bad;

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "run_support.h"
+
 namespace flexcrank::simbody {
 
 namespace {
@@ -36,6 +38,68 @@ void add_stats(IntegratorStats& st, const FixedStepStats& a) {
   st.halvings = std::max(st.halvings, 0L) + a.halvings;
 }
 
+FixedStepIntegrator::FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name, int max_halvings,
+                                         double constraint_tolerance)
+    : system_(system),
+      name_(std::move(name)),
+      max_halvings_(max_halvings),
+      constraint_tolerance_(constraint_tolerance) {}
+
+void FixedStepIntegrator::begin(const SimTK::State& start, const std::vector<double>& weights,
+                                const std::vector<int>& blocks, int bandwidth, const std::string& who) {
+  s_ = start;
+  system_.realize(s_, SimTK::Stage::Instance);
+  system_.prescribe(s_);
+  system_.project(s_, constraint_tolerance_);
+  jacobian_.setup(system_, s_, weights, blocks, bandwidth, who);
+  constrained_ = s_.getNQErr() + s_.getNUErr() > 0;
+  pending_ = false;
+  system_.realize(s_, SimTK::Stage::Acceleration);
+  realized_ = true;
+  t0_ = s_.getTime();
+  q0_ = s_.getQ();
+  u0_ = s_.getU();
+  z0_ = s_.getZ();
+  planned_ = 0;
+  stats_ = FixedStepStats{};
+  message_.clear();
+}
+
+bool FixedStepIntegrator::step(double h) {
+  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument(name_ + ": expected a step h > 0");
+  std::vector<std::pair<double, int>> todo{{h, 0}};  // the pieces still to take, each with its depth
+  try {
+    while (!todo.empty()) {
+      const auto [piece, depth] = todo.back();
+      todo.pop_back();
+      if (attempt(piece, depth == 0)) {
+        accept(piece);
+        continue;
+      }
+      if (depth >= max_halvings_) {
+        restore();
+        message_ = name_ + ": Newton did not converge with the step halved " + std::to_string(depth) +
+                   " times (h = " + std::to_string(piece) + " s)";
+        return false;
+      }
+      ++stats_.halvings;
+      todo.push_back({0.5 * piece, depth + 1});
+      todo.push_back({0.5 * piece, depth + 1});
+    }
+  } catch (const std::exception& e) {
+    restore();
+    message_ = name_ + ": Simbody failed (" + e.what() + ")";
+    for (char& c : message_) c = c == '\n' ? ' ' : c;
+    return false;
+  }
+  ++planned_;
+  if (!internal::finite(s_.getY())) {
+    message_ = name_ + ": NaN or Inf in the state";
+    return false;
+  }
+  return true;
+}
+
 bool FixedStepIntegrator::step_to(double t, double h_max) {
   const double span = t - time();
   if (!(span > 0)) return true;
@@ -45,6 +109,62 @@ bool FixedStepIntegrator::step_to(double t, double h_max) {
     if (!step(h)) return false;
   }
   return true;
+}
+
+void FixedStepIntegrator::settle() {
+  if (constrained_) {
+    system_.prescribe(s_);
+    SimTK::ProjectOptions options(constraint_tolerance_);
+    options.setOption(SimTK::ProjectOptions::LocalOnly);
+    SimTK::ProjectResults rq, ru;
+    SimTK::Vector no_estimate;
+    system_.projectQ(s_, no_estimate, options, rq);
+    system_.realize(s_, SimTK::Stage::Velocity);
+    system_.projectU(s_, no_estimate, options, ru);
+    if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
+  } else {
+    // Nothing to project: the prescribed motion waits for the state's
+    // next reader (finish()), since the next step sets it again and the
+    // free coordinates' update never reads the prescribed ones'.
+    pending_ = true;
+  }
+  t0_ = s_.getTime();
+  q0_ = s_.getQ();
+  u0_ = s_.getU();
+  z0_ = s_.getZ();
+  ++stats_.steps;
+}
+
+void FixedStepIntegrator::restore() {
+  s_.updTime() = t0_;
+  s_.updQ() = q0_;
+  s_.updU() = u0_;
+  s_.updZ() = z0_;
+  pending_ = true;
+  finish();
+  realized_ = false;
+}
+
+void FixedStepIntegrator::finish() {
+  if (!pending_) return;
+  system_.prescribe(s_);
+  system_.realize(s_, SimTK::Stage::Velocity);
+  pending_ = false;
+}
+
+const SimTK::State& FixedStepIntegrator::state() {
+  finish();
+  return s_;
+}
+
+const SimTK::State& FixedStepIntegrator::realized_state() {
+  finish();
+  if (!realized_) {
+    system_.realize(s_, SimTK::Stage::Acceleration);
+    ++stats_.realizations;
+    realized_ = true;
+  }
+  return s_;
 }
 
 void SpeedJacobian::setup(const SimTK::MultibodySystem& system, const SimTK::State& s,

@@ -72,7 +72,8 @@ RadauOptions radau_options(const AlphaPlan& plan) {
 }
 
 GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options)
-    : system_(system), o_(options) {
+    : FixedStepIntegrator(system, "generalized-alpha", options.max_halvings, options.constraint_tolerance),
+      o_(options) {
   const double rho = o_.rho_infinity;
   if (!(rho >= 0 && rho <= 1) || !(o_.position_tolerance > 0) || !(o_.max_contraction > 0 && o_.max_contraction < 1) ||
       o_.max_iterations < 1 || o_.max_halvings < 0 || o_.fixed_iterations < 0 || o_.jacobian_interval < 0 ||
@@ -88,27 +89,14 @@ GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const G
 }
 
 void GeneralizedAlpha::initialize(const SimTK::State& start) {
-  s_ = start;
-  system_.realize(s_, SimTK::Stage::Instance);
-  system_.prescribe(s_);
-  system_.project(s_, o_.constraint_tolerance);
-  jacobian_.setup(system_, s_, o_.weights, o_.blocks, o_.bandwidth, "GeneralizedAlpha");
-  constrained_ = s_.getNQErr() + s_.getNUErr() > 0;
-  pending_ = false;
-  system_.realize(s_, SimTK::Stage::Acceleration);
-  t0_ = s_.getTime();
-  q0_ = s_.getQ();
-  u0_ = s_.getU();
-  z0_ = s_.getZ();
+  begin(start, o_.weights, o_.blocks, o_.bandwidth, "GeneralizedAlpha");
   ud0_ = s_.getUDot();
   zd0_ = s_.getZDot();
   a0_ = ud0_;
   h_previous_ = 0;
   index_ = 0;
-  realized_ = true;
   have_jacobian_ = jacobian_fresh_ = false;
   factored_h_ = 0;
-  message_.clear();
 }
 
 void GeneralizedAlpha::place(double h) {
@@ -230,108 +218,21 @@ void GeneralizedAlpha::accept(double h) {
   SimTK::Vector& z = s_.updZ();
   for (int i = 0; i < z.size(); ++i) z[i] = z0_[i] + 0.5 * h * (zd0_[i] + zd[i]);
   s_.updTime() = t0_ + h;
-  if (constrained_) {
-    system_.prescribe(s_);
-    SimTK::ProjectOptions options(o_.constraint_tolerance);
-    options.setOption(SimTK::ProjectOptions::LocalOnly);
-    SimTK::ProjectResults rq, ru;
-    SimTK::Vector no_estimate;
-    system_.projectQ(s_, no_estimate, options, rq);
-    system_.realize(s_, SimTK::Stage::Velocity);
-    system_.projectU(s_, no_estimate, options, ru);
-    if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
-  } else {
-    // Nothing to project: the prescribed motion waits for the state's
-    // next reader (finish()), since the next step's place() sets it again
-    // and the free coordinates' update never reads the prescribed ones'.
-    pending_ = true;
-  }
-  t0_ = s_.getTime();
-  q0_ = s_.getQ();
-  u0_ = s_.getU();
-  z0_ = s_.getZ();
+  settle();
   ud_previous_ = ud0_;
   h_previous_ = h;
   for (int i = 0; i < nu; ++i) ud0_[i] = xall_[i];
   zd0_ = zd;
   jacobian_fresh_ = false;
-  ++stats_.steps;
   ++index_;
 }
 
-bool GeneralizedAlpha::attempt(double h) {
+bool GeneralizedAlpha::attempt(double h, bool /*whole*/) {
   if (o_.jacobian_interval > 0 && index_ % o_.jacobian_interval == 0 && !jacobian_fresh_) refresh_jacobian(h);
   if (iterate(h)) return true;
   if (jacobian_fresh_ && same_step(jacobian_h_, h)) return false;  // fresh for this very step
   refresh_jacobian(h);
   return iterate(h);
-}
-
-bool GeneralizedAlpha::step(double h) {
-  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("GeneralizedAlpha::step: expected h > 0");
-  // Halving: a stack of the pieces still to take, each with its depth.
-  std::vector<std::pair<double, int>> todo{{h, 0}};
-  try {
-    while (!todo.empty()) {
-      const auto [piece, depth] = todo.back();
-      todo.pop_back();
-      if (attempt(piece)) {
-        accept(piece);
-        continue;
-      }
-      if (depth >= o_.max_halvings) {
-        restore();
-        message_ = "generalized-alpha: Newton did not converge with the step halved " + std::to_string(depth) +
-                   " times (h = " + std::to_string(piece) + " s)";
-        return false;
-      }
-      ++stats_.halvings;
-      todo.push_back({0.5 * piece, depth + 1});
-      todo.push_back({0.5 * piece, depth + 1});
-    }
-  } catch (const std::exception& e) {
-    restore();
-    message_ = std::string("generalized-alpha: Simbody failed (") + e.what() + ")";
-    for (char& c : message_) c = c == '\n' ? ' ' : c;
-    return false;
-  }
-  if (!finite(s_.getY())) {
-    message_ = "generalized-alpha: NaN or Inf in the state";
-    return false;
-  }
-  return true;
-}
-
-void GeneralizedAlpha::restore() {
-  s_.updTime() = t0_;
-  s_.updQ() = q0_;
-  s_.updU() = u0_;
-  s_.updZ() = z0_;
-  pending_ = true;
-  finish();
-  realized_ = false;
-}
-
-void GeneralizedAlpha::finish() {
-  if (!pending_) return;
-  system_.prescribe(s_);
-  system_.realize(s_, SimTK::Stage::Velocity);
-  pending_ = false;
-}
-
-const SimTK::State& GeneralizedAlpha::state() {
-  finish();
-  return s_;
-}
-
-const SimTK::State& GeneralizedAlpha::realized_state() {
-  finish();
-  if (!realized_) {
-    system_.realize(s_, SimTK::Stage::Acceleration);
-    ++stats_.realizations;
-    realized_ = true;
-  }
-  return s_;
 }
 
 }  // namespace flexcrank::simbody

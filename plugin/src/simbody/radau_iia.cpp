@@ -70,7 +70,8 @@ const Tableau& tableau() {
 
 }  // namespace
 
-RadauIIA::RadauIIA(const SimTK::MultibodySystem& system, const RadauOptions& options) : system_(system), o_(options) {
+RadauIIA::RadauIIA(const SimTK::MultibodySystem& system, const RadauOptions& options)
+    : FixedStepIntegrator(system, "Radau IIA", options.max_halvings, options.constraint_tolerance), o_(options) {
   if (!(o_.position_tolerance > 0) || !(o_.max_contraction > 0 && o_.max_contraction < 1) || o_.max_iterations < 1 ||
       o_.max_halvings < 0 || o_.fixed_iterations < 0 || o_.period_steps < 0 || !(o_.constraint_tolerance > 0) ||
       !(o_.max_matrix_bytes > 0)) {
@@ -81,11 +82,7 @@ RadauIIA::RadauIIA(const SimTK::MultibodySystem& system, const RadauOptions& opt
 }
 
 void RadauIIA::initialize(const SimTK::State& start) {
-  s_ = start;
-  system_.realize(s_, SimTK::Stage::Instance);
-  system_.prescribe(s_);
-  system_.project(s_, o_.constraint_tolerance);
-  jacobian_.setup(system_, s_, o_.weights, o_.blocks, o_.bandwidth, "RadauIIA");
+  begin(start, o_.weights, o_.blocks, o_.bandwidth, "RadauIIA");
   const int nf = jacobian_.size();
   const double bytes = 3.0 * nf * nf * sizeof(double) * o_.period_steps;
   if (bytes > o_.max_matrix_bytes) {
@@ -96,13 +93,6 @@ void RadauIIA::initialize(const SimTK::State& start) {
   }
   period_.assign(o_.period_steps, NewtonMatrix{});
   loose_ = NewtonMatrix{};
-  constrained_ = s_.getNQErr() + s_.getNUErr() > 0;
-  pending_ = false;
-  system_.realize(s_, SimTK::Stage::Acceleration);
-  t0_ = s_.getTime();
-  q0_ = s_.getQ();
-  u0_ = s_.getU();
-  z0_ = s_.getZ();
   const int nu = s_.getNU(), nz = s_.getNZ();
   stages_.resize(nu, kStages);
   for (int i = 0; i < nu; ++i) stages_.row(i).setConstant(jacobian_.is_free(i) ? 0.0 : s_.getUDot()[i]);
@@ -110,10 +100,7 @@ void RadauIIA::initialize(const SimTK::State& start) {
   for (int i = 0; i < nz; ++i) zdots_.row(i).setConstant(s_.getZDot()[i]);
   first_stages_ = stages_;
   h_previous_ = 0;
-  planned_ = attempts_ = 0;
-  realized_ = true;
-  stats_ = FixedStepStats{};
-  message_.clear();
+  attempts_ = 0;
 }
 
 void RadauIIA::set_stage(double h, int i) {
@@ -260,7 +247,8 @@ bool RadauIIA::iterate(double h, const NewtonMatrix& m) {
   return false;
 }
 
-bool RadauIIA::attempt(double h, NewtonMatrix& m) {
+bool RadauIIA::attempt(double h, bool whole) {
+  NewtonMatrix& m = whole && !period_.empty() ? period_[planned_ % o_.period_steps] : loose_;
   ++attempts_;
   if (!(m.h > 0) || std::abs(h - m.h) > kStepMismatch * m.h) make(h, m);
   if (iterate(h, m)) return true;
@@ -274,98 +262,13 @@ void RadauIIA::accept(double h) {
   set_stage(h, kStages - 1);
   SimTK::Vector& z = s_.updZ();
   for (int i = 0; i < z.size(); ++i) z[i] = z0_[i] + h * t.a.row(kStages - 1).dot(zdots_.row(i));
-  if (constrained_) {
-    system_.prescribe(s_);
-    SimTK::ProjectOptions options(o_.constraint_tolerance);
-    options.setOption(SimTK::ProjectOptions::LocalOnly);
-    SimTK::ProjectResults rq, ru;
-    SimTK::Vector no_estimate;
-    system_.projectQ(s_, no_estimate, options, rq);
-    system_.realize(s_, SimTK::Stage::Velocity);
-    system_.projectU(s_, no_estimate, options, ru);
-    if (rq.getAnyChangeMade() || ru.getAnyChangeMade()) ++stats_.projections;
-  } else {
-    pending_ = true;  // as generalized-alpha's: the next step's stages set it anyway
-  }
   previous_speeds_.resize(u0_.size(), kStages + 1);
   for (int k = 0; k < u0_.size(); ++k) {
     previous_speeds_(k, 0) = u0_[k];
     for (int i = 0; i < kStages; ++i) previous_speeds_(k, i + 1) = u0_[k] + h * t.a.row(i).dot(stages_.row(k));
   }
-  t0_ = s_.getTime();
-  q0_ = s_.getQ();
-  u0_ = s_.getU();
-  z0_ = s_.getZ();
+  settle();
   h_previous_ = h;
-  ++stats_.steps;
-}
-
-bool RadauIIA::step(double h) {
-  if (!(h > 0) || !std::isfinite(h)) throw std::invalid_argument("RadauIIA::step: expected h > 0");
-  NewtonMatrix& whole = period_.empty() ? loose_ : period_[planned_ % o_.period_steps];
-  std::vector<std::pair<double, int>> todo{{h, 0}};  // the pieces still to take, each with its depth
-  try {
-    while (!todo.empty()) {
-      const auto [piece, depth] = todo.back();
-      todo.pop_back();
-      if (attempt(piece, depth == 0 ? whole : loose_)) {
-        accept(piece);
-        continue;
-      }
-      if (depth >= o_.max_halvings) {
-        restore();
-        message_ = "Radau IIA: Newton did not converge with the step halved " + std::to_string(depth) +
-                   " times (h = " + std::to_string(piece) + " s)";
-        return false;
-      }
-      ++stats_.halvings;
-      todo.push_back({0.5 * piece, depth + 1});
-      todo.push_back({0.5 * piece, depth + 1});
-    }
-  } catch (const std::exception& e) {
-    restore();
-    message_ = std::string("Radau IIA: Simbody failed (") + e.what() + ")";
-    for (char& c : message_) c = c == '\n' ? ' ' : c;
-    return false;
-  }
-  ++planned_;
-  if (!finite(s_.getY())) {
-    message_ = "Radau IIA: NaN or Inf in the state";
-    return false;
-  }
-  return true;
-}
-
-void RadauIIA::restore() {
-  s_.updTime() = t0_;
-  s_.updQ() = q0_;
-  s_.updU() = u0_;
-  s_.updZ() = z0_;
-  pending_ = true;
-  finish();
-  realized_ = false;
-}
-
-void RadauIIA::finish() {
-  if (!pending_) return;
-  system_.prescribe(s_);
-  system_.realize(s_, SimTK::Stage::Velocity);
-  pending_ = false;
-}
-
-const SimTK::State& RadauIIA::state() {
-  finish();
-  return s_;
-}
-
-const SimTK::State& RadauIIA::realized_state() {
-  finish();
-  if (!realized_) {
-    system_.realize(s_, SimTK::Stage::Acceleration);
-    ++stats_.realizations;
-    realized_ = true;
-  }
-  return s_;
 }
 
 }  // namespace flexcrank::simbody

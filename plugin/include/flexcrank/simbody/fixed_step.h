@@ -39,35 +39,6 @@ bool same_step(double a, double b);
 /// the rounding of a span taken as a difference of two times.
 int whole_steps(double span, double h_max);
 
-/// A fixed-step integrator of a Simbody system, as the runs drive it.
-class FixedStepIntegrator {
- public:
-  virtual ~FixedStepIntegrator() = default;
-  /// Starts from `start` (prescribed motion applied, constraints
-  /// projected, realized through Acceleration).
-  /// @throws std::invalid_argument for a system the method cannot take.
-  virtual void initialize(const SimTK::State& start) = 0;
-  /// One step of length h > 0 (halved internally if Newton does not
-  /// converge). False on failure (no convergence after the halvings allowed,
-  /// a non-finite state, or Simbody throwing): message() says why, and the
-  /// state stays at the last accepted step.
-  virtual bool step(double h) = 0;
-  /// Steps of equal length, at most h_max, to time t exactly.
-  bool step_to(double t, double h_max);
-  /// The last accepted state (time, q, u, z), realized through Velocity.
-  virtual const SimTK::State& state() = 0;
-  /// The same, realized through Acceleration (one more realization when
-  /// the last Newton iterate was not exactly this state).
-  virtual const SimTK::State& realized_state() = 0;
-  virtual double time() const = 0;
-  const std::string& message() const { return message_; }
-  const FixedStepStats& stats() const { return stats_; }
-
- protected:
-  FixedStepStats stats_;
-  std::string message_;
-};
-
 /// The finite-difference Jacobian of udot over a system's free coordinates
 /// and speeds (those Simbody does not prescribe), for systems with qdot = u
 /// (every mobilizer with as many q as u and N = I: Pin, Slider, Planar,
@@ -101,6 +72,77 @@ class SpeedJacobian {
   std::vector<double> weight_;
   std::vector<std::vector<int>> groups_;  // free columns perturbed together
   int bandwidth_ = 0;
+};
+
+/// A fixed-step integrator of a Simbody system, as the runs drive it: the
+/// accepted state and what every such method does with it (halving a step
+/// Newton cannot take, projecting the constraints after a step, reading the
+/// state out). A method supplies initialize() (calling begin()), an attempt
+/// at a step and its acceptance (ending with settle()).
+class FixedStepIntegrator {
+ public:
+  virtual ~FixedStepIntegrator() = default;
+  /// Starts from `start` (prescribed motion applied, constraints
+  /// projected, realized through Acceleration).
+  /// @throws std::invalid_argument for a system the method cannot take.
+  virtual void initialize(const SimTK::State& start) = 0;
+  /// One step of length h > 0, halved (up to max_halvings times) where
+  /// Newton does not converge. False on failure (no convergence, a
+  /// non-finite state, or Simbody throwing): message() says why, and the
+  /// state stays at the last accepted step.
+  /// @throws std::invalid_argument for h not positive and finite.
+  bool step(double h);
+  /// Steps of equal length, at most h_max, to time t exactly.
+  bool step_to(double t, double h_max);
+  /// The last accepted state (time, q, u, z), realized through Velocity.
+  const SimTK::State& state();
+  /// The same, realized through Acceleration (one more realization when
+  /// the last Newton iterate was not exactly this state).
+  const SimTK::State& realized_state();
+  double time() const { return s_.getTime(); }
+  const std::string& message() const { return message_; }
+  const FixedStepStats& stats() const { return stats_; }
+
+ protected:
+  /// `name` says who failed in message().
+  FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name, int max_halvings,
+                      double constraint_tolerance);
+  /// initialize()'s common part: s_ from `start`, its prescribed motion
+  /// set, its constraints projected, the free speeds read
+  /// (SpeedJacobian::setup), realized through Acceleration; the accepted
+  /// step (t0_, q0_, u0_, z0_) there, and the counts cleared.
+  void begin(const SimTK::State& start, const std::vector<double>& weights, const std::vector<int>& blocks,
+             int bandwidth, const std::string& who);
+  /// An attempt at a step of h from the accepted state (`whole`: the step
+  /// step() was asked for, not a piece of a halved one). False: Newton did
+  /// not converge.
+  virtual bool attempt(double h, bool whole) = 0;
+  /// Makes the attempted step of h the accepted one, ending with settle().
+  virtual void accept(double h) = 0;
+  /// accept()'s common end, with s_ at the new step's time, q, u and z:
+  /// the constraints projected (or, with none in use, the prescribed motion
+  /// left for the state's next reader, since the next step sets it anyway),
+  /// the accepted step recorded and counted.
+  void settle();
+  void restore();  // s_ back at the accepted state
+  void finish();   // a pending accepted state's prescribed motion set, realized through Velocity
+
+  const SimTK::MultibodySystem& system_;
+  SpeedJacobian jacobian_;  // the free speeds, their weights and Jacobian
+  SimTK::State s_;          // the working state: the accepted one between steps
+  bool realized_ = false;   // s_ realized through Acceleration at the accepted q, u
+  bool constrained_ = false;
+  bool pending_ = false;        // accepted, its prescribed motion not yet set
+  SimTK::Vector q0_, u0_, z0_;  // the accepted step n
+  double t0_ = 0;
+  long planned_ = 0;  // steps taken through step()
+  FixedStepStats stats_;
+  std::string message_;
+
+ private:
+  std::string name_;
+  int max_halvings_;
+  double constraint_tolerance_;
 };
 
 }  // namespace flexcrank::simbody

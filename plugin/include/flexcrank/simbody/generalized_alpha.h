@@ -105,39 +105,26 @@ class GeneralizedAlpha : public FixedStepIntegrator {
   /// projected, realized through Acceleration: a_0 = udot_0).
   /// @throws std::invalid_argument when qdot != u for some mobilizer.
   void initialize(const SimTK::State& start) override;
-  bool step(double h) override;
-  const SimTK::State& state() override;
-  const SimTK::State& realized_state() override;
-  double time() const override { return s_.getTime(); }
 
  private:
   struct Coefficients {
     double alpha_m, alpha_f, beta, gamma;
   };
-  bool attempt(double h);           // one step of h from the accepted state
+  bool attempt(double h, bool whole) override;
+  void accept(double h) override;   // the step to xall_: projected, the new step n
   bool iterate(double h);           // Newton from the predictor; xall_ on success
   void place(double h);             // s_ at the xall_ iterate: time, q, u, prescribed motion
   void set_iterate(double h);       // the same, realized through Acceleration
   void predict(double h);           // xall_: udot extrapolated from the last two steps
   void refresh_jacobian(double h);  // at the predicted end of a step of h
   void factor(double h);
-  void accept(double h);  // the step to xall_: projected, the new step n
-  void restore();         // s_ back at the accepted state
-  void finish();          // a pending accepted state's prescribed motion set, realized through Velocity
 
-  const SimTK::MultibodySystem& system_;
   GeneralizedAlphaOptions o_;
   Coefficients c_{};
-  SimTK::State s_;                               // the working state: the accepted one between steps
-  bool realized_ = false;                        // s_ realized through Acceleration at the accepted q, u
-  bool constrained_ = false;                     // constraint equations in use: project after every step
-  bool pending_ = false;                         // accepted, its prescribed motion not yet set
-  SimTK::Vector q0_, u0_, z0_, a0_, ud0_, zd0_;  // accepted step n
-  double t0_ = 0;
-  SimTK::Vector ud_previous_;  // udot at step n - 1, h_previous_ before n (0: none)
+  SimTK::Vector a0_, ud0_, zd0_;  // accepted step n (its q, u, z: FixedStepIntegrator's)
+  SimTK::Vector ud_previous_;     // udot at step n - 1, h_previous_ before n (0: none)
   double h_previous_ = 0;
   long index_ = 0;           // accepted steps since initialize()
-  SpeedJacobian jacobian_;   // the free speeds, their weights and Jacobian
   SimTK::Vector xall_;       // udot_(n+1): the unknowns at the free speeds, the known ones elsewhere
   Eigen::MatrixXd Jq_, Ju_;  // d udot_free / d q_free, d u_free
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
@@ -145,9 +132,12 @@ class GeneralizedAlpha : public FixedStepIntegrator {
   bool jacobian_fresh_ = false, have_jacobian_ = false;
 };
 
-/// A run's generalized-alpha settings, as a user gives them: steps and
-/// Jacobians per period of the motion, the spectral radius, and Newton's
-/// tolerance relative to a characteristic length of the mechanism.
+/// A run's fixed-step settings, as a user gives them: steps and Jacobians
+/// per period of the motion, the spectral radius, and Newton's tolerance
+/// relative to a characteristic length of the mechanism. Radau IIA
+/// (radau_options) takes the steps, iterations, tolerance and smoothness;
+/// the spectral radius and the Jacobians a period are generalized-alpha's
+/// only (Radau keeps a matrix per step of the period).
 struct AlphaStepping {
   /// At least this many equal steps a period, rounded up to a whole number
   /// per sample interval.

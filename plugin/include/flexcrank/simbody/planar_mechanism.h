@@ -247,12 +247,12 @@ struct PlanarRunOptions {
   int turns = 0;
   int samples = 360;        ///< reported samples after t = 0, equally spaced
   double accuracy = 1e-10;  ///< the integrator's relative accuracy
-  /// An integrator name (integrators.h) or kGeneralizedAlpha; empty:
+  /// An integrator name (integrators.h), kGeneralizedAlpha or kRadau; empty:
   /// RK-Merson for rigid links, CPodes (BDF, for the beams' stiff axial and
   /// high bending modes; driven with flexcrank's own error weights,
   /// docs/mechanism_file.md) when a link is flexible.
   std::string integrator;
-  /// generalized-alpha's settings (accuracy unused). Its period is the
+  /// The fixed-step methods' settings (accuracy unused). Their period is the
   /// mechanism's: a turn of a motor on a pin at the start's speed (at its
   /// free speed from rest), else model::time_period, else the run's span.
   /// Newton's tolerance is relative to spec().size; an angle counts as the
@@ -260,7 +260,7 @@ struct PlanarRunOptions {
   /// sub-element). The Jacobian is dense (the loops couple every body)
   /// unless alpha_blocks says otherwise.
   AlphaStepping alpha;
-  /// generalized-alpha's Jacobian sparsity (GeneralizedAlphaOptions::blocks
+  /// The fixed-step methods' Jacobian sparsity (GeneralizedAlphaOptions::blocks
   /// and bandwidth, over the state's q), for a caller who knows which
   /// coordinates couple (the slider-crank's rod nodes: run_corotational);
   /// empty: dense.

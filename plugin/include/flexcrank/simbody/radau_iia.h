@@ -51,9 +51,10 @@
 
 namespace flexcrank::simbody {
 
-/// The runs' default steps a period for Radau IIA: one a sample at their
-/// 200 samples a revolution, where its steady-state error on the default
-/// model is 1e-7 of the response (docs/benchmarks.md).
+/// The runs' default steps a period for Radau IIA: one a sample at
+/// `corotational`'s 200 samples a revolution, where its steady-state error
+/// on the lightly damped default rod is 1.1e-7 of the response, seventy
+/// times below generalized-alpha's at 1,000 steps (docs/benchmarks.md).
 inline constexpr int kRadauSteps = 200;
 
 struct RadauOptions {
@@ -99,10 +100,6 @@ class RadauIIA : public FixedStepIntegrator {
   /// @throws std::invalid_argument when qdot != u for some mobilizer, or
   /// the period's matrices would take more than max_matrix_bytes.
   void initialize(const SimTK::State& start) override;
-  bool step(double h) override;
-  const SimTK::State& state() override;
-  const SimTK::State& realized_state() override;
-  double time() const override { return s_.getTime(); }
 
  private:
   // Newton's matrix for a step of h: its real and complex blocks, factored.
@@ -112,26 +109,16 @@ class RadauIIA : public FixedStepIntegrator {
     Eigen::PartialPivLU<Eigen::MatrixXcd> complex;
     long attempt = -1;  // the attempt it was made in
   };
-  bool attempt(double h, NewtonMatrix& m);
+  bool attempt(double h, bool whole) override;    // with the period's matrix of this step when whole
+  void accept(double h) override;                 // the step to stage 3: projected, the new step n
   bool iterate(double h, const NewtonMatrix& m);  // Newton from the predictor; stages_ on success
   void make(double h, NewtonMatrix& m);           // a fresh Jacobian at the predicted middle stage, factored
   void solve(const NewtonMatrix& m, const Eigen::MatrixXd& r, Eigen::MatrixXd& d) const;
   void set_stage(double h, int i);  // s_'s time, q, u at stage i of a step of h
   void place(double h, int i);      // the same with the prescribed motion applied
   void predict(double h);           // stages_ from the previous step's collocation polynomial of u
-  void accept(double h);            // the step to stage 3: projected, the new step n
-  void restore();                   // s_ back at the accepted state
-  void finish();                    // a pending accepted state's prescribed motion set, realized through Velocity
 
-  const SimTK::MultibodySystem& system_;
   RadauOptions o_;
-  SimTK::State s_;         // the working state: the accepted one between steps
-  bool realized_ = false;  // s_ realized through Acceleration at the accepted q, u
-  bool constrained_ = false;
-  bool pending_ = false;  // accepted, its prescribed motion not yet set
-  SimTK::Vector q0_, u0_, z0_;
-  double t0_ = 0;
-  SpeedJacobian jacobian_;
   Eigen::MatrixXd stages_;           // nu x 3: the accelerations at the stages (free: the unknowns)
   Eigen::MatrixXd first_stages_;     // the first step's prediction: no acceleration (the prescribed ones' known)
   Eigen::MatrixXd previous_speeds_;  // nu x 4: the previous step's u at its start and its stages
@@ -140,7 +127,6 @@ class RadauIIA : public FixedStepIntegrator {
   Eigen::MatrixXd Jq_, Ju_;
   std::vector<NewtonMatrix> period_;  // per step of the period (period_steps)
   NewtonMatrix loose_;                // halved steps', or every step's without a period
-  long planned_ = 0;                  // steps taken through step()
   long attempts_ = 0;
 };
 

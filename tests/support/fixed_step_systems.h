@@ -1,7 +1,8 @@
 #pragma once
-// A mass m on a slider with a spring k, x(0) = 1, v(0) = 0, whose solution
-// x = cos(w t) is known: the fixed-step integrators' order and damping are
-// measured on it.
+// Systems for the fixed-step integrators' tests: a mass m on a slider with
+// a spring k, x(0) = 1, v(0) = 0, whose solution x = cos(w t) is known
+// (their order and damping are measured on it), and a body on a ball joint,
+// whose quaternion (4 q for 3 u) they refuse.
 
 #include <cmath>
 
@@ -45,6 +46,18 @@ struct Oscillator {
     EXPECT_TRUE(integrator.step_to(1.25 * period(), period() / n)) << integrator.message();
     EXPECT_EQ(integrator.stats().steps, 5 * n / 4);
     return error(integrator);
+  }
+};
+
+struct BallJoint {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::MobilizedBody::Ball ball;
+  BallJoint()
+      : ball(matter.Ground(), SimTK::Transform(),
+             SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0, -1, 0), SimTK::Inertia(2))),
+             SimTK::Transform()) {
+    system.realizeTopology();
   }
 };
 
