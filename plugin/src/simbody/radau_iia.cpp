@@ -160,8 +160,8 @@ void RadauIIA::make(double h, NewtonMatrix& m) {
   if (h_previous_ > 0) {
     place(h, 1);  // the middle stage: the stiff directions' turn is shared by both ends
   } else {
-    // The first step's stages are predicted from the start's udot alone,
-    // far off where a stiff component is not at rest: the start instead.
+    // The first step has no polynomial to predict its stages from (they
+    // start at no acceleration): its matrix is the start's.
     s_.updTime() = t0_;
     s_.updQ() = q0_;
     s_.updU() = u0_;

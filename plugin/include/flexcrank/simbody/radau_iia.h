@@ -32,10 +32,12 @@
 /// planned at the same angles every turn), the matrix of each step of the
 /// period is made once, at the step's middle stage, and reused at the same
 /// step of every later period; it is made again only when Newton contracts
-/// too slowly with it. A beam's stiff directions turn with its chords, so a
-/// matrix kept across steps ages with the turn; one kept per place in the
-/// period does not. The matrices take 3 N^2 doubles a step (N free speeds):
-/// 11 MB for 200 steps at 49 free speeds.
+/// too slowly with it, or when the step is more than 1% off the one it was
+/// made for (a motor's planned steps move while its speed settles). A
+/// beam's stiff directions turn with its chords, so a matrix kept across
+/// steps ages with the turn; one kept per place in the period does not. The
+/// matrices take 3 N^2 doubles a step (N free speeds): 11 MB for 200 steps
+/// at 49 free speeds.
 ///
 /// Needs qdot = u (as GeneralizedAlpha); initialize() refuses other
 /// systems.
