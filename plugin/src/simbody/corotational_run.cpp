@@ -405,7 +405,7 @@ CorotationalRunOptions monodromy_options(const CorotationalRunOptions& o) {
 // integration; the differences are taken with monodromy_options').
 bool monodromy(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunLog& log, CorotationalRun& run,
                const Eigen::VectorXd& z0, const Eigen::VectorXd& b, const Groups& g, Eigen::MatrixXd& Psi) {
-  const bool alpha = is_fixed_step(o.integration.method);
+  const bool fixed = is_fixed_step(o.integration.method);
   const CorotationalRunOptions mo = monodromy_options(o);
   const Eigen::VectorXd response = b - z0;
   const double h[3] = {std::max(g.norm(response, 0), 1e-9 * m.nominal().L),
@@ -415,7 +415,7 @@ bool monodromy(const PlanarSliderCrank& m, const CorotationalRunOptions& o, RunL
   Psi.resize(n, n);
   Revolution rev;
   Eigen::VectorXd base = b, zT;
-  if (alpha && !propagate(m, mo, log, run, z0, rev, base)) return false;  // P(z0) of the converged steps
+  if (fixed && !propagate(m, mo, log, run, z0, rev, base)) return false;  // P(z0) of the converged steps
   for (int j = 0; j < n; ++j) {
     const double hj = h[std::min(j / g.half, 2)];
     Eigen::VectorXd z = z0;

@@ -38,12 +38,38 @@ void add_stats(IntegratorStats& st, const FixedStepStats& a) {
   st.halvings = std::max(st.halvings, 0L) + a.halvings;
 }
 
-FixedStepIntegrator::FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name, int max_halvings,
-                                         double constraint_tolerance)
+NewtonVerdict newton_verdict(const FixedStepOptions& o, int it, double norm, double previous) {
+  const bool fixed = o.fixed_iterations > 0;
+  const double theta = it == 1 ? 0 : norm / previous;
+  if (fixed && o.smooth) return it == o.fixed_iterations ? NewtonVerdict::converged : NewtonVerdict::more;
+  if (it > 1 && !(theta < o.max_contraction)) return NewtonVerdict::failed;
+  // The error left: the correction, times theta / (1 - theta) after the first.
+  const double left = it == 1 ? norm : theta / (1 - theta) * norm;
+  if (fixed && it == o.fixed_iterations) {
+    // The step is the method's: done after exactly these iterations unless
+    // far (kFixedSlack) from the tolerance (then redone), never cut by the
+    // tolerance itself (which would make the step depend on the iterate's
+    // noise).
+    return left <= kFixedSlack ? NewtonVerdict::converged : NewtonVerdict::failed;
+  }
+  if (!fixed && left <= 1) return NewtonVerdict::converged;
+  return it < (fixed ? o.fixed_iterations : o.max_iterations) ? NewtonVerdict::more : NewtonVerdict::failed;
+}
+
+FixedStepIntegrator::FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name,
+                                         const FixedStepOptions& options)
     : system_(system),
       name_(std::move(name)),
-      max_halvings_(max_halvings),
-      constraint_tolerance_(constraint_tolerance) {}
+      max_halvings_(options.max_halvings),
+      constraint_tolerance_(options.constraint_tolerance) {
+  if (!(options.position_tolerance > 0) || !(options.max_contraction > 0 && options.max_contraction < 1) ||
+      options.max_iterations < 1 || options.max_halvings < 0 || options.fixed_iterations < 0 ||
+      !(options.constraint_tolerance > 0)) {
+    throw std::invalid_argument(name_ +
+                                ": expected positive tolerances, a contraction in (0, 1), at least one iteration and "
+                                "no negative halvings or iterations");
+  }
+}
 
 void FixedStepIntegrator::begin(const SimTK::State& start, const std::vector<double>& weights,
                                 const std::vector<int>& blocks, int bandwidth, const std::string& who) {

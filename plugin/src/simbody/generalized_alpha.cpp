@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <utility>
 
@@ -13,10 +12,6 @@ namespace flexcrank::simbody {
 namespace {
 
 using internal::finite;
-
-// With fixed iterations, how far above the tolerance the estimated error
-// after the last iteration may be before the step is redone.
-constexpr double kFixedSlack = 100;
 
 }  // namespace
 
@@ -34,8 +29,9 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
   // Whole steps per sample interval (the ratio's rounding error spared).
   const int per_sample = std::max(1, static_cast<int>(std::ceil(a.steps_per_period * interval / period * (1 - 1e-12))));
   plan.h_max = interval / per_sample;
+  const double ratio = period / interval;  // samples a period
+  const int samples = std::max(1, static_cast<int>(std::lround(ratio)));
   if (a.jacobians_per_period > 0) {
-    const int samples = std::max(1, static_cast<int>(std::lround(period / interval)));
     const double want = static_cast<double>(samples) / a.jacobians_per_period;
     int d = 1;
     for (int k = 1; k <= samples; ++k) {
@@ -43,10 +39,7 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
     }
     go.jacobian_interval = d * per_sample;
   }
-  const double samples = period / interval;
-  if (std::abs(samples - std::round(samples)) <= 1e-9 * samples) {
-    plan.period_steps = per_sample * static_cast<int>(std::lround(samples));
-  }
+  if (std::abs(ratio - samples) <= 1e-9 * ratio) plan.period_steps = per_sample * samples;
   // Smooth steps are never redone, so their Jacobian must stay good
   // without the refreshes of slow iterations: one every sample interval
   // (8 a period failed a step on the bundled compressor).
@@ -55,32 +48,17 @@ AlphaPlan alpha_plan(const AlphaStepping& a, double length, double period, doubl
 }
 
 RadauOptions radau_options(const AlphaPlan& plan) {
-  const GeneralizedAlphaOptions& go = plan.options;
   RadauOptions ro;
-  ro.position_tolerance = go.position_tolerance;
-  ro.weights = go.weights;
-  ro.blocks = go.blocks;
-  ro.bandwidth = go.bandwidth;
-  ro.max_contraction = go.max_contraction;
-  ro.max_iterations = go.max_iterations;
-  ro.fixed_iterations = go.fixed_iterations;
-  ro.smooth = go.smooth;
+  static_cast<FixedStepOptions&>(ro) = plan.options;
   ro.period_steps = plan.period_steps;
-  ro.max_halvings = go.max_halvings;
-  ro.constraint_tolerance = go.constraint_tolerance;
   return ro;
 }
 
 GeneralizedAlpha::GeneralizedAlpha(const SimTK::MultibodySystem& system, const GeneralizedAlphaOptions& options)
-    : FixedStepIntegrator(system, "generalized-alpha", options.max_halvings, options.constraint_tolerance),
-      o_(options) {
+    : FixedStepIntegrator(system, "generalized-alpha", options), o_(options) {
   const double rho = o_.rho_infinity;
-  if (!(rho >= 0 && rho <= 1) || !(o_.position_tolerance > 0) || !(o_.max_contraction > 0 && o_.max_contraction < 1) ||
-      o_.max_iterations < 1 || o_.max_halvings < 0 || o_.fixed_iterations < 0 || o_.jacobian_interval < 0 ||
-      !(o_.constraint_tolerance > 0)) {
-    throw std::invalid_argument(
-        "GeneralizedAlpha: expected rho_infinity in [0, 1], positive tolerances, a contraction in (0, 1), at least "
-        "one iteration and no negative halvings");
+  if (!(rho >= 0 && rho <= 1) || o_.jacobian_interval < 0) {
+    throw std::invalid_argument("GeneralizedAlpha: expected rho_infinity in [0, 1] and no negative Jacobian interval");
   }
   c_.alpha_m = (2 * rho - 1) / (rho + 1);
   c_.alpha_f = rho / (rho + 1);
@@ -161,9 +139,7 @@ bool GeneralizedAlpha::iterate(double h) {
   predict(h);
   Eigen::VectorXd r(nf);
   double previous = 0;
-  const bool fixed = o_.fixed_iterations > 0;
-  const int most = fixed ? o_.fixed_iterations : o_.max_iterations;
-  for (int it = 1; it <= most; ++it) {
+  for (int it = 1;; ++it) {
     set_iterate(h);
     ++stats_.iterations;
     const SimTK::Vector& ud = s_.getUDot();
@@ -182,25 +158,10 @@ bool GeneralizedAlpha::iterate(double h) {
     // position_tolerance / h.
     const double norm = std::max(bq, gu * h) * dmax / o_.position_tolerance;
     if (!std::isfinite(norm)) return false;
-    const double theta = it == 1 ? 0 : norm / previous;
-    const bool converged = it == 1 ? norm <= 1 : theta < 1 && theta / (1 - theta) * norm <= 1;
-    if (fixed && o_.smooth) {
-      if (it == o_.fixed_iterations) return true;
-      previous = norm;
-      continue;
-    }
-    if (it > 1 && !(theta < o_.max_contraction)) return false;
-    if (fixed && it == o_.fixed_iterations) {
-      // The step is the method's: done after exactly these iterations
-      // unless far (kFixedSlack) from the tolerance (then redone), never
-      // cut by the tolerance itself (which would make the step depend on
-      // the iterate's noise).
-      return (it == 1 ? norm : theta / (1 - theta) * norm) <= kFixedSlack;
-    }
-    if (!fixed && converged) return true;
+    const NewtonVerdict v = newton_verdict(o_, it, norm, previous);
+    if (v != NewtonVerdict::more) return v == NewtonVerdict::converged;
     previous = norm;
   }
-  return false;
 }
 
 void GeneralizedAlpha::accept(double h) {

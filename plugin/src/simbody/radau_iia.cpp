@@ -18,10 +18,6 @@ using internal::finite;
 using Complex = std::complex<double>;
 
 constexpr int kStages = 3;
-// With fixed iterations, how far above the tolerance the estimated error
-// after the last iteration may be before the step is redone (as
-// generalized-alpha's).
-constexpr double kFixedSlack = 100;
 // A period's matrix serves a step within this fraction of the step it was
 // made for (a motor's planned steps move a little from turn to turn while
 // its speed settles); a simplified Newton iteration's contraction grows by
@@ -71,13 +67,9 @@ const Tableau& tableau() {
 }  // namespace
 
 RadauIIA::RadauIIA(const SimTK::MultibodySystem& system, const RadauOptions& options)
-    : FixedStepIntegrator(system, "Radau IIA", options.max_halvings, options.constraint_tolerance), o_(options) {
-  if (!(o_.position_tolerance > 0) || !(o_.max_contraction > 0 && o_.max_contraction < 1) || o_.max_iterations < 1 ||
-      o_.max_halvings < 0 || o_.fixed_iterations < 0 || o_.period_steps < 0 || !(o_.constraint_tolerance > 0) ||
-      !(o_.max_matrix_bytes > 0)) {
-    throw std::invalid_argument(
-        "RadauIIA: expected positive tolerances, a contraction in (0, 1), at least one iteration, no negative "
-        "halvings, iterations or period steps");
+    : FixedStepIntegrator(system, "Radau IIA", options), o_(options) {
+  if (o_.period_steps < 0 || !(o_.max_matrix_bytes > 0)) {
+    throw std::invalid_argument("RadauIIA: expected no negative period steps and a positive matrix budget");
   }
 }
 
@@ -200,9 +192,7 @@ bool RadauIIA::iterate(double h, const NewtonMatrix& m) {
   predict(h);
   Eigen::MatrixXd r(nf, kStages), d;
   double previous = 0;
-  const bool fixed = o_.fixed_iterations > 0;
-  const int most = fixed ? o_.fixed_iterations : o_.max_iterations;
-  for (int it = 1; it <= most; ++it) {
+  for (int it = 1;; ++it) {
     for (int i = 0; i < kStages; ++i) {
       place(h, i);
       system_.realize(s_, SimTK::Stage::Acceleration);
@@ -233,18 +223,10 @@ bool RadauIIA::iterate(double h, const NewtonMatrix& m) {
     }
     const double norm = dmax / o_.position_tolerance;
     if (!std::isfinite(norm)) return false;
-    const double theta = it == 1 ? 0 : norm / previous;
-    if (fixed && o_.smooth) {
-      if (it == o_.fixed_iterations) return true;
-      previous = norm;
-      continue;
-    }
-    if (it > 1 && !(theta < o_.max_contraction)) return false;
-    if (fixed && it == o_.fixed_iterations) return (it == 1 ? norm : theta / (1 - theta) * norm) <= kFixedSlack;
-    if (!fixed && (it == 1 ? norm <= 1 : theta / (1 - theta) * norm <= 1)) return true;
+    const NewtonVerdict v = newton_verdict(o_, it, norm, previous);
+    if (v != NewtonVerdict::more) return v == NewtonVerdict::converged;
     previous = norm;
   }
-  return false;
 }
 
 bool RadauIIA::attempt(double h, bool whole) {

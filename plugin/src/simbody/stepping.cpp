@@ -58,7 +58,7 @@ PlanarRunFailure::Kind failure_kind(StepFailureKind k) {
 
 Stepping::Stepping(const SimTK::MultibodySystem& system, const SteppingSetup& setup, const SimTK::State& start)
     : system_(system), setup_(setup) {
-  if (setup_.integrator == kGeneralizedAlpha || setup_.integrator == kRadau) {
+  if (is_fixed_step(setup_.integrator)) {
     if (setup_.integrator == kRadau) {
       alpha_ = std::make_unique<RadauIIA>(system_, radau_options(setup_.alpha));
     } else {

@@ -16,6 +16,61 @@
 
 namespace flexcrank::simbody {
 
+/// What both fixed-step methods take: Newton's tolerance, weights and
+/// iterations, the Jacobian's sparsity, the halvings and the constraints'
+/// projection.
+struct FixedStepOptions {
+  /// Newton converged when its last correction (times the contraction
+  /// theta / (1 - theta) it shows) moves every q at the step's end by at
+  /// most position_tolerance (absolute, in the state's units) and every u by
+  /// at most position_tolerance / h (what a speed error adds to the next
+  /// step's positions).
+  double position_tolerance = 1e-11;
+  /// Per coordinate (the state's q order; empty: all 1): what a unit of it
+  /// weighs in those tests, e.g. a length for an angle, so that an angle's
+  /// correction counts as the displacement it makes.
+  std::vector<double> weights;
+  /// Optional sparsity (empty: dense): per coordinate (q order) its block,
+  /// e.g. the body it moves, with udot of a block depending only on the
+  /// blocks at most `bandwidth` away (a beam's nodes: 1 for 2-node
+  /// elements, 2 for 3-node ones). A Jacobian then costs
+  /// 2 (2 bandwidth + 1) (largest block) + 1 realizations whatever the
+  /// size, its columns perturbed in groups whose rows do not overlap.
+  std::vector<int> blocks;
+  int bandwidth = 0;
+  /// A correction at most this fraction of the previous one counts as
+  /// contracting; a slower iteration makes the Newton matrix again.
+  double max_contraction = 0.8;
+  int max_iterations = 6;  ///< per attempt, without fixed_iterations
+  /// > 0: exactly this many iterations a step (redone with a fresh matrix
+  /// only when a correction is not max_contraction of the one before, or
+  /// the estimated error is kFixedSlack times the tolerance): a step is
+  /// then a smooth function of the state it starts from, the same each
+  /// time, what a periodic steady state (revolution differences, shooting's
+  /// monodromy by differences) needs. 0: iterate to the tolerance.
+  int fixed_iterations = 0;
+  /// With fixed_iterations: never redo a step (no contraction or slack
+  /// test; only a non-finite iterate fails it), so that a step is a smooth
+  /// function of its start also where a nearby start would have crossed
+  /// one of those thresholds: what a monodromy by differences needs, whose
+  /// perturbed periods must be the same map as the unperturbed one.
+  bool smooth = false;
+  int max_halvings = 8;                 ///< of a step before giving up
+  double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
+};
+
+/// With fixed iterations, how far above the tolerance the estimated error
+/// after the last iteration may be before the step is redone.
+inline constexpr double kFixedSlack = 100;
+
+/// What Newton's iteration `it` (from 1) says, its correction `norm` in
+/// tolerances and the previous one's `previous`: go on, converged (the
+/// step is taken), or failed (contracting more slowly than
+/// max_contraction, or with fixed iterations further than kFixedSlack
+/// from the tolerance after the last).
+enum class NewtonVerdict { more, converged, failed };
+NewtonVerdict newton_verdict(const FixedStepOptions& o, int it, double norm, double previous);
+
 /// A fixed-step integrator's counts since its initialize().
 struct FixedStepStats {
   long steps = 0;           ///< accepted steps (halved ones count their halves)
@@ -105,8 +160,8 @@ class FixedStepIntegrator {
 
  protected:
   /// `name` says who failed in message().
-  FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name, int max_halvings,
-                      double constraint_tolerance);
+  /// @throws std::invalid_argument for options out of range.
+  FixedStepIntegrator(const SimTK::MultibodySystem& system, std::string name, const FixedStepOptions& options);
   /// initialize()'s common part: s_ from `start`, its prescribed motion
   /// set, its constraints projected, the free speeds read
   /// (SpeedJacobian::setup), realized through Acceleration; the accepted

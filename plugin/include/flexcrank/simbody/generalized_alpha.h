@@ -52,47 +52,13 @@
 
 namespace flexcrank::simbody {
 
-struct GeneralizedAlphaOptions {
+/// generalized-alpha's options: the fixed-step methods' (FixedStepOptions)
+/// and its own.
+struct GeneralizedAlphaOptions : FixedStepOptions {
   double rho_infinity = 0.8;  ///< high-frequency spectral radius, [0, 1]
-  /// Newton converged when its last correction (times the contraction
-  /// theta / (1 - theta) it shows) moves every q by at most
-  /// position_tolerance (absolute, in the state's units) and every u by at
-  /// most position_tolerance / h (what a speed error adds to the next
-  /// step's positions).
-  double position_tolerance = 1e-11;
-  /// Per coordinate (the state's q order; empty: all 1): what a unit of it
-  /// weighs in those tests, e.g. a length for an angle, so that an angle's
-  /// correction counts as the displacement it makes.
-  std::vector<double> weights;
-  /// Optional sparsity (empty: dense): per coordinate (q order) its block,
-  /// e.g. the body it moves, with udot of a block depending only on the
-  /// blocks at most `bandwidth` away (a beam's nodes: 1 for 2-node
-  /// elements, 2 for 3-node ones). A Jacobian then costs
-  /// 2 (2 bandwidth + 1) (largest block) + 1 realizations whatever the
-  /// size, its columns perturbed in groups whose rows do not overlap.
-  std::vector<int> blocks;
-  int bandwidth = 0;
-  /// A correction at most this fraction of the previous one counts as
-  /// contracting; a slower iteration refreshes the Jacobian.
-  double max_contraction = 0.8;
-  int max_iterations = 6;  ///< per attempt
-  /// > 0: exactly this many iterations a step (redone with a fresh
-  /// Jacobian only when a correction is not max_contraction of the one
-  /// before, or the estimated error is 100 times the tolerance), and
-  /// jacobian_interval > 0: a fresh Jacobian every that many steps. Both
-  /// make a step a smooth function of the state it starts from, the same
-  /// each time: what a periodic steady state (revolution differences,
-  /// shooting's monodromy by differences) needs. 0: iterate to the
-  /// tolerance, refresh when slow.
-  int fixed_iterations = 0, jacobian_interval = 0;
-  /// With fixed_iterations: never redo a step (no contraction or slack
-  /// test; only a non-finite iterate fails it), so that a step is a smooth
-  /// function of its start also where a nearby start would have crossed
-  /// one of those thresholds: what a monodromy by differences needs, whose
-  /// perturbed periods must be the same map as the unperturbed one.
-  bool smooth = false;
-  int max_halvings = 8;                 ///< of a step before giving up
-  double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
+  /// > 0: a fresh Jacobian every that many steps. With fixed_iterations it
+  /// makes a step a smooth function of its start; 0: refresh when slow.
+  int jacobian_interval = 0;
 };
 
 class GeneralizedAlpha : public FixedStepIntegrator {
@@ -143,14 +109,14 @@ struct AlphaStepping {
   /// per sample interval.
   int steps_per_period = 800;
   double rho_infinity = 0.8;  ///< its high-frequency spectral radius, [0, 1]
-  /// Newton iterations a step (GeneralizedAlphaOptions::fixed_iterations;
+  /// Newton iterations a step (FixedStepOptions::fixed_iterations;
   /// 0: to the tolerance) and fresh Jacobians a period (at sample
   /// instants, the same ones every period; 0: only when Newton is slow).
   int iterations = 2, jacobians_per_period = 8;
   /// Newton's position tolerance relative to the characteristic length
-  /// (GeneralizedAlphaOptions::position_tolerance).
+  /// (FixedStepOptions::position_tolerance).
   double newton_tolerance = 1e-8;
-  /// GeneralizedAlphaOptions::smooth (set by shooting for its monodromy).
+  /// FixedStepOptions::smooth (set by shooting for its monodromy).
   bool smooth = false;
 };
 

@@ -260,7 +260,7 @@ struct PlanarRunOptions {
   /// sub-element). The Jacobian is dense (the loops couple every body)
   /// unless alpha_blocks says otherwise.
   AlphaStepping alpha;
-  /// The fixed-step methods' Jacobian sparsity (GeneralizedAlphaOptions::blocks
+  /// The fixed-step methods' Jacobian sparsity (FixedStepOptions::blocks
   /// and bandwidth, over the state's q), for a caller who knows which
   /// coordinates couple (the slider-crank's rod nodes: run_corotational);
   /// empty: dense.

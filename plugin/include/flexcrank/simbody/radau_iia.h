@@ -59,37 +59,16 @@ namespace flexcrank::simbody {
 /// times below generalized-alpha's at 1,000 steps (docs/benchmarks.md).
 inline constexpr int kRadauSteps = 200;
 
-struct RadauOptions {
-  /// Newton converged when its last correction (times the contraction
-  /// theta / (1 - theta) it shows) moves every q at the step's end by at
-  /// most position_tolerance (absolute, in the state's units) and every u
-  /// by at most position_tolerance / h.
-  double position_tolerance = 1e-11;
-  /// Per coordinate, empty, or as GeneralizedAlphaOptions::weights.
-  std::vector<double> weights;
-  /// Optional sparsity of the Jacobian, as GeneralizedAlphaOptions::blocks.
-  std::vector<int> blocks;
-  int bandwidth = 0;
-  /// A correction at most this fraction of the previous one counts as
-  /// contracting; a slower iteration makes the matrix again.
-  double max_contraction = 0.8;
-  int max_iterations = 6;  ///< per attempt, without fixed_iterations
-  /// > 0: exactly this many iterations a step (redone with a fresh matrix
-  /// only when a correction is not max_contraction of the one before, or
-  /// the estimated error is 100 times the tolerance): a step is then a
-  /// smooth function of its start. 0: iterate to the tolerance.
-  int fixed_iterations = 2;
-  /// With fixed_iterations: never redo a step (as
-  /// GeneralizedAlphaOptions::smooth).
-  bool smooth = false;
+/// Radau IIA's options: the fixed-step methods' (FixedStepOptions), with
+/// two fixed iterations by default, and its own.
+struct RadauOptions : FixedStepOptions {
+  RadauOptions() { fixed_iterations = 2; }
   /// > 0: the steps repeat every this many steps, and each keeps its own
   /// Newton matrix (see the file's comment). 0: one matrix, kept until
   /// Newton is slow.
   int period_steps = 0;
   /// The most the period's matrices may take; initialize() refuses more.
   double max_matrix_bytes = 1024.0 * 1024 * 1024;
-  int max_halvings = 8;                 ///< of a step before giving up
-  double constraint_tolerance = 1e-10;  ///< Simbody's project accuracy
 };
 
 class RadauIIA : public FixedStepIntegrator {
