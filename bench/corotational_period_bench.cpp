@@ -19,7 +19,6 @@
 // Acceleration), on the same scene.
 //   ./build/bin/bench_corotational_period
 #include <benchmark/benchmark.h>
-#include <time.h>
 
 #include <cmath>
 #include <map>
@@ -65,19 +64,13 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
 
 constexpr int kRadauRevolutions = 20;
 
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
   const Scene& sc = scene(kind, n, method, setting);
   const int revolutions = method == Method::radau ? kRadauRevolutions : 1;
   const simbody::TransientOptions o =
       bench::revolutions(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), revolutions);
   long steps = 0, realizations = 0, jacobians = 0;
-  const double cpu0 = thread_cpu_seconds();
+  const double cpu0 = bench::thread_cpu_seconds();
   for (auto _ : state) {
     const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);
     if (run.status != simbody::CorotationalRun::Status::ok) {
@@ -92,7 +85,7 @@ void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method met
   state.counters["steps"] = static_cast<double>(steps) / runs;
   state.counters["realizations"] = static_cast<double>(realizations) / runs;
   if (simbody::is_fixed_step(method)) state.counters["jacobians"] = static_cast<double>(jacobians) / runs;
-  state.counters["s_per_revolution"] = (thread_cpu_seconds() - cpu0) / runs;
+  state.counters["s_per_revolution"] = (bench::thread_cpu_seconds() - cpu0) / runs;
 }
 
 // From a state whose q just changed (as a Newton iterate's do) through

@@ -18,7 +18,6 @@
 // directory given (default .); with --chart-only, redraws the chart from
 // that directory's CSV.
 //   ./build/bin/bench_corotational_workprecision [dir [--chart-only]]   (about 3 min on 2 cores)
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -73,12 +72,6 @@ struct Case {
   std::vector<simbody::FlexibleSliderCrank::Sample> last;
 };
 
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 // A mesh and its settled state (as the state file's numbers: each case
 // builds its own system, as the two threads must not share one).
 struct Mesh {
@@ -121,9 +114,9 @@ void settle(Mesh& mesh) {
 void run_case(Case& c, const Mesh& mesh) {
   const auto m = make_mechanism(c.kind, c.elements);
   const SimTK::State start = simbody::state_from(*m, mesh.start);
-  const double t0 = thread_cpu_seconds();
+  const double t0 = bench::thread_cpu_seconds();
   const simbody::TransientRun run = simbody::run_transient(*m, start, revolutions(c, *m, start, kRevolutions));
-  c.cpu_per_revolution = (thread_cpu_seconds() - t0) / kRevolutions;
+  c.cpu_per_revolution = (bench::thread_cpu_seconds() - t0) / kRevolutions;
   c.realizations = run.stats.realizations / kRevolutions;
   if (run.status != simbody::CorotationalRun::Status::ok) {
     c.status = run.message;

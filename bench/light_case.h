@@ -3,7 +3,10 @@
 // the peer's figures and the accuracy-per-node chart are for (the default
 // model with beta_R = 2e-5 s and no alpha, 100 rad/s, lambda 0.2), the
 // options of whole revolutions of its prescribed crank, and a runner of
-// independent cases on the VM's two cores.
+// independent cases on the VM's two cores, with the thread CPU clock it
+// measures them by.
+
+#include <time.h>
 
 #include <atomic>
 #include <cmath>
@@ -16,6 +19,13 @@
 #include "flexcrank/simbody/corotational_run.h"
 
 namespace flexcrank::bench {
+
+/// The calling thread's CPU time [s] (the VM's two cores run two cases).
+inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 inline model::MechanismSpec light_case(int elements, double E_factor = 1) {
   model::MechanismSpec s = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");

@@ -13,6 +13,7 @@
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/corotational_start.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
+#include "support/bundled_models.h"
 
 namespace flexcrank::simbody {
 namespace {
@@ -312,12 +313,7 @@ TEST(CorotationalSteady, EstimateTracksTheTrueDistanceAndShootingFindsTheSameSta
   EXPECT_NEAR(shot.last_revolution[10].theta, 2 * M_PI * 10 / 64, 1e-12);
 }
 
-// The light damping of the peer's comparison: beta_R = 2e-5 s, no alpha.
-model::MechanismSpec lightly_damped(model::MechanismSpec spec) {
-  spec.rayleigh_alpha = 0;
-  spec.rayleigh_beta = 2e-5;
-  return spec;
-}
+using flexcrank::testing::lightly_damped;
 
 TEST(CorotationalSteady, ShootingAgreesWithRevolutionsOnALightlyDampedRod) {
   // Prescribed speed, beta = 2e-5 s (the rod's first mode decays by ~0.7

@@ -12,6 +12,7 @@
 #include "flexcrank/simbody/corotational_run.h"
 #include "flexcrank/simbody/generalized_alpha.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
+#include "support/bundled_models.h"
 #include "support/corotational_slider_crank.h"
 #include "support/fixed_step_systems.h"
 
@@ -86,9 +87,7 @@ model::MechanismSpec seed_model() {
 // The seed's rod, lightly damped (beta 2e-5 s: the seed's 2e-3 s makes
 // Newton contract slowly at these steps), on `elements` two-node elements.
 model::MechanismSpec light_spec(int elements) {
-  model::MechanismSpec spec = seed_model();
-  spec.rayleigh_alpha = 0;
-  spec.rayleigh_beta = 2e-5;
+  model::MechanismSpec spec = flexcrank::testing::lightly_damped(seed_model());
   spec.elements = elements;
   return spec;
 }

@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -21,10 +19,7 @@
 namespace flexcrank::simbody {
 namespace {
 
-std::string bundled_text(const std::string& name) {
-  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-}
+using flexcrank::testing::bundled_text;
 
 // The bundled compressor without its gas table and guide friction: a motor
 // driving a flexible slider-crank whose loads are smooth (the table's kinks

@@ -4,8 +4,6 @@
 // difference to the rigid mechanism falls like 1 / E), and the energy
 // balance with the beams' strain energy and damping.
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,10 +15,7 @@
 namespace flexcrank::simbody {
 namespace {
 
-std::string bundled_text(const std::string& name) {
-  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-}
+using flexcrank::testing::bundled_text;
 
 void replace(std::string& text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);

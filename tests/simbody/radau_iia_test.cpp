@@ -5,8 +5,6 @@
 // alpha's error at a quarter of its steps.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,11 +15,13 @@
 #include "flexcrank/simbody/planar_mechanism.h"
 #include "flexcrank/simbody/planar_slider_crank.h"
 #include "flexcrank/simbody/radau_iia.h"
+#include "support/bundled_models.h"
 #include "support/fixed_step_systems.h"
 
 namespace flexcrank::simbody {
 namespace {
 
+using testing::bundled_text;
 using testing::Oscillator;
 
 // Converged Newton iterations (a linear system: the error is the method's).
@@ -114,10 +114,9 @@ TEST(RadauIIA, RefusesWhatItCannotIntegrate) {
   EXPECT_THROW(good.step(0), std::invalid_argument);
 }
 
+// The seed's rod, lightly damped, on `elements` elements.
 model::MechanismSpec light_spec(int elements) {
-  model::MechanismSpec spec = model::load_model(std::string(FLEXCRANK_MODELS_DIR) + "/fung_chen_1997.urdf");
-  spec.rayleigh_alpha = 0;
-  spec.rayleigh_beta = 2e-5;
+  model::MechanismSpec spec = testing::lightly_damped(testing::bundled());
   spec.elements = elements;
   return spec;
 }
@@ -154,11 +153,6 @@ TEST(RadauIIA, SlidercranksSteadyStateIsCPodesFarBelowGeneralizedAlphasError) {
   EXPECT_LT(e_radau, 0.1 * e_alpha);
   EXPECT_LE(radau.steady_error_estimate, 1e-9);
   EXPECT_NEAR(radau.floquet_multiplier, ref.floquet_multiplier, 0.01);
-}
-
-std::string bundled_text(const std::string& name) {
-  std::ifstream file(std::string(FLEXCRANK_MODELS_DIR) + "/" + name + ".urdf");
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
 }
 
 TEST(RadauIIA, CompressorsSteadyStateByPeriods) {
