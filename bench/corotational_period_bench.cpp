@@ -14,6 +14,11 @@
 // for the next (radau_iia.h), so its rows integrate kRadauRevolutions
 // revolutions an iteration, what a steady-state run from a settled state
 // takes, and report the time per revolution as well (s_per_revolution).
+// Near a periodic steady state its steps start Newton from their own stages
+// of the revolution before and take one iteration instead of two: the
+// radau:200/settled rows start from kSettledRevolutions revolutions after
+// the rigid start (under Radau IIA itself), where the change between
+// revolutions is that of a steady state to the default tolerance, 1e-6.
 // corotational_realization/... is what one realization costs, from new
 // coordinates through each stage (a Newton iterate's is through
 // Acceleration), on the same scene.
@@ -39,15 +44,18 @@ using namespace flexcrank;
 using Kind = fe::CorotationalElementKind;
 using Method = simbody::CorotationalIntegrator;
 
+constexpr int kWarmRevolutions = 3, kSettledRevolutions = 40;
+
 struct Scene {
   std::unique_ptr<simbody::PlanarSliderCrank> mechanism;
-  SimTK::State start;  // 3 revolutions from the rigid start
+  SimTK::State start;  // `warm` revolutions from the rigid start
 };
 
-// The scene of a mesh and integrator setting, made once.
-const Scene& scene(Kind kind, int n, Method method, double setting) {
-  static std::map<std::tuple<int, int, int, double>, Scene> scenes;
-  const auto key = std::make_tuple(static_cast<int>(kind), n, static_cast<int>(method), setting);
+// The scene of a mesh and integrator setting, made once, its start `warm`
+// revolutions from the rigid start.
+const Scene& scene(Kind kind, int n, Method method, double setting, int warm) {
+  static std::map<std::tuple<int, int, int, double, int>, Scene> scenes;
+  const auto key = std::make_tuple(static_cast<int>(kind), n, static_cast<int>(method), setting, warm);
   auto it = scenes.find(key);
   if (it != scenes.end()) return it->second;
   const model::MechanismSpec s = bench::light_case(n);
@@ -55,21 +63,21 @@ const Scene& scene(Kind kind, int n, Method method, double setting) {
   sc.mechanism = std::make_unique<simbody::PlanarSliderCrank>(
       model::planar_slider_crank(s, "slider_crank", kind == Kind::two_node_lumped));
   const SimTK::State rigid = sc.mechanism->initial_state();
-  const simbody::TransientRun warm =
-      simbody::run_transient(*sc.mechanism, rigid, bench::revolutions(method, setting, s.Omega, 0, 3));
-  if (warm.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error(warm.message);
-  sc.start = warm.final_state;
+  const simbody::TransientRun run =
+      simbody::run_transient(*sc.mechanism, rigid, bench::revolutions(method, setting, s.Omega, 0, warm));
+  if (run.status != simbody::CorotationalRun::Status::ok) throw std::runtime_error(run.message);
+  sc.start = run.final_state;
   return scenes.emplace(key, std::move(sc)).first->second;
 }
 
 constexpr int kRadauRevolutions = 20;
 
-void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting) {
-  const Scene& sc = scene(kind, n, method, setting);
+void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method method, double setting, int warm) {
+  const Scene& sc = scene(kind, n, method, setting, warm);
   const int revolutions = method == Method::radau ? kRadauRevolutions : 1;
   const simbody::TransientOptions o =
       bench::revolutions(method, setting, sc.mechanism->nominal().Omega, sc.start.getTime(), revolutions);
-  long steps = 0, realizations = 0, jacobians = 0;
+  long steps = 0, iterations = 0, realizations = 0, jacobians = 0;
   const double cpu0 = bench::thread_cpu_seconds();
   for (auto _ : state) {
     const simbody::TransientRun run = simbody::run_transient(*sc.mechanism, sc.start, o);
@@ -78,11 +86,13 @@ void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method met
       return;
     }
     steps += run.stats.steps;
+    iterations += run.stats.iterations;
     realizations += run.stats.realizations;
     jacobians += run.stats.jacobians;
   }
   const double runs = static_cast<double>(state.iterations()) * revolutions;
   state.counters["steps"] = static_cast<double>(steps) / runs;
+  state.counters["iterations"] = static_cast<double>(iterations) / runs;
   state.counters["realizations"] = static_cast<double>(realizations) / runs;
   if (simbody::is_fixed_step(method)) state.counters["jacobians"] = static_cast<double>(jacobians) / runs;
   state.counters["s_per_revolution"] = (bench::thread_cpu_seconds() - cpu0) / runs;
@@ -91,7 +101,7 @@ void BM_CorotationalPeriod(benchmark::State& state, Kind kind, int n, Method met
 // From a state whose q just changed (as a Newton iterate's do) through
 // `stage`.
 void BM_Realization(benchmark::State& state, Kind kind, int n, SimTK::Stage stage) {
-  const Scene& sc = scene(kind, n, Method::cpodes, 1e-8);
+  const Scene& sc = scene(kind, n, Method::cpodes, 1e-8, kWarmRevolutions);
   const SimTK::MultibodySystem& system = sc.mechanism->system();
   SimTK::State s = sc.start;
   system.realize(s, SimTK::Stage::Acceleration);
@@ -115,16 +125,20 @@ void register_all() {
     const std::string name = std::string("corotational_period/") + fe::element_name(kind) + "/n:" + std::to_string(n);
     for (double a : {1e-7, 1e-8}) {
       benchmark::RegisterBenchmark((name + "/cpodes:" + (a == 1e-7 ? "1e-7" : "1e-8")).c_str(), BM_CorotationalPeriod,
-                                   kind, n, Method::cpodes, a)
+                                   kind, n, Method::cpodes, a, kWarmRevolutions)
           ->Unit(benchmark::kMillisecond);
     }
     for (int steps : {800, 1000}) {
       benchmark::RegisterBenchmark((name + "/generalized_alpha:" + std::to_string(steps)).c_str(),
-                                   BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps)
+                                   BM_CorotationalPeriod, kind, n, Method::generalized_alpha, steps, kWarmRevolutions)
           ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark((name + "/radau:" + std::to_string(simbody::kRadauSteps)).c_str(),
-                                 BM_CorotationalPeriod, kind, n, Method::radau, simbody::kRadauSteps)
+    const std::string radau = name + "/radau:" + std::to_string(simbody::kRadauSteps);
+    benchmark::RegisterBenchmark(radau.c_str(), BM_CorotationalPeriod, kind, n, Method::radau, simbody::kRadauSteps,
+                                 kWarmRevolutions)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((radau + "/settled").c_str(), BM_CorotationalPeriod, kind, n, Method::radau,
+                                 simbody::kRadauSteps, kSettledRevolutions)
         ->Unit(benchmark::kMillisecond);
     if (kind != Kind::two_node_lumped) continue;
     const std::pair<const char*, SimTK::Stage> stages[] = {{"position", SimTK::Stage::Position},

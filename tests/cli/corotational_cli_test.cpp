@@ -200,6 +200,22 @@ TEST(CorotationalCli, OffersRadauWithAMatrixPerStepOfTheRevolution) {
   EXPECT_EQ(j["valid"], true);
 }
 
+TEST(CorotationalCli, RadauKeepsTheEnergyBalanceThroughATransient) {
+  // Six revolutions from the rigid start of the lightly damped rod: its
+  // vibration falls by ~0.7 a revolution, so a step's stages a revolution
+  // before are far from this revolution's, and the steps keep the
+  // extrapolation (a lead is taken only when it moved less than the
+  // extrapolation missed). The energy balance then stays within the
+  // model's check, 1e-6 of the gross work (measured 5.2e-8; 1.4e-4 when
+  // every step started from its lead).
+  const Outcome r = run("corotational " + kModel +
+                        " --element 2-node --elements 2 --periods 6 --json --damping 0,2e-5 --integrator radau");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["energy_balance_relative"].get<double>(), 1e-6);
+  EXPECT_EQ(j["valid"], true);
+}
+
 TEST(CorotationalCli, FlagsAnswersOutsideTheModel) {
   // Peak strain above the model's strain_limit (default peak strain ~1.6e-4).
   const Outcome s = run("corotational " + model_with_flexible("strain_limit=\"1e-4\"") + " --element 2-node --json");

@@ -88,6 +88,46 @@ TEST(RadauIIA, KeepsEachStepsNewtonMatrixForTheNextPeriods) {
   EXPECT_LT(osc.error(one), 1e-6);
 }
 
+TEST(RadauIIA, ConvergesInOneIterationFromTheLastPeriodsStages) {
+  // At a periodic steady state each step of the period starts Newton from
+  // its own stages of the period before (the lead), and one iteration ends
+  // it: over periods 20-30 of the shaken pendulum (100 steps a period), at
+  // most 1.1 iterations a step (measured 1.00; two without the lead), so at
+  // most 3.3 realizations a step against 6. Where the lead's corrections
+  // vanish the collocation equations hold, so the state is the one of two
+  // iterations a step from the extrapolation: asserted within one Newton
+  // tolerance, 1e-10 rad (what one iteration leaves is at most 0.03 of
+  // it), measured 7e-16.
+  const testing::ShakenPendulum p;
+  RadauOptions o;
+  o.period_steps = 100;
+  o.position_tolerance = 1e-10;
+  auto run = [&](bool lead, FixedStepStats& last) {
+    o.period_lead = lead;
+    RadauIIA radau(p.system, o);
+    radau.initialize(p.start());
+    EXPECT_TRUE(radau.step_to(20 * p.period(), p.period() / 100)) << radau.message();
+    const FixedStepStats before = radau.stats();
+    EXPECT_TRUE(radau.step_to(30 * p.period(), p.period() / 100)) << radau.message();
+    last = radau.stats();
+    last.steps -= before.steps;
+    last.iterations -= before.iterations;
+    last.realizations -= before.realizations;
+    return p.bob.getOneQ(radau.state(), 0);
+  };
+  FixedStepStats with, without;
+  const double q_with = run(true, with), q_without = run(false, without);
+  const double per_step = static_cast<double>(with.iterations) / with.steps;
+  std::printf("  periods 20-30: %.3f iterations a step from the lead, %.3f without; angle difference %.3g rad\n",
+              per_step, static_cast<double>(without.iterations) / without.steps, q_with - q_without);
+  EXPECT_EQ(with.steps, 1000);
+  EXPECT_LE(per_step, 1.1);
+  EXPECT_EQ(without.iterations, 2 * without.steps);
+  EXPECT_LE(with.realizations, 3.3 * with.steps);
+  EXPECT_NEAR(q_with, q_without, o.position_tolerance);
+  EXPECT_GT(std::abs(q_with), 0.01);  // swinging, not at rest
+}
+
 TEST(RadauIIA, RefusesWhatItCannotIntegrate) {
   // A ball joint's quaternion: 4 q for 3 u.
   const testing::BallJoint ball;

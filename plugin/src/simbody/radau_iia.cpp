@@ -23,6 +23,13 @@ constexpr int kStages = 3;
 // its speed settles); a simplified Newton iteration's contraction grows by
 // about as much.
 constexpr double kStepMismatch = 1e-2;
+// A step from its lead ends after one iteration only with a matrix whose
+// last second correction was at most this fraction of its first: what
+// that one iteration leaves, and what it carries from one period into the
+// next, is then this fraction of a tolerance, well below any period's
+// physical contraction (0.5-0.75 on the bundled lightly damped models:
+// 0.1 slowed the flexible four-bar's approach by 7 periods, 0.03 by 1).
+constexpr double kLeadContraction = 0.03;
 
 // The method's constants: its nodes, its matrix a and a^2, and a's
 // eigen-decomposition a = V diag(lambda) V^-1 with lambda_0 real, lambda_2
@@ -85,6 +92,8 @@ void RadauIIA::initialize(const SimTK::State& start) {
   }
   period_.assign(o_.period_steps, NewtonMatrix{});
   loose_ = NewtonMatrix{};
+  leads_.assign(o_.period_lead && !o_.smooth ? o_.period_steps : 0, Lead{});
+  lead_ = nullptr;
   const int nu = s_.getNU(), nz = s_.getNZ();
   stages_.resize(nu, kStages);
   for (int i = 0; i < nu; ++i) stages_.row(i).setConstant(jacobian_.is_free(i) ? 0.0 : s_.getUDot()[i]);
@@ -171,6 +180,7 @@ void RadauIIA::make(double h, NewtonMatrix& m) {
   stats_.factorizations += 2;
   m.h = h;
   m.attempt = attempts_;
+  m.theta = 1;  // not seen yet
 }
 
 // d = the Newton correction for the residuals r (nf x 3, a column per
@@ -186,43 +196,64 @@ void RadauIIA::solve(const NewtonMatrix& m, const Eigen::MatrixXd& r, Eigen::Mat
   }
 }
 
-bool RadauIIA::iterate(double h, const NewtonMatrix& m) {
+// How far a change d of the free speeds' stage accelerations (nf x 3)
+// moves the step's end, in tolerances: q by h^2 a^2 d, u by h a d (a speed
+// error e adds h e to the next step's positions), each weighted.
+double RadauIIA::end_move(double h, const Eigen::MatrixXd& d) const {
   const Tableau& t = tableau();
+  double dmax = 0;
+  for (int k = 0; k < d.rows(); ++k) {
+    const double dq = t.a2.row(kStages - 1).dot(d.row(k)), du = t.a.row(kStages - 1).dot(d.row(k));
+    dmax = std::max(dmax, h * h * std::max(std::abs(dq), std::abs(du)) * jacobian_.weight(k));
+  }
+  return dmax / o_.position_tolerance;
+}
+
+// The residuals r (nf x 3) of the stages_ at a step of h, every stage
+// realized; the prescribed speeds' and the z states' derivatives kept.
+bool RadauIIA::residuals(double h, Eigen::MatrixXd& r) {
   const int nf = jacobian_.size(), nu = q0_.size();
-  predict(h);
-  Eigen::MatrixXd r(nf, kStages), d;
+  r.resize(nf, kStages);
+  for (int i = 0; i < kStages; ++i) {
+    place(h, i);
+    system_.realize(s_, SimTK::Stage::Acceleration);
+    ++stats_.realizations;
+    const SimTK::Vector& ud = s_.getUDot();
+    if (!finite(ud)) return false;
+    for (int k = 0; k < nf; ++k) r(k, i) = ud[jacobian_.index(k)] - stages_(jacobian_.index(k), i);
+    for (int k = 0; k < nu; ++k) {
+      if (!jacobian_.is_free(k)) stages_(k, i) = ud[k];  // prescribed speeds: their known udot
+    }
+    const SimTK::Vector& zd = s_.getZDot();
+    for (int k = 0; k < zd.size(); ++k) zdots_(k, i) = zd[k];
+  }
+  realized_ = false;
+  return true;
+}
+
+bool RadauIIA::iterate(double h, NewtonMatrix& m, const Lead* lead) {
+  from_lead_ = lead != nullptr;
+  if (lead) {
+    stages_ = lead->stages;
+  } else {
+    predict(h);
+  }
+  Eigen::MatrixXd r, d;
   double previous = 0;
   for (int it = 1;; ++it) {
-    for (int i = 0; i < kStages; ++i) {
-      place(h, i);
-      system_.realize(s_, SimTK::Stage::Acceleration);
-      ++stats_.realizations;
-      const SimTK::Vector& ud = s_.getUDot();
-      if (!finite(ud)) return false;
-      for (int k = 0; k < nf; ++k) r(k, i) = ud[jacobian_.index(k)] - stages_(jacobian_.index(k), i);
-      for (int k = 0; k < nu; ++k) {
-        if (!jacobian_.is_free(k)) stages_(k, i) = ud[k];  // prescribed speeds: their known udot
-      }
-      const SimTK::Vector& zd = s_.getZDot();
-      for (int k = 0; k < zd.size(); ++k) zdots_(k, i) = zd[k];
-    }
-    realized_ = false;
+    if (!residuals(h, r)) return false;
     ++stats_.iterations;
     solve(m, r, d);
-    // What the correction moves at the step's end: q by h^2 a^2 d, u by
-    // h a d (a speed error e adds h e to the next step's positions).
-    double dmax = 0;
-    for (int k = 0; k < nf; ++k) {
-      double dq = 0, du = 0;
-      for (int j = 0; j < kStages; ++j) {
-        stages_(jacobian_.index(k), j) += d(k, j);
-        dq += t.a2(kStages - 1, j) * d(k, j);
-        du += t.a(kStages - 1, j) * d(k, j);
-      }
-      dmax = std::max(dmax, h * h * std::max(std::abs(dq), std::abs(du)) * jacobian_.weight(k));
-    }
-    const double norm = dmax / o_.position_tolerance;
+    for (int k = 0; k < d.rows(); ++k) stages_.row(jacobian_.index(k)) += d.row(k);
+    const double norm = end_move(h, d);
     if (!std::isfinite(norm)) return false;
+    if (it == 1) first_move_ = norm;
+    if (it == 2) m.theta = norm / previous;
+    // From the lead, a first correction within the tolerance ends the
+    // iteration when the matrix contracts fast: near a periodic steady
+    // state the lead is the step's own solution, and where corrections
+    // vanish the collocation equations hold.
+    if (lead && it == 1 && norm <= 1 && m.theta <= kLeadContraction) return true;
     const NewtonVerdict v = newton_verdict(o_, it, norm, previous);
     if (v != NewtonVerdict::more) return v == NewtonVerdict::converged;
     previous = norm;
@@ -231,12 +262,32 @@ bool RadauIIA::iterate(double h, const NewtonMatrix& m) {
 
 bool RadauIIA::attempt(double h, bool whole) {
   NewtonMatrix& m = whole && !period_.empty() ? period_[planned_ % o_.period_steps] : loose_;
+  lead_ = whole && !leads_.empty() ? &leads_[planned_ % o_.period_steps] : nullptr;
   ++attempts_;
   if (!(m.h > 0) || std::abs(h - m.h) > kStepMismatch * m.h) make(h, m);
-  if (iterate(h, m)) return true;
+  // The lead when it moved less between its last two visits than the
+  // extrapolation missed by at its last (a transient far from periodic
+  // keeps the extrapolation).
+  if (lead_ && lead_->h > 0 && std::abs(h - lead_->h) <= kStepMismatch * lead_->h && lead_->change < lead_->miss) {
+    if (iterate(h, m, lead_)) return true;
+  }
+  if (iterate(h, m, nullptr)) return true;
   if (m.attempt == attempts_) return false;  // made for this very attempt
   make(h, m);
-  return iterate(h, m);
+  return iterate(h, m, nullptr);
+}
+
+// The accepted step's stages as its lead for the next period, with how far
+// they moved since the last and, from the extrapolation, how far it missed.
+void RadauIIA::remember(double h, Lead& lead) const {
+  if (lead.h > 0) {
+    Eigen::MatrixXd d(jacobian_.size(), kStages);
+    for (int k = 0; k < d.rows(); ++k) d.row(k) = stages_.row(jacobian_.index(k)) - lead.stages.row(jacobian_.index(k));
+    lead.change = end_move(h, d);
+  }
+  if (!from_lead_) lead.miss = first_move_;
+  lead.stages = stages_;
+  lead.h = h;
 }
 
 void RadauIIA::accept(double h) {
@@ -249,6 +300,7 @@ void RadauIIA::accept(double h) {
     previous_speeds_(k, 0) = u0_[k];
     for (int i = 0; i < kStages; ++i) previous_speeds_(k, i + 1) = u0_[k] + h * t.a.row(i).dot(stages_.row(k));
   }
+  if (lead_) remember(h, *lead_);
   settle();
   h_previous_ = h;
 }

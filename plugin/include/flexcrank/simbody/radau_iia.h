@@ -39,9 +39,26 @@
 /// matrices take 3 N^2 doubles a step (N free speeds): 11 MB for 200 steps
 /// at 49 free speeds.
 ///
+/// A period's leads: with the same period, each step also keeps its
+/// converged stages, and the next period's same step starts Newton from
+/// them (its lead) instead of the extrapolation once they promise to be
+/// closer: when they moved less between their last two visits than the
+/// extrapolation's first correction was at its last. A first correction
+/// within the tolerance then ends the iteration, if the step's matrix last
+/// contracted by 0.03 or better, so that what one iteration leaves, and
+/// what it carries into the next period, stays far below the tolerance and
+/// the period's own contraction. At a periodic steady state the lead is
+/// the step's own solution: steps take one iteration, three realizations,
+/// instead of two, and where the corrections vanish the collocation
+/// equations hold, so the steady state is the one the iteration to
+/// convergence finds. A transient far from periodic keeps the
+/// extrapolation. Shooting (smooth) does without leads: its perturbed
+/// periods must be the same map of their start.
+///
 /// Needs qdot = u (as GeneralizedAlpha); initialize() refuses other
 /// systems.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -69,6 +86,11 @@ struct RadauOptions : FixedStepOptions {
   int period_steps = 0;
   /// The most the period's matrices may take; initialize() refuses more.
   double max_matrix_bytes = 1024.0 * 1024 * 1024;
+  /// With period_steps and not smooth: each step of the period starts
+  /// Newton from its own stages of the period before, and stops after one
+  /// iteration when that one's correction is within the tolerance (see the
+  /// file's comment).
+  bool period_lead = true;
 };
 
 class RadauIIA : public FixedStepIntegrator {
@@ -89,11 +111,25 @@ class RadauIIA : public FixedStepIntegrator {
     Eigen::PartialPivLU<Eigen::MatrixXd> real;
     Eigen::PartialPivLU<Eigen::MatrixXcd> complex;
     long attempt = -1;  // the attempt it was made in
+    double theta = 1;   // the contraction last seen with it (a second correction over the first)
   };
-  bool attempt(double h, bool whole) override;    // with the period's matrix of this step when whole
-  void accept(double h) override;                 // the step to stage 3: projected, the new step n
-  bool iterate(double h, const NewtonMatrix& m);  // Newton from the predictor; stages_ on success
-  void make(double h, NewtonMatrix& m);           // a fresh Jacobian at the predicted middle stage, factored
+  // A step of the period's stages the last time it was taken, the next
+  // time's first iterate when it promises to be closer than the
+  // extrapolation.
+  struct Lead {
+    double h = 0;  // 0: none yet
+    Eigen::MatrixXd stages;
+    double change = HUGE_VAL;  // how far the step's end moved between its last two visits, in tolerances
+    double miss = HUGE_VAL;    // the extrapolation's first correction at its last, in tolerances
+  };
+  bool attempt(double h, bool whole) override;  // with the period's matrix of this step when whole
+  void accept(double h) override;               // the step to stage 3: projected, the new step n
+  // Newton from the lead or else the extrapolation; stages_ on success.
+  bool iterate(double h, NewtonMatrix& m, const Lead* lead);
+  bool residuals(double h, Eigen::MatrixXd& r);  // every stage realized; false: not finite
+  double end_move(double h, const Eigen::MatrixXd& d) const;
+  void remember(double h, Lead& lead) const;  // the accepted stages as the step's next lead
+  void make(double h, NewtonMatrix& m);       // a fresh Jacobian at the predicted middle stage, factored
   void solve(const NewtonMatrix& m, const Eigen::MatrixXd& r, Eigen::MatrixXd& d) const;
   void set_stage(double h, int i);  // s_'s time, q, u at stage i of a step of h
   void place(double h, int i);      // the same with the prescribed motion applied
@@ -108,6 +144,10 @@ class RadauIIA : public FixedStepIntegrator {
   Eigen::MatrixXd Jq_, Ju_;
   std::vector<NewtonMatrix> period_;  // per step of the period (period_steps)
   NewtonMatrix loose_;                // halved steps', or every step's without a period
+  std::vector<Lead> leads_;           // per step of the period, with period_lead
+  Lead* lead_ = nullptr;              // the attempted step's, if any
+  bool from_lead_ = false;            // the last iteration started from a lead
+  double first_move_ = 0;             // its first correction, in tolerances
   long attempts_ = 0;
 };
 
