@@ -23,6 +23,12 @@ constexpr int kStages = 3;
 // its speed settles); a simplified Newton iteration's contraction grows by
 // about as much.
 constexpr double kStepMismatch = 1e-2;
+
+// Whether what was made for a step of `made_for` (0: nothing yet) serves a
+// step of h: a period's matrix, or a lead.
+bool serves(double made_for, double h) {
+  return made_for > 0 && std::abs(h - made_for) <= kStepMismatch * made_for;
+}
 // A step from its lead ends after one iteration only with a matrix whose
 // last second correction was at most this fraction of its first: what
 // that one iteration leaves, and what it carries from one period into the
@@ -264,11 +270,11 @@ bool RadauIIA::attempt(double h, bool whole) {
   NewtonMatrix& m = whole && !period_.empty() ? period_[planned_ % o_.period_steps] : loose_;
   lead_ = whole && !leads_.empty() ? &leads_[planned_ % o_.period_steps] : nullptr;
   ++attempts_;
-  if (!(m.h > 0) || std::abs(h - m.h) > kStepMismatch * m.h) make(h, m);
+  if (!serves(m.h, h)) make(h, m);
   // The lead when it moved less between its last two visits than the
   // extrapolation missed by at its last (a transient far from periodic
   // keeps the extrapolation).
-  if (lead_ && lead_->h > 0 && std::abs(h - lead_->h) <= kStepMismatch * lead_->h && lead_->change < lead_->miss) {
+  if (lead_ && serves(lead_->h, h) && lead_->change < lead_->miss) {
     if (iterate(h, m, lead_)) return true;
   }
   if (iterate(h, m, nullptr)) return true;
